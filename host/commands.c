@@ -1,0 +1,11 @@
+/* The subcommand table of `hevlab`: one line per subcommand (each lives in cmd_<name>.c). */
+#include "cli.h"
+
+int cmd_cycle(int argc, char **argv);
+int cmd_road(int argc, char **argv);
+
+const cli_command_t cli_commands[] = {
+    {"cycle", "drive cycles: statistics of a built-in cycle or a file", cmd_cycle},
+    {"road", "backward (quasi-static) calculation of a vehicle over a cycle", cmd_road},
+    {0, 0, 0},
+};
