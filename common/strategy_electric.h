@@ -1,0 +1,11 @@
+/* All-electric strategy: the motor alone follows the reference; engine and generator stay off. */
+#ifndef STRATEGY_ELECTRIC_H
+#define STRATEGY_ELECTRIC_H
+
+#include "hev_drivetrain.h"
+#include "hev_strategy.h"
+
+void strategy_electric_step(const hev_drivetrain_t *d, const hev_strategy_in_t *in,
+                            hev_strategy_out_t *out);
+
+#endif

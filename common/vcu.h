@@ -1,0 +1,122 @@
+/* Vehicle control unit of the small-scale HEV: one step combines configuration, mode, SOC, speed PI and strategy. */
+#ifndef VCU_H
+#define VCU_H
+
+#include <stdbool.h>
+#include <stdint.h>
+
+#include "core_error.h"
+#include "drive_cycle.h"
+#include "hev_drivetrain.h"
+#include "hev_strategy.h"
+#include "ocv.h"
+#include "pi_ctrl.h"
+#include "soc_counter.h"
+#include "strategy_follower.h"
+#include "strategy_split.h"
+#include "strategy_thermostat.h"
+
+/* Powertrain configuration (SPEC 4.2): the mechanical locks the plant must be set to. */
+typedef enum {
+    VCU_CONFIG_ELECTRIC = 0, /* ring coupling removed; engine and generator off */
+    VCU_CONFIG_SERIES = 1,   /* ring coupling removed, ring locked; thermostat */
+    VCU_CONFIG_PARALLEL = 2, /* sun locked; power follower */
+    VCU_CONFIG_SPLIT = 3,    /* nothing locked; charge depleting then sustaining */
+    VCU_CONFIG_COUNT
+} vcu_config_t;
+
+typedef enum {
+    VCU_MODE_DRIVE_CYCLE = 0, /* reference from params.cycle at the VCU's own clock, or inputs.ref_speed_mps */
+    VCU_MODE_DRIVER = 1,      /* reference = inputs.dial_frac * params.dial_max_speed_mps */
+} vcu_mode_t;
+
+typedef enum {
+    VCU_ENGINE_OFF = 0,
+    VCU_ENGINE_CRANKING = 1, /* starter on, ignition on */
+    VCU_ENGINE_RUNNING = 2,
+    VCU_ENGINE_FAULT = 3,    /* did not start within crank_timeout_ms; retried after min off time */
+} vcu_engine_state_t;
+
+/* Output flags (bit set = condition present this step). */
+enum {
+    VCU_FLAG_SPEED_LIMITED = 1u << 0,   /* reference beyond the motor's top speed: command saturated */
+    VCU_FLAG_BATTERY_EMPTY = 1u << 1,   /* SOC <= soc_empty_ppm or pack below cutoff: motor held at 0 */
+    VCU_FLAG_SOC_CLAMPED = 1u << 2,     /* the coulomb counter clamped SOC at 0 or 1 */
+    VCU_FLAG_ENGINE_FAULT = 1u << 3,    /* start failed or engine stalled */
+    VCU_FLAG_GEN_SATURATED = 1u << 4,   /* generator converter at a duty limit */
+    VCU_FLAG_SPEED_PI_SAT = 1u << 5,    /* vehicle speed PI trim at its limit */
+    VCU_FLAG_NOT_CALIBRATED = 1u << 6,  /* current-sensor offset not yet measured */
+    VCU_FLAG_STOPPED = 1u << 7,         /* run input false: everything commanded off */
+};
+
+typedef struct {
+    vcu_config_t config;
+    vcu_mode_t mode;
+    hev_drivetrain_t drivetrain;
+    const drive_cycle_t *cycle;    /* drive-cycle mode reference; NULL = use inputs.ref_speed_mps */
+    float dial_max_speed_mps;      /* driver mode: full dial (default 10 mph) */
+    pi_params_t speed_pi;          /* vehicle speed PI: error m/s -> speed trim m/s */
+    pi_params_t gen_pi;            /* engine speed PI: error rpm -> generator current trim A */
+    soc_counter_params_t soc;
+    ocv_params_t ocv;
+    int32_t soc_empty_ppm;         /* below: battery empty (default 20,000 = 2 %) */
+    int32_t pack_cutoff_mv;        /* below under load: battery empty (default 6,000 = 1.0 V/cell) */
+    float engine_running_rpm;      /* cranking ends above this speed (default 6,000) */
+    float engine_stall_rpm;        /* running below this = stalled (default 3,000) */
+    uint32_t crank_timeout_ms;     /* default 3,000 */
+    float crank_throttle_frac;     /* throttle while cranking */
+    float generator_duty_max;      /* converter duty limit (< 1) */
+    strategy_thermostat_params_t thermostat;
+    strategy_follower_params_t follower;
+    strategy_split_params_t split;
+} vcu_params_t;
+
+typedef struct {
+    float ref_speed_mps;        /* drive-cycle reference when params.cycle == NULL */
+    float dial_frac;            /* driver dial 0..1 */
+    float motor_speed_rpm;      /* measured (Hall) */
+    float engine_speed_rpm;     /* measured */
+    float generator_speed_rpm;  /* measured */
+    int32_t pack_voltage_mv;    /* measured */
+    int32_t pack_current_ma;    /* raw sensor: > 0 charging, < 0 discharging (offset not removed) */
+    bool run;                   /* start/stop from the panel; false = stopped (current calibration runs) */
+} vcu_inputs_t;
+
+typedef struct {
+    float motor_speed_cmd_rpm;  /* motor drive speed set-point (>= 0) */
+    bool engine_ignition;       /* engine allowed to fire (false = stop) */
+    bool starter_on;            /* on-board starter */
+    float throttle_frac;        /* servo 0..1 */
+    float generator_duty;       /* DC/DC converter duty 0..duty_max (0 = no generator current) */
+    float generator_current_cmd_a; /* the current that duty aims at (for logs) */
+    float ref_speed_mps;        /* the reference used this step */
+    int32_t soc_ppm;            /* coulomb-counter SOC */
+    uint8_t engine_state;       /* vcu_engine_state_t */
+    uint8_t strategy_phase;     /* hev_strategy_out_t.phase */
+    uint16_t flags;             /* VCU_FLAG_* */
+} vcu_outputs_t;
+
+typedef struct {
+    uint32_t time_ms;           /* drive-cycle clock (advances while run) */
+    uint32_t time_frac_us;      /* sub-millisecond remainder */
+    uint32_t engine_timer_ms;   /* time in the current engine state */
+    uint8_t engine_state;
+    pi_state_t speed_pi;
+    pi_state_t gen_pi;
+    soc_counter_state_t soc;
+    strategy_thermostat_state_t thermostat;
+    strategy_follower_state_t follower;
+    strategy_split_state_t split;
+} vcu_state_t;
+
+/* Fills p with the project defaults for config (the car of data/hev/car.ini). */
+void vcu_defaults(vcu_params_t *p, vcu_config_t config);
+/* Validates p (derives the engine map in p->drivetrain). */
+core_err_t vcu_validate(vcu_params_t *p);
+/* soc0_ppm >= 0: start from it; soc0_ppm < 0: SOC_0 from rested_pack_mv through the OCV inverse. */
+core_err_t vcu_init(vcu_state_t *s, const vcu_params_t *p, int32_t soc0_ppm, int32_t rested_pack_mv);
+/* One control step; dt_us since the previous call (<= SOC_COUNTER_MAX_DT_US for exact counting). */
+void vcu_step(vcu_state_t *s, const vcu_params_t *p, const vcu_inputs_t *in, uint32_t dt_us,
+              vcu_outputs_t *out);
+
+#endif
