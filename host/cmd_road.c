@@ -70,7 +70,9 @@ static int parse_opts(int argc, char **argv, road_opts_t *o)
                 o->scale_max_mph > 300)
                 return cli_usage_error("road: --scale-max-mph takes a speed in (0, 300], not '%s'",
                                        argv[i]);
-        } else if (a[0] == '-' && (a[1] == '-' ) && !has_val) {
+        } else if (!has_val && (!strcmp(a, "--vehicle") || !strcmp(a, "--cycle") ||
+                                !strcmp(a, "--csv") || !strcmp(a, "--brake") ||
+                                !strcmp(a, "--repeat") || !strcmp(a, "--scale-max-mph"))) {
             return cli_usage_error("road: option '%s' needs a value", a);
         } else {
             return cli_usage_error("road: unknown argument '%s' (hevlab road --help)", a);

@@ -315,7 +315,11 @@ int cycle_parse(const char *label, const char *text, size_t len, cycle_data_t *o
     p.line = 0;
     if (!any_line) {
         cycle_free(out);
-        return fail(&p, "empty file (no data lines)");
+        return fail(&p, "empty file");
+    }
+    if (out->count == 0) {
+        cycle_free(out);
+        return fail(&p, "no data lines after the header");
     }
     if (out->count < 2) {
         cycle_free(out);

@@ -17,10 +17,8 @@ static void print_help(FILE *f)
 
 int main(int argc, char **argv)
 {
-    if (argc < 2) {
-        print_help(stderr);
-        return EXIT_BAD_INPUT;
-    }
+    if (argc < 2)
+        return cli_usage_error("no command given (hevlab --help lists them)");
     if (!strcmp(argv[1], "--help") || !strcmp(argv[1], "-h") || !strcmp(argv[1], "help")) {
         print_help(stdout);
         return EXIT_OK;

@@ -80,6 +80,7 @@ typedef struct {
     char *err;
     size_t err_len;
     bool failed;
+    int fail_line;
     float drag_coeff, frontal_area_m2;
     bool have_drag_coeff, have_frontal_area, have_drag_area, have_coast, have_physical;
     FILE *file;
@@ -102,6 +103,7 @@ static int load_fail(load_ctx_t *c, int line, const char *fmt, const char *a, co
     snprintf(msg, sizeof msg, fmt, a, b);
     snprintf(c->err, c->err_len, "%s:%d: %s", c->path, line, msg);
     c->failed = true;
+    c->fail_line = line;
     return 0;
 }
 
@@ -208,6 +210,8 @@ static int on_ini_key(void *user, const char *section, const char *name, const c
         return 0;
     if (is_foreign(section))
         return 1;
+    if (!*section)
+        return load_fail(c, line, "key '%s' before any [section]%s", name, "");
     int special = handle_special(c, section, name, value, line);
     if (special >= 0)
         return special;
@@ -282,13 +286,15 @@ int vehicle_load(const char *path_or_name, vehicle_params_t *out, char *err, siz
     c.file = f;
     int rc = ini_parse_stream(read_line, &c, on_ini_key, &c);
     fclose(f);
-    if (c.failed)
-        return -1;
-    if (rc != 0) {
+    if (rc > 0 && (!c.failed || rc < c.fail_line)) {
         snprintf(err, err_len, "%s:%d: not valid INI syntax (expected [section] or key = value)",
                  path, rc);
         return -1;
     }
+    if (rc < 0 && !c.failed)
+        snprintf(err, err_len, "%s: cannot read the file", path);
+    if (c.failed || rc != 0)
+        return -1;
     if (c.have_drag_coeff != c.have_frontal_area) {
         snprintf(err, err_len, "%s: road.drag_coeff and road.frontal_area_m2 go together", path);
         return -1;

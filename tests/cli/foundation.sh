@@ -1,0 +1,97 @@
+#!/bin/sh
+# CLI suite of [foundation]: --help everywhere, JSON output, exit status 2 with one clear line
+# on stderr for bad input, and the avr-gcc compile of every common/ source.
+# Prints "ok - name" / "not ok - name"; run by tests/run_suites.sh ($HEVLAB = the binary).
+set -u
+H=${HEVLAB:-build/host/hevlab}
+T=$(mktemp -d)
+trap 'rm -rf "$T"' EXIT
+
+ok() { echo "ok - $1"; }
+no() { echo "not ok - $1"; }
+check() { # name, command...: passes when the command succeeds
+  name=$1; shift
+  if "$@" >"$T/out" 2>"$T/err"; then ok "$name"; else no "$name"; sed 's/^/    /' "$T/err" | head -5; fi
+}
+# expect_bad NAME PATTERN cmd...: exit status 2, nothing on stdout, one line on stderr matching
+expect_bad() {
+  name=$1; pat=$2; shift 2
+  "$@" >"$T/out" 2>"$T/err"
+  rc=$?
+  lines=$(wc -l <"$T/err")
+  if [ "$rc" -eq 2 ] && [ ! -s "$T/out" ] && [ "$lines" -eq 1 ] && grep -q -- "$pat" "$T/err"; then
+    ok "$name"
+  else
+    no "$name (rc=$rc, stderr: $(head -c 300 "$T/err"))"
+  fi
+}
+json_ok() { python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); [d[k] for k in sys.argv[2:]]' "$@"; }
+
+check "hevlab --help" "$H" --help
+check "cycle --help" "$H" cycle --help
+check "road --help" "$H" road --help
+for sub in $("$H" --help | awk '/^commands:/{f=1;next} f&&!NF{f=0} f{print $1}'); do
+  check "$sub --help exits 0" "$H" "$sub" --help
+done
+
+"$H" cycle info udds --json >"$T/udds.json" 2>"$T/err" &&
+  json_ok "$T/udds.json" duration_s distance_km max_speed_kmh mean_speed_kmh max_accel_mps2 \
+    max_decel_mps2 idle_fraction && ok "cycle info --json is one JSON object" ||
+  no "cycle info --json is one JSON object"
+python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); sys.exit(0 if abs(d["distance_km"]-11.9902)<0.012 else 1)' \
+  "$T/udds.json" && ok "udds distance 11.99 km" || no "udds distance 11.99 km"
+
+"$H" road --vehicle bench_b --cycle udds --json --csv "$T/b.csv" >"$T/road.json" 2>"$T/err" &&
+  json_ok "$T/road.json" max_dm_torque_nm min_dm_torque_nm max_dyno_torque_nm min_dyno_torque_nm \
+    distance_km energy_wh wh_per_km kwh_per_mi inertia_wheel_computed_kgm2 inertia_wheel_effective_kgm2 &&
+  ok "road --json has the summary keys" || no "road --json has the summary keys"
+python3 - "$T/road.json" <<'PY' && ok "road energy_wh has consumed/recovered/net/friction, net = sum" || no "road energy_wh has consumed/recovered/net/friction, net = sum"
+import json, sys
+e = json.load(open(sys.argv[1]))["energy_wh"]
+assert abs(e["consumed"] + e["recovered"] - e["net"]) < 1e-3
+assert e["recovered"] <= 0 and e["friction"] <= 0 and e["consumed"] > 0
+PY
+[ "$(wc -l <"$T/b.csv")" -eq 1370 ] && head -1 "$T/b.csv" | grep -q '^time_s,speed_mps,' &&
+  ok "road --csv writes a header and one row per interval" || no "road --csv writes a header and one row per interval"
+python3 - "$T/b.csv" <<'PY' && ok "brake on: DM torque never below the -50 N m regen limit" || no "brake on: DM torque never below the -50 N m regen limit"
+import csv, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+assert min(float(r["dm_torque_nm"]) for r in rows) >= -50.0001
+# regen is zero at or below 200 rpm (20.94 rad/s)
+assert all(float(r["regen_torque_nm"]) == 0 for r in rows if float(r["motor_speed_radps"]) <= 20.94)
+PY
+
+expect_bad "no command" "no command given" "$H"
+expect_bad "unknown command" "unknown command 'frobnicate'" "$H" frobnicate
+expect_bad "unknown cycle" "nocycle: unknown cycle" "$H" cycle info nocycle
+expect_bad "road without --vehicle" "--vehicle FILE is required" "$H" road --cycle udds
+expect_bad "road bad --brake" "--brake takes on or off" "$H" road --vehicle bench_a --cycle udds --brake maybe
+expect_bad "road unknown option" "unknown argument '--fast'" "$H" road --vehicle bench_a --cycle udds --fast
+expect_bad "road bad --repeat" "--repeat takes a whole number" "$H" road --vehicle bench_a --cycle udds --repeat 1.5
+
+printf 'time_s,speed_mps\n0,0\n1,2\n1,3\n' >"$T/dup.csv"
+expect_bad "cycle file with duplicate time names file and line" "dup.csv:4: duplicate time" "$H" cycle info "$T/dup.csv"
+printf 'time_s,speed_mps\n0,0\n1,abc\n' >"$T/nan.csv"
+expect_bad "cycle file non-numeric" "nan.csv:3: speed 'abc' is not a number" "$H" road --vehicle bench_a --cycle "$T/nan.csv"
+printf '[vehicle]\nmass_kg = -3\n' >"$T/neg.ini"
+expect_bad "vehicle file out of range names file and line" "neg.ini:2: mass_kg is outside its range" "$H" road --vehicle "$T/neg.ini" --cycle udds
+: >"$T/empty.csv"
+expect_bad "empty cycle file" "empty.csv: empty file" "$H" cycle info "$T/empty.csv"
+head -c 9000000 /dev/zero | tr '\0' '0' >"$T/huge.csv"
+expect_bad "cycle file over the size limit" "limit" "$H" cycle info "$T/huge.csv"
+
+# The portable core: every common/ source through avr-gcc for the ATmega328P.
+if command -v avr-gcc >/dev/null 2>&1; then
+  for f in common/*.c; do
+    if avr-gcc -std=c99 -mmcu=atmega328p -Os -Wall -Wextra -Werror -Wdouble-promotion -Icommon \
+        -c "$f" -o "$T/avr.o" 2>"$T/err"; then ok "avr-gcc compiles $f"; else no "avr-gcc compiles $f"; head -5 "$T/err"; fi
+  done
+  # and common/ includes no host-only headers
+  if grep -lE '#include <(stdio|stdlib|avr/|linux/|unistd)' common/*.c common/*.h >"$T/bad" 2>/dev/null; then
+    no "common/ includes no stdio/stdlib/avr/linux headers: $(cat "$T/bad" | tr '\n' ' ')"
+  else
+    ok "common/ includes no stdio/stdlib/avr/linux headers"
+  fi
+else
+  no "avr-gcc is installed (make deps)"
+fi

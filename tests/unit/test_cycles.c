@@ -1,0 +1,85 @@
+/* Every shipped cycle's statistics against the published figures of shared/data/README.md. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <cmocka.h>
+
+#include "cycle_file.h"
+#include "cycle_stats.h"
+#include "units.h"
+
+typedef struct {
+    const char *name;
+    float duration_s, distance_km, max_kmh, mean_kmh, max_accel, max_decel;
+} published_t;
+
+/* data/README (docs/data.md) table: statistics computed from the files, checked against EPA,
+ * GTR 15 and R83 figures there. */
+static const published_t published[] = {
+    {"udds", 1369, 11.9902f, 91.25f, 31.53f, 1.475f, -1.475f},
+    {"hwfet", 765, 16.5065f, 96.40f, 77.68f, 1.431f, -1.475f},
+    {"us06", 600, 12.8876f, 129.23f, 77.33f, 3.755f, -3.085f},
+    {"sc03", 600, 5.7606f, 88.19f, 34.56f, 2.280f, -2.727f},
+    {"nycc", 598, 1.8984f, 44.58f, 11.43f, 2.682f, -2.638f},
+    {"la92", 1435, 15.7974f, 108.15f, 39.63f, 3.085f, -3.934f},
+    {"ftp75", 1874, 17.7694f, 91.25f, 34.14f, 1.475f, -1.475f},
+    {"wltc3b", 1800, 23.2663f, 131.30f, 46.53f, 1.667f, -1.500f},
+    {"nedc", 1180, 11.0132f, 120.00f, 33.60f, 1.042f, -1.389f},
+};
+
+#define REL_TOL 1e-3 /* 0.1 % */
+
+static void check_rel(const char *what, const char *name, double got, double want)
+{
+    double tol = REL_TOL * (want < 0 ? -want : want);
+    if (got < want - tol || got > want + tol) {
+        print_error("%s %s: %.6g, published %.6g (0.1 %% tolerance)\n", name, what, got, want);
+        fail();
+    }
+}
+
+static void shipped_cycles_match_published(void **state)
+{
+    (void)state;
+    for (size_t i = 0; i < sizeof published / sizeof published[0]; i++) {
+        const published_t *p = &published[i];
+        cycle_data_t d;
+        char err[512];
+        if (cycle_load(p->name, &d, err, sizeof err) != 0) {
+            print_error("%s\n", err);
+            fail();
+        }
+        cycle_stats_t s = cycle_stats_compute(&d.cycle);
+        check_rel("duration", p->name, s.duration_s, p->duration_s);
+        check_rel("distance", p->name, s.distance_m / 1000.0, p->distance_km);
+        check_rel("max speed", p->name, kmh_from_mps(s.max_speed_mps), p->max_kmh);
+        check_rel("mean speed", p->name, kmh_from_mps(s.mean_speed_mps), p->mean_kmh);
+        check_rel("max accel", p->name, s.max_accel_mps2, p->max_accel);
+        check_rel("max decel", p->name, s.max_decel_mps2, p->max_decel);
+        cycle_free(&d);
+    }
+}
+
+static void udds_scaled_to_10_mph(void **state)
+{
+    (void)state;
+    cycle_data_t d;
+    char err[512];
+    assert_int_equal(cycle_load("udds", &d, err, sizeof err), 0);
+    assert_int_equal(drive_cycle_scale_to_max(&d.cycle, mps_from_mph(10.0f)), CORE_OK);
+    cycle_stats_t s = cycle_stats_compute(&d.cycle);
+    assert_float_equal(s.max_speed_mps, 4.4704, 1e-4);
+    assert_float_equal(s.distance_m, 11990.2 * 10.0 / 56.7, 2.0);
+    cycle_free(&d);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(shipped_cycles_match_published),
+        cmocka_unit_test(udds_scaled_to_10_mph),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
