@@ -101,6 +101,7 @@ typedef struct {
     uint32_t time_frac_us;      /* sub-millisecond remainder */
     uint32_t engine_timer_ms;   /* time in the current engine state */
     uint8_t engine_state;
+    bool battery_empty;         /* latched below soc_empty_ppm, released 2 % above it */
     pi_state_t speed_pi;
     pi_state_t gen_pi;
     soc_counter_state_t soc;

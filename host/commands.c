@@ -3,9 +3,11 @@
 
 int cmd_cycle(int argc, char **argv);
 int cmd_road(int argc, char **argv);
+int cmd_ocv_fit(int argc, char **argv);
 
 const cli_command_t cli_commands[] = {
     {"cycle", "drive cycles: statistics of a built-in cycle or a file", cmd_cycle},
     {"road", "backward (quasi-static) calculation of a vehicle over a cycle", cmd_road},
+    {"ocv-fit", "fit an OCV-vs-SOC polynomial to battery measurements (CSV)", cmd_ocv_fit},
     {0, 0, 0},
 };

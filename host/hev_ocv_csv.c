@@ -1,0 +1,101 @@
+/* OCV measurement CSV reader: header check, strict numbers, increasing SOC, one-line errors. */
+#include "hev_ocv_csv.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli.h"
+
+#define LINE_MAX_CHARS 256
+
+static int fail(char *err, size_t len, const char *path, unsigned line, const char *what)
+{
+    snprintf(err, len, "%s:%u: %s", path, line, what);
+    return -1;
+}
+
+static void strip(char *s)
+{
+    size_t n = strlen(s);
+    while (n && (s[n - 1] == '\n' || s[n - 1] == '\r' || s[n - 1] == ' ' || s[n - 1] == '\t'))
+        s[--n] = '\0';
+}
+
+static int parse_header(char *line, hev_ocv_points_t *out)
+{
+    char *comma = strchr(line, ',');
+    if (!comma || strncmp(line, "soc_frac", (size_t)(comma - line)) != 0 || comma - line != 8)
+        return -1;
+    const char *vcol = comma + 1;
+    if (!*vcol || strchr(vcol, ','))
+        return -1;
+    size_t n = strlen(vcol);
+    out->per_cell = n > 9 && !strcmp(vcol + n - 9, "_per_cell");
+    return 0;
+}
+
+static int parse_row(char *line, double *soc, double *v)
+{
+    char *comma = strchr(line, ',');
+    if (!comma)
+        return -1;
+    *comma = '\0';
+    return cli_parse_double(line, soc) && cli_parse_double(comma + 1, v) ? 0 : -1;
+}
+
+static int check_point(const hev_ocv_points_t *out, double soc, double v, const char **why)
+{
+    if (soc < 0.0 || soc > 1.0)
+        *why = "soc_frac outside [0, 1]";
+    else if (!(v > 0.0 && v < 1000.0))
+        *why = "voltage outside (0, 1000) V";
+    else if (out->count && !(soc > out->soc_frac[out->count - 1]))
+        *why = "soc_frac not strictly increasing";
+    else if (out->count >= HEV_OCV_CSV_MAX_POINTS)
+        *why = "too many points (max 1000)";
+    else
+        return 0;
+    return -1;
+}
+
+int hev_ocv_csv_load(const char *path, hev_ocv_points_t *out, char *err, size_t err_len)
+{
+    FILE *f = fopen(path, "r");
+    if (!f)
+        return fail(err, err_len, path, 0, "cannot open file");
+    char line[LINE_MAX_CHARS];
+    unsigned lineno = 0;
+    bool header = false;
+    out->count = 0;
+    int rc = 0;
+    while (rc == 0 && fgets(line, sizeof line, f)) {
+        lineno++;
+        if (!strchr(line, '\n') && !feof(f)) {
+            rc = fail(err, err_len, path, lineno, "line too long");
+            break;
+        }
+        strip(line);
+        if (!line[0] || line[0] == '#')
+            continue;
+        if (!header) {
+            if (parse_header(line, out) != 0)
+                rc = fail(err, err_len, path, lineno, "expected header 'soc_frac,<voltage column>'");
+            header = true;
+            continue;
+        }
+        double soc, v;
+        const char *why = "expected two numbers 'soc_frac,voltage'";
+        if (parse_row(line, &soc, &v) != 0 || check_point(out, soc, v, &why) != 0) {
+            rc = fail(err, err_len, path, lineno, why);
+            break;
+        }
+        out->soc_frac[out->count] = soc;
+        out->voltage_v[out->count] = v;
+        out->count++;
+    }
+    fclose(f);
+    if (rc == 0 && !header)
+        rc = fail(err, err_len, path, lineno, "empty file (no header)");
+    return rc;
+}
