@@ -13,7 +13,10 @@ AVR_CC  ?= avr-gcc
 HAVE_AVR := $(shell command -v $(AVR_CC) >/dev/null 2>&1 && echo 1)
 
 WARN      := -Wall -Wextra -Werror -Wshadow -Wstrict-prototypes -Wmissing-prototypes
-HOST_CFLAGS := -std=c99 -O2 -g $(WARN) -D_POSIX_C_SOURCE=200809L -D_DEFAULT_SOURCE -Icommon -Ihost -Isim
+# -flto: the core is many small translation units (one concept per file); link-time inlining
+# makes the backward loop ~3x faster (docs/performance.md).
+HOST_LTO  := -flto=auto
+HOST_CFLAGS := -std=c99 -O2 -g $(HOST_LTO) $(WARN) -D_POSIX_C_SOURCE=200809L -D_DEFAULT_SOURCE -Icommon -Ihost -Isim
 COMMON_EXTRA := -Wdouble-promotion
 SIMAVR_CFLAGS := $(shell pkg-config --cflags simavr 2>/dev/null)
 HOST_LIBS := -lsundials_cvode -lsundials_nvecserial -lsundials_sunmatrixdense -lsundials_sunlinsoldense \
@@ -83,11 +86,11 @@ $(HOSTB)/%.o: %.c
 
 $(LIB): $(COMMON_OBJ) $(HOSTLIB_OBJ) $(SIM_OBJ) $(SIMAVR_OBJ)
 	$(MSG) AR $@
-	$(Q)rm -f $@ && ar rcs $@ $^
+	$(Q)rm -f $@ && gcc-ar rcs $@ $^
 
 $(HEVLAB): $(HOSTB)/host/main.o $(LIB)
 	$(MSG) LD $@
-	$(Q)$(CC) -o $@ $< $(LIB) $(HOST_LIBS)
+	$(Q)$(CC) $(HOST_LTO) -O2 -o $@ $< $(LIB) $(HOST_LIBS)
 
 $(HOSTB)/tests/%: tests/unit/%.c $(LIB)
 	$(MSG) TEST $@

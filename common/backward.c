@@ -23,7 +23,7 @@ void backward_step(const vehicle_params_t *v, float t0_s, float v0_mps, float v1
     float domega = b->gear_ratio * accel / b->wheel_radius_m;
     out->omega_motor_radps = omega;
 
-    road_load_forces_t f = road_load_forces(&v->road, speed, v->grade_rad, v->headwind_mps);
+    road_load_forces_t f = road_load_forces_sc(&v->road, speed, v->grade_sin, v->grade_cos, v->headwind_mps);
     /* Zero-speed rule: standing still (mean speed 0, no acceleration) needs no torque at all. */
     if (speed <= 0.0f && accel == 0.0f)
         f = (road_load_forces_t){0};

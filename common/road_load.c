@@ -62,6 +62,14 @@ road_load_forces_t road_load_forces(const road_load_params_t *p, float speed_mps
     return f;
 }
 
+road_load_forces_t road_load_forces_sc(const road_load_params_t *p, float speed_mps,
+                                       float sin_grade, float cos_grade, float headwind_mps)
+{
+    road_load_forces_t f;
+    forces_into(p, speed_mps, sin_grade, cos_grade, headwind_mps, &f);
+    return f;
+}
+
 float road_load_force_n(const road_load_params_t *p, float speed_mps, float sin_grade,
                         float cos_grade, float headwind_mps)
 {

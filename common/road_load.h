@@ -44,7 +44,11 @@ core_err_t road_load_validate(const road_load_params_t *p);
 road_load_forces_t road_load_forces(const road_load_params_t *p, float speed_mps, float grade_rad,
                                     float headwind_mps);
 
-/* Total resistive force only (the fast path of the backward calculation, grade given as sin/cos). */
+/* The same with the grade given as its sine and cosine (the fast path: no trigonometry). */
+road_load_forces_t road_load_forces_sc(const road_load_params_t *p, float speed_mps,
+                                       float sin_grade, float cos_grade, float headwind_mps);
+
+/* Total resistive force only (grade as sine and cosine). */
 float road_load_force_n(const road_load_params_t *p, float speed_mps, float sin_grade,
                         float cos_grade, float headwind_mps);
 

@@ -1,6 +1,8 @@
 /* Vehicle description: defaults, derivation of the sub-models, efficiencies. */
 #include "vehicle.h"
 
+#include <math.h>
+
 #include "inertia.h"
 #include "units.h"
 
@@ -68,6 +70,8 @@ core_err_t vehicle_finalize(vehicle_params_t *v)
         inertia_wheel_side_kgm2(v->mass_kg, v->mass_factor, v->wheel_radius_m);
     v->inertia_wheel_kgm2 = v->inertia_wheel_override_kgm2 > 0.0f ? v->inertia_wheel_override_kgm2
                                                                   : v->inertia_wheel_computed_kgm2;
+    v->grade_sin = sinf(v->grade_rad);
+    v->grade_cos = cosf(v->grade_rad);
     v->road.mass_kg = v->mass_kg;
     v->bench.gear_ratio = v->gear_ratio;
     v->bench.drivetrain_eff = v->drivetrain_eff;

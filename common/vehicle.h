@@ -46,6 +46,7 @@ typedef struct {
     road_load_params_t road;
     bench_params_t bench;
     brake_params_t brake;
+    float grade_sin, grade_cos;        /* of grade_rad, so steps need no trigonometry */
     float mass_factor;                 /* delta in effect */
     float inertia_wheel_computed_kgm2; /* J_ew from SPEC 2.2 */
     float inertia_wheel_kgm2;          /* J_ew in effect (override or computed) */
