@@ -84,6 +84,9 @@ $(HOSTB)/%.o: %.c
 	@mkdir -p $(@D)
 	$(Q)$(CC) $(HOST_CFLAGS) -MMD -MP -c $< -o $@
 
+# Flags live here: a Makefile change rebuilds the host objects.
+$(COMMON_OBJ) $(HOSTLIB_OBJ) $(SIM_OBJ) $(SIMAVR_OBJ) $(HOSTB)/host/main.o: Makefile
+
 $(LIB): $(COMMON_OBJ) $(HOSTLIB_OBJ) $(SIM_OBJ) $(SIMAVR_OBJ)
 	$(MSG) AR $@
 	$(Q)rm -f $@ && gcc-ar rcs $@ $^
