@@ -50,7 +50,7 @@ core_err_t vehicle_finalize(vehicle_params_t *v)
         !(v->aux_power_w >= 0.0f) || !(v->motor_peak_power_w > 0.0f) ||
         !(v->motor_peak_torque_nm > 0.0f) || !(v->motor_rated_power_w > 0.0f) ||
         !(v->wheels_inertia_kgm2 >= 0.0f) || !(v->powerplant_inertia_kgm2 >= 0.0f) ||
-        !(v->inertia_wheel_override_kgm2 >= 0.0f) || !(v->rotor_inertia_override_kgm2 >= 0.0f) ||
+        !(v->inertia_wheel_override_kgm2 >= 0.0f) || !(v->mass_factor_override >= 0.0f) || !(v->rotor_inertia_override_kgm2 >= 0.0f) ||
         !(v->inertia_dm_kgm2 >= 0.0f) || !(v->inertia_dyno_kgm2 >= 0.0f) ||
         !(v->inertia_coupling_kgm2 >= 0.0f) || v->eff_table_count > VEHICLE_EFF_TABLE_MAX)
         return CORE_ERR_PARAM;
@@ -61,7 +61,8 @@ core_err_t vehicle_finalize(vehicle_params_t *v)
         if (i > 0 && !(v->eff_table_power_frac[i] > v->eff_table_power_frac[i - 1]))
             return CORE_ERR_ORDER;
     }
-    v->mass_factor = v->explicit_inertia
+    v->mass_factor = v->mass_factor_override > 0.0f ? v->mass_factor_override
+                     : v->explicit_inertia
                          ? inertia_mass_factor_explicit(v->mass_kg, v->wheel_radius_m,
                                                         v->wheels_inertia_kgm2,
                                                         v->powerplant_inertia_kgm2, v->gear_ratio)

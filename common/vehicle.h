@@ -22,6 +22,7 @@ typedef struct {
     bool explicit_inertia;
     float wheels_inertia_kgm2;
     float powerplant_inertia_kgm2;
+    float mass_factor_override;        /* > 0 sets delta directly (e.g. 1.05) */
     float inertia_wheel_override_kgm2; /* > 0 overrides J_ew (bench B, SPEC 3.4) */
     /* bench (SPEC 2.3) */
     float inertia_dm_kgm2, inertia_dyno_kgm2, inertia_coupling_kgm2;

@@ -34,6 +34,7 @@ static const key_def_t key_table[] = {
     {"vehicle", "drivetrain_eff", VP(drivetrain_eff), K_FLOAT, 0.01f, 1.0f},
     {"inertia", "wheels_kgm2", VP(wheels_inertia_kgm2), K_FLOAT, 0.0f, 1e4f},
     {"inertia", "powerplant_kgm2", VP(powerplant_inertia_kgm2), K_FLOAT, 0.0f, 1e3f},
+    {"inertia", "mass_factor", VP(mass_factor_override), K_FLOAT, 1.0f, 3.0f},
     {"inertia", "vehicle_wheel_override_kgm2", VP(inertia_wheel_override_kgm2), K_FLOAT, 0.0f, 1e5f},
     {"road", "rolling_coeff", VP(road.rolling_coeff), K_FLOAT, 0.0f, 0.5f},
     {"road", "air_density_kgpm3", VP(road.air_density_kgpm3), K_FLOAT, 0.0f, 5.0f},
@@ -238,7 +239,7 @@ static int on_ini_key(void *user, const char *section, const char *name, const c
         case K_DEG_GRADE: *dst = x * UNITS_PI_F / 180.0f; break;
         default: *dst = x; break;
         }
-        if (!strcmp(section, "inertia") && strcmp(name, "vehicle_wheel_override_kgm2"))
+        if (!strcmp(section, "inertia") && strncmp(name, "vehicle_wheel", 13) && strcmp(name, "mass_factor"))
             c->v->explicit_inertia = true;
         if (!strcmp(name, "drag_area_m2"))
             c->have_drag_area = true;

@@ -82,6 +82,16 @@ static void bad_files(void **state)
     assert_non_null(strstr(err, "cannot open"));
 }
 
+static void mass_factor_key(void **state)
+{
+    (void)state;
+    vehicle_params_t v;
+    const char *path = write_tmp("[vehicle]\nmass_kg = 1000\nwheel_radius_m = 0.3\n[inertia]\nmass_factor = 1.1\n");
+    assert_int_equal(vehicle_load(path, &v, err, sizeof err), 0);
+    unlink(path);
+    assert_float_equal(v.inertia_wheel_kgm2, 1.1 * 1000 * 0.09, 1e-3);
+}
+
 static void plant_sections_are_left_to_their_loader(void **state)
 {
     (void)state;
@@ -97,6 +107,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(shipped_files),
         cmocka_unit_test(bad_files),
+        cmocka_unit_test(mass_factor_key),
         cmocka_unit_test(plant_sections_are_left_to_their_loader),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
