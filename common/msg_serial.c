@@ -20,7 +20,7 @@ uint8_t msg_pack_telemetry(uint8_t *p, const msg_telemetry_t *m)
     wire_put_u16(p + 24, m->pack_mv);
     wire_put_i16(p + 26, m->pack_current_ma);
     wire_put_u32(p + 28, m->soc_ppm);
-    wire_put_i16(p + 32, m->motor_cmd_permille);
+    wire_put_u16(p + 32, m->motor_speed_cmd_rpm);
     wire_put_u16(p + 34, m->throttle_permille);
     wire_put_u16(p + 36, m->gen_duty_permille);
     wire_put_u16(p + 38, m->step_cycles);
@@ -49,7 +49,7 @@ bool msg_unpack_telemetry(const uint8_t *p, uint8_t len, msg_telemetry_t *m)
     m->pack_mv = wire_get_u16(p + 24);
     m->pack_current_ma = wire_get_i16(p + 26);
     m->soc_ppm = wire_get_u32(p + 28);
-    m->motor_cmd_permille = wire_get_i16(p + 32);
+    m->motor_speed_cmd_rpm = wire_get_u16(p + 32);
     m->throttle_permille = wire_get_u16(p + 34);
     m->gen_duty_permille = wire_get_u16(p + 36);
     m->step_cycles = wire_get_u16(p + 38);
@@ -122,7 +122,7 @@ bool msg_unpack_param(const uint8_t *p, uint8_t len, msg_param_t *m)
 
 uint8_t msg_pack_io_setpoint(uint8_t *p, const msg_io_setpoint_t *m)
 {
-    wire_put_i16(p, m->motor_cmd_permille);
+    wire_put_u16(p, m->motor_speed_cmd_rpm);
     wire_put_u16(p + 2, m->throttle_permille);
     wire_put_u16(p + 4, m->gen_duty_permille);
     p[6] = m->flags;
@@ -133,11 +133,11 @@ bool msg_unpack_io_setpoint(const uint8_t *p, uint8_t len, msg_io_setpoint_t *m)
 {
     if (len != MSG_IO_SETPOINT_LEN)
         return false;
-    m->motor_cmd_permille = wire_get_i16(p);
+    m->motor_speed_cmd_rpm = wire_get_u16(p);
     m->throttle_permille = wire_get_u16(p + 2);
     m->gen_duty_permille = wire_get_u16(p + 4);
     m->flags = p[6];
-    return m->motor_cmd_permille >= -1000 && m->motor_cmd_permille <= 1000 &&
+    return m->motor_speed_cmd_rpm <= 18000u &&
            m->throttle_permille <= 1000u && m->gen_duty_permille <= 1000u &&
            (m->flags & (uint8_t)~(MSG_IO_STARTER | MSG_IO_RUN)) == 0;
 }

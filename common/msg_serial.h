@@ -98,7 +98,7 @@ typedef struct {
 #define MSG_IO_STARTER 0x01u /* starter motor on */
 #define MSG_IO_RUN 0x02u     /* ignition enabled (0 = engine kill) */
 typedef struct {
-    int16_t motor_cmd_permille;  /* motor drive command, -1000..1000 (0.1 % of full) */
+    uint16_t motor_speed_cmd_rpm; /* motor drive speed set-point, 0..18,000 rpm */
     uint16_t throttle_permille;  /* throttle servo 0 (idle) .. 1000 (full) */
     uint16_t gen_duty_permille;  /* generator DC/DC duty 0..1000 */
     uint8_t flags;               /* MSG_IO_* */
@@ -137,9 +137,9 @@ typedef struct {
     uint16_t engine_rpm;
     uint16_t generator_rpm;
     uint16_t pack_mv;           /* pack voltage, mV */
-    int16_t pack_current_ma;    /* pack current, mA, > 0 discharging */
+    int16_t pack_current_ma;    /* pack current sensor, mA, > 0 charging (vcu_inputs_t sign) */
     uint32_t soc_ppm;           /* state of charge, 1e-6 */
-    int16_t motor_cmd_permille; /* applied set-points */
+    uint16_t motor_speed_cmd_rpm; /* applied set-points */
     uint16_t throttle_permille;
     uint16_t gen_duty_permille;
     uint16_t step_cycles;       /* CPU cycles of the last control step */

@@ -15,12 +15,12 @@ static const settings_range_t ranges[SETTINGS_COUNT] = {
     [SET_MOTOR_EPR] = {1, 48, 2},
     [SET_ENGINE_EPR] = {1, 48, 1},
     [SET_GEN_EPR] = {1, 48, 1},
-    [SET_SPEED_KP_X1000] = {0, 100000, 100},
-    [SET_SPEED_KI_X1000] = {0, 1000000, 500},
+    [SET_SPEED_KP_X1000] = {0, 100000, 300},
+    [SET_SPEED_KI_X1000] = {0, 1000000, 300},
     [SET_CS_SOC_PERMILLE] = {50, 950, 500},
     [SET_BASE_SPEED_RPM] = {0, 18000, 5000},
     [SET_IO_DEADMAN_MS] = {20, 10000, 200},
-    [SET_SOC_INIT_PERMILLE] = {0, 1000, 600},
+    [SET_SOC_INIT_PERMILLE] = {-1, 1000, 600},
 };
 
 const settings_range_t *settings_range(uint8_t id)

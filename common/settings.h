@@ -19,12 +19,12 @@ typedef enum {
     SET_MOTOR_EPR = 7,         /* Hall edges per revolution (speed board) */
     SET_ENGINE_EPR = 8,
     SET_GEN_EPR = 9,
-    SET_SPEED_KP_X1000 = 10,   /* motor speed PI: command per rpm error, x1000 (permille/rpm) */
-    SET_SPEED_KI_X1000 = 11,   /* motor speed PI: command per (rpm s), x1000 */
+    SET_SPEED_KP_X1000 = 10,   /* vehicle speed PI kp x1000 (m/s trim per m/s error) */
+    SET_SPEED_KI_X1000 = 11,   /* vehicle speed PI ki x1000 (per s) */
     SET_CS_SOC_PERMILLE = 12,  /* series-parallel charge-sustaining SOC level, 0.1 % */
     SET_BASE_SPEED_RPM = 13,   /* parallel: base motor speed of the power follower */
     SET_IO_DEADMAN_MS = 14,    /* I/O mode: set-point dead-man timeout */
-    SET_SOC_INIT_PERMILLE = 15, /* initial SOC when the pack is not at rest at boot */
+    SET_SOC_INIT_PERMILLE = 15, /* SOC_0 at boot / when set; -1 = from the rested pack voltage (OCV) */
     SETTINGS_COUNT = 16
 } settings_id_t;
 
@@ -33,7 +33,7 @@ typedef struct {
 } settings_t;
 
 typedef struct {
-    int32_t min, max, def;
+    int32_t min, max, def; /* inclusive range and default */
 } settings_range_t;
 
 /* EEPROM image: magic 'H' 'V', version, payload length, payload (int32 LE each), CRC-16 of all

@@ -173,7 +173,7 @@ static void test_telemetry_round_trip_and_ranges(void **st)
     t.run_state = MSG_RUN_RUNNING;
     t.pack_current_ma = -12345;
     t.soc_ppm = 612345;
-    t.motor_cmd_permille = -1000;
+    t.motor_speed_cmd_rpm = 18000;
     t.i2c_errors = 65535;
     uint8_t p[FRAME_MAX_PAYLOAD];
     assert_int_equal(msg_pack_telemetry(p, &t), MSG_TELEMETRY_LEN);
@@ -191,8 +191,8 @@ static void test_command_ranges(void **st)
     msg_io_setpoint_t io = {500, 300, 200, MSG_IO_RUN}, io2;
     assert_int_equal(msg_pack_io_setpoint(p, &io), MSG_IO_SETPOINT_LEN);
     assert_true(msg_unpack_io_setpoint(p, MSG_IO_SETPOINT_LEN, &io2));
-    assert_int_equal(io2.motor_cmd_permille, 500);
-    io.motor_cmd_permille = 1001;
+    assert_int_equal(io2.motor_speed_cmd_rpm, 500);
+    io.motor_speed_cmd_rpm = 18001;
     msg_pack_io_setpoint(p, &io);
     assert_false(msg_unpack_io_setpoint(p, MSG_IO_SETPOINT_LEN, &io2));
     msg_soc_window_t w = {600, 400}, w2;

@@ -1,0 +1,65 @@
+/* Uno Hall capture: motor on ICP1 (exact Timer1 capture), engine on INT0, generator on INT1 (TCNT1 read). */
+#include <avr/interrupt.h>
+#include <avr/io.h>
+
+#include "board.h"
+#include "hal_hall.h"
+
+extern volatile uint16_t hal_time_overflows; /* hal_time.c, free-running mode */
+
+static volatile uint16_t hall_count[HAL_HALL_CHANNELS];
+static volatile uint32_t hall_last[HAL_HALL_CHANNELS];
+
+/* 32-bit timestamp from a 16-bit Timer1 value taken inside an ISR (interrupts off). */
+static uint32_t extend(uint16_t t16)
+{
+    uint16_t ovf = hal_time_overflows;
+    if ((TIFR1 & (1 << TOV1)) && t16 < 0x8000u)
+        ovf++; /* the overflow happened before t16 was latched but is not yet counted */
+    return ((uint32_t)ovf << 16) | t16;
+}
+
+void hal_hall_init(void)
+{
+    DDRB &= (uint8_t)~(1 << PB0);
+    DDRD &= (uint8_t)~((1 << PD2) | (1 << PD3));
+    PORTB |= (1 << PB0);
+    PORTD |= (1 << PD2) | (1 << PD3);
+    TCCR1B |= (1 << ICNC1) | (1 << ICES1); /* noise canceller, rising edge */
+    TIFR1 = (1 << ICF1);
+    TIMSK1 |= (1 << ICIE1);
+    EICRA = (1 << ISC01) | (1 << ISC00) | (1 << ISC11) | (1 << ISC10); /* rising edges */
+    EIFR = (1 << INTF0) | (1 << INTF1);
+    EIMSK = (1 << INT0) | (1 << INT1);
+}
+
+/* Motor Hall edge (input capture). Measured worst case in simavr: 75 cycles. */
+ISR(TIMER1_CAPT_vect)
+{
+    hall_last[0] = extend(ICR1);
+    hall_count[0]++;
+}
+
+/* Engine Hall edge. Measured worst case in simavr: 80 cycles. */
+ISR(INT0_vect)
+{
+    hall_last[1] = extend(TCNT1);
+    hall_count[1]++;
+}
+
+/* Generator Hall edge. Measured worst case in simavr: 80 cycles. */
+ISR(INT1_vect)
+{
+    hall_last[2] = extend(TCNT1);
+    hall_count[2]++;
+}
+
+void hal_hall_snapshot(uint8_t channel, uint16_t *count, uint32_t *last_edge, uint32_t *now)
+{
+    uint8_t sreg = SREG;
+    cli();
+    *count = hall_count[channel];
+    *last_edge = hall_last[channel];
+    *now = extend(TCNT1);
+    SREG = sreg;
+}

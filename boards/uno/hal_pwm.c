@@ -1,0 +1,37 @@
+/* Uno PWM: servo pulses on OC1A/OC1B (Timer1 servo frame), converter PWM on OC2A (Timer2, 31.4 kHz). */
+#include <avr/io.h>
+
+#include "board.h"
+#include "hal_pwm.h"
+
+void hal_servo_set_us(uint8_t channel, uint16_t pulse_us)
+{
+    if (pulse_us < HAL_SERVO_MIN_US)
+        pulse_us = HAL_SERVO_MIN_US;
+    if (pulse_us > HAL_SERVO_MAX_US)
+        pulse_us = HAL_SERVO_MAX_US;
+    uint16_t counts = (uint16_t)(pulse_us * (uint16_t)(HAL_TIMER_HZ / 1000000UL));
+    if (channel == 0) {
+        DDRB |= (1 << PB1);
+        OCR1A = counts; /* 16-bit write: the compiler orders high then low byte */
+    } else {
+        DDRB |= (1 << PB2);
+        OCR1B = counts;
+    }
+}
+
+void hal_fast_pwm_init(void)
+{
+    DDRB |= (1 << PB3);
+    OCR2A = 0;
+    /* phase-correct PWM, TOP 0xFF, no prescaler: 16 MHz / 510 = 31.37 kHz; OC2A non-inverting */
+    TCCR2A = (1 << COM2A1) | (1 << WGM20);
+    TCCR2B = (1 << CS20);
+}
+
+void hal_fast_pwm_set_permille(uint16_t duty_permille)
+{
+    if (duty_permille > 1000u)
+        duty_permille = 1000u;
+    OCR2A = (uint8_t)(((uint32_t)duty_permille * 255u + 500u) / 1000u);
+}

@@ -1,0 +1,78 @@
+/* VCU firmware: the application state shared by its modules (main loop only; no ISR touches it). */
+#ifndef FW_VCU_APP_H
+#define FW_VCU_APP_H
+
+#include <stdbool.h>
+#include <stdint.h>
+
+#include "drive_cycle.h"
+#include "frame.h"
+#include "i2c_regmap.h"
+#include "msg_serial.h"
+#include "msg_trace.h"
+#include "settings.h"
+#include "vcu.h"
+
+#define FW_VERSION 0x0100u
+#define FW_ROLE_VCU 1u
+#define FW_NV_SETTINGS_ADDR 0u
+#define FW_SPEED_LINK_MAX_FAILS 5u /* 50 ms without a good speed block => fault */
+
+typedef struct {
+    /* speed board link */
+    uint8_t block[I2C_BLOCK_LEN];
+    uint8_t tx[5];
+    i2c_speed_report_t report;
+    bool have_report;
+    bool config_pending;   /* next transaction writes the edges-per-revolution configuration */
+    bool config_in_flight;
+    uint8_t fails;         /* consecutive failed transactions */
+    uint16_t errors;       /* failed transactions since boot (wraps) */
+} speed_link_t;
+
+typedef struct {
+    settings_t settings;
+    uint8_t settings_status; /* 0 loaded, 1 defaults */
+    vcu_params_t params;
+    vcu_state_t vcu;
+    vcu_inputs_t in;
+    vcu_outputs_t out;
+    drive_cycle_t cycle;
+    float cycle_duration_s;
+    frame_decoder_t rx;
+    speed_link_t link;
+    uint8_t tx_seq;
+    uint8_t mode;       /* msg_mode_t */
+    uint8_t run_state;  /* msg_run_t */
+    uint16_t faults;    /* MSG_FAULT_* latched */
+    uint32_t now_ms;
+    uint32_t last_rx_ms; /* last valid frame from the PC */
+    uint32_t last_io_ms; /* last I/O set-point */
+    msg_io_setpoint_t io;
+    bool pc_driver;      /* driver mode: speed from MSG_DRIVER_SPEED instead of the dial */
+    uint16_t driver_speed_mmps;
+    uint16_t telem_div;
+    uint16_t unknown_ids;
+    uint32_t steps;
+    uint16_t step_cycles, step_cycles_max;
+    /* applied set-points (what the actuators get) */
+    uint16_t motor_cmd_rpm, throttle_permille, gen_duty_permille;
+    uint8_t outputs;     /* MSG_OUT_* */
+    bool hang;           /* MSG_TEST_HANG received: stop kicking the watchdog */
+} vcu_app_t;
+
+/* comms.c */
+void comms_poll(vcu_app_t *a);
+void comms_send_telemetry(vcu_app_t *a);
+void comms_send_info(vcu_app_t *a);
+/* speed_link.c */
+void speed_link_init(speed_link_t *l);
+void speed_link_collect(vcu_app_t *a); /* result of the transaction started last tick */
+void speed_link_start(vcu_app_t *a);
+/* main.c */
+core_err_t app_apply_settings(vcu_app_t *a);
+bool app_start(vcu_app_t *a, int8_t *status);
+void app_stop(vcu_app_t *a);
+void app_save_settings(vcu_app_t *a);
+
+#endif

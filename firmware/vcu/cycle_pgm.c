@@ -1,0 +1,28 @@
+/* VCU firmware: the UDDS trace in flash (generated, 10-bit packed 0.1 mph samples) behind the drive_cycle reader. */
+#include <avr/pgmspace.h>
+
+#include "cycle_pgm.h"
+
+extern const uint8_t fw_udds_packed[] PROGMEM; /* build/avr/gen/udds_mmps.c: 1 Hz, 0.1 mph units */
+extern const uint16_t fw_udds_samples;
+
+#define MPS_PER_DECIMPH 0.044704f /* 0.1 mph, exact by definition */
+
+/* Sample i: bits 10(i%4) .. 10(i%4)+9 of the 5-byte little-endian group i/4. */
+static float read_packed(const void *ctx, uint32_t index)
+{
+    const uint8_t *g = (const uint8_t *)ctx + (index / 4u) * 5u;
+    uint8_t k = (uint8_t)(index % 4u);
+    uint8_t lo = pgm_read_byte(g + k);
+    uint8_t hi = pgm_read_byte(g + k + 1u);
+    uint16_t v = (uint16_t)(((uint16_t)hi << 8 | lo) >> (2u * k)) & 0x3FFu;
+    return (float)v * MPS_PER_DECIMPH;
+}
+
+core_err_t cycle_pgm_udds(drive_cycle_t *c, float max_mps)
+{
+    core_err_t err = drive_cycle_init_reader(c, read_packed, fw_udds_packed, fw_udds_samples, 1.0f);
+    if (err == CORE_OK)
+        err = drive_cycle_scale_to_max(c, max_mps);
+    return err;
+}

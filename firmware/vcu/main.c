@@ -1,0 +1,281 @@
+/* VCU firmware: 100 Hz vehicle control unit (stand-alone) or I/O board (PC strategy), I2C master, USB serial. */
+#include <avr/interrupt.h>
+#include <avr/io.h>
+#include <string.h>
+
+#include "app.h"
+#include "board.h"
+#include "cycle_pgm.h"
+#include "hal_adc.h"
+#include "hal_gpio.h"
+#include "hal_nv.h"
+#include "hal_pwm.h"
+#include "hal_time.h"
+#include "hal_uart.h"
+#include "hal_wdt.h"
+#include "settings_vcu.h"
+#include "units.h"
+
+static vcu_app_t app;
+uint8_t fw_reset_cause;
+/* The last step's record (common/msg_trace.h): the FIL harness reads it from SRAM for the
+ * cross-target conformance check. 67 bytes of RAM, about 300 cycles after the step. */
+uint8_t fw_trace[MSG_TRACE_BYTES];
+
+core_err_t app_apply_settings(vcu_app_t *a)
+{
+    vcu_params_t p;
+    core_err_t err = settings_to_vcu_params(&a->settings, &p);
+    if (err != CORE_OK)
+        return err;
+    p.cycle = &a->cycle;
+    bool config_changed = p.config != a->params.config;
+    bool soc_changed = a->params.soc.capacity_mah == 0; /* first call */
+    a->params = p;
+    a->mode = (uint8_t)a->settings.value[SET_MODE];
+    if (config_changed || soc_changed)
+        return vcu_init(&a->vcu, &a->params, a->settings.value[SET_SOC_INIT_PERMILLE] * 1000,
+                        a->in.pack_voltage_mv);
+    return CORE_OK;
+}
+
+void app_save_settings(vcu_app_t *a)
+{
+    uint8_t img[SETTINGS_IMAGE_BYTES];
+    settings_encode(&a->settings, img, sizeof img);
+    hal_wdt_kick();
+    hal_nv_write(FW_NV_SETTINGS_ADDR, img, sizeof img); /* idle only: may take ~250 ms if all change */
+    hal_wdt_kick();
+}
+
+/* The gear-lock jumpers must match the configuration (SPEC 4.2). */
+static bool jumpers_match(uint8_t config)
+{
+#if BOARD_HAS_GEAR_JUMPERS
+    static const uint8_t expect[MSG_CONFIG_COUNT] = {0x0, 0x2, 0x5, 0x1}; /* bit0 coupled, 1 ring, 2 sun */
+    uint8_t got = (uint8_t)((hal_in_get(HAL_IN_RING_COUPLED) ? 1u : 0u) |
+                            (hal_in_get(HAL_IN_RING_LOCKED) ? 2u : 0u) |
+                            (hal_in_get(HAL_IN_SUN_LOCKED) ? 4u : 0u));
+    return got == expect[config];
+#else
+    (void)config;
+    return true;
+#endif
+}
+
+bool app_start(vcu_app_t *a, int8_t *status)
+{
+    if (a->run_state == MSG_RUN_RUNNING) {
+        *status = MSG_ACK_BAD_STATE;
+        return false;
+    }
+    if (!jumpers_match((uint8_t)a->settings.value[SET_CONFIG]))
+        a->faults |= MSG_FAULT_CONFIG;
+    if (a->faults & (MSG_FAULT_CONFIG | MSG_FAULT_SPEED_LINK)) {
+        *status = MSG_ACK_FAULT;
+        return false;
+    }
+    a->vcu.time_ms = 0; /* the drive-cycle clock restarts; SOC and calibration carry on */
+    a->vcu.time_frac_us = 0;
+    a->last_rx_ms = a->now_ms;
+    a->last_io_ms = a->now_ms;
+    a->io.motor_speed_cmd_rpm = 0;
+    a->io.throttle_permille = 0;
+    a->io.gen_duty_permille = 0;
+    a->io.flags = 0;
+    a->run_state = MSG_RUN_RUNNING;
+    *status = MSG_ACK_OK;
+    return true;
+}
+
+void app_stop(vcu_app_t *a)
+{
+    a->run_state = MSG_RUN_IDLE;
+    a->faults = 0; /* STOP acknowledges every latched fault; active ones latch again */
+}
+
+static void fault_stop(vcu_app_t *a, uint16_t fault)
+{
+    a->faults |= fault;
+    if (a->run_state == MSG_RUN_RUNNING)
+        a->run_state = MSG_RUN_FAULT;
+}
+
+static void read_sensors(vcu_app_t *a)
+{
+    int32_t pack_pin_mv = hal_adc_take_mv(BOARD_ADC_PACK_VOLTAGE);
+    int32_t cur_pin_mv = hal_adc_take_mv(BOARD_ADC_PACK_CURRENT);
+    uint16_t dial_mv = hal_adc_take_mv(BOARD_ADC_DIAL);
+    a->in.pack_voltage_mv = pack_pin_mv * BOARD_PACK_DIVIDER_NUM / BOARD_PACK_DIVIDER_DEN;
+    a->in.pack_current_ma = (cur_pin_mv - BOARD_CURRENT_ZERO_MV) * 1000 / BOARD_CURRENT_UV_PER_MA;
+    if (a->mode == MSG_MODE_DRIVER && a->pc_driver)
+        a->in.dial_frac = (float)a->driver_speed_mmps * 1e-3f / a->params.dial_max_speed_mps;
+    else
+        a->in.dial_frac = (float)dial_mv * (1.0f / (float)HAL_ADC_VREF_MV);
+    a->in.motor_speed_rpm = (float)a->link.report.motor_rpm;
+    a->in.engine_speed_rpm = (float)a->link.report.engine_rpm;
+    a->in.generator_speed_rpm = (float)a->link.report.generator_rpm;
+    a->in.ref_speed_mps = 0.0f;
+}
+
+static uint16_t permille(float frac)
+{
+    if (!(frac > 0.0f))
+        return 0;
+    if (frac >= 1.0f)
+        return 1000u;
+    return (uint16_t)(frac * 1000.0f + 0.5f);
+}
+
+/* Actuators: motor drive speed command and throttle as servo pulses (1-2 ms), converter PWM,
+ * starter and ignition. Safe state: 0 rpm, throttle idle, converter off, starter off, ignition off. */
+static void apply_outputs(vcu_app_t *a, bool safe)
+{
+    uint8_t flags = 0;
+    if (safe) {
+        a->motor_cmd_rpm = 0;
+        a->throttle_permille = 0;
+        a->gen_duty_permille = 0;
+    } else if (a->mode == MSG_MODE_IO) {
+        a->motor_cmd_rpm = a->io.motor_speed_cmd_rpm;
+        a->throttle_permille = a->io.throttle_permille;
+        a->gen_duty_permille = a->io.gen_duty_permille;
+        if (a->io.flags & MSG_IO_STARTER)
+            flags |= MSG_OUT_STARTER;
+        if (a->io.flags & MSG_IO_RUN)
+            flags |= MSG_OUT_IGNITION;
+    } else {
+        float rpm = a->out.motor_speed_cmd_rpm;
+        a->motor_cmd_rpm = rpm > 18000.0f ? 18000u : (rpm > 0.0f ? (uint16_t)(rpm + 0.5f) : 0u);
+        a->throttle_permille = permille(a->out.throttle_frac);
+        a->gen_duty_permille = permille(a->out.generator_duty);
+        if (a->out.starter_on)
+            flags |= MSG_OUT_STARTER;
+        if (a->out.engine_ignition)
+            flags |= MSG_OUT_IGNITION;
+        if (a->out.engine_state == VCU_ENGINE_RUNNING)
+            flags |= MSG_OUT_ENGINE_ON;
+    }
+    a->outputs = flags;
+    /* 0..18,000 rpm -> 1000..2000 us: 18 rpm per us */
+    hal_servo_set_us(1, (uint16_t)(HAL_SERVO_MIN_US + (a->motor_cmd_rpm + 9u) / 18u));
+    hal_servo_set_us(0, (uint16_t)(HAL_SERVO_MIN_US + a->throttle_permille));
+    hal_fast_pwm_set_permille(a->gen_duty_permille);
+    hal_out_set(HAL_OUT_STARTER, (flags & MSG_OUT_STARTER) != 0);
+    hal_out_set(HAL_OUT_IGNITION, (flags & MSG_OUT_IGNITION) != 0);
+}
+
+/* LED: slow blink idle, steady on running, fast blink on a fault. */
+static void led_update(vcu_app_t *a)
+{
+    uint8_t phase = (uint8_t)(a->steps % 100u);
+    bool on;
+    if (a->faults)
+        on = (phase % 20u) < 10u;
+    else if (a->run_state == MSG_RUN_RUNNING)
+        on = true;
+    else
+        on = phase < 50u;
+    hal_out_set(HAL_OUT_LED, on);
+}
+
+/* The 10 ms tick: sensors, safety, control step, actuators, next I2C read, telemetry.
+ * Measured in simavr (docs/firmware.md): the vcu_step part (test point D12) is reported in
+ * telemetry step_cycles; the whole tick stays below 25 % of the period. */
+static void control_tick(vcu_app_t *a, uint8_t missed)
+{
+    a->now_ms = hal_time_ms();
+    speed_link_collect(a);
+    read_sensors(a);
+    if (missed && a->run_state == MSG_RUN_RUNNING)
+        a->faults |= MSG_FAULT_OVERRUN;
+    bool running = a->run_state == MSG_RUN_RUNNING;
+    if (running && (uint32_t)(a->now_ms - a->last_rx_ms) > (uint32_t)a->settings.value[SET_DEADMAN_MS])
+        fault_stop(a, MSG_FAULT_DEADMAN);
+    if (a->faults & MSG_FAULT_SPEED_LINK)
+        fault_stop(a, MSG_FAULT_SPEED_LINK);
+    running = a->run_state == MSG_RUN_RUNNING;
+    bool safe = !running;
+    if (a->mode == MSG_MODE_IO) {
+        if (running && (uint32_t)(a->now_ms - a->last_io_ms) > (uint32_t)a->settings.value[SET_IO_DEADMAN_MS]) {
+            fault_stop(a, MSG_FAULT_DEADMAN);
+            safe = true;
+        }
+        a->in.run = false;
+        a->out.ref_speed_mps = 0.0f;
+    } else {
+        a->in.run = running;
+        uint16_t t0 = hal_tick_phase_counts();
+        hal_out_set(HAL_OUT_TEST_POINT, true);
+        vcu_step(&a->vcu, &a->params, &a->in, HAL_TICK_PERIOD_US, &a->out);
+        hal_out_set(HAL_OUT_TEST_POINT, false);
+        uint16_t t1 = hal_tick_phase_counts();
+        a->step_cycles = (uint16_t)((t1 - t0) * (uint16_t)(BOARD_F_CPU_HZ / HAL_TIMER_HZ));
+        if (a->step_cycles > a->step_cycles_max)
+            a->step_cycles_max = a->step_cycles;
+        if (running && a->out.engine_state == VCU_ENGINE_FAULT)
+            a->faults |= 0; /* engine faults are retried by the VCU and shown in outputs */
+        if (running && a->mode == MSG_MODE_CYCLE && (float)a->vcu.time_ms * 1e-3f >= a->cycle_duration_s)
+            a->run_state = MSG_RUN_DONE;
+    }
+    apply_outputs(a, safe);
+    a->steps++;
+    msg_trace_pack(fw_trace, a->steps, HAL_TICK_PERIOD_US, &a->in, &a->out);
+    speed_link_start(a);
+    uint16_t period = (uint16_t)a->settings.value[SET_TELEM_PERIOD_MS];
+    if (period > 0 && ++a->telem_div >= period / 10u) {
+        a->telem_div = 0;
+        comms_send_telemetry(a);
+    }
+    led_update(a);
+}
+
+int main(void)
+{
+    vcu_app_t *a = &app;
+    fw_reset_cause = hal_reset_cause();
+    hal_gpio_init();
+    hal_out_set(HAL_OUT_IGNITION, false); /* engine kill and starter off before anything else */
+    hal_out_set(HAL_OUT_STARTER, false);
+    hal_time_init(HAL_TIME_SERVO_FRAME);
+    hal_servo_set_us(0, HAL_SERVO_MIN_US);
+    hal_servo_set_us(1, HAL_SERVO_MIN_US);
+    hal_fast_pwm_init();
+    hal_adc_init((1u << BOARD_ADC_PACK_VOLTAGE) | (1u << BOARD_ADC_PACK_CURRENT) | (1u << BOARD_ADC_DIAL));
+    hal_uart_init(HAL_UART_BAUD);
+    frame_decoder_init(&a->rx);
+    speed_link_init(&a->link);
+
+    uint8_t img[SETTINGS_IMAGE_BYTES];
+    hal_nv_read(FW_NV_SETTINGS_ADDR, img, sizeof img);
+    a->settings_status = settings_decode(&a->settings, img, sizeof img) == CORE_OK ? 0u : 1u;
+    cycle_pgm_udds(&a->cycle, mps_from_mph(10.0f));
+    a->cycle_duration_s = drive_cycle_duration_s(&a->cycle);
+    a->in.pack_voltage_mv = 7200;
+    if (app_apply_settings(a) != CORE_OK) {
+        settings_defaults(&a->settings);
+        a->settings_status = 1;
+        app_apply_settings(a);
+    }
+    if (a->settings_status)
+        a->faults |= MSG_FAULT_SETTINGS;
+    if (fw_reset_cause & HAL_RESET_WATCHDOG)
+        a->faults |= MSG_FAULT_WATCHDOG;
+    a->run_state = MSG_RUN_IDLE; /* every restart comes up stopped, outputs safe */
+    sei();
+    hal_wdt_start();
+    comms_send_info(a);
+    for (;;) {
+        uint8_t missed;
+        if (hal_tick_take(&missed)) {
+            control_tick(a, missed);
+            if (!a->hang)
+                hal_wdt_kick();
+        }
+        comms_poll(a);
+        if (a->hang)
+            for (;;) {
+            } /* MSG_TEST_HANG: the watchdog must reset the board */
+        hal_idle();
+    }
+}

@@ -1,0 +1,77 @@
+/* VCU firmware: I2C master side of the speed-board link (one 16-byte block read per 10 ms tick). */
+#include "app.h"
+#include "hal_i2c.h"
+
+static const uint8_t reg_block = I2C_REG_WHO_AM_I;
+
+void speed_link_init(speed_link_t *l)
+{
+    l->have_report = false;
+    l->config_pending = true;
+    l->config_in_flight = false;
+    l->fails = 0;
+    l->errors = 0;
+    hal_i2c_master_init(100000u);
+}
+
+static void link_failed(vcu_app_t *a)
+{
+    speed_link_t *l = &a->link;
+    l->errors++;
+    if (l->fails < 255u)
+        l->fails++;
+    if (l->fails >= FW_SPEED_LINK_MAX_FAILS)
+        a->faults |= MSG_FAULT_SPEED_LINK;
+}
+
+void speed_link_collect(vcu_app_t *a)
+{
+    speed_link_t *l = &a->link;
+    hal_i2c_status_t st = hal_i2c_master_status();
+    if (st == HAL_I2C_IDLE)
+        return; /* nothing started yet */
+    if (st == HAL_I2C_BUSY) {
+        hal_i2c_master_abort();
+        link_failed(a);
+        return;
+    }
+    if (l->config_in_flight) {
+        l->config_in_flight = false;
+        if (st != HAL_I2C_DONE) {
+            l->config_pending = true;
+            link_failed(a);
+        }
+        return;
+    }
+    i2c_speed_report_t r;
+    if (st != HAL_I2C_DONE || !i2c_speed_decode_block(l->block, &r) ||
+        (l->have_report && r.seq == l->report.seq)) {
+        link_failed(a); /* no answer, bad CRC, or a stale block (speed board not updating) */
+        return;
+    }
+    l->report = r;
+    l->have_report = true;
+    l->fails = 0;
+    if ((r.status & I2C_STATUS_CFG_DEFAULT) &&
+        !(a->settings.value[SET_MOTOR_EPR] == 1 && a->settings.value[SET_ENGINE_EPR] == 1 &&
+          a->settings.value[SET_GEN_EPR] == 1))
+        l->config_pending = true; /* the speed board restarted: send the configuration again */
+}
+
+void speed_link_start(vcu_app_t *a)
+{
+    speed_link_t *l = &a->link;
+    if (l->config_pending) {
+        l->tx[0] = I2C_REG_CFG_MOTOR_EPR;
+        l->tx[1] = (uint8_t)a->settings.value[SET_MOTOR_EPR];
+        l->tx[2] = (uint8_t)a->settings.value[SET_ENGINE_EPR];
+        l->tx[3] = (uint8_t)a->settings.value[SET_GEN_EPR];
+        l->tx[4] = 50; /* 500 ms to zero */
+        if (hal_i2c_master_start(I2C_SPEED_ADDR, l->tx, 5, 0, 0)) {
+            l->config_pending = false;
+            l->config_in_flight = true;
+        }
+        return;
+    }
+    hal_i2c_master_start(I2C_SPEED_ADDR, &reg_block, 1, l->block, I2C_BLOCK_LEN);
+}
