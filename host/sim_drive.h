@@ -1,0 +1,56 @@
+/* The simulated drives behind the drive seam, and the simulated-bench run loop. */
+#ifndef SIM_DRIVE_H
+#define SIM_DRIVE_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "bench_plant.h"
+#include "drive_if.h"
+#include "supervisor.h"
+
+/* One simulated drive: the DM or the dyno of a bench_plant_t. */
+typedef struct {
+    bench_plant_t *plant;
+    plant_drive_id_t id;
+    plant_drive_cmd_t cmd;
+} sim_drive_t;
+
+/* Fills `out` with the function table over `d` (d must outlive out). */
+void sim_drive_bind(sim_drive_t *d, bench_plant_t *plant, plant_drive_id_t id, drive_if_t *out);
+
+/* One recorded instant of a run (a trace row). */
+typedef struct {
+    supervisor_sample_t sup;
+    bench_plant_outputs_t plant;
+    double friction_j; /* friction-brake energy so far (>= 0) */
+} sim_row_t;
+
+/* Called at each tick (may be NULL): progress reporting, never I/O-heavy. */
+typedef void (*sim_progress_fn)(void *user, double t_s, double duration_s);
+
+typedef struct {
+    const bench_plant_params_t *plant;
+    supervisor_params_t sup;
+    double duration_s;
+    uint32_t record_every;     /* ticks between recorded rows (>= 1) */
+    sim_row_t *rows;           /* preallocated: rows_capacity >= duration/period/record_every + 2 */
+    size_t rows_capacity;
+    sim_progress_fn progress;
+    void *progress_user;
+} sim_run_config_t;
+
+typedef struct {
+    size_t rows;
+    uint64_t ticks;
+    bench_plant_counts_t counts;
+    bench_plant_outputs_t final;
+    double friction_j;
+    double wall_s;             /* CPU time of the run loop (clock_gettime CLOCK_PROCESS_CPUTIME_ID) */
+} sim_run_result_t;
+
+/* Runs the supervisor against the simulated plant from rest for duration_s. 0, or -1 with a
+ * one-line message in err (invalid parameters, a drive refused, a solver failure). */
+int sim_run(const sim_run_config_t *cfg, sim_run_result_t *res, char *err, size_t err_len);
+
+#endif
