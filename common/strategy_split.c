@@ -16,8 +16,8 @@ void strategy_split_defaults(strategy_split_params_t *p)
     p->engine_power_max_w = 50.0f;
     p->engine_on_speed_mps = 1.0f;
     p->soc_force_on_ppm = 30000;
-    p->min_on_ms = 10000;
-    p->min_off_ms = 5000;
+    p->min_on_ms = 20000;
+    p->min_off_ms = 10000;
 }
 
 core_err_t strategy_split_validate(const strategy_split_params_t *p)

@@ -11,8 +11,8 @@ void strategy_thermostat_defaults(strategy_thermostat_params_t *p)
     p->soc_high_ppm = 600000;
     p->min_on_ms = 20000;
     p->min_off_ms = 20000;
-    p->engine_speed_rpm = 14000.0f;
-    p->charge_current_a = 2.5f;
+    p->engine_speed_rpm = 12000.0f;
+    p->charge_current_a = 3.0f;
 }
 
 core_err_t strategy_thermostat_validate(const strategy_thermostat_params_t *p)

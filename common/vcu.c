@@ -14,10 +14,10 @@ void vcu_defaults(vcu_params_t *p, vcu_config_t config)
     p->config = config;
     p->mode = VCU_MODE_DRIVE_CYCLE;
     d->wheel_radius_m = 0.05f;
-    d->motor_per_wheel = 8.0f;
-    d->engine_per_carrier = 4.0f;
+    d->motor_per_wheel = 10.0f;
+    d->engine_per_carrier = 2.5f;
     d->motor_max_speed_rpm = 18000.0f;
-    d->generator_k_vs_per_rad = 0.008f;
+    d->generator_k_vs_per_rad = 0.005f;
     d->generator_resistance_ohm = 0.6f;
     d->generator_max_current_a = 6.0f;
     d->gear.sun_teeth = 14;
@@ -43,6 +43,7 @@ void vcu_defaults(vcu_params_t *p, vcu_config_t config)
     ocv_nimh_default(&p->ocv, 6);
     p->soc_empty_ppm = 20000;
     p->pack_cutoff_mv = 6000;
+    p->low_voltage_ms = 1000;
     p->engine_running_rpm = 6000.0f;
     p->engine_stall_rpm = 3000.0f;
     p->crank_timeout_ms = 3000;
@@ -93,6 +94,7 @@ core_err_t vcu_init(vcu_state_t *s, const vcu_params_t *p, int32_t soc0_ppm, int
     s->engine_timer_ms = 0;
     s->engine_state = VCU_ENGINE_OFF;
     s->battery_empty = false;
+    s->low_voltage_ms = 0;
     pi_reset(&s->speed_pi, &p->speed_pi, 0.0f, 0.0f);
     pi_reset(&s->gen_pi, &p->gen_pi, 0.0f, 0.0f);
     strategy_thermostat_init(&s->thermostat, &p->thermostat);
@@ -199,15 +201,19 @@ static void vcu_update_soc(vcu_state_t *s, const vcu_params_t *p, const vcu_inpu
     else
         soc_counter_step(&s->soc, &p->soc, in->pack_current_ma, dt_us);
     int32_t soc = soc_counter_soc_ppm(&s->soc);
-    if (soc <= p->soc_empty_ppm || (in->run && in->pack_voltage_mv < p->pack_cutoff_mv))
+    bool low_v = in->run && in->pack_voltage_mv < p->pack_cutoff_mv;
+    uint32_t low_ms = low_v ? hev_timer_add_ms(s->low_voltage_ms, dt_us) : 0u;
+    s->low_voltage_ms = (uint16_t)(low_ms > 60000u ? 60000u : low_ms);
+    if (soc <= p->soc_empty_ppm || s->low_voltage_ms >= p->low_voltage_ms)
         s->battery_empty = true;
-    else if (soc >= p->soc_empty_ppm + VCU_EMPTY_RELEASE_PPM)
+    else if (soc >= p->soc_empty_ppm + VCU_EMPTY_RELEASE_PPM && !low_v)
         s->battery_empty = false;
 }
 
 static void vcu_outputs_off(vcu_outputs_t *out)
 {
     out->motor_speed_cmd_rpm = 0.0f;
+    out->motor_enable = false;
     out->engine_ignition = false;
     out->starter_on = false;
     out->throttle_frac = 0.0f;
@@ -296,6 +302,7 @@ void vcu_step(vcu_state_t *s, const vcu_params_t *p, const vcu_inputs_t *in, uin
     hev_strategy_out_t so;
     vcu_run_strategy(s, p, &si, &so);
     vcu_engine_sequence(s, p, so.engine_on, in->engine_speed_rpm, dt_us);
+    out->motor_enable = true;
     out->motor_speed_cmd_rpm = vcu_motor_command(s, p, ref_mps, meas_mps, dt_us, &out->flags);
     vcu_engine_outputs(s, p, in, &so, dt_us, out);
     out->ref_speed_mps = ref_mps;

@@ -60,7 +60,8 @@ typedef struct {
     soc_counter_params_t soc;
     ocv_params_t ocv;
     int32_t soc_empty_ppm;         /* below: battery empty (default 20,000 = 2 %) */
-    int32_t pack_cutoff_mv;        /* below under load: battery empty (default 6,000 = 1.0 V/cell) */
+    int32_t pack_cutoff_mv;        /* below for low_voltage_ms: battery empty (default 6,000 = 1.0 V/cell) */
+    uint16_t low_voltage_ms;       /* debounce of the cutoff (default 1,000 ms) */
     float engine_running_rpm;      /* cranking ends above this speed (default 6,000) */
     float engine_stall_rpm;        /* running below this = stalled (default 3,000) */
     uint32_t crank_timeout_ms;     /* default 3,000 */
@@ -84,6 +85,7 @@ typedef struct {
 
 typedef struct {
     float motor_speed_cmd_rpm;  /* motor drive speed set-point (>= 0) */
+    bool motor_enable;          /* drive enabled (false while stopped: no torque, no standby draw) */
     bool engine_ignition;       /* engine allowed to fire (false = stop) */
     bool starter_on;            /* on-board starter */
     float throttle_frac;        /* servo 0..1 */
@@ -101,7 +103,8 @@ typedef struct {
     uint32_t time_frac_us;      /* sub-millisecond remainder */
     uint32_t engine_timer_ms;   /* time in the current engine state */
     uint8_t engine_state;
-    bool battery_empty;         /* latched below soc_empty_ppm, released 2 % above it */
+    bool battery_empty;         /* latched (see vcu_update_soc), released 2 % above the empty SOC */
+    uint16_t low_voltage_ms;    /* time the pack has been below pack_cutoff_mv (debounce) */
     pi_state_t speed_pi;
     pi_state_t gen_pi;
     soc_counter_state_t soc;

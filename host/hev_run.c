@@ -1,0 +1,185 @@
+/* Closed loop VCU + plant: sensors -> vcu_step -> actuators -> hev_car_advance, with a run summary. */
+#include "hev_run.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+#include <time.h>
+
+void hev_run_defaults(hev_run_config_t *cfg, vcu_config_t config)
+{
+    memset(cfg, 0, sizeof *cfg);
+    vcu_defaults(&cfg->vcu, config);
+    hev_car_defaults(&cfg->car);
+    cfg->soc0_frac = -1.0;
+    cfg->plant_soc0_frac = 0.7;
+    cfg->dt_s = 0.01;
+    cfg->rest_s = 1.0;
+}
+
+hev_car_locks_t hev_run_locks(vcu_config_t config)
+{
+    hev_car_locks_t l = {false, false, false};
+    if (config == VCU_CONFIG_SERIES)
+        l.ring_locked = true;
+    else if (config == VCU_CONFIG_PARALLEL)
+        l.ring_coupled = l.sun_locked = true;
+    else if (config == VCU_CONFIG_SPLIT)
+        l.ring_coupled = true;
+    return l;
+}
+
+static double wall_now_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static void sensors_to_vcu(const hev_run_config_t *cfg, const hev_car_outputs_t *o, vcu_inputs_t *in)
+{
+    in->motor_speed_rpm = (float)(o->motor_hall_hz * 60.0 / cfg->car.motor_hall_ppr);
+    in->engine_speed_rpm = (float)(o->engine_hall_hz * 60.0 / cfg->car.engine_hall_ppr);
+    in->generator_speed_rpm = (float)(o->generator_hall_hz * 60.0 / cfg->car.gen_hall_ppr);
+    in->pack_voltage_mv = o->pack_voltage_sensor_mv;
+    in->pack_current_ma = o->current_sensor_ma;
+}
+
+static void vcu_to_plant(const vcu_outputs_t *vo, hev_car_locks_t locks, hev_car_inputs_t *u)
+{
+    u->drive_enable = vo->motor_enable;
+    u->motor_speed_cmd_rpm = vo->motor_speed_cmd_rpm;
+    u->throttle_frac = vo->throttle_frac;
+    u->ignition = vo->engine_ignition;
+    u->starter = vo->starter_on;
+    u->generator_duty = vo->generator_duty;
+    u->locks = locks;
+}
+
+static void summary_sample(hev_run_summary_t *s, const hev_run_sample_t *x, int first, double dt)
+{
+    if (first) {
+        s->soc_start = s->soc_min = s->soc_max = x->soc_vcu;
+        s->true_soc_start = s->true_soc_min = s->true_soc_max = x->soc_true;
+    }
+    s->soc_min = fmin(s->soc_min, x->soc_vcu);
+    s->soc_max = fmax(s->soc_max, x->soc_vcu);
+    s->true_soc_min = fmin(s->true_soc_min, x->soc_true);
+    s->true_soc_max = fmax(s->true_soc_max, x->soc_true);
+    s->soc_end = x->soc_vcu;
+    s->true_soc_end = x->soc_true;
+    double e = x->ref_mps - x->speed_mps;
+    s->speed_error_rms_mps += e * e * dt; /* integral, normalised at the end */
+    s->speed_error_max_mps = fmax(s->speed_error_max_mps, fabs(e));
+    s->engine_on_s += x->engine_firing ? dt : 0.0;
+    s->distance_m += x->speed_mps * dt;
+    s->flags_seen |= x->flags;
+}
+
+static void fill_sample(hev_run_sample_t *x, double t, const vcu_outputs_t *vo, const hev_car_outputs_t *o)
+{
+    x->t_s = t;
+    x->ref_mps = vo->ref_speed_mps;
+    x->speed_mps = o->vehicle_speed_mps;
+    x->motor_rpm = o->motor_speed_rpm;
+    x->engine_rpm = o->engine_speed_rpm;
+    x->generator_rpm = o->generator_speed_rpm;
+    x->motor_a = o->motor_current_a;
+    x->generator_a = o->generator_current_a;
+    x->battery_a = o->battery_current_a;
+    x->soc_vcu = vo->soc_ppm * 1e-6;
+    x->soc_true = o->soc_frac;
+    x->pack_v = o->pack_voltage_v;
+    x->throttle = vo->throttle_frac;
+    x->generator_duty = vo->generator_duty;
+    x->fuel_g = o->fuel_g;
+    x->engine_state = vo->engine_state;
+    x->engine_firing = o->engine_firing;
+    x->phase = vo->strategy_phase;
+    x->flags = vo->flags;
+}
+
+static double run_length_s(const hev_run_config_t *cfg)
+{
+    if (cfg->vcu.mode == VCU_MODE_DRIVER && cfg->dial)
+        return drive_cycle_duration_s(cfg->dial);
+    return cfg->cycle ? drive_cycle_duration_s(cfg->cycle) : 0.0;
+}
+
+static void finish_summary(hev_run_summary_t *sum, hev_car_t *car, double run_s, double wall0)
+{
+    const hev_car_outputs_t *o = hev_car_outputs(car);
+    sum->duration_s = run_s;
+    sum->speed_error_rms_mps = run_s > 0 ? sqrt(sum->speed_error_rms_mps / run_s) : 0.0;
+    sum->fuel_g = o->fuel_g;
+    sum->battery_j = o->battery_energy_j;
+    sum->motor_j = o->motor_energy_j;
+    sum->generator_j = o->generator_energy_j;
+    sum->engine_j = o->engine_energy_j;
+    sum->dyno_j = o->dyno_energy_j;
+    sum->rolling_j = o->rolling_energy_j;
+    sum->starter_j = o->starter_energy_j;
+    hev_car_stats(car, &sum->solver_steps, &sum->solver_rhs, &sum->solver_reinits);
+    sum->wall_s = wall_now_s() - wall0;
+    sum->realtime_ratio = sum->wall_s > 0 ? o->time_s / sum->wall_s : 0.0;
+}
+
+/* One control period: read sensors, step the VCU, advance the plant. */
+static int run_step(hev_run_config_t *cfg, hev_car_t *car, vcu_state_t *vs, hev_car_locks_t locks, double t,
+                    vcu_outputs_t *vo, char *err, int err_len)
+{
+    vcu_inputs_t in;
+    memset(&in, 0, sizeof in);
+    sensors_to_vcu(cfg, hev_car_outputs(car), &in);
+    in.run = t >= cfg->rest_s - 1e-9;
+    if (cfg->vcu.mode == VCU_MODE_DRIVER && cfg->dial)
+        in.dial_frac = drive_cycle_speed_mps(cfg->dial, (float)(t - cfg->rest_s));
+    uint32_t dt_us = (uint32_t)lround(cfg->dt_s * 1e6);
+    vcu_step(vs, &cfg->vcu, &in, dt_us, vo);
+    hev_car_inputs_t u;
+    vcu_to_plant(vo, locks, &u);
+    return hev_car_advance(car, &u, cfg->dt_s, err, err_len);
+}
+
+int hev_run(hev_run_config_t *cfg, hev_run_sample_fn on_sample, void *ctx, hev_run_summary_t *sum, char *err,
+            int err_len)
+{
+    memset(sum, 0, sizeof *sum);
+    cfg->vcu.cycle = cfg->cycle;
+    if (vcu_validate(&cfg->vcu) != CORE_OK) {
+        snprintf(err, (size_t)err_len, "invalid VCU parameters");
+        return -1;
+    }
+    double plant_soc0 = cfg->soc0_frac >= 0 ? cfg->soc0_frac : cfg->plant_soc0_frac;
+    hev_car_locks_t locks = hev_run_locks(cfg->vcu.config);
+    hev_car_t *car = hev_car_create(&cfg->car, &locks, plant_soc0, err, err_len);
+    if (!car)
+        return -1;
+    vcu_state_t vs;
+    int32_t soc0_ppm = cfg->soc0_frac >= 0 ? (int32_t)lround(cfg->soc0_frac * 1e6) : -1;
+    vcu_init(&vs, &cfg->vcu, soc0_ppm, hev_car_outputs(car)->pack_voltage_sensor_mv);
+    double run_s = run_length_s(cfg), wall0 = wall_now_s();
+    long steps = lround((cfg->rest_s + run_s) / cfg->dt_s);
+    int rc = 0, first = 1;
+    for (long k = 0; k < steps && rc == 0; k++) {
+        double t = (double)k * cfg->dt_s;
+        vcu_outputs_t vo;
+        int prev_engine = vs.engine_state;
+        rc = run_step(cfg, car, &vs, locks, t, &vo, err, err_len);
+        if (rc != 0)
+            break;
+        if (vo.engine_state == VCU_ENGINE_RUNNING && prev_engine != VCU_ENGINE_RUNNING)
+            sum->engine_starts++;
+        hev_run_sample_t x;
+        fill_sample(&x, t + cfg->dt_s - cfg->rest_s, &vo, hev_car_outputs(car));
+        if (t + 1e-9 >= cfg->rest_s) {
+            summary_sample(sum, &x, first, cfg->dt_s);
+            first = 0;
+            if (on_sample && on_sample(ctx, &x) != 0)
+                break;
+        }
+    }
+    finish_summary(sum, car, run_s, wall0);
+    hev_car_destroy(car);
+    return rc ? -1 : 0;
+}
