@@ -84,6 +84,8 @@ core_err_t vcu_init(vcu_state_t *s, const vcu_params_t *p, int32_t soc0_ppm, int
 {
     if (!s || !p)
         return CORE_ERR_NULL;
+    s->soc_from_ocv = soc0_ppm < 0;
+    s->cal_voltage_sum_mv = 0;
     if (soc0_ppm < 0)
         soc0_ppm = ocv_soc_ppm_from_mv(&p->ocv, rested_pack_mv, 0);
     core_err_t err = soc_counter_init(&s->soc, &p->soc, soc0_ppm);
@@ -196,9 +198,16 @@ static float vcu_generator_duty(const vcu_params_t *p, float current_a, float ge
 
 static void vcu_update_soc(vcu_state_t *s, const vcu_params_t *p, const vcu_inputs_t *in, uint32_t dt_us)
 {
-    if (!in->run && !(s->soc.flags & SOC_FLAG_CALIBRATED))
-        soc_counter_calibrate(&s->soc, &p->soc, in->pack_current_ma);
-    else
+    if (!in->run && !(s->soc.flags & SOC_FLAG_CALIBRATED)) {
+        s->cal_voltage_sum_mv += in->pack_voltage_mv; /* <= 1000 samples x < 2,000 V: fits int32 */
+        if (soc_counter_calibrate(&s->soc, &p->soc, in->pack_current_ma) && s->soc_from_ocv) {
+            int32_t mean_mv = s->cal_voltage_sum_mv / (int32_t)p->soc.calibration_samples;
+            int32_t offset_ma = s->soc.offset_ma;
+            soc_counter_init(&s->soc, &p->soc, ocv_soc_ppm_from_mv(&p->ocv, mean_mv, 0));
+            s->soc.offset_ma = offset_ma;
+            s->soc.flags |= SOC_FLAG_CALIBRATED;
+        }
+    } else
         soc_counter_step(&s->soc, &p->soc, in->pack_current_ma, dt_us);
     int32_t soc = soc_counter_soc_ppm(&s->soc);
     bool low_v = in->run && in->pack_voltage_mv < p->pack_cutoff_mv;

@@ -105,6 +105,8 @@ typedef struct {
     uint8_t engine_state;
     bool battery_empty;         /* latched (see vcu_update_soc), released 2 % above the empty SOC */
     uint16_t low_voltage_ms;    /* time the pack has been below pack_cutoff_mv (debounce) */
+    bool soc_from_ocv;          /* SOC_0 is re-taken from the mean rested voltage when calibration ends */
+    int32_t cal_voltage_sum_mv; /* sum of the pack voltage over the calibration samples */
     pi_state_t speed_pi;
     pi_state_t gen_pi;
     soc_counter_state_t soc;
@@ -117,7 +119,8 @@ typedef struct {
 void vcu_defaults(vcu_params_t *p, vcu_config_t config);
 /* Validates p (derives the engine map in p->drivetrain). */
 core_err_t vcu_validate(vcu_params_t *p);
-/* soc0_ppm >= 0: start from it; soc0_ppm < 0: SOC_0 from rested_pack_mv through the OCV inverse. */
+/* soc0_ppm >= 0: start from it; soc0_ppm < 0: SOC_0 from rested_pack_mv through the OCV inverse, refined
+ * with the mean pack voltage over the current-offset calibration samples (run = false at start). */
 core_err_t vcu_init(vcu_state_t *s, const vcu_params_t *p, int32_t soc0_ppm, int32_t rested_pack_mv);
 /* One control step; dt_us since the previous call (<= SOC_COUNTER_MAX_DT_US for exact counting). */
 void vcu_step(vcu_state_t *s, const vcu_params_t *p, const vcu_inputs_t *in, uint32_t dt_us,

@@ -11,10 +11,32 @@ void hev_run_defaults(hev_run_config_t *cfg, vcu_config_t config)
     memset(cfg, 0, sizeof *cfg);
     vcu_defaults(&cfg->vcu, config);
     hev_car_defaults(&cfg->car);
-    cfg->soc0_frac = -1.0;
-    cfg->plant_soc0_frac = 0.7;
+    cfg->soc0_frac = 0.7;
+    cfg->vcu_soc0_exact = 0;
     cfg->dt_s = 0.01;
     cfg->rest_s = 1.0;
+}
+
+void hev_run_sync_drivetrain(hev_run_config_t *cfg)
+{
+    const hev_car_params_t *c = &cfg->car;
+    hev_drivetrain_t *d = &cfg->vcu.drivetrain;
+    d->wheel_radius_m = (float)c->wheel_radius_m;
+    d->motor_per_wheel = (float)c->motor_per_wheel;
+    d->engine_per_carrier = (float)c->engine_per_carrier;
+    d->generator_k_vs_per_rad = (float)c->gen_k_vs_per_rad;
+    d->generator_resistance_ohm = (float)c->gen_resistance_ohm;
+    d->gear.sun_teeth = (uint8_t)c->sun_teeth;
+    d->gear.ring_teeth = (uint8_t)c->ring_teeth;
+    d->engine.peak_torque_nm = (float)c->engine_peak_torque_nm;
+    d->engine.friction_nm = (float)c->engine_friction_nm;
+    d->engine.friction_nms_per_rad = (float)c->engine_friction_nms_per_rad;
+    d->engine.idle_speed_rpm = (float)c->engine_idle_rpm;
+    d->engine.top_speed_rpm = (float)c->engine_top_rpm;
+    cfg->vcu.soc.capacity_mah = (uint32_t)lround(c->battery.capacity_mah);
+    cfg->vcu.soc.charge_eff_q16 = (uint16_t)lround(c->battery.charge_eff * 65536.0 > 65535.0 ? 65535.0
+                                                                                            : c->battery.charge_eff * 65536.0);
+    cfg->vcu.ocv.cells = (uint8_t)c->battery.cells;
 }
 
 hev_car_locks_t hev_run_locks(vcu_config_t config)
@@ -150,13 +172,12 @@ int hev_run(hev_run_config_t *cfg, hev_run_sample_fn on_sample, void *ctx, hev_r
         snprintf(err, (size_t)err_len, "invalid VCU parameters");
         return -1;
     }
-    double plant_soc0 = cfg->soc0_frac >= 0 ? cfg->soc0_frac : cfg->plant_soc0_frac;
     hev_car_locks_t locks = hev_run_locks(cfg->vcu.config);
-    hev_car_t *car = hev_car_create(&cfg->car, &locks, plant_soc0, err, err_len);
+    hev_car_t *car = hev_car_create(&cfg->car, &locks, cfg->soc0_frac, err, err_len);
     if (!car)
         return -1;
     vcu_state_t vs;
-    int32_t soc0_ppm = cfg->soc0_frac >= 0 ? (int32_t)lround(cfg->soc0_frac * 1e6) : -1;
+    int32_t soc0_ppm = cfg->vcu_soc0_exact ? (int32_t)lround(cfg->soc0_frac * 1e6) : -1;
     vcu_init(&vs, &cfg->vcu, soc0_ppm, hev_car_outputs(car)->pack_voltage_sensor_mv);
     double run_s = run_length_s(cfg), wall0 = wall_now_s();
     long steps = lround((cfg->rest_s + run_s) / cfg->dt_s);

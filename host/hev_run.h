@@ -13,8 +13,8 @@ typedef struct {
     hev_car_params_t car;
     const drive_cycle_t *cycle;/* drive-cycle mode reference (also the run length in driver mode if dial NULL) */
     const drive_cycle_t *dial; /* driver mode: dial fraction vs time (read as "speed" samples), or NULL */
-    double soc0_frac;          /* < 0: plant starts at 0.7 and the VCU finds SOC_0 from the rested OCV */
-    double plant_soc0_frac;    /* plant's true initial SOC when soc0_frac < 0 */
+    double soc0_frac;          /* the pack's true initial SOC (default 0.7) */
+    int vcu_soc0_exact;        /* 1: the VCU is told soc0; 0: it finds SOC_0 from the rested pack voltage */
     double dt_s;               /* control period (0.01 = 100 Hz) */
     double rest_s;             /* standstill before the start: current-offset calibration */
 } hev_run_config_t;
@@ -43,6 +43,8 @@ typedef int (*hev_run_sample_fn)(void *ctx, const hev_run_sample_t *s);
 
 /* Loads defaults into cfg for config (car defaults, VCU defaults, 100 Hz, 1 s rest). */
 void hev_run_defaults(hev_run_config_t *cfg, vcu_config_t config);
+/* Copies the plant's geometry, engine and generator constants into the VCU's drivetrain calibration. */
+void hev_run_sync_drivetrain(hev_run_config_t *cfg);
 /* Mechanical locks of a configuration (SPEC 4.2). */
 hev_car_locks_t hev_run_locks(vcu_config_t config);
 /* Runs the loop. Returns 0, or -1 with a one-line reason in err (bad parameter, solver failure). */
