@@ -99,6 +99,8 @@ static void record(const sim_run_config_t *cfg, sim_run_result_t *res, const ben
     r->sup = *s;
     bench_plant_outputs(plant, &r->plant);
     r->friction_j = friction_j;
+    const vehicle_params_t *v = cfg->sup.vehicle;
+    r->speed_mps = r->plant.omega_dm_radps * v->wheel_radius_m / v->gear_ratio;
 }
 
 int sim_run(const sim_run_config_t *cfg, sim_run_result_t *res, char *err, size_t err_len)

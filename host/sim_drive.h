@@ -24,6 +24,7 @@ typedef struct {
     supervisor_sample_t sup;
     bench_plant_outputs_t plant;
     double friction_j; /* friction-brake energy so far (>= 0) */
+    double speed_mps;  /* the bench's actual speed as vehicle speed: DM speed x r / G */
 } sim_row_t;
 
 /* Called at each tick (may be NULL): progress reporting, never I/O-heavy. */

@@ -79,14 +79,12 @@ static int tick_drive_cycle(supervisor_state_t *s, const supervisor_params_t *p,
     float dyno_nm = bench_dyno_torque_drive_cycle_nm(b, t_r, o->omega_dm_radps, dw_ref, v_ref) +
                     br.friction_motor_nm;
     o->dyno_torque_ref_nm = dyno_nm;
-    /* With the braking model the DM may regenerate at most the regen limit, faded at low speed
-     * (so below the cut-off it cannot drain the battery to brake). */
+    /* With the braking model the DM may never regenerate beyond the regen limit (a hard
+     * torque window on the drive); the low-speed fade is in the split (feed-forward and the
+     * dyno's friction share), so below the cut-off the DM only corrects residual speed error. */
     float lo = -p->dm_torque_max_nm;
-    if (p->braking_model) {
-        lo = s->brake.regen_limit_nm * brake_regen_fade(&s->brake, o->omega_dm_radps);
-        if (lo < -p->dm_torque_max_nm)
-            lo = -p->dm_torque_max_nm;
-    }
+    if (p->braking_model && s->brake.regen_limit_nm > lo)
+        lo = s->brake.regen_limit_nm;
     int rc = dm->set_torque_limits(dm->ctx, lo, p->dm_torque_max_nm);
     rc |= dm->set_reference(dm->ctx, o->omega_ref_radps, dw_ref);
     if (p->torque_feedforward)
