@@ -1,0 +1,125 @@
+/* Unit tests of common/soc_counter: exact integral over 1 h, charge efficiency, offset, clamps, bounds. */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <cmocka.h>
+
+#include "soc_counter.h"
+
+static const soc_counter_params_t P = {1200, 59310, 50};
+
+/* Synthetic 1-hour profile at 100 Hz: discharge pulses, regen, a sine ripple (mA, + charging). */
+static int32_t profile_ma(long k)
+{
+    double t = k * 0.01;
+    double base = (fmod(t, 60.0) < 40.0) ? -900.0 : 400.0;
+    return (int32_t)lround(base + 300.0 * sin(t * 0.7) + 50.0 * sin(t * 13.0));
+}
+
+static void matches_exact_integral_over_one_hour(void **state)
+{
+    (void)state;
+    soc_counter_state_t s;
+    assert_int_equal(soc_counter_init(&s, &P, 800000), CORE_OK);
+    double exact_c = 0.8 * 1200 * 3.6;
+    for (long k = 0; k < 360000; k++) {
+        int32_t i = profile_ma(k);
+        exact_c += (i > 0 ? i * (59310.0 / 65536.0) : (double)i) * 1e-3 * 0.01;
+        soc_counter_step(&s, &P, i, 10000);
+    }
+    double soc_exact = exact_c / (1200 * 3.6);
+    double soc = soc_counter_soc_ppm(&s) * 1e-6;
+    double moved = fabs(soc_exact - 0.8);
+    assert_true(moved > 0.1);                             /* the profile really moves the SOC */
+    assert_true(fabs(soc - soc_exact) <= 0.001 * moved);  /* within 0.1 % of the integral */
+    assert_true(fabs(soc - soc_exact) < 2e-6);            /* in fact exact to the ppm rounding */
+}
+
+static void charge_efficiency_applies_only_on_charge(void **state)
+{
+    (void)state;
+    soc_counter_state_t s;
+    soc_counter_init(&s, &P, 500000);
+    for (int k = 0; k < 36000; k++) /* +1.2 A for 360 s = 0.1 C-capacity before efficiency */
+        soc_counter_step(&s, &P, 1200, 10000);
+    assert_int_equal(soc_counter_soc_ppm(&s), 500000 + 90500); /* 0.1 x 0.905 */
+    for (int k = 0; k < 36000; k++)
+        soc_counter_step(&s, &P, -1200, 10000);
+    assert_int_equal(soc_counter_soc_ppm(&s), 490500);
+}
+
+static void offset_calibration_at_rest(void **state)
+{
+    (void)state;
+    soc_counter_state_t s;
+    soc_counter_init(&s, &P, 500000);
+    bool done = false;
+    for (int k = 0; k < 50; k++)
+        done = soc_counter_calibrate(&s, &P, 120 + (k % 2 ? 13 : -13));
+    assert_true(done);
+    assert_int_equal(s.offset_ma, 120);
+    assert_true(s.flags & SOC_FLAG_CALIBRATED);
+    for (int k = 0; k < 360000; k++) /* an hour of the offset alone: no drift */
+        soc_counter_step(&s, &P, 120, 10000);
+    assert_int_equal(soc_counter_soc_ppm(&s), 500000);
+}
+
+static void clamps_and_flags_outside_zero_one(void **state)
+{
+    (void)state;
+    soc_counter_state_t s;
+    soc_counter_init(&s, &P, 10000);
+    for (int k = 0; k < 100000; k++)
+        soc_counter_step(&s, &P, -5000, 10000);
+    assert_int_equal(soc_counter_soc_ppm(&s), 0);
+    assert_true(s.flags & SOC_FLAG_EMPTY);
+    for (int k = 0; k < 1000; k++) /* recharging starts from 0, not from a negative charge */
+        soc_counter_step(&s, &P, 5000, 10000);
+    assert_true(soc_counter_soc_ppm(&s) > 0);
+    soc_counter_init(&s, &P, 1500000);
+    assert_int_equal(soc_counter_soc_ppm(&s), 1000000);
+    assert_true(s.flags & SOC_FLAG_FULL);
+}
+
+static void overflow_bounds(void **state)
+{
+    (void)state;
+    /* The largest capacity and the largest sample for 2 h at 100 Hz: no overflow, clamped at full. */
+    soc_counter_params_t big = {1000000, 65535, 1};
+    soc_counter_state_t s;
+    soc_counter_init(&s, &big, 0);
+    for (long k = 0; k < 720000; k++)
+        soc_counter_step(&s, &big, SOC_COUNTER_MAX_CURRENT_MA, SOC_COUNTER_MAX_DT_US);
+    /* 100 A x 14,400 s (2 h at 20 ms steps) = 400 Ah of 1000 Ah, x 65535/65536 */
+    assert_int_equal(soc_counter_soc_ppm(&s), 399994);
+    assert_false(s.flags & SOC_FLAG_INPUT_CLAMPED);
+    /* beyond the documented per-sample range: clamped and flagged */
+    soc_counter_step(&s, &big, 200000, 10000);
+    assert_true(s.flags & SOC_FLAG_INPUT_CLAMPED);
+    soc_counter_clear_flags(&s);
+    soc_counter_step(&s, &big, 1000, 50000);
+    assert_true(s.flags & SOC_FLAG_INPUT_CLAMPED);
+}
+
+static void validate(void **state)
+{
+    (void)state;
+    soc_counter_params_t bad = {0, 59310, 50};
+    assert_int_equal(soc_counter_validate(&bad), CORE_ERR_PARAM);
+    assert_int_equal(soc_counter_validate(NULL), CORE_ERR_NULL);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(matches_exact_integral_over_one_hour),
+        cmocka_unit_test(charge_efficiency_applies_only_on_charge),
+        cmocka_unit_test(offset_calibration_at_rest),
+        cmocka_unit_test(clamps_and_flags_outside_zero_one),
+        cmocka_unit_test(overflow_bounds),
+        cmocka_unit_test(validate),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
