@@ -435,7 +435,15 @@ int bench_plant_advance(bench_plant_t *bp, sunrealtype t_next_s, char *err, size
         powers_now(bp);
     /* One internal step at a time, so the energy integrals follow the solver's own steps
      * (trapezoidal rule on each step; the steps are short exactly where powers change fast). */
-    while (bp->t_s < t_next_s) {
+    for (long steps = 0; bp->t_s < t_next_s; steps++) {
+        if (steps >= bp->p.max_steps_per_interval) {
+            snprintf(err, err_len,
+                     "SUNDIALS CVode failed at t = %.6f s (too much work: more than %ld steps "
+                     "before the next control instant %.6f s; loosen [solver] tolerances)",
+                     (double)bp->t_s, bp->p.max_steps_per_interval, (double)t_next_s);
+            CVodeFree(&bp->cvode);
+            return -1;
+        }
         sunrealtype t_ret = bp->t_s;
         flag = CVode(bp->cvode, t_next_s, bp->y, &t_ret, CV_ONE_STEP);
         if (flag < 0) {
