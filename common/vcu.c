@@ -48,6 +48,7 @@ void vcu_defaults(vcu_params_t *p, vcu_config_t config)
     p->engine_stall_rpm = 3000.0f;
     p->crank_timeout_ms = 3000;
     p->crank_throttle_frac = 0.1f;
+    p->throttle_rate_per_s = 0.5f;
     p->generator_duty_max = 0.95f;
     strategy_thermostat_defaults(&p->thermostat);
     strategy_follower_defaults(&p->follower);
@@ -60,7 +61,8 @@ core_err_t vcu_validate(vcu_params_t *p)
         return CORE_ERR_NULL;
     if ((unsigned)p->config >= (unsigned)VCU_CONFIG_COUNT || (unsigned)p->mode > (unsigned)VCU_MODE_DRIVER ||
         !(p->dial_max_speed_mps > 0.0f) || !(p->engine_running_rpm > p->engine_stall_rpm) ||
-        !(p->generator_duty_max > 0.0f && p->generator_duty_max < 1.0f) || p->crank_timeout_ms == 0)
+        !(p->generator_duty_max > 0.0f && p->generator_duty_max < 1.0f) || p->crank_timeout_ms == 0 ||
+        !(p->throttle_rate_per_s > 0.0f))
         return CORE_ERR_PARAM;
     core_err_t err = hev_drivetrain_validate(&p->drivetrain);
     if (err == CORE_OK)
@@ -95,6 +97,7 @@ core_err_t vcu_init(vcu_state_t *s, const vcu_params_t *p, int32_t soc0_ppm, int
     s->time_frac_us = 0;
     s->engine_timer_ms = 0;
     s->engine_state = VCU_ENGINE_OFF;
+    s->throttle_frac = 0.0f;
     s->battery_empty = false;
     s->low_voltage_ms = 0;
     pi_reset(&s->speed_pi, &p->speed_pi, 0.0f, 0.0f);
@@ -256,9 +259,13 @@ static void vcu_engine_outputs(vcu_state_t *s, const vcu_params_t *p, const vcu_
 {
     out->engine_ignition = s->engine_state == VCU_ENGINE_CRANKING || s->engine_state == VCU_ENGINE_RUNNING;
     out->starter_on = s->engine_state == VCU_ENGINE_CRANKING;
-    out->throttle_frac = s->engine_state == VCU_ENGINE_CRANKING ? p->crank_throttle_frac
-                         : s->engine_state == VCU_ENGINE_RUNNING ? clampf(so->throttle_frac, 0.0f, 1.0f)
-                                                                 : 0.0f;
+    float want = s->engine_state == VCU_ENGINE_CRANKING  ? p->crank_throttle_frac
+                 : s->engine_state == VCU_ENGINE_RUNNING ? clampf(so->throttle_frac, 0.0f, 1.0f)
+                                                         : 0.0f;
+    float step = p->throttle_rate_per_s * (float)dt_us * 1e-6f;
+    s->throttle_frac = s->engine_state == VCU_ENGINE_RUNNING ? clampf(want, s->throttle_frac - step, s->throttle_frac + step)
+                                                             : want; /* closing at once when stopping */
+    out->throttle_frac = s->throttle_frac;
     if (s->engine_state == VCU_ENGINE_FAULT)
         out->flags |= VCU_FLAG_ENGINE_FAULT;
     float current_a = 0.0f;

@@ -66,6 +66,7 @@ typedef struct {
     float engine_stall_rpm;        /* running below this = stalled (default 3,000) */
     uint32_t crank_timeout_ms;     /* default 3,000 */
     float crank_throttle_frac;     /* throttle while cranking */
+    float throttle_rate_per_s;     /* throttle slew limit (default 0.5 per s): smooth clutch engagement */
     float generator_duty_max;      /* converter duty limit (< 1) */
     strategy_thermostat_params_t thermostat;
     strategy_follower_params_t follower;
@@ -103,6 +104,7 @@ typedef struct {
     uint32_t time_frac_us;      /* sub-millisecond remainder */
     uint32_t engine_timer_ms;   /* time in the current engine state */
     uint8_t engine_state;
+    float throttle_frac;        /* last throttle command (slew-limited) */
     bool battery_empty;         /* latched (see vcu_update_soc), released 2 % above the empty SOC */
     uint16_t low_voltage_ms;    /* time the pack has been below pack_cutoff_mv (debounce) */
     bool soc_from_ocv;          /* SOC_0 is re-taken from the mean rested voltage when calibration ends */
