@@ -125,7 +125,7 @@ int sim_run(const sim_run_config_t *cfg, sim_run_result_t *res, char *err, size_
         bench_plant_destroy(&plant);
         return -1;
     }
-    double period = sp->period_s;
+    double period = round((double)sp->period_s * 1e9) / 1e9; /* 0.01f -> 0.01 */
     uint64_t n = (uint64_t)ceil(cfg->duration_s / period - 1e-9);
     double gear = sp->vehicle->gear_ratio;
     double friction_j = 0.0;

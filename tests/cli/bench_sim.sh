@@ -1,0 +1,126 @@
+#!/bin/sh
+# CLI suite of [bench-sim]: hevlab bench sim and hevlab compare: help, outputs (trace columns,
+# summary keys, no NaN), the duality replay, bad input (exit 2, one line naming what and where),
+# a solver failure (exit 1, never a hang). Prints "ok - name" / "not ok - name";
+# run by tests/run_suites.sh ($HEVLAB = the binary). About 10 s.
+set -u
+H=${HEVLAB:-build/host/hevlab}
+T=$(mktemp -d)
+trap 'rm -rf "$T"' EXIT
+DATA=$(dirname "$0")/../../data
+
+ok() { echo "ok - $1"; }
+no() { echo "not ok - $1"; }
+check() { # name, command...: passes when the command succeeds
+  name=$1; shift
+  if "$@" >"$T/out" 2>"$T/err"; then ok "$name"; else no "$name"; sed 's/^/    /' "$T/err" | head -5; fi
+}
+expect_bad() { # name pattern status cmd...: that exit status, one line on stderr matching
+  name=$1; pat=$2; want=$3; shift 3
+  timeout 60 "$@" >"$T/out" 2>"$T/err"
+  rc=$?
+  lines=$(wc -l <"$T/err")
+  if [ "$rc" -eq "$want" ] && [ "$lines" -eq 1 ] && grep -q -- "$pat" "$T/err"; then
+    ok "$name"
+  else
+    no "$name (rc=$rc, stderr: $(head -c 300 "$T/err"))"
+  fi
+}
+py() { python3 -c "$@"; }
+
+check "bench --help" "$H" bench --help
+check "bench sim --help" "$H" bench sim --help
+check "compare --help" "$H" compare --help
+grep -q -- "--period-ms" "$T/out" 2>/dev/null || "$H" bench sim --help | grep -q -- "--period-ms" &&
+  ok "bench sim --help lists --period-ms" || no "bench sim --help lists --period-ms"
+
+# A 120 s segment of UDDS on bench A, drive-cycle mode, JSON on stdout.
+if "$H" bench sim --bench bench_a --cycle udds --duration 120 --out "$T/a" --json \
+    >"$T/a.json" 2>"$T/err"; then
+  ok "bench sim drive-cycle runs"
+else
+  no "bench sim drive-cycle runs"; head -3 "$T/err"
+fi
+py '
+import json, sys
+d = json.load(open(sys.argv[1]))
+s = json.load(open(sys.argv[2]))
+assert d == s, "stdout JSON differs from summary.json"
+for k in ("consumed", "recovered", "net", "friction"): d["energy_wh"][k]
+for k in ("max_dm_torque_nm", "min_dm_torque_nm", "max_dyno_torque_nm", "min_dyno_torque_nm",
+          "speed_error_rms_mps", "speed_error_max_mps"): float(d[k])
+for k in ("ER_pct", "DR_pct", "EER_pct", "ASCR_pct", "IWR_pct", "RMSSE_kmh"): float(d["drive_quality"][k])
+d["epa_tolerance"]["excursions"]; d["epa_tolerance"]["excursion_s"]
+assert d["cvode"]["steps"] > 0 and d["cvode"]["rhs_evals"] > 0
+assert abs(d["inertia_wheel_kgm2"]["computed"] - 33.029) < 0.01
+' "$T/a.json" "$T/a/summary.json" 2>"$T/err" && ok "summary.json has every key and equals --json" ||
+  { no "summary.json has every key and equals --json"; tail -2 "$T/err"; }
+grep -q null "$T/a.json" && no "summary has no NaN (null)" || ok "summary has no NaN (null)"
+head -2 "$T/a/trace.csv" | tail -1 | grep -q "^time_s,speed_ref_mps,speed_mps,.*dm_torque_ref_nm,dm_torque_nm,dyno_torque_ref_nm,dyno_torque_nm,regen_torque_nm,friction_front_wheel_nm,friction_rear_wheel_nm.*dc_voltage_v,dc_current_a,dc_power_w,consumed_wh,recovered_wh,net_wh,friction_wh$" &&
+  ok "trace.csv header names the signals with units" || no "trace.csv header names the signals with units"
+rows=$(grep -vc '^#' "$T/a/trace.csv")
+[ "$rows" -eq 12002 ] && ok "trace.csv has one row per 10 ms tick" || no "trace.csv has one row per 10 ms tick ($rows)"
+grep -qi nan "$T/a/trace.csv" && no "trace.csv has no NaN" || ok "trace.csv has no NaN"
+if command -v gnuplot >/dev/null 2>&1; then
+  n=0; for p in speed torque braking energy; do [ -s "$T/a/$p.png" ] && n=$((n + 1)); done
+  [ "$n" -eq 4 ] && ok "four PNG plots written" || no "four PNG plots written ($n)"
+fi
+
+# Duality through the CLI: replay the recorded DM torque in driver mode.
+if "$H" bench sim --bench bench_a --cycle udds --duration 120 --mode driver \
+    --driver "replay:$T/a/trace.csv" --out "$T/b" --no-plots --json >"$T/b.json" 2>"$T/err"; then
+  ok "bench sim driver mode replay runs"
+else
+  no "bench sim driver mode replay runs"; head -3 "$T/err"
+fi
+"$H" compare "$T/a/trace.csv" "$T/b/trace.csv" --signal speed_mps --json >"$T/c.json" 2>"$T/err" &&
+py '
+import json, sys
+d = json.load(open(sys.argv[1]))
+assert d["points"] > 10000
+assert abs(d["slope"]) < 0.01 and abs(d["offset"]) < 0.01 and d["rms_difference"] < 0.02, d
+' "$T/c.json" && ok "duality: replayed speed trace matches (compare slope/offset ~ 0)" ||
+  { no "duality: replayed speed trace matches"; cat "$T/c.json"; }
+"$H" compare "$T/a/trace.csv" "$T/b/trace.csv" --signal dyno_torque_nm --json >"$T/d.json" 2>"$T/err" &&
+py '
+import json, sys
+d = json.load(open(sys.argv[1]))
+assert abs(d["slope"]) < 0.02 and abs(d["offset"]) < 0.2 and d["rms_difference"] < 1.0, d
+' "$T/d.json" && ok "duality: dyno torque matches (slope < 0.02, offset < 0.2 N m)" ||
+  { no "duality: dyno torque matches"; cat "$T/d.json"; }
+"$H" compare "$T/a/trace.csv" "$T/a/trace.csv" --signal dm_torque_nm >"$T/out" 2>"$T/err" &&
+  grep -q "slope m 0 " "$T/out" && ok "compare of a trace with itself: slope 0" ||
+  no "compare of a trace with itself: slope 0 ($(cat "$T/out"))"
+
+# Driver model with the braking model on bench B.
+"$H" bench sim --bench bench_b --cycle udds --duration 120 --mode driver --brake on --out "$T/m" \
+  --no-plots --json >"$T/m.json" 2>"$T/err" &&
+py '
+import json, sys
+d = json.load(open(sys.argv[1]))
+assert d["braking_model"] and d["speed_error_rms_mps"] < 0.15 and d["min_dm_torque_nm"] >= -50.5, d
+assert d["energy_wh"]["friction"] < 0
+assert abs(d["inertia_wheel_kgm2"]["effective"] - 33.029) < 0.01 and d["inertia_wheel_kgm2"]["computed"] > 49
+' "$T/m.json" && ok "driver model + braking model: tracks, regen limit, friction, both J_ew" ||
+  { no "driver model + braking model"; head -c 600 "$T/m.json"; cat "$T/err"; }
+
+# Bad input: exit 2, one line naming what and where.
+expect_bad "missing --out" "required" 2 "$H" bench sim --bench bench_a --cycle udds
+expect_bad "bad --mode" "mode" 2 "$H" bench sim --bench bench_a --cycle udds --out "$T/x" --mode fly
+expect_bad "bad --period-ms" "period-ms" 2 "$H" bench sim --bench bench_a --cycle udds --out "$T/x" --period-ms 0
+expect_bad "unknown cycle" "unknown cycle" 2 "$H" bench sim --bench bench_a --cycle nosuch --out "$T/x"
+expect_bad "missing replay trace" "nosuch.csv" 2 "$H" bench sim --bench bench_a --cycle udds --out "$T/x" --mode driver --driver replay:"$T/nosuch.csv"
+sed 's/^inertia_dm_kgm2 = .*/inertia_dm_kgm2 = -0.016/' "$DATA/vehicles/bench_a.ini" >"$T/neg.ini"
+expect_bad "negative inertia names the file" "neg.ini" 2 "$H" bench sim --bench "$T/neg.ini" --cycle udds --out "$T/x"
+sed 's/^gear_ratio = .*/gear_ratio = 0/' "$DATA/vehicles/bench_a.ini" >"$T/g0.ini"
+expect_bad "zero gear ratio names the file" "g0.ini" 2 "$H" bench sim --bench "$T/g0.ini" --cycle udds --out "$T/x"
+{ cat "$DATA/vehicles/bench_a.ini"; printf '\n[pmsm]\nflux_wb = -1\n'; } >"$T/flux.ini"
+expect_bad "bad plant key names file:line" "flux.ini:[0-9]*: flux_wb" 2 "$H" bench sim --bench "$T/flux.ini" --cycle udds --out "$T/x"
+{ cat "$DATA/vehicles/bench_a.ini"; printf '\n[pmsm]\nwarp = 9\n'; } >"$T/key.ini"
+expect_bad "unknown plant key" "unknown key 'warp'" 2 "$H" bench sim --bench "$T/key.ini" --cycle udds --out "$T/x"
+# Solver failure: tolerances too tight for the allowed steps -> exit 1, one line, no hang.
+{ cat "$DATA/vehicles/bench_a.ini"; printf '\n[solver]\nrtol = 1e-12\natol_current_a = 1e-12\nmax_steps = 10\n'; } >"$T/solver.ini"
+expect_bad "solver failure: exit 1 with the SUNDIALS message" "SUNDIALS" 1 "$H" bench sim --bench "$T/solver.ini" --cycle udds --duration 30 --out "$T/x" --no-plots
+expect_bad "compare: missing column" "no column 'nosuch'" 2 "$H" compare "$T/a/trace.csv" "$T/b/trace.csv" --signal nosuch
+printf 'time_s,x\n0,1\n1,oops\n' >"$T/bad.csv"
+expect_bad "compare: bad number names file:line" "bad.csv:3" 2 "$H" compare "$T/bad.csv" "$T/a/trace.csv" --signal x
