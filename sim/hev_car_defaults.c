@@ -46,7 +46,7 @@ static void engine_defaults(hev_car_params_t *p)
     p->starter_current_a = 8.0;
     p->engine_hall_ppr = 1.0;
     p->clutch_engage_rpm = 9500.0;
-    p->clutch_k_nms2_per_rad2 = 9e-6;
+    p->clutch_k_nms2_per_rad2 = 3e-5;
     p->clutch_max_nm = 0.25;
     p->clutch_slip_radps = 5.0;
 }
