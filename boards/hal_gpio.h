@@ -9,6 +9,7 @@ typedef enum {
     HAL_OUT_TEST_POINT,   /* spare pin high around the control step (timing in simulation) */
     HAL_OUT_STARTER,      /* engine starter relay */
     HAL_OUT_IGNITION,     /* engine ignition enable (low = kill) */
+    HAL_OUT_DRIVE_ENABLE, /* motor drive enable (low = drive off, no torque) */
     HAL_OUT_COUNT
 } hal_out_t;
 

@@ -139,7 +139,7 @@ bool msg_unpack_io_setpoint(const uint8_t *p, uint8_t len, msg_io_setpoint_t *m)
     m->flags = p[6];
     return m->motor_speed_cmd_rpm <= 18000u &&
            m->throttle_permille <= 1000u && m->gen_duty_permille <= 1000u &&
-           (m->flags & (uint8_t)~(MSG_IO_STARTER | MSG_IO_RUN)) == 0;
+           (m->flags & (uint8_t)~(MSG_IO_STARTER | MSG_IO_RUN | MSG_IO_DRIVE)) == 0;
 }
 
 uint8_t msg_pack_ack(uint8_t *p, const msg_ack_t *m)

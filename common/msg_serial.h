@@ -97,6 +97,7 @@ typedef struct {
 
 #define MSG_IO_STARTER 0x01u /* starter motor on */
 #define MSG_IO_RUN 0x02u     /* ignition enabled (0 = engine kill) */
+#define MSG_IO_DRIVE 0x04u   /* motor drive enabled */
 typedef struct {
     uint16_t motor_speed_cmd_rpm; /* motor drive speed set-point, 0..18,000 rpm */
     uint16_t throttle_permille;  /* throttle servo 0 (idle) .. 1000 (full) */
@@ -123,6 +124,7 @@ typedef struct {
 #define MSG_OUT_STARTER 0x01u
 #define MSG_OUT_IGNITION 0x02u
 #define MSG_OUT_ENGINE_ON 0x04u /* the controller believes the engine is running */
+#define MSG_OUT_DRIVE_ENABLE 0x08u /* motor drive enabled */
 typedef struct {
     uint32_t time_ms;           /* since boot */
     uint32_t run_time_ms;       /* since START (cycle time) */

@@ -34,8 +34,9 @@ void msg_trace_pack(uint8_t *r, uint32_t step, uint32_t dt_us, const vcu_inputs_
     wire_put_i32(r + 32, in->pack_current_ma);
     r[36] = in->run ? 1u : 0u;
     put_f(r + 37, out->motor_speed_cmd_rpm);
-    r[41] = out->engine_ignition ? 1u : 0u;
-    r[42] = out->starter_on ? 1u : 0u;
+    r[41] = (uint8_t)((out->engine_ignition ? 1u : 0u) | (out->starter_on ? 2u : 0u) |
+                      (out->motor_enable ? 4u : 0u));
+    r[42] = 0;
     put_f(r + 43, out->throttle_frac);
     put_f(r + 47, out->generator_duty);
     put_f(r + 51, out->generator_current_cmd_a);
@@ -60,8 +61,9 @@ void msg_trace_unpack(const uint8_t *r, uint32_t *step, uint32_t *dt_us, vcu_inp
     in->pack_current_ma = wire_get_i32(r + 32);
     in->run = r[36] != 0;
     out->motor_speed_cmd_rpm = get_f(r + 37);
-    out->engine_ignition = r[41] != 0;
-    out->starter_on = r[42] != 0;
+    out->engine_ignition = (r[41] & 1u) != 0;
+    out->starter_on = (r[41] & 2u) != 0;
+    out->motor_enable = (r[41] & 4u) != 0;
     out->throttle_frac = get_f(r + 43);
     out->generator_duty = get_f(r + 47);
     out->generator_current_cmd_a = get_f(r + 51);

@@ -62,7 +62,7 @@ $(FW_UDDS_GEN): data/cycles/udds.csv firmware/firmware.mk
 	  print "const uint8_t fw_udds_packed[] PROGMEM = {" } \
 	  NR > 1 && NF >= 2 { v = int($$2 / 0.044704 + 0.5); if (v > 1023) { print "udds: sample too big" > "/dev/stderr"; exit 1 } \
 	    acc[n % 4] = v; n++; if (n % 4 == 0) flush() } \
-	  END { if (n % 4) flush(); print "};"; print "const uint16_t fw_udds_samples = " n ";" }' $< > $@
+	  END { if (n % 4) flush(); print "};"; print "const uint16_t fw_udds_samples PROGMEM = " n ";" }' $< > $@
 
 $(AVRB)/speed.elf: $(FW_SPEED_OBJ) $(FW_COMMON_LIB)
 	$(MSG) LD $@

@@ -344,9 +344,14 @@ static int hev_sim(int argc, char **argv)
     return rc;
 }
 
+int cmd_hev_fil(int argc, char **argv);     /* host/cmd_hev_fil.c [firmware] */
+int cmd_hev_monitor(int argc, char **argv); /* host/cmd_hev_monitor.c [firmware] */
+
 /* Sub-table of `hevlab hev`: one line per subcommand. */
 static const cli_command_t hev_subcommands[] = {
     {"sim", "closed-loop simulation of the small-scale HEV over a cycle or a dial trace", hev_sim},
+    {"fil", "firmware in the loop: both AVR images in simavr with the simulated car", cmd_hev_fil},
+    {"monitor", "read and command a VCU board over its serial port", cmd_hev_monitor},
     {0, 0, 0},
 };
 

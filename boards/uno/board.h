@@ -27,7 +27,7 @@
 /* ---- pin map (both roles share the numbering; unused pins are inputs with pull-up) ----------
  *  Arduino  AVR   VCU board (I2C master, USB serial)      speed board (I2C slave)
  *  D0/D1    PD0/1 USB serial RX/TX (115200 8N1)           (serial, unused)
- *  D2       PD2   -                                       engine Hall (INT0, rising)
+ *  D2       PD2   motor drive enable (high = enabled)     engine Hall (INT0, rising)
  *  D3       PD3   -                                       generator Hall (INT1, rising)
  *  D4       PD4   starter relay (high = crank)            -
  *  D5       PD5   jumper: ring coupling fitted (to GND)   -

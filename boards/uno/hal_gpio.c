@@ -1,4 +1,4 @@
-/* Uno digital outputs (LED D13, test point D12, starter D4, ignition D8) and gear jumpers (D5-D7). */
+/* Uno digital outputs (LED D13, test point D12, starter D4, ignition D8, drive enable D2) and gear jumpers (D5-D7). */
 #include <avr/io.h>
 
 #include "board.h"
@@ -15,6 +15,7 @@ static const pin_t outs[HAL_OUT_COUNT] = {
     [HAL_OUT_TEST_POINT] = {&PORTB, &DDRB, PB4},
     [HAL_OUT_STARTER] = {&PORTD, &DDRD, PD4},
     [HAL_OUT_IGNITION] = {&PORTB, &DDRB, PB0},
+    [HAL_OUT_DRIVE_ENABLE] = {&PORTD, &DDRD, PD2},
 };
 static const uint8_t in_bits[HAL_IN_COUNT] = {PD5, PD6, PD7};
 

@@ -59,6 +59,7 @@ typedef struct {
     uint16_t motor_cmd_rpm, throttle_permille, gen_duty_permille;
     uint8_t outputs;     /* MSG_OUT_* */
     bool hang;           /* MSG_TEST_HANG received: stop kicking the watchdog */
+    int32_t soc_init_permille; /* SOC_0 the VCU state was initialised with */
 } vcu_app_t;
 
 /* comms.c */

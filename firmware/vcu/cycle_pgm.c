@@ -4,7 +4,7 @@
 #include "cycle_pgm.h"
 
 extern const uint8_t fw_udds_packed[] PROGMEM; /* build/avr/gen/udds_mmps.c: 1 Hz, 0.1 mph units */
-extern const uint16_t fw_udds_samples;
+extern const uint16_t fw_udds_samples PROGMEM;
 
 #define MPS_PER_DECIMPH 0.044704f /* 0.1 mph, exact by definition */
 
@@ -21,7 +21,8 @@ static float read_packed(const void *ctx, uint32_t index)
 
 core_err_t cycle_pgm_udds(drive_cycle_t *c, float max_mps)
 {
-    core_err_t err = drive_cycle_init_reader(c, read_packed, fw_udds_packed, fw_udds_samples, 1.0f);
+    core_err_t err = drive_cycle_init_reader(c, read_packed, fw_udds_packed,
+                                             pgm_read_word(&fw_udds_samples), 1.0f);
     if (err == CORE_OK)
         err = drive_cycle_scale_to_max(c, max_mps);
     return err;

@@ -30,7 +30,9 @@ core_err_t app_apply_settings(vcu_app_t *a)
         return err;
     p.cycle = &a->cycle;
     bool config_changed = p.config != a->params.config;
-    bool soc_changed = a->params.soc.capacity_mah == 0; /* first call */
+    bool soc_changed = a->params.soc.capacity_mah == 0 || /* first call */
+                       a->settings.value[SET_SOC_INIT_PERMILLE] != a->soc_init_permille;
+    a->soc_init_permille = a->settings.value[SET_SOC_INIT_PERMILLE];
     a->params = p;
     a->mode = (uint8_t)a->settings.value[SET_MODE];
     if (config_changed || soc_changed)
@@ -144,6 +146,8 @@ static void apply_outputs(vcu_app_t *a, bool safe)
             flags |= MSG_OUT_STARTER;
         if (a->io.flags & MSG_IO_RUN)
             flags |= MSG_OUT_IGNITION;
+        if (a->io.flags & MSG_IO_DRIVE)
+            flags |= MSG_OUT_DRIVE_ENABLE;
     } else {
         float rpm = a->out.motor_speed_cmd_rpm;
         a->motor_cmd_rpm = rpm > 18000.0f ? 18000u : (rpm > 0.0f ? (uint16_t)(rpm + 0.5f) : 0u);
@@ -153,6 +157,8 @@ static void apply_outputs(vcu_app_t *a, bool safe)
             flags |= MSG_OUT_STARTER;
         if (a->out.engine_ignition)
             flags |= MSG_OUT_IGNITION;
+        if (a->out.motor_enable)
+            flags |= MSG_OUT_DRIVE_ENABLE;
         if (a->out.engine_state == VCU_ENGINE_RUNNING)
             flags |= MSG_OUT_ENGINE_ON;
     }
@@ -163,6 +169,7 @@ static void apply_outputs(vcu_app_t *a, bool safe)
     hal_fast_pwm_set_permille(a->gen_duty_permille);
     hal_out_set(HAL_OUT_STARTER, (flags & MSG_OUT_STARTER) != 0);
     hal_out_set(HAL_OUT_IGNITION, (flags & MSG_OUT_IGNITION) != 0);
+    hal_out_set(HAL_OUT_DRIVE_ENABLE, (flags & MSG_OUT_DRIVE_ENABLE) != 0);
 }
 
 /* LED: slow blink idle, steady on running, fast blink on a fault. */
@@ -237,6 +244,7 @@ int main(void)
     hal_gpio_init();
     hal_out_set(HAL_OUT_IGNITION, false); /* engine kill and starter off before anything else */
     hal_out_set(HAL_OUT_STARTER, false);
+    hal_out_set(HAL_OUT_DRIVE_ENABLE, false);
     hal_time_init(HAL_TIME_SERVO_FRAME);
     hal_servo_set_us(0, HAL_SERVO_MIN_US);
     hal_servo_set_us(1, HAL_SERVO_MIN_US);

@@ -1,0 +1,146 @@
+/* simavr core set-up for firmware-in-the-loop (see fil_core.h). */
+#include "fil_core.h"
+
+#include <fcntl.h>
+#include <gelf.h>
+#include <libelf.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <string.h>
+#include <unistd.h>
+
+#include <avr_uart.h>
+#include <sim_elf.h>
+
+static void no_sleep(avr_t *avr, avr_cycle_count_t how_long)
+{
+    (void)avr;
+    (void)how_long;
+}
+
+static void quiet_logger(avr_t *avr, const int level, const char *fmt, va_list ap)
+{
+    (void)avr;
+    if (level <= LOG_ERROR) {
+        fprintf(stderr, "simavr: ");
+        vfprintf(stderr, fmt, ap);
+    }
+}
+
+void fil_quiet_logs(void)
+{
+    avr_global_logger_set(quiet_logger);
+}
+
+int fil_core_load(fil_core_t *c, const char *name, const char *elf_path, char *err, int err_len)
+{
+    memset(c, 0, sizeof *c);
+    snprintf(c->name, sizeof c->name, "%s", name);
+    elf_firmware_t fw;
+    memset(&fw, 0, sizeof fw); /* P9 */
+    if (access(elf_path, R_OK) != 0 || elf_read_firmware(elf_path, &fw) != 0) {
+        snprintf(err, (size_t)err_len, "%s: cannot read firmware %s", name, elf_path);
+        return -1;
+    }
+    c->avr = avr_make_mcu_by_name("atmega328p");
+    if (!c->avr) {
+        snprintf(err, (size_t)err_len, "simavr has no atmega328p");
+        return -1;
+    }
+    avr_init(c->avr);
+    c->avr->frequency = FIL_F_CPU_HZ; /* P1: the ELF has no .mmcu section */
+    c->avr->vcc = 5000;               /* P2 */
+    c->avr->avcc = 5000;
+    c->avr->aref = 5000;
+    avr_load_firmware(c->avr, &fw);
+    c->avr->sleep = no_sleep; /* P3: run as fast as possible */
+    uint32_t flags = 0;       /* P4: no poll-sleep, no stdio echo */
+    avr_ioctl(c->avr, AVR_IOCTL_UART_SET_FLAGS('0'), &flags);
+    return 0;
+}
+
+void fil_core_free(fil_core_t *c)
+{
+    if (c->avr) {
+        avr_terminate(c->avr);
+        c->avr = NULL;
+    }
+}
+
+avr_irq_t *fil_core_irq(fil_core_t *c, uint32_t ctl, int index, char *err, int err_len)
+{
+    avr_irq_t *irq = avr_io_getirq(c->avr, ctl, index);
+    if (!irq)
+        snprintf(err, (size_t)err_len, "%s: simavr IRQ %08x/%d not found", c->name, ctl, index);
+    return irq;
+}
+
+static Elf *open_elf(const char *path, int *fd)
+{
+    if (elf_version(EV_CURRENT) == EV_NONE)
+        return NULL;
+    *fd = open(path, O_RDONLY);
+    if (*fd < 0)
+        return NULL;
+    Elf *e = elf_begin(*fd, ELF_C_READ, NULL);
+    if (!e)
+        close(*fd);
+    return e;
+}
+
+int fil_elf_symbol(const char *elf_path, const char *name, uint32_t *addr, uint32_t *size)
+{
+    int fd;
+    Elf *e = open_elf(elf_path, &fd);
+    if (!e)
+        return -1;
+    int rc = -1;
+    Elf_Scn *scn = NULL;
+    while (rc != 0 && (scn = elf_nextscn(e, scn)) != NULL) {
+        GElf_Shdr sh;
+        if (!gelf_getshdr(scn, &sh) || sh.sh_type != SHT_SYMTAB)
+            continue;
+        Elf_Data *d = elf_getdata(scn, NULL);
+        size_t n = sh.sh_entsize ? sh.sh_size / sh.sh_entsize : 0;
+        for (size_t i = 0; d && i < n; i++) {
+            GElf_Sym s;
+            if (!gelf_getsym(d, (int)i, &s))
+                continue;
+            const char *nm = elf_strptr(e, sh.sh_link, s.st_name);
+            if (nm && strcmp(nm, name) == 0) {
+                uint32_t a = (uint32_t)s.st_value;
+                *addr = a >= 0x800000u ? a - 0x800000u : a;
+                if (size)
+                    *size = (uint32_t)s.st_size;
+                rc = 0;
+                break;
+            }
+        }
+    }
+    elf_end(e);
+    close(fd);
+    return rc;
+}
+
+int fil_elf_read_flash(const char *elf_path, uint32_t addr, uint8_t *out, uint32_t n)
+{
+    int fd;
+    Elf *e = open_elf(elf_path, &fd);
+    if (!e)
+        return -1;
+    int rc = -1;
+    size_t phnum = 0;
+    elf_getphdrnum(e, &phnum);
+    for (size_t i = 0; i < phnum && rc != 0; i++) {
+        GElf_Phdr ph;
+        if (!gelf_getphdr(e, (int)i, &ph) || ph.p_type != PT_LOAD)
+            continue;
+        if (ph.p_paddr <= addr && addr + n <= ph.p_paddr + ph.p_filesz) {
+            if (pread(fd, out, n, (off_t)(ph.p_offset + (addr - ph.p_paddr))) == (ssize_t)n)
+                rc = 0;
+        }
+    }
+    elf_end(e);
+    close(fd);
+    return rc;
+}
