@@ -97,8 +97,8 @@ static int setup_solver(struct hev_car *c, char *err, int err_len)
     sunrealtype *at = N_VGetArrayPointer(c->atol);
     for (int i = 0; i < HEV_Y_COUNT; i++)
         at[i] = c->p.atol_radps;
-    at[HEV_Y_DRIVE] = 1e-7;
-    at[HEV_Y_CHARGE] = 1e-4;
+    at[HEV_Y_DRIVE] = 1e-5;  /* N m */
+    at[HEV_Y_CHARGE] = 1e-2; /* C: 2.3e-6 of the 1.2 Ah capacity */
     c->cvode = CVodeCreate(CV_BDF, c->ctx);
     if (!c->cvode || CVodeInit(c->cvode, car_rhs, 0.0, c->y) != CV_SUCCESS ||
         CVodeSVtolerances(c->cvode, c->p.rtol, c->atol) != CV_SUCCESS ||

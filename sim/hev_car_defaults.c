@@ -85,5 +85,5 @@ void hev_car_defaults(hev_car_params_t *p)
     p->sensors.voltage_lsb_mv = 9.8;
     p->sensors.seed = 12345u;
     p->rtol = 1e-3;
-    p->atol_radps = 1e-3;
+    p->atol_radps = 1e-2;
 }
