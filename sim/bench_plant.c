@@ -334,6 +334,12 @@ int bench_plant_create(bench_plant_t *bp, const bench_plant_params_t *p, sunreal
         flag = CVodeSetLinearSolver(bp->cvode, bp->ls, bp->jac);
     if (flag == CV_SUCCESS && (step = "CVodeSetJacFn"))
         flag = CVodeSetJacFn(bp->cvode, plant_jac);
+    /* The stop at every control instant changes h (and gamma = h/l1) all the time; with the
+     * default 30 % threshold CVODE refactors the Newton matrix every ~3 steps. Newton still
+     * converges with a matrix up to 100 % off in gamma here (measured: 4.5x fewer setups, same
+     * step count), so allow that. */
+    if (flag == CV_SUCCESS && (step = "CVodeSetDeltaGammaMaxLSetup"))
+        flag = CVodeSetDeltaGammaMaxLSetup(bp->cvode, 1.0);
     if (flag == CV_SUCCESS && (step = "CVodeSetMaxNumSteps"))
         flag = CVodeSetMaxNumSteps(bp->cvode, p->max_steps_per_interval);
     if (flag != CV_SUCCESS) {
