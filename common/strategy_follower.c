@@ -7,10 +7,10 @@ void strategy_follower_defaults(strategy_follower_params_t *p)
 {
     p->base_motor_speed_rpm = 5000.0f;
     p->engine_power_w_per_mps = 4.0f;
-    p->engine_power_max_w = 60.0f;
+    p->engine_power_max_w = 80.0f;
     p->soc_min_ppm = 400000;
     p->soc_charge_stop_ppm = 450000;
-    p->charge_power_w = 20.0f;
+    p->charge_power_w = 40.0f;
 }
 
 core_err_t strategy_follower_validate(const strategy_follower_params_t *p)

@@ -1,0 +1,74 @@
+#!/bin/sh
+# Small-scale hybrid car demo: the four configurations on UDDS scaled to 10 mph, with plots;
+# writes RESULTS/report_hev.md (called by host/scripts/demo.sh).
+#   host/scripts/demo_hev.sh BUILD RESULTS
+# Each run drives the scaled UDDS twice back to back (2 x 1369 s) so that the SOC reaches the
+# thermostat window (series, from 50 %) and the CS level (series-parallel, from 60 %); see docs/hev-sim.md.
+set -eu
+build="$1"
+out="$2"
+H="$build/host/hevlab"
+mkdir -p "$out/hev"
+report="$out/report_hev.md"
+
+json_get() { # file key
+  python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); v=d[sys.argv[2]]
+print(("%.3f" % v) if isinstance(v, float) else v)' "$@"
+}
+
+run() { # config soc0 extra...
+  c=$1; s=$2; shift 2
+  "$H" hev sim --config "$c" --cycle udds --scale-max-mph 10 --repeat 2 --soc0 "$s" \
+    --out "$out/hev/$c" --json "$@" >"$out/hev/$c.json"
+}
+run electric 0.90
+run series 0.50
+run parallel 0.50
+run split 0.60
+
+row() { # config soc0 strategy
+  j="$out/hev/$1.json"
+  printf '| %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %.0fx |\n' "$1" "$3" "$2" \
+    "$(json_get "$j" soc_start)" "$(json_get "$j" soc_end)" "$(json_get "$j" soc_min)" "$(json_get "$j" soc_max)" \
+    "$(json_get "$j" engine_on_s)" "$(json_get "$j" engine_starts)" "$(json_get "$j" fuel_g)" \
+    "$(json_get "$j" speed_error_rms_mps)" "$(json_get "$j" speed_error_max_mps)" "$(json_get "$j" realtime_ratio)"
+}
+
+{
+  echo "## Small-scale hybrid car [hev-sim]"
+  echo
+  echo "\`hevlab hev sim\`: the common/ vehicle control unit (the code the VCU board runs) in closed loop"
+  echo "at 100 Hz with the simulated car on its chassis dynamometer (SUNDIALS CVODE plant, sim/hev_car,"
+  echo "parameters data/hev/car.ini). Cycle: UDDS scaled to a 10 mph maximum (source), driven twice"
+  echo "(2,738 s) so the SOC reaches the series window (40-60 %) and the series-parallel CS level (50 %)."
+  echo "SOC is the VCU's coulomb counter, SOC_0 found from the rested pack voltage through the OCV fit."
+  echo "Currents in the plots: + consuming, - generating; battery + charging, - discharging."
+  echo
+  echo "| configuration | strategy | true SOC_0 | SOC start | SOC end | SOC min | SOC max | engine on (s) | starts | fuel (g) | speed error rms (m/s) | max (m/s) | speed vs real time |"
+  echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+  row electric 0.90 "all-electric"
+  row series 0.50 "thermostat 40-60 %"
+  row parallel 0.50 "power follower, base 5,000 rpm"
+  row split 0.60 "CD then CS at 50 %"
+  echo
+  echo "Expected (SPEC 5): SOC falls in all-electric; stays inside the window in series once there;"
+  echo "mostly held in series-parallel once CS is reached. The parallel baseline idles its engine below the"
+  echo "base speed, which the scaled UDDS is under most of the time, so its SOC still falls slowly."
+  echo
+  for c in electric series parallel split; do
+    echo "### $c"
+    echo
+    for p in plot_a_speed plot_b_component_speeds plot_c_currents plot_d_soc; do
+      echo "![$c $p](hev/$c/$p.png)"
+    done
+    echo
+  done
+} >"$report"
+
+printf '%-9s %7s %7s %7s %7s %9s %6s %8s\n' config soc0 end min max engine_s starts x_rt
+for c in electric series parallel split; do
+  j="$out/hev/$c.json"
+  printf '%-9s %7s %7s %7s %7s %9s %6s %8s\n' "$c" "$(json_get "$j" soc_start)" "$(json_get "$j" soc_end)" \
+    "$(json_get "$j" soc_min)" "$(json_get "$j" soc_max)" "$(json_get "$j" engine_on_s)" \
+    "$(json_get "$j" engine_starts)" "$(json_get "$j" realtime_ratio)"
+done
