@@ -1,13 +1,11 @@
 /* Integer coulomb counter: exact nano-coulomb accumulation, offset calibration, clamp to [0, Q_T]. */
 #include "soc_counter.h"
 
-#define NC_PER_MAH 3600000000LL /* 1 mAh = 3.6 C = 3.6e9 nC */
-
 core_err_t soc_counter_validate(const soc_counter_params_t *p)
 {
     if (!p)
         return CORE_ERR_NULL;
-    if (p->capacity_mah == 0 || p->capacity_mah > 1000000UL || p->charge_eff_q16 == 0 ||
+    if (p->capacity_mah == 0 || p->capacity_mah > SOC_COUNTER_MAX_CAPACITY_MAH || p->charge_eff_q16 == 0 ||
         p->calibration_samples == 0 || p->calibration_samples > 1000)
         return CORE_ERR_PARAM;
     return CORE_OK;
@@ -34,10 +32,9 @@ core_err_t soc_counter_init(soc_counter_state_t *s, const soc_counter_params_t *
     if (!s)
         return CORE_ERR_NULL;
     s->flags = 0;
-    soc0_ppm = clamp_ppm(soc0_ppm, &s->flags);
-    s->capacity_nc = (int64_t)p->capacity_mah * NC_PER_MAH;
-    /* capacity_nc * ppm / 1e6 without overflow: capacity_nc <= 3.6e15, ppm <= 1e6 -> split */
-    s->charge_nc = (s->capacity_nc / 1000000LL) * soc0_ppm;
+    s->soc_ppm = clamp_ppm(soc0_ppm, &s->flags);
+    s->rem_nc = 0;
+    s->nc_per_ppm = (int32_t)(p->capacity_mah * 3600UL); /* Q_T / 1e6 in nC, exact */
     s->offset_ma = 0;
     s->cal_sum_ma = 0;
     s->cal_count = 0;
@@ -63,6 +60,38 @@ bool soc_counter_calibrate(soc_counter_state_t *s, const soc_counter_params_t *p
     return true;
 }
 
+/* x * q16 / 65536 for 0 <= x < 2^31 in 32-bit arithmetic (exact floor). */
+static int32_t mul_q16(int32_t x, uint16_t q16)
+{
+    uint32_t ux = (uint32_t)x;
+    uint32_t hi = (ux >> 16) * q16;            /* <= 32767 x 65535 < 2^31 */
+    uint32_t lo = ((ux & 0xffffu) * q16) >> 16; /* <= 65535 x 65535 < 2^32 */
+    return (int32_t)(hi + lo);
+}
+
+static void soc_counter_add(soc_counter_state_t *s, int32_t dq_nc)
+{
+    int32_t whole = dq_nc / s->nc_per_ppm; /* |dq| <= 2e9: one 32-bit division */
+    s->soc_ppm += whole;
+    s->rem_nc += dq_nc - whole * s->nc_per_ppm; /* |.| < 2 nc_per_ppm <= 7.2e8 */
+    if (s->rem_nc >= s->nc_per_ppm) {
+        s->rem_nc -= s->nc_per_ppm;
+        s->soc_ppm++;
+    } else if (s->rem_nc < 0) {
+        s->rem_nc += s->nc_per_ppm;
+        s->soc_ppm--;
+    }
+    if (s->soc_ppm < 0) {
+        s->soc_ppm = 0;
+        s->rem_nc = 0;
+        s->flags |= SOC_FLAG_EMPTY;
+    } else if (s->soc_ppm >= SOC_PPM_FULL && (s->soc_ppm > SOC_PPM_FULL || s->rem_nc > 0)) {
+        s->soc_ppm = SOC_PPM_FULL;
+        s->rem_nc = 0;
+        s->flags |= SOC_FLAG_FULL;
+    }
+}
+
 void soc_counter_step(soc_counter_state_t *s, const soc_counter_params_t *p, int32_t raw_current_ma,
                       uint32_t dt_us)
 {
@@ -79,24 +108,14 @@ void soc_counter_step(soc_counter_state_t *s, const soc_counter_params_t *p, int
         s->flags |= SOC_FLAG_INPUT_CLAMPED;
     }
     int32_t dq_nc = current_ma * (int32_t)dt_us; /* |.| <= 1e5 * 2e4 = 2e9 < 2^31 */
-    int64_t dq = dq_nc;
-    if (dq > 0)
-        dq = (dq * p->charge_eff_q16) >> 16; /* coulombic efficiency on charge only */
-    s->charge_nc += dq;
-    if (s->charge_nc < 0) {
-        s->charge_nc = 0;
-        s->flags |= SOC_FLAG_EMPTY;
-    } else if (s->charge_nc > s->capacity_nc) {
-        s->charge_nc = s->capacity_nc;
-        s->flags |= SOC_FLAG_FULL;
-    }
+    if (dq_nc > 0)
+        dq_nc = mul_q16(dq_nc, p->charge_eff_q16); /* coulombic efficiency on charge only */
+    soc_counter_add(s, dq_nc);
 }
 
 int32_t soc_counter_soc_ppm(const soc_counter_state_t *s)
 {
-    /* charge / (capacity / 1e6): capacity_nc is a multiple of 3.6e9, so capacity/1e6 is exact. */
-    int64_t nc_per_ppm = s->capacity_nc / 1000000LL;
-    return (int32_t)((s->charge_nc + nc_per_ppm / 2) / nc_per_ppm);
+    return s->soc_ppm + (s->rem_nc >= s->nc_per_ppm - s->nc_per_ppm / 2 && s->soc_ppm < SOC_PPM_FULL ? 1 : 0);
 }
 
 void soc_counter_clear_flags(soc_counter_state_t *s)

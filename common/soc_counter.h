@@ -11,15 +11,18 @@
  * current_ma < 0 = discharging. SOC = SOC_0 + (1/Q_T) * integral(eta * i dt), eta = coulombic
  * efficiency on charge only (1 on discharge).
  *
- * Resolution and range: the accumulator is an int64 count of nano-coulombs (mA x us), exact for
- * every sample; one sample adds current_ma * dt_us, which must fit int32: |current_ma| <=
- * SOC_COUNTER_MAX_CURRENT_MA and dt_us <= SOC_COUNTER_MAX_DT_US (larger values are clamped and
- * flagged). The accumulator is kept inside [0, Q_T] (about 4.3e12 nC for 1.2 Ah), far from the
- * int64 limit (9.2e18 nC), so a run of any length neither drifts nor overflows. Charge efficiency
- * is applied in Q16 (resolution 1.5e-5). soc_ppm is derived from the exact count. */
+ * Resolution and range: the charge is held exactly, in 32-bit integers only (cheap on the AVR):
+ * whole ppm of Q_T (soc_ppm, 0..1,000,000) plus a remainder in nano-coulombs (mA x us, 0 ..
+ * nc_per_ppm - 1, nc_per_ppm = capacity_mah x 3600 = 4.32e6 nC for 1.2 Ah). Resolution 1 nC
+ * (2.3e-10 of 1.2 Ah). One sample adds current_ma * dt_us nC, which fits int32 for
+ * |current_ma| <= SOC_COUNTER_MAX_CURRENT_MA and dt_us <= SOC_COUNTER_MAX_DT_US (larger values
+ * are clamped and flagged); capacity up to SOC_COUNTER_MAX_CAPACITY_MAH keeps every intermediate
+ * sum inside int32. The charge is kept inside [0, Q_T], so a run of any length neither drifts nor
+ * overflows. Charge efficiency is applied in Q16 (resolution 1.5e-5) with 32-bit arithmetic. */
 #define SOC_COUNTER_MAX_CURRENT_MA 100000L /* 100 A */
 #define SOC_COUNTER_MAX_DT_US 20000UL      /* 20 ms (the VCU runs at 10 ms) */
 #define SOC_PPM_FULL 1000000L
+#define SOC_COUNTER_MAX_CAPACITY_MAH 100000UL /* 100 Ah */
 
 enum {
     SOC_FLAG_EMPTY = 1u << 0,        /* the SOC tried to go below 0 and was clamped */
@@ -35,8 +38,9 @@ typedef struct {
 } soc_counter_params_t;
 
 typedef struct {
-    int64_t charge_nc;       /* charge in the pack, 0..capacity (nano-coulombs) */
-    int64_t capacity_nc;     /* derived from capacity_mah */
+    int32_t soc_ppm;         /* whole ppm of Q_T in the pack, 0..1,000,000 */
+    int32_t rem_nc;          /* charge beyond soc_ppm, 0..nc_per_ppm - 1 (nano-coulombs) */
+    int32_t nc_per_ppm;      /* capacity_mah x 3600 */
     int32_t offset_ma;       /* current-sensor offset subtracted from every sample */
     int32_t cal_sum_ma;      /* calibration accumulator */
     uint16_t cal_count;
@@ -52,7 +56,7 @@ bool soc_counter_calibrate(soc_counter_state_t *s, const soc_counter_params_t *p
 /* Integrates one sample: raw sensor current (offset is subtracted here) held over dt_us. */
 void soc_counter_step(soc_counter_state_t *s, const soc_counter_params_t *p, int32_t raw_current_ma,
                       uint32_t dt_us);
-/* SOC in ppm (0..1,000,000). */
+/* SOC in ppm (0..1,000,000), rounded to the nearest ppm. */
 int32_t soc_counter_soc_ppm(const soc_counter_state_t *s);
 void soc_counter_clear_flags(soc_counter_state_t *s);
 

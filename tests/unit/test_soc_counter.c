@@ -86,15 +86,21 @@ static void clamps_and_flags_outside_zero_one(void **state)
 static void overflow_bounds(void **state)
 {
     (void)state;
-    /* The largest capacity and the largest sample for 2 h at 100 Hz: no overflow, clamped at full. */
-    soc_counter_params_t big = {1000000, 65535, 1};
+    /* The largest capacity and the largest sample over 2 h at 100 Hz: exact, no overflow. */
+    soc_counter_params_t big = {SOC_COUNTER_MAX_CAPACITY_MAH, 65535, 1};
     soc_counter_state_t s;
     soc_counter_init(&s, &big, 0);
-    for (long k = 0; k < 720000; k++)
+    for (long k = 0; k < 90000; k++) /* 100 A for 1,800 s at 20 ms: 50 Ah of 100 Ah, x 65535/65536 */
         soc_counter_step(&s, &big, SOC_COUNTER_MAX_CURRENT_MA, SOC_COUNTER_MAX_DT_US);
-    /* 100 A x 14,400 s (2 h at 20 ms steps) = 400 Ah of 1000 Ah, x 65535/65536 */
-    assert_int_equal(soc_counter_soc_ppm(&s), 399994);
+    assert_int_equal(soc_counter_soc_ppm(&s), 499992);
     assert_false(s.flags & SOC_FLAG_INPUT_CLAMPED);
+    for (long k = 0; k < 630000; k++) /* then -100 A at 10 ms for the rest of the 2 h: clamps at 0 */
+        soc_counter_step(&s, &big, -SOC_COUNTER_MAX_CURRENT_MA, 10000);
+    assert_int_equal(soc_counter_soc_ppm(&s), 0);
+    assert_true(s.flags & SOC_FLAG_EMPTY);
+    assert_false(s.flags & SOC_FLAG_INPUT_CLAMPED);
+    soc_counter_params_t too_big = {SOC_COUNTER_MAX_CAPACITY_MAH + 1, 65535, 1};
+    assert_int_equal(soc_counter_validate(&too_big), CORE_ERR_PARAM);
     /* beyond the documented per-sample range: clamped and flagged */
     soc_counter_step(&s, &big, 200000, 10000);
     assert_true(s.flags & SOC_FLAG_INPUT_CLAMPED);
