@@ -335,14 +335,14 @@ static void plot_all(const char *dir, const char *title, const bench_results_t *
         char data[1024];
         snprintf(data, sizeof data, plots[i][2], dir, every, every, every);
         snprintf(script, sizeof script,
-                 "%sset output '%s/%s'\nset datafile separator ','\nset grid\nset title '%s'\n"
+                 "%sset termoption noenhanced\nset output '%s/%s'\nset datafile separator ','\nset grid\nset title '%s'\n"
                  "set xlabel 'time (s)'\nset ylabel '%s'\nplot %s\n",
                  term, dir, plots[i][0], title, plots[i][1], data);
         if (plot_run(script, err, sizeof err))
             fprintf(stderr, "hevlab: bench sim: plot %s skipped: %s\n", plots[i][0], err);
     }
     snprintf(script, sizeof script,
-             "%sset output '%s/energy.png'\nset grid ytics\nset title '%s: energy'\n"
+             "%sset termoption noenhanced\nset output '%s/energy.png'\nset grid ytics\nset title '%s: energy'\n"
              "set ylabel 'Wh'\nset style fill solid 0.6\nset boxwidth 0.6\n"
              "set xtics ('consumed' 0, 'recovered' 1, 'net' 2, 'lost to friction' 3)\n"
              "set xrange [-0.5:3.5]\n$E << EOD\n0 %.3f\n1 %.3f\n2 %.3f\n3 %.3f\nEOD\n"
