@@ -33,7 +33,7 @@ typedef struct {
 } settings_t;
 
 typedef struct {
-    int32_t min, max, def; /* inclusive range and default */
+    int16_t min, max, def; /* inclusive range and default (int16: 96 B of AVR RAM, not 192) */
 } settings_range_t;
 
 /* EEPROM image: magic 'H' 'V', version, payload length, payload (int32 LE each), CRC-16 of all

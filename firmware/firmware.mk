@@ -2,12 +2,13 @@
 #   build/avr/<role>.elf/.hex/.map, avr-size after every link.
 #   make flash BOARD=vcu|speed PORT=/dev/ttyACM0
 # The images are built with link-time optimisation and call prologues (-flto -mcall-prologues
-# -fno-inline-small-functions): 4 KB less flash than plain -Os (docs/firmware.md). common/ is
+# -fno-inline-small-functions -fno-split-wide-types -fno-move-loop-invariants): 5.5 KB less flash
+# than plain -Os (docs/firmware.md). common/ is
 # therefore compiled a second time for the firmware, into build/avr/fw/ (avr-check keeps its own).
 
 FW_BOARD   ?= uno
 FW_ROLES   := speed vcu
-FW_OPT     := -flto -mcall-prologues -fno-inline-small-functions
+FW_OPT     := -flto -mcall-prologues -fno-inline-small-functions -fno-split-wide-types -fno-move-loop-invariants
 FW_CFLAGS   = $(AVR_CFLAGS) $(FW_OPT) -Iboards -Iboards/$(FW_BOARD)
 FW_LDFLAGS := -mmcu=$(AVR_MCU) -Os $(FW_OPT) -Wl,--gc-sections -Wl,--relax
 FWB        := $(AVRB)/fw

@@ -8,25 +8,21 @@
 static volatile uint16_t adc_sum[HAL_ADC_MAX_CHANNELS];
 static volatile uint8_t adc_count[HAL_ADC_MAX_CHANNELS];
 static uint16_t adc_last_mv[HAL_ADC_MAX_CHANNELS];
-static uint8_t adc_mask;
-static volatile uint8_t adc_channel;
-
-static uint8_t next_channel(uint8_t c)
-{
-    for (uint8_t i = 0; i < HAL_ADC_MAX_CHANNELS; i++) {
-        c = (uint8_t)((c + 1u) & 7u);
-        if (adc_mask & (1u << c))
-            return c;
-    }
-    return c;
-}
+static uint8_t adc_order[HAL_ADC_MAX_CHANNELS]; /* the scanned channels, in order */
+static uint8_t adc_n;
+static volatile uint8_t adc_idx;
 
 void hal_adc_init(uint8_t channel_mask)
 {
-    adc_mask = channel_mask;
-    adc_channel = next_channel(7);
+    adc_n = 0;
+    for (uint8_t c = 0; c < HAL_ADC_MAX_CHANNELS; c++)
+        if (channel_mask & (1u << c))
+            adc_order[adc_n++] = c;
+    if (adc_n == 0)
+        return;
+    adc_idx = 0;
     DIDR0 = channel_mask & 0x3Fu;
-    ADMUX = (uint8_t)((1 << REFS0) | adc_channel);
+    ADMUX = (uint8_t)((1 << REFS0) | adc_order[0]);
     ADCSRA = (1 << ADEN) | (1 << ADIE) | (1 << ADPS2) | (1 << ADPS1) | (1 << ADPS0) | (1 << ADSC);
 }
 
@@ -35,14 +31,16 @@ void hal_adc_init(uint8_t channel_mask)
 ISR(ADC_vect)
 {
     uint16_t v = ADC;
-    uint8_t c = adc_channel;
+    uint8_t i = adc_idx;
+    uint8_t c = adc_order[i];
     if (adc_count[c] < 60u) { /* 60 x 1023 fits uint16 */
         adc_sum[c] += v;
         adc_count[c]++;
     }
-    c = next_channel(c);
-    adc_channel = c;
-    ADMUX = (uint8_t)((1 << REFS0) | c);
+    if (++i >= adc_n)
+        i = 0;
+    adc_idx = i;
+    ADMUX = (uint8_t)((1 << REFS0) | adc_order[i]);
     ADCSRA |= (1 << ADSC);
 }
 

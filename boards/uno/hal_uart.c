@@ -1,11 +1,11 @@
-/* Uno USART0: interrupt-driven RX/TX with ring buffers (RX 64 B, TX 128 B). */
+/* Uno USART0: interrupt-driven RX/TX with ring buffers (RX 32 B, TX 128 B). */
 #include <avr/interrupt.h>
 #include <avr/io.h>
 
 #include "board.h"
 #include "hal_uart.h"
 
-#define RX_SIZE 64u  /* powers of two */
+#define RX_SIZE 32u  /* powers of two */
 #define TX_SIZE 128u
 
 static volatile uint8_t rx_buf[RX_SIZE];

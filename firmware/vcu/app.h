@@ -27,6 +27,7 @@ typedef struct {
     bool config_pending;   /* next transaction writes the edges-per-revolution configuration */
     bool config_in_flight;
     uint8_t fails;         /* consecutive failed transactions */
+    uint8_t stale;         /* consecutive reads with an unchanged sequence number */
     uint16_t errors;       /* failed transactions since boot (wraps) */
 } speed_link_t;
 

@@ -71,21 +71,28 @@ static bool idle(const vcu_app_t *a)
     return a->run_state != MSG_RUN_RUNNING;
 }
 
+/* Sets up to two parameters; everything or nothing (the settings are restored on an error). */
+static int8_t set_params(vcu_app_t *a, uint8_t id0, int32_t v0, uint8_t id1, int32_t v1)
+{
+    if (!idle(a) && id0 != SET_TELEM_PERIOD_MS)
+        return MSG_ACK_BAD_STATE;
+    if (!settings_range(id0) || !settings_range(id1))
+        return MSG_ACK_BAD_VALUE;
+    int32_t old0 = a->settings.value[id0], old1 = a->settings.value[id1];
+    int8_t st = MSG_ACK_OK;
+    if (settings_set(&a->settings, id0, v0) != CORE_OK || settings_set(&a->settings, id1, v1) != CORE_OK ||
+        settings_validate(&a->settings) != CORE_OK || app_apply_settings(a) != CORE_OK) {
+        a->settings.value[id1] = old1;
+        a->settings.value[id0] = old0;
+        app_apply_settings(a);
+        st = MSG_ACK_BAD_VALUE;
+    }
+    return st;
+}
+
 static int8_t set_param(vcu_app_t *a, uint8_t id, int32_t value)
 {
-    if (!idle(a) && id != SET_TELEM_PERIOD_MS)
-        return MSG_ACK_BAD_STATE;
-    settings_t s = a->settings;
-    if (settings_set(&s, id, value) != CORE_OK || settings_validate(&s) != CORE_OK)
-        return MSG_ACK_BAD_VALUE;
-    settings_t old = a->settings;
-    a->settings = s;
-    if (app_apply_settings(a) != CORE_OK) {
-        a->settings = old;
-        app_apply_settings(a);
-        return MSG_ACK_BAD_VALUE;
-    }
-    return MSG_ACK_OK;
+    return set_params(a, id, value, id, value);
 }
 
 static void handle(vcu_app_t *a, const frame_t *f)
@@ -124,18 +131,11 @@ static void handle(vcu_app_t *a, const frame_t *f)
         break;
     case MSG_SET_SOC_WINDOW: {
         msg_soc_window_t w;
-        if (!msg_unpack_soc_window(f->payload, f->len, &w) || !idle(a)) {
-            st = idle(a) ? MSG_ACK_BAD_VALUE : MSG_ACK_BAD_STATE;
-        } else {
-            settings_t old = a->settings;
-            if (settings_set(&a->settings, SET_SOC_LOW_PERMILLE, w.soc_low_permille) != CORE_OK ||
-                settings_set(&a->settings, SET_SOC_HIGH_PERMILLE, w.soc_high_permille) != CORE_OK ||
-                app_apply_settings(a) != CORE_OK) {
-                a->settings = old;
-                app_apply_settings(a);
-                st = MSG_ACK_BAD_VALUE;
-            }
-        }
+        if (!msg_unpack_soc_window(f->payload, f->len, &w))
+            st = MSG_ACK_BAD_VALUE;
+        else
+            st = set_params(a, SET_SOC_LOW_PERMILLE, w.soc_low_permille, SET_SOC_HIGH_PERMILLE,
+                            w.soc_high_permille);
         break;
     }
     case MSG_DRIVER_SPEED: {

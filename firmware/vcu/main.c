@@ -24,20 +24,20 @@ uint8_t fw_trace[MSG_TRACE_BYTES];
 
 core_err_t app_apply_settings(vcu_app_t *a)
 {
-    vcu_params_t p;
-    core_err_t err = settings_to_vcu_params(&a->settings, &p);
+    /* built in place (a vcu_params_t is 276 B: no copy on the stack); on an error the caller
+     * restores the previous settings and applies them again */
+    vcu_config_t old_config = a->params.config;
+    bool first = a->params.soc.capacity_mah == 0;
+    core_err_t err = settings_to_vcu_params(&a->settings, &a->params);
+    a->params.cycle = &a->cycle;
     if (err != CORE_OK)
         return err;
-    p.cycle = &a->cycle;
-    bool config_changed = p.config != a->params.config;
-    bool soc_changed = a->params.soc.capacity_mah == 0 || /* first call */
-                       a->settings.value[SET_SOC_INIT_PERMILLE] != a->soc_init_permille;
-    a->soc_init_permille = a->settings.value[SET_SOC_INIT_PERMILLE];
-    a->params = p;
     a->mode = (uint8_t)a->settings.value[SET_MODE];
-    if (config_changed || soc_changed)
-        return vcu_init(&a->vcu, &a->params, a->settings.value[SET_SOC_INIT_PERMILLE] * 1000,
-                        a->in.pack_voltage_mv);
+    if (first || a->params.config != old_config ||
+        a->settings.value[SET_SOC_INIT_PERMILLE] != a->soc_init_permille) {
+        a->soc_init_permille = a->settings.value[SET_SOC_INIT_PERMILLE];
+        return vcu_init(&a->vcu, &a->params, a->soc_init_permille * 1000, a->in.pack_voltage_mv);
+    }
     return CORE_OK;
 }
 

@@ -44,11 +44,20 @@ void speed_link_collect(vcu_app_t *a)
         return;
     }
     i2c_speed_report_t r;
-    if (st != HAL_I2C_DONE || !i2c_speed_decode_block(l->block, &r) ||
-        (l->have_report && r.seq == l->report.seq)) {
-        link_failed(a); /* no answer, bad CRC, or a stale block (speed board not updating) */
+    if (st != HAL_I2C_DONE || !i2c_speed_decode_block(l->block, &r)) {
+        link_failed(a); /* no answer or a bad CRC */
         return;
     }
+    /* The two boards' 10 ms ticks are not synchronised: the same block can be read twice.
+     * Three reads (30 ms) without a new sequence number = the speed board stopped updating. */
+    if (l->have_report && r.seq == l->report.seq) {
+        if (++l->stale >= 3) {
+            l->stale = 0;
+            link_failed(a);
+        }
+        return;
+    }
+    l->stale = 0;
     l->report = r;
     l->have_report = true;
     l->fails = 0;

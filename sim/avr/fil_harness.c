@@ -97,6 +97,8 @@ typedef struct {
     bool first_sample;
     uint32_t heap_start_vcu, heap_start_spd;
     bool vcu_reset_seen;
+    bool tp_high;
+    uint32_t *pc_hist; /* HEVLAB_FIL_PROFILE=FILE: flash-address histogram inside the control step */
     char *err;
     int err_len;
     int fail;
@@ -226,7 +228,7 @@ static void on_frame(fil_t *f, const frame_t *fr)
         msg_info_t info;
         if (msg_unpack_info(fr->payload, fr->len, &info)) {
             s->infos++;
-            if (s->infos > 1)
+            if (s->infos > 1 && fr->seq == 0) /* the boot INFO is the first frame after a reset */
                 s->vcu_resets++;
             if (info.reset_cause & 0x08u) {
                 s->watchdog_resets++;
@@ -399,6 +401,7 @@ static void on_vcu_tp(avr_irq_t *irq, uint32_t value, void *param)
     fil_t *f = param;
     avr_t *avr = f->vcu.avr;
     fil_summary_t *s = f->sum;
+    f->tp_high = value != 0;
     if (value) {
         f->tp_rise_vcu = avr->cycle;
         if (f->trace_addr) {
@@ -754,12 +757,17 @@ int fil_run(const fil_config_t *cfg_in, hev_run_sample_fn on_sample, void *ctx, 
     int rc = setup(f, &cfg);
     if (rc == 0 && cfg.seconds <= 0)
         cfg.seconds = drive_cycle_duration_s(&f->cycle);
+    const char *prof = getenv("HEVLAB_FIL_PROFILE");
+    if (prof)
+        f->pc_hist = calloc(32768u, sizeof *f->pc_hist);
     double wall0 = wall_now();
     avr_cycle_count_t end = (avr_cycle_count_t)((cfg.rest_s + cfg.seconds + 0.05) * FIL_F_CPU_HZ);
     while (rc == 0 && !f->fail) {
         avr_t *a = f->vcu.avr, *b = f->spd.avr;
         bool stalled = fil_twi_bridge_master_stalled(&f->bridge);
         avr_t *next = (!stalled && a->cycle <= b->cycle) ? a : b;
+        if (f->pc_hist && next == a && f->tp_high && a->pc < 32768u)
+            f->pc_hist[a->pc]++;
         int st = avr_run(next);
         if (st == cpu_Crashed || st == cpu_Done) {
             snprintf(err, (size_t)err_len, "%s core stopped (state %d) at %.3f s", next == a ? "vcu" : "speed", st,
@@ -818,6 +826,15 @@ int fil_run(const fil_config_t *cfg_in, hev_run_sample_fn on_sample, void *ctx, 
         r->wall_s = sum->wall_s;
         r->realtime_ratio = sum->realtime_ratio;
         hev_car_destroy(f->car);
+    }
+    if (f->pc_hist) {
+        FILE *pf = fopen(prof, "w");
+        for (uint32_t i = 0; pf && i < 32768u; i++)
+            if (f->pc_hist[i])
+                fprintf(pf, "%u %u\n", i, f->pc_hist[i]);
+        if (pf)
+            fclose(pf);
+        free(f->pc_hist);
     }
     if (f->pty_master >= 0)
         close(f->pty_master);
