@@ -527,19 +527,20 @@ void bench_plant_counts(const bench_plant_t *bp, bench_plant_counts_t *c)
     c->reinits = bp->reinits;
     if (!bp->cvode)
         return;
+    /* a counter CVODE cannot report stays at the total so far (flag checked, never garbage) */
     long v = 0;
-    CVodeGetNumSteps(bp->cvode, &v);
-    c->steps += v;
-    CVodeGetNumRhsEvals(bp->cvode, &v);
-    c->rhs_evals += v;
-    CVodeGetNumJacEvals(bp->cvode, &v);
-    c->jac_evals += v;
-    CVodeGetNumLinSolvSetups(bp->cvode, &v);
-    c->lin_setups += v;
-    CVodeGetNumErrTestFails(bp->cvode, &v);
-    c->err_test_fails += v;
-    CVodeGetNumNonlinSolvConvFails(bp->cvode, &v);
-    c->nonlin_fails += v;
+    if (CVodeGetNumSteps(bp->cvode, &v) == CV_SUCCESS)
+        c->steps += v;
+    if (CVodeGetNumRhsEvals(bp->cvode, &v) == CV_SUCCESS)
+        c->rhs_evals += v;
+    if (CVodeGetNumJacEvals(bp->cvode, &v) == CV_SUCCESS)
+        c->jac_evals += v;
+    if (CVodeGetNumLinSolvSetups(bp->cvode, &v) == CV_SUCCESS)
+        c->lin_setups += v;
+    if (CVodeGetNumErrTestFails(bp->cvode, &v) == CV_SUCCESS)
+        c->err_test_fails += v;
+    if (CVodeGetNumNonlinSolvConvFails(bp->cvode, &v) == CV_SUCCESS)
+        c->nonlin_fails += v;
 }
 
 const plant_drive_cmd_t *bench_plant_command_of(const bench_plant_t *bp, plant_drive_id_t drive)
