@@ -7,6 +7,7 @@
 
 #define VCU_EMPTY_RELEASE_PPM 20000 /* battery-empty flag releases 2 % above the empty level */
 #define VCU_FAULT_RETRY_MS 2000u
+#define VCU_SUN_BRAKE_RPM 300.0f /* split, engine off: the generator brakes the sun above this */
 
 void vcu_defaults(vcu_params_t *p, vcu_config_t config)
 {
@@ -281,6 +282,13 @@ static void vcu_engine_outputs(vcu_state_t *s, const vcu_params_t *p, const vcu_
     out->generator_current_cmd_a = current_a;
     out->generator_duty = vcu_generator_duty(p, current_a, in->generator_speed_rpm,
                                              (float)in->pack_voltage_mv * 1e-3f, &sat);
+    if (p->config == VCU_CONFIG_SPLIT && s->engine_state != VCU_ENGINE_RUNNING &&
+        in->generator_speed_rpm > VCU_SUN_BRAKE_RPM) {
+        /* engine off in the split: brake the free-wheeling sun so the carrier stays near its lowest
+         * speed and the centrifugal clutch does not grab a fast carrier at the next engine start */
+        out->generator_duty = p->generator_duty_max;
+        sat = false;
+    }
     if (sat)
         out->flags |= VCU_FLAG_GEN_SATURATED;
 }

@@ -12,11 +12,9 @@
 #include "hev_run.h"
 #include "units.h"
 
-/* Stated tracking limits on UDDS scaled to 10 mph (docs/hev-sim.md). The split's maximum is larger:
- * when its engine starts, the centrifugal clutch grabs the free-wheeling carrier (about 0.15 m/s dip). */
+/* Stated tracking limits on UDDS scaled to 10 mph (docs/hev-sim.md), the same for every configuration. */
 #define RMS_LIMIT_MPS 0.02
 #define MAX_LIMIT_MPS 0.10
-#define SPLIT_MAX_LIMIT_MPS 0.25
 
 typedef struct {
     double cs_level, band_lo, band_hi;
@@ -114,7 +112,7 @@ static void split_sustains_charge_within_two_percent(void **state)
     assert_int_equal(w.outside, 0);
     assert_true(s.engine_on_s > 100.0);
     assert_true(s.speed_error_rms_mps < RMS_LIMIT_MPS);
-    assert_true(s.speed_error_max_mps < SPLIT_MAX_LIMIT_MPS);
+    assert_true(s.speed_error_max_mps < MAX_LIMIT_MPS);
 }
 
 static void impossible_speed_is_saturated_and_flagged(void **state)

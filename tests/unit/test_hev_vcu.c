@@ -165,6 +165,29 @@ static void engine_sequencer_cranks_runs_and_faults(void **state)
     assert_int_equal(out.engine_state, VCU_ENGINE_FAULT);
 }
 
+static void split_brakes_the_free_sun_while_the_engine_is_off(void **state)
+{
+    (void)state;
+    vcu_params_t p;
+    vcu_state_t s;
+    setup(&p, &s, VCU_CONFIG_SPLIT, 700000); /* charge depleting: engine off */
+    vcu_inputs_t in = rest_inputs();
+    in.run = true;
+    in.ref_speed_mps = 2.0f;
+    in.generator_speed_rpm = 6000.0f;
+    vcu_outputs_t out;
+    vcu_step(&s, &p, &in, 10000, &out);
+    assert_int_equal(out.engine_state, VCU_ENGINE_OFF);
+    assert_float_equal(out.generator_duty, p.generator_duty_max, 1e-6);
+    in.generator_speed_rpm = 100.0f; /* slow enough: converter off */
+    vcu_step(&s, &p, &in, 10000, &out);
+    assert_float_equal(out.generator_duty, 0.0f, 0.0f);
+    setup(&p, &s, VCU_CONFIG_ELECTRIC, 700000); /* other configurations leave it off */
+    in.generator_speed_rpm = 6000.0f;
+    vcu_step(&s, &p, &in, 10000, &out);
+    assert_float_equal(out.generator_duty, 0.0f, 0.0f);
+}
+
 static void validate_rejects_bad_params(void **state)
 {
     (void)state;
@@ -186,6 +209,7 @@ int main(void)
         cmocka_unit_test(driver_mode_uses_the_dial),
         cmocka_unit_test(empty_battery_stops_the_motor_with_a_flag),
         cmocka_unit_test(engine_sequencer_cranks_runs_and_faults),
+        cmocka_unit_test(split_brakes_the_free_sun_while_the_engine_is_off),
         cmocka_unit_test(validate_rejects_bad_params),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
