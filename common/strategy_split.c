@@ -11,6 +11,7 @@ void strategy_split_defaults(strategy_split_params_t *p)
     p->engine_speed_min_rpm = 12000.0f;
     p->generator_speed_rpm = 4000.0f;
     p->engine_speed_max_rpm = 27000.0f;
+    p->engine_speed_per_soc_rpm = 20000.0f; /* +200 rpm per % below the level */
     p->engine_power_base_w = 12.0f;
     p->engine_power_per_soc_w = 600.0f; /* 6 W per % below the level */
     p->engine_power_max_w = 50.0f;
@@ -26,7 +27,8 @@ core_err_t strategy_split_validate(const strategy_split_params_t *p)
         return CORE_ERR_NULL;
     if (p->cs_soc_ppm <= 0 || p->cs_soc_ppm >= 1000000 || !(p->engine_speed_min_rpm > 0.0f) ||
         !(p->engine_speed_max_rpm > p->engine_speed_min_rpm) || !(p->generator_speed_rpm >= 0.0f) ||
-        !(p->engine_power_max_w > 0.0f) || !(p->engine_power_per_soc_w >= 0.0f) || p->soc_force_on_ppm < 0)
+        !(p->engine_power_max_w > 0.0f) || !(p->engine_power_per_soc_w >= 0.0f) || p->soc_force_on_ppm < 0 ||
+        !(p->engine_speed_per_soc_rpm >= 0.0f))
         return CORE_ERR_PARAM;
     return CORE_OK;
 }
@@ -74,11 +76,13 @@ void strategy_split_step(strategy_split_state_t *s, const strategy_split_params_
     out->phase = s->engine_on ? SPLIT_PHASE_CS_ENGINE : SPLIT_PHASE_CS_ELECTRIC;
     if (!s->engine_on)
         return;
-    /* optimal engine speed: keep the generator at its speed for the reference ring speed */
+    /* optimal engine speed: keep the generator at its speed for the reference ring speed (Willis),
+     * with a floor that rises as SOC falls below the level (more power at the same torque) */
+    float soc_deficit = (float)(p->cs_soc_ppm - in->soc_ppm) * 1e-6f;
+    float floor_rpm = p->engine_speed_min_rpm + p->engine_speed_per_soc_rpm * (soc_deficit > 0.0f ? soc_deficit : 0.0f);
     float ring_rpm = out->motor_speed_cmd_rpm;
     float engine_rpm = hev_engine_rpm_for_generator(d, ring_rpm, p->generator_speed_rpm);
-    engine_rpm = clampf(engine_rpm, p->engine_speed_min_rpm, p->engine_speed_max_rpm);
-    float soc_deficit = (float)(p->cs_soc_ppm - in->soc_ppm) * 1e-6f;
+    engine_rpm = clampf(engine_rpm > floor_rpm ? engine_rpm : floor_rpm, p->engine_speed_min_rpm, p->engine_speed_max_rpm);
     float power_w = clampf(p->engine_power_base_w + p->engine_power_per_soc_w * soc_deficit, 0.0f,
                            p->engine_power_max_w);
     float engine_radps = radps_from_rpm(engine_rpm);

@@ -14,6 +14,7 @@ typedef struct {
     float engine_speed_min_rpm;   /* optimal engine speed at rest / low speed */
     float generator_speed_rpm;    /* generator speed kept while driving (sets the engine speed) */
     float engine_speed_max_rpm;
+    float engine_speed_per_soc_rpm; /* the speed floor rises by this per unit SOC below the level */
     float engine_power_base_w;    /* engine power at the CS level */
     float engine_power_per_soc_w; /* extra power per unit SOC below the level (W per 1.0 SOC) */
     float engine_power_max_w;

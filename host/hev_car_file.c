@@ -111,6 +111,7 @@ static const hev_key_t hev_keys[] = {
     {"split", "cs_soc", V(T_VCU_PPM, split.cs_soc_ppm), 0.01, 0.99},
     {"split", "engine_speed_min_rpm", V(T_VCU_F, split.engine_speed_min_rpm), 1000.0, 50000.0},
     {"split", "engine_speed_max_rpm", V(T_VCU_F, split.engine_speed_max_rpm), 1000.0, 60000.0},
+    {"split", "engine_speed_per_soc_rpm", V(T_VCU_F, split.engine_speed_per_soc_rpm), 0.0, 1e6},
     {"split", "generator_speed_rpm", V(T_VCU_F, split.generator_speed_rpm), 0.0, 60000.0},
     {"split", "engine_power_base_w", V(T_VCU_F, split.engine_power_base_w), 0.0, 1e5},
     {"split", "engine_power_per_soc_w", V(T_VCU_F, split.engine_power_per_soc_w), 0.0, 1e7},

@@ -177,6 +177,13 @@ static void split_depletes_then_sustains(void **state)
     in = input(3.0f, 470000, &d);
     strategy_split_step(&s, &p, &d, &in, &out);
     assert_true(out.throttle_frac > thr);
+    /* at low speed the engine speed floor rises as SOC falls (SOC enters the optimal speed) */
+    in = input(1.5f, 499000, &d);
+    strategy_split_step(&s, &p, &d, &in, &out);
+    float rpm_at_level = out.engine_speed_cmd_rpm;
+    in = input(1.5f, 470000, &d);
+    strategy_split_step(&s, &p, &d, &in, &out);
+    assert_float_equal(out.engine_speed_cmd_rpm - rpm_at_level, p.engine_speed_per_soc_rpm * 0.029f, 1.0);
     /* back above the level, CS stays latched */
     in = input(0.0f, 700000, &d);
     for (int k = 0; k < 3000; k++)
