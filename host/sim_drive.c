@@ -15,6 +15,8 @@ static int sd_commit(sim_drive_t *d)
 static int sd_set_mode(void *ctx, drive_mode_t mode)
 {
     sim_drive_t *d = ctx;
+    if (d->tripped)
+        return -1;
     if (mode != DRIVE_MODE_TORQUE && mode != DRIVE_MODE_SPEED)
         return -1;
     d->cmd.mode = mode == DRIVE_MODE_SPEED ? PLANT_MODE_SPEED : PLANT_MODE_TORQUE;
@@ -28,8 +30,9 @@ static int sd_set_mode(void *ctx, drive_mode_t mode)
 static int sd_set_reference(void *ctx, float reference, float rate)
 {
     sim_drive_t *d = ctx;
-    if (!isfinite(reference) || !isfinite(rate))
+    if (d->tripped || !isfinite(reference) || !isfinite(rate))
         return -1;
+    d->last_reference_s = d->now_s;
     d->cmd.reference = reference;
     d->cmd.reference_rate = rate;
     return sd_commit(d);
@@ -73,6 +76,10 @@ void sim_drive_bind(sim_drive_t *d, bench_plant_t *plant, plant_drive_id_t id, d
     d->plant = plant;
     d->id = id;
     d->cmd = *bench_plant_command_of(plant, id);
+    d->now_s = 0.0;
+    d->last_reference_s = 0.0;
+    d->deadman_s = SIM_DRIVE_DEADMAN_S;
+    d->tripped = false;
     *out = (drive_if_t){.ctx = d,
                         .name = id == PLANT_DRIVE_DM ? "sim-pmsm" : "sim-dcm",
                         .set_mode = sd_set_mode,
@@ -81,6 +88,20 @@ void sim_drive_bind(sim_drive_t *d, bench_plant_t *plant, plant_drive_id_t id, d
                         .set_torque_limits = sd_set_torque_limits,
                         .speed_radps = sd_speed,
                         .torque_nm = sd_torque};
+}
+
+bool sim_drive_watch(sim_drive_t *d, double t_s)
+{
+    d->now_s = t_s;
+    if (!d->tripped && t_s - d->last_reference_s > d->deadman_s) {
+        d->tripped = true;
+        d->cmd.mode = PLANT_MODE_TORQUE;
+        d->cmd.reference = 0.0;
+        d->cmd.reference_rate = 0.0;
+        d->cmd.torque_ff_nm = 0.0;
+        sd_commit(d);
+    }
+    return d->tripped;
 }
 
 static double now_s(clockid_t id)
@@ -133,6 +154,8 @@ int sim_run(const sim_run_config_t *cfg, sim_run_result_t *res, char *err, size_
     int rc = 0;
     for (uint64_t k = 0;; k++) {
         double t = (double)k * period;
+        sim_drive_watch(&dm_sim, t);
+        sim_drive_watch(&dyno_sim, t);
         supervisor_sample_t s;
         if (supervisor_tick(&st, sp, &dm, &dyno, (float)t, &s)) {
             snprintf(err, err_len, "bench sim: a drive refused a command at t = %.3f s", t);
@@ -154,6 +177,7 @@ int sim_run(const sim_run_config_t *cfg, sim_run_result_t *res, char *err, size_
         if (cfg->progress && (k & 255u) == 0)
             cfg->progress(cfg->progress_user, t, cfg->duration_s);
     }
+    res->deadman_tripped = dm_sim.tripped || dyno_sim.tripped;
     res->wall_s = now_s(CLOCK_MONOTONIC) - wall0;
     bench_plant_counts(&plant, &res->counts);
     bench_plant_outputs(&plant, &res->final);

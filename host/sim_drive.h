@@ -2,6 +2,7 @@
 #ifndef SIM_DRIVE_H
 #define SIM_DRIVE_H
 
+#include <stdbool.h>
 #include <stddef.h>
 #include <stdint.h>
 
@@ -9,15 +10,28 @@
 #include "drive_if.h"
 #include "supervisor.h"
 
+/* Dead-man time of a simulated drive (project default, like a CiA 402 drive's communication
+ * timeout): no fresh reference for this long and the drive drops to zero torque, latched. */
+#define SIM_DRIVE_DEADMAN_S 0.1
+
 /* One simulated drive: the DM or the dyno of a bench_plant_t. */
 typedef struct {
     bench_plant_t *plant;
     plant_drive_id_t id;
     plant_drive_cmd_t cmd;
+    double now_s;            /* plant time, set by the run loop (sim_drive_watch) */
+    double last_reference_s; /* when the master last sent a reference */
+    double deadman_s;        /* SIM_DRIVE_DEADMAN_S unless changed after bind */
+    bool tripped;            /* the dead-man fired: zero torque, further commands refused */
 } sim_drive_t;
 
 /* Fills `out` with the function table over `d` (d must outlive out). */
 void sim_drive_bind(sim_drive_t *d, bench_plant_t *plant, plant_drive_id_t id, drive_if_t *out);
+
+/* The drive's own watchdog, called by whatever advances the plant with the plant time: if no
+ * reference arrived for more than deadman_s, the drive goes to its safe state (torque mode,
+ * 0 N m: the machines coast) and stays there. Returns true when it is tripped. */
+bool sim_drive_watch(sim_drive_t *d, double t_s);
 
 /* One recorded instant of a run (a trace row). */
 typedef struct {
@@ -47,6 +61,7 @@ typedef struct {
     bench_plant_counts_t counts;
     bench_plant_outputs_t final;
     double friction_j;
+    bool deadman_tripped;      /* a drive's dead-man fired (the supervisor stopped commanding) */
     double wall_s;             /* CPU time of the run loop (clock_gettime CLOCK_PROCESS_CPUTIME_ID) */
 } sim_run_result_t;
 
