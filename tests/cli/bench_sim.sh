@@ -4,28 +4,9 @@
 # a solver failure (exit 1, never a hang). Prints "ok - name" / "not ok - name";
 # run by tests/run_suites.sh ($HEVLAB = the binary). About 10 s.
 set -u
-H=${HEVLAB:-build/host/hevlab}
-T=$(mktemp -d)
-trap 'rm -rf "$T"' EXIT
+. "$(dirname "$0")/lib/common.sh"
 DATA=$(dirname "$0")/../../data
 
-ok() { echo "ok - $1"; }
-no() { echo "not ok - $1"; }
-check() { # name, command...: passes when the command succeeds
-  name=$1; shift
-  if "$@" >"$T/out" 2>"$T/err"; then ok "$name"; else no "$name"; sed 's/^/    /' "$T/err" | head -5; fi
-}
-expect_bad() { # name pattern status cmd...: that exit status, one line on stderr matching
-  name=$1; pat=$2; want=$3; shift 3
-  timeout 60 "$@" >"$T/out" 2>"$T/err"
-  rc=$?
-  lines=$(wc -l <"$T/err")
-  if [ "$rc" -eq "$want" ] && [ "$lines" -eq 1 ] && grep -q -- "$pat" "$T/err"; then
-    ok "$name"
-  else
-    no "$name (rc=$rc, stderr: $(head -c 300 "$T/err"))"
-  fi
-}
 py() { python3 -c "$@"; }
 
 check "bench --help" "$H" bench --help
@@ -105,22 +86,22 @@ assert abs(d["inertia_wheel_kgm2"]["effective"] - 33.029) < 0.01 and d["inertia_
   { no "driver model + braking model"; head -c 600 "$T/m.json"; cat "$T/err"; }
 
 # Bad input: exit 2, one line naming what and where.
-expect_bad "missing --out" "required" 2 "$H" bench sim --bench bench_a --cycle udds
-expect_bad "bad --mode" "mode" 2 "$H" bench sim --bench bench_a --cycle udds --out "$T/x" --mode fly
-expect_bad "bad --period-ms" "period-ms" 2 "$H" bench sim --bench bench_a --cycle udds --out "$T/x" --period-ms 0
-expect_bad "unknown cycle" "unknown cycle" 2 "$H" bench sim --bench bench_a --cycle nosuch --out "$T/x"
-expect_bad "missing replay trace" "nosuch.csv" 2 "$H" bench sim --bench bench_a --cycle udds --out "$T/x" --mode driver --driver replay:"$T/nosuch.csv"
+expect_exit "missing --out" 2 "required" "$H" bench sim --bench bench_a --cycle udds
+expect_exit "bad --mode" 2 "mode" "$H" bench sim --bench bench_a --cycle udds --out "$T/x" --mode fly
+expect_exit "bad --period-ms" 2 "period-ms" "$H" bench sim --bench bench_a --cycle udds --out "$T/x" --period-ms 0
+expect_exit "unknown cycle" 2 "unknown cycle" "$H" bench sim --bench bench_a --cycle nosuch --out "$T/x"
+expect_exit "missing replay trace" 2 "nosuch.csv" "$H" bench sim --bench bench_a --cycle udds --out "$T/x" --mode driver --driver replay:"$T/nosuch.csv"
 sed 's/^inertia_dm_kgm2 = .*/inertia_dm_kgm2 = -0.016/' "$DATA/vehicles/bench_a.ini" >"$T/neg.ini"
-expect_bad "negative inertia names the file" "neg.ini" 2 "$H" bench sim --bench "$T/neg.ini" --cycle udds --out "$T/x"
+expect_exit "negative inertia names the file" 2 "neg.ini" "$H" bench sim --bench "$T/neg.ini" --cycle udds --out "$T/x"
 sed 's/^gear_ratio = .*/gear_ratio = 0/' "$DATA/vehicles/bench_a.ini" >"$T/g0.ini"
-expect_bad "zero gear ratio names the file" "g0.ini" 2 "$H" bench sim --bench "$T/g0.ini" --cycle udds --out "$T/x"
+expect_exit "zero gear ratio names the file" 2 "g0.ini" "$H" bench sim --bench "$T/g0.ini" --cycle udds --out "$T/x"
 { cat "$DATA/vehicles/bench_a.ini"; printf '\n[pmsm]\nflux_wb = -1\n'; } >"$T/flux.ini"
-expect_bad "bad plant key names file:line" "flux.ini:[0-9]*: flux_wb" 2 "$H" bench sim --bench "$T/flux.ini" --cycle udds --out "$T/x"
+expect_exit "bad plant key names file:line" 2 "flux.ini:[0-9]*: flux_wb" "$H" bench sim --bench "$T/flux.ini" --cycle udds --out "$T/x"
 { cat "$DATA/vehicles/bench_a.ini"; printf '\n[pmsm]\nwarp = 9\n'; } >"$T/key.ini"
-expect_bad "unknown plant key" "unknown key 'warp'" 2 "$H" bench sim --bench "$T/key.ini" --cycle udds --out "$T/x"
+expect_exit "unknown plant key" 2 "unknown key 'warp'" "$H" bench sim --bench "$T/key.ini" --cycle udds --out "$T/x"
 # Solver failure: tolerances too tight for the allowed steps -> exit 1, one line, no hang.
 { cat "$DATA/vehicles/bench_a.ini"; printf '\n[solver]\nrtol = 1e-12\natol_current_a = 1e-12\nmax_steps = 10\n'; } >"$T/solver.ini"
-expect_bad "solver failure: exit 1 with the SUNDIALS message" "SUNDIALS" 1 "$H" bench sim --bench "$T/solver.ini" --cycle udds --duration 30 --out "$T/x" --no-plots
-expect_bad "compare: missing column" "no column 'nosuch'" 2 "$H" compare "$T/a/trace.csv" "$T/b/trace.csv" --signal nosuch
+expect_exit "solver failure: exit 1 with the SUNDIALS message" 1 "SUNDIALS" "$H" bench sim --bench "$T/solver.ini" --cycle udds --duration 30 --out "$T/x" --no-plots
+expect_exit "compare: missing column" 2 "no column 'nosuch'" "$H" compare "$T/a/trace.csv" "$T/b/trace.csv" --signal nosuch
 printf 'time_s,x\n0,1\n1,oops\n' >"$T/bad.csv"
-expect_bad "compare: bad number names file:line" "bad.csv:3" 2 "$H" compare "$T/bad.csv" "$T/a/trace.csv" --signal x
+expect_exit "compare: bad number names file:line" 2 "bad.csv:3" "$H" compare "$T/bad.csv" "$T/a/trace.csv" --signal x

@@ -3,29 +3,7 @@
 # on stderr for bad input, and the avr-gcc compile of every common/ source.
 # Prints "ok - name" / "not ok - name"; run by tests/run_suites.sh ($HEVLAB = the binary).
 set -u
-H=${HEVLAB:-build/host/hevlab}
-T=$(mktemp -d)
-trap 'rm -rf "$T"' EXIT
-
-ok() { echo "ok - $1"; }
-no() { echo "not ok - $1"; }
-check() { # name, command...: passes when the command succeeds
-  name=$1; shift
-  if "$@" >"$T/out" 2>"$T/err"; then ok "$name"; else no "$name"; sed 's/^/    /' "$T/err" | head -5; fi
-}
-# expect_bad NAME PATTERN cmd...: exit status 2, nothing on stdout, one line on stderr matching
-expect_bad() {
-  name=$1; pat=$2; shift 2
-  "$@" >"$T/out" 2>"$T/err"
-  rc=$?
-  lines=$(wc -l <"$T/err")
-  if [ "$rc" -eq 2 ] && [ ! -s "$T/out" ] && [ "$lines" -eq 1 ] && grep -q -- "$pat" "$T/err"; then
-    ok "$name"
-  else
-    no "$name (rc=$rc, stderr: $(head -c 300 "$T/err"))"
-  fi
-}
-json_ok() { python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); [d[k] for k in sys.argv[2:]]' "$@"; }
+. "$(dirname "$0")/lib/common.sh"
 
 check "hevlab --help" "$H" --help
 check "cycle --help" "$H" cycle --help
@@ -61,24 +39,24 @@ assert min(float(r["dm_torque_nm"]) for r in rows) >= -50.0001
 assert all(float(r["regen_torque_nm"]) == 0 for r in rows if float(r["motor_speed_radps"]) <= 20.94)
 PY
 
-expect_bad "no command" "no command given" "$H"
-expect_bad "unknown command" "unknown command 'frobnicate'" "$H" frobnicate
-expect_bad "unknown cycle" "nocycle: unknown cycle" "$H" cycle info nocycle
-expect_bad "road without --vehicle" "--vehicle FILE is required" "$H" road --cycle udds
-expect_bad "road bad --brake" "--brake takes on or off" "$H" road --vehicle bench_a --cycle udds --brake maybe
-expect_bad "road unknown option" "unknown argument '--fast'" "$H" road --vehicle bench_a --cycle udds --fast
-expect_bad "road bad --repeat" "--repeat takes a whole number" "$H" road --vehicle bench_a --cycle udds --repeat 1.5
+expect_exit "no command" 2 "no command given" "$H"
+expect_exit "unknown command" 2 "unknown command 'frobnicate'" "$H" frobnicate
+expect_exit "unknown cycle" 2 "nocycle: unknown cycle" "$H" cycle info nocycle
+expect_exit "road without --vehicle" 2 "--vehicle FILE is required" "$H" road --cycle udds
+expect_exit "road bad --brake" 2 "--brake takes on or off" "$H" road --vehicle bench_a --cycle udds --brake maybe
+expect_exit "road unknown option" 2 "unknown argument '--fast'" "$H" road --vehicle bench_a --cycle udds --fast
+expect_exit "road bad --repeat" 2 "--repeat takes a whole number" "$H" road --vehicle bench_a --cycle udds --repeat 1.5
 
 printf 'time_s,speed_mps\n0,0\n1,2\n1,3\n' >"$T/dup.csv"
-expect_bad "cycle file with duplicate time names file and line" "dup.csv:4: duplicate time" "$H" cycle info "$T/dup.csv"
+expect_exit "cycle file with duplicate time names file and line" 2 "dup.csv:4: duplicate time" "$H" cycle info "$T/dup.csv"
 printf 'time_s,speed_mps\n0,0\n1,abc\n' >"$T/nan.csv"
-expect_bad "cycle file non-numeric" "nan.csv:3: speed 'abc' is not a number" "$H" road --vehicle bench_a --cycle "$T/nan.csv"
+expect_exit "cycle file non-numeric" 2 "nan.csv:3: speed 'abc' is not a number" "$H" road --vehicle bench_a --cycle "$T/nan.csv"
 printf '[vehicle]\nmass_kg = -3\n' >"$T/neg.ini"
-expect_bad "vehicle file out of range names file and line" "neg.ini:2: mass_kg is outside its range" "$H" road --vehicle "$T/neg.ini" --cycle udds
+expect_exit "vehicle file out of range names file and line" 2 "neg.ini:2: mass_kg is outside its range" "$H" road --vehicle "$T/neg.ini" --cycle udds
 : >"$T/empty.csv"
-expect_bad "empty cycle file" "empty.csv: empty file" "$H" cycle info "$T/empty.csv"
+expect_exit "empty cycle file" 2 "empty.csv: empty file" "$H" cycle info "$T/empty.csv"
 head -c 9000000 /dev/zero | tr '\0' '0' >"$T/huge.csv"
-expect_bad "cycle file over the size limit" "limit" "$H" cycle info "$T/huge.csv"
+expect_exit "cycle file over the size limit" 2 "limit" "$H" cycle info "$T/huge.csv"
 
 # The portable core: every common/ source through avr-gcc for the ATmega328P.
 if command -v avr-gcc >/dev/null 2>&1; then
