@@ -16,7 +16,7 @@ typedef enum {
     SET_TELEM_PERIOD_MS = 4,   /* telemetry period, 0 = off */
     SET_DEADMAN_MS = 5,        /* no valid PC frame for this long while running => safe stop */
     SET_CYCLE_ID = 6,          /* 0 = UDDS scaled to 10 mph */
-    SET_MOTOR_EPR = 7,         /* Hall edges per revolution (speed board) */
+    SET_MOTOR_EPR = 7,         /* Hall edges per revolution (speed board counts both edges: 2 x pulses) */
     SET_ENGINE_EPR = 8,
     SET_GEN_EPR = 9,
     SET_SPEED_KP_X1000 = 10,   /* vehicle speed PI kp x1000 (m/s trim per m/s error) */

@@ -18,7 +18,7 @@ static const char fil_help[] =
     "usage: hevlab hev fil --config electric|series|parallel|split --cycle udds --out DIR\n"
     "                      [--seconds N] [--mode drive-cycle|driver|io] [--pty] [--soc0 F]\n"
     "                      [--soc-window LO,HI] [--cs-level F] [--build DIR] [--trace-hz F]\n"
-    "                      [--no-conformance] [--no-plots] [--json]\n"
+    "                      [--no-conformance] [--no-plots] [--json] [--param ID=VALUE]...\n"
     "                      [--deadman-at S] [--io-stop-at S] [--hang-at S] [--restart-at S]\n"
     "                      [--garbage-at S] [--garbage-bytes N]\n\n"
     "Firmware in the loop: runs build/avr/vcu.elf and build/avr/speed.elf unmodified in simavr\n"
@@ -39,6 +39,7 @@ static const char fil_help[] =
     "  --cs-level F       series-parallel charge-sustaining level (default 0.50)\n"
     "  --build DIR        where avr/vcu.elf and avr/speed.elf are (default $HEVLAB_BUILD or build)\n"
     "  --no-conformance   skip the host replay of every AVR control step\n"
+    "  --param ID=VALUE   any VCU setting (docs/protocol-serial.md, parameter table)\n"
     "  scenarios (seconds after START): --deadman-at (PC stops talking), --io-stop-at (set-points\n"
     "  stop), --hang-at (firmware hang: watchdog), --restart-at (STOP+START), --garbage-at (hostile\n"
     "  serial input, --garbage-bytes N, default 2000)\n"
@@ -116,6 +117,11 @@ static int parse(int argc, char **argv, fil_opts_t *o, fil_config_t *c)
                 settings_set(&c->settings, SET_SOC_LOW_PERMILLE, (int32_t)lround(lo * 1000)) != CORE_OK ||
                 settings_set(&c->settings, SET_SOC_HIGH_PERMILLE, (int32_t)lround(hi * 1000)) != CORE_OK)
                 rc = cli_usage_error("hev fil: --soc-window needs LO,HI with 0.05 <= LO < HI <= 1 (got '%s')", v);
+        } else if (!strcmp(a, "--param")) {
+            long id, val;
+            if (sscanf(v, "%ld=%ld", &id, &val) != 2 || id < 0 || id > 255 ||
+                settings_set(&c->settings, (uint8_t)id, (int32_t)val) != CORE_OK)
+                rc = cli_usage_error("hev fil: --param ID=VALUE: unknown id or value out of range (got '%s')", v);
         } else if (!strcmp(a, "--mode")) {
             if (!strcmp(v, "drive-cycle"))
                 c->mode = FIL_MODE_CYCLE;

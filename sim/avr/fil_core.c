@@ -57,12 +57,17 @@ int fil_core_load(fil_core_t *c, const char *name, const char *elf_path, char *e
     c->avr->sleep = no_sleep; /* P3: run as fast as possible */
     uint32_t flags = 0;       /* P4: no poll-sleep, no stdio echo */
     avr_ioctl(c->avr, AVR_IOCTL_UART_SET_FLAGS('0'), &flags);
+    fil_core_after_reset(c);
+    return 0;
+}
+
+void fil_core_after_reset(fil_core_t *c)
+{
     /* simavr 1.6 polls a low INT0/INT1 pin every cycle in "strict" low-level mode (the reset
      * default ISC = 00), even with the interrupt masked: 55 % of the run time when the VCU's
      * drive-enable output PD2 is low. Edge modes (the speed board) are unaffected. */
     avr_extint_set_strict_lvl_trig(c->avr, 0, 0);
     avr_extint_set_strict_lvl_trig(c->avr, 1, 0);
-    return 0;
 }
 
 void fil_core_free(fil_core_t *c)

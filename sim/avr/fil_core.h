@@ -19,6 +19,8 @@ typedef struct {
  * UART flags cleared. Returns 0, or -1 with a reason in err. */
 int fil_core_load(fil_core_t *c, const char *name, const char *elf_path, char *err, int err_len);
 void fil_core_free(fil_core_t *c);
+/* Settings simavr's reset of a core forgets (re-apply after a watchdog reset). */
+void fil_core_after_reset(fil_core_t *c);
 /* IRQ lookup that fails loudly (a wrong ctl returns NULL silently in simavr). */
 avr_irq_t *fil_core_irq(fil_core_t *c, uint32_t ctl, int index, char *err, int err_len);
 /* Address and size of an ELF symbol (data symbols: SRAM address without the 0x800000 offset;

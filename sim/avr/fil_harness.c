@@ -45,10 +45,16 @@
 #define CURRENT_MV_PER_MA 0.066
 
 typedef struct {
-    fil_core_t core;
+    avr_t *avr;     /* the speed core */
     avr_irq_t *pin; /* the Hall input pin IRQ on the speed core */
+    char port;      /* 'B' or 'D' */
+    uint8_t bit;
+    uint8_t *ext;   /* the port's external level byte (shared by the channels of one port) */
+    uint8_t ext_mask;
     double hz;      /* pulse frequency now */
-    bool level, armed;
+    double phase;   /* progress to the next edge, 0..1 (half periods) */
+    avr_cycle_count_t last; /* speed-core cycle of the last update */
+    bool level;
 } hall_ch_t;
 
 typedef struct {
@@ -98,7 +104,11 @@ typedef struct {
     uint32_t heap_start_vcu, heap_start_spd;
     bool vcu_reset_seen;
     bool tp_high;
-    uint32_t *pc_hist; /* HEVLAB_FIL_PROFILE=FILE: flash-address histogram inside the control step */
+    avr_cycle_count_t plant_last; /* VCU cycle of the last plant step (simavr's reset cancels timers) */
+    uint32_t pending_cycles;      /* the last control step's test-point time */
+    bool uart_xoff; /* simavr's 64-byte RX FIFO is full: hold the PC's bytes (flow control) */
+    uint32_t *pc_hist;
+    uint8_t hall_ext_b, hall_ext_d; /* external levels of the speed core's Hall pins */ /* HEVLAB_FIL_PROFILE=FILE: flash-address histogram inside the control step */
     char *err;
     int err_len;
     int fail;
@@ -210,7 +220,7 @@ static avr_cycle_count_t uart_feed(avr_t *avr, avr_cycle_count_t when, void *par
 {
     fil_t *f = param;
     (void)avr;
-    if (f->oq_tail != f->oq_head) {
+    if (f->oq_tail != f->oq_head && !f->uart_xoff) {
         avr_raise_irq(f->uart_in, f->out_q[f->oq_tail]);
         f->oq_tail = (f->oq_tail + 1u) % PC_QUEUE;
     }
@@ -219,6 +229,7 @@ static avr_cycle_count_t uart_feed(avr_t *avr, avr_cycle_count_t when, void *par
 
 /* ---- VCU -> PC bytes --------------------------------------------------------------------------- */
 static void io_strategy(fil_t *f, const msg_telemetry_t *t);
+static void vcu_pins_after_reset(fil_t *f);
 
 static void on_frame(fil_t *f, const frame_t *fr)
 {
@@ -228,8 +239,10 @@ static void on_frame(fil_t *f, const frame_t *fr)
         msg_info_t info;
         if (msg_unpack_info(fr->payload, fr->len, &info)) {
             s->infos++;
-            if (s->infos > 1 && fr->seq == 0) /* the boot INFO is the first frame after a reset */
+            if (s->infos > 1 && fr->seq == 0) { /* the boot INFO is the first frame after a reset */
                 s->vcu_resets++;
+                vcu_pins_after_reset(f); /* simavr's reset forgot the external pin levels */
+            }
             if (info.reset_cause & 0x08u) {
                 s->watchdog_resets++;
                 s->watchdog_info_s = f->running_seen ? sim_s(f) - f->run0_s : -1.0;
@@ -258,8 +271,10 @@ static void on_frame(fil_t *f, const frame_t *fr)
         s->vcu_i2c_errors = t.i2c_errors;
         s->faults_seen |= t.fault_flags;
         s->last_run_state = t.run_state;
-        if (f->vcu_reset_seen)
+        if (f->vcu_reset_seen) { /* the first telemetry after a watchdog reset */
             s->run_state_after_reset = t.run_state;
+            f->vcu_reset_seen = false;
+        }
         double ta = f->running_seen ? sim_s(f) - f->run0_s : 0.0;
         if ((t.fault_flags & MSG_FAULT_DEADMAN) && s->deadman_fault_s < 0)
             s->deadman_fault_s = ta;
@@ -271,6 +286,20 @@ static void on_frame(fil_t *f, const frame_t *fr)
         if (f->cfg->mode == FIL_MODE_IO)
             io_strategy(f, &t);
     }
+}
+
+static void on_uart_xoff(avr_irq_t *irq, uint32_t value, void *param)
+{
+    (void)irq;
+    (void)value;
+    ((fil_t *)param)->uart_xoff = true;
+}
+
+static void on_uart_xon(avr_irq_t *irq, uint32_t value, void *param)
+{
+    (void)irq;
+    (void)value;
+    ((fil_t *)param)->uart_xoff = false;
 }
 
 static void on_uart_out(avr_irq_t *irq, uint32_t value, void *param)
@@ -409,6 +438,16 @@ static void on_vcu_tp(avr_irq_t *irq, uint32_t value, void *param)
             vcu_inputs_t in;
             vcu_outputs_t out;
             msg_trace_unpack(avr->data + f->trace_addr, &step, &dt_us, &in, &out);
+            if (step != 0 && step != f->last_step && in.run && f->pending_cycles) {
+                uint32_t cyc = f->pending_cycles;
+                s->steps++;
+                f->cyc_sum += cyc;
+                if (cyc > s->step_cycles_max)
+                    s->step_cycles_max = cyc;
+                if (s->step_cycles_min == 0 || cyc < s->step_cycles_min)
+                    s->step_cycles_min = cyc;
+            }
+            f->pending_cycles = 0;
             if (step != 0 && step != f->last_step) {
                 if (f->cfg->conformance && f->cfg->mode != FIL_MODE_IO)
                     conform(f, step, dt_us, &in, &out);
@@ -418,15 +457,7 @@ static void on_vcu_tp(avr_irq_t *irq, uint32_t value, void *param)
             }
         }
     } else if (f->tp_rise_vcu) {
-        uint32_t c = (uint32_t)(avr->cycle - f->tp_rise_vcu);
-        if (f->cfg->mode != FIL_MODE_IO && f->running_seen) {
-            s->steps++;
-            f->cyc_sum += c;
-            if (c > s->step_cycles_max)
-                s->step_cycles_max = c;
-            if (s->step_cycles_min == 0 || c < s->step_cycles_min)
-                s->step_cycles_min = c;
-        }
+        f->pending_cycles = (uint32_t)(avr->cycle - f->tp_rise_vcu); /* counted with its record */
     }
 }
 
@@ -470,18 +501,44 @@ static void io_strategy(fil_t *f, const msg_telemetry_t *t)
 }
 
 /* ---- plant: every 1 ms of VCU time -------------------------------------------------------------- */
+/* Hall pulse generator on the speed core: the phase advances with the plant's pulse frequency;
+ * the timer lands exactly on each edge when the edge is within 1 ms, else it re-checks at 1 ms
+ * (so a speed change is followed within 1 ms, and a start from rest is not missed). */
 static avr_cycle_count_t hall_toggle(avr_t *avr, avr_cycle_count_t when, void *param)
 {
     hall_ch_t *h = param;
     (void)avr;
-    if (h->hz < 0.05) {
-        h->armed = false;
-        return 0;
+    h->phase += 2.0 * h->hz * (double)(when - h->last) / FIL_F_CPU_HZ;
+    h->last = when;
+    if (h->phase < 1.0 - 1e-9) {
+        double wait_s = h->hz > 1e-6 ? (1.0 - h->phase) / (2.0 * h->hz) : 1.0;
+        if (wait_s > 1e-3)
+            wait_s = 1e-3;
+        avr_cycle_count_t w = (avr_cycle_count_t)llround(wait_s * FIL_F_CPU_HZ);
+        return when + (w > 0 ? w : 1);
     }
+    h->phase -= 1.0;
+    if (h->phase > 1.0)
+        h->phase = 0.0; /* more than one edge per update cannot happen below 8 kHz */
     h->level = !h->level;
+    /* simavr 1.6 drives an input pin to its PORT bit (the pull-up) on every PORT write unless an
+     * external level is declared: the speed board's test-point writes to PORTB made false Hall
+     * edges at every tick. So the Hall level is declared external, then raised. */
+    if (h->level)
+        *h->ext |= (uint8_t)(1u << h->bit);
+    else
+        *h->ext &= (uint8_t)~(1u << h->bit);
+    avr_ioport_external_t x;
+    x.name = (unsigned)h->port & 0x7Fu;
+    x.mask = h->ext_mask;
+    x.value = *h->ext;
+    avr_ioctl(h->avr, AVR_IOCTL_IOPORT_SET_EXTERNAL(h->port), &x);
     avr_raise_irq(h->pin, h->level ? 1 : 0);
-    avr_cycle_count_t half = (avr_cycle_count_t)llround(FIL_F_CPU_HZ / (2.0 * h->hz));
-    return when + (half > 0 ? half : 1);
+    double wait_s = h->hz > 1e-6 ? (1.0 - h->phase) / (2.0 * h->hz) : 1.0;
+    if (wait_s > 1e-3)
+        wait_s = 1e-3;
+    avr_cycle_count_t w = (avr_cycle_count_t)llround(wait_s * FIL_F_CPU_HZ);
+    return when + (w > 0 ? w : 1);
 }
 
 static void pc_tick(fil_t *f)
@@ -534,6 +591,7 @@ static avr_cycle_count_t plant_step(avr_t *avr, avr_cycle_count_t when, void *pa
 {
     fil_t *f = param;
     const uint8_t *d = avr->data;
+    f->plant_last = avr->cycle;
     hev_car_inputs_t u;
     memset(&u, 0, sizeof u);
     uint16_t ocr1a = (uint16_t)(d[REG_OCR1AL] | d[REG_OCR1AL + 1] << 8);
@@ -560,19 +618,10 @@ static avr_cycle_count_t plant_step(avr_t *avr, avr_cycle_count_t when, void *pa
         avr_raise_irq(f->adc[2], (uint32_t)lround(fmin(1.0, fmax(0.0, frac)) * 5000.0));
     }
     double hz[3] = {o->motor_hall_hz, o->engine_hall_hz, o->generator_hall_hz};
-    for (int i = 0; i < 3; i++) {
+    for (int i = 0; i < 3; i++)
         f->hall[i].hz = hz[i];
-        if (!f->hall[i].armed && hz[i] >= 0.05) {
-            f->hall[i].armed = true;
-            avr_cycle_timer_register(f->spd.avr, 1, hall_toggle, &f->hall[i]);
-        }
-    }
     if (f->pty_master >= 0)
         pty_poll(f);
-    if (getenv("HEVLAB_FIL_DEBUG") && (avr->cycle / PLANT_STEP_CYCLES) % 250 == 0)
-        fprintf(stderr, "fil: tab=%02x%02x%02x%02x cfg=%u mode=%u t=%.3f PIND=%02x PORTD=%02x DDRD=%02x tm=%u faults=%04x run=%u i2c=%u twi=%u/%u/%u\n",
-                d[0x101], d[0x102], d[0x103], d[0x104], f->last_tm.config, f->last_tm.mode, sim_s(f), d[0x29], d[0x2B], d[0x2A], f->sum->telemetry, f->last_tm.fault_flags, f->last_tm.run_state,
-                f->last_tm.i2c_errors, f->bridge.transactions, f->bridge.stalls, f->bridge.timeouts);
     pc_tick(f);
     return when + PLANT_STEP_CYCLES;
 }
@@ -582,6 +631,26 @@ static int irq_or_fail(fil_t *f, avr_irq_t **out, fil_core_t *c, uint32_t ctl, i
 {
     *out = fil_core_irq(c, ctl, index, f->err, f->err_len);
     return *out ? 0 : -1;
+}
+
+/* What simavr's reset of the VCU core forgets: external pin levels and the extint polling mode. */
+static void vcu_pins_after_reset(fil_t *f)
+{
+    /* gear-lock jumpers: a fitted jumper pulls its pin to ground. simavr 1.6 copies PORT (the
+     * pull-up) into PIN on every PORTD write, so a raised IRQ level does not last; the external
+     * pin state (SET_EXTERNAL) is what its pull-up logic honours. */
+    avr_ioport_external_t ext;
+    ext.name = 'D';
+    ext.mask = (1u << 5) | (1u << 6) | (1u << 7);
+    ext.value = (uint8_t)((f->locks.ring_coupled ? 0 : 1u << 5) | (f->locks.ring_locked ? 0 : 1u << 6) |
+                          (f->locks.sun_locked ? 0 : 1u << 7));
+    avr_ioctl(f->vcu.avr, AVR_IOCTL_IOPORT_SET_EXTERNAL('D'), &ext);
+    for (int i = 0; i < 3; i++) { /* through the opposite level: an unchanged IRQ value is filtered */
+        uint32_t v = (ext.value >> (5 + i)) & 1u;
+        avr_raise_irq(f->jumper[i], !v);
+        avr_raise_irq(f->jumper[i], v);
+    }
+    fil_core_after_reset(&f->vcu);
 }
 
 static void paint_stack(fil_core_t *c, uint32_t from)
@@ -633,9 +702,9 @@ static int setup(fil_t *f, fil_config_t *cfg_rw)
     settings_set(s, SET_CONFIG, (int32_t)c->config);
     settings_set(s, SET_MODE, c->mode == FIL_MODE_IO ? 2 : (int32_t)c->mode);
     settings_set(s, SET_SOC_INIT_PERMILLE, (int32_t)lround(c->soc0_frac * 1000.0));
-    settings_set(s, SET_MOTOR_EPR, (int32_t)lround(c->car.motor_hall_ppr));
-    settings_set(s, SET_ENGINE_EPR, (int32_t)lround(c->car.engine_hall_ppr));
-    settings_set(s, SET_GEN_EPR, (int32_t)lround(c->car.gen_hall_ppr));
+    settings_set(s, SET_MOTOR_EPR, (int32_t)lround(2.0 * c->car.motor_hall_ppr)); /* both edges */
+    settings_set(s, SET_ENGINE_EPR, (int32_t)lround(2.0 * c->car.engine_hall_ppr));
+    settings_set(s, SET_GEN_EPR, (int32_t)lround(2.0 * c->car.gen_hall_ppr));
     if (c->mode == FIL_MODE_IO)
         settings_set(s, SET_TELEM_PERIOD_MS, 10);
     if (settings_validate(s) != CORE_OK) {
@@ -688,17 +757,13 @@ static int setup(fil_t *f, fil_config_t *cfg_rw)
     for (int i = 0; i < 3; i++)
         if (irq_or_fail(f, &jumper[i], &f->vcu, AVR_IOCTL_IOPORT_GETIRQ('D'), IOPORT_IRQ_PIN5 + i) != 0)
             return -1;
-    /* gear-lock jumpers: a fitted jumper pulls its pin to ground. simavr 1.6 copies PORT (the
-     * pull-up) into PIN on every PORTD write, so a raised IRQ level does not last; the external
-     * pin state (SET_EXTERNAL) is what its pull-up logic honours. */
-    avr_ioport_external_t ext;
-    ext.name = 'D';
-    ext.mask = (1u << 5) | (1u << 6) | (1u << 7);
-    ext.value = (uint8_t)((f->locks.ring_coupled ? 0 : 1u << 5) | (f->locks.ring_locked ? 0 : 1u << 6) |
-                          (f->locks.sun_locked ? 0 : 1u << 7));
-    avr_ioctl(f->vcu.avr, AVR_IOCTL_IOPORT_SET_EXTERNAL('D'), &ext);
-    for (int i = 0; i < 3; i++)
-        avr_raise_irq(jumper[i], (ext.value >> (5 + i)) & 1u);
+    vcu_pins_after_reset(f);
+    avr_irq_t *xon, *xoff;
+    if (irq_or_fail(f, &xon, &f->vcu, AVR_IOCTL_UART_GETIRQ('0'), UART_IRQ_OUT_XON) != 0 ||
+        irq_or_fail(f, &xoff, &f->vcu, AVR_IOCTL_UART_GETIRQ('0'), UART_IRQ_OUT_XOFF) != 0)
+        return -1;
+    avr_irq_register_notify(xon, on_uart_xon, f);
+    avr_irq_register_notify(xoff, on_uart_xoff, f);
     avr_irq_register_notify(uart_out, on_uart_out, f);
     avr_irq_register_notify(tp_vcu, on_vcu_tp, f);
     avr_irq_register_notify(tp_spd, on_spd_tp, f);
@@ -707,8 +772,25 @@ static int setup(fil_t *f, fil_config_t *cfg_rw)
         irq_or_fail(f, &f->hall[1].pin, &f->spd, AVR_IOCTL_IOPORT_GETIRQ('D'), IOPORT_IRQ_PIN2) != 0 ||
         irq_or_fail(f, &f->hall[2].pin, &f->spd, AVR_IOCTL_IOPORT_GETIRQ('D'), IOPORT_IRQ_PIN3) != 0)
         return -1;
-    for (int i = 0; i < 3; i++)
-        avr_raise_irq(f->hall[i].pin, 0);
+    static const char ports[3] = {'B', 'D', 'D'};
+    static const uint8_t bits[3] = {0, 2, 3};
+    for (int i = 0; i < 3; i++) {
+        hall_ch_t *h = &f->hall[i];
+        h->avr = f->spd.avr;
+        h->port = ports[i];
+        h->bit = bits[i];
+        h->ext = ports[i] == 'B' ? &f->hall_ext_b : &f->hall_ext_d;
+        h->ext_mask = ports[i] == 'B' ? 0x01u : 0x0Cu;
+        avr_ioport_external_t x;
+        x.name = (unsigned)h->port & 0x7Fu;
+        x.mask = h->ext_mask;
+        x.value = 0;
+        avr_ioctl(h->avr, AVR_IOCTL_IOPORT_SET_EXTERNAL(h->port), &x);
+        avr_raise_irq(h->pin, 1);
+        avr_raise_irq(h->pin, 0);
+        h->last = h->avr->cycle;
+        avr_cycle_timer_register(h->avr, PLANT_STEP_CYCLES, hall_toggle, h);
+    }
     avr_raise_irq(f->adc[2], 0);
     const hev_car_outputs_t *o = hev_car_outputs(f->car);
     avr_raise_irq(f->adc[0], (uint32_t)lround(o->pack_voltage_sensor_mv / PACK_DIVIDER));
@@ -768,6 +850,15 @@ int fil_run(const fil_config_t *cfg_in, hev_run_sample_fn on_sample, void *ctx, 
         avr_t *next = (!stalled && a->cycle <= b->cycle) ? a : b;
         if (f->pc_hist && next == a && f->tp_high && a->pc < 32768u)
             f->pc_hist[a->pc]++;
+        if (a->cycle > f->plant_last + 4u * PLANT_STEP_CYCLES) {
+            /* the VCU was reset (watchdog): simavr's reset cancels every cycle timer and forgets
+             * the external pin levels and the extint mode */
+            f->plant_last = a->cycle;
+            avr_cycle_timer_register(a, PLANT_STEP_CYCLES, plant_step, f);
+            avr_cycle_timer_register(a, UART_BYTE_CYCLES, uart_feed, f);
+            f->uart_xoff = false;
+            vcu_pins_after_reset(f);
+        }
         int st = avr_run(next);
         if (st == cpu_Crashed || st == cpu_Done) {
             snprintf(err, (size_t)err_len, "%s core stopped (state %d) at %.3f s", next == a ? "vcu" : "speed", st,
