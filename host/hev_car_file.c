@@ -2,7 +2,6 @@
 #include "hev_car_file.h"
 
 #include <errno.h>
-#include <ini.h>
 #include <limits.h>
 #include <math.h>
 #include <stdbool.h>
@@ -12,7 +11,7 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "cycle_file.h"
+#include "ini_file.h"
 
 typedef enum { T_CAR, T_CAR_INT, T_CAR_U32, T_VCU_F, T_VCU_PPM, T_VCU_MS } target_t;
 
@@ -124,43 +123,11 @@ static const hev_key_t hev_keys[] = {
 typedef struct {
     hev_car_params_t *car;
     vcu_params_t *vcu;
-    const char *path;
-    char *err;
-    size_t err_len;
-    FILE *file;
-    int line;
-    bool failed;
-    int fail_line;
 } hev_load_ctx_t;
 
-static char *read_line(char *str, int num, void *stream)
+static int load_fail(ini_file_t *f, const char *what, const char *name, const char *extra)
 {
-    hev_load_ctx_t *c = stream;
-    char *r = fgets(str, num, c->file);
-    if (r)
-        c->line++;
-    return r;
-}
-
-static int load_fail(hev_load_ctx_t *c, const char *what, const char *name, const char *extra)
-{
-    snprintf(c->err, c->err_len, "%s:%d: %s '%s'%s", c->path, c->line, what, name, extra);
-    c->failed = true;
-    c->fail_line = c->line;
-    return 0;
-}
-
-static bool parse_num(const char *s, double *out)
-{
-    char *end;
-    errno = 0;
-    double d = strtod(s, &end);
-    while (*end == ' ' || *end == '\t')
-        end++;
-    if (end == s || *end || errno == ERANGE || !isfinite(d))
-        return false;
-    *out = d;
-    return true;
+    return ini_file_fail(f, "%s '%s'%s", what, name, extra);
 }
 
 static void store(hev_load_ctx_t *c, const hev_key_t *k, double x)
@@ -176,11 +143,9 @@ static void store(hev_load_ctx_t *c, const hev_key_t *k, double x)
     }
 }
 
-static int on_key(void *user, const char *section, const char *name, const char *value)
+static int on_key(ini_file_t *f, const char *section, const char *name, const char *value)
 {
-    hev_load_ctx_t *c = user;
-    if (c->failed)
-        return 0;
+    hev_load_ctx_t *c = f->user;
     bool section_known = false;
     for (size_t i = 0; i < sizeof hev_keys / sizeof hev_keys[0]; i++) {
         const hev_key_t *k = &hev_keys[i];
@@ -190,50 +155,26 @@ static int on_key(void *user, const char *section, const char *name, const char 
         if (strcmp(k->key, name))
             continue;
         double x;
-        if (!parse_num(value, &x))
-            return load_fail(c, "not a number:", value, "");
+        if (!ini_parse_number(value, &x))
+            return load_fail(f, "not a number:", value, "");
         if (x < k->min || x > k->max) {
             char range[96];
             snprintf(range, sizeof range, " is outside its range %g .. %g", k->min, k->max);
-            return load_fail(c, "value of", name, range);
+            return load_fail(f, "value of", name, range);
         }
         store(c, k, x);
         return 1;
     }
     if (!section_known)
-        return load_fail(c, "unknown section", section, "");
-    return load_fail(c, "unknown key", name, "");
-}
-
-static void resolve_path(const char *path_or_name, char *out, size_t len)
-{
-    if (strchr(path_or_name, '/') || strchr(path_or_name, '.') || access(path_or_name, R_OK) == 0)
-        snprintf(out, len, "%s", path_or_name);
-    else
-        snprintf(out, len, "%s/hev/%s.ini", hevlab_data_dir(), path_or_name);
+        return load_fail(f, "unknown section", section, "");
+    return load_fail(f, "unknown key", name, "");
 }
 
 int hev_car_file_load(const char *path_or_name, hev_car_params_t *car, vcu_params_t *vcu, char *err,
                       size_t err_len)
 {
     char path[PATH_MAX];
-    resolve_path(path_or_name, path, sizeof path);
-    hev_load_ctx_t c = {.car = car, .vcu = vcu, .path = path, .err = err, .err_len = err_len};
-    c.file = fopen(path, "r");
-    if (!c.file) {
-        snprintf(err, err_len, "%s: cannot open: %s", path, strerror(errno));
-        return -1;
-    }
-    int rc = ini_parse_stream(read_line, &c, on_key, &c);
-    fclose(c.file);
-    if (rc > 0 && (!c.failed || rc < c.fail_line)) {
-        snprintf(err, err_len, "%s:%d: not valid INI syntax (expected [section] or key = value)", path, rc);
-        return -1;
-    }
-    if (c.failed || rc != 0) {
-        if (!c.failed)
-            snprintf(err, err_len, "%s: cannot read the file", path);
-        return -1;
-    }
-    return 0;
+    ini_file_resolve(path_or_name, "hev", path, sizeof path);
+    hev_load_ctx_t c = {.car = car, .vcu = vcu};
+    return ini_file_read(path, on_key, &c, err, err_len);
 }

@@ -2,7 +2,6 @@
 #include "plant_file.h"
 
 #include <errno.h>
-#include <ini.h>
 #include <limits.h>
 #include <math.h>
 #include <stdio.h>
@@ -11,7 +10,7 @@
 #include <strings.h>
 #include <unistd.h>
 
-#include "cycle_file.h"
+#include "ini_file.h"
 
 #define PF_TWO_PI 6.283185307179586
 
@@ -27,12 +26,6 @@ typedef struct {
 typedef struct {
     bench_plant_params_t p;
     double dm_speed_bw_hz, dyno_speed_bw_hz;
-    const char *path;
-    char *err;
-    size_t err_len;
-    int failed;
-    FILE *file;
-    int line; /* counted by read_line: inih reads one line per call */
 } pf_ctx_t;
 
 #define PO(field) offsetof(pf_ctx_t, field)
@@ -81,17 +74,6 @@ static const plant_key_t plant_keys[] = {
 static const char *const plant_sections[] = {"pmsm", "dcm", "shaft", "inverter", "dc_source",
                                              "solver", NULL};
 
-static int pf_fail(pf_ctx_t *c, int line, const char *fmt, const char *a, const char *b)
-{
-    if (!c->failed) {
-        char msg[200];
-        snprintf(msg, sizeof msg, fmt, a, b);
-        snprintf(c->err, c->err_len, "%s:%d: %s", c->path, line, msg);
-        c->failed = 1;
-    }
-    return 0;
-}
-
 static bool is_plant_section(const char *s)
 {
     for (const char *const *p = plant_sections; *p; p++)
@@ -100,8 +82,9 @@ static bool is_plant_section(const char *s)
     return false;
 }
 
-static int set_value(pf_ctx_t *c, const plant_key_t *k, const char *value, int line)
+static int set_value(ini_file_t *f, const plant_key_t *k, const char *value)
 {
+    pf_ctx_t *c = f->user;
     char *base = (char *)c;
     if (k->kind == PK_SHAFT_MODEL) {
         bool *rigid = (bool *)(base + k->offset);
@@ -110,24 +93,22 @@ static int set_value(pf_ctx_t *c, const plant_key_t *k, const char *value, int l
         else if (!strcasecmp(value, "torsional"))
             *rigid = false;
         else
-            return pf_fail(c, line, "[shaft] model must be torsional or rigid, not '%s'%s", value,
+            return ini_file_fail(f, "[shaft] model must be torsional or rigid, not '%s'%s", value,
                            "");
         return 1;
     }
-    char *end;
-    errno = 0;
-    double v = strtod(value, &end);
-    if (end == value || *end || errno || !isfinite(v))
-        return pf_fail(c, line, "'%s' is not a number (key %s)", value, k->key);
+    double v;
+    if (!ini_parse_number(value, &v))
+        return ini_file_fail(f, "'%s' is not a number (key %s)", value, k->key);
     if (v < k->lo || v > k->hi) {
         char range[96];
         snprintf(range, sizeof range, "%s out of range [%g, %g]", k->key, k->lo, k->hi);
-        return pf_fail(c, line, "%s (got %s)", range, value);
+        return ini_file_fail(f, "%s (got %s)", range, value);
     }
     switch (k->kind) {
     case PK_INT:
         if (v != floor(v))
-            return pf_fail(c, line, "%s must be an integer (got %s)", k->key, value);
+            return ini_file_fail(f, "%s must be an integer (got %s)", k->key, value);
         *(int *)(base + k->offset) = (int)v;
         break;
     case PK_LONG:
@@ -143,27 +124,16 @@ static int set_value(pf_ctx_t *c, const plant_key_t *k, const char *value, int l
     return 1;
 }
 
-static char *read_line(char *str, int num, void *stream)
+static int on_key(ini_file_t *f, const char *section, const char *name, const char *value)
 {
-    pf_ctx_t *c = stream;
-    char *r = fgets(str, num, c->file);
-    if (r)
-        c->line++;
-    return r;
-}
-
-static int on_key(void *user, const char *section, const char *name, const char *value)
-{
-    pf_ctx_t *c = user;
-    int line = c->line;
-    if (c->failed || !is_plant_section(section))
+    if (!is_plant_section(section))
         return 1; /* vehicle sections belong to host/vehicle_file */
     for (size_t i = 0; i < sizeof plant_keys / sizeof plant_keys[0]; i++) {
         const plant_key_t *k = &plant_keys[i];
         if (!strcasecmp(k->section, section) && !strcasecmp(k->key, name))
-            return set_value(c, k, value, line);
+            return set_value(f, k, value);
     }
-    return pf_fail(c, line, "unknown key '%s' in [%s]", name, section);
+    return ini_file_fail(f, "unknown key '%s' in [%s]", name, section);
 }
 
 int plant_params_from_vehicle(bench_plant_params_t *p, const vehicle_params_t *v, char *err,
@@ -188,42 +158,20 @@ int plant_params_from_vehicle(bench_plant_params_t *p, const vehicle_params_t *v
     return 0;
 }
 
-static void resolve(const char *path_or_name, char *out, size_t len)
-{
-    if (strchr(path_or_name, '/') || strchr(path_or_name, '.') || access(path_or_name, R_OK) == 0)
-        snprintf(out, len, "%s", path_or_name);
-    else
-        snprintf(out, len, "%s/vehicles/%s.ini", hevlab_data_dir(), path_or_name);
-}
-
 int plant_file_load(const char *path_or_name, const vehicle_params_t *v, bench_plant_params_t *out,
                     char *err, size_t err_len)
 {
     char path[PATH_MAX];
-    resolve(path_or_name, path, sizeof path);
-    pf_ctx_t c = {.path = path, .err = err, .err_len = err_len};
+    ini_file_resolve(path_or_name, "vehicles", path, sizeof path);
+    pf_ctx_t c;
+    memset(&c, 0, sizeof c);
     bench_plant_defaults(&c.p);
     c.dm_speed_bw_hz = c.p.pmsm.loop.bandwidth_hz;
     c.dyno_speed_bw_hz = c.p.dcm.loop.bandwidth_hz;
     if (plant_params_from_vehicle(&c.p, v, err, err_len))
         return -1;
-    c.file = fopen(path, "r");
-    if (!c.file) {
-        snprintf(err, err_len, "%s: cannot open: %s", path, strerror(errno));
+    if (ini_file_read(path, on_key, &c, err, err_len) != 0)
         return -1;
-    }
-    int rc = ini_parse_stream(read_line, &c, on_key, &c);
-    fclose(c.file);
-    if (c.failed)
-        return -1;
-    if (rc < 0) {
-        snprintf(err, err_len, "%s: cannot read the file", path);
-        return -1;
-    }
-    if (rc > 0) {
-        snprintf(err, err_len, "%s:%d: not valid INI syntax", path, rc);
-        return -1;
-    }
     double j = shaft_total_inertia_kgm2(&c.p.shaft);
     speed_loop_tune(&c.p.pmsm.loop, j, c.dm_speed_bw_hz);
     speed_loop_tune(&c.p.dcm.loop, j, c.dyno_speed_bw_hz);

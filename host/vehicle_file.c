@@ -2,7 +2,6 @@
 #include "vehicle_file.h"
 
 #include <errno.h>
-#include <ini.h>
 #include <limits.h>
 #include <math.h>
 #include <stddef.h>
@@ -13,6 +12,7 @@
 #include <unistd.h>
 
 #include "cycle_file.h"
+#include "ini_file.h"
 #include "units.h"
 
 typedef enum { K_FLOAT, K_RPM, K_PERCENT_GRADE, K_DEG_GRADE } key_kind_t;
@@ -77,48 +77,17 @@ static const char *const foreign_sections[] = {
 
 typedef struct {
     vehicle_params_t *v;
-    const char *path;
-    char *err;
-    size_t err_len;
-    bool failed;
-    int fail_line;
     float drag_coeff, frontal_area_m2;
     bool have_drag_coeff, have_frontal_area, have_drag_area, have_coast, have_physical;
-    FILE *file;
-    int line; /* line being parsed: counted by read_line(), inih reads one line per call */
 } load_ctx_t;
-
-/* inih's line reader: fgets that counts lines so messages can name them. */
-static char *read_line(char *str, int num, void *stream)
-{
-    load_ctx_t *c = stream;
-    char *r = fgets(str, num, c->file);
-    if (r)
-        c->line++;
-    return r;
-}
-
-static int load_fail(load_ctx_t *c, int line, const char *fmt, const char *a, const char *b)
-{
-    char msg[300];
-    snprintf(msg, sizeof msg, fmt, a, b);
-    snprintf(c->err, c->err_len, "%s:%d: %s", c->path, line, msg);
-    c->failed = true;
-    c->fail_line = line;
-    return 0;
-}
 
 static bool parse_float(const char *s, float *out)
 {
-    char *end;
-    errno = 0;
-    double d = strtod(s, &end);
-    while (*end == ' ' || *end == '\t')
-        end++;
-    if (end == s || *end || errno == ERANGE || !isfinite(d))
+    double d;
+    if (!ini_parse_number(s, &d))
         return false;
     *out = (float)d;
-    return true;
+    return isfinite(*out);
 }
 
 static bool is_foreign(const char *section)
@@ -130,8 +99,9 @@ static bool is_foreign(const char *section)
 }
 
 /* motor.efficiency_table = "frac:eff frac:eff ..." against |P| / rated power. */
-static int parse_eff_table(load_ctx_t *c, int line, const char *value)
+static int parse_eff_table(ini_file_t *f, const char *value)
 {
+    load_ctx_t *c = f->user;
     vehicle_params_t *v = c->v;
     char buf[512];
     snprintf(buf, sizeof buf, "%s", value);
@@ -140,24 +110,25 @@ static int parse_eff_table(load_ctx_t *c, int line, const char *value)
         char *colon = strchr(tok, ':');
         float frac, eff;
         if (!colon)
-            return load_fail(c, line, "efficiency_table entry '%s' is not frac:eff%s", tok, "");
+            return ini_file_fail(f, "efficiency_table entry '%s' is not frac:eff%s", tok, "");
         *colon = '\0';
         if (!parse_float(tok, &frac) || !parse_float(colon + 1, &eff))
-            return load_fail(c, line, "efficiency_table entry '%s' has a non-number%s", tok, "");
+            return ini_file_fail(f, "efficiency_table entry '%s' has a non-number%s", tok, "");
         if (v->eff_table_count >= VEHICLE_EFF_TABLE_MAX)
-            return load_fail(c, line, "efficiency_table has more than 16 points%s%s", "", "");
+            return ini_file_fail(f, "efficiency_table has more than 16 points%s%s", "", "");
         v->eff_table_power_frac[v->eff_table_count] = frac;
         v->eff_table_eff[v->eff_table_count] = eff;
         v->eff_table_count++;
     }
     if (v->eff_table_count == 0)
-        return load_fail(c, line, "efficiency_table is empty%s%s", "", "");
+        return ini_file_fail(f, "efficiency_table is empty%s%s", "", "");
     return 1;
 }
 
-static int handle_special(load_ctx_t *c, const char *section, const char *name, const char *value,
-                          int line)
+static int handle_special(ini_file_t *f, const char *section, const char *name,
+                          const char *value)
 {
+    load_ctx_t *c = f->user;
     vehicle_params_t *v = c->v;
     float x;
     if (!strcmp(section, "road") && !strcmp(name, "model")) {
@@ -166,7 +137,7 @@ static int handle_special(load_ctx_t *c, const char *section, const char *name, 
         else if (!strcmp(value, "coastdown"))
             v->road.model = ROAD_LOAD_COASTDOWN;
         else
-            return load_fail(c, line, "road.model '%s' is not physical or coastdown%s", value, "");
+            return ini_file_fail(f, "road.model '%s' is not physical or coastdown%s", value, "");
         return 1;
     }
     if (!strcmp(section, "brake") && !strcmp(name, "policy")) {
@@ -177,14 +148,14 @@ static int handle_special(load_ctx_t *c, const char *section, const char *name, 
         else if (!strcmp(value, "none"))
             v->brake.policy = BRAKE_POLICY_NONE;
         else
-            return load_fail(c, line, "brake.policy '%s' is not split, all-regen or none%s", value, "");
+            return ini_file_fail(f, "brake.policy '%s' is not split, all-regen or none%s", value, "");
         return 1;
     }
     if (!strcmp(section, "motor") && !strcmp(name, "efficiency_table"))
-        return parse_eff_table(c, line, value);
+        return parse_eff_table(f, value);
     if (!strcmp(section, "road") && (!strcmp(name, "drag_coeff") || !strcmp(name, "frontal_area_m2"))) {
         if (!parse_float(value, &x) || x < 0.0f || x > 50.0f)
-            return load_fail(c, line, "%s = '%s' is not a number in [0, 50]", name, value);
+            return ini_file_fail(f, "%s = '%s' is not a number in [0, 50]", name, value);
         if (name[0] == 'd') {
             c->drag_coeff = x;
             c->have_drag_coeff = true;
@@ -196,24 +167,21 @@ static int handle_special(load_ctx_t *c, const char *section, const char *name, 
     }
     if (!strcmp(section, "battery") && !strcmp(name, "round_trip_eff")) {
         if (!parse_float(value, &x) || !(x > 0.0f) || x > 1.0f)
-            return load_fail(c, line, "round_trip_eff = '%s' is not in (0, 1]%s", value, "");
+            return ini_file_fail(f, "round_trip_eff = '%s' is not in (0, 1]%s", value, "");
         v->battery_charge_eff = v->battery_discharge_eff = sqrtf(x);
         return 1;
     }
     return -1; /* not special */
 }
 
-static int on_ini_key(void *user, const char *section, const char *name, const char *value)
+static int on_ini_key(ini_file_t *f, const char *section, const char *name, const char *value)
 {
-    load_ctx_t *c = user;
-    int line = c->line;
-    if (c->failed)
-        return 0;
+    load_ctx_t *c = f->user;
     if (is_foreign(section))
         return 1;
     if (!*section)
-        return load_fail(c, line, "key '%s' before any [section]%s", name, "");
-    int special = handle_special(c, section, name, value, line);
+        return ini_file_fail(f, "key '%s' before any [section]%s", name, "");
+    int special = handle_special(f, section, name, value);
     if (special >= 0)
         return special;
     bool section_known = false;
@@ -226,11 +194,11 @@ static int on_ini_key(void *user, const char *section, const char *name, const c
             continue;
         float x;
         if (!parse_float(value, &x))
-            return load_fail(c, line, "%s = '%s' is not a number", name, value);
+            return ini_file_fail(f, "%s = '%s' is not a number", name, value);
         if (x < k->min || x > k->max) {
             char range[64];
             snprintf(range, sizeof range, "%g .. %g", (double)k->min, (double)k->max);
-            return load_fail(c, line, "%s is outside its range %s", name, range);
+            return ini_file_fail(f, "%s is outside its range %s", name, range);
         }
         float *dst = (float *)((char *)c->v + k->offset);
         switch (k->kind) {
@@ -251,8 +219,8 @@ static int on_ini_key(void *user, const char *section, const char *name, const c
     }
     if (!section_known && strcmp(section, "road") && strcmp(section, "brake") &&
         strcmp(section, "motor") && strcmp(section, "battery"))
-        return load_fail(c, line, "unknown section [%s]%s", section, "");
-    return load_fail(c, line, "unknown key '%s' in [%s]", name, section);
+        return ini_file_fail(f, "unknown section [%s]%s", section, "");
+    return ini_file_fail(f, "unknown key '%s' in [%s]", name, section);
 }
 
 static const char *finalize_message(core_err_t e)
@@ -265,36 +233,13 @@ static const char *finalize_message(core_err_t e)
     }
 }
 
-static void resolve_path(const char *path_or_name, char *out, size_t len)
-{
-    if (strchr(path_or_name, '/') || strchr(path_or_name, '.') || access(path_or_name, R_OK) == 0)
-        snprintf(out, len, "%s", path_or_name);
-    else
-        snprintf(out, len, "%s/vehicles/%s.ini", hevlab_data_dir(), path_or_name);
-}
-
 int vehicle_load(const char *path_or_name, vehicle_params_t *out, char *err, size_t err_len)
 {
     char path[PATH_MAX];
-    resolve_path(path_or_name, path, sizeof path);
+    ini_file_resolve(path_or_name, "vehicles", path, sizeof path);
     vehicle_defaults(out);
-    load_ctx_t c = {.v = out, .path = path, .err = err, .err_len = err_len};
-    FILE *f = fopen(path, "r");
-    if (!f) {
-        snprintf(err, err_len, "%s: cannot open: %s", path, strerror(errno));
-        return -1;
-    }
-    c.file = f;
-    int rc = ini_parse_stream(read_line, &c, on_ini_key, &c);
-    fclose(f);
-    if (rc > 0 && (!c.failed || rc < c.fail_line)) {
-        snprintf(err, err_len, "%s:%d: not valid INI syntax (expected [section] or key = value)",
-                 path, rc);
-        return -1;
-    }
-    if (rc < 0 && !c.failed)
-        snprintf(err, err_len, "%s: cannot read the file", path);
-    if (c.failed || rc != 0)
+    load_ctx_t c = {.v = out};
+    if (ini_file_read(path, on_ini_key, &c, err, err_len) != 0)
         return -1;
     if (c.have_drag_coeff != c.have_frontal_area) {
         snprintf(err, err_len, "%s: road.drag_coeff and road.frontal_area_m2 go together", path);
