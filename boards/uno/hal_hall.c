@@ -33,14 +33,20 @@ void hal_hall_init(void)
     EIMSK = (1 << INT0) | (1 << INT1);
 }
 
+#define HALL_MIN_EDGE_COUNTS 20u /* 10 us: closer edges are noise or the flag an ICES1 change may set */
+
 /* Motor Hall edge (input capture), then the other edge is armed: both edges count (twice the
- * resolution at low speed). Measured worst case in simavr: 82 cycles. */
+ * resolution at low speed). The datasheet's "clear ICF1 after changing ICES1" is replaced by the
+ * 10 us minimum spacing: simavr 1.6 loses a pending TOV1 when TIFR1 is written (the overflow
+ * count then misses wraps), see docs/firmware.md. Measured worst case in simavr: 96 cycles. */
 ISR(TIMER1_CAPT_vect)
 {
-    hall_last[0] = extend(ICR1);
-    hall_count[0]++;
+    uint32_t t = extend(ICR1);
     TCCR1B ^= (1 << ICES1);
-    TIFR1 = (1 << ICF1); /* an edge change may set ICF1 (datasheet 16.6.3) */
+    if (hall_count[0] != 0 && t - hall_last[0] < HALL_MIN_EDGE_COUNTS)
+        return;
+    hall_last[0] = t;
+    hall_count[0]++;
 }
 
 /* Engine Hall edge (either). Measured worst case in simavr: 80 cycles. */
