@@ -25,7 +25,7 @@ static const char monitor_help[] =
 
 typedef struct {
     uint32_t telemetry, frames, other;
-    int quiet;
+    int quiet, json;
     msg_telemetry_t last;
 } mon_t;
 
@@ -46,11 +46,11 @@ static void on_frame(void *ctx, const frame_t *f)
                    t.motor_rpm, t.engine_rpm, t.generator_rpm, t.pack_mv, t.pack_current_ma, t.soc_ppm * 1e-4,
                    t.motor_speed_cmd_rpm, t.throttle_permille, t.gen_duty_permille, t.fault_flags, t.step_cycles);
     } else if (f->id == MSG_INFO && msg_unpack_info(f->payload, f->len, &info)) {
-        printf("info: protocol %u, role %u, reset cause 0x%02x, settings %s, firmware %u.%u\n",
+        fprintf(m->json ? stderr : stdout, "info: protocol %u, role %u, reset cause 0x%02x, settings %s, firmware %u.%u\n",
                info.protocol_version, info.board_role, info.reset_cause,
                info.settings_status ? "defaults" : "from EEPROM", info.fw_version >> 8, info.fw_version & 0xFF);
     } else if (f->id == MSG_PARAM_VALUE && msg_unpack_param(f->payload, f->len, &p)) {
-        printf("param %u = %ld\n", p.param_id, (long)p.value);
+        fprintf(m->json ? stderr : stdout, "param %u = %ld\n", p.param_id, (long)p.value);
     } else {
         m->other++;
     }
@@ -145,7 +145,7 @@ static int run_command(serial_link_t *l, mon_t *m, const char *a, const char *v,
                 st == 1 ? "no answer" : "refused", st);
         return EXIT_FAILURE_RUN;
     }
-    printf("%s%s%s: ok\n", a, *used ? " " : "", *used ? v : "");
+    fprintf(m->json ? stderr : stdout, "%s%s%s: ok\n", a, *used ? " " : "", *used ? v : "");
     return 0;
 }
 
@@ -177,7 +177,7 @@ int cmd_hev_monitor(int argc, char **argv)
         } else if (!strcmp(argv[i], "--quiet"))
             m.quiet = 1;
         else if (!strcmp(argv[i], "--json"))
-            json = 1, m.quiet = 1;
+            json = 1, m.quiet = 1, m.json = 1;
     }
     if (!port)
         return cli_usage_error("hev monitor: --port DEVICE is required");
