@@ -50,10 +50,8 @@ void i2c_regmap_on_write(i2c_regmap_t *r, uint8_t byte)
     if (r->first_byte) {
         r->first_byte = false;
         r->pointer = byte;
-        if (byte == 0) {
+        if (byte == 0) /* the live block already carries its CRC (set_report): a copy only */
             memcpy(r->snapshot, r->live, I2C_BLOCK_LEN);
-            r->snapshot[I2C_REG_CRC8] = crc8(r->snapshot, I2C_BLOCK_LEN - 1);
-        }
         return;
     }
     /* configuration registers only; everything else is read-only */

@@ -27,7 +27,7 @@ void hal_adc_init(uint8_t channel_mask)
 }
 
 /* Conversion complete: add to the channel's sum, start the next channel (13 ADC clocks = 104 us
- * per conversion). Measured worst case in simavr: 70 cycles. */
+ * per conversion). Measured worst case in simavr (entry to reti): 126 cycles. */
 ISR(ADC_vect)
 {
     uint16_t v = ADC;

@@ -38,7 +38,7 @@ void hal_hall_init(void)
 /* Motor Hall edge (input capture), then the other edge is armed: both edges count (twice the
  * resolution at low speed). The datasheet's "clear ICF1 after changing ICES1" is replaced by the
  * 10 us minimum spacing: simavr 1.6 loses a pending TOV1 when TIFR1 is written (the overflow
- * count then misses wraps), see docs/firmware.md. Measured worst case in simavr: 96 cycles. */
+ * count then misses wraps), see docs/firmware.md. Measured worst case in simavr: 185 cycles. */
 ISR(TIMER1_CAPT_vect)
 {
     uint32_t t = extend(ICR1);
@@ -49,14 +49,14 @@ ISR(TIMER1_CAPT_vect)
     hall_count[0]++;
 }
 
-/* Engine Hall edge (either). Measured worst case in simavr: 80 cycles. */
+/* Engine Hall edge (either). Measured worst case in simavr: 133 cycles. */
 ISR(INT0_vect)
 {
     hall_last[1] = extend(TCNT1);
     hall_count[1]++;
 }
 
-/* Generator Hall edge (either). Measured worst case in simavr: 80 cycles. */
+/* Generator Hall edge (either). Measured worst case in simavr: 133 cycles. */
 ISR(INT1_vect)
 {
     hall_last[2] = extend(TCNT1);

@@ -54,7 +54,7 @@ static void finish(uint8_t status)
     m_status = status;
 }
 
-/* TWI master state machine (one bus event each). Measured worst case in simavr: 78 cycles. */
+/* TWI master state machine (one bus event each). Measured worst case in simavr: 90 cycles. */
 ISR(TWI_vect)
 {
     switch (TWSR & 0xF8u) {

@@ -33,8 +33,8 @@ uint8_t hal_i2c_slave_errors(void)
     return s_errors;
 }
 
-/* TWI slave events: one callback each. Measured worst case in simavr: 180 cycles (register read
- * with the snapshot latch on pointer write 0x00 is done in the callback: +16-byte copy, CRC-8). */
+/* TWI slave events: one callback each. Measured worst case in simavr: 244 cycles (the pointer
+ * write 0x00 latches the 16-byte snapshot; its CRC is computed in the main loop, not here). */
 ISR(TWI_vect)
 {
     switch (TWSR & 0xF8u) {

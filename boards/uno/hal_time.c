@@ -35,7 +35,8 @@ void hal_time_init(uint8_t mode)
     }
 }
 
-/* Servo-frame tick: one tick every 10 ms. Measured worst case in simavr: 41 cycles. */
+/* Timer1 overflow: the 10 ms tick in servo-frame mode, the 32-bit time extension in free-running
+ * mode. Measured worst case in simavr (HEVLAB_FIL_ISR, entry to reti): 73 cycles (VCU), 52 (speed). */
 ISR(TIMER1_OVF_vect)
 {
     if (time_mode == HAL_TIME_SERVO_FRAME) {
@@ -47,7 +48,7 @@ ISR(TIMER1_OVF_vect)
     }
 }
 
-/* Free-running tick: OCR1A advances by 20,000 counts. Measured worst case in simavr: 52 cycles. */
+/* Free-running tick: OCR1A advances by 20,000 counts. Measured worst case in simavr: 76 cycles. */
 ISR(TIMER1_COMPA_vect)
 {
     OCR1A += TICK_COUNTS;

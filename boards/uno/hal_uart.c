@@ -23,7 +23,7 @@ void hal_uart_init(uint32_t baud)
     UCSR0B = (1 << RXEN0) | (1 << TXEN0) | (1 << RXCIE0);
 }
 
-/* RX complete: one byte into the ring. Measured worst case in simavr: 48 cycles. */
+/* RX complete: one byte into the ring. Measured worst case in simavr (entry to reti): 75 cycles. */
 ISR(USART_RX_vect)
 {
     uint8_t status = UCSR0A;
@@ -38,7 +38,8 @@ ISR(USART_RX_vect)
     rx_head = next;
 }
 
-/* Data register empty: next byte from the ring, or stop the interrupt. Worst case: 44 cycles. */
+/* Data register empty: next byte from the ring, or stop the interrupt. Measured worst case in
+ * simavr: 60 cycles. */
 ISR(USART_UDRE_vect)
 {
     if (tx_head == tx_tail) {

@@ -52,7 +52,7 @@ static uint16_t rpm_u16(float rpm)
 }
 
 /* One 10 ms update: Hall snapshots -> speeds -> register map. Measured in simavr (test point
- * D12): 2,900-5,200 cycles with three channels turning (three float speed estimates). */
+ * D12, HEVLAB_FIL): at most 7,155 cycles (0.45 ms) with three channels turning. */
 static void speed_update(speed_app_t *a)
 {
     uint8_t cfg[4];

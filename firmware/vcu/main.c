@@ -187,8 +187,9 @@ static void led_update(vcu_app_t *a)
 }
 
 /* The 10 ms tick: sensors, safety, control step, actuators, next I2C read, telemetry.
- * Measured in simavr (docs/firmware.md): the vcu_step part (test point D12) is reported in
- * telemetry step_cycles; the whole tick stays below 25 % of the period. */
+ * Measured in simavr (docs/firmware.md, test point D12 around vcu_step, interrupts included):
+ * 9,700-23,100 cycles (0.6-1.4 ms, 6-14 % of the period), over the 2,000-cycle budget: the
+ * 64-bit division of soc_counter_soc_ppm and float divisions dominate. Also in telemetry. */
 static void control_tick(vcu_app_t *a, uint8_t missed)
 {
     a->now_ms = hal_time_ms();

@@ -107,8 +107,12 @@ typedef struct {
     avr_cycle_count_t plant_last; /* VCU cycle of the last plant step (simavr's reset cancels timers) */
     uint32_t pending_cycles;      /* the last control step's test-point time */
     bool uart_xoff; /* simavr's 64-byte RX FIFO is full: hold the PC's bytes (flow control) */
-    uint32_t *pc_hist;
-    uint8_t hall_ext_b, hall_ext_d; /* external levels of the speed core's Hall pins */ /* HEVLAB_FIL_PROFILE=FILE: flash-address histogram inside the control step */
+    uint32_t *pc_hist; /* HEVLAB_FIL_PROFILE=FILE: flash-address histogram inside the control step */
+    bool isr_timing;   /* HEVLAB_FIL_ISR=1: worst-case cycles per interrupt vector, both cores */
+    int isr_vec[2];
+    avr_cycle_count_t isr_t0[2];
+    uint32_t isr_max[2][26];
+    uint8_t hall_ext_b, hall_ext_d; /* external levels of the speed core's Hall pins */
     char *err;
     int err_len;
     int fail;
@@ -840,6 +844,8 @@ int fil_run(const fil_config_t *cfg_in, hev_run_sample_fn on_sample, void *ctx, 
     if (rc == 0 && cfg.seconds <= 0)
         cfg.seconds = drive_cycle_duration_s(&f->cycle);
     const char *prof = getenv("HEVLAB_FIL_PROFILE");
+    f->isr_timing = getenv("HEVLAB_FIL_ISR") != NULL;
+    f->isr_vec[0] = f->isr_vec[1] = -1;
     if (prof)
         f->pc_hist = calloc(32768u, sizeof *f->pc_hist);
     double wall0 = wall_now();
@@ -859,7 +865,22 @@ int fil_run(const fil_config_t *cfg_in, hev_run_sample_fn on_sample, void *ctx, 
             f->uart_xoff = false;
             vcu_pins_after_reset(f);
         }
+        int core = next == a ? 0 : 1;
+        if (f->isr_timing) { /* vector entry: pc at a vector slot; exit: RETI (0x9518) executed */
+            if (f->isr_vec[core] < 0 && next->pc < 26u * 4u && (next->pc & 3u) == 0 && next->pc > 0) {
+                f->isr_vec[core] = (int)(next->pc / 4u);
+                f->isr_t0[core] = next->cycle;
+            }
+        }
+        bool reti = f->isr_timing && f->isr_vec[core] >= 0 && next->flash[next->pc] == 0x18 &&
+                    next->flash[next->pc + 1] == 0x95;
         int st = avr_run(next);
+        if (reti) {
+            uint32_t dc = (uint32_t)(next->cycle - f->isr_t0[core]);
+            if (dc > f->isr_max[core][f->isr_vec[core]])
+                f->isr_max[core][f->isr_vec[core]] = dc;
+            f->isr_vec[core] = -1;
+        }
         if (st == cpu_Crashed || st == cpu_Done) {
             snprintf(err, (size_t)err_len, "%s core stopped (state %d) at %.3f s", next == a ? "vcu" : "speed", st,
                      (double)next->cycle / FIL_F_CPU_HZ);
@@ -918,6 +939,11 @@ int fil_run(const fil_config_t *cfg_in, hev_run_sample_fn on_sample, void *ctx, 
         r->realtime_ratio = sum->realtime_ratio;
         hev_car_destroy(f->car);
     }
+    for (int core = 0; f->isr_timing && core < 2; core++)
+        for (int v = 1; v < 26; v++)
+            if (f->isr_max[core][v])
+                fprintf(stderr, "isr %s vector %d: worst %u cycles (entry to reti, incl. the 4-cycle jump)\n",
+                        core ? "speed" : "vcu", v, f->isr_max[core][v]);
     if (f->pc_hist) {
         FILE *pf = fopen(prof, "w");
         for (uint32_t i = 0; pf && i < 32768u; i++)
