@@ -1,7 +1,7 @@
 #!/bin/sh
 # Long firmware-in-the-loop suite [firmware] (make test-long): every configuration over the whole
 # scaled UDDS (1369 s) with both AVR images in simavr: tracking, SOC behaviour, telemetry
-# integrity, host/AVR conformance and FIL vs `hev sim` at the end. About 5 min on 2 cores.
+# integrity, host/AVR conformance and FIL vs `hev sim` at the end. About 7 min on 2 cores.
 set -u
 . "$(dirname "$0")/../cli/lib/common.sh"
 B=${HEVLAB_BUILD:-build}
@@ -26,7 +26,7 @@ t("final SOC within 0.01 of hev sim (%.4f vs %.4f)" % (d["soc_end"], s["soc_end"
 t("coulomb counter within 0.5 % SOC of the plant", abs(d["soc_end"] - d["true_soc_end"]) < 0.005, (d["soc_end"], d["true_soc_end"]))
 t("telemetry clean (no CRC errors, no gaps, none dropped)", f["crc_errors"] == 0 and f["seq_gaps"] == 0 and f["vcu_bad_frames"] == 0, f)
 t("no fault, no I2C error", f["faults_seen"] == 0 and f["vcu_i2c_errors"] == 0, f)
-t("conformance: discrete identical, >= 99.9 % bit-exact (%d/%d)" % (f["conf_bitexact"], f["conf_steps"]),
+t("conformance: discrete identical, >= 99.9 %% bit-exact (%d/%d)" % (f["conf_bitexact"], f["conf_steps"]),
   f["conf_discrete_mismatch"] == 0 and f["conf_bitexact"] >= 0.999 * f["conf_steps"], f)
 $2
 PYEOF
