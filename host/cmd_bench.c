@@ -95,6 +95,14 @@ static int parse_opts(int argc, char **argv, bench_opts_t *o)
         }
         if (strncmp(a, "--", 2))
             return cli_usage_error("bench sim: unexpected argument '%s' (see --help)", a);
+        static const char *const with_value[] = {"--bench", "--cycle", "--out", "--driver",
+                                                 "--shaft", "--mode", "--brake", "--feedforward",
+                                                 "--period-ms", "--duration", NULL};
+        bool known = false;
+        for (const char *const *w = with_value; *w; w++)
+            known = known || !strcmp(a, *w);
+        if (!known)
+            return cli_usage_error("bench sim: unknown option '%s' (see --help)", a);
         if (need_value(i, argc, argv))
             return EXIT_BAD_INPUT;
         const char *v = argv[++i];
@@ -161,6 +169,21 @@ static int make_dir(const char *dir)
     }
     if (mkdir(buf, 0777) && errno != EEXIST)
         return -1;
+    return 0;
+}
+
+/* Removes the outputs of an earlier run in dir, so a failed run never leaves a stale summary
+ * or trace that looks like its own result. 0, or -1 with errno. */
+static int clear_outputs(const char *dir)
+{
+    static const char *const outputs[] = {"trace.csv", "summary.json", "speed.png", "torque.png",
+                                          "braking.png", "energy.png", NULL};
+    for (const char *const *o = outputs; *o; o++) {
+        char path[PATH_MAX];
+        snprintf(path, sizeof path, "%s/%s", dir, *o);
+        if (unlink(path) && errno != ENOENT)
+            return -1;
+    }
     return 0;
 }
 
@@ -393,16 +416,40 @@ static int run_sim(const bench_opts_t *o)
     }
     bool brake = o->brake < 0 ? v.brake.policy == BRAKE_POLICY_SPLIT : o->brake == 1;
     double period = o->period_ms / 1000.0;
-    double duration = o->duration_s > 0.0 ? o->duration_s : drive_cycle_duration_s(&cyc.cycle);
+    double cycle_s = drive_cycle_duration_s(&cyc.cycle);
+    if (o->duration_s > cycle_s + 1e-9) {
+        cycle_free(&cyc);
+        driver_replay_free(&replay);
+        return cli_usage_error("bench sim: --duration %g s is longer than the cycle (%g s)",
+                               o->duration_s, cycle_s);
+    }
+    double duration = o->duration_s > 0.0 ? o->duration_s : cycle_s;
+    if (replay.table.rows) {
+        /* Past its end the replay would hold its last torque for the rest of the run. */
+        double t_end = csv_table_at(&replay.table, replay.table.rows - 1, replay.col_t);
+        if (t_end < duration - period) {
+            cycle_free(&cyc);
+            driver_replay_free(&replay);
+            return cli_usage_error("bench sim: --driver replay trace ends at %g s, the run at %g s "
+                                   "(record it over the whole run, or give --duration)",
+                                   t_end, duration);
+        }
+    }
     uint32_t every = period >= 0.01 ? 1u : (uint32_t)lround(0.01 / period);
     size_t cap = (size_t)(duration / period / every) + 4;
     sim_row_t *rows = calloc(cap, sizeof *rows);
-    if (!rows || make_dir(o->out)) {
+    if (!rows) {
+        cycle_free(&cyc);
+        driver_replay_free(&replay);
+        fprintf(stderr, "hevlab: bench sim: out of memory for %zu trace rows\n", cap);
+        return EXIT_FAILURE_RUN;
+    }
+    if (make_dir(o->out) || clear_outputs(o->out)) {
+        int e = errno;
         free(rows);
         cycle_free(&cyc);
         driver_replay_free(&replay);
-        return cli_usage_error("bench sim: cannot create --out %s (%s)", o->out,
-                               rows ? strerror(errno) : "out of memory");
+        return cli_usage_error("bench sim: cannot use --out %s (%s)", o->out, strerror(e));
     }
     progress_t prog = {.wall0_s = mono_s(), .tty = isatty(2) != 0};
     sim_run_config_t cfg = {.plant = &pp, .duration_s = duration, .record_every = every,
@@ -472,12 +519,13 @@ done:
 
 int cmd_bench(int argc, char **argv)
 {
-    if (argc < 2 || !strcmp(argv[1], "--help") || !strcmp(argv[1], "-h")) {
-        FILE *f = argc < 2 ? stderr : stdout;
+    if (argc < 2)
+        return cli_usage_error("bench: no subcommand given (hevlab bench --help lists them)");
+    if (!strcmp(argv[1], "--help") || !strcmp(argv[1], "-h")) {
         fputs("usage: hevlab bench sim [options]   (hevlab bench sim --help)\n"
               "  sim   run the supervisory controller against the simulated bench\n",
-              f);
-        return argc < 2 ? EXIT_BAD_INPUT : EXIT_OK;
+              stdout);
+        return EXIT_OK;
     }
     if (strcmp(argv[1], "sim"))
         return cli_usage_error("bench: unknown subcommand '%s' (try hevlab bench --help)", argv[1]);

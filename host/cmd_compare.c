@@ -105,6 +105,15 @@ int cmd_compare(int argc, char **argv)
                 csv_table_free(&t[m]);
             return cli_usage_error("compare: %s: no column '%s'", files[k], missing);
         }
+        /* Interpolation needs time in order: a decreasing time would give a silent wrong fit. */
+        for (size_t i = 1; i < t[k].rows; i++) {
+            if (csv_table_at(&t[k], i, cols[k][0]) < csv_table_at(&t[k], i - 1, cols[k][0])) {
+                for (int m = 0; m <= k; m++)
+                    csv_table_free(&t[m]);
+                return cli_usage_error("compare: %s: '%s' decreases at data row %zu", files[k],
+                                       tname, i + 1);
+            }
+        }
     }
     compare_fit_t r = compare_fit(&t[0], &t[1], cols[0][0], cols[0][1], cols[1][0], cols[1][1]);
     csv_table_free(&t[0]);
@@ -112,6 +121,8 @@ int cmd_compare(int argc, char **argv)
     if (r.n < 2)
         return cli_usage_error("compare: the two traces share fewer than 2 instants of '%s'",
                                tname);
+    if (!isfinite(r.slope) || !isfinite(r.offset) || !isfinite(r.rms) || !isfinite(r.max_abs))
+        return cli_usage_error("compare: '%s' values too large to fit (the sums overflow)", signal);
     if (json) {
         json_out_t j;
         json_begin(&j, stdout);

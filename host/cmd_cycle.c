@@ -111,8 +111,13 @@ int cmd_cycle(int argc, char **argv)
     }
     if (argc >= 2 && !strcmp(argv[1], "info"))
         return cycle_info(argc - 1, argv + 1);
-    if (argc >= 2 && !strcmp(argv[1], "list"))
+    if (argc >= 2 && !strcmp(argv[1], "list")) {
+        if (argc > 2)
+            return cli_usage_error("cycle list: takes no arguments ('%s' given)", argv[2]);
         return cycle_list();
-    fputs(cycle_help, stderr);
-    return EXIT_BAD_INPUT;
+    }
+    if (argc < 2)
+        return cli_usage_error("cycle: no subcommand given: info or list (hevlab cycle --help)");
+    return cli_usage_error("cycle: unknown subcommand '%s': info or list (hevlab cycle --help)",
+                           argv[1]);
 }

@@ -5,6 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include "cli.h"
 #include "cycle_file.h"
@@ -39,7 +40,8 @@ static const char hev_sim_help[] =
     "  --soc-window LO,HI series thermostat window (default 0.40,0.60)\n"
     "  --cs-level F       series-parallel charge-sustaining level (default 0.50)\n"
     "  --car FILE         parameter file (default: built-in = data/hev/car.ini)\n"
-    "  --trace-hz F       rows per second in trace.csv (default 10; at most 100)\n"
+    "  --trace-hz F       rows per second in trace.csv (default 10; at most 100): every N-th\n"
+    "                     100 Hz step, N = round(100 / F), so 30 gives 33.3 rows per second\n"
     "  --no-plots         skip the PNG plots\n"
     "  --json             print the summary as one JSON object on stdout\n"
     "Currents: + consuming, - generating; battery + charging, - discharging.\n"
@@ -238,11 +240,24 @@ static void print_text(const char *config, const hev_run_summary_t *s, const cha
            s->engine_starts, s->fuel_g, s->speed_error_rms_mps, s->realtime_ratio, dir, dir);
 }
 
+/* Creates dir and removes an earlier run's outputs in it, so a failed run never leaves a stale
+ * summary or plots that look like its own result. */
 static int make_dir(const char *dir)
 {
+    static const char *const outputs[] = {"trace.csv", "summary.json", "plot_a_speed.png",
+                                          "plot_b_component_speeds.png", "plot_c_currents.png",
+                                          "plot_d_soc.png", NULL};
     if (mkdir(dir, 0777) != 0 && errno != EEXIST) {
         fprintf(stderr, "hevlab: %s: cannot create directory: %s\n", dir, strerror(errno));
         return EXIT_BAD_INPUT;
+    }
+    for (const char *const *o = outputs; *o; o++) {
+        char path[1200];
+        snprintf(path, sizeof path, "%s/%s", dir, *o);
+        if (unlink(path) != 0 && errno != ENOENT) {
+            fprintf(stderr, "hevlab: %s: cannot replace: %s\n", path, strerror(errno));
+            return EXIT_BAD_INPUT;
+        }
     }
     return 0;
 }
@@ -298,8 +313,10 @@ static int sim_execute(const hev_sim_opts_t *o, hev_run_config_t *cfg, const cha
     hev_run_summary_t s;
     int rc = hev_run(cfg, write_trace_row, &t, &s, err, (int)sizeof err);
     fclose(t.f);
-    if (rc != 0)
+    if (rc != 0) {
+        remove(path); /* a partial trace without a summary is not a result */
         return fprintf(stderr, "hevlab: hev sim: %s\n", err), EXIT_FAILURE_RUN;
+    }
     snprintf(path, sizeof path, "%s/summary.json", o->out);
     FILE *f = fopen(path, "w");
     if (!f)
@@ -364,9 +381,11 @@ static void hev_usage(FILE *f)
 
 int cmd_hev(int argc, char **argv)
 {
-    if (argc < 2 || !strcmp(argv[1], "--help") || !strcmp(argv[1], "-h")) {
-        hev_usage(argc < 2 ? stderr : stdout);
-        return argc < 2 ? EXIT_BAD_INPUT : EXIT_OK;
+    if (argc < 2)
+        return cli_usage_error("hev: no subcommand given (hevlab hev --help lists them)");
+    if (!strcmp(argv[1], "--help") || !strcmp(argv[1], "-h")) {
+        hev_usage(stdout);
+        return EXIT_OK;
     }
     for (const cli_command_t *c = hev_subcommands; c->name; c++)
         if (!strcmp(argv[1], c->name))

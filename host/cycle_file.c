@@ -27,6 +27,10 @@ typedef struct {
 } parse_ctx_t;
 
 #define CYCLE_MAX_FIELDS 16
+/* Beyond these the float samples lose their meaning (a 1e39 s time is inf as a float, float time
+ * steps at 1e6 s are 0.06 s) and a run would never end: refused with the line named. */
+#define CYCLE_MAX_ABS_TIME_S 1e6
+#define CYCLE_MAX_SPEED_MPS 200.0
 
 static int fail(parse_ctx_t *p, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
 static int fail(parse_ctx_t *p, const char *fmt, ...)
@@ -225,10 +229,16 @@ static int parse_data_line(parse_ctx_t *p, char *line, const layout_t *lay, cycl
         return fail(p, "speed is not finite (%s)", fields[lay->speed_col]);
     if (v < 0.0)
         return fail(p, "negative speed %s", fields[lay->speed_col]);
+    if (fabs(t) > CYCLE_MAX_ABS_TIME_S)
+        return fail(p, "time %s s is beyond the %g s limit", fields[lay->time_col],
+                    CYCLE_MAX_ABS_TIME_S);
     if (lay->unit == UNIT_MPH)
         v *= (double)UNITS_MPS_PER_MPH;
     else if (lay->unit == UNIT_KMH)
         v /= 3.6;
+    if (v > CYCLE_MAX_SPEED_MPS)
+        return fail(p, "speed %s is beyond the %g m/s limit", fields[lay->speed_col],
+                    CYCLE_MAX_SPEED_MPS);
     if (out->count > 0) {
         double t_prev = out->time_s[out->count - 1];
         double v_prev = out->speed_mps[out->count - 1];
@@ -238,8 +248,10 @@ static int parse_data_line(parse_ctx_t *p, char *line, const layout_t *lay, cycl
             return fail(p, "time goes backwards (%g s after %g s)", t, t_prev);
         double a = (v - v_prev) / (t - t_prev);
         if (fabs(a) > (double)CYCLE_FILE_MAX_ACCEL_MPS2)
-            return fail(p, "acceleration %.2f m/s^2 beyond the %g m/s^2 limit (from t = %g s)", a,
-                        (double)CYCLE_FILE_MAX_ACCEL_MPS2, t_prev);
+            return fail(p,
+                        fabs(a) < 1e6 ? "acceleration %.2f m/s^2 beyond the %g m/s^2 limit (from t = %g s)"
+                                      : "acceleration %.3g m/s^2 beyond the %g m/s^2 limit (from t = %g s)",
+                        a, (double)CYCLE_FILE_MAX_ACCEL_MPS2, t_prev);
     }
     return push_sample(p, out, cap, t, v);
 }

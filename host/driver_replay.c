@@ -1,7 +1,12 @@
 /* Replay driver: a recorded DM torque trace as the driver-mode torque command. */
 #include "driver_replay.h"
 
+#include <math.h>
 #include <stdio.h>
+
+/* A replayed torque beyond this is not a bench torque; as a float it could be inf, which the
+ * supervisor would silently replace by zero. */
+#define REPLAY_MAX_ABS_TORQUE_NM 1e6
 
 int driver_replay_load(driver_replay_t *d, const char *path, const char *column, char *err,
                        size_t err_len)
@@ -15,6 +20,14 @@ int driver_replay_load(driver_replay_t *d, const char *path, const char *column,
         snprintf(err, err_len, "%s: no column '%s'", path, d->col_t < 0 ? "time_s" : column);
         csv_table_free(&d->table);
         return -1;
+    }
+    for (size_t i = 0; i < d->table.rows; i++) {
+        if (fabs(csv_table_at(&d->table, i, d->col_torque)) > REPLAY_MAX_ABS_TORQUE_NM) {
+            snprintf(err, err_len, "%s: %s beyond +-%g N m at data row %zu", path, column,
+                     REPLAY_MAX_ABS_TORQUE_NM, i + 1);
+            csv_table_free(&d->table);
+            return -1;
+        }
     }
     for (size_t i = 1; i < d->table.rows; i++) {
         if (csv_table_at(&d->table, i, d->col_t) < csv_table_at(&d->table, i - 1, d->col_t)) {

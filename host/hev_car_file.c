@@ -146,6 +146,8 @@ static void store(hev_load_ctx_t *c, const hev_key_t *k, double x)
 static int on_key(ini_file_t *f, const char *section, const char *name, const char *value)
 {
     hev_load_ctx_t *c = f->user;
+    if (!*section)
+        return ini_file_fail(f, "key '%s' before any [section]", name);
     bool section_known = false;
     for (size_t i = 0; i < sizeof hev_keys / sizeof hev_keys[0]; i++) {
         const hev_key_t *k = &hev_keys[i];
@@ -156,12 +158,14 @@ static int on_key(ini_file_t *f, const char *section, const char *name, const ch
             continue;
         double x;
         if (!ini_parse_number(value, &x))
-            return load_fail(f, "not a number:", value, "");
+            return ini_file_fail(f, "not a number: %s = '%s'", name, value);
         if (x < k->min || x > k->max) {
             char range[96];
             snprintf(range, sizeof range, " is outside its range %g .. %g", k->min, k->max);
             return load_fail(f, "value of", name, range);
         }
+        if ((k->target == T_CAR_INT || k->target == T_CAR_U32) && x != floor(x))
+            return ini_file_fail(f, "%s must be a whole number (got %s)", name, value);
         store(c, k, x);
         return 1;
     }

@@ -1,6 +1,8 @@
 /* Dial trace reader: strict numbers, increasing time, fractions in [0, 1], one-line errors. */
 #include "hev_dial_file.h"
 
+#include <errno.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -8,6 +10,7 @@
 #include "cli.h"
 
 #define DIAL_MAX_POINTS 1000000u
+#define DIAL_MAX_TIME_S 1e6 /* as cycle files: float times stay meaningful, runs end */
 
 static int dial_fail(char *err, size_t len, const char *path, unsigned line, const char *what)
 {
@@ -46,6 +49,8 @@ static const char *dial_row(hev_dial_t *d, uint32_t *cap, char *line)
         return "not a number";
     if (v < 0.0 || v > 1.0)
         return "dial_frac outside [0, 1]";
+    if (fabs(t) > DIAL_MAX_TIME_S)
+        return "time_s beyond the 1e6 s limit";
     if (d->count == 0 && t != 0.0)
         return "the trace must start at time_s = 0";
     if (d->count && !(t > d->time_s[d->count - 1]))
@@ -59,14 +64,20 @@ int hev_dial_load(const char *path, hev_dial_t *d, char *err, size_t err_len)
 {
     memset(d, 0, sizeof *d);
     FILE *f = fopen(path, "r");
-    if (!f)
-        return dial_fail(err, err_len, path, 0, "cannot open file");
+    if (!f) {
+        snprintf(err, err_len, "%s: cannot open: %s", path, strerror(errno));
+        return -1;
+    }
     char line[256];
     unsigned lineno = 0;
     uint32_t cap = 0;
     int header = 0, rc = 0;
     while (rc == 0 && fgets(line, sizeof line, f)) {
         lineno++;
+        if (!strchr(line, '\n') && !feof(f)) {
+            rc = dial_fail(err, err_len, path, lineno, "line longer than 254 characters");
+            break;
+        }
         line[strcspn(line, "\r\n")] = '\0';
         if (!line[0] || line[0] == '#')
             continue;
@@ -80,7 +91,16 @@ int hev_dial_load(const char *path, hev_dial_t *d, char *err, size_t err_len)
         if (why)
             rc = dial_fail(err, err_len, path, lineno, why);
     }
+    int read_errno = ferror(f) ? (errno ? errno : EIO) : 0;
     fclose(f);
+    if (rc == 0 && read_errno) {
+        snprintf(err, err_len, "%s: cannot read: %s", path, strerror(read_errno));
+        rc = -1;
+    }
+    if (rc == 0 && !header) {
+        snprintf(err, err_len, "%s: empty file (no header 'time_s,dial_frac')", path);
+        rc = -1;
+    }
     if (rc == 0 && d->count < 2)
         rc = dial_fail(err, err_len, path, lineno, "need at least two samples");
     if (rc == 0 && drive_cycle_init_array(&d->trace, d->time_s, d->dial_frac, d->count, 1.0f) != CORE_OK)

@@ -1,6 +1,7 @@
 /* OCV measurement CSV reader: header check, strict numbers, increasing SOC, one-line errors. */
 #include "hev_ocv_csv.h"
 
+#include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -62,8 +63,10 @@ static int check_point(const hev_ocv_points_t *out, double soc, double v, const 
 int hev_ocv_csv_load(const char *path, hev_ocv_points_t *out, char *err, size_t err_len)
 {
     FILE *f = fopen(path, "r");
-    if (!f)
-        return fail(err, err_len, path, 0, "cannot open file");
+    if (!f) {
+        snprintf(err, err_len, "%s: cannot open: %s", path, strerror(errno));
+        return -1;
+    }
     char line[LINE_MAX_CHARS];
     unsigned lineno = 0;
     bool header = false;
@@ -94,8 +97,15 @@ int hev_ocv_csv_load(const char *path, hev_ocv_points_t *out, char *err, size_t 
         out->voltage_v[out->count] = v;
         out->count++;
     }
+    int read_errno = ferror(f) ? (errno ? errno : EIO) : 0;
     fclose(f);
-    if (rc == 0 && !header)
-        rc = fail(err, err_len, path, lineno, "empty file (no header)");
+    if (rc == 0 && read_errno) {
+        snprintf(err, err_len, "%s: cannot read: %s", path, strerror(read_errno));
+        return -1;
+    }
+    if (rc == 0 && !header) {
+        snprintf(err, err_len, "%s: empty file (no header 'soc_frac,<voltage column>')", path);
+        rc = -1;
+    }
     return rc;
 }

@@ -112,6 +112,8 @@ static int set_value(ini_file_t *f, const plant_key_t *k, const char *value)
         *(int *)(base + k->offset) = (int)v;
         break;
     case PK_LONG:
+        if (v != floor(v))
+            return ini_file_fail(f, "%s must be an integer (got %s)", k->key, value);
         *(long *)(base + k->offset) = (long)v;
         break;
     case PK_RPM:

@@ -106,7 +106,16 @@ int csv_table_read(const char *path, csv_table_t *t, char *err, size_t err_len)
         }
         t->rows++;
     }
+    int read_errno = ferror(f) ? (errno ? errno : EIO) : 0;
     fclose(f);
+    if (rc == 0 && read_errno) {
+        snprintf(err, err_len, "%s: cannot read: %s", path, strerror(read_errno));
+        rc = -1;
+    }
+    if (rc == 0 && !t->cols) {
+        snprintf(err, err_len, "%s: empty file (no header line)", path);
+        rc = -1;
+    }
     if (rc == 0 && t->rows < 2) {
         snprintf(err, err_len, "%s:%d: fewer than 2 data rows", path, lineno);
         rc = -1;

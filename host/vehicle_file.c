@@ -68,12 +68,10 @@ static const key_def_t key_table[] = {
     {"brake", "regen_fade_band_rpm", VP(brake.regen_fade_band_radps), K_RPM, 0.0f, 1e5f},
 };
 
-/* Sections read by other loaders (the simulated plant of the bench, host/plant_file): skipped. */
-static const char *const foreign_sections[] = {
-    "pmsm", "dm", "dm_drive", "dcm", "dc_machine", "dyno", "dyno_drive", "shaft", "inverter",
-    "converter", "chopper", "dc_source", "source", "battery_emulator", "drive", "drives",
-    "supervisor", "controller", "sim", "solver", "cvode", "plant", "driver", "speed_loop",
-    "current_loop", "dm_speed_loop", "dyno_speed_loop", "loss", "losses", NULL};
+/* Sections read by the simulated bench's loader (host/plant_file, exactly its sections): skipped.
+ * Any other section is unknown here, so a misspelt plant section is an error, not ignored. */
+static const char *const foreign_sections[] = {"pmsm", "dcm", "shaft", "inverter", "dc_source",
+                                               "solver", NULL};
 
 typedef struct {
     vehicle_params_t *v;

@@ -1,0 +1,118 @@
+#!/bin/sh
+# CLI suite of malformed inputs found in review: every parser refuses them with exit 2 and one
+# line naming file/line/problem, and a failed run leaves no stale results in its --out directory.
+# Prints "ok - name" / "not ok - name"; run by tests/run_suites.sh ($HEVLAB = the binary).
+set -u
+. "$(dirname "$0")/lib/common.sh"
+D=${HEVLAB_DATA:-data}
+A="$D/vehicles/bench_a.ini"
+mkdir "$T/adir"
+
+# --- INI files (host/ini_file.c, shared by vehicle, plant and car loaders)
+printf '[vehicle]\nmass_kg = 400\nmass_kg = 500\n' >"$T/dup.ini"
+expect_exit "ini: duplicate key names both lines" 2 "dup.ini:3: duplicate key 'mass_kg' in \[vehicle\] (first given on line 2)" \
+  "$H" road --vehicle "$T/dup.ini" --cycle udds
+printf '[vehicle]\nmass_kg = 400\n  500\n' >"$T/cont.ini"
+expect_exit "ini: continuation line is refused, not a silent second value" 2 "cont.ini:3: indented line" \
+  "$H" road --vehicle "$T/cont.ini" --cycle udds
+python3 -c "print('[vehicle]'); print('; ' + 'x' * 300); print('mass_kg = abc')" >"$T/longc.ini"
+expect_exit "ini: over-long line named at its own line" 2 "longc.ini:2: line longer than" \
+  "$H" road --vehicle "$T/longc.ini" --cycle udds
+python3 -c "print('[vehicle]'); print('mass_kg = 400' + ' ' * 300 + 'x')" >"$T/longk.ini"
+expect_exit "ini: over-long key line is not split into a second key" 2 "longk.ini:2: line longer than" \
+  "$H" road --vehicle "$T/longk.ini" --cycle udds
+expect_exit "road: a directory as --vehicle is a read error" 2 "cannot read: Is a directory" \
+  "$H" road --vehicle "$T/adir/" --cycle udds
+expect_exit "hev sim: a directory as --car is a read error" 2 "cannot read: Is a directory" \
+  "$H" hev sim --config electric --cycle udds --car "$T/adir/" --out "$T/h0" --no-plots
+{ cat "$A"; printf '\n[dyno]\ntorque_max_nm = 1\n'; } >"$T/dyno.ini"
+expect_exit "bench: a section neither loader reads is unknown, not skipped" 2 "dyno.ini:54: unknown section \[dyno\]" \
+  "$H" bench sim --bench "$T/dyno.ini" --cycle udds --duration 2 --out "$T/b0" --no-plots
+{ cat "$A"; printf '\n[solver]\nmax_steps = 10.5\n'; } >"$T/steps.ini"
+expect_exit "plant: max_steps must be a whole number" 2 "steps.ini:54: max_steps must be an integer" \
+  "$H" bench sim --bench "$T/steps.ini" --cycle udds --duration 2 --out "$T/b0" --no-plots
+printf '[battery]\ncells = 6.5\n' >"$T/cells.ini"
+expect_exit "car: cells must be a whole number" 2 "cells.ini:2: cells must be a whole number" \
+  "$H" hev sim --config electric --cycle udds --car "$T/cells.ini" --out "$T/h0" --no-plots
+printf 'x = 1\n' >"$T/nosec.ini"
+expect_exit "car: key before any section says so" 2 "nosec.ini:1: key 'x' before any \[section\]" \
+  "$H" hev sim --config electric --cycle udds --car "$T/nosec.ini" --out "$T/h0" --no-plots
+
+# --- cycle files: values a float cannot hold, runs that would never end
+printf 'time_s,speed_mps\n0,0\n1e39,1\n' >"$T/t39.csv"
+expect_exit "cycle: time beyond float range refused (was inf/null in JSON)" 2 "t39.csv:3: time 1e39 s is beyond" \
+  "$H" cycle info "$T/t39.csv" --json
+printf 'time_s,speed_mps\n0,0\n1e9,1\n' >"$T/t9.csv"
+expect_exit "cycle: a 1e9 s cycle refused" 2 "t9.csv:3: time 1e9 s is beyond the" \
+  "$H" road --vehicle bench_a --cycle "$T/t9.csv" --json
+printf 'time_s,speed_mps\n0,1e30\n1,1e30\n' >"$T/v30.csv"
+expect_exit "cycle: speed beyond 200 m/s refused (first sample too)" 2 "v30.csv:2: speed 1e30 is beyond" \
+  "$H" road --vehicle bench_a --cycle "$T/v30.csv" --json
+printf 'time_s,speed_mps\n0,0\n1,1e308\n' >"$T/v308.csv"
+"$H" cycle info "$T/v308.csv" >/dev/null 2>"$T/err"
+[ "$(wc -c <"$T/err")" -lt 200 ] && ok "cycle: error line stays short for huge values" ||
+  no "cycle: error line stays short for huge values ($(wc -c <"$T/err") bytes)"
+
+# --- dial traces
+python3 -c "print('time_s,dial_frac'); print('#' + 'x' * 300); print('0,0'); print('1,1')" >"$T/dlong.csv"
+expect_exit "dial: over-long line named at its own line" 2 "dlong.csv:2: line longer than" \
+  "$H" hev sim --config electric --mode driver --dial "$T/dlong.csv" --out "$T/h0" --no-plots
+printf 'time_s,dial_frac\n0,0\n1e9,0.5\n' >"$T/dhuge.csv"
+expect_exit "dial: a 1e9 s trace refused (was a hang)" 2 "dhuge.csv:3: time_s beyond" \
+  "$H" hev sim --config electric --mode driver --dial "$T/dhuge.csv" --out "$T/h0" --no-plots
+: >"$T/dempty.csv"
+expect_exit "dial: empty file says so" 2 "dempty.csv: empty file" \
+  "$H" hev sim --config electric --mode driver --dial "$T/dempty.csv" --out "$T/h0" --no-plots
+expect_exit "dial: a directory is a read error" 2 "cannot read: Is a directory" \
+  "$H" hev sim --config electric --mode driver --dial "$T/adir" --out "$T/h0" --no-plots
+expect_exit "dial: missing file gives the reason" 2 "nope.csv: cannot open: No such file" \
+  "$H" hev sim --config electric --mode driver --dial "$T/nope.csv" --out "$T/h0" --no-plots
+
+# --- ocv-fit and compare CSVs
+expect_exit "ocv-fit: a directory is a read error" 2 "cannot read: Is a directory" "$H" ocv-fit "$T/adir"
+printf 'time_s,x\n0,1\n1,2\n2,3\n' >"$T/a.csv"
+printf 'time_s,x\n0,1\n2,2\n1,3\n' >"$T/back.csv"
+expect_exit "compare: decreasing time in B refused (was a silent wrong fit)" 2 "back.csv: 'time_s' decreases at data row 3" \
+  "$H" compare "$T/a.csv" "$T/back.csv" --signal x --json
+printf 'time_s,x\n0,1e308\n1,-1e308\n2,1e308\n' >"$T/big.csv"
+expect_exit "compare: overflowing sums refused (was null in JSON)" 2 "too large" \
+  "$H" compare "$T/a.csv" "$T/big.csv" --signal x --json
+expect_exit "compare: a directory is a read error" 2 "cannot read: Is a directory" \
+  "$H" compare "$T/a.csv" "$T/adir" --signal x
+: >"$T/empty.csv"
+expect_exit "compare: empty file says so" 2 "empty.csv: empty file" "$H" compare "$T/a.csv" "$T/empty.csv" --signal x
+
+# --- replay traces (bench sim --driver replay:FILE)
+printf 'time_s,dm_torque_nm\n0,0\n1,1e300\n2,0\n' >"$T/rhuge.csv"
+expect_exit "replay: torque beyond float range refused (was silently zero)" 2 "rhuge.csv: dm_torque_nm beyond" \
+  "$H" bench sim --bench bench_a --cycle udds --duration 2 --mode driver --driver "replay:$T/rhuge.csv" --out "$T/b0" --no-plots
+printf 'time_s,dm_torque_nm\n0,0\n10,120\n' >"$T/rshort.csv"
+expect_exit "replay: trace shorter than the run refused (was its last torque held)" 2 "replay trace ends at 10 s, the run at 200 s" \
+  "$H" bench sim --bench bench_a --cycle udds --duration 200 --mode driver --driver "replay:$T/rshort.csv" --out "$T/b0" --no-plots
+check "replay: a trace covering the run is accepted" \
+  "$H" bench sim --bench bench_a --cycle udds --duration 10 --mode driver --driver "replay:$T/rshort.csv" --out "$T/b1" --no-plots
+
+# --- command lines
+expect_exit "bench sim: unknown last option is unknown (not 'needs a value')" 2 "unknown option '--frobnicate'" \
+  "$H" bench sim --bench bench_a --cycle udds --out "$T/b0" --frobnicate
+expect_exit "bench sim: --duration beyond the cycle refused" 2 "longer than the cycle (1369 s)" \
+  "$H" bench sim --bench bench_a --cycle udds --out "$T/b0" --duration 5000
+expect_exit "bench: no subcommand is one line" 2 "no subcommand" "$H" bench
+expect_exit "hev: no subcommand is one line" 2 "no subcommand" "$H" hev
+expect_exit "cycle: unknown subcommand is one line" 2 "unknown subcommand 'frob'" "$H" cycle frob
+expect_exit "cycle list: --json is not silently ignored" 2 "takes no arguments" "$H" cycle list --json
+
+# --- a failed run leaves no stale results
+"$H" bench sim --bench bench_a --cycle udds --duration 2 --out "$T/stale" --no-plots >/dev/null 2>&1
+{ cat "$A"; printf '\n[solver]\nrtol = 1e-12\natol_current_a = 1e-12\nmax_steps = 10\n'; } >"$T/solver.ini"
+expect_exit "bench sim: solver failure exits 1" 1 "SUNDIALS" \
+  "$H" bench sim --bench "$T/solver.ini" --cycle udds --duration 30 --out "$T/stale" --no-plots
+[ ! -e "$T/stale/summary.json" ] && [ ! -e "$T/stale/trace.csv" ] &&
+  ok "bench sim: failed run removed the earlier summary.json and trace.csv" ||
+  no "bench sim: failed run left $(ls "$T/stale" | tr '\n' ' ')"
+printf 'time_s,dial_frac\n0,0\n2,0.2\n' >"$T/dial.csv"
+"$H" hev sim --config electric --mode driver --dial "$T/dial.csv" --out "$T/hs" --no-plots >/dev/null 2>&1
+[ -s "$T/hs/summary.json" ] || no "hev sim: setup run wrote no summary"
+"$H" hev sim --config electric --mode driver --dial "$T/dial.csv" --out "$T/hs" --no-plots --car "$T/nosec.ini" >/dev/null 2>&1
+[ ! -e "$T/hs/summary.json" ] && ok "hev sim: refused run removed the earlier summary.json" ||
+  no "hev sim: refused run left a stale summary.json"
