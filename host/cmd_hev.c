@@ -156,6 +156,8 @@ static int parse_sim_opts(int argc, char **argv, hev_sim_opts_t *o)
         return cli_usage_error("hev sim: --config electric|series|parallel|split is required");
     if (!o->out)
         return cli_usage_error("hev sim: --out DIR is required");
+    if (o->mode != VCU_MODE_DRIVER && o->dial)
+        return cli_usage_error("hev sim: --dial applies to --mode driver only");
     if (o->mode == VCU_MODE_DRIVER ? !o->dial : !o->cycle)
         return cli_usage_error(o->mode == VCU_MODE_DRIVER ? "hev sim: driver mode needs --dial TRACE.csv"
                                                           : "hev sim: --cycle NAME|FILE is required");
@@ -247,8 +249,25 @@ static int make_dir(const char *dir)
     static const char *const outputs[] = {"trace.csv", "summary.json", "plot_a_speed.png",
                                           "plot_b_component_speeds.png", "plot_c_currents.png",
                                           "plot_d_soc.png", NULL};
+    char buf[1024];
+    snprintf(buf, sizeof buf, "%s", dir);
+    for (char *p = buf + 1; *p; p++) { /* parents too, as bench sim does */
+        if (*p != '/')
+            continue;
+        *p = '\0';
+        if (mkdir(buf, 0777) != 0 && errno != EEXIST) {
+            fprintf(stderr, "hevlab: %s: cannot create directory: %s\n", buf, strerror(errno));
+            return EXIT_BAD_INPUT;
+        }
+        *p = '/';
+    }
+    struct stat st;
     if (mkdir(dir, 0777) != 0 && errno != EEXIST) {
         fprintf(stderr, "hevlab: %s: cannot create directory: %s\n", dir, strerror(errno));
+        return EXIT_BAD_INPUT;
+    }
+    if (stat(dir, &st) != 0 || !S_ISDIR(st.st_mode)) {
+        fprintf(stderr, "hevlab: %s: --out is not a directory\n", dir);
         return EXIT_BAD_INPUT;
     }
     for (const char *const *o = outputs; *o; o++) {
@@ -284,6 +303,12 @@ static int sim_setup(const hev_sim_opts_t *o, vcu_config_t config, hev_run_confi
         if (cycle_load(o->cycle, cyc, err, sizeof err) != 0)
             return fprintf(stderr, "hevlab: %s\n", err), EXIT_BAD_INPUT;
         *have_cycle = 1;
+        if (o->repeat > 1 && cyc->speed_mps[0] != cyc->speed_mps[cyc->count - 1])
+            /* Back to back, the pass's last sample would be replaced by the next pass's first. */
+            return cli_usage_error("hev sim: %s: --repeat needs a cycle that ends at its starting "
+                                   "speed (%g m/s at the end, %g m/s at the start)",
+                                   o->cycle, (double)cyc->speed_mps[cyc->count - 1],
+                                   (double)cyc->speed_mps[0]);
         if (o->scale_mph > 0 && drive_cycle_scale_to_max(&cyc->cycle, mps_from_mph((float)o->scale_mph)) != CORE_OK)
             return cli_usage_error("hev sim: cycle '%s' cannot be scaled (all speeds zero?)", o->cycle);
         cyc->cycle.repeat_count = (uint16_t)o->repeat;

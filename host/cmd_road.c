@@ -201,6 +201,14 @@ int cmd_road(int argc, char **argv)
         fprintf(stderr, "hevlab: %s\n", err);
         return EXIT_BAD_INPUT;
     }
+    if (o.repeat > 1 && d.speed_mps[0] != d.speed_mps[d.count - 1]) {
+        /* Back to back, the pass's last sample would be replaced by the next pass's first. */
+        fprintf(stderr, "hevlab: %s: --repeat needs a cycle that ends at its starting speed "
+                        "(%g m/s at the end, %g m/s at the start)\n",
+                o.cycle, (double)d.speed_mps[d.count - 1], (double)d.speed_mps[0]);
+        cycle_free(&d);
+        return EXIT_BAD_INPUT;
+    }
     d.cycle.repeat_count = (uint16_t)o.repeat;
     if (o.scale_max_mph > 0 && drive_cycle_scale_to_max(&d.cycle, mps_from_mph((float)o.scale_max_mph)) != CORE_OK) {
         fprintf(stderr, "hevlab: %s: cannot scale a cycle that never moves\n", o.cycle);

@@ -102,6 +102,19 @@ expect_exit "hev: no subcommand is one line" 2 "no subcommand" "$H" hev
 expect_exit "cycle: unknown subcommand is one line" 2 "unknown subcommand 'frob'" "$H" cycle frob
 expect_exit "cycle list: --json is not silently ignored" 2 "takes no arguments" "$H" cycle list --json
 
+printf 'time_s,speed_mps\n0,0\n10,5\n20,5\n' >"$T/endfast.csv"
+expect_exit "road: --repeat of a cycle not ending at its start speed refused (was a false 5->0 segment)" 2 \
+  "needs a cycle that ends at its starting speed" "$H" road --vehicle bench_a --cycle "$T/endfast.csv" --repeat 2
+expect_exit "hev sim: same --repeat rule" 2 "needs a cycle that ends at its starting speed" \
+  "$H" hev sim --config electric --cycle "$T/endfast.csv" --repeat 2 --out "$T/h0" --no-plots
+check "road: --repeat 2 of udds still runs" "$H" road --vehicle bench_a --cycle udds --repeat 2 --json
+printf 'time_s,dial_frac\n0,0\n2,0.2\n' >"$T/dial0.csv"
+expect_exit "hev sim: --dial outside driver mode is refused, not ignored" 2 "--dial applies to --mode driver only" \
+  "$H" hev sim --config electric --cycle udds --dial "$T/dial0.csv" --out "$T/h0" --no-plots
+: >"$T/afile"
+expect_exit "hev sim: --out naming a file says so" 2 "is not a directory" \
+  "$H" hev sim --config electric --cycle udds --out "$T/afile" --no-plots
+
 # --- a failed run leaves no stale results
 "$H" bench sim --bench bench_a --cycle udds --duration 2 --out "$T/stale" --no-plots >/dev/null 2>&1
 { cat "$A"; printf '\n[solver]\nrtol = 1e-12\natol_current_a = 1e-12\nmax_steps = 10\n'; } >"$T/solver.ini"
