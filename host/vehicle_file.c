@@ -76,7 +76,8 @@ static const char *const foreign_sections[] = {"pmsm", "dcm", "shaft", "inverter
 typedef struct {
     vehicle_params_t *v;
     float drag_coeff, frontal_area_m2;
-    bool have_drag_coeff, have_frontal_area, have_drag_area, have_coast, have_physical;
+    bool have_drag_coeff, have_frontal_area, have_drag_area, have_physical;
+    unsigned coast_keys; /* bit 0 A, bit 1 B, bit 2 C */
 } load_ctx_t;
 
 static bool parse_float(const char *s, float *out)
@@ -210,7 +211,7 @@ static int on_ini_key(ini_file_t *f, const char *section, const char *name, cons
         if (!strcmp(name, "drag_area_m2"))
             c->have_drag_area = true;
         if (!strncmp(name, "coast_", 6))
-            c->have_coast = true;
+            c->coast_keys |= name[6] == 'a' ? 1u : name[6] == 'b' ? 2u : 4u;
         if (!strcmp(name, "rolling_coeff"))
             c->have_physical = true;
         return 1;
@@ -251,7 +252,7 @@ int vehicle_load(const char *path_or_name, vehicle_params_t *out, char *err, siz
         }
         out->road.drag_area_m2 = c.drag_coeff * c.frontal_area_m2;
     }
-    if (out->road.model == ROAD_LOAD_COASTDOWN && !c.have_coast) {
+    if (out->road.model == ROAD_LOAD_COASTDOWN && c.coast_keys != 7u) {
         snprintf(err, err_len, "%s: road.model = coastdown needs coast_a_n, coast_b_nspm, coast_c_ns2pm2",
                  path);
         return -1;

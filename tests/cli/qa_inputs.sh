@@ -21,6 +21,9 @@ expect_exit "ini: over-long line named at its own line" 2 "longc.ini:2: line lon
 python3 -c "print('[vehicle]'); print('mass_kg = 400' + ' ' * 300 + 'x')" >"$T/longk.ini"
 expect_exit "ini: over-long key line is not split into a second key" 2 "longk.ini:2: line longer than" \
   "$H" road --vehicle "$T/longk.ini" --cycle udds
+printf '[road]\nmodel = coastdown\ncoast_a_n = 100\n' >"$T/coast.ini"
+expect_exit "vehicle: coastdown with only coast_a_n is refused, as its message says" 2 "coast.ini: road.model = coastdown needs" \
+  "$H" road --vehicle "$T/coast.ini" --cycle udds
 expect_exit "road: a directory as --vehicle is a read error" 2 "cannot read: Is a directory" \
   "$H" road --vehicle "$T/adir/" --cycle udds
 expect_exit "hev sim: a directory as --car is a read error" 2 "cannot read: Is a directory" \
