@@ -414,6 +414,14 @@ static int run_sim(const bench_opts_t *o)
         cycle_free(&cyc);
         return rc;
     }
+    if (o->brake < 0 && v.brake.policy == BRAKE_POLICY_NONE) {
+        /* The supervisor has the braking model (split) or the DM braking alone (all-regen);
+         * friction-only braking would silently become all-regen, the opposite. */
+        cycle_free(&cyc);
+        driver_replay_free(&replay);
+        return cli_usage_error("%s: [brake] policy = none (friction only) is not emulated by the "
+                               "bench: give --brake on or --brake off", o->bench);
+    }
     bool brake = o->brake < 0 ? v.brake.policy == BRAKE_POLICY_SPLIT : o->brake == 1;
     double period = o->period_ms / 1000.0;
     double cycle_s = drive_cycle_duration_s(&cyc.cycle);

@@ -85,6 +85,12 @@ expect_exit "compare: a directory is a read error" 2 "cannot read: Is a director
 : >"$T/empty.csv"
 expect_exit "compare: empty file says so" 2 "empty.csv: empty file" "$H" compare "$T/a.csv" "$T/empty.csv" --signal x
 
+sed 's/^policy = .*/policy = none/' "$D/vehicles/bench_b.ini" >"$T/none.ini"
+expect_exit "bench sim: [brake] policy none is refused (was silently all-regen)" 2 "policy = none (friction only) is not emulated" \
+  "$H" bench sim --bench "$T/none.ini" --cycle udds --duration 2 --out "$T/b0" --no-plots
+check "bench sim: policy none with an explicit --brake runs" \
+  "$H" bench sim --bench "$T/none.ini" --cycle udds --duration 2 --brake on --out "$T/b0" --no-plots
+
 # --- replay traces (bench sim --driver replay:FILE)
 printf 'time_s,dm_torque_nm\n0,0\n1,1e300\n2,0\n' >"$T/rhuge.csv"
 expect_exit "replay: torque beyond float range refused (was silently zero)" 2 "rhuge.csv: dm_torque_nm beyond" \
