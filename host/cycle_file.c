@@ -184,6 +184,12 @@ static int parse_header(parse_ctx_t *p, char *header, layout_t *lay)
     }
     if (lay->time_col < 0)
         return fail(p, "missing column time_s in the header");
+    /* The time column must be in seconds: time_ms or time_min read as seconds would be a cycle
+     * 1000 times too long or 60 times too short, with no error. */
+    const char *tc = fields[lay->time_col];
+    if (strcmp(tc, "time") && strcmp(tc, "time_s") && strcmp(tc, "time (s)") &&
+        strcmp(tc, "time [s]") && !strstr(tc, "sec"))
+        return fail(p, "time column '%s' does not say seconds (time_s)", tc);
     if (lay->speed_col < 0)
         return fail(p, "missing column speed_mps, speed_mph or speed_kmh in the header");
     lay->have_header = true;

@@ -56,6 +56,13 @@ printf 'time_s,speed_mps\n0,0\n1,1e308\n' >"$T/v308.csv"
 [ "$(wc -c <"$T/err")" -lt 200 ] && ok "cycle: error line stays short for huge values" ||
   no "cycle: error line stays short for huge values ($(wc -c <"$T/err") bytes)"
 
+printf 'time_min,speed_mps\n0,0\n1,1\n' >"$T/tmin.csv"
+expect_exit "cycle: a time column in minutes is refused (was read as seconds)" 2 "tmin.csv:1: time column 'time_min' does not say seconds" \
+  "$H" cycle info "$T/tmin.csv"
+printf 'time_ms,speed_mps\n0,0\n1000,1\n' >"$T/tms.csv"
+expect_exit "cycle: a time column in ms is refused" 2 "time column 'time_ms' does not say seconds" \
+  "$H" road --vehicle bench_a --cycle "$T/tms.csv"
+
 # --- dial traces
 python3 -c "print('time_s,dial_frac'); print('#' + 'x' * 300); print('0,0'); print('1,1')" >"$T/dlong.csv"
 expect_exit "dial: over-long line named at its own line" 2 "dlong.csv:2: line longer than" \
