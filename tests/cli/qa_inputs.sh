@@ -145,3 +145,50 @@ printf 'time_s,dial_frac\n0,0\n2,0.2\n' >"$T/dial.csv"
 "$H" hev sim --config electric --mode driver --dial "$T/dial.csv" --out "$T/hs" --no-plots --car "$T/nosec.ini" >/dev/null 2>&1
 [ ! -e "$T/hs/summary.json" ] && ok "hev sim: refused run removed the earlier summary.json" ||
   no "hev sim: refused run left a stale summary.json"
+
+# --- physics against closed forms (the road ledger's closure is an identity: losses are its
+# remainder, so it cannot catch an efficiency error; these can)
+"$H" road --vehicle bench_a --cycle udds --brake off --json >"$T/ra.json" 2>"$T/err"
+python3 - "$T/ra.json" "$D/cycles/udds.csv" <<'PY' && ok "road bench A: DM torque range and battery energy equal the SPEC 2-3 closed form" ||
+import csv, json, sys
+d = json.load(open(sys.argv[1]))
+rows = list(csv.DictReader(l for l in open(sys.argv[2]) if not l.startswith('#')))
+t = [float(r['time_s']) for r in rows]; v = [float(r['speed_mps']) for r in rows]
+m, g, fr, rho, cda, r, G, eta, em = 400, 9.81, 0.01, 1.22, 0.19 * 1.6, 0.28, 2.3, 0.9, 0.9
+jew = m * (1 + 0.04 + 0.0025 * G * G) * r * r          # SPEC 2.2: 33.029 kg m^2
+assert abs(jew - 33.029) < 1e-3 and abs(d['inertia_wheel_computed_kgm2'] - jew) < 1e-3
+cons = rec = 0.0; tmax = -1e9; tmin = 1e9
+for i in range(len(t) - 1):
+    dt = t[i + 1] - t[i]; vm = (v[i] + v[i + 1]) / 2; a = (v[i + 1] - v[i]) / dt
+    f = 0.0 if (vm <= 0 and a == 0) else m * g * fr * min(1.0, vm / 0.05) + 0.5 * rho * cda * vm * vm
+    T = jew / (eta * G * G) * (G * a / r) + f * r / (eta * G)     # SPEC 3.1 T_DM_expected
+    tmax = max(tmax, T); tmin = min(tmin, T)
+    P = T * G * vm / r
+    Pb = P / em if P >= 0 else P * em
+    if Pb >= 0: cons += Pb * dt
+    else: rec += Pb * dt
+e = d['energy_wh']
+assert abs(d['max_dm_torque_nm'] - tmax) < 1e-3 * abs(tmax), (d['max_dm_torque_nm'], tmax)
+assert abs(d['min_dm_torque_nm'] - tmin) < 1e-3 * abs(tmin), (d['min_dm_torque_nm'], tmin)
+assert abs(e['consumed'] - cons / 3600) < 1e-3 * cons / 3600, (e['consumed'], cons / 3600)
+assert abs(e['recovered'] - rec / 3600) < 1e-3 * abs(rec) / 3600, (e['recovered'], rec / 3600)
+PY
+  no "road bench A: DM torque range and battery energy equal the SPEC 2-3 closed form"
+"$H" road --vehicle bench_b --cycle udds --brake on --csv "$T/rb.csv" >/dev/null 2>"$T/err"
+python3 - "$T/rb.csv" <<'PY' && ok "road bench B: friction and regen follow the I curve (SPEC 3.3) on every braking step" ||
+import csv, sys
+m, g, L, h, la, r, G, eta = 600, 9.81, 2.2, 0.5, 0.95, 0.28, 2.6, 0.95
+n = 0
+for R in csv.DictReader(open(sys.argv[1])):
+    rear = float(R['friction_rear_wheel_nm'])
+    if rear <= 0:
+        continue
+    n += 1
+    j = -float(R['wheel_torque_nm']) / r / (m * g)
+    f_front = j * m * g * (L - la + h * j) / L; f_rear = j * m * g * (la - h * j) / L
+    front = float(R['friction_front_wheel_nm']) - float(R['regen_torque_nm']) * eta * G
+    assert abs(rear - f_rear * r) < 0.01 and abs(front - f_front * r) < 0.01, R['time_s']
+    assert float(R['dm_torque_nm']) >= -50.0001
+assert n > 100
+PY
+  no "road bench B: friction and regen follow the I curve (SPEC 3.3) on every braking step"
