@@ -274,6 +274,8 @@ int cycle_parse(const char *label, const char *text, size_t len, cycle_data_t *o
     char header[CYCLE_FILE_MAX_LINE * 3 + 4] = "";
     uint32_t cap = 0;
     size_t pos = 0;
+    if (len >= 3 && !memcmp(text, "\xef\xbb\xbf", 3))
+        pos = 3; /* a UTF-8 byte-order mark (spreadsheet exports) is not part of the header */
     bool any_line = false;
     while (pos < len) {
         p.line++;

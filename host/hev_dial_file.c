@@ -74,6 +74,8 @@ int hev_dial_load(const char *path, hev_dial_t *d, char *err, size_t err_len)
     int header = 0, rc = 0;
     while (rc == 0 && fgets(line, sizeof line, f)) {
         lineno++;
+        if (lineno == 1 && !strncmp(line, "\xef\xbb\xbf", 3))
+            memmove(line, line + 3, strlen(line + 3) + 1); /* UTF-8 byte-order mark */
         if (!strchr(line, '\n') && !feof(f)) {
             rc = dial_fail(err, err_len, path, lineno, "line longer than 254 characters");
             break;

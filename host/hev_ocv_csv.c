@@ -74,6 +74,8 @@ int hev_ocv_csv_load(const char *path, hev_ocv_points_t *out, char *err, size_t 
     int rc = 0;
     while (rc == 0 && fgets(line, sizeof line, f)) {
         lineno++;
+        if (lineno == 1 && !strncmp(line, "\xef\xbb\xbf", 3))
+            memmove(line, line + 3, strlen(line + 3) + 1); /* UTF-8 byte-order mark */
         if (!strchr(line, '\n') && !feof(f)) {
             rc = fail(err, err_len, path, lineno, "line too long");
             break;

@@ -71,6 +71,8 @@ int csv_table_read(const char *path, csv_table_t *t, char *err, size_t err_len)
     int lineno = 0, rc = 0;
     while (fgets(line, sizeof line, f)) {
         lineno++;
+        if (lineno == 1 && !strncmp(line, "\xef\xbb\xbf", 3))
+            memmove(line, line + 3, strlen(line + 3) + 1); /* UTF-8 byte-order mark */
         if (!strchr(line, '\n') && !feof(f)) {
             snprintf(err, err_len, "%s:%d: line too long", path, lineno);
             rc = -1;

@@ -108,6 +108,16 @@ expect_exit "replay: trace shorter than the run refused (was its last torque hel
 check "replay: a trace covering the run is accepted" \
   "$H" bench sim --bench bench_a --cycle udds --duration 10 --mode driver --driver "replay:$T/rshort.csv" --out "$T/b1" --no-plots
 
+# --- a UTF-8 byte-order mark (spreadsheet CSV exports) was read as part of the first column name
+printf '\357\273\277time_s,speed_mps\r\n0,0\r\n1,1\r\n' >"$T/bom.csv"
+check "cycle: UTF-8 BOM before the header accepted" "$H" cycle info "$T/bom.csv"
+printf '\357\273\277time_s,dial_frac\n0,0\n1,1\n' >"$T/bomd.csv"
+check "dial: UTF-8 BOM before the header accepted" "$H" hev sim --config electric --mode driver --dial "$T/bomd.csv" --out "$T/hb" --no-plots
+printf '\357\273\277soc_frac,v_per_cell\n0,1.2\n0.5,1.3\n1,1.4\n' >"$T/bomo.csv"
+check "ocv-fit: UTF-8 BOM before the header accepted" "$H" ocv-fit "$T/bomo.csv" --degree 1
+printf '\357\273\277time_s,x\n0,1\n1,2\n' >"$T/bomc.csv"
+check "compare: UTF-8 BOM before the header accepted" "$H" compare "$T/bomc.csv" "$T/bomc.csv" --signal x
+
 # --- command lines
 expect_exit "bench sim: unknown last option is unknown (not 'needs a value')" 2 "unknown option '--frobnicate'" \
   "$H" bench sim --bench bench_a --cycle udds --out "$T/b0" --frobnicate
