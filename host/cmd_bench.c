@@ -20,6 +20,7 @@
 #include "sim_drive.h"
 #include "trace_metrics.h"
 #include "trace_write.h"
+#include "units.h"
 #include "vehicle_file.h"
 
 int cmd_bench(int argc, char **argv);
@@ -49,7 +50,8 @@ static void bench_help(FILE *f)
           "  --driver model|replay:TRACE.csv   driver-mode pedal source (default model); replay\n"
           "                        feeds TRACE.csv's dm_torque_nm column\n"
           "  --brake on|off        braking model (default: the file's [brake] policy)\n"
-          "  --period-ms MS        control period, 0.1 to 100 (default 10)\n"
+          "  --period-ms MS        control period, 0.1 to 50 (default 10; at most half the\n"
+          "                        drives' 100 ms dead-man)\n"
           "  --duration S          simulate only the first S seconds (default: whole cycle)\n"
           "  --feedforward on|off  torque feed-forward to the speed-controlled drive (default on)\n"
           "  --shaft torsional|rigid   override the file's [shaft] model\n"
@@ -131,9 +133,11 @@ static int parse_opts(int argc, char **argv, bench_opts_t *o)
             if (on_off(a, v, &o->feedforward))
                 return EXIT_BAD_INPUT;
         } else if (!strcmp(a, "--period-ms")) {
-            if (!cli_parse_double(v, &o->period_ms) || o->period_ms < 0.1 || o->period_ms > 100.0)
-                return cli_usage_error("bench sim: --period-ms must be a number in [0.1, 100], "
-                                       "not '%s'", v);
+            /* The simulated drives trip their 100 ms dead-man when a reference is 100 ms late:
+             * a 100 ms period tripped it at the first tick. */
+            if (!cli_parse_double(v, &o->period_ms) || o->period_ms < 0.1 || o->period_ms > 50.0)
+                return cli_usage_error("bench sim: --period-ms must be a number in [0.1, 50] "
+                                       "(the drives' dead-man is 100 ms), not '%s'", v);
         } else if (!strcmp(a, "--duration")) {
             if (!cli_parse_double(v, &o->duration_s) || !(o->duration_s > 0.0) ||
                 o->duration_s > 1e6)
@@ -217,13 +221,15 @@ static void progress_cb(void *user, double t_s, double duration_s)
 typedef struct {
     double consumed_wh, recovered_wh, net_wh, friction_wh;
     double max_dm, min_dm, max_dyno, min_dyno;
+    double min_speed_mps;         /* lowest bench speed: negative = the bench ran backwards */
+    double dm_saturated_s;        /* time the DM sat at its peak torque (the cycle needs more) */
     speed_metrics_t speed;
     double dyno_wh, pmsm_cu_wh, inverter_wh, viscous_wh, damping_wh, stored_wh, residual_wh,
         residual_pct;
 } bench_results_t;
 
 static int compute_results(const vehicle_params_t *v, const sim_row_t *rows, size_t n,
-                           const sim_run_result_t *r, bench_results_t *b)
+                           const sim_run_result_t *r, double dm_peak_nm, bench_results_t *b)
 {
     memset(b, 0, sizeof *b);
     const bench_plant_outputs_t *f = &r->final;
@@ -233,6 +239,7 @@ static int compute_results(const vehicle_params_t *v, const sim_row_t *rows, siz
     b->friction_wh = -r->friction_j / J_PER_WH;
     b->max_dm = b->max_dyno = -1e30;
     b->min_dm = b->min_dyno = 1e30;
+    b->min_speed_mps = 1e30;
     double *t = malloc(n * sizeof *t), *ref = malloc(n * sizeof *ref), *drv = malloc(n * sizeof *drv);
     if (!t || !ref || !drv) {
         free(t);
@@ -249,6 +256,9 @@ static int compute_results(const vehicle_params_t *v, const sim_row_t *rows, siz
         t[i] = s->t_s;
         ref[i] = s->speed_ref_mps;
         drv[i] = rows[i].speed_mps;
+        b->min_speed_mps = fmin(b->min_speed_mps, rows[i].speed_mps);
+        if (i + 1 < n && fabs(s->dm_torque_nm) >= dm_peak_nm - 0.01)
+            b->dm_saturated_s += rows[i + 1].sup.t_s - s->t_s;
     }
     speed_metrics_compute(v, t, ref, drv, n, &b->speed);
     free(t);
@@ -289,6 +299,8 @@ static void write_summary(FILE *f, const bench_opts_t *o, const vehicle_params_t
     json_num(&j, "min_dm_torque_nm", b->min_dm);
     json_num(&j, "max_dyno_torque_nm", b->max_dyno);
     json_num(&j, "min_dyno_torque_nm", b->min_dyno);
+    json_num(&j, "min_speed_mps", b->min_speed_mps);
+    json_num(&j, "dm_torque_saturated_s", b->dm_saturated_s);
     json_num(&j, "speed_error_rms_mps", b->speed.speed_error_rms_mps);
     json_num(&j, "speed_error_max_mps", b->speed.speed_error_max_mps);
     json_key_object(&j, "epa_tolerance");
@@ -473,7 +485,7 @@ static int run_sim(const bench_opts_t *o)
     if (prog.shown)
         fputc('\n', stderr);
     if (run_rc) {
-        fprintf(stderr, "hevlab: bench sim: %s\n", err);
+        fprintf(stderr, "hevlab: %s%s\n", strncmp(err, "bench sim: ", 11) ? "bench sim: " : "", err);
         rc = EXIT_FAILURE_RUN;
         goto done;
     }
@@ -487,11 +499,18 @@ static int run_sim(const bench_opts_t *o)
         goto done;
     }
     bench_results_t b;
-    if (compute_results(&v, rows, res.rows, &res, &b)) {
+    if (compute_results(&v, rows, res.rows, &res, v.motor_peak_torque_nm, &b)) {
         fprintf(stderr, "hevlab: bench sim: out of memory\n");
         rc = EXIT_FAILURE_RUN;
         goto done;
     }
+    if (b.dm_saturated_s > 0.0 && b.min_speed_mps < -mps_from_mph(2.0f))
+        /* The dyno's law assumes the trace is met; beyond the DM's peak torque its inertia term
+         * drives the shaft backwards. Not an error of the program, but never a valid emulation. */
+        fprintf(stderr, "hevlab: bench sim: warning: the DM sat at its %.0f N m peak for %.1f s and "
+                        "the bench ran backwards (%.1f m/s): the cycle needs more torque than the DM "
+                        "has (hevlab road: torque_limited_steps)\n",
+                (double)v.motor_peak_torque_nm, b.dm_saturated_s, b.min_speed_mps);
     snprintf(path, sizeof path, "%s/summary.json", o->out);
     FILE *f = fopen(path, "w");
     if (!f) {

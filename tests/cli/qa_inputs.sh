@@ -98,6 +98,19 @@ expect_exit "bench sim: [brake] policy none is refused (was silently all-regen)"
 check "bench sim: policy none with an explicit --brake runs" \
   "$H" bench sim --bench "$T/none.ini" --cycle udds --duration 2 --brake on --out "$T/b0" --no-plots
 
+"$H" bench sim --bench bench_b --cycle us06 --duration 15 --brake on --out "$T/us" --no-plots --json >"$T/us.json" 2>"$T/err"
+grep -q "warning: the DM sat at its 120 N m peak" "$T/err" &&
+  python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); assert d["min_speed_mps"] < -20 and d["dm_torque_saturated_s"] > 1' "$T/us.json" &&
+  ok "bench sim: an infeasible cycle (bench B, US06) is reported (bench runs backwards)" ||
+  no "bench sim: an infeasible cycle (bench B, US06) is reported: $(head -c 200 "$T/err")"
+"$H" bench sim --bench bench_b --cycle udds --duration 60 --out "$T/ud" --no-plots --json >"$T/ud.json" 2>"$T/err"
+[ ! -s "$T/err" ] && python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); assert d["min_speed_mps"] > -0.1 and d["dm_torque_saturated_s"] == 0' "$T/ud.json" &&
+  ok "bench sim: a feasible cycle gives no warning, no saturation" || no "bench sim: a feasible cycle gives no warning"
+
+expect_exit "bench sim: --period-ms 100 refused (it tripped the 100 ms dead-man at once)" 2 "period-ms must be a number in \[0.1, 50\]" \
+  "$H" bench sim --bench bench_a --cycle udds --duration 2 --period-ms 100 --out "$T/b0" --no-plots
+check "bench sim: --period-ms 50 runs" "$H" bench sim --bench bench_a --cycle udds --duration 5 --period-ms 50 --out "$T/b0" --no-plots
+
 # --- replay traces (bench sim --driver replay:FILE)
 printf 'time_s,dm_torque_nm\n0,0\n1,1e300\n2,0\n' >"$T/rhuge.csv"
 expect_exit "replay: torque beyond float range refused (was silently zero)" 2 "rhuge.csv: dm_torque_nm beyond" \
