@@ -9,6 +9,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "bench_laws.h"
 #include "cli.h"
 #include "cycle_file.h"
 #include "driver_model.h"
@@ -444,6 +445,22 @@ static int run_sim(const bench_opts_t *o)
                                o->duration_s, cycle_s);
     }
     double duration = o->duration_s > 0.0 ? o->duration_s : cycle_s;
+    /* Beyond its drives' speed limits the plant cannot follow the cycle: it used to end in a
+     * misleading "too much work: loosen [solver] tolerances" (ev_compact on UDDS at 116 s). */
+    double v_max = drive_cycle_speed_mps(&cyc.cycle, (float)duration);
+    for (uint32_t i = 0; i < cyc.count && cyc.time_s[i] - cyc.time_s[0] <= duration; i++)
+        v_max = fmax(v_max, cyc.speed_mps[i]);
+    double w_need = bench_motor_radps_from_vehicle_mps(&v.bench, (float)v_max);
+    double w_lim = fmin(pp.pmsm.loop.speed_max_radps, pp.dcm.loop.speed_max_radps);
+    if (w_need > w_lim) {
+        cycle_free(&cyc);
+        driver_replay_free(&replay);
+        return cli_usage_error("bench sim: %s at %.1f m/s needs %.0f rpm at the motor; the simulated "
+                               "drives reach %.0f rpm (DM) and %.0f rpm (dyno)",
+                               o->cycle, v_max, w_need * 60.0 / (2.0 * M_PI),
+                               pp.pmsm.loop.speed_max_radps * 60.0 / (2.0 * M_PI),
+                               pp.dcm.loop.speed_max_radps * 60.0 / (2.0 * M_PI));
+    }
     if (replay.table.rows) {
         /* Past its end the replay would hold its last torque for the rest of the run. */
         double t_end = csv_table_at(&replay.table, replay.table.rows - 1, replay.col_t);

@@ -107,6 +107,9 @@ grep -q "warning: the DM sat at its 120 N m peak" "$T/err" &&
 [ ! -s "$T/err" ] && python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); assert d["min_speed_mps"] > -0.1 and d["dm_torque_saturated_s"] == 0' "$T/ud.json" &&
   ok "bench sim: a feasible cycle gives no warning, no saturation" || no "bench sim: a feasible cycle gives no warning"
 
+expect_exit "bench sim: a cycle beyond the drives' speed limits refused (was a 'loosen tolerances' solver failure)" 2 \
+  "needs 7027 rpm at the motor; the simulated drives reach 4500 rpm (DM) and 3000 rpm (dyno)" \
+  "$H" bench sim --bench ev_compact --cycle udds --out "$T/b0" --no-plots
 expect_exit "bench sim: --period-ms 100 refused (it tripped the 100 ms dead-man at once)" 2 "period-ms must be a number in \[0.1, 50\]" \
   "$H" bench sim --bench bench_a --cycle udds --duration 2 --period-ms 100 --out "$T/b0" --no-plots
 check "bench sim: --period-ms 50 runs" "$H" bench sim --bench bench_a --cycle udds --duration 5 --period-ms 50 --out "$T/b0" --no-plots
