@@ -43,7 +43,9 @@ void backward_step(const vehicle_params_t *v, float t0_s, float v0_mps, float v1
         out->brake.friction_motor_nm;
     out->torque_limited = absf(dm) > v->motor_peak_torque_nm ||
                           absf(out->dm_power_w) > v->motor_peak_power_w;
-    out->battery_power_w = vehicle_battery_power_w(v, out->dm_power_w);
+    float motor_elec_w = vehicle_motor_elec_power_w(v, out->dm_power_w);
+    float bus_w = motor_elec_w + v->aux_power_w;
+    out->battery_power_w = vehicle_battery_from_bus_w(v, bus_w);
 
     float w_wheel = speed / v->wheel_radius_m;
     float friction_w = (out->brake.friction_front_wheel_nm + out->brake.friction_rear_wheel_nm) * w_wheel;
@@ -53,8 +55,12 @@ void backward_step(const vehicle_params_t *v, float t0_s, float v0_mps, float v1
     out->powers.aero_power_w = f.aero_n * speed;
     out->powers.grade_power_w = f.grade_n * speed;
     out->powers.aux_power_w = v->aux_power_w;
-    /* Everything between the battery and the wheels that is not delivered to the road or stored:
-     * motor, battery and driveline losses (the source's constant-eta law, see docs/physics.md). */
-    float wheel_w = out->wheel_torque_nm * w_wheel;
-    out->powers.loss_power_w = out->battery_power_w - v->aux_power_w - (wheel_w + friction_w);
+    /* Losses stage by stage along the efficiency chain, each from its own law, so the ledger's
+     * closure checks the chain against the road work and kinetic energy (not an identity):
+     * battery (terminal vs bus), motor+inverter (bus vs shaft), driveline (shaft vs wheels:
+     * (1 - eta) P_m under the source's constant-eta law, negative while regenerating). */
+    float battery_loss_w = out->battery_power_w - bus_w;
+    float motor_loss_w = motor_elec_w - out->dm_power_w;
+    float driveline_loss_w = (1.0f - v->drivetrain_eff) * out->dm_power_w;
+    out->powers.loss_power_w = battery_loss_w + motor_loss_w + driveline_loss_w;
 }

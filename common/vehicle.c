@@ -114,10 +114,19 @@ float vehicle_motor_eff(const vehicle_params_t *v, float mech_power_w)
     return v->eff_table_eff[n - 1];
 }
 
-float vehicle_battery_power_w(const vehicle_params_t *v, float mech_power_w)
+float vehicle_motor_elec_power_w(const vehicle_params_t *v, float mech_power_w)
 {
     float eff = vehicle_motor_eff(v, mech_power_w);
-    float elec_w = mech_power_w >= 0.0f ? mech_power_w / eff : mech_power_w * eff;
-    elec_w += v->aux_power_w;
-    return elec_w >= 0.0f ? elec_w / v->battery_discharge_eff : elec_w * v->battery_charge_eff;
+    return mech_power_w >= 0.0f ? mech_power_w / eff : mech_power_w * eff;
+}
+
+float vehicle_battery_from_bus_w(const vehicle_params_t *v, float bus_power_w)
+{
+    return bus_power_w >= 0.0f ? bus_power_w / v->battery_discharge_eff
+                               : bus_power_w * v->battery_charge_eff;
+}
+
+float vehicle_battery_power_w(const vehicle_params_t *v, float mech_power_w)
+{
+    return vehicle_battery_from_bus_w(v, vehicle_motor_elec_power_w(v, mech_power_w) + v->aux_power_w);
 }

@@ -63,6 +63,11 @@ core_err_t vehicle_finalize(vehicle_params_t *v);
 /* Motor efficiency at mechanical power P (W): the constant, or the table against |P|/rated. */
 float vehicle_motor_eff(const vehicle_params_t *v, float mech_power_w);
 
+/* The efficiency chain from the DM shaft to the battery, each stage on its own so a ledger can
+ * account for every loss. Motor terminals: P/eta_m motoring, P eta_m generating. */
+float vehicle_motor_elec_power_w(const vehicle_params_t *v, float mech_power_w);
+/* Battery terminals for an electrical demand (motor terminals + aux): /eta_dis or x eta_chg. */
+float vehicle_battery_from_bus_w(const vehicle_params_t *v, float bus_power_w);
 /* Electrical power at the battery terminals for DM mechanical power P (W), aux included. */
 float vehicle_battery_power_w(const vehicle_params_t *v, float mech_power_w);
 
