@@ -301,6 +301,8 @@ static void write_summary(FILE *f, const bench_opts_t *o, const vehicle_params_t
     json_num(&j, "max_dyno_torque_nm", b->max_dyno);
     json_num(&j, "min_dyno_torque_nm", b->min_dyno);
     json_num(&j, "min_speed_mps", b->min_speed_mps);
+    json_bool(&j, "safety_stop", r->safety_stop);
+    json_num(&j, "safety_stop_t_s", r->safety_stop ? r->safety_stop_t_s : 0.0);
     json_num(&j, "dm_torque_saturated_s", b->dm_saturated_s);
     json_num(&j, "speed_error_rms_mps", b->speed.speed_error_rms_mps);
     json_num(&j, "speed_error_max_mps", b->speed.speed_error_max_mps);
@@ -501,7 +503,12 @@ static int run_sim(const bench_opts_t *o)
     int run_rc = sim_run(&cfg, &res, err, sizeof err);
     if (prog.shown)
         fputc('\n', stderr);
-    if (run_rc) {
+    /* A safety stop keeps what was recorded up to it (trace, summary, plots), then fails. */
+    bool safety_stop = run_rc == SIM_RUN_FAULT;
+    char stop_msg[512] = "";
+    if (safety_stop)
+        snprintf(stop_msg, sizeof stop_msg, "%s", err);
+    if (run_rc && !safety_stop) {
         fprintf(stderr, "hevlab: %s%s\n", strncmp(err, "bench sim: ", 11) ? "bench sim: " : "", err);
         rc = EXIT_FAILURE_RUN;
         goto done;
@@ -521,7 +528,7 @@ static int run_sim(const bench_opts_t *o)
         rc = EXIT_FAILURE_RUN;
         goto done;
     }
-    if (b.dm_saturated_s > 0.0 && b.min_speed_mps < -mps_from_mph(2.0f))
+    if (!safety_stop && b.dm_saturated_s > 0.0 && b.min_speed_mps < -mps_from_mph(2.0f))
         /* The dyno's law assumes the trace is met; beyond the DM's peak torque its inertia term
          * drives the shaft backwards. Not an error of the program, but never a valid emulation. */
         fprintf(stderr, "hevlab: bench sim: warning: the DM sat at its %.0f N m peak for %.1f s and "
@@ -539,7 +546,10 @@ static int run_sim(const bench_opts_t *o)
     fclose(f);
     if (o->plots)
         plot_all(o->out, title, &b, res.rows);
-    if (o->json) {
+    if (safety_stop) {
+        fprintf(stderr, "hevlab: %s\n", stop_msg);
+        rc = EXIT_FAILURE_RUN;
+    } else if (o->json) {
         write_summary(stdout, o, &v, brake, &res, &b, duration);
     } else {
         printf("%s\n", title);

@@ -157,7 +157,19 @@ int sim_run(const sim_run_config_t *cfg, sim_run_result_t *res, char *err, size_
         sim_drive_watch(&dm_sim, t);
         sim_drive_watch(&dyno_sim, t);
         supervisor_sample_t s;
-        if (supervisor_tick(&st, sp, &dm, &dyno, (float)t, &s)) {
+        int tick_rc = supervisor_tick(&st, sp, &dm, &dyno, (float)t, &s);
+        if (tick_rc == SUP_FAULT) {
+            record(cfg, res, &plant, &s, friction_j);
+            snprintf(err, err_len, "bench sim: safety stop at t = %.2f s: the bench ran backwards "
+                     "(%.2f m/s): the cycle needs more torque than the DM has; both drives set to "
+                     "0 N m (trace kept up to the stop)", (double)st.fault_t_s,
+                     (double)st.fault_speed_mps);
+            res->safety_stop = true;
+            res->safety_stop_t_s = st.fault_t_s;
+            rc = SIM_RUN_FAULT;
+            break;
+        }
+        if (tick_rc) {
             snprintf(err, err_len, "bench sim: a drive refused a command at t = %.3f s", t);
             rc = -1;
             break;

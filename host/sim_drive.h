@@ -62,11 +62,16 @@ typedef struct {
     bench_plant_outputs_t final;
     double friction_j;
     bool deadman_tripped;      /* a drive's dead-man fired (the supervisor stopped commanding) */
+    bool safety_stop;          /* the supervisor's safety monitor stopped the run */
+    double safety_stop_t_s;
     double wall_s;             /* CPU time of the run loop (clock_gettime CLOCK_PROCESS_CPUTIME_ID) */
 } sim_run_result_t;
 
-/* Runs the supervisor against the simulated plant from rest for duration_s. 0, or -1 with a
- * one-line message in err (invalid parameters, a drive refused, a solver failure). */
+#define SIM_RUN_FAULT -2 /* sim_run: the supervisor's safety monitor stopped the run */
+
+/* Runs the supervisor against the simulated plant from rest for duration_s. 0; -1 with a
+ * one-line message in err (invalid parameters, a drive refused, a solver failure); or
+ * SIM_RUN_FAULT with the message, the rows recorded up to the stop kept in res. */
 int sim_run(const sim_run_config_t *cfg, sim_run_result_t *res, char *err, size_t err_len);
 
 #endif

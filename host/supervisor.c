@@ -147,6 +147,19 @@ static int tick_driver(supervisor_state_t *s, const supervisor_params_t *p, cons
     return rc;
 }
 
+/* Safe state: both drives in torque mode at 0 N m (re-sent every tick: it also feeds their
+ * dead-man, so they stay commanded rather than timing out). */
+static int hold_safe(const drive_if_t *dm, const drive_if_t *dyno)
+{
+    int rc = dm->set_mode(dm->ctx, DRIVE_MODE_TORQUE);
+    rc |= dyno->set_mode(dyno->ctx, DRIVE_MODE_TORQUE);
+    rc |= dm->set_torque_feedforward(dm->ctx, 0.0f);
+    rc |= dyno->set_torque_feedforward(dyno->ctx, 0.0f);
+    rc |= dm->set_reference(dm->ctx, 0.0f, 0.0f);
+    rc |= dyno->set_reference(dyno->ctx, 0.0f, 0.0f);
+    return rc;
+}
+
 int supervisor_tick(supervisor_state_t *s, const supervisor_params_t *p, const drive_if_t *dm,
                     const drive_if_t *dyno, float t_s, supervisor_sample_t *out)
 {
@@ -156,6 +169,18 @@ int supervisor_tick(supervisor_state_t *s, const supervisor_params_t *p, const d
     out->omega_dyno_radps = dyno->speed_radps(dyno->ctx);
     out->dm_torque_nm = dm->torque_nm(dm->ctx);
     out->dyno_torque_nm = -dyno->torque_nm(dyno->ctx);
+    float speed_mps = bench_vehicle_mps_from_motor_radps(&p->vehicle->bench, out->omega_dm_radps);
+    if (!s->faulted && speed_mps < -SUP_REVERSE_TRIP_MPS) {
+        s->faulted = true;
+        s->fault_t_s = t_s;
+        s->fault_speed_mps = speed_mps;
+    }
+    if (s->faulted) {
+        out->vehicle_speed_mps = speed_mps;
+        hold_safe(dm, dyno);
+        s->ticks++;
+        return SUP_FAULT;
+    }
     int rc = p->mode == SUP_MODE_DRIVE_CYCLE ? tick_drive_cycle(s, p, dm, dyno, out)
                                              : tick_driver(s, p, dm, dyno, out);
     s->first = false;

@@ -45,8 +45,18 @@ typedef struct {
     float friction_front_wheel_nm, friction_rear_wheel_nm, friction_motor_nm;
 } supervisor_sample_t;
 
+/* Safety monitor: the bench must never run backwards (the vehicle has no reverse here). If the
+ * DM speed, as vehicle speed, falls below -SUP_REVERSE_TRIP_MPS the supervisor latches a fault
+ * and commands both drives to torque mode, 0 N m (they coast to rest). Happens when a cycle needs
+ * more torque than the DM has: the dyno law assumes the trace is met (SPEC 3.1). */
+#define SUP_REVERSE_TRIP_MPS 1.0f
+#define SUP_FAULT -2 /* supervisor_tick: the safety monitor tripped (latched) */
+
 typedef struct {
     brake_params_t brake;           /* policy in effect */
+    bool faulted;                   /* latched by the safety monitor */
+    float fault_t_s;                /* when it tripped */
+    float fault_speed_mps;          /* the speed that tripped it */
     bench_vehicle_state_t vehicle;  /* driver-mode integrator */
     float last_dyno_cmd_nm;         /* for the torque rate (first-order hold) */
     float last_dm_cmd_nm;
@@ -61,7 +71,8 @@ int supervisor_init(supervisor_state_t *s, const supervisor_params_t *p, const d
 
 /* The real-time tick at time t: reads both drives, computes and sends the commands for
  * [t, t + period]. No allocation, no I/O. Worst case measured: see docs/bench-sim.md.
- * 0, or -1 if a drive call failed. */
+ * 0; -1 if a drive call failed; SUP_FAULT once the safety monitor has tripped (the drives
+ * are then held at zero torque on every further tick). */
 int supervisor_tick(supervisor_state_t *s, const supervisor_params_t *p, const drive_if_t *dm,
                     const drive_if_t *dyno, float t_s, supervisor_sample_t *out);
 

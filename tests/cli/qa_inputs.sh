@@ -98,11 +98,16 @@ expect_exit "bench sim: [brake] policy none is refused (was silently all-regen)"
 check "bench sim: policy none with an explicit --brake runs" \
   "$H" bench sim --bench "$T/none.ini" --cycle udds --duration 2 --brake on --out "$T/b0" --no-plots
 
-"$H" bench sim --bench bench_b --cycle us06 --duration 15 --brake on --out "$T/us" --no-plots --json >"$T/us.json" 2>"$T/err"
-grep -q "warning: the DM sat at its 120 N m peak" "$T/err" &&
-  python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); assert d["min_speed_mps"] < -20 and d["dm_torque_saturated_s"] > 1' "$T/us.json" &&
-  ok "bench sim: an infeasible cycle (bench B, US06) is reported (bench runs backwards)" ||
-  no "bench sim: an infeasible cycle (bench B, US06) is reported: $(head -c 200 "$T/err")"
+# An infeasible cycle (bench B on US06 needs more than the DM's 120 N m): the dyno law would drive
+# the bench backwards; the supervisor's safety monitor stops it at -1 m/s with both drives at
+# 0 N m, exit 1, one line, the trace up to the stop kept.
+expect_exit "bench sim: an infeasible cycle (bench B, US06) ends in a safety stop" 1 \
+  "safety stop at t = .* the bench ran backwards" \
+  "$H" bench sim --bench bench_b --cycle us06 --duration 15 --brake on --out "$T/us" --no-plots --json
+python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); assert d["safety_stop"] and d["min_speed_mps"] > -1.5 and d["dm_torque_saturated_s"] > 0.05' "$T/us/summary.json" &&
+  [ "$(tail -1 "$T/us/trace.csv" | cut -d, -f2)" = "0.00000" ] &&
+  ok "bench sim: safety stop keeps trace and summary (stopped before -1.5 m/s)" ||
+  no "bench sim: safety stop keeps trace and summary"
 "$H" bench sim --bench bench_b --cycle udds --duration 60 --out "$T/ud" --no-plots --json >"$T/ud.json" 2>"$T/err"
 [ ! -s "$T/err" ] && python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); assert d["min_speed_mps"] > -0.1 and d["dm_torque_saturated_s"] == 0' "$T/ud.json" &&
   ok "bench sim: a feasible cycle gives no warning, no saturation" || no "bench sim: a feasible cycle gives no warning"
