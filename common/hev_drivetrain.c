@@ -14,20 +14,27 @@ core_err_t hev_drivetrain_validate(hev_drivetrain_t *d)
     core_err_t err = planetary_validate(&d->gear);
     if (err != CORE_OK)
         return err;
+    d->motor_rpm_per_mps = rpm_from_radps(d->motor_per_wheel / d->wheel_radius_m);
+    d->mps_per_motor_rpm = radps_from_rpm(d->wheel_radius_m / d->motor_per_wheel);
+    float sun_share = planetary_carrier_per_sun_ring_locked(&d->gear);   /* Z_s / (Z_s + Z_r) */
+    float ring_share = planetary_carrier_per_ring_sun_locked(&d->gear);  /* Z_r / (Z_s + Z_r) */
+    d->engine_per_sun = d->engine_per_carrier * sun_share;
+    d->engine_per_ring = d->engine_per_carrier * ring_share;
+    d->generator_a_per_engine_nm = d->engine_per_carrier * sun_share / d->generator_k_vs_per_rad;
     return hev_engine_map_init(&d->engine);
 }
 
 float hev_motor_rpm_from_mps(const hev_drivetrain_t *d, float speed_mps)
 {
-    return rpm_from_radps(speed_mps / d->wheel_radius_m * d->motor_per_wheel);
+    return speed_mps * d->motor_rpm_per_mps;
 }
 
 float hev_mps_from_motor_rpm(const hev_drivetrain_t *d, float motor_speed_rpm)
 {
-    return radps_from_rpm(motor_speed_rpm) / d->motor_per_wheel * d->wheel_radius_m;
+    return motor_speed_rpm * d->mps_per_motor_rpm;
 }
 
 float hev_engine_rpm_for_generator(const hev_drivetrain_t *d, float motor_rpm, float generator_rpm)
 {
-    return d->engine_per_carrier * planetary_carrier_speed(&d->gear, generator_rpm, motor_rpm);
+    return d->engine_per_sun * generator_rpm + d->engine_per_ring * motor_rpm;
 }

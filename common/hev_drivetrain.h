@@ -19,9 +19,16 @@ typedef struct {
     float generator_max_current_a;
     planetary_params_t gear;
     hev_engine_map_t engine;
+    /* derived by hev_drivetrain_validate() (the control step multiplies, never divides) */
+    float motor_rpm_per_mps;     /* G / r x 60 / 2 pi */
+    float mps_per_motor_rpm;     /* its inverse */
+    float engine_per_sun;        /* engine_per_carrier x Z_s / (Z_s + Z_r) (Willis, carrier from sun) */
+    float engine_per_ring;       /* engine_per_carrier x Z_r / (Z_s + Z_r) */
+    float generator_a_per_engine_nm; /* engine_per_carrier x Z_s / (Z_s + Z_r) / k: ideal sun reaction */
 } hev_drivetrain_t;
 
-core_err_t hev_drivetrain_validate(hev_drivetrain_t *d); /* also derives the engine map */
+/* Validates d, derives the engine map and the ratios above. */
+core_err_t hev_drivetrain_validate(hev_drivetrain_t *d);
 float hev_motor_rpm_from_mps(const hev_drivetrain_t *d, float speed_mps);
 float hev_mps_from_motor_rpm(const hev_drivetrain_t *d, float motor_speed_rpm);
 /* Engine speed that makes the generator (sun) turn at generator_rpm for this motor (ring) speed. */

@@ -37,12 +37,14 @@ core_err_t hev_engine_map_init(hev_engine_map_t *m)
     m->idle_frac = friction_nm(m, w_idle) / (m->peak_torque_nm * (1.0f - r * r));
     if (!(m->idle_frac > 0.0f && m->idle_frac < 1.0f))
         return CORE_ERR_PARAM;
+    m->inv_top_omega_s = 1.0f / m->top_omega_radps;
+    m->inv_throttle_span = 1.0f / (1.0f - m->idle_frac);
     return CORE_OK;
 }
 
 static float curve_nm(const hev_engine_map_t *m, float omega_radps)
 {
-    float r = omega_radps / m->top_omega_radps;
+    float r = omega_radps * m->inv_top_omega_s;
     float c = m->peak_torque_nm * (1.0f - r * r);
     return c > 0.0f ? c : 0.0f;
 }
@@ -60,5 +62,5 @@ float hev_engine_map_throttle(const hev_engine_map_t *m, float torque_nm, float 
     if (!(c > 1e-6f))
         return 0.0f;
     float eff = (torque_nm + friction_nm(m, omega_radps)) / c;
-    return clampf((eff - m->idle_frac) / (1.0f - m->idle_frac), 0.0f, 1.0f);
+    return clampf((eff - m->idle_frac) * m->inv_throttle_span, 0.0f, 1.0f);
 }

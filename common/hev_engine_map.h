@@ -17,6 +17,8 @@ typedef struct {
     /* derived */
     float top_omega_radps;
     float idle_frac;
+    float inv_top_omega_s;      /* 1 / top_omega_radps */
+    float inv_throttle_span;    /* 1 / (1 - idle_frac) */
 } hev_engine_map_t;
 
 core_err_t hev_engine_map_init(hev_engine_map_t *m);

@@ -3,9 +3,7 @@
 
 float hev_generator_current_for_engine_torque(const hev_drivetrain_t *d, float engine_torque_nm)
 {
-    float carrier_nm = engine_torque_nm * d->engine_per_carrier;
-    float sun_nm = carrier_nm * planetary_carrier_per_sun_ring_locked(&d->gear); /* Z_s/(Z_s+Z_r) */
-    float i = sun_nm / d->generator_k_vs_per_rad;
+    float i = engine_torque_nm * d->generator_a_per_engine_nm; /* carrier, sun Z_s/(Z_s+Z_r), / k */
     return i > 0.0f ? i : 0.0f;
 }
 

@@ -22,16 +22,15 @@ void pi_reset(pi_state_t *s, const pi_params_t *p, float output_now, float feedf
 
 float pi_step(pi_state_t *s, const pi_params_t *p, float error, float feedforward, float dt_s)
 {
-    float proposed = s->integral + p->ki_ps * error * dt_s;
-    proposed = clampf(proposed, p->out_min, p->out_max);
-    float u = feedforward + p->kp * error + proposed;
-    bool high = u > p->out_max;
-    bool low = u < p->out_min;
+    float integral = s->integral;
+    float proposed = clampf(integral + p->ki_ps * error * dt_s, p->out_min, p->out_max);
+    float ff_p = feedforward + p->kp * error; /* evaluated once (the same sum as u - I) */
+    float u = ff_p + proposed;
     /* Integrate only if that does not push further into the limit. */
-    if ((high && proposed > s->integral) || (low && proposed < s->integral))
-        proposed = s->integral;
-    s->integral = proposed;
-    u = feedforward + p->kp * error + s->integral;
+    if ((u > p->out_max && proposed > integral) || (u < p->out_min && proposed < integral))
+        u = ff_p + integral;
+    else
+        s->integral = proposed;
     s->saturated = u > p->out_max || u < p->out_min;
     s->output = clampf(u, p->out_min, p->out_max);
     return s->output;

@@ -69,9 +69,33 @@ static int32_t mul_q16(int32_t x, uint16_t q16)
     return (int32_t)(hi + lo);
 }
 
+/* floor(x / d) for 0 <= x < 2^31, 0 < d < 2^30 by shift and subtract, starting at the highest
+ * multiple needed: log2(x / d) + 1 rounds (1-2 at a 10 ms sample of a few amps, at most 20 for the
+ * documented range), exact, about 15 AVR cycles a round instead of ~600 for a 32-bit division. */
+static uint32_t udiv_small(uint32_t x, uint32_t d)
+{
+    uint32_t q = 0, bit = 1;
+    while (d <= (x >> 1)) {
+        d <<= 1;
+        bit <<= 1;
+    }
+    while (bit) {
+        if (x >= d) {
+            x -= d;
+            q |= bit;
+        }
+        d >>= 1;
+        bit >>= 1;
+    }
+    return q;
+}
+
 static void soc_counter_add(soc_counter_state_t *s, int32_t dq_nc)
 {
-    int32_t whole = dq_nc / s->nc_per_ppm; /* |dq| <= 2e9: one 32-bit division */
+    /* the quotient truncated toward zero, as dq_nc / nc_per_ppm (|dq| <= 2e9) */
+    int32_t whole = (int32_t)udiv_small(dq_nc >= 0 ? (uint32_t)dq_nc : (uint32_t)-dq_nc, (uint32_t)s->nc_per_ppm);
+    if (dq_nc < 0)
+        whole = -whole;
     s->soc_ppm += whole;
     s->rem_nc += dq_nc - whole * s->nc_per_ppm; /* |.| < 2 nc_per_ppm <= 7.2e8 */
     if (s->rem_nc >= s->nc_per_ppm) {
@@ -115,7 +139,8 @@ void soc_counter_step(soc_counter_state_t *s, const soc_counter_params_t *p, int
 
 int32_t soc_counter_soc_ppm(const soc_counter_state_t *s)
 {
-    return s->soc_ppm + (s->rem_nc >= s->nc_per_ppm - s->nc_per_ppm / 2 && s->soc_ppm < SOC_PPM_FULL ? 1 : 0);
+    /* nc_per_ppm - nc_per_ppm / 2 = ceil(nc_per_ppm / 2), by a shift (avr-gcc -Os calls __divmodsi4 for / 2) */
+    return s->soc_ppm + (s->rem_nc >= (s->nc_per_ppm + 1) >> 1 && s->soc_ppm < SOC_PPM_FULL ? 1 : 0);
 }
 
 void soc_counter_clear_flags(soc_counter_state_t *s)

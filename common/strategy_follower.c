@@ -50,8 +50,7 @@ void strategy_follower_step(strategy_follower_state_t *s, const strategy_followe
     if (s->charging)
         power_w = clampf(power_w + p->charge_power_w, 0.0f, p->engine_power_max_w);
     /* engine speed is tied to the motor once the clutch is engaged (sun locked) */
-    float engine_radps = radps_from_rpm(in->motor_speed_rpm) * d->engine_per_carrier *
-                         planetary_carrier_per_ring_sun_locked(&d->gear);
+    float engine_radps = radps_from_rpm(in->motor_speed_rpm * d->engine_per_ring);
     out->throttle_frac = hev_engine_map_throttle(&d->engine, power_w / engine_radps, engine_radps);
     out->phase = s->charging ? FOLLOWER_PHASE_CHARGE : FOLLOWER_PHASE_ASSIST;
 }

@@ -29,6 +29,7 @@ void strategy_thermostat_init(strategy_thermostat_state_t *s, const strategy_the
 {
     s->engine_on = false;
     s->time_in_state_ms = p->min_off_ms; /* a start is allowed at once */
+    s->throttle_frac = 0.0f;
 }
 
 static bool thermostat_switch(strategy_thermostat_state_t *s, const strategy_thermostat_params_t *p,
@@ -47,6 +48,10 @@ void strategy_thermostat_step(strategy_thermostat_state_t *s, const strategy_the
     if (thermostat_switch(s, p, in->soc_ppm)) {
         s->engine_on = !s->engine_on;
         s->time_in_state_ms = 0;
+        if (s->engine_on) {
+            float torque_nm = hev_engine_torque_for_generator_current(d, p->charge_current_a);
+            s->throttle_frac = hev_engine_map_throttle(&d->engine, torque_nm, radps_from_rpm(p->engine_speed_rpm));
+        }
     }
     out->motor_speed_cmd_rpm = hev_motor_rpm_from_mps(d, in->ref_speed_mps);
     out->engine_on = s->engine_on;
@@ -57,8 +62,7 @@ void strategy_thermostat_step(strategy_thermostat_state_t *s, const strategy_the
         out->generator_current_cmd_a = 0.0f;
         return;
     }
-    float torque_nm = hev_engine_torque_for_generator_current(d, p->charge_current_a);
     out->engine_speed_cmd_rpm = p->engine_speed_rpm;
-    out->throttle_frac = hev_engine_map_throttle(&d->engine, torque_nm, radps_from_rpm(p->engine_speed_rpm));
+    out->throttle_frac = s->throttle_frac;
     out->generator_current_cmd_a = p->charge_current_a;
 }

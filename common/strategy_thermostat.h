@@ -23,6 +23,8 @@ enum { THERMOSTAT_PHASE_OFF = 0, THERMOSTAT_PHASE_CHARGING = 1 };
 typedef struct {
     bool engine_on;
     uint32_t time_in_state_ms; /* saturates at UINT32_MAX */
+    float throttle_frac;       /* throttle of the operating point, computed when the engine is switched
+                                * on (it depends on parameters only: not re-derived every step) */
 } strategy_thermostat_state_t;
 
 void strategy_thermostat_defaults(strategy_thermostat_params_t *p);

@@ -96,6 +96,11 @@ core_err_t vcu_init(vcu_state_t *s, const vcu_params_t *p, int32_t soc0_ppm, int
         return err;
     s->time_ms = 0;
     s->time_frac_us = 0;
+    s->dt_us = 0;
+    s->dt_ms = 0;
+    s->dt_rem_us = 0;
+    s->dt_s = 0.0f;
+    s->ref_seg_valid = false;
     s->engine_timer_ms = 0;
     s->engine_state = VCU_ENGINE_OFF;
     s->throttle_frac = 0.0f;
@@ -109,19 +114,51 @@ core_err_t vcu_init(vcu_state_t *s, const vcu_params_t *p, int32_t soc0_ppm, int
     return CORE_OK;
 }
 
-static void vcu_advance_clock(vcu_state_t *s, uint32_t dt_us)
+static uint32_t vcu_add_ms(uint32_t t_ms, uint32_t add_ms) /* saturating */
 {
-    uint32_t us = s->time_frac_us + dt_us;
-    s->time_ms = hev_timer_add_ms(s->time_ms, us - us % 1000u);
-    s->time_frac_us = us % 1000u;
+    uint32_t t = t_ms + add_ms;
+    return t < t_ms ? UINT32_MAX : t;
 }
 
-static float vcu_reference_mps(const vcu_state_t *s, const vcu_params_t *p, const vcu_inputs_t *in)
+/* time += dt with the period split once into whole ms and a remainder (< 1000 us each, so the
+ * carry is at most one ms): no division per step */
+static void vcu_advance_clock(vcu_state_t *s)
+{
+    uint32_t us = s->time_frac_us + s->dt_rem_us;
+    uint32_t carry = us >= 1000u ? 1u : 0u;
+    s->time_frac_us = us - carry * 1000u;
+    s->time_ms = vcu_add_ms(s->time_ms, s->dt_ms + carry);
+}
+
+/* Drive-cycle reference at the clock. A single pass sampled every 1 s (the UDDS in the VCU's
+ * flash; the usual cycle files) is linear over each second: the segment's start speed and slope
+ * are derived once when the clock enters it (one 32-bit division, two samples), every other step
+ * costs one conversion, one multiply and one add instead of the general interpolation (~2,000 AVR
+ * cycles). Other cycles, and the time after the end, take drive_cycle_speed_mps(). */
+static float vcu_cycle_reference(vcu_state_t *s, const drive_cycle_t *c)
+{
+    uint32_t t_ms = s->time_ms;
+    uint32_t into_ms = t_ms - s->ref_seg_t0_ms; /* wraps (a miss) when the clock went back */
+    if (!s->ref_seg_valid || into_ms >= 1000u) {
+        uint32_t i = t_ms / 1000u;
+        s->ref_seg_valid = !c->time_s && c->repeat_count == 1 && c->sample_period_s == 1.0f &&
+                           i < c->sample_count - 1;
+        if (!s->ref_seg_valid)
+            return drive_cycle_speed_mps(c, (float)t_ms * 1e-3f);
+        s->ref_seg_t0_ms = i * 1000u;
+        into_ms = t_ms - s->ref_seg_t0_ms;
+        s->ref_seg_v0_mps = c->speed_scale * c->read_speed(c->ctx, i);
+        s->ref_seg_mps_per_ms = (c->speed_scale * c->read_speed(c->ctx, i + 1) - s->ref_seg_v0_mps) * 1e-3f;
+    }
+    return s->ref_seg_v0_mps + s->ref_seg_mps_per_ms * (float)into_ms;
+}
+
+static float vcu_reference_mps(vcu_state_t *s, const vcu_params_t *p, const vcu_inputs_t *in)
 {
     if (p->mode == VCU_MODE_DRIVER)
         return clampf(in->dial_frac, 0.0f, 1.0f) * p->dial_max_speed_mps;
     if (p->cycle)
-        return drive_cycle_speed_mps(p->cycle, (float)s->time_ms * 1e-3f);
+        return vcu_cycle_reference(s, p->cycle);
     return in->ref_speed_mps > 0.0f ? in->ref_speed_mps : 0.0f;
 }
 
@@ -151,10 +188,9 @@ static void vcu_engine_goto(vcu_state_t *s, vcu_engine_state_t next)
 }
 
 /* Engine start/stop sequencer: OFF -> CRANKING -> RUNNING, FAULT on a failed start or a stall. */
-static void vcu_engine_sequence(vcu_state_t *s, const vcu_params_t *p, bool request, float engine_rpm,
-                                uint32_t dt_us)
+static void vcu_engine_sequence(vcu_state_t *s, const vcu_params_t *p, bool request, float engine_rpm)
 {
-    s->engine_timer_ms = hev_timer_add_ms(s->engine_timer_ms, dt_us);
+    s->engine_timer_ms = vcu_add_ms(s->engine_timer_ms, s->dt_ms);
     switch (s->engine_state) {
     case VCU_ENGINE_OFF:
         if (request)
@@ -200,7 +236,8 @@ static float vcu_generator_duty(const vcu_params_t *p, float current_a, float ge
     return duty;
 }
 
-static void vcu_update_soc(vcu_state_t *s, const vcu_params_t *p, const vcu_inputs_t *in, uint32_t dt_us)
+/* Returns the SOC in ppm after this sample. */
+static int32_t vcu_update_soc(vcu_state_t *s, const vcu_params_t *p, const vcu_inputs_t *in, uint32_t dt_us)
 {
     if (!in->run && !(s->soc.flags & SOC_FLAG_CALIBRATED)) {
         s->cal_voltage_sum_mv += in->pack_voltage_mv; /* <= 1000 samples x < 2,000 V: fits int32 */
@@ -215,12 +252,13 @@ static void vcu_update_soc(vcu_state_t *s, const vcu_params_t *p, const vcu_inpu
         soc_counter_step(&s->soc, &p->soc, in->pack_current_ma, dt_us);
     int32_t soc = soc_counter_soc_ppm(&s->soc);
     bool low_v = in->run && in->pack_voltage_mv < p->pack_cutoff_mv;
-    uint32_t low_ms = low_v ? hev_timer_add_ms(s->low_voltage_ms, dt_us) : 0u;
+    uint32_t low_ms = low_v ? vcu_add_ms(s->low_voltage_ms, s->dt_ms) : 0u;
     s->low_voltage_ms = (uint16_t)(low_ms > 60000u ? 60000u : low_ms);
     if (soc <= p->soc_empty_ppm || s->low_voltage_ms >= p->low_voltage_ms)
         s->battery_empty = true;
     else if (soc >= p->soc_empty_ppm + VCU_EMPTY_RELEASE_PPM && !low_v)
         s->battery_empty = false;
+    return soc;
 }
 
 static void vcu_outputs_off(vcu_outputs_t *out)
@@ -236,11 +274,11 @@ static void vcu_outputs_off(vcu_outputs_t *out)
 
 /* Motor speed set-point: reference plus the vehicle speed PI trim, saturated at the motor's top speed. */
 static float vcu_motor_command(vcu_state_t *s, const vcu_params_t *p, float ref_mps, float meas_mps,
-                               uint32_t dt_us, uint16_t *flags)
+                               uint16_t *flags)
 {
     const hev_drivetrain_t *d = &p->drivetrain;
     float max_mps = hev_mps_from_motor_rpm(d, d->motor_max_speed_rpm);
-    float trim = pi_step(&s->speed_pi, &p->speed_pi, ref_mps - meas_mps, 0.0f, (float)dt_us * 1e-6f);
+    float trim = pi_step(&s->speed_pi, &p->speed_pi, ref_mps - meas_mps, 0.0f, s->dt_s);
     if (s->speed_pi.saturated)
         *flags |= VCU_FLAG_SPEED_PI_SAT;
     float cmd_mps = ref_mps + trim;
@@ -256,14 +294,14 @@ static float vcu_motor_command(vcu_state_t *s, const vcu_params_t *p, float ref_
 }
 
 static void vcu_engine_outputs(vcu_state_t *s, const vcu_params_t *p, const vcu_inputs_t *in,
-                               const hev_strategy_out_t *so, uint32_t dt_us, vcu_outputs_t *out)
+                               const hev_strategy_out_t *so, float pack_v, vcu_outputs_t *out)
 {
     out->engine_ignition = s->engine_state == VCU_ENGINE_CRANKING || s->engine_state == VCU_ENGINE_RUNNING;
     out->starter_on = s->engine_state == VCU_ENGINE_CRANKING;
     float want = s->engine_state == VCU_ENGINE_CRANKING  ? p->crank_throttle_frac
                  : s->engine_state == VCU_ENGINE_RUNNING ? clampf(so->throttle_frac, 0.0f, 1.0f)
                                                          : 0.0f;
-    float step = p->throttle_rate_per_s * (float)dt_us * 1e-6f;
+    float step = p->throttle_rate_per_s * s->dt_s;
     s->throttle_frac = s->engine_state == VCU_ENGINE_RUNNING ? clampf(want, s->throttle_frac - step, s->throttle_frac + step)
                                                              : want; /* closing at once when stopping */
     out->throttle_frac = s->throttle_frac;
@@ -273,15 +311,14 @@ static void vcu_engine_outputs(vcu_state_t *s, const vcu_params_t *p, const vcu_
     if (s->engine_state == VCU_ENGINE_RUNNING && so->engine_speed_cmd_rpm > 0.0f) {
         /* generator torque holds the engine speed: too fast -> more current */
         float trim = pi_step(&s->gen_pi, &p->gen_pi, in->engine_speed_rpm - so->engine_speed_cmd_rpm, 0.0f,
-                             (float)dt_us * 1e-6f);
+                             s->dt_s);
         current_a = clampf(so->generator_current_cmd_a + trim, 0.0f, p->drivetrain.generator_max_current_a);
     } else {
         pi_reset(&s->gen_pi, &p->gen_pi, 0.0f, 0.0f);
     }
     bool sat = false;
     out->generator_current_cmd_a = current_a;
-    out->generator_duty = vcu_generator_duty(p, current_a, in->generator_speed_rpm,
-                                             (float)in->pack_voltage_mv * 1e-3f, &sat);
+    out->generator_duty = vcu_generator_duty(p, current_a, in->generator_speed_rpm, pack_v, &sat);
     if (p->config == VCU_CONFIG_SPLIT && s->engine_state != VCU_ENGINE_RUNNING &&
         in->generator_speed_rpm > VCU_SUN_BRAKE_RPM) {
         /* engine off in the split: brake the free-wheeling sun so the carrier stays near its lowest
@@ -297,8 +334,13 @@ void vcu_step(vcu_state_t *s, const vcu_params_t *p, const vcu_inputs_t *in, uin
               vcu_outputs_t *out)
 {
     out->flags = 0;
-    vcu_update_soc(s, p, in, dt_us);
-    out->soc_ppm = soc_counter_soc_ppm(&s->soc);
+    if (dt_us != s->dt_us) { /* derived once per period, not every step */
+        s->dt_us = dt_us;
+        s->dt_ms = hev_ms_from_us(dt_us);
+        s->dt_rem_us = (uint16_t)(dt_us - s->dt_ms * 1000u);
+        s->dt_s = (float)dt_us * 1e-6f;
+    }
+    out->soc_ppm = vcu_update_soc(s, p, in, dt_us);
     if (s->soc.flags & (SOC_FLAG_EMPTY | SOC_FLAG_FULL))
         out->flags |= VCU_FLAG_SOC_CLAMPED;
     if (!(s->soc.flags & SOC_FLAG_CALIBRATED))
@@ -314,21 +356,22 @@ void vcu_step(vcu_state_t *s, const vcu_params_t *p, const vcu_inputs_t *in, uin
         return;
     }
     float ref_mps = vcu_reference_mps(s, p, in);
-    vcu_advance_clock(s, dt_us);
+    vcu_advance_clock(s);
     float meas_mps = hev_mps_from_motor_rpm(&p->drivetrain, in->motor_speed_rpm);
     if (s->battery_empty) {
         ref_mps = 0.0f;
         out->flags |= VCU_FLAG_BATTERY_EMPTY;
     }
+    float pack_v = (float)in->pack_voltage_mv * 1e-3f;
     hev_strategy_in_t si = {ref_mps, meas_mps, in->motor_speed_rpm, in->engine_speed_rpm,
-                            in->generator_speed_rpm, out->soc_ppm, (float)in->pack_voltage_mv * 1e-3f,
+                            in->generator_speed_rpm, out->soc_ppm, pack_v,
                             s->engine_state == VCU_ENGINE_RUNNING, dt_us};
     hev_strategy_out_t so;
     vcu_run_strategy(s, p, &si, &so);
-    vcu_engine_sequence(s, p, so.engine_on, in->engine_speed_rpm, dt_us);
+    vcu_engine_sequence(s, p, so.engine_on, in->engine_speed_rpm);
     out->motor_enable = true;
-    out->motor_speed_cmd_rpm = vcu_motor_command(s, p, ref_mps, meas_mps, dt_us, &out->flags);
-    vcu_engine_outputs(s, p, in, &so, dt_us, out);
+    out->motor_speed_cmd_rpm = vcu_motor_command(s, p, ref_mps, meas_mps, &out->flags);
+    vcu_engine_outputs(s, p, in, &so, pack_v, out);
     out->ref_speed_mps = ref_mps;
     out->engine_state = s->engine_state;
     out->strategy_phase = so.phase;

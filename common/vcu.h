@@ -109,6 +109,15 @@ typedef struct {
     uint16_t low_voltage_ms;    /* time the pack has been below pack_cutoff_mv (debounce) */
     bool soc_from_ocv;          /* SOC_0 is re-taken from the mean rested voltage when calibration ends */
     int32_t cal_voltage_sum_mv; /* sum of the pack voltage over the calibration samples */
+    bool ref_seg_valid;         /* the 1 s drive-cycle segment cached for the reference (vcu_init clears it;
+                                 * call vcu_init again after changing params.cycle): */
+    uint32_t ref_seg_t0_ms;     /* v = v0 + slope (t - t0) for t in [t0, t0 + 1000) of the clock */
+    float ref_seg_v0_mps;
+    float ref_seg_mps_per_ms;
+    uint32_t dt_us;             /* the step period the next three were derived for (0 = none yet) */
+    uint32_t dt_ms;             /* dt_us / 1000 (whole ms) */
+    uint16_t dt_rem_us;         /* dt_us % 1000 */
+    float dt_s;                 /* dt_us x 1e-6 */
     pi_state_t speed_pi;
     pi_state_t gen_pi;
     soc_counter_state_t soc;

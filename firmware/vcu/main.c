@@ -24,7 +24,7 @@ uint8_t fw_trace[MSG_TRACE_BYTES];
 
 core_err_t app_apply_settings(vcu_app_t *a)
 {
-    /* built in place (a vcu_params_t is 276 B: no copy on the stack); on an error the caller
+    /* built in place (a vcu_params_t is 308 B: no copy on the stack); on an error the caller
      * restores the previous settings and applies them again */
     vcu_config_t old_config = a->params.config;
     bool first = a->params.soc.capacity_mah == 0;
@@ -188,8 +188,8 @@ static void led_update(vcu_app_t *a)
 
 /* The 10 ms tick: sensors, safety, control step, actuators, next I2C read, telemetry.
  * Measured in simavr (docs/firmware.md, test point D12 around vcu_step, interrupts included):
- * 9,700-23,100 cycles (0.6-1.4 ms, 6-14 % of the period), over the 2,000-cycle budget: the
- * 64-bit division of soc_counter_soc_ppm and float divisions dominate. Also in telemetry. */
+ * 4,563-15,881 cycles (0.29-0.99 ms, 3-10 % of the period), over the 2,000-cycle budget: float
+ * multiply/add/compare of the speed PI, the strategy and the converter dominate. Also in telemetry. */
 static void control_tick(vcu_app_t *a, uint8_t missed)
 {
     a->now_ms = hal_time_ms();

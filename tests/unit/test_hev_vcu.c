@@ -5,6 +5,7 @@
 #include <stdint.h>
 #include <cmocka.h>
 
+#include "hev_timer.h"
 #include "vcu.h"
 
 static void setup(vcu_params_t *p, vcu_state_t *s, vcu_config_t config, int32_t soc0_ppm)
@@ -188,6 +189,55 @@ static void split_brakes_the_free_sun_while_the_engine_is_off(void **state)
     assert_float_equal(out.generator_duty, 0.0f, 0.0f);
 }
 
+/* us -> ms without a division (common/hev_timer.c): exact over the fast range and beyond. */
+static void us_to_ms_is_exact_and_timers_saturate(void **state)
+{
+    (void)state;
+    for (uint32_t us = 0; us < 2000000u; us++)
+        if (hev_ms_from_us(us) != us / 1000u)
+            fail_msg("hev_ms_from_us(%u) = %u", us, hev_ms_from_us(us));
+    for (uint32_t us = UINT32_MAX - 100000u; us != 0; us++)
+        if (hev_ms_from_us(us) != us / 1000u)
+            fail_msg("hev_ms_from_us(%u)", us);
+    assert_int_equal(hev_timer_add_ms(5, 10999), 15);
+    assert_int_equal(hev_timer_add_ms(UINT32_MAX - 3, 10000), UINT32_MAX);
+}
+
+/* The drive-cycle reference from the cached 1 s segment equals the interpolation of
+ * drive_cycle_speed_mps() at the VCU's clock (float rounding only), with periods that are and are
+ * not whole ms, across every segment, after the end and after the clock restarts. */
+static void cycle_reference_matches_the_interpolation(void **state)
+{
+    (void)state;
+    static const float speed_mps[] = {0.0f, 0.5f, 1.7f, 1.7f, 3.0f, 2.2f, 0.4f, 0.0f, 0.0f, 1.1f};
+    drive_cycle_t c;
+    assert_int_equal(drive_cycle_init_array(&c, NULL, speed_mps, 10, 1.0f), CORE_OK);
+    c.speed_scale = 1.3f;
+    const uint32_t periods_us[] = {10000, 7300, 20000};
+    for (int k = 0; k < 3; k++) {
+        vcu_params_t p;
+        vcu_state_t s;
+        setup(&p, &s, VCU_CONFIG_ELECTRIC, 600000);
+        p.cycle = &c;
+        vcu_inputs_t in = {0};
+        in.run = true;
+        in.pack_voltage_mv = 7200;
+        vcu_outputs_t out;
+        uint64_t t_us = 0;
+        for (int n = 0; n < 2000; n++) {
+            if (n == 1500) { /* START again: the drive-cycle clock restarts */
+                s.time_ms = 0;
+                s.time_frac_us = 0;
+                t_us = 0;
+            }
+            float want = drive_cycle_speed_mps(&c, (float)(uint32_t)(t_us / 1000u) * 1e-3f);
+            vcu_step(&s, &p, &in, periods_us[k], &out);
+            assert_float_equal(out.ref_speed_mps, want, 2e-6);
+            t_us += periods_us[k];
+        }
+    }
+}
+
 static void validate_rejects_bad_params(void **state)
 {
     (void)state;
@@ -210,6 +260,8 @@ int main(void)
         cmocka_unit_test(empty_battery_stops_the_motor_with_a_flag),
         cmocka_unit_test(engine_sequencer_cranks_runs_and_faults),
         cmocka_unit_test(split_brakes_the_free_sun_while_the_engine_is_off),
+        cmocka_unit_test(us_to_ms_is_exact_and_timers_saturate),
+        cmocka_unit_test(cycle_reference_matches_the_interpolation),
         cmocka_unit_test(validate_rejects_bad_params),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
