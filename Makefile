@@ -137,6 +137,7 @@ bench: deps
 
 demo: deps
 	$(Q)$(MAKE) --no-print-directory all
+	$(Q)$(MAKE) --no-print-directory $(if $(wildcard firmware/firmware.mk),firmware)
 	$(Q)sh host/scripts/demo.sh $(BUILD) results
 
 clean:
