@@ -13,6 +13,7 @@
 #include "hev_dial_file.h"
 #include "hev_plots.h"
 #include "hev_run.h"
+#include "hev_trace.h"
 #include "host_error.h"
 #include "json_out.h"
 #include "units.h"
@@ -176,60 +177,12 @@ static int config_from_name(const char *name, vcu_config_t *out)
     return cli_usage_error("hev sim: --config '%s' is not electric, series, parallel or split", name);
 }
 
-typedef struct {
-    FILE *f;
-    long every, n;
-} trace_ctx_t;
-
-static int write_trace_row(void *ctx, const hev_run_sample_t *s)
-{
-    trace_ctx_t *t = ctx;
-    if (t->n++ % t->every)
-        return 0;
-    fprintf(t->f, "%.2f,%.4f,%.4f,%.0f,%.0f,%.0f,%.3f,%.3f,%.3f,%.5f,%.5f,%.3f,%d,%d,%.3f,%.3f,%d,%u\n", s->t_s,
-            s->ref_mps, s->speed_mps, s->motor_rpm, s->engine_rpm, s->generator_rpm, s->motor_a, s->generator_a,
-            s->battery_a, s->soc_vcu, s->soc_true, s->pack_v, s->engine_state, s->engine_firing, s->throttle,
-            s->generator_duty, s->phase, s->flags);
-    return 0;
-}
-
 static void write_summary_json(FILE *f, const char *config, const char *cycle, const hev_run_summary_t *s,
                                const char *dir)
 {
     json_out_t j;
     json_begin(&j, f);
-    json_str(&j, "config", config);
-    json_str(&j, "cycle", cycle);
-    json_str(&j, "out", dir);
-    json_num(&j, "duration_s", s->duration_s);
-    json_num(&j, "distance_m", s->distance_m);
-    json_num(&j, "soc_start", s->soc_start);
-    json_num(&j, "soc_end", s->soc_end);
-    json_num(&j, "soc_min", s->soc_min);
-    json_num(&j, "soc_max", s->soc_max);
-    json_num(&j, "true_soc_start", s->true_soc_start);
-    json_num(&j, "true_soc_end", s->true_soc_end);
-    json_num(&j, "true_soc_min", s->true_soc_min);
-    json_num(&j, "true_soc_max", s->true_soc_max);
-    json_num(&j, "engine_on_s", s->engine_on_s);
-    json_int(&j, "engine_starts", s->engine_starts);
-    json_num(&j, "fuel_g", s->fuel_g);
-    json_num(&j, "speed_error_rms_mps", s->speed_error_rms_mps);
-    json_num(&j, "speed_error_max_mps", s->speed_error_max_mps);
-    json_key_object(&j, "energy_j");
-    json_num(&j, "battery_net_into_pack", s->battery_j);
-    json_num(&j, "motor_drive_input", s->motor_j);
-    json_num(&j, "generator_to_bus", s->generator_j);
-    json_num(&j, "engine_shaft", s->engine_j);
-    json_num(&j, "dyno_load", s->dyno_j);
-    json_num(&j, "rolling_friction", s->rolling_j);
-    json_num(&j, "starter", s->starter_j);
-    json_close(&j);
-    json_int(&j, "flags_seen", s->flags_seen);
-    json_num(&j, "wall_s", s->wall_s);
-    json_num(&j, "realtime_ratio", s->realtime_ratio);
-    json_int(&j, "solver_steps", s->solver_steps);
-    json_int(&j, "solver_reinits", s->solver_reinits);
+    hev_summary_fields(&j, config, cycle, dir, s);
     json_end(&j);
 }
 
@@ -329,15 +282,15 @@ static int sim_execute(const hev_sim_opts_t *o, hev_run_config_t *cfg, const cha
 {
     char path[1200], err[700];
     snprintf(path, sizeof path, "%s/trace.csv", o->out);
-    trace_ctx_t t = {fopen(path, "w"), (long)lround(100.0 / o->trace_hz), 0};
-    if (!t.f)
+    hev_trace_t t;
+    if (hev_trace_open(&t, path, o->trace_hz) != 0)
         return fprintf(stderr, "hevlab: %s: cannot write: %s\n", path, strerror(errno)), EXIT_BAD_INPUT;
-    fputs("t_s,ref_speed_mps,speed_mps,motor_rpm,engine_rpm,generator_rpm,motor_current_a,generator_current_a,"
-          "battery_current_a,soc,soc_true,pack_voltage_v,engine_state,engine_firing,throttle,generator_duty,"
-          "phase,flags\n", t.f);
     hev_run_summary_t s;
-    int rc = hev_run(cfg, write_trace_row, &t, &s, err, (int)sizeof err);
-    fclose(t.f);
+    int rc = hev_run(cfg, hev_trace_row, &t, &s, err, (int)sizeof err);
+    if (hev_trace_close(&t) != 0 && rc == 0) {
+        rc = -1;
+        snprintf(err, sizeof err, "%s: write failed", path);
+    }
     if (rc != 0) {
         remove(path); /* a partial trace without a summary is not a result */
         return fprintf(stderr, "hevlab: hev sim: %s\n", err), EXIT_FAILURE_RUN;

@@ -10,6 +10,7 @@
 #include "cli.h"
 #include "hev_plots.h"
 #include "host_error.h"
+#include "hev_trace.h"
 #include "json_out.h"
 
 int cmd_hev_fil(int argc, char **argv);
@@ -167,62 +168,13 @@ static int parse(int argc, char **argv, fil_opts_t *o, fil_config_t *c)
     return 0;
 }
 
-typedef struct {
-    FILE *f;
-    long every, n;
-} trace_t;
-
-/* The trace.csv row of `hev sim` (same columns, same formats). */
-static int row(void *ctx, const hev_run_sample_t *s)
-{
-    trace_t *t = ctx;
-    if (t->n++ % t->every)
-        return 0;
-    fprintf(t->f, "%.2f,%.4f,%.4f,%.0f,%.0f,%.0f,%.3f,%.3f,%.3f,%.5f,%.5f,%.3f,%d,%d,%.3f,%.3f,%d,%u\n", s->t_s,
-            s->ref_mps, s->speed_mps, s->motor_rpm, s->engine_rpm, s->generator_rpm, s->motor_a, s->generator_a,
-            s->battery_a, s->soc_vcu, s->soc_true, s->pack_v, s->engine_state, s->engine_firing, s->throttle,
-            s->generator_duty, s->phase, s->flags);
-    return 0;
-}
-
 static void summary_json(FILE *f, const fil_opts_t *o, const fil_config_t *c, const fil_summary_t *x)
 {
     const hev_run_summary_t *s = &x->run;
     static const char *const modes[] = {"drive-cycle", "driver", "io"};
     json_out_t j;
     json_begin(&j, f);
-    json_str(&j, "config", o->config);
-    json_str(&j, "cycle", "udds");
-    json_str(&j, "out", o->out);
-    json_num(&j, "duration_s", s->duration_s);
-    json_num(&j, "distance_m", s->distance_m);
-    json_num(&j, "soc_start", s->soc_start);
-    json_num(&j, "soc_end", s->soc_end);
-    json_num(&j, "soc_min", s->soc_min);
-    json_num(&j, "soc_max", s->soc_max);
-    json_num(&j, "true_soc_start", s->true_soc_start);
-    json_num(&j, "true_soc_end", s->true_soc_end);
-    json_num(&j, "true_soc_min", s->true_soc_min);
-    json_num(&j, "true_soc_max", s->true_soc_max);
-    json_num(&j, "engine_on_s", s->engine_on_s);
-    json_int(&j, "engine_starts", s->engine_starts);
-    json_num(&j, "fuel_g", s->fuel_g);
-    json_num(&j, "speed_error_rms_mps", s->speed_error_rms_mps);
-    json_num(&j, "speed_error_max_mps", s->speed_error_max_mps);
-    json_key_object(&j, "energy_j");
-    json_num(&j, "battery_net_into_pack", s->battery_j);
-    json_num(&j, "motor_drive_input", s->motor_j);
-    json_num(&j, "generator_to_bus", s->generator_j);
-    json_num(&j, "engine_shaft", s->engine_j);
-    json_num(&j, "dyno_load", s->dyno_j);
-    json_num(&j, "rolling_friction", s->rolling_j);
-    json_num(&j, "starter", s->starter_j);
-    json_close(&j);
-    json_int(&j, "flags_seen", s->flags_seen);
-    json_num(&j, "wall_s", s->wall_s);
-    json_num(&j, "realtime_ratio", s->realtime_ratio);
-    json_int(&j, "solver_steps", s->solver_steps);
-    json_int(&j, "solver_reinits", s->solver_reinits);
+    hev_summary_fields(&j, o->config, "udds", o->out, s);
     json_key_object(&j, "fil");
     json_str(&j, "mode", modes[c->mode]);
     json_num(&j, "sim_s", x->sim_s);
@@ -284,17 +236,15 @@ int cmd_hev_fil(int argc, char **argv)
         return fprintf(stderr, "hevlab: %s: cannot create directory: %s\n", o.out, strerror(errno)), EXIT_BAD_INPUT;
     char path[1200], err[700];
     snprintf(path, sizeof path, "%s/trace.csv", o.out);
-    trace_t t = {fopen(path, "w"), (long)lround(100.0 / o.trace_hz), 0};
-    if (!t.f)
+    hev_trace_t t;
+    if (hev_trace_open(&t, path, o.trace_hz) != 0)
         return fprintf(stderr, "hevlab: %s: cannot write: %s\n", path, strerror(errno)), EXIT_BAD_INPUT;
-    fputs("t_s,ref_speed_mps,speed_mps,motor_rpm,engine_rpm,generator_rpm,motor_current_a,generator_current_a,"
-          "battery_current_a,soc,soc_true,pack_voltage_v,engine_state,engine_firing,throttle,generator_duty,"
-          "phase,flags\n", t.f);
-    if (t.every < 1)
-        t.every = 1;
     fil_summary_t s;
-    rc = fil_run(&c, row, &t, &s, err, (int)sizeof err);
-    fclose(t.f);
+    rc = fil_run(&c, hev_trace_row, &t, &s, err, (int)sizeof err);
+    if (hev_trace_close(&t) != 0 && rc == 0) {
+        rc = -1;
+        snprintf(err, sizeof err, "%s: write failed", path);
+    }
     if (rc != 0)
         return fprintf(stderr, "hevlab: hev fil: %s\n", err), EXIT_FAILURE_RUN;
     snprintf(path, sizeof path, "%s/summary.json", o.out);
