@@ -1,4 +1,5 @@
 /* `hevlab road`: the backward (quasi-static) calculation of a vehicle over a drive cycle. */
+#include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -219,10 +220,9 @@ int cmd_road(int argc, char **argv)
     if (o.csv) {
         csv = fopen(o.csv, "w");
         if (!csv) {
-            fprintf(stderr, "hevlab: %s: cannot write: ", o.csv);
-            perror(NULL);
+            fprintf(stderr, "hevlab: %s: cannot write: %s\n", o.csv, strerror(errno));
             cycle_free(&d);
-            return EXIT_FAILURE_RUN;
+            return EXIT_BAD_INPUT; /* a bad --csv path is bad input, as a bad --out is elsewhere */
         }
         csv_header(csv);
     }

@@ -54,6 +54,11 @@ expect_exit "cycle file non-numeric" 2 "nan.csv:3: speed 'abc' is not a number" 
 printf '[vehicle]\nmass_kg = -3\n' >"$T/neg.ini"
 expect_exit "vehicle file out of range names file and line" 2 "neg.ini:2: mass_kg is outside its range" "$H" road --vehicle "$T/neg.ini" --cycle udds
 : >"$T/empty.csv"
+cp data/cycles/nycc.csv "$T/$(printf 'bad\377name\303.csv')"
+"$H" cycle info "$T/$(printf 'bad\377name\303.csv')" --json >"$T/u8.json" 2>"$T/err" &&
+  python3 -c 'import json,sys; d=json.load(open(sys.argv[1], encoding="utf-8")); assert "\ufffd" in d["path"]' "$T/u8.json" &&
+  ok "--json stays valid UTF-8 for a file name that is not" || no "--json stays valid UTF-8 for a file name that is not"
+expect_exit "road --csv to an unwritable path" 2 "/nonexistent/dir/x.csv: cannot write" "$H" road --vehicle bench_a --cycle udds --csv /nonexistent/dir/x.csv
 expect_exit "empty cycle file" 2 "empty.csv: empty file" "$H" cycle info "$T/empty.csv"
 head -c 9000000 /dev/zero | tr '\0' '0' >"$T/huge.csv"
 expect_exit "cycle file over the size limit" 2 "limit" "$H" cycle info "$T/huge.csv"
