@@ -39,18 +39,6 @@ void hev_run_sync_drivetrain(hev_run_config_t *cfg)
     cfg->vcu.ocv.cells = (uint8_t)c->battery.cells;
 }
 
-hev_car_locks_t hev_run_locks(vcu_config_t config)
-{
-    hev_car_locks_t l = {false, false, false};
-    if (config == VCU_CONFIG_SERIES)
-        l.ring_locked = true;
-    else if (config == VCU_CONFIG_PARALLEL)
-        l.ring_coupled = l.sun_locked = true;
-    else if (config == VCU_CONFIG_SPLIT)
-        l.ring_coupled = true;
-    return l;
-}
-
 static double wall_now_s(void)
 {
     struct timespec ts;
@@ -78,49 +66,6 @@ static void vcu_to_plant(const vcu_outputs_t *vo, hev_car_locks_t locks, hev_car
     u->locks = locks;
 }
 
-static void summary_sample(hev_run_summary_t *s, const hev_run_sample_t *x, int first, double dt)
-{
-    if (first) {
-        s->soc_start = s->soc_min = s->soc_max = x->soc_vcu;
-        s->true_soc_start = s->true_soc_min = s->true_soc_max = x->soc_true;
-    }
-    s->soc_min = fmin(s->soc_min, x->soc_vcu);
-    s->soc_max = fmax(s->soc_max, x->soc_vcu);
-    s->true_soc_min = fmin(s->true_soc_min, x->soc_true);
-    s->true_soc_max = fmax(s->true_soc_max, x->soc_true);
-    s->soc_end = x->soc_vcu;
-    s->true_soc_end = x->soc_true;
-    double e = x->ref_mps - x->speed_mps;
-    s->speed_error_rms_mps += e * e * dt; /* integral, normalised at the end */
-    s->speed_error_max_mps = fmax(s->speed_error_max_mps, fabs(e));
-    s->engine_on_s += x->engine_firing ? dt : 0.0;
-    s->distance_m += x->speed_mps * dt;
-    s->flags_seen |= x->flags;
-}
-
-static void fill_sample(hev_run_sample_t *x, double t, const vcu_outputs_t *vo, const hev_car_outputs_t *o)
-{
-    x->t_s = t;
-    x->ref_mps = vo->ref_speed_mps;
-    x->speed_mps = o->vehicle_speed_mps;
-    x->motor_rpm = o->motor_speed_rpm;
-    x->engine_rpm = o->engine_speed_rpm;
-    x->generator_rpm = o->generator_speed_rpm;
-    x->motor_a = o->motor_current_a;
-    x->generator_a = o->generator_current_a;
-    x->battery_a = o->battery_current_a;
-    x->soc_vcu = vo->soc_ppm * 1e-6;
-    x->soc_true = o->soc_frac;
-    x->pack_v = o->pack_voltage_v;
-    x->throttle = vo->throttle_frac;
-    x->generator_duty = vo->generator_duty;
-    x->fuel_g = o->fuel_g;
-    x->engine_state = vo->engine_state;
-    x->engine_firing = o->engine_firing;
-    x->phase = vo->strategy_phase;
-    x->flags = vo->flags;
-}
-
 static double run_length_s(const hev_run_config_t *cfg)
 {
     if (cfg->vcu.mode == VCU_MODE_DRIVER && cfg->dial)
@@ -132,7 +77,7 @@ static void finish_summary(hev_run_summary_t *sum, hev_car_t *car, double run_s,
 {
     const hev_car_outputs_t *o = hev_car_outputs(car);
     sum->duration_s = run_s;
-    sum->speed_error_rms_mps = run_s > 0 ? sqrt(sum->speed_error_rms_mps / run_s) : 0.0;
+    hev_record_finish(sum);
     sum->fuel_g = o->fuel_g;
     sum->battery_j = o->battery_energy_j;
     sum->motor_j = o->motor_energy_j;
@@ -192,9 +137,9 @@ int hev_run(hev_run_config_t *cfg, hev_run_sample_fn on_sample, void *ctx, hev_r
         if (vo.engine_state == VCU_ENGINE_RUNNING && prev_engine != VCU_ENGINE_RUNNING)
             sum->engine_starts++;
         hev_run_sample_t x;
-        fill_sample(&x, t + cfg->dt_s - cfg->rest_s, &vo, hev_car_outputs(car));
+        hev_record_fill(&x, t + cfg->dt_s - cfg->rest_s, &vo, hev_car_outputs(car));
         if (t + 1e-9 >= cfg->rest_s) {
-            summary_sample(sum, &x, first, cfg->dt_s);
+            hev_record_add(sum, &x, first, cfg->dt_s);
             first = 0;
             if (on_sample && on_sample(ctx, &x) != 0)
                 break;

@@ -23,14 +23,8 @@ int pmsm_validate(const pmsm_params_t *p, const char **what)
         bad = "current_bw_hz";
     else if (!(p->modulation_max > 0.0) || !(p->modulation_max <= 1.0))
         bad = "modulation_max";
-    else if (!(p->loop.torque_max_nm > 0.0))
-        bad = "torque_max_nm";
-    else if (!(p->loop.power_max_w > 0.0))
-        bad = "power_max_w";
-    else if (!(p->loop.speed_max_radps > 0.0))
-        bad = "speed_max_rpm";
-    else if (!(p->loop.speed_kp_nmspr > 0.0) || !(p->loop.speed_ki_nmpr >= 0.0))
-        bad = "speed_bw_hz";
+    else
+        bad = speed_loop_invalid_field(&p->loop);
     if (what)
         *what = bad;
     return bad ? -1 : 0;

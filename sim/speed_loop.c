@@ -5,6 +5,19 @@
 
 #define SPEED_LOOP_TWO_PI 6.283185307179586
 
+const char *speed_loop_invalid_field(const speed_loop_params_t *p)
+{
+    if (!(p->torque_max_nm > 0.0))
+        return "torque_max_nm";
+    if (!(p->power_max_w > 0.0))
+        return "power_max_w";
+    if (!(p->speed_max_radps > 0.0))
+        return "speed_max_rpm";
+    if (!(p->speed_kp_nmspr > 0.0) || !(p->speed_ki_nmpr >= 0.0))
+        return "speed_bw_hz";
+    return NULL;
+}
+
 void speed_loop_tune(speed_loop_params_t *p, sunrealtype inertia_kgm2, sunrealtype bandwidth_hz)
 {
     sunrealtype wc = SPEED_LOOP_TWO_PI * bandwidth_hz;

@@ -44,6 +44,10 @@ typedef struct {
     bool limited;
 } torque_cmd_t;
 
+/* The first invalid field (named as in the parameter file), or NULL when the limits and gains
+ * are usable: limits > 0, kp > 0, ki >= 0. */
+const char *speed_loop_invalid_field(const speed_loop_params_t *p);
+
 /* Gains from a speed-loop bandwidth: kp = J w_c, ki = kp w_c / 4 (PI zero at w_c/4), J_ff = J. */
 void speed_loop_tune(speed_loop_params_t *p, sunrealtype inertia_kgm2, sunrealtype bandwidth_hz);
 

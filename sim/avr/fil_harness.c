@@ -325,24 +325,8 @@ static void on_uart_out(avr_irq_t *irq, uint32_t value, void *param)
 static void summary_add(fil_t *f, const hev_run_sample_t *x, double dt)
 {
     hev_run_summary_t *s = &f->sum->run;
-    if (f->first_sample) {
-        s->soc_start = s->soc_min = s->soc_max = x->soc_vcu;
-        s->true_soc_start = s->true_soc_min = s->true_soc_max = x->soc_true;
-        f->first_sample = false;
-    }
-    s->soc_min = fmin(s->soc_min, x->soc_vcu);
-    s->soc_max = fmax(s->soc_max, x->soc_vcu);
-    s->true_soc_min = fmin(s->true_soc_min, x->soc_true);
-    s->true_soc_max = fmax(s->true_soc_max, x->soc_true);
-    s->soc_end = x->soc_vcu;
-    s->true_soc_end = x->soc_true;
-    double e = x->ref_mps - x->speed_mps;
-    s->speed_error_rms_mps += e * e * dt;
-    s->speed_error_max_mps = fmax(s->speed_error_max_mps, fabs(e));
-    s->engine_on_s += x->engine_firing ? dt : 0.0;
-    s->distance_m += x->speed_mps * dt;
-    s->flags_seen |= x->flags;
-    s->duration_s += dt;
+    hev_record_add(s, x, f->first_sample, dt);
+    f->first_sample = false;
     if (x->engine_state == VCU_ENGINE_RUNNING && f->prev_engine_state != VCU_ENGINE_RUNNING)
         s->engine_starts++;
     f->prev_engine_state = x->engine_state;
@@ -358,26 +342,7 @@ static void emit_sample(fil_t *f, const vcu_outputs_t *vo, bool run)
     }
     const hev_car_outputs_t *o = hev_car_outputs(f->car);
     hev_run_sample_t x;
-    memset(&x, 0, sizeof x);
-    x.t_s = sim_s(f) - f->run0_s;
-    x.ref_mps = vo->ref_speed_mps;
-    x.speed_mps = o->vehicle_speed_mps;
-    x.motor_rpm = o->motor_speed_rpm;
-    x.engine_rpm = o->engine_speed_rpm;
-    x.generator_rpm = o->generator_speed_rpm;
-    x.motor_a = o->motor_current_a;
-    x.generator_a = o->generator_current_a;
-    x.battery_a = o->battery_current_a;
-    x.soc_vcu = vo->soc_ppm * 1e-6;
-    x.soc_true = o->soc_frac;
-    x.pack_v = o->pack_voltage_v;
-    x.throttle = vo->throttle_frac;
-    x.generator_duty = vo->generator_duty;
-    x.fuel_g = o->fuel_g;
-    x.engine_state = vo->engine_state;
-    x.engine_firing = o->engine_firing;
-    x.phase = vo->strategy_phase;
-    x.flags = vo->flags;
+    hev_record_fill(&x, sim_s(f) - f->run0_s, vo, o);
     summary_add(f, &x, 0.01);
     if (f->on_sample && f->on_sample(f->ctx, &x) != 0)
         f->fail = 1;
@@ -925,7 +890,7 @@ int fil_run(const fil_config_t *cfg_in, hev_run_sample_fn on_sample, void *ctx, 
     if (f->car) {
         const hev_car_outputs_t *o = hev_car_outputs(f->car);
         hev_run_summary_t *r = &sum->run;
-        r->speed_error_rms_mps = r->duration_s > 0 ? sqrt(r->speed_error_rms_mps / r->duration_s) : 0.0;
+        hev_record_finish(r);
         r->fuel_g = o->fuel_g;
         r->battery_j = o->battery_energy_j;
         r->motor_j = o->motor_energy_j;

@@ -6,7 +6,7 @@
 #include <stdint.h>
 
 #include "hev_car.h"
-#include "hev_run.h"
+#include "hev_record.h"
 #include "settings.h"
 #include "vcu.h"
 
