@@ -42,10 +42,9 @@ head -2 "$T/a/trace.csv" | tail -1 | grep -q "^time_s,speed_ref_mps,speed_mps,.*
 rows=$(grep -vc '^#' "$T/a/trace.csv")
 [ "$rows" -eq 12002 ] && ok "trace.csv has one row per 10 ms tick" || no "trace.csv has one row per 10 ms tick ($rows)"
 grep -qi nan "$T/a/trace.csv" && no "trace.csv has no NaN" || ok "trace.csv has no NaN"
-if command -v gnuplot >/dev/null 2>&1; then
-  n=0; for p in speed torque braking energy; do [ -s "$T/a/$p.png" ] && n=$((n + 1)); done
-  [ "$n" -eq 4 ] && ok "four PNG plots written" || no "four PNG plots written ($n)"
-fi
+# gnuplot is in docs/packages.txt: a missing one fails here rather than skipping.
+n=0; for p in speed torque braking energy; do [ -s "$T/a/$p.png" ] && n=$((n + 1)); done
+[ "$n" -eq 4 ] && ok "four PNG plots written" || no "four PNG plots written ($n; is gnuplot-nox installed?)"
 
 # Duality through the CLI: replay the recorded DM torque in driver mode.
 if "$H" bench sim --bench bench_a --cycle udds --duration 120 --mode driver \
