@@ -96,6 +96,11 @@ core_err_t vehicle_finalize(vehicle_params_t *v)
     return err;
 }
 
+float vehicle_road_force_n(const vehicle_params_t *v, float speed_mps)
+{
+    return road_load_force_n(&v->road, speed_mps, v->grade_sin, v->grade_cos, v->headwind_mps);
+}
+
 float vehicle_motor_eff(const vehicle_params_t *v, float mech_power_w)
 {
     uint8_t n = v->eff_table_count;

@@ -60,6 +60,9 @@ void vehicle_defaults(vehicle_params_t *v);
 /* Derives the sub-models (road, bench, brake) and J_ew, then validates everything. */
 core_err_t vehicle_finalize(vehicle_params_t *v);
 
+/* Road-load force F_R (N) of this vehicle at speed v on its own grade and wind (SPEC 2.1). */
+float vehicle_road_force_n(const vehicle_params_t *v, float speed_mps);
+
 /* Motor efficiency at mechanical power P (W): the constant, or the table against |P|/rated. */
 float vehicle_motor_eff(const vehicle_params_t *v, float mech_power_w);
 

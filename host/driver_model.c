@@ -40,8 +40,7 @@ float driver_model_demand_nm(void *ctx, float t_s, float dt_s, float speed_mps)
     }
     float a = (v1 - v0) / dt_s;
     float vm = 0.5f * (v0 + v1);
-    float road_nm = road_load_force_n(&v->road, vm, sinf(v->grade_rad), cosf(v->grade_rad),
-                                      v->headwind_mps) * v->wheel_radius_m;
+    float road_nm = vehicle_road_force_n(v, vm) * v->wheel_radius_m;
     float ff = bench_dm_torque_expected_nm(b, road_nm, b->gear_ratio * a / b->wheel_radius_m);
     return pi_step(&d->state, &d->pi, v0 - speed_mps, ff, dt_s);
 }

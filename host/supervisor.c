@@ -14,9 +14,7 @@ static float road_torque_wheel_nm(const vehicle_params_t *v, float speed_mps, bo
 {
     if (at_rest)
         return 0.0f; /* zero-speed rule (SPEC 2.1) */
-    float f = road_load_force_n(&v->road, speed_mps, sinf(v->grade_rad), cosf(v->grade_rad),
-                                v->headwind_mps);
-    return f * v->wheel_radius_m;
+    return vehicle_road_force_n(v, speed_mps) * v->wheel_radius_m;
 }
 
 /* Extrapolating first-order hold for a torque command: rate = last change per period. */

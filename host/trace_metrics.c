@@ -50,8 +50,7 @@ static j2951_sums_t j2951_sums(const vehicle_params_t *v, const double *t, const
             continue;
         double a = (s[i + 1] - s[i]) / dt;
         double vm = 0.5 * (s[i] + s[i + 1]);
-        double f_road = road_load_force_n(&v->road, (float)vm, sinf(v->grade_rad),
-                                          cosf(v->grade_rad), v->headwind_mps);
+        double f_road = vehicle_road_force_n(v, (float)vm);
         double f_inert = me * a;
         double p = (f_road + f_inert) * vm;
         if (p > 0.0)
