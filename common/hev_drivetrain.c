@@ -14,27 +14,49 @@ core_err_t hev_drivetrain_validate(hev_drivetrain_t *d)
     core_err_t err = planetary_validate(&d->gear);
     if (err != CORE_OK)
         return err;
-    d->motor_rpm_per_mps = rpm_from_radps(d->motor_per_wheel / d->wheel_radius_m);
-    d->mps_per_motor_rpm = radps_from_rpm(d->wheel_radius_m / d->motor_per_wheel);
-    float sun_share = planetary_carrier_per_sun_ring_locked(&d->gear);   /* Z_s / (Z_s + Z_r) */
-    float ring_share = planetary_carrier_per_ring_sun_locked(&d->gear);  /* Z_r / (Z_s + Z_r) */
-    d->engine_per_sun = d->engine_per_carrier * sun_share;
-    d->engine_per_ring = d->engine_per_carrier * ring_share;
-    d->generator_a_per_engine_nm = d->engine_per_carrier * sun_share / d->generator_k_vs_per_rad;
     return hev_engine_map_init(&d->engine);
 }
 
-float hev_motor_rpm_from_mps(const hev_drivetrain_t *d, float speed_mps)
+core_err_t hev_drivetrain_fix(const hev_drivetrain_t *d, hev_drivetrain_fix_t *k)
 {
-    return speed_mps * d->motor_rpm_per_mps;
+    if (!d || !k)
+        return CORE_ERR_NULL;
+    float sun_share = planetary_carrier_per_sun_ring_locked(&d->gear);   /* Z_s / (Z_s + Z_r) */
+    float ring_share = planetary_carrier_per_ring_sun_locked(&d->gear);  /* Z_r / (Z_s + Z_r) */
+    if (!(d->motor_max_speed_rpm < 65535.0f && d->generator_max_current_a < 100.0f))
+        return CORE_ERR_PARAM;
+    core_err_t err = fix_q16_from_float(&k->motor_rpm_per_mmps, rpm_from_radps(d->motor_per_wheel / d->wheel_radius_m) * 1e-3f);
+    if (err == CORE_OK)
+        err = fix_q16_from_float(&k->mmps_per_motor_rpm, radps_from_rpm(d->wheel_radius_m / d->motor_per_wheel) * 1e3f);
+    if (err == CORE_OK)
+        err = fix_q16_from_float(&k->engine_per_sun, d->engine_per_carrier * sun_share);
+    if (err == CORE_OK)
+        err = fix_q16_from_float(&k->engine_per_ring, d->engine_per_carrier * ring_share);
+    if (err == CORE_OK)
+        err = fix_q16_from_float(&k->generator_mv_per_rpm, radps_from_rpm(d->generator_k_vs_per_rad) * 1e3f);
+    if (err == CORE_OK)
+        err = fix_q16_from_float(&k->generator_mv_per_ma, d->generator_resistance_ohm);
+    if (err == CORE_OK)
+        err = fix_q16_from_float(&k->generator_ma_per_engine_unm,
+                                  d->engine_per_carrier * sun_share / d->generator_k_vs_per_rad * 1e-3f);
+    if (err != CORE_OK)
+        return err;
+    k->motor_max_speed_rpm = (int32_t)(d->motor_max_speed_rpm + 0.5f);
+    k->generator_max_current_ma = (int32_t)(d->generator_max_current_a * 1e3f + 0.5f);
+    return hev_engine_map_fix(&d->engine, &k->engine);
 }
 
-float hev_mps_from_motor_rpm(const hev_drivetrain_t *d, float motor_speed_rpm)
+int32_t hev_motor_rpm_from_mmps(const hev_drivetrain_fix_t *k, int32_t speed_mmps)
 {
-    return motor_speed_rpm * d->mps_per_motor_rpm;
+    return fix_q16_apply(k->motor_rpm_per_mmps, speed_mmps);
 }
 
-float hev_engine_rpm_for_generator(const hev_drivetrain_t *d, float motor_rpm, float generator_rpm)
+int32_t hev_mmps_from_motor_rpm(const hev_drivetrain_fix_t *k, int32_t motor_speed_rpm)
 {
-    return d->engine_per_sun * generator_rpm + d->engine_per_ring * motor_rpm;
+    return fix_q16_apply(k->mmps_per_motor_rpm, motor_speed_rpm);
+}
+
+int32_t hev_engine_rpm_for_generator(const hev_drivetrain_fix_t *k, int32_t motor_rpm, int32_t generator_rpm)
+{
+    return fix_q16_apply(k->engine_per_sun, generator_rpm) + fix_q16_apply(k->engine_per_ring, motor_rpm);
 }

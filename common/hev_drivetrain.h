@@ -2,7 +2,10 @@
 #ifndef HEV_DRIVETRAIN_H
 #define HEV_DRIVETRAIN_H
 
+#include <stdint.h>
+
 #include "core_error.h"
+#include "fix_math.h"
 #include "hev_engine_map.h"
 #include "planetary.h"
 
@@ -19,19 +22,31 @@ typedef struct {
     float generator_max_current_a;
     planetary_params_t gear;
     hev_engine_map_t engine;
-    /* derived by hev_drivetrain_validate() (the control step multiplies, never divides) */
-    float motor_rpm_per_mps;     /* G / r x 60 / 2 pi */
-    float mps_per_motor_rpm;     /* its inverse */
-    float engine_per_sun;        /* engine_per_carrier x Z_s / (Z_s + Z_r) (Willis, carrier from sun) */
-    float engine_per_ring;       /* engine_per_carrier x Z_r / (Z_s + Z_r) */
-    float generator_a_per_engine_nm; /* engine_per_carrier x Z_s / (Z_s + Z_r) / k: ideal sun reaction */
 } hev_drivetrain_t;
 
-/* Validates d, derives the engine map and the ratios above. */
+/* The drivetrain in fixed point for the control step: vehicle speed in mm/s, shaft speeds in rpm,
+ * currents in mA, voltages in mV, torque in uN m (the step multiplies, never divides). */
+typedef struct {
+    fix_q16_t motor_rpm_per_mmps;   /* G / r x 60 / 2 pi / 1000 */
+    fix_q16_t mmps_per_motor_rpm;   /* its inverse */
+    fix_q16_t engine_per_sun;       /* engine_per_carrier x Z_s / (Z_s + Z_r) (Willis, carrier from sun) */
+    fix_q16_t engine_per_ring;      /* engine_per_carrier x Z_r / (Z_s + Z_r) */
+    fix_q16_t generator_mv_per_rpm; /* EMF: k x 2 pi / 60 x 1000 */
+    fix_q16_t generator_mv_per_ma;  /* armature resistance */
+    fix_q16_t generator_ma_per_engine_unm; /* engine_per_carrier x Z_s / (Z_s + Z_r) / k: ideal sun reaction */
+    int32_t motor_max_speed_rpm;
+    int32_t generator_max_current_ma;
+    hev_engine_map_fix_t engine;
+} hev_drivetrain_fix_t;
+
+/* Validates d and derives its engine map. */
 core_err_t hev_drivetrain_validate(hev_drivetrain_t *d);
-float hev_motor_rpm_from_mps(const hev_drivetrain_t *d, float speed_mps);
-float hev_mps_from_motor_rpm(const hev_drivetrain_t *d, float motor_speed_rpm);
+/* The fixed-point form of a validated drivetrain. */
+core_err_t hev_drivetrain_fix(const hev_drivetrain_t *d, hev_drivetrain_fix_t *k);
+/* Vehicle speed (mm/s, |v| < 1,000,000) <-> motor speed (rpm), rounded. */
+int32_t hev_motor_rpm_from_mmps(const hev_drivetrain_fix_t *k, int32_t speed_mmps);
+int32_t hev_mmps_from_motor_rpm(const hev_drivetrain_fix_t *k, int32_t motor_speed_rpm);
 /* Engine speed that makes the generator (sun) turn at generator_rpm for this motor (ring) speed. */
-float hev_engine_rpm_for_generator(const hev_drivetrain_t *d, float motor_rpm, float generator_rpm);
+int32_t hev_engine_rpm_for_generator(const hev_drivetrain_fix_t *k, int32_t motor_rpm, int32_t generator_rpm);
 
 #endif

@@ -42,6 +42,27 @@ core_err_t hev_engine_map_init(hev_engine_map_t *m)
     return CORE_OK;
 }
 
+core_err_t hev_engine_map_fix(const hev_engine_map_t *m, hev_engine_map_fix_t *k)
+{
+    if (!m || !k)
+        return CORE_ERR_NULL;
+    float unm = 1e6f;
+    float need_max_unm = (2.0f * m->peak_torque_nm + friction_nm(m, radps_from_rpm(65535.0f))) * unm;
+    if (!(m->top_omega_radps > 0.0f) || !(need_max_unm * 1000.0f * m->inv_throttle_span < 2e9f))
+        return CORE_ERR_PARAM; /* the step's products stay in int32 */
+    k->peak_unm = (int32_t)(m->peak_torque_nm * unm + 0.5f);
+    k->friction_unm = (int32_t)(m->friction_nm * unm + 0.5f);
+    core_err_t err = fix_q16_from_float(&k->friction_unm_per_rpm, radps_from_rpm(m->friction_nms_per_rad) * unm);
+    if (err == CORE_OK)
+        err = fix_q16_from_float(&k->top_q15_per_rpm, 32768.0f / rpm_from_radps(m->top_omega_radps));
+    if (err == CORE_OK)
+        err = fix_q16_from_float(&k->peak_unm_per_q15, (float)k->peak_unm / 32768.0f);
+    if (err == CORE_OK)
+        err = fix_q16_from_float(&k->span_permille, 1000.0f * m->inv_throttle_span);
+    k->idle_span_permille = (int32_t)(1000.0f * m->idle_frac * m->inv_throttle_span + 0.5f);
+    return err;
+}
+
 static float curve_nm(const hev_engine_map_t *m, float omega_radps)
 {
     float r = omega_radps * m->inv_top_omega_s;
@@ -63,4 +84,31 @@ float hev_engine_map_throttle(const hev_engine_map_t *m, float torque_nm, float 
         return 0.0f;
     float eff = (torque_nm + friction_nm(m, omega_radps)) / c;
     return clampf((eff - m->idle_frac) * m->inv_throttle_span, 0.0f, 1.0f);
+}
+
+/* power (mW) x 60 / (2 pi) x 1e-3 / n (rpm) x 1e6 = uN m: 9549.297 x 2^16 */
+static const fix_q16_t unm_rpm_per_mw = 625823342ul;
+
+int32_t hev_engine_torque_unm_from_power(int32_t power_mw, int32_t speed_rpm)
+{
+    power_mw = fix_clamp_i32(power_mw, 0, HEV_ENGINE_POWER_MAX_MW); /* x 9549 < 2^31 */
+    return fix_div(fix_q16_apply(unm_rpm_per_mw, power_mw), speed_rpm > 0 ? (uint32_t)speed_rpm : 1u);
+}
+
+uint16_t hev_engine_map_throttle_permille(const hev_engine_map_fix_t *m, int32_t torque_unm, int32_t speed_rpm)
+{
+    if (speed_rpm < 0)
+        speed_rpm = 0;
+    /* curve c(n) = peak (1 - (n / N_top)^2), r = n / N_top in Q15 */
+    int32_t r_q15 = fix_clamp_i32(fix_q16_apply(m->top_q15_per_rpm, speed_rpm), 0, 32768);
+    int32_t r2_q15 = (int32_t)(((uint32_t)r_q15 * (uint32_t)r_q15) >> 15);
+    int32_t c_unm = m->peak_unm - fix_q16_apply(m->peak_unm_per_q15, r2_q15);
+    if (c_unm < 1)
+        return 0;
+    torque_unm = fix_clamp_i32(torque_unm, -m->peak_unm, 2 * m->peak_unm); /* throttle clips anyway */
+    int32_t need_unm = torque_unm + m->friction_unm + fix_q16_apply(m->friction_unm_per_rpm, speed_rpm);
+    if (need_unm <= 0)
+        return 0;
+    int32_t thr = fix_div(fix_q16_apply(m->span_permille, need_unm), (uint32_t)c_unm) - m->idle_span_permille;
+    return (uint16_t)fix_clamp_i32(thr, 0, 1000);
 }

@@ -2,7 +2,10 @@
 #ifndef HEV_ENGINE_MAP_H
 #define HEV_ENGINE_MAP_H
 
+#include <stdint.h>
+
 #include "core_error.h"
+#include "fix_math.h"
 
 /* Indicated torque T_ind = thr_eff * peak_torque_nm * (1 - (w / top_omega)^2),
  * thr_eff = idle_frac + (1 - idle_frac) * throttle; friction T_f = c0 + c1 * w.
@@ -21,10 +24,30 @@ typedef struct {
     float inv_throttle_span;    /* 1 / (1 - idle_frac) */
 } hev_engine_map_t;
 
+/* The map in fixed point for the control step (torque in uN m, speed in rpm, throttle per mille). */
+typedef struct {
+    int32_t peak_unm;
+    int32_t friction_unm;
+    fix_q16_t friction_unm_per_rpm;
+    fix_q16_t top_q15_per_rpm;   /* 32768 / top speed in rpm: n / N_top in Q15 */
+    fix_q16_t peak_unm_per_q15;  /* peak_unm / 32768 */
+    fix_q16_t span_permille;     /* 1000 / (1 - idle_frac) */
+    int32_t idle_span_permille;  /* 1000 idle_frac / (1 - idle_frac) */
+} hev_engine_map_fix_t;
+
+#define HEV_ENGINE_POWER_MAX_MW 200000 /* hev_engine_torque_unm_from_power() clips the power here */
+
 core_err_t hev_engine_map_init(hev_engine_map_t *m);
+/* The fixed-point form of an initialised map; CORE_ERR_PARAM when its products would leave int32. */
+core_err_t hev_engine_map_fix(const hev_engine_map_t *m, hev_engine_map_fix_t *k);
 /* Net shaft torque at omega with throttle 0..1 (engine running). */
 float hev_engine_map_torque_nm(const hev_engine_map_t *m, float throttle_frac, float omega_radps);
 /* Throttle 0..1 that gives net shaft torque torque_nm at omega (clamped). */
 float hev_engine_map_throttle(const hev_engine_map_t *m, float torque_nm, float omega_radps);
+/* The same in fixed point for the control step: throttle 0..1000 per mille for a net torque
+ * (uN m) at a speed (rpm); within 1 per mille of the float version (unit test). */
+uint16_t hev_engine_map_throttle_permille(const hev_engine_map_fix_t *k, int32_t torque_unm, int32_t speed_rpm);
+/* Torque (uN m) that delivers power_mw (0..HEV_ENGINE_POWER_MAX_MW) at speed_rpm (>= 1). */
+int32_t hev_engine_torque_unm_from_power(int32_t power_mw, int32_t speed_rpm);
 
 #endif

@@ -10,8 +10,8 @@ uint32_t hev_ms_from_us(uint32_t us)
     return us / 1000u;
 }
 
-uint32_t hev_timer_add_ms(uint32_t t_ms, uint32_t dt_us)
+uint32_t hev_timer_add_ms(uint32_t t_ms, uint32_t add_ms)
 {
-    uint32_t add = hev_ms_from_us(dt_us);
-    return t_ms > UINT32_MAX - add ? UINT32_MAX : t_ms + add;
+    uint32_t t = t_ms + add_ms;
+    return t < t_ms ? UINT32_MAX : t;
 }

@@ -10,7 +10,7 @@
  * 2,000,000): one 16 x 16 -> 32-bit multiply instead of a 32-bit division (~600 AVR cycles). */
 uint32_t hev_ms_from_us(uint32_t us);
 
-/* t + dt_us rounded down to ms, saturating at UINT32_MAX (never wraps). */
-uint32_t hev_timer_add_ms(uint32_t t_ms, uint32_t dt_us);
+/* t_ms + add_ms, saturating at UINT32_MAX (never wraps). */
+uint32_t hev_timer_add_ms(uint32_t t_ms, uint32_t add_ms);
 
 #endif

@@ -6,10 +6,10 @@
 
 #include "vcu.h"
 
-/* Layout (little-endian, floats as IEEE-754 bits, so AVR and host agree byte for byte):
- * 0 step u32 | 4 dt_us u32 | 8 inputs (29 B) | 37 outputs (30 B). The firmware writes it after
+/* Layout (little-endian integers, so AVR and host agree byte for byte):
+ * 0 step u32 | 4 dt_us u32 | 8 inputs (21 B) | 29 outputs (23 B). The firmware writes it after
  * every step; the harness reads it from the simulated SRAM and replays the step on the host. */
-#define MSG_TRACE_BYTES 67u
+#define MSG_TRACE_BYTES 52u
 
 void msg_trace_pack(uint8_t *rec, uint32_t step, uint32_t dt_us, const vcu_inputs_t *in,
                     const vcu_outputs_t *out);

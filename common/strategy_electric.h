@@ -5,7 +5,6 @@
 #include "hev_drivetrain.h"
 #include "hev_strategy.h"
 
-void strategy_electric_step(const hev_drivetrain_t *d, const hev_strategy_in_t *in,
-                            hev_strategy_out_t *out);
+void strategy_electric_step(const hev_strategy_in_t *in, hev_strategy_out_t *out);
 
 #endif

@@ -3,7 +3,6 @@
 
 #include "hev_generator_ff.h"
 #include "hev_timer.h"
-#include "units.h"
 
 void strategy_split_defaults(strategy_split_params_t *p)
 {
@@ -21,16 +20,48 @@ void strategy_split_defaults(strategy_split_params_t *p)
     p->min_off_ms = 10000;
 }
 
+static int32_t split_round(float x)
+{
+    return (int32_t)(x + 0.5f);
+}
+
 core_err_t strategy_split_validate(const strategy_split_params_t *p)
 {
     if (!p)
         return CORE_ERR_NULL;
+    float power_max_mw = (float)HEV_ENGINE_POWER_MAX_MW;
     if (p->cs_soc_ppm <= 0 || p->cs_soc_ppm >= 1000000 || !(p->engine_speed_min_rpm > 0.0f) ||
-        !(p->engine_speed_max_rpm > p->engine_speed_min_rpm) || !(p->generator_speed_rpm >= 0.0f) ||
-        !(p->engine_power_max_w > 0.0f) || !(p->engine_power_per_soc_w >= 0.0f) || p->soc_force_on_ppm < 0 ||
-        !(p->engine_speed_per_soc_rpm >= 0.0f))
+        !(p->engine_speed_max_rpm > p->engine_speed_min_rpm && p->engine_speed_max_rpm < 65535.0f) ||
+        !(p->generator_speed_rpm >= 0.0f && p->generator_speed_rpm < 65535.0f) ||
+        !(p->engine_power_max_w > 0.0f && p->engine_power_max_w * 1e3f <= power_max_mw) ||
+        !(p->engine_power_base_w >= 0.0f && p->engine_power_base_w * 1e3f <= power_max_mw) ||
+        !(p->engine_power_per_soc_w >= 0.0f) || p->soc_force_on_ppm < 0 ||
+        !(p->engine_speed_per_soc_rpm >= 0.0f) || !(p->engine_on_speed_mps >= 0.0f && p->engine_on_speed_mps < 1000.0f))
         return CORE_ERR_PARAM;
     return CORE_OK;
+}
+
+core_err_t strategy_split_fix(const strategy_split_params_t *p, strategy_split_fix_t *k)
+{
+    core_err_t err = strategy_split_validate(p);
+    if (err != CORE_OK)
+        return err;
+    if (!k)
+        return CORE_ERR_NULL;
+    k->cs_soc_ppm = p->cs_soc_ppm;
+    k->soc_force_on_ppm = p->soc_force_on_ppm;
+    k->min_on_ms = p->min_on_ms;
+    k->min_off_ms = p->min_off_ms;
+    k->engine_speed_min_rpm = split_round(p->engine_speed_min_rpm);
+    k->engine_speed_max_rpm = split_round(p->engine_speed_max_rpm);
+    k->generator_speed_rpm = split_round(p->generator_speed_rpm);
+    k->engine_power_base_mw = split_round(p->engine_power_base_w * 1e3f);
+    k->engine_power_max_mw = split_round(p->engine_power_max_w * 1e3f);
+    k->engine_on_speed_mmps = split_round(p->engine_on_speed_mps * 1e3f);
+    err = fix_q16_from_float(&k->engine_rpm_per_soc_16ppm, p->engine_speed_per_soc_rpm * 16e-6f);
+    if (err == CORE_OK) /* W per unit SOC = mW per 1,000 ppm */
+        err = fix_q16_from_float(&k->engine_mw_per_soc_16ppm, p->engine_power_per_soc_w * 16e-3f);
+    return err;
 }
 
 void strategy_split_init(strategy_split_state_t *s)
@@ -40,15 +71,15 @@ void strategy_split_init(strategy_split_state_t *s)
     s->time_in_state_ms = UINT32_MAX;
 }
 
-static bool split_engine_wanted(const strategy_split_params_t *p, const hev_strategy_in_t *in)
+static bool split_engine_wanted(const strategy_split_fix_t *p, const hev_strategy_in_t *in)
 {
-    return in->ref_speed_mps > p->engine_on_speed_mps || in->soc_ppm < p->cs_soc_ppm - p->soc_force_on_ppm;
+    return in->ref_speed_mmps > p->engine_on_speed_mmps || in->soc_ppm < p->cs_soc_ppm - p->soc_force_on_ppm;
 }
 
-static void split_update_engine(strategy_split_state_t *s, const strategy_split_params_t *p,
+static void split_update_engine(strategy_split_state_t *s, const strategy_split_fix_t *p,
                                 const hev_strategy_in_t *in)
 {
-    s->time_in_state_ms = hev_timer_add_ms(s->time_in_state_ms, in->dt_us);
+    s->time_in_state_ms = hev_timer_add_ms(s->time_in_state_ms, in->dt_ms);
     bool want = split_engine_wanted(p, in);
     uint32_t min_ms = s->engine_on ? p->min_on_ms : p->min_off_ms;
     if (want != s->engine_on && s->time_in_state_ms >= min_ms) {
@@ -57,16 +88,16 @@ static void split_update_engine(strategy_split_state_t *s, const strategy_split_
     }
 }
 
-void strategy_split_step(strategy_split_state_t *s, const strategy_split_params_t *p,
-                         const hev_drivetrain_t *d, const hev_strategy_in_t *in,
+void strategy_split_step(strategy_split_state_t *s, const strategy_split_fix_t *p,
+                         const hev_drivetrain_fix_t *d, const hev_strategy_in_t *in,
                          hev_strategy_out_t *out)
 {
     if (!s->sustaining && in->soc_ppm <= p->cs_soc_ppm)
         s->sustaining = true;
-    out->motor_speed_cmd_rpm = hev_motor_rpm_from_mps(d, in->ref_speed_mps);
-    out->engine_speed_cmd_rpm = 0.0f;
-    out->throttle_frac = 0.0f;
-    out->generator_current_cmd_a = 0.0f;
+    out->motor_speed_cmd_rpm = in->ref_motor_rpm;
+    out->engine_speed_cmd_rpm = 0;
+    out->throttle_permille = 0;
+    out->generator_current_cmd_ma = 0;
     out->engine_on = false;
     out->phase = SPLIT_PHASE_CD;
     if (!s->sustaining)
@@ -78,17 +109,17 @@ void strategy_split_step(strategy_split_state_t *s, const strategy_split_params_
         return;
     /* optimal engine speed: keep the generator at its speed for the reference ring speed (Willis),
      * with a floor that rises as SOC falls below the level (more power at the same torque) */
-    float soc_deficit = (float)(p->cs_soc_ppm - in->soc_ppm) * 1e-6f;
-    float floor_rpm = p->engine_speed_min_rpm + p->engine_speed_per_soc_rpm * (soc_deficit > 0.0f ? soc_deficit : 0.0f);
-    float ring_rpm = out->motor_speed_cmd_rpm;
-    float engine_rpm = hev_engine_rpm_for_generator(d, ring_rpm, p->generator_speed_rpm);
-    engine_rpm = clampf(engine_rpm > floor_rpm ? engine_rpm : floor_rpm, p->engine_speed_min_rpm, p->engine_speed_max_rpm);
-    float power_w = clampf(p->engine_power_base_w + p->engine_power_per_soc_w * soc_deficit, 0.0f,
-                           p->engine_power_max_w);
-    float engine_radps = radps_from_rpm(engine_rpm);
-    float torque_nm = power_w / engine_radps;
+    int32_t soc_deficit_ppm = p->cs_soc_ppm - in->soc_ppm; /* |.| <= 1,000,000 */
+    int32_t deficit_ppm = soc_deficit_ppm > 0 ? soc_deficit_ppm : 0;
+    int32_t floor_rpm = p->engine_speed_min_rpm + fix_q16_apply(p->engine_rpm_per_soc_16ppm, deficit_ppm >> 4);
+    int32_t ring_rpm = fix_clamp_i32(out->motor_speed_cmd_rpm, 0, 65535);
+    int32_t engine_rpm = hev_engine_rpm_for_generator(d, ring_rpm, p->generator_speed_rpm);
+    engine_rpm = fix_clamp_i32(engine_rpm > floor_rpm ? engine_rpm : floor_rpm, p->engine_speed_min_rpm,
+                               p->engine_speed_max_rpm);
+    int32_t power_mw = fix_clamp_i32(p->engine_power_base_mw + fix_q16_apply(p->engine_mw_per_soc_16ppm, soc_deficit_ppm / 16),
+                                     0, p->engine_power_max_mw);
+    int32_t torque_unm = hev_engine_torque_unm_from_power(power_mw, engine_rpm);
     out->engine_speed_cmd_rpm = engine_rpm;
-    out->throttle_frac = hev_engine_map_throttle(&d->engine, torque_nm, engine_radps);
-    out->generator_current_cmd_a = clampf(hev_generator_current_for_engine_torque(d, torque_nm), 0.0f,
-                                          d->generator_max_current_a);
+    out->throttle_permille = hev_engine_map_throttle_permille(&d->engine, torque_unm, engine_rpm);
+    out->generator_current_cmd_ma = hev_generator_current_ma_for_engine_torque(d, torque_unm);
 }

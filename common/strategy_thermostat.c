@@ -20,19 +20,39 @@ core_err_t strategy_thermostat_validate(const strategy_thermostat_params_t *p)
     if (!p)
         return CORE_ERR_NULL;
     if (p->soc_low_ppm < 0 || p->soc_high_ppm > 1000000 || p->soc_low_ppm >= p->soc_high_ppm ||
-        !(p->engine_speed_rpm > 0.0f) || !(p->charge_current_a > 0.0f))
+        !(p->engine_speed_rpm > 0.0f && p->engine_speed_rpm < 65535.0f) ||
+        !(p->charge_current_a > 0.0f && p->charge_current_a < 100.0f))
         return CORE_ERR_PARAM;
     return CORE_OK;
 }
 
-void strategy_thermostat_init(strategy_thermostat_state_t *s, const strategy_thermostat_params_t *p)
+core_err_t strategy_thermostat_fix(const strategy_thermostat_params_t *p, const hev_drivetrain_t *d,
+                                   const hev_drivetrain_fix_t *dk, strategy_thermostat_fix_t *k)
+{
+    core_err_t err = strategy_thermostat_validate(p);
+    if (err != CORE_OK)
+        return err;
+    if (!d || !dk || !k)
+        return CORE_ERR_NULL;
+    k->soc_low_ppm = p->soc_low_ppm;
+    k->soc_high_ppm = p->soc_high_ppm;
+    k->min_on_ms = p->min_on_ms;
+    k->min_off_ms = p->min_off_ms;
+    k->engine_speed_rpm = (int32_t)(p->engine_speed_rpm + 0.5f);
+    k->charge_current_ma = (int32_t)(p->charge_current_a * 1e3f + 0.5f);
+    float torque_nm = hev_engine_torque_for_generator_current(d, p->charge_current_a);
+    k->throttle_permille = hev_engine_map_throttle_permille(&dk->engine, (int32_t)(torque_nm * 1e6f + 0.5f),
+                                                            k->engine_speed_rpm);
+    return CORE_OK;
+}
+
+void strategy_thermostat_init(strategy_thermostat_state_t *s, const strategy_thermostat_fix_t *p)
 {
     s->engine_on = false;
     s->time_in_state_ms = p->min_off_ms; /* a start is allowed at once */
-    s->throttle_frac = 0.0f;
 }
 
-static bool thermostat_switch(strategy_thermostat_state_t *s, const strategy_thermostat_params_t *p,
+static bool thermostat_switch(strategy_thermostat_state_t *s, const strategy_thermostat_fix_t *p,
                               int32_t soc_ppm)
 {
     if (s->engine_on)
@@ -40,29 +60,24 @@ static bool thermostat_switch(strategy_thermostat_state_t *s, const strategy_the
     return soc_ppm <= p->soc_low_ppm && s->time_in_state_ms >= p->min_off_ms;
 }
 
-void strategy_thermostat_step(strategy_thermostat_state_t *s, const strategy_thermostat_params_t *p,
-                              const hev_drivetrain_t *d, const hev_strategy_in_t *in,
-                              hev_strategy_out_t *out)
+void strategy_thermostat_step(strategy_thermostat_state_t *s, const strategy_thermostat_fix_t *p,
+                              const hev_strategy_in_t *in, hev_strategy_out_t *out)
 {
-    s->time_in_state_ms = hev_timer_add_ms(s->time_in_state_ms, in->dt_us);
+    s->time_in_state_ms = hev_timer_add_ms(s->time_in_state_ms, in->dt_ms);
     if (thermostat_switch(s, p, in->soc_ppm)) {
         s->engine_on = !s->engine_on;
         s->time_in_state_ms = 0;
-        if (s->engine_on) {
-            float torque_nm = hev_engine_torque_for_generator_current(d, p->charge_current_a);
-            s->throttle_frac = hev_engine_map_throttle(&d->engine, torque_nm, radps_from_rpm(p->engine_speed_rpm));
-        }
     }
-    out->motor_speed_cmd_rpm = hev_motor_rpm_from_mps(d, in->ref_speed_mps);
+    out->motor_speed_cmd_rpm = in->ref_motor_rpm;
     out->engine_on = s->engine_on;
     out->phase = s->engine_on ? THERMOSTAT_PHASE_CHARGING : THERMOSTAT_PHASE_OFF;
     if (!s->engine_on) {
-        out->engine_speed_cmd_rpm = 0.0f;
-        out->throttle_frac = 0.0f;
-        out->generator_current_cmd_a = 0.0f;
+        out->engine_speed_cmd_rpm = 0;
+        out->throttle_permille = 0;
+        out->generator_current_cmd_ma = 0;
         return;
     }
     out->engine_speed_cmd_rpm = p->engine_speed_rpm;
-    out->throttle_frac = s->throttle_frac;
-    out->generator_current_cmd_a = p->charge_current_a;
+    out->throttle_permille = p->throttle_permille;
+    out->generator_current_cmd_ma = p->charge_current_ma;
 }

@@ -18,20 +18,32 @@ typedef struct {
     float charge_current_a;       /* generator current at the operating point */
 } strategy_thermostat_params_t;
 
+/* Fixed point for the control step (strategy_thermostat_fix()). */
+typedef struct {
+    int32_t soc_low_ppm;
+    int32_t soc_high_ppm;
+    uint32_t min_on_ms;
+    uint32_t min_off_ms;
+    int32_t engine_speed_rpm;
+    int32_t charge_current_ma;
+    uint16_t throttle_permille;   /* throttle of the operating point (engine map inverse) */
+} strategy_thermostat_fix_t;
+
 enum { THERMOSTAT_PHASE_OFF = 0, THERMOSTAT_PHASE_CHARGING = 1 };
 
 typedef struct {
     bool engine_on;
     uint32_t time_in_state_ms; /* saturates at UINT32_MAX */
-    float throttle_frac;       /* throttle of the operating point, computed when the engine is switched
-                                * on (it depends on parameters only: not re-derived every step) */
 } strategy_thermostat_state_t;
 
 void strategy_thermostat_defaults(strategy_thermostat_params_t *p);
 core_err_t strategy_thermostat_validate(const strategy_thermostat_params_t *p);
-void strategy_thermostat_init(strategy_thermostat_state_t *s, const strategy_thermostat_params_t *p);
-void strategy_thermostat_step(strategy_thermostat_state_t *s, const strategy_thermostat_params_t *p,
-                              const hev_drivetrain_t *d, const hev_strategy_in_t *in,
-                              hev_strategy_out_t *out);
+/* Validates p and derives its fixed-point form with the operating point on the drivetrain d
+ * (validated) and its fixed-point form dk. */
+core_err_t strategy_thermostat_fix(const strategy_thermostat_params_t *p, const hev_drivetrain_t *d,
+                                   const hev_drivetrain_fix_t *dk, strategy_thermostat_fix_t *k);
+void strategy_thermostat_init(strategy_thermostat_state_t *s, const strategy_thermostat_fix_t *k);
+void strategy_thermostat_step(strategy_thermostat_state_t *s, const strategy_thermostat_fix_t *p,
+                              const hev_strategy_in_t *in, hev_strategy_out_t *out);
 
 #endif

@@ -7,7 +7,9 @@
 
 #define VCU_EMPTY_RELEASE_PPM 20000 /* battery-empty flag releases 2 % above the empty level */
 #define VCU_FAULT_RETRY_MS 2000u
-#define VCU_SUN_BRAKE_RPM 300.0f /* split, engine off: the generator brakes the sun above this */
+#define VCU_SUN_BRAKE_RPM 300 /* split, engine off: the generator brakes the sun above this */
+#define VCU_AT_REST_MPS 0.05f /* reference 0 and slower than this: hold zero, bleed the speed trim */
+#define VCU_REF_MAX_MMPS 100000 /* references are clipped here (100 m/s) */
 
 void vcu_defaults(vcu_params_t *p, vcu_config_t config)
 {
@@ -51,9 +53,15 @@ void vcu_defaults(vcu_params_t *p, vcu_config_t config)
     p->crank_throttle_frac = 0.1f;
     p->throttle_rate_per_s = 0.5f;
     p->generator_duty_max = 0.95f;
+    p->period_us = 10000;
     strategy_thermostat_defaults(&p->thermostat);
     strategy_follower_defaults(&p->follower);
     strategy_split_defaults(&p->split);
+}
+
+static int32_t vcu_round(float x)
+{
+    return (int32_t)(x < 0.0f ? x - 0.5f : x + 0.5f);
 }
 
 core_err_t vcu_validate(vcu_params_t *p)
@@ -61,9 +69,12 @@ core_err_t vcu_validate(vcu_params_t *p)
     if (!p)
         return CORE_ERR_NULL;
     if ((unsigned)p->config >= (unsigned)VCU_CONFIG_COUNT || (unsigned)p->mode > (unsigned)VCU_MODE_DRIVER ||
-        !(p->dial_max_speed_mps > 0.0f) || !(p->engine_running_rpm > p->engine_stall_rpm) ||
+        !(p->dial_max_speed_mps > 0.0f && p->dial_max_speed_mps < 60.0f) ||
+        !(p->engine_running_rpm > p->engine_stall_rpm && p->engine_running_rpm < 65535.0f) ||
+        !(p->engine_stall_rpm >= 0.0f) || !(p->crank_throttle_frac >= 0.0f && p->crank_throttle_frac <= 1.0f) ||
         !(p->generator_duty_max > 0.0f && p->generator_duty_max < 1.0f) || p->crank_timeout_ms == 0 ||
-        !(p->throttle_rate_per_s > 0.0f))
+        !(p->throttle_rate_per_s > 0.0f && p->throttle_rate_per_s < 1e5f) || p->period_us == 0 ||
+        p->period_us > SOC_COUNTER_MAX_DT_US)
         return CORE_ERR_PARAM;
     core_err_t err = hev_drivetrain_validate(&p->drivetrain);
     if (err == CORE_OK)
@@ -83,7 +94,51 @@ core_err_t vcu_validate(vcu_params_t *p)
     return err;
 }
 
-core_err_t vcu_init(vcu_state_t *s, const vcu_params_t *p, int32_t soc0_ppm, int32_t rested_pack_mv)
+core_err_t vcu_compile(vcu_params_t *p, vcu_coef_t *k)
+{
+    core_err_t err = vcu_validate(p);
+    if (err != CORE_OK)
+        return err;
+    if (!k)
+        return CORE_ERR_NULL;
+    const hev_drivetrain_t *d = &p->drivetrain;
+    float rpm_per_mps = rpm_from_radps(d->motor_per_wheel / d->wheel_radius_m);
+    k->config = (uint8_t)p->config;
+    k->mode = (uint8_t)p->mode;
+    k->cycle = p->cycle;
+    k->soc = p->soc;
+    k->ocv = p->ocv;
+    k->soc_empty_ppm = p->soc_empty_ppm;
+    k->pack_cutoff_mv = p->pack_cutoff_mv;
+    k->low_voltage_ms = p->low_voltage_ms;
+    k->crank_timeout_ms = p->crank_timeout_ms;
+    k->period_us = p->period_us;
+    k->dial_max_speed_mmps = (uint16_t)vcu_round(p->dial_max_speed_mps * 1e3f);
+    err = fix_q16_from_float(&k->dial_mmps_per_permille, p->dial_max_speed_mps);
+    if (err == CORE_OK)
+        err = pi_fix_from_float(&k->speed_pi, &p->speed_pi, rpm_per_mps, rpm_per_mps, p->period_us);
+    if (err == CORE_OK)
+        err = pi_fix_from_float(&k->gen_pi, &p->gen_pi, 1.0f, 1e3f, p->period_us);
+    if (err == CORE_OK)
+        err = hev_drivetrain_fix(d, &k->drivetrain);
+    if (err == CORE_OK)
+        err = strategy_thermostat_fix(&p->thermostat, d, &k->drivetrain, &k->thermostat);
+    if (err == CORE_OK)
+        err = strategy_follower_fix(&p->follower, &k->follower);
+    if (err == CORE_OK)
+        err = strategy_split_fix(&p->split, &k->split);
+    k->at_rest_motor_rpm = vcu_round(VCU_AT_REST_MPS * rpm_per_mps);
+    k->engine_running_rpm = vcu_round(p->engine_running_rpm);
+    k->engine_stall_rpm = vcu_round(p->engine_stall_rpm);
+    k->crank_throttle_q8 = vcu_round(p->crank_throttle_frac * 256000.0f);
+    k->throttle_step_q8 = vcu_round(p->throttle_rate_per_s * (float)p->period_us * 1e-6f * 256000.0f);
+    if (k->throttle_step_q8 < 1)
+        k->throttle_step_q8 = 1;
+    k->generator_duty_max_permille = (uint16_t)vcu_round(p->generator_duty_max * 1000.0f);
+    return err;
+}
+
+core_err_t vcu_init(vcu_state_t *s, const vcu_coef_t *p, int32_t soc0_ppm, int32_t rested_pack_mv)
 {
     if (!s || !p)
         return CORE_ERR_NULL;
@@ -99,25 +154,18 @@ core_err_t vcu_init(vcu_state_t *s, const vcu_params_t *p, int32_t soc0_ppm, int
     s->dt_us = 0;
     s->dt_ms = 0;
     s->dt_rem_us = 0;
-    s->dt_s = 0.0f;
     s->ref_seg_valid = false;
     s->engine_timer_ms = 0;
     s->engine_state = VCU_ENGINE_OFF;
-    s->throttle_frac = 0.0f;
+    s->throttle_q8 = 0;
     s->battery_empty = false;
     s->low_voltage_ms = 0;
-    pi_reset(&s->speed_pi, &p->speed_pi, 0.0f, 0.0f);
-    pi_reset(&s->gen_pi, &p->gen_pi, 0.0f, 0.0f);
+    pi_fix_reset(&s->speed_pi, &p->speed_pi, 0, 0);
+    pi_fix_reset(&s->gen_pi, &p->gen_pi, 0, 0);
     strategy_thermostat_init(&s->thermostat, &p->thermostat);
     strategy_follower_init(&s->follower);
     strategy_split_init(&s->split);
     return CORE_OK;
-}
-
-static uint32_t vcu_add_ms(uint32_t t_ms, uint32_t add_ms) /* saturating */
-{
-    uint32_t t = t_ms + add_ms;
-    return t < t_ms ? UINT32_MAX : t;
 }
 
 /* time += dt with the period split once into whole ms and a remainder (< 1000 us each, so the
@@ -127,47 +175,62 @@ static void vcu_advance_clock(vcu_state_t *s)
     uint32_t us = s->time_frac_us + s->dt_rem_us;
     uint32_t carry = us >= 1000u ? 1u : 0u;
     s->time_frac_us = us - carry * 1000u;
-    s->time_ms = vcu_add_ms(s->time_ms, s->dt_ms + carry);
+    s->time_ms = hev_timer_add_ms(s->time_ms, s->dt_ms + carry);
 }
+
+static int32_t vcu_mmps_from_mps(float speed_mps)
+{
+    float v = speed_mps * 1e3f;
+    return v > (float)VCU_REF_MAX_MMPS ? VCU_REF_MAX_MMPS : (v > 0.0f ? (int32_t)(v + 0.5f) : 0);
+}
+
+/* mm/s per s -> mm/s per ms x 2^16: x 65.536, as a Q16 gain */
+static const fix_q16_t vcu_q16_per_ms_per_s = 4294967ul;
 
 /* Drive-cycle reference at the clock. A single pass sampled every 1 s (the UDDS in the VCU's
  * flash; the usual cycle files) is linear over each second: the segment's start speed and slope
- * are derived once when the clock enters it (one 32-bit division, two samples), every other step
- * costs one conversion, one multiply and one add instead of the general interpolation (~2,000 AVR
- * cycles). Other cycles, and the time after the end, take drive_cycle_speed_mps(). */
-static float vcu_cycle_reference(vcu_state_t *s, const drive_cycle_t *c)
+ * are derived when the clock enters it (one sample read, the previous segment's end is its start),
+ * every other step costs one multiply and one add. Other cycles, and the time after the end, take
+ * the general interpolation drive_cycle_speed_mps() (float; host cycle files). */
+static int32_t vcu_cycle_reference(vcu_state_t *s, const drive_cycle_t *c)
 {
     uint32_t t_ms = s->time_ms;
     uint32_t into_ms = t_ms - s->ref_seg_t0_ms; /* wraps (a miss) when the clock went back */
     if (!s->ref_seg_valid || into_ms >= 1000u) {
-        uint32_t i = t_ms / 1000u;
+        uint32_t seg = s->ref_seg_valid && into_ms < 2000u ? s->ref_seg_index + 1u
+                                                            : hev_ms_from_us(t_ms); /* floor(t / 1000) */
+        bool next = s->ref_seg_valid && seg == s->ref_seg_index + 1u;
         s->ref_seg_valid = !c->time_s && c->repeat_count == 1 && c->sample_period_s == 1.0f &&
-                           i < c->sample_count - 1;
+                           seg < c->sample_count - 1;
         if (!s->ref_seg_valid)
-            return drive_cycle_speed_mps(c, (float)t_ms * 1e-3f);
-        s->ref_seg_t0_ms = i * 1000u;
+            return vcu_mmps_from_mps(drive_cycle_speed_mps(c, (float)t_ms * 1e-3f));
+        s->ref_seg_v0_mmps = next ? s->ref_seg_v1_mmps : vcu_mmps_from_mps(c->speed_scale * c->read_speed(c->ctx, seg));
+        s->ref_seg_v1_mmps = vcu_mmps_from_mps(c->speed_scale * c->read_speed(c->ctx, seg + 1u));
+        s->ref_seg_index = seg;
+        s->ref_seg_t0_ms = seg * 1000u;
+        /* |dv| <= 30 m/s in 1 s (cycle files are refused above 10 m/s^2): x 1000 ms stays in int32 */
+        int32_t dv_mmps = fix_clamp_i32(s->ref_seg_v1_mmps - s->ref_seg_v0_mmps, -30000, 30000);
+        s->ref_seg_q16 = fix_q16_apply(vcu_q16_per_ms_per_s, dv_mmps);
         into_ms = t_ms - s->ref_seg_t0_ms;
-        s->ref_seg_v0_mps = c->speed_scale * c->read_speed(c->ctx, i);
-        s->ref_seg_mps_per_ms = (c->speed_scale * c->read_speed(c->ctx, i + 1) - s->ref_seg_v0_mps) * 1e-3f;
     }
-    return s->ref_seg_v0_mps + s->ref_seg_mps_per_ms * (float)into_ms;
+    return s->ref_seg_v0_mmps + ((s->ref_seg_q16 * (int32_t)into_ms + 32768) >> 16);
 }
 
-static float vcu_reference_mps(vcu_state_t *s, const vcu_params_t *p, const vcu_inputs_t *in)
+static int32_t vcu_reference_mmps(vcu_state_t *s, const vcu_coef_t *p, const vcu_inputs_t *in)
 {
     if (p->mode == VCU_MODE_DRIVER)
-        return clampf(in->dial_frac, 0.0f, 1.0f) * p->dial_max_speed_mps;
+        return fix_q16_apply(p->dial_mmps_per_permille, in->dial_permille > 1000u ? 1000 : in->dial_permille);
     if (p->cycle)
         return vcu_cycle_reference(s, p->cycle);
-    return in->ref_speed_mps > 0.0f ? in->ref_speed_mps : 0.0f;
+    return fix_clamp_i32(in->ref_speed_mmps, 0, VCU_REF_MAX_MMPS);
 }
 
-static void vcu_run_strategy(vcu_state_t *s, const vcu_params_t *p, const hev_strategy_in_t *si,
+static void vcu_run_strategy(vcu_state_t *s, const vcu_coef_t *p, const hev_strategy_in_t *si,
                              hev_strategy_out_t *so)
 {
     switch (p->config) {
     case VCU_CONFIG_SERIES:
-        strategy_thermostat_step(&s->thermostat, &p->thermostat, &p->drivetrain, si, so);
+        strategy_thermostat_step(&s->thermostat, &p->thermostat, si, so);
         break;
     case VCU_CONFIG_PARALLEL:
         strategy_follower_step(&s->follower, &p->follower, &p->drivetrain, si, so);
@@ -176,7 +239,7 @@ static void vcu_run_strategy(vcu_state_t *s, const vcu_params_t *p, const hev_st
         strategy_split_step(&s->split, &p->split, &p->drivetrain, si, so);
         break;
     default:
-        strategy_electric_step(&p->drivetrain, si, so);
+        strategy_electric_step(si, so);
         break;
     }
 }
@@ -188,9 +251,9 @@ static void vcu_engine_goto(vcu_state_t *s, vcu_engine_state_t next)
 }
 
 /* Engine start/stop sequencer: OFF -> CRANKING -> RUNNING, FAULT on a failed start or a stall. */
-static void vcu_engine_sequence(vcu_state_t *s, const vcu_params_t *p, bool request, float engine_rpm)
+static void vcu_engine_sequence(vcu_state_t *s, const vcu_coef_t *p, bool request, int32_t engine_rpm)
 {
-    s->engine_timer_ms = vcu_add_ms(s->engine_timer_ms, s->dt_ms);
+    s->engine_timer_ms = hev_timer_add_ms(s->engine_timer_ms, s->dt_ms);
     switch (s->engine_state) {
     case VCU_ENGINE_OFF:
         if (request)
@@ -218,26 +281,29 @@ static void vcu_engine_sequence(vcu_state_t *s, const vcu_params_t *p, bool requ
 }
 
 /* Buck-boost averaged converter: generator terminal voltage V_t = V_b (1 - D) / D, so the duty for a
- * generator current i is D = V_b / (V_b + E_g - i R). Returns the duty; *saturated when clipped. */
-static float vcu_generator_duty(const vcu_params_t *p, float current_a, float generator_rpm,
-                                float pack_v, bool *saturated)
+ * generator current i is D = V_b / (V_b + E_g - i R). Returns the duty in per mille; *saturated
+ * when clipped. */
+static uint16_t vcu_generator_duty(const vcu_coef_t *p, int32_t current_ma, int32_t generator_rpm,
+                                   int32_t pack_mv, bool *saturated)
 {
     *saturated = false;
-    if (!(current_a > 0.0f) || !(pack_v > 0.5f))
-        return 0.0f;
-    const hev_drivetrain_t *d = &p->drivetrain;
-    float terminal_v = d->generator_k_vs_per_rad * radps_from_rpm(generator_rpm) -
-                       current_a * d->generator_resistance_ohm;
-    float duty = terminal_v > 0.0f ? pack_v / (pack_v + terminal_v) : p->generator_duty_max;
-    if (duty > p->generator_duty_max) {
+    if (current_ma <= 0 || pack_mv <= 500)
+        return 0;
+    const hev_drivetrain_fix_t *d = &p->drivetrain;
+    pack_mv = pack_mv < 1000000 ? pack_mv : 1000000; /* x 1000 < 2^31 */
+    int32_t terminal_mv = fix_q16_apply(d->generator_mv_per_rpm, generator_rpm) -
+                          fix_q16_apply(d->generator_mv_per_ma, current_ma);
+    int32_t duty = terminal_mv > 0 ? fix_div(pack_mv * 1000, (uint32_t)(pack_mv + terminal_mv))
+                                   : p->generator_duty_max_permille;
+    if (duty > p->generator_duty_max_permille) {
         *saturated = true;
-        duty = p->generator_duty_max;
+        duty = p->generator_duty_max_permille;
     }
-    return duty;
+    return (uint16_t)duty;
 }
 
 /* Returns the SOC in ppm after this sample. */
-static int32_t vcu_update_soc(vcu_state_t *s, const vcu_params_t *p, const vcu_inputs_t *in, uint32_t dt_us)
+static int32_t vcu_update_soc(vcu_state_t *s, const vcu_coef_t *p, const vcu_inputs_t *in, uint32_t dt_us)
 {
     if (!in->run && !(s->soc.flags & SOC_FLAG_CALIBRATED)) {
         s->cal_voltage_sum_mv += in->pack_voltage_mv; /* <= 1000 samples x < 2,000 V: fits int32 */
@@ -252,7 +318,7 @@ static int32_t vcu_update_soc(vcu_state_t *s, const vcu_params_t *p, const vcu_i
         soc_counter_step(&s->soc, &p->soc, in->pack_current_ma, dt_us);
     int32_t soc = soc_counter_soc_ppm(&s->soc);
     bool low_v = in->run && in->pack_voltage_mv < p->pack_cutoff_mv;
-    uint32_t low_ms = low_v ? vcu_add_ms(s->low_voltage_ms, s->dt_ms) : 0u;
+    uint32_t low_ms = low_v ? hev_timer_add_ms(s->low_voltage_ms, s->dt_ms) : 0u;
     s->low_voltage_ms = (uint16_t)(low_ms > 60000u ? 60000u : low_ms);
     if (soc <= p->soc_empty_ppm || s->low_voltage_ms >= p->low_voltage_ms)
         s->battery_empty = true;
@@ -263,74 +329,76 @@ static int32_t vcu_update_soc(vcu_state_t *s, const vcu_params_t *p, const vcu_i
 
 static void vcu_outputs_off(vcu_outputs_t *out)
 {
-    out->motor_speed_cmd_rpm = 0.0f;
+    out->motor_speed_cmd_rpm = 0;
     out->motor_enable = false;
     out->engine_ignition = false;
     out->starter_on = false;
-    out->throttle_frac = 0.0f;
-    out->generator_duty = 0.0f;
-    out->generator_current_cmd_a = 0.0f;
+    out->throttle_permille = 0;
+    out->generator_duty_permille = 0;
+    out->generator_current_cmd_ma = 0;
 }
 
-/* Motor speed set-point: reference plus the vehicle speed PI trim, saturated at the motor's top speed. */
-static float vcu_motor_command(vcu_state_t *s, const vcu_params_t *p, float ref_mps, float meas_mps,
-                               uint16_t *flags)
+/* Motor speed set-point: reference plus the vehicle speed PI trim, saturated at the motor's top
+ * speed. The PI runs on motor rpm (its gains are dimensionless; limits and the rest band converted
+ * in vcu_validate()), so the measured speed needs no conversion. */
+static uint16_t vcu_motor_command(vcu_state_t *s, const vcu_coef_t *p, int32_t ref_rpm, int32_t meas_rpm,
+                                  uint16_t *flags)
 {
-    const hev_drivetrain_t *d = &p->drivetrain;
-    float max_mps = hev_mps_from_motor_rpm(d, d->motor_max_speed_rpm);
-    float trim = pi_step(&s->speed_pi, &p->speed_pi, ref_mps - meas_mps, 0.0f, s->dt_s);
+    int32_t max_rpm = p->drivetrain.motor_max_speed_rpm;
+    int32_t trim = pi_fix_step(&s->speed_pi, &p->speed_pi, ref_rpm - meas_rpm, 0);
     if (s->speed_pi.saturated)
         *flags |= VCU_FLAG_SPEED_PI_SAT;
-    float cmd_mps = ref_mps + trim;
-    if (ref_mps > max_mps || cmd_mps > max_mps) {
+    int32_t cmd_rpm = ref_rpm + trim;
+    if (ref_rpm > max_rpm || cmd_rpm > max_rpm) {
         *flags |= VCU_FLAG_SPEED_LIMITED;
-        cmd_mps = max_mps;
+        cmd_rpm = max_rpm;
     }
-    if (ref_mps <= 0.0f && meas_mps < 0.05f) {
-        cmd_mps = 0.0f; /* at rest: hold zero and bleed the trim (no creep) */
-        pi_reset(&s->speed_pi, &p->speed_pi, 0.0f, 0.0f);
+    if (ref_rpm <= 0 && meas_rpm < p->at_rest_motor_rpm) {
+        cmd_rpm = 0; /* at rest: hold zero and bleed the trim (no creep) */
+        pi_fix_reset(&s->speed_pi, &p->speed_pi, 0, 0);
     }
-    return hev_motor_rpm_from_mps(d, cmd_mps > 0.0f ? cmd_mps : 0.0f);
+    return (uint16_t)(cmd_rpm > 0 ? cmd_rpm : 0); /* max_rpm < 65535 */
 }
 
-static void vcu_engine_outputs(vcu_state_t *s, const vcu_params_t *p, const vcu_inputs_t *in,
-                               const hev_strategy_out_t *so, float pack_v, vcu_outputs_t *out)
+static void vcu_engine_outputs(vcu_state_t *s, const vcu_coef_t *p, const vcu_inputs_t *in,
+                               const hev_strategy_out_t *so, vcu_outputs_t *out)
 {
     out->engine_ignition = s->engine_state == VCU_ENGINE_CRANKING || s->engine_state == VCU_ENGINE_RUNNING;
     out->starter_on = s->engine_state == VCU_ENGINE_CRANKING;
-    float want = s->engine_state == VCU_ENGINE_CRANKING  ? p->crank_throttle_frac
-                 : s->engine_state == VCU_ENGINE_RUNNING ? clampf(so->throttle_frac, 0.0f, 1.0f)
-                                                         : 0.0f;
-    float step = p->throttle_rate_per_s * s->dt_s;
-    s->throttle_frac = s->engine_state == VCU_ENGINE_RUNNING ? clampf(want, s->throttle_frac - step, s->throttle_frac + step)
-                                                             : want; /* closing at once when stopping */
-    out->throttle_frac = s->throttle_frac;
+    int32_t want_q8 = s->engine_state == VCU_ENGINE_CRANKING  ? p->crank_throttle_q8
+                      : s->engine_state == VCU_ENGINE_RUNNING ? (int32_t)so->throttle_permille * 256
+                                                              : 0;
+    if (want_q8 > 256000)
+        want_q8 = 256000;
+    if (s->engine_state == VCU_ENGINE_RUNNING) /* slew-limited; closing at once when stopping */
+        want_q8 = fix_clamp_i32(want_q8, s->throttle_q8 - p->throttle_step_q8, s->throttle_q8 + p->throttle_step_q8);
+    s->throttle_q8 = want_q8;
+    out->throttle_permille = (uint16_t)((want_q8 + 128) >> 8);
     if (s->engine_state == VCU_ENGINE_FAULT)
         out->flags |= VCU_FLAG_ENGINE_FAULT;
-    float current_a = 0.0f;
-    if (s->engine_state == VCU_ENGINE_RUNNING && so->engine_speed_cmd_rpm > 0.0f) {
+    int32_t current_ma = 0;
+    if (s->engine_state == VCU_ENGINE_RUNNING && so->engine_speed_cmd_rpm > 0) {
         /* generator torque holds the engine speed: too fast -> more current */
-        float trim = pi_step(&s->gen_pi, &p->gen_pi, in->engine_speed_rpm - so->engine_speed_cmd_rpm, 0.0f,
-                             s->dt_s);
-        current_a = clampf(so->generator_current_cmd_a + trim, 0.0f, p->drivetrain.generator_max_current_a);
+        int32_t trim = pi_fix_step(&s->gen_pi, &p->gen_pi, (int32_t)in->engine_speed_rpm - so->engine_speed_cmd_rpm, 0);
+        current_ma = fix_clamp_i32(so->generator_current_cmd_ma + trim, 0, p->drivetrain.generator_max_current_ma);
     } else {
-        pi_reset(&s->gen_pi, &p->gen_pi, 0.0f, 0.0f);
+        pi_fix_reset(&s->gen_pi, &p->gen_pi, 0, 0);
     }
     bool sat = false;
-    out->generator_current_cmd_a = current_a;
-    out->generator_duty = vcu_generator_duty(p, current_a, in->generator_speed_rpm, pack_v, &sat);
+    out->generator_current_cmd_ma = current_ma;
+    out->generator_duty_permille = vcu_generator_duty(p, current_ma, in->generator_speed_rpm, in->pack_voltage_mv, &sat);
     if (p->config == VCU_CONFIG_SPLIT && s->engine_state != VCU_ENGINE_RUNNING &&
         in->generator_speed_rpm > VCU_SUN_BRAKE_RPM) {
         /* engine off in the split: brake the free-wheeling sun so the carrier stays near its lowest
          * speed and the centrifugal clutch does not grab a fast carrier at the next engine start */
-        out->generator_duty = p->generator_duty_max;
+        out->generator_duty_permille = p->generator_duty_max_permille;
         sat = false;
     }
     if (sat)
         out->flags |= VCU_FLAG_GEN_SATURATED;
 }
 
-void vcu_step(vcu_state_t *s, const vcu_params_t *p, const vcu_inputs_t *in, uint32_t dt_us,
+void vcu_step(vcu_state_t *s, const vcu_coef_t *p, const vcu_inputs_t *in, uint32_t dt_us,
               vcu_outputs_t *out)
 {
     out->flags = 0;
@@ -338,8 +406,9 @@ void vcu_step(vcu_state_t *s, const vcu_params_t *p, const vcu_inputs_t *in, uin
         s->dt_us = dt_us;
         s->dt_ms = hev_ms_from_us(dt_us);
         s->dt_rem_us = (uint16_t)(dt_us - s->dt_ms * 1000u);
-        s->dt_s = (float)dt_us * 1e-6f;
     }
+    if (dt_us != p->period_us)
+        out->flags |= VCU_FLAG_PERIOD;
     out->soc_ppm = vcu_update_soc(s, p, in, dt_us);
     if (s->soc.flags & (SOC_FLAG_EMPTY | SOC_FLAG_FULL))
         out->flags |= VCU_FLAG_SOC_CLAMPED;
@@ -348,31 +417,28 @@ void vcu_step(vcu_state_t *s, const vcu_params_t *p, const vcu_inputs_t *in, uin
     if (!in->run) {
         vcu_outputs_off(out);
         vcu_engine_goto(s, VCU_ENGINE_OFF);
-        pi_reset(&s->speed_pi, &p->speed_pi, 0.0f, 0.0f);
-        out->ref_speed_mps = 0.0f;
+        pi_fix_reset(&s->speed_pi, &p->speed_pi, 0, 0);
+        out->ref_speed_mmps = 0;
         out->engine_state = s->engine_state;
         out->strategy_phase = 0;
         out->flags |= VCU_FLAG_STOPPED;
         return;
     }
-    float ref_mps = vcu_reference_mps(s, p, in);
+    int32_t ref_mmps = vcu_reference_mmps(s, p, in);
     vcu_advance_clock(s);
-    float meas_mps = hev_mps_from_motor_rpm(&p->drivetrain, in->motor_speed_rpm);
     if (s->battery_empty) {
-        ref_mps = 0.0f;
+        ref_mmps = 0;
         out->flags |= VCU_FLAG_BATTERY_EMPTY;
     }
-    float pack_v = (float)in->pack_voltage_mv * 1e-3f;
-    hev_strategy_in_t si = {ref_mps, meas_mps, in->motor_speed_rpm, in->engine_speed_rpm,
-                            in->generator_speed_rpm, out->soc_ppm, pack_v,
-                            s->engine_state == VCU_ENGINE_RUNNING, dt_us};
+    int32_t ref_rpm = hev_motor_rpm_from_mmps(&p->drivetrain, ref_mmps);
+    hev_strategy_in_t si = {ref_mmps, ref_rpm, in->motor_speed_rpm, out->soc_ppm, s->dt_ms};
     hev_strategy_out_t so;
     vcu_run_strategy(s, p, &si, &so);
     vcu_engine_sequence(s, p, so.engine_on, in->engine_speed_rpm);
     out->motor_enable = true;
-    out->motor_speed_cmd_rpm = vcu_motor_command(s, p, ref_mps, meas_mps, &out->flags);
-    vcu_engine_outputs(s, p, in, &so, pack_v, out);
-    out->ref_speed_mps = ref_mps;
+    out->motor_speed_cmd_rpm = vcu_motor_command(s, p, ref_rpm, in->motor_speed_rpm, &out->flags);
+    vcu_engine_outputs(s, p, in, &so, out);
+    out->ref_speed_mmps = ref_mmps;
     out->engine_state = s->engine_state;
     out->strategy_phase = so.phase;
 }

@@ -11,6 +11,7 @@
 #include "hev_strategy.h"
 #include "ocv.h"
 #include "pi_ctrl.h"
+#include "pi_fix.h"
 #include "soc_counter.h"
 #include "strategy_follower.h"
 #include "strategy_split.h"
@@ -26,8 +27,8 @@ typedef enum {
 } vcu_config_t;
 
 typedef enum {
-    VCU_MODE_DRIVE_CYCLE = 0, /* reference from params.cycle at the VCU's own clock, or inputs.ref_speed_mps */
-    VCU_MODE_DRIVER = 1,      /* reference = inputs.dial_frac * params.dial_max_speed_mps */
+    VCU_MODE_DRIVE_CYCLE = 0, /* reference from the cycle at the VCU's own clock, or inputs.ref_speed_mmps */
+    VCU_MODE_DRIVER = 1,      /* reference = inputs.dial_permille / 1000 x dial_max_speed_mps */
 } vcu_mode_t;
 
 typedef enum {
@@ -47,13 +48,14 @@ enum {
     VCU_FLAG_SPEED_PI_SAT = 1u << 5,    /* vehicle speed PI trim at its limit */
     VCU_FLAG_NOT_CALIBRATED = 1u << 6,  /* current-sensor offset not yet measured */
     VCU_FLAG_STOPPED = 1u << 7,         /* run input false: everything commanded off */
+    VCU_FLAG_PERIOD = 1u << 8,          /* dt differs from the period_us the gains were derived for */
 };
 
 typedef struct {
     vcu_config_t config;
     vcu_mode_t mode;
     hev_drivetrain_t drivetrain;
-    const drive_cycle_t *cycle;    /* drive-cycle mode reference; NULL = use inputs.ref_speed_mps */
+    const drive_cycle_t *cycle;    /* drive-cycle mode reference; NULL = use inputs.ref_speed_mmps */
     float dial_max_speed_mps;      /* driver mode: full dial (default 10 mph) */
     pi_params_t speed_pi;          /* vehicle speed PI: error m/s -> speed trim m/s */
     pi_params_t gen_pi;            /* engine speed PI: error rpm -> generator current trim A */
@@ -71,32 +73,65 @@ typedef struct {
     strategy_thermostat_params_t thermostat;
     strategy_follower_params_t follower;
     strategy_split_params_t split;
+    uint32_t period_us;            /* control period the PI gains and the throttle slew are derived
+                                    * for (default 10,000 us) */
 } vcu_params_t;
 
+/* The compiled form of vcu_params_t that the control step runs on: integers and Q16 gains only
+ * (mm/s, rpm, mA, mV, per mille), produced by vcu_compile() on the host and, for the firmware, at
+ * build time (its image lives in flash; the settings are applied over it). */
 typedef struct {
-    float ref_speed_mps;        /* drive-cycle reference when params.cycle == NULL */
-    float dial_frac;            /* driver dial 0..1 */
-    float motor_speed_rpm;      /* measured (Hall) */
-    float engine_speed_rpm;     /* measured */
-    float generator_speed_rpm;  /* measured */
-    int32_t pack_voltage_mv;    /* measured */
-    int32_t pack_current_ma;    /* raw sensor: > 0 charging, < 0 discharging (offset not removed) */
-    bool run;                   /* start/stop from the panel; false = stopped (current calibration runs) */
+    uint8_t config;                /* vcu_config_t */
+    uint8_t mode;                  /* vcu_mode_t */
+    const drive_cycle_t *cycle;    /* as vcu_params_t.cycle */
+    soc_counter_params_t soc;
+    ocv_params_t ocv;              /* SOC_0 from the rested voltage (init and calibration only) */
+    int32_t soc_empty_ppm;
+    int32_t pack_cutoff_mv;
+    uint16_t low_voltage_ms;
+    uint32_t crank_timeout_ms;
+    uint32_t period_us;
+    fix_q16_t dial_mmps_per_permille;
+    uint16_t dial_max_speed_mmps;
+    pi_fix_params_t speed_pi;      /* on motor speed: error rpm -> trim rpm */
+    pi_fix_params_t gen_pi;        /* error rpm -> generator current mA */
+    int32_t at_rest_motor_rpm;     /* reference 0 and slower than this (0.05 m/s): hold zero */
+    int32_t engine_running_rpm;
+    int32_t engine_stall_rpm;
+    int32_t crank_throttle_q8;     /* per mille x 256 */
+    int32_t throttle_step_q8;      /* slew per period, per mille x 256 */
+    uint16_t generator_duty_max_permille;
+    hev_drivetrain_fix_t drivetrain;
+    strategy_thermostat_fix_t thermostat;
+    strategy_follower_fix_t follower;
+    strategy_split_fix_t split;
+} vcu_coef_t;
+
+/* Inputs and outputs are scaled integers (the step runs on the ATmega328P within 2,000 cycles). */
+typedef struct {
+    int32_t ref_speed_mmps;       /* drive-cycle reference when coef.cycle == NULL */
+    uint16_t dial_permille;       /* driver dial 0..1000 */
+    uint16_t motor_speed_rpm;     /* measured (Hall) */
+    uint16_t engine_speed_rpm;    /* measured */
+    uint16_t generator_speed_rpm; /* measured */
+    int32_t pack_voltage_mv;      /* measured */
+    int32_t pack_current_ma;      /* raw sensor: > 0 charging, < 0 discharging (offset not removed) */
+    bool run;                     /* start/stop from the panel; false = stopped (current calibration runs) */
 } vcu_inputs_t;
 
 typedef struct {
-    float motor_speed_cmd_rpm;  /* motor drive speed set-point (>= 0) */
-    bool motor_enable;          /* drive enabled (false while stopped: no torque, no standby draw) */
-    bool engine_ignition;       /* engine allowed to fire (false = stop) */
-    bool starter_on;            /* on-board starter */
-    float throttle_frac;        /* servo 0..1 */
-    float generator_duty;       /* DC/DC converter duty 0..duty_max (0 = no generator current) */
-    float generator_current_cmd_a; /* the current that duty aims at (for logs) */
-    float ref_speed_mps;        /* the reference used this step */
-    int32_t soc_ppm;            /* coulomb-counter SOC */
-    uint8_t engine_state;       /* vcu_engine_state_t */
-    uint8_t strategy_phase;     /* hev_strategy_out_t.phase */
-    uint16_t flags;             /* VCU_FLAG_* */
+    uint16_t motor_speed_cmd_rpm; /* motor drive speed set-point */
+    bool motor_enable;            /* drive enabled (false while stopped: no torque, no standby draw) */
+    bool engine_ignition;         /* engine allowed to fire (false = stop) */
+    bool starter_on;              /* on-board starter */
+    uint16_t throttle_permille;   /* servo 0..1000 */
+    uint16_t generator_duty_permille; /* DC/DC converter duty 0..duty_max (0 = no generator current) */
+    int32_t generator_current_cmd_ma; /* the current that duty aims at (for logs) */
+    int32_t ref_speed_mmps;       /* the reference used this step */
+    int32_t soc_ppm;              /* coulomb-counter SOC */
+    uint8_t engine_state;         /* vcu_engine_state_t */
+    uint8_t strategy_phase;       /* hev_strategy_out_t.phase */
+    uint16_t flags;               /* VCU_FLAG_* */
 } vcu_outputs_t;
 
 typedef struct {
@@ -104,22 +139,23 @@ typedef struct {
     uint32_t time_frac_us;      /* sub-millisecond remainder */
     uint32_t engine_timer_ms;   /* time in the current engine state */
     uint8_t engine_state;
-    float throttle_frac;        /* last throttle command (slew-limited) */
+    int32_t throttle_q8;        /* last throttle command (slew-limited), per mille x 256 */
     bool battery_empty;         /* latched (see vcu_update_soc), released 2 % above the empty SOC */
     uint16_t low_voltage_ms;    /* time the pack has been below pack_cutoff_mv (debounce) */
     bool soc_from_ocv;          /* SOC_0 is re-taken from the mean rested voltage when calibration ends */
     int32_t cal_voltage_sum_mv; /* sum of the pack voltage over the calibration samples */
     bool ref_seg_valid;         /* the 1 s drive-cycle segment cached for the reference (vcu_init clears it;
-                                 * call vcu_init again after changing params.cycle): */
+                                 * call vcu_init again after changing coef.cycle): */
     uint32_t ref_seg_t0_ms;     /* v = v0 + slope (t - t0) for t in [t0, t0 + 1000) of the clock */
-    float ref_seg_v0_mps;
-    float ref_seg_mps_per_ms;
-    uint32_t dt_us;             /* the step period the next three were derived for (0 = none yet) */
+    uint32_t ref_seg_index;     /* sample index of t0 */
+    int32_t ref_seg_v0_mmps;
+    int32_t ref_seg_v1_mmps;    /* the sample at t0 + 1 s (the next segment's start) */
+    int32_t ref_seg_q16;        /* slope, mm/s per ms x 65536 */
+    uint32_t dt_us;             /* the step period the next two were derived for (0 = none yet) */
     uint32_t dt_ms;             /* dt_us / 1000 (whole ms) */
     uint16_t dt_rem_us;         /* dt_us % 1000 */
-    float dt_s;                 /* dt_us x 1e-6 */
-    pi_state_t speed_pi;
-    pi_state_t gen_pi;
+    pi_fix_state_t speed_pi;
+    pi_fix_state_t gen_pi;
     soc_counter_state_t soc;
     strategy_thermostat_state_t thermostat;
     strategy_follower_state_t follower;
@@ -130,11 +166,13 @@ typedef struct {
 void vcu_defaults(vcu_params_t *p, vcu_config_t config);
 /* Validates p (derives the engine map in p->drivetrain). */
 core_err_t vcu_validate(vcu_params_t *p);
+/* Validates p and compiles it into k. */
+core_err_t vcu_compile(vcu_params_t *p, vcu_coef_t *k);
 /* soc0_ppm >= 0: start from it; soc0_ppm < 0: SOC_0 from rested_pack_mv through the OCV inverse, refined
  * with the mean pack voltage over the current-offset calibration samples (run = false at start). */
-core_err_t vcu_init(vcu_state_t *s, const vcu_params_t *p, int32_t soc0_ppm, int32_t rested_pack_mv);
+core_err_t vcu_init(vcu_state_t *s, const vcu_coef_t *p, int32_t soc0_ppm, int32_t rested_pack_mv);
 /* One control step; dt_us since the previous call (<= SOC_COUNTER_MAX_DT_US for exact counting). */
-void vcu_step(vcu_state_t *s, const vcu_params_t *p, const vcu_inputs_t *in, uint32_t dt_us,
+void vcu_step(vcu_state_t *s, const vcu_coef_t *p, const vcu_inputs_t *in, uint32_t dt_us,
               vcu_outputs_t *out);
 
 #endif

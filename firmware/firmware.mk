@@ -13,6 +13,8 @@ FW_CFLAGS   = $(AVR_CFLAGS) $(FW_OPT) -Iboards -Iboards/$(FW_BOARD)
 FW_LDFLAGS := -mmcu=$(AVR_MCU) -Os $(FW_OPT) -Wl,--gc-sections -Wl,--relax
 FWB        := $(AVRB)/fw
 FW_UDDS_GEN := $(FWB)/gen/udds_mmps.c
+FW_COEF_GEN := $(FWB)/gen/vcu_coef_image.c
+FW_COEF_TOOL := $(FWB)/tools/vcu_coef_image
 FW_COMMON_LIB := $(FWB)/libcommon.a
 FW_COMMON_OBJ := $(COMMON_SRC:%.c=$(FWB)/%.o)
 
@@ -21,7 +23,7 @@ FW_SPEED_HAL := hal_time hal_hall hal_i2c_slave hal_wdt hal_gpio
 FW_VCU_HAL   := hal_time hal_uart hal_i2c_master hal_adc hal_pwm hal_wdt hal_nv hal_gpio
 FW_SPEED_OBJ = $(patsubst %.c,$(FWB)/%.o,$(wildcard firmware/speed/*.c)) \
                $(FW_SPEED_HAL:%=$(FWB)/boards/$(FW_BOARD)/%.o)
-FW_VCU_OBJ   = $(patsubst %.c,$(FWB)/%.o,$(wildcard firmware/vcu/*.c)) $(FW_UDDS_GEN:.c=.o) \
+FW_VCU_OBJ   = $(patsubst %.c,$(FWB)/%.o,$(wildcard firmware/vcu/*.c)) $(FW_UDDS_GEN:.c=.o) $(FW_COEF_GEN:.c=.o) \
                $(FW_VCU_HAL:%=$(FWB)/boards/$(FW_BOARD)/%.o)
 
 .PHONY: firmware flash
@@ -44,7 +46,7 @@ $(FWB)/firmware/%.o: firmware/%.c
 
 $(FWB)/gen/%.o: $(FWB)/gen/%.c
 	$(MSG) AVRCC $<
-	$(Q)$(AVR_CC) $(FW_CFLAGS) -c $< -o $@
+	$(Q)$(AVR_CC) $(FW_CFLAGS) -MMD -MP -c $< -o $@
 
 $(FW_COMMON_LIB): $(FW_COMMON_OBJ)
 	$(MSG) AR $@
@@ -64,6 +66,18 @@ $(FW_UDDS_GEN): data/cycles/udds.csv firmware/firmware.mk
 	  NR > 1 && NF >= 2 { v = int($$2 / 0.044704 + 0.5); if (v > 1023) { print "udds: sample too big" > "/dev/stderr"; exit 1 } \
 	    acc[n % 4] = v; n++; if (n % 4 == 0) flush() } \
 	  END { if (n % 4) flush(); print "};"; print "const uint16_t fw_udds_samples PROGMEM = " n ";" }' $< > $@
+
+# The VCU's compiled coefficients (vcu_coef_t) in flash: a host build tool runs vcu_defaults() and
+# vcu_compile() and prints the result, so the firmware carries no float derivation code.
+$(FW_COEF_TOOL): firmware/tools/vcu_coef_image.c $(COMMON_SRC) $(wildcard common/*.h) firmware/firmware.mk
+	$(MSG) HOSTCC $@
+	@mkdir -p $(@D)
+	$(Q)$(CC) -std=c99 -O2 -Wall -Wextra -Werror -Icommon -o $@ firmware/tools/vcu_coef_image.c $(COMMON_SRC) -lm
+
+$(FW_COEF_GEN): $(FW_COEF_TOOL)
+	$(MSG) GEN $@
+	@mkdir -p $(@D)
+	$(Q)$< > $@.tmp && mv $@.tmp $@
 
 $(AVRB)/speed.elf: $(FW_SPEED_OBJ) $(FW_COMMON_LIB)
 	$(MSG) LD $@

@@ -201,6 +201,8 @@ static void summary_json(FILE *f, const fil_opts_t *o, const fil_config_t *c, co
     json_int(&j, "step_cycles_min", x->step_cycles_min);
     json_int(&j, "step_cycles_max", x->step_cycles_max);
     json_num(&j, "step_cycles_mean", x->step_cycles_mean);
+    json_int(&j, "step_isr_cycles_max", x->step_isr_cycles_max);
+    json_int(&j, "step_window_cycles_max", x->step_window_cycles_max);
     json_int(&j, "speed_update_cycles_max", x->speed_cycles_max);
     json_int(&j, "vcu_static_ram", x->vcu_static_ram);
     json_int(&j, "vcu_stack_bytes", x->vcu_stack_bytes);

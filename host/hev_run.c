@@ -46,11 +46,17 @@ static double wall_now_s(void)
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
+/* the speed board reports whole rpm in 16 bits */
+static uint16_t hev_run_u16(double x)
+{
+    return (uint16_t)(x > 65535.0 ? 65535.0 : (x > 0.0 ? floor(x + 0.5) : 0.0));
+}
+
 static void sensors_to_vcu(const hev_run_config_t *cfg, const hev_car_outputs_t *o, vcu_inputs_t *in)
 {
-    in->motor_speed_rpm = (float)(o->motor_hall_hz * 60.0 / cfg->car.motor_hall_ppr);
-    in->engine_speed_rpm = (float)(o->engine_hall_hz * 60.0 / cfg->car.engine_hall_ppr);
-    in->generator_speed_rpm = (float)(o->generator_hall_hz * 60.0 / cfg->car.gen_hall_ppr);
+    in->motor_speed_rpm = hev_run_u16(o->motor_hall_hz * 60.0 / cfg->car.motor_hall_ppr);
+    in->engine_speed_rpm = hev_run_u16(o->engine_hall_hz * 60.0 / cfg->car.engine_hall_ppr);
+    in->generator_speed_rpm = hev_run_u16(o->generator_hall_hz * 60.0 / cfg->car.gen_hall_ppr);
     in->pack_voltage_mv = o->pack_voltage_sensor_mv;
     in->pack_current_ma = o->current_sensor_ma;
 }
@@ -59,10 +65,10 @@ static void vcu_to_plant(const vcu_outputs_t *vo, hev_car_locks_t locks, hev_car
 {
     u->drive_enable = vo->motor_enable;
     u->motor_speed_cmd_rpm = vo->motor_speed_cmd_rpm;
-    u->throttle_frac = vo->throttle_frac;
+    u->throttle_frac = vo->throttle_permille * 1e-3;
     u->ignition = vo->engine_ignition;
     u->starter = vo->starter_on;
-    u->generator_duty = vo->generator_duty;
+    u->generator_duty = vo->generator_duty_permille * 1e-3;
     u->locks = locks;
 }
 
@@ -92,17 +98,17 @@ static void finish_summary(hev_run_summary_t *sum, hev_car_t *car, double run_s,
 }
 
 /* One control period: read sensors, step the VCU, advance the plant. */
-static int run_step(hev_run_config_t *cfg, hev_car_t *car, vcu_state_t *vs, hev_car_locks_t locks, double t,
-                    vcu_outputs_t *vo, char *err, int err_len)
+static int run_step(hev_run_config_t *cfg, const vcu_coef_t *k, hev_car_t *car, vcu_state_t *vs,
+                    hev_car_locks_t locks, double t, vcu_outputs_t *vo, char *err, int err_len)
 {
     vcu_inputs_t in;
     memset(&in, 0, sizeof in);
     sensors_to_vcu(cfg, hev_car_outputs(car), &in);
     in.run = t >= cfg->rest_s - 1e-9;
     if (cfg->vcu.mode == VCU_MODE_DRIVER && cfg->dial)
-        in.dial_frac = drive_cycle_speed_mps(cfg->dial, (float)(t - cfg->rest_s));
+        in.dial_permille = (uint16_t)lround(fmin(fmax(drive_cycle_speed_mps(cfg->dial, (float)(t - cfg->rest_s)), 0.0f), 1.0f) * 1000.0);
     uint32_t dt_us = (uint32_t)lround(cfg->dt_s * 1e6);
-    vcu_step(vs, &cfg->vcu, &in, dt_us, vo);
+    vcu_step(vs, k, &in, dt_us, vo);
     hev_car_inputs_t u;
     vcu_to_plant(vo, locks, &u);
     return hev_car_advance(car, &u, cfg->dt_s, err, err_len);
@@ -113,7 +119,9 @@ int hev_run(hev_run_config_t *cfg, hev_run_sample_fn on_sample, void *ctx, hev_r
 {
     memset(sum, 0, sizeof *sum);
     cfg->vcu.cycle = cfg->cycle;
-    if (vcu_validate(&cfg->vcu) != CORE_OK) {
+    cfg->vcu.period_us = (uint32_t)lround(cfg->dt_s * 1e6);
+    vcu_coef_t coef;
+    if (vcu_compile(&cfg->vcu, &coef) != CORE_OK) {
         snprintf(err, (size_t)err_len, "invalid VCU parameters");
         return -1;
     }
@@ -123,7 +131,7 @@ int hev_run(hev_run_config_t *cfg, hev_run_sample_fn on_sample, void *ctx, hev_r
         return -1;
     vcu_state_t vs;
     int32_t soc0_ppm = cfg->vcu_soc0_exact ? (int32_t)lround(cfg->soc0_frac * 1e6) : -1;
-    vcu_init(&vs, &cfg->vcu, soc0_ppm, hev_car_outputs(car)->pack_voltage_sensor_mv);
+    vcu_init(&vs, &coef, soc0_ppm, hev_car_outputs(car)->pack_voltage_sensor_mv);
     double run_s = run_length_s(cfg), wall0 = wall_now_s();
     long steps = lround((cfg->rest_s + run_s) / cfg->dt_s);
     int rc = 0, first = 1;
@@ -131,7 +139,7 @@ int hev_run(hev_run_config_t *cfg, hev_run_sample_fn on_sample, void *ctx, hev_r
         double t = (double)k * cfg->dt_s;
         vcu_outputs_t vo;
         int prev_engine = vs.engine_state;
-        rc = run_step(cfg, car, &vs, locks, t, &vo, err, err_len);
+        rc = run_step(cfg, &coef, car, &vs, locks, t, &vo, err, err_len);
         if (rc != 0)
             break;
         if (vo.engine_state == VCU_ENGINE_RUNNING && prev_engine != VCU_ENGINE_RUNNING)

@@ -19,7 +19,7 @@ void hev_record_fill(hev_run_sample_t *x, double t_s, const vcu_outputs_t *vo,
                      const hev_car_outputs_t *o)
 {
     x->t_s = t_s;
-    x->ref_mps = vo->ref_speed_mps;
+    x->ref_mps = vo->ref_speed_mmps * 1e-3;
     x->speed_mps = o->vehicle_speed_mps;
     x->motor_rpm = o->motor_speed_rpm;
     x->engine_rpm = o->engine_speed_rpm;
@@ -30,8 +30,8 @@ void hev_record_fill(hev_run_sample_t *x, double t_s, const vcu_outputs_t *vo,
     x->soc_vcu = vo->soc_ppm * 1e-6;
     x->soc_true = o->soc_frac;
     x->pack_v = o->pack_voltage_v;
-    x->throttle = vo->throttle_frac;
-    x->generator_duty = vo->generator_duty;
+    x->throttle = vo->throttle_permille * 1e-3;
+    x->generator_duty = vo->generator_duty_permille * 1e-3;
     x->fuel_g = o->fuel_g;
     x->engine_state = vo->engine_state;
     x->engine_firing = o->engine_firing;

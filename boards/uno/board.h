@@ -16,6 +16,9 @@
 #define BOARD_HAS_WATCHDOG 1
 #define BOARD_HAS_EEPROM 1024
 #define BOARD_HAS_TEST_POINT 1
+/* The test point (D12 = PB4) as a single sbi/cbi instruction (2 cycles), so the timed window
+ * around the control step holds nothing but the step. */
+#define BOARD_TEST_POINT_SET(on) ((on) ? (PORTB |= (uint8_t)(1u << 4)) : (PORTB &= (uint8_t)~(1u << 4)))
 #define BOARD_HAS_GEAR_JUMPERS 1
 #define BOARD_HAS_LED 1
 

@@ -128,9 +128,9 @@ int main(void)
     hal_wdt_start();
     for (;;) {
         if (hal_tick_take(0)) {
-            hal_out_set(HAL_OUT_TEST_POINT, true);
+            BOARD_TEST_POINT_SET(true);
             speed_update(&app);
-            hal_out_set(HAL_OUT_TEST_POINT, false);
+            BOARD_TEST_POINT_SET(false);
             led_update(&app);
             hal_wdt_kick();
         }

@@ -34,7 +34,7 @@ typedef struct {
 typedef struct {
     settings_t settings;
     uint8_t settings_status; /* 0 loaded, 1 defaults */
-    vcu_params_t params;
+    vcu_coef_t coef;     /* compiled VCU: flash image + settings */
     vcu_state_t vcu;
     vcu_inputs_t in;
     vcu_outputs_t out;
@@ -62,6 +62,9 @@ typedef struct {
     bool hang;           /* MSG_TEST_HANG received: stop kicking the watchdog */
     int32_t soc_init_permille; /* SOC_0 the VCU state was initialised with */
 } vcu_app_t;
+
+/* build/avr/fw/gen/vcu_coef_image.c: vcu_defaults() compiled on the host at build time */
+extern const vcu_coef_t fw_vcu_coef_image;
 
 /* comms.c */
 void comms_poll(vcu_app_t *a);

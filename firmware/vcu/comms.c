@@ -25,19 +25,14 @@ void comms_send_info(vcu_app_t *a)
     send(a, MSG_INFO, p, msg_pack_info(p, &m));
 }
 
-static uint16_t u16_sat(float v)
+static uint16_t u16_sat(int32_t v)
 {
-    if (!(v > 0.0f))
-        return 0;
-    if (v > 65535.0f)
-        return 65535u;
-    return (uint16_t)(v + 0.5f);
+    return (uint16_t)(v < 0 ? 0 : (v > 65535 ? 65535 : v));
 }
 
 void comms_send_telemetry(vcu_app_t *a)
 {
     msg_telemetry_t t;
-    float mm_per_rpm = hev_mps_from_motor_rpm(&a->params.drivetrain, 1.0f) * 1000.0f;
     t.time_ms = a->now_ms;
     t.run_time_ms = a->vcu.time_ms;
     t.mode = a->mode;
@@ -45,8 +40,8 @@ void comms_send_telemetry(vcu_app_t *a)
     t.config = (uint8_t)a->settings.value[SET_CONFIG];
     t.outputs = a->outputs;
     t.fault_flags = a->faults;
-    t.ref_speed_mmps = u16_sat(a->out.ref_speed_mps * 1000.0f);
-    t.speed_mmps = u16_sat(a->in.motor_speed_rpm * mm_per_rpm);
+    t.ref_speed_mmps = u16_sat(a->out.ref_speed_mmps);
+    t.speed_mmps = u16_sat(hev_mmps_from_motor_rpm(&a->coef.drivetrain, a->in.motor_speed_rpm));
     t.motor_rpm = a->link.report.motor_rpm;
     t.engine_rpm = a->link.report.engine_rpm;
     t.generator_rpm = a->link.report.generator_rpm;

@@ -1,6 +1,7 @@
 /* VCU firmware: 100 Hz vehicle control unit (stand-alone) or I/O board (PC strategy), I2C master, USB serial. */
 #include <avr/interrupt.h>
 #include <avr/io.h>
+#include <avr/pgmspace.h>
 #include <string.h>
 
 #include "app.h"
@@ -24,19 +25,20 @@ uint8_t fw_trace[MSG_TRACE_BYTES];
 
 core_err_t app_apply_settings(vcu_app_t *a)
 {
-    /* built in place (a vcu_params_t is 308 B: no copy on the stack); on an error the caller
-     * restores the previous settings and applies them again */
-    vcu_config_t old_config = a->params.config;
-    bool first = a->params.soc.capacity_mah == 0;
-    core_err_t err = settings_to_vcu_params(&a->settings, &a->params);
-    a->params.cycle = &a->cycle;
+    /* the compiled defaults from flash (firmware/tools/vcu_coef_image.c), the settings over them in
+     * integers; on an error the caller restores the previous settings and applies them again */
+    uint8_t old_config = a->coef.config;
+    bool first = a->coef.soc.capacity_mah == 0;
+    memcpy_P(&a->coef, &fw_vcu_coef_image, sizeof a->coef);
+    core_err_t err = settings_apply_vcu_coef(&a->settings, &a->coef);
+    a->coef.cycle = &a->cycle;
     if (err != CORE_OK)
         return err;
     a->mode = (uint8_t)a->settings.value[SET_MODE];
-    if (first || a->params.config != old_config ||
+    if (first || a->coef.config != old_config ||
         a->settings.value[SET_SOC_INIT_PERMILLE] != a->soc_init_permille) {
         a->soc_init_permille = a->settings.value[SET_SOC_INIT_PERMILLE];
-        return vcu_init(&a->vcu, &a->params, a->soc_init_permille * 1000, a->in.pack_voltage_mv);
+        return vcu_init(&a->vcu, &a->coef, a->soc_init_permille * 1000, a->in.pack_voltage_mv);
     }
     return CORE_OK;
 }
@@ -110,23 +112,16 @@ static void read_sensors(vcu_app_t *a)
     uint16_t dial_mv = hal_adc_take_mv(BOARD_ADC_DIAL);
     a->in.pack_voltage_mv = pack_pin_mv * BOARD_PACK_DIVIDER_NUM / BOARD_PACK_DIVIDER_DEN;
     a->in.pack_current_ma = (cur_pin_mv - BOARD_CURRENT_ZERO_MV) * 1000 / BOARD_CURRENT_UV_PER_MA;
-    if (a->mode == MSG_MODE_DRIVER && a->pc_driver)
-        a->in.dial_frac = (float)a->driver_speed_mmps * 1e-3f / a->params.dial_max_speed_mps;
+    uint32_t dial;
+    if (a->mode == MSG_MODE_DRIVER && a->pc_driver) /* the PC's speed as a share of the full dial */
+        dial = (uint32_t)a->driver_speed_mmps * 1000u / (uint32_t)a->coef.dial_max_speed_mmps;
     else
-        a->in.dial_frac = (float)dial_mv * (1.0f / (float)HAL_ADC_VREF_MV);
-    a->in.motor_speed_rpm = (float)a->link.report.motor_rpm;
-    a->in.engine_speed_rpm = (float)a->link.report.engine_rpm;
-    a->in.generator_speed_rpm = (float)a->link.report.generator_rpm;
-    a->in.ref_speed_mps = 0.0f;
-}
-
-static uint16_t permille(float frac)
-{
-    if (!(frac > 0.0f))
-        return 0;
-    if (frac >= 1.0f)
-        return 1000u;
-    return (uint16_t)(frac * 1000.0f + 0.5f);
+        dial = (uint32_t)dial_mv * 1000u / HAL_ADC_VREF_MV;
+    a->in.dial_permille = (uint16_t)(dial < 1000u ? dial : 1000u);
+    a->in.motor_speed_rpm = a->link.report.motor_rpm;
+    a->in.engine_speed_rpm = a->link.report.engine_rpm;
+    a->in.generator_speed_rpm = a->link.report.generator_rpm;
+    a->in.ref_speed_mmps = 0;
 }
 
 /* Actuators: motor drive speed command and throttle as servo pulses (1-2 ms), converter PWM,
@@ -149,10 +144,9 @@ static void apply_outputs(vcu_app_t *a, bool safe)
         if (a->io.flags & MSG_IO_DRIVE)
             flags |= MSG_OUT_DRIVE_ENABLE;
     } else {
-        float rpm = a->out.motor_speed_cmd_rpm;
-        a->motor_cmd_rpm = rpm > 18000.0f ? 18000u : (rpm > 0.0f ? (uint16_t)(rpm + 0.5f) : 0u);
-        a->throttle_permille = permille(a->out.throttle_frac);
-        a->gen_duty_permille = permille(a->out.generator_duty);
+        a->motor_cmd_rpm = a->out.motor_speed_cmd_rpm > 18000u ? 18000u : a->out.motor_speed_cmd_rpm;
+        a->throttle_permille = a->out.throttle_permille;
+        a->gen_duty_permille = a->out.generator_duty_permille;
         if (a->out.starter_on)
             flags |= MSG_OUT_STARTER;
         if (a->out.engine_ignition)
@@ -210,13 +204,13 @@ static void control_tick(vcu_app_t *a, uint8_t missed)
             safe = true;
         }
         a->in.run = false;
-        a->out.ref_speed_mps = 0.0f;
+        a->out.ref_speed_mmps = 0;
     } else {
         a->in.run = running;
         uint16_t t0 = hal_tick_phase_counts();
-        hal_out_set(HAL_OUT_TEST_POINT, true);
-        vcu_step(&a->vcu, &a->params, &a->in, HAL_TICK_PERIOD_US, &a->out);
-        hal_out_set(HAL_OUT_TEST_POINT, false);
+        BOARD_TEST_POINT_SET(true);
+        vcu_step(&a->vcu, &a->coef, &a->in, HAL_TICK_PERIOD_US, &a->out);
+        BOARD_TEST_POINT_SET(false);
         uint16_t t1 = hal_tick_phase_counts();
         a->step_cycles = (uint16_t)((t1 - t0) * (uint16_t)(BOARD_F_CPU_HZ / HAL_TIMER_HZ));
         if (a->step_cycles > a->step_cycles_max)

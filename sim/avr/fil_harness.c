@@ -86,10 +86,13 @@ typedef struct {
     /* test points */
     avr_cycle_count_t tp_rise_vcu, tp_rise_spd;
     double cyc_sum;
+    bool vcu_in_isr;            /* the VCU core is between a vector entry and its RETI */
+    uint32_t tp_isr_cycles;     /* interrupt cycles inside the current step window */
+    uint32_t pending_isr_cycles;
     /* trace/replay */
     uint32_t trace_addr;
     uint32_t last_step;
-    vcu_params_t host_params;
+    vcu_coef_t host_coef; /* settings_to_vcu_coef(): what the firmware runs on */
     vcu_state_t host_vcu;
     bool host_init;
     drive_cycle_t cycle;
@@ -348,43 +351,39 @@ static void emit_sample(fil_t *f, const vcu_outputs_t *vo, bool run)
         f->fail = 1;
 }
 
-static bool same_f(float a, float b)
-{
-    return memcmp(&a, &b, sizeof a) == 0;
-}
-
 /* Replays one AVR step on the host and compares (cross-target conformance). */
 static void conform(fil_t *f, uint32_t step, uint32_t dt_us, const vcu_inputs_t *in, const vcu_outputs_t *avr_out)
 {
     fil_summary_t *s = f->sum;
     if (step == 1 || !f->host_init) {
-        settings_to_vcu_params(&f->cfg->settings, &f->host_params);
-        f->host_params.cycle = &f->cycle;
-        vcu_init(&f->host_vcu, &f->host_params, f->cfg->settings.value[SET_SOC_INIT_PERMILLE] * 1000, 7200);
+        settings_to_vcu_coef(&f->cfg->settings, &f->host_coef);
+        f->host_coef.cycle = &f->cycle;
+        vcu_init(&f->host_vcu, &f->host_coef, f->cfg->settings.value[SET_SOC_INIT_PERMILLE] * 1000, 7200);
         f->host_init = true;
         if (step != 1)
             s->conf_gaps++;
     }
     vcu_outputs_t h;
     memset(&h, 0, sizeof h);
-    vcu_step(&f->host_vcu, &f->host_params, in, dt_us, &h);
+    vcu_step(&f->host_vcu, &f->host_coef, in, dt_us, &h);
     s->conf_steps++;
     bool discrete = h.motor_enable == avr_out->motor_enable && h.engine_ignition == avr_out->engine_ignition &&
                     h.starter_on == avr_out->starter_on && h.engine_state == avr_out->engine_state &&
                     h.strategy_phase == avr_out->strategy_phase && h.flags == avr_out->flags &&
                     h.soc_ppm == avr_out->soc_ppm;
-    bool exact = discrete && same_f(h.motor_speed_cmd_rpm, avr_out->motor_speed_cmd_rpm) &&
-                 same_f(h.throttle_frac, avr_out->throttle_frac) && same_f(h.generator_duty, avr_out->generator_duty) &&
-                 same_f(h.generator_current_cmd_a, avr_out->generator_current_cmd_a) &&
-                 same_f(h.ref_speed_mps, avr_out->ref_speed_mps);
+    bool exact = discrete && h.motor_speed_cmd_rpm == avr_out->motor_speed_cmd_rpm &&
+                 h.throttle_permille == avr_out->throttle_permille &&
+                 h.generator_duty_permille == avr_out->generator_duty_permille &&
+                 h.generator_current_cmd_ma == avr_out->generator_current_cmd_ma &&
+                 h.ref_speed_mmps == avr_out->ref_speed_mmps;
     if (!discrete)
         s->conf_discrete_mismatch++;
     if (exact)
         s->conf_bitexact++;
     s->conf_max_motor_rpm = fmax(s->conf_max_motor_rpm, fabs((double)h.motor_speed_cmd_rpm - avr_out->motor_speed_cmd_rpm));
-    s->conf_max_throttle = fmax(s->conf_max_throttle, fabs((double)h.throttle_frac - avr_out->throttle_frac));
-    s->conf_max_duty = fmax(s->conf_max_duty, fabs((double)h.generator_duty - avr_out->generator_duty));
-    s->conf_max_ref_mps = fmax(s->conf_max_ref_mps, fabs((double)h.ref_speed_mps - avr_out->ref_speed_mps));
+    s->conf_max_throttle = fmax(s->conf_max_throttle, fabs(((double)h.throttle_permille - avr_out->throttle_permille) * 1e-3));
+    s->conf_max_duty = fmax(s->conf_max_duty, fabs(((double)h.generator_duty_permille - avr_out->generator_duty_permille) * 1e-3));
+    s->conf_max_ref_mps = fmax(s->conf_max_ref_mps, fabs(((double)h.ref_speed_mmps - avr_out->ref_speed_mmps) * 1e-3));
     int32_t ds = h.soc_ppm - avr_out->soc_ppm;
     if (ds < 0)
         ds = -ds;
@@ -402,13 +401,19 @@ static void on_vcu_tp(avr_irq_t *irq, uint32_t value, void *param)
     f->tp_high = value != 0;
     if (value) {
         f->tp_rise_vcu = avr->cycle;
+        f->tp_isr_cycles = 0;
         if (f->trace_addr) {
             uint32_t step, dt_us;
             vcu_inputs_t in;
             vcu_outputs_t out;
             msg_trace_unpack(avr->data + f->trace_addr, &step, &dt_us, &in, &out);
             if (step != 0 && step != f->last_step && in.run && f->pending_cycles) {
-                uint32_t cyc = f->pending_cycles;
+                uint32_t isr = f->pending_isr_cycles;
+                uint32_t cyc = f->pending_cycles - isr;
+                if (isr > s->step_isr_cycles_max)
+                    s->step_isr_cycles_max = isr;
+                if (f->pending_cycles > s->step_window_cycles_max)
+                    s->step_window_cycles_max = f->pending_cycles;
                 s->steps++;
                 f->cyc_sum += cyc;
                 if (cyc > s->step_cycles_max)
@@ -427,6 +432,7 @@ static void on_vcu_tp(avr_irq_t *irq, uint32_t value, void *param)
         }
     } else if (f->tp_rise_vcu) {
         f->pending_cycles = (uint32_t)(avr->cycle - f->tp_rise_vcu); /* counted with its record */
+        f->pending_isr_cycles = f->tp_isr_cycles < f->pending_cycles ? f->tp_isr_cycles : f->pending_cycles;
     }
 }
 
@@ -454,15 +460,15 @@ static void io_strategy(fil_t *f, const msg_telemetry_t *t)
     in.pack_voltage_mv = t->pack_mv;
     in.pack_current_ma = t->pack_current_ma;
     in.run = t->run_state == MSG_RUN_RUNNING;
-    vcu_step(&f->io_vcu, &f->host_params, &in, 10000u, &f->io_out);
+    vcu_step(&f->io_vcu, &f->host_coef, &in, 10000u, &f->io_out);
     emit_sample(f, &f->io_out, in.run);
     if (!in.run || (f->cfg->io_stop_s >= 0 && f->running_seen && sim_s(f) - f->run0_s > f->cfg->io_stop_s))
         return;
     msg_io_setpoint_t sp;
-    float rpm = f->io_out.motor_speed_cmd_rpm;
-    sp.motor_speed_cmd_rpm = (uint16_t)(rpm > 18000.0f ? 18000 : (rpm > 0 ? lroundf(rpm) : 0));
-    sp.throttle_permille = (uint16_t)lroundf(fminf(fmaxf(f->io_out.throttle_frac, 0.0f), 1.0f) * 1000.0f);
-    sp.gen_duty_permille = (uint16_t)lroundf(fminf(fmaxf(f->io_out.generator_duty, 0.0f), 1.0f) * 1000.0f);
+    uint16_t rpm = f->io_out.motor_speed_cmd_rpm;
+    sp.motor_speed_cmd_rpm = rpm > 18000u ? 18000u : rpm;
+    sp.throttle_permille = f->io_out.throttle_permille;
+    sp.gen_duty_permille = f->io_out.generator_duty_permille;
     sp.flags = (uint8_t)((f->io_out.starter_on ? MSG_IO_STARTER : 0) | (f->io_out.engine_ignition ? MSG_IO_RUN : 0) |
                          (f->io_out.motor_enable ? MSG_IO_DRIVE : 0));
     uint8_t p[MSG_IO_SETPOINT_LEN];
@@ -686,12 +692,12 @@ static int setup(fil_t *f, fil_config_t *cfg_rw)
         return -1;
     if (load_cycle(f) != 0)
         return -1;
-    if (settings_to_vcu_params(s, &f->host_params) != CORE_OK) {
+    if (settings_to_vcu_coef(s, &f->host_coef) != CORE_OK) {
         snprintf(f->err, (size_t)f->err_len, "settings do not give valid VCU parameters");
         return -1;
     }
-    f->host_params.cycle = &f->cycle;
-    vcu_init(&f->io_vcu, &f->host_params, s->value[SET_SOC_INIT_PERMILLE] * 1000, 7200);
+    f->host_coef.cycle = &f->cycle;
+    vcu_init(&f->io_vcu, &f->host_coef, s->value[SET_SOC_INIT_PERMILLE] * 1000, 7200);
     uint32_t size;
     if (fil_elf_symbol(c->vcu_elf, "fw_trace", &f->trace_addr, &size) != 0 || size != MSG_TRACE_BYTES) {
         snprintf(f->err, (size_t)f->err_len, "vcu.elf: no fw_trace[%u]", MSG_TRACE_BYTES);
@@ -828,6 +834,7 @@ int fil_run(const fil_config_t *cfg_in, hev_run_sample_fn on_sample, void *ctx, 
             avr_cycle_timer_register(a, PLANT_STEP_CYCLES, plant_step, f);
             avr_cycle_timer_register(a, UART_BYTE_CYCLES, uart_feed, f);
             f->uart_xoff = false;
+            f->vcu_in_isr = false;
             vcu_pins_after_reset(f);
         }
         int core = next == a ? 0 : 1;
@@ -839,7 +846,22 @@ int fil_run(const fil_config_t *cfg_in, hev_run_sample_fn on_sample, void *ctx, 
         }
         bool reti = f->isr_timing && f->isr_vec[core] >= 0 && next->flash[next->pc] == 0x18 &&
                     next->flash[next->pc + 1] == 0x95;
+        /* interrupts inside the VCU's step window are not the step's cycles: vector entry = pc at a
+         * vector slot, exit = RETI (0x9518) executed (the firmware does not nest interrupts) */
+        bool vcu_reti = false;
+        avr_cycle_count_t c0 = next->cycle;
+        if (core == 0) {
+            if (!f->vcu_in_isr && next->pc > 0 && next->pc < 26u * 4u && (next->pc & 3u) == 0)
+                f->vcu_in_isr = true;
+            vcu_reti = f->vcu_in_isr && next->flash[next->pc] == 0x18 && next->flash[next->pc + 1] == 0x95;
+        }
         int st = avr_run(next);
+        if (core == 0 && f->vcu_in_isr) {
+            if (f->tp_high)
+                f->tp_isr_cycles += (uint32_t)(next->cycle - c0);
+            if (vcu_reti)
+                f->vcu_in_isr = false;
+        }
         if (reti) {
             uint32_t dc = (uint32_t)(next->cycle - f->isr_t0[core]);
             if (dc > f->isr_max[core][f->isr_vec[core]])

@@ -51,8 +51,10 @@ typedef struct {
     uint8_t run_state_after_reset;
     /* timing */
     uint32_t steps;
-    uint32_t step_cycles_min, step_cycles_max;
+    uint32_t step_cycles_min, step_cycles_max; /* vcu_step() alone: interrupts taken inside excluded */
     double step_cycles_mean;
+    uint32_t step_isr_cycles_max;   /* most interrupt cycles inside one step's window */
+    uint32_t step_window_cycles_max;/* the step's window with its interrupts (test point high) */
     uint32_t speed_cycles_max;   /* speed board update (test point) */
     uint32_t vcu_stack_bytes, speed_stack_bytes; /* peak stack (painted SRAM) */
     uint32_t vcu_static_ram, speed_static_ram;   /* .data + .bss */

@@ -1,0 +1,38 @@
+/* Fixed-point arithmetic of the VCU control step: gains as a 16-bit mantissa and a shift, and a
+ * division-free reciprocal. The ATmega328P has an 8x8 multiplier and no divider: a float
+ * multiply costs about 154 cycles and a 32-bit division about 650 (docs/firmware.md has the figures). */
+#ifndef FIX_MATH_H
+#define FIX_MATH_H
+
+#include <stdint.h>
+
+#include "core_error.h"
+
+/* A constant non-negative gain x 65536 (0 .. 65535.99998, absolute resolution 2^-16): every
+ * coefficient of the step is one, derived from the float parameters outside it. */
+typedef uint32_t fix_q16_t;
+
+/* value in [0, 65535.99]: the nearest Q16 gain; CORE_ERR_PARAM when negative, too large or not finite. */
+core_err_t fix_q16_from_float(fix_q16_t *g, float value);
+/* round(x g) (halves away from zero); |x| < 2^16 takes two 16 x 16 -> 32 products, larger |x| four.
+ * |x g| must be below 2^31. */
+int32_t fix_q16_apply(fix_q16_t g, int32_t x);
+
+/* A reciprocal m / 2^sh (m in [2^15, 2^16)): the shift follows the divisor. */
+typedef struct {
+    uint16_t m;
+    uint8_t sh; /* 16..47 */
+} fix_gain_t;
+
+/* 1 / d for d >= 1 (d = 0 gives the largest gain): Newton-Raphson from a linear seed, two
+ * iterations; relative error below 3e-5 (tested against the exact quotient). */
+fix_gain_t fix_recip(uint32_t d);
+/* num / den through fix_recip() (den >= 1). */
+int32_t fix_div(int32_t num, uint32_t den);
+
+static inline int32_t fix_clamp_i32(int32_t x, int32_t lo, int32_t hi)
+{
+    return x < lo ? lo : (x > hi ? hi : x);
+}
+
+#endif

@@ -1,0 +1,56 @@
+/* Fixed-point PI (see pi_fix.h; the same steps as pi_step() in pi_ctrl.c). */
+#include "pi_fix.h"
+
+#define PI_FIX_LIMIT_MAX 8388607.0f /* 2^23 - 1 output units: x 256 stays in int32 */
+
+core_err_t pi_fix_from_float(pi_fix_params_t *f, const pi_params_t *p, float err_per_unit,
+                             float out_per_unit, uint32_t period_us)
+{
+    if (!f || !p)
+        return CORE_ERR_NULL;
+    core_err_t err = pi_validate(p);
+    if (err != CORE_OK)
+        return err;
+    if (!(err_per_unit > 0.0f) || !(out_per_unit > 0.0f) || period_us == 0)
+        return CORE_ERR_PARAM;
+    float per_err = out_per_unit / err_per_unit * 256.0f;
+    float lo = p->out_min * out_per_unit, hi = p->out_max * out_per_unit;
+    if (!(lo >= -PI_FIX_LIMIT_MAX && hi <= PI_FIX_LIMIT_MAX))
+        return CORE_ERR_PARAM;
+    err = fix_q16_from_float(&f->kp_q8, p->kp * per_err);
+    if (err == CORE_OK)
+        err = fix_q16_from_float(&f->ki_dt_q8, p->ki_ps * (float)period_us * 1e-6f * per_err);
+    f->out_min_q8 = (int32_t)(lo * 256.0f + (lo < 0.0f ? -0.5f : 0.5f));
+    f->out_max_q8 = (int32_t)(hi * 256.0f + (hi < 0.0f ? -0.5f : 0.5f));
+    if (err == CORE_OK && !(f->out_min_q8 < f->out_max_q8))
+        err = CORE_ERR_PARAM;
+    return err;
+}
+
+void pi_fix_set_gains_x1000(pi_fix_params_t *f, int32_t kp_x1000, int32_t ki_x1000, uint32_t period_us)
+{
+    uint32_t kp = kp_x1000 > 0 ? (uint32_t)kp_x1000 : 0u;
+    uint32_t ki = ki_x1000 > 0 ? (uint32_t)ki_x1000 : 0u;
+    /* kp x 256 in Q16 = kp_x1000 x 16,777.216 */
+    f->kp_q8 = kp * 16777u + (kp * 216u + 500u) / 1000u;
+    /* ki x dt x 256 in Q16 = ki_x1000 x period_us x 2^24 / 1e9 = (that >> 6) x 1.073741824 */
+    uint32_t a = (ki * period_us) >> 6;
+    f->ki_dt_q8 = a + (uint32_t)fix_q16_apply(4833u, (int32_t)a); /* 0.0737418 x 2^16 */
+}
+
+int32_t pi_fix_step(pi_fix_state_t *s, const pi_fix_params_t *p, int32_t error, int32_t feedforward)
+{
+    error = fix_clamp_i32(error, -PI_FIX_ERROR_MAX, PI_FIX_ERROR_MAX); /* x gain < 2^31 */
+    int32_t integral = s->integral_q8;
+    int32_t proposed = fix_clamp_i32(integral + fix_q16_apply(p->ki_dt_q8, error), p->out_min_q8, p->out_max_q8);
+    int32_t ff_p = feedforward * 256 + fix_q16_apply(p->kp_q8, error);
+    int32_t u = ff_p + proposed;
+    /* integrate only if that does not push further into the limit */
+    if ((u > p->out_max_q8 && proposed > integral) || (u < p->out_min_q8 && proposed < integral))
+        u = ff_p + integral;
+    else
+        s->integral_q8 = proposed;
+    s->saturated = u > p->out_max_q8 || u < p->out_min_q8;
+    u = fix_clamp_i32(u, p->out_min_q8, p->out_max_q8);
+    return (u + 128) >> 8; /* arithmetic shift: rounds halves up */
+}
