@@ -1,4 +1,5 @@
-/* Benchmark of the small-scale HEV: plant + VCU over UDDS scaled to 10 mph (x real time), VCU step cost. */
+/* Benchmark of the small-scale HEV: plant + VCU over UDDS scaled to 10 mph (x real time), VCU step
+ * cost. */
 #include <math.h>
 #include <stdio.h>
 #include <time.h>
@@ -42,13 +43,17 @@ static int bench_config(vcu_config_t config, const char *name, const drive_cycle
 }
 
 /* VCU step cost on the host: a split-configuration step with realistic, varying inputs. */
-static void bench_vcu_step(void)
+static int bench_vcu_step(void)
 {
     vcu_params_t p;
     vcu_defaults(&p, VCU_CONFIG_SPLIT);
-    vcu_validate(&p);
+    vcu_coef_t k;
+    if (vcu_compile(&p, &k) != CORE_OK) {
+        fprintf(stderr, "bench_hev_sim: vcu_compile failed\n");
+        return 1;
+    }
     vcu_state_t s;
-    vcu_init(&s, &p, 520000, 0);
+    vcu_init(&s, &k, 520000, 0);
     vcu_inputs_t in = {0};
     in.run = true;
     in.pack_voltage_mv = 7600;
@@ -56,17 +61,20 @@ static void bench_vcu_step(void)
     const long n = 5000000;
     double sink = 0.0;
     double t0 = now_s();
-    for (long k = 0; k < n; k++) {
-        in.ref_speed_mps = 2.0f + 1.5f * (float)((k >> 10) & 3);
-        in.motor_speed_rpm = hev_motor_rpm_from_mps(&p.drivetrain, in.ref_speed_mps * 0.99f);
-        in.engine_speed_rpm = 12000.0f + (float)(k & 255);
-        in.generator_speed_rpm = 9000.0f;
-        in.pack_current_ma = -800 + (int32_t)(k & 1023);
-        vcu_step(&s, &p, &in, 10000, &out);
-        sink += out.motor_speed_cmd_rpm + out.generator_duty;
+    for (long j = 0; j < n; j++) {
+        in.ref_speed_mmps = 2000 + 1500 * (int32_t)((j >> 10) & 3);
+        in.motor_speed_rpm =
+            (uint16_t)hev_motor_rpm_from_mmps(&k.drivetrain, in.ref_speed_mmps * 99 / 100);
+        in.engine_speed_rpm = (uint16_t)(12000 + (j & 255));
+        in.generator_speed_rpm = 9000;
+        in.pack_current_ma = -800 + (int32_t)(j & 1023);
+        vcu_step(&s, &k, &in, 10000, &out);
+        sink += (double)out.motor_speed_cmd_rpm + (double)out.generator_duty_permille;
     }
     double dt = now_s() - t0;
-    printf("vcu_step (split, host, -O3): %.1f ns per call over %ld calls (checksum %.3g)\n", dt / n * 1e9, n, sink);
+    printf("vcu_step (split, host, -O3): %.1f ns per call over %ld calls (checksum %.3g)\n",
+           dt / n * 1e9, n, sink);
+    return 0;
 }
 
 int main(void)
@@ -82,7 +90,8 @@ int main(void)
     int rc = 0;
     for (int i = 0; i < VCU_CONFIG_COUNT && rc == 0; i++)
         rc = bench_config((vcu_config_t)i, names[i], &d.cycle);
-    bench_vcu_step();
+    if (rc == 0)
+        rc = bench_vcu_step();
     cycle_free(&d);
     return rc;
 }

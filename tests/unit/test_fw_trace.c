@@ -1,4 +1,4 @@
-/* Unit tests of common/msg_trace (AVR <-> host step record) and common/settings_vcu (settings -> VCU params). */
+/* Unit tests of common/msg_trace (AVR <-> host step record) and common/settings_vcu. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -9,6 +9,8 @@
 #include "msg_trace.h"
 #include "settings_vcu.h"
 
+/* Every field at an extreme of its type (sign bits, all bits of u16) survives the 52-byte record.
+ */
 static void test_trace_round_trip_bit_exact(void **st)
 {
     (void)st;
@@ -16,47 +18,77 @@ static void test_trace_round_trip_bit_exact(void **st)
     vcu_outputs_t out, out2;
     memset(&in, 0, sizeof in);
     memset(&out, 0, sizeof out);
-    in.ref_speed_mps = 1.2345678f;
-    in.dial_frac = 0.3333333f;
-    in.motor_speed_rpm = 17999.5f;
-    in.engine_speed_rpm = -0.0f;
-    in.generator_speed_rpm = 1e-30f;
+    in.ref_speed_mmps = -1234567; /* negative: sign extension */
+    in.dial_permille = 333;
+    in.motor_speed_rpm = 65535; /* all bits of a u16 */
+    in.engine_speed_rpm = 0;
+    in.generator_speed_rpm = 0x8001; /* top and bottom bit */
     in.pack_voltage_mv = 7234;
     in.pack_current_ma = -17000;
     in.run = true;
-    out.motor_speed_cmd_rpm = 3276.25f;
+    out.motor_speed_cmd_rpm = 17999;
     out.motor_enable = true;
     out.engine_ignition = false;
     out.starter_on = true;
-    out.throttle_frac = 0.18f;
-    out.generator_duty = 0.95f;
-    out.generator_current_cmd_a = 6.0f;
-    out.ref_speed_mps = 4.4704f;
+    out.throttle_permille = 180;
+    out.generator_duty_permille = 950;
+    out.generator_current_cmd_ma = INT32_MIN;
+    out.ref_speed_mmps = INT32_MAX;
     out.soc_ppm = 612345;
     out.engine_state = 2;
     out.strategy_phase = 1;
     out.flags = 0xA5A5;
-    uint8_t rec[MSG_TRACE_BYTES];
+    uint8_t rec[MSG_TRACE_BYTES + 1];
+    rec[MSG_TRACE_BYTES] = 0x5A; /* guard: the record is exactly MSG_TRACE_BYTES */
     msg_trace_pack(rec, 123456, 10000, &in, &out);
+    assert_int_equal(rec[MSG_TRACE_BYTES], 0x5A);
+    assert_int_equal(MSG_TRACE_BYTES, 52);
     uint32_t step, dt;
     memset(&in2, 0, sizeof in2);
     memset(&out2, 0, sizeof out2);
     msg_trace_unpack(rec, &step, &dt, &in2, &out2);
     assert_int_equal(step, 123456);
     assert_int_equal(dt, 10000);
-    assert_memory_equal(&in.ref_speed_mps, &in2.ref_speed_mps, 4);
-    assert_memory_equal(&in.engine_speed_rpm, &in2.engine_speed_rpm, 4); /* -0 keeps its sign */
-    assert_memory_equal(&in.generator_speed_rpm, &in2.generator_speed_rpm, 4);
+    assert_int_equal(in2.ref_speed_mmps, -1234567);
+    assert_int_equal(in2.dial_permille, 333);
+    assert_int_equal(in2.motor_speed_rpm, 65535);
+    assert_int_equal(in2.engine_speed_rpm, 0);
+    assert_int_equal(in2.generator_speed_rpm, 0x8001);
+    assert_int_equal(in2.pack_voltage_mv, 7234);
     assert_int_equal(in2.pack_current_ma, -17000);
     assert_true(in2.run);
     assert_true(out2.motor_enable && out2.starter_on && !out2.engine_ignition);
-    assert_memory_equal(&out.throttle_frac, &out2.throttle_frac, 4);
+    assert_int_equal(out2.motor_speed_cmd_rpm, 17999);
+    assert_int_equal(out2.throttle_permille, 180);
+    assert_int_equal(out2.generator_duty_permille, 950);
+    assert_true(out2.generator_current_cmd_ma == INT32_MIN);
+    assert_true(out2.ref_speed_mmps == INT32_MAX);
     assert_int_equal(out2.soc_ppm, 612345);
     assert_int_equal(out2.flags, 0xA5A5);
     assert_int_equal(out2.engine_state, 2);
+    assert_int_equal(out2.strategy_phase, 1);
     assert_int_equal(rec[0], 0x40); /* little-endian 123456 = 0x01E240 */
     assert_int_equal(rec[1], 0xE2);
+    assert_int_equal(rec[2], 0x01);
+    assert_int_equal(rec[3], 0x00);
+    /* the record is the value's bytes whatever the padding of the structs: pack(unpack(rec)) == rec
+     */
+    uint8_t rec2[MSG_TRACE_BYTES];
+    msg_trace_pack(rec2, step, dt, &in2, &out2);
+    assert_memory_equal(rec, rec2, MSG_TRACE_BYTES);
 }
+
+/* The settings of test_settings_map_onto_vcu landed in x (a vcu_params_t or a vcu_coef_t: the
+ * fields share their names and integer units). */
+#define ASSERT_SPLIT_SETTINGS(x)                                                                   \
+    do {                                                                                           \
+        assert_int_equal((x).config, VCU_CONFIG_SPLIT);                                            \
+        assert_int_equal((x).mode, VCU_MODE_DRIVER);                                               \
+        assert_int_equal((x).thermostat.soc_low_ppm, 350000);                                      \
+        assert_int_equal((x).thermostat.soc_high_ppm, 650000);                                     \
+        assert_int_equal((x).split.cs_soc_ppm, 450000);                                            \
+        assert_true((x).cycle == NULL);                                                            \
+    } while (0)
 
 static void test_settings_map_onto_vcu(void **st)
 {
@@ -70,14 +102,14 @@ static void test_settings_map_onto_vcu(void **st)
     settings_set(&s, SET_MODE, 1);
     vcu_params_t p;
     assert_int_equal(settings_to_vcu_params(&s, &p), CORE_OK);
-    assert_int_equal(p.config, VCU_CONFIG_SPLIT);
-    assert_int_equal(p.mode, VCU_MODE_DRIVER);
-    assert_int_equal(p.thermostat.soc_low_ppm, 350000);
-    assert_int_equal(p.thermostat.soc_high_ppm, 650000);
-    assert_int_equal(p.split.cs_soc_ppm, 450000);
-    assert_true(p.cycle == NULL);
+    ASSERT_SPLIT_SETTINGS(p);
+    /* the same settings over the compiled defaults (the firmware's path), in integers */
+    vcu_coef_t k;
+    assert_int_equal(settings_to_vcu_coef(&s, &k), CORE_OK);
+    ASSERT_SPLIT_SETTINGS(k);
     s.value[SET_SOC_LOW_PERMILLE] = 700; /* inconsistent window */
     assert_int_not_equal(settings_to_vcu_params(&s, &p), CORE_OK);
+    assert_int_not_equal(settings_to_vcu_coef(&s, &k), CORE_OK);
 }
 
 int main(void)

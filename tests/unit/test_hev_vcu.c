@@ -1,18 +1,23 @@
-/* Unit tests of common/vcu: reference, saturation and empty-battery flags, engine sequencer, calibration. */
+/* Unit tests of common/vcu: reference, flags, engine sequencer, calibration, vcu_compile. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
+#include <math.h>
+#include <string.h>
 #include <cmocka.h>
 
 #include "hev_timer.h"
+#include "settings_vcu.h"
 #include "vcu.h"
 
-static void setup(vcu_params_t *p, vcu_state_t *s, vcu_config_t config, int32_t soc0_ppm)
+/* The float configuration p, its compiled coefficients k and a state started at soc0_ppm. */
+static void setup(vcu_params_t *p, vcu_coef_t *k, vcu_state_t *s, vcu_config_t config,
+                  int32_t soc0_ppm)
 {
     vcu_defaults(p, config);
-    assert_int_equal(vcu_validate(p), CORE_OK);
-    assert_int_equal(vcu_init(s, p, soc0_ppm, 0), CORE_OK);
+    assert_int_equal(vcu_compile(p, k), CORE_OK);
+    assert_int_equal(vcu_init(s, k, soc0_ppm, 0), CORE_OK);
 }
 
 static vcu_inputs_t rest_inputs(void)
@@ -27,21 +32,22 @@ static void calibrates_offset_while_stopped(void **state)
 {
     (void)state;
     vcu_params_t p;
+    vcu_coef_t k;
     vcu_state_t s;
-    setup(&p, &s, VCU_CONFIG_ELECTRIC, 500000);
+    setup(&p, &k, &s, VCU_CONFIG_ELECTRIC, 500000);
     vcu_inputs_t in = rest_inputs();
     vcu_outputs_t out;
-    vcu_step(&s, &p, &in, 10000, &out);
+    vcu_step(&s, &k, &in, 10000, &out);
     assert_true(out.flags & VCU_FLAG_STOPPED);
     assert_true(out.flags & VCU_FLAG_NOT_CALIBRATED);
     assert_false(out.motor_enable);
-    for (int k = 0; k < 60; k++)
-        vcu_step(&s, &p, &in, 10000, &out);
+    for (int n = 0; n < 60; n++)
+        vcu_step(&s, &k, &in, 10000, &out);
     assert_false(out.flags & VCU_FLAG_NOT_CALIBRATED);
     assert_int_equal(s.soc.offset_ma, 120);
     in.run = true;
-    for (int k = 0; k < 36000; k++) /* an hour at rest with the offset: SOC does not move */
-        vcu_step(&s, &p, &in, 10000, &out);
+    for (int n = 0; n < 36000; n++) /* an hour at rest with the offset: SOC does not move */
+        vcu_step(&s, &k, &in, 10000, &out);
     assert_int_equal(out.soc_ppm, 500000);
 }
 
@@ -49,16 +55,17 @@ static void soc0_from_rested_voltage(void **state)
 {
     (void)state;
     vcu_params_t p;
+    vcu_coef_t k;
     vcu_state_t s;
     vcu_defaults(&p, VCU_CONFIG_ELECTRIC);
-    assert_int_equal(vcu_validate(&p), CORE_OK);
+    assert_int_equal(vcu_compile(&p, &k), CORE_OK);
     int32_t mv = (int32_t)(ocv_pack_v(&p.ocv, 0.3f) * 1000.0f + 0.5f);
-    vcu_init(&s, &p, -1, mv - 40); /* a first, noisy sample ... */
+    vcu_init(&s, &k, -1, mv - 40); /* a first, noisy sample ... */
     vcu_inputs_t in = rest_inputs();
-    in.pack_voltage_mv = mv;       /* ... refined by the mean over the calibration */
+    in.pack_voltage_mv = mv; /* ... refined by the mean over the calibration */
     vcu_outputs_t out;
-    for (int k = 0; k < 60; k++)
-        vcu_step(&s, &p, &in, 10000, &out);
+    for (int n = 0; n < 60; n++)
+        vcu_step(&s, &k, &in, 10000, &out);
     assert_true(out.soc_ppm > 298000 && out.soc_ppm < 302000);
 }
 
@@ -66,65 +73,74 @@ static void follows_the_reference_and_saturates_beyond_the_motor(void **state)
 {
     (void)state;
     vcu_params_t p;
+    vcu_coef_t k;
     vcu_state_t s;
-    setup(&p, &s, VCU_CONFIG_ELECTRIC, 800000);
+    setup(&p, &k, &s, VCU_CONFIG_ELECTRIC, 800000);
     vcu_inputs_t in = rest_inputs();
     in.run = true;
-    in.ref_speed_mps = 2.0f;
-    in.motor_speed_rpm = hev_motor_rpm_from_mps(&p.drivetrain, 2.0f);
+    in.ref_speed_mmps = 2000;
+    in.motor_speed_rpm = (uint16_t)hev_motor_rpm_from_mmps(&k.drivetrain, 2000);
     vcu_outputs_t out;
-    vcu_step(&s, &p, &in, 10000, &out);
-    assert_float_equal(out.motor_speed_cmd_rpm, in.motor_speed_rpm, 1.0);
+    vcu_step(&s, &k, &in, 10000, &out);
+    /* was within 1 rpm (float); now exact: the same integer conversion, zero error, zero PI trim */
+    assert_int_equal(out.motor_speed_cmd_rpm, in.motor_speed_rpm);
     assert_false(out.flags & VCU_FLAG_SPEED_LIMITED);
-    in.ref_speed_mps = 20.0f; /* 45 mph: beyond 18,000 rpm of the motor */
-    vcu_step(&s, &p, &in, 10000, &out);
+    in.ref_speed_mmps = 20000; /* 45 mph: beyond 18,000 rpm of the motor */
+    vcu_step(&s, &k, &in, 10000, &out);
     assert_true(out.flags & VCU_FLAG_SPEED_LIMITED);
-    assert_float_equal(out.motor_speed_cmd_rpm, p.drivetrain.motor_max_speed_rpm, 1.0);
+    /* was within 1 rpm; the limit is the integer motor_max_speed_rpm itself: exact */
+    assert_int_equal(out.motor_speed_cmd_rpm, k.drivetrain.motor_max_speed_rpm);
+    assert_int_equal(out.motor_speed_cmd_rpm, (int32_t)p.drivetrain.motor_max_speed_rpm);
 }
 
 static void driver_mode_uses_the_dial(void **state)
 {
     (void)state;
     vcu_params_t p;
+    vcu_coef_t k;
     vcu_state_t s;
     vcu_defaults(&p, VCU_CONFIG_ELECTRIC);
     p.mode = VCU_MODE_DRIVER;
-    assert_int_equal(vcu_validate(&p), CORE_OK);
-    vcu_init(&s, &p, 800000, 0);
+    assert_int_equal(vcu_compile(&p, &k), CORE_OK);
+    vcu_init(&s, &k, 800000, 0);
     vcu_inputs_t in = rest_inputs();
     in.run = true;
-    in.dial_frac = 0.5f;
-    in.ref_speed_mps = 3.0f; /* ignored in driver mode */
+    in.dial_permille = 500;
+    in.ref_speed_mmps = 3000; /* ignored in driver mode */
     vcu_outputs_t out;
-    vcu_step(&s, &p, &in, 10000, &out);
-    assert_float_equal(out.ref_speed_mps, 0.5f * p.dial_max_speed_mps, 1e-5);
-    in.dial_frac = 7.0f; /* clamped to the full dial */
-    vcu_step(&s, &p, &in, 10000, &out);
-    assert_float_equal(out.ref_speed_mps, p.dial_max_speed_mps, 1e-5);
+    vcu_step(&s, &k, &in, 10000, &out);
+    /* was 1e-5 m/s; now 1 mm/s: the output rounding (0.5 mm/s) plus the Q16 gain rounding
+     * (0.5 / 65536 mm/s per per mille x 1000 = 0.008 mm/s) */
+    double max_mmps = (double)p.dial_max_speed_mps * 1000.0;
+    assert_float_equal(out.ref_speed_mmps, 0.5 * max_mmps, 1.0);
+    in.dial_permille = 7000; /* clamped to the full dial */
+    vcu_step(&s, &k, &in, 10000, &out);
+    assert_float_equal(out.ref_speed_mmps, max_mmps, 1.0);
 }
 
 static void empty_battery_stops_the_motor_with_a_flag(void **state)
 {
     (void)state;
     vcu_params_t p;
+    vcu_coef_t k;
     vcu_state_t s;
-    setup(&p, &s, VCU_CONFIG_ELECTRIC, 15000); /* 1.5 % < 2 % empty level */
+    setup(&p, &k, &s, VCU_CONFIG_ELECTRIC, 15000); /* 1.5 % < 2 % empty level */
     vcu_inputs_t in = rest_inputs();
     in.run = true;
-    in.ref_speed_mps = 3.0f;
+    in.ref_speed_mmps = 3000;
     vcu_outputs_t out;
-    vcu_step(&s, &p, &in, 10000, &out);
+    vcu_step(&s, &k, &in, 10000, &out);
     assert_true(out.flags & VCU_FLAG_BATTERY_EMPTY);
-    assert_float_equal(out.ref_speed_mps, 0.0f, 0.0f);
-    assert_float_equal(out.motor_speed_cmd_rpm, 0.0f, 0.0f);
+    assert_int_equal(out.ref_speed_mmps, 0);
+    assert_int_equal(out.motor_speed_cmd_rpm, 0);
     /* a sagging pack (below 6.0 V for 1 s) also counts as empty */
-    setup(&p, &s, VCU_CONFIG_ELECTRIC, 500000);
+    setup(&p, &k, &s, VCU_CONFIG_ELECTRIC, 500000);
     in.pack_voltage_mv = 5800;
-    for (int k = 0; k < 99; k++)
-        vcu_step(&s, &p, &in, 10000, &out);
+    for (int n = 0; n < 99; n++)
+        vcu_step(&s, &k, &in, 10000, &out);
     assert_false(out.flags & VCU_FLAG_BATTERY_EMPTY);
-    for (int k = 0; k < 2; k++)
-        vcu_step(&s, &p, &in, 10000, &out);
+    for (int n = 0; n < 2; n++)
+        vcu_step(&s, &k, &in, 10000, &out);
     assert_true(out.flags & VCU_FLAG_BATTERY_EMPTY);
 }
 
@@ -132,37 +148,40 @@ static void engine_sequencer_cranks_runs_and_faults(void **state)
 {
     (void)state;
     vcu_params_t p;
+    vcu_coef_t k;
     vcu_state_t s;
-    setup(&p, &s, VCU_CONFIG_SERIES, 300000); /* below the window: engine wanted */
+    setup(&p, &k, &s, VCU_CONFIG_SERIES, 300000); /* below the window: engine wanted */
     vcu_inputs_t in = rest_inputs();
     in.run = true;
     vcu_outputs_t out;
-    vcu_step(&s, &p, &in, 10000, &out);
+    vcu_step(&s, &k, &in, 10000, &out);
     assert_int_equal(out.engine_state, VCU_ENGINE_CRANKING);
     assert_true(out.starter_on && out.engine_ignition);
-    in.engine_speed_rpm = 7000.0f;
-    vcu_step(&s, &p, &in, 10000, &out);
+    in.engine_speed_rpm = 7000;
+    vcu_step(&s, &k, &in, 10000, &out);
     assert_int_equal(out.engine_state, VCU_ENGINE_RUNNING);
     assert_false(out.starter_on);
-    /* running: the generator holds the engine speed; too fast -> more current than the feed-forward */
-    in.engine_speed_rpm = p.thermostat.engine_speed_rpm + 2000.0f;
-    in.generator_speed_rpm = 20000.0f;
-    vcu_step(&s, &p, &in, 10000, &out);
-    assert_true(out.generator_current_cmd_a > p.thermostat.charge_current_a);
-    assert_true(out.generator_duty > 0.0f && out.generator_duty < p.generator_duty_max);
+    /* running: the generator holds the engine speed; too fast -> more current than the feed-forward
+     */
+    in.engine_speed_rpm = (uint16_t)(k.thermostat.engine_speed_rpm + 2000);
+    in.generator_speed_rpm = 20000;
+    vcu_step(&s, &k, &in, 10000, &out);
+    assert_true(out.generator_current_cmd_ma > k.thermostat.charge_current_ma);
+    assert_true(out.generator_duty_permille > 0 &&
+                out.generator_duty_permille < k.generator_duty_max_permille);
     /* stall -> fault, outputs safe, retry after 2 s */
-    in.engine_speed_rpm = 1000.0f;
-    vcu_step(&s, &p, &in, 10000, &out);
+    in.engine_speed_rpm = 1000;
+    vcu_step(&s, &k, &in, 10000, &out);
     assert_int_equal(out.engine_state, VCU_ENGINE_FAULT);
     assert_true(out.flags & VCU_FLAG_ENGINE_FAULT);
     assert_false(out.engine_ignition);
-    assert_float_equal(out.generator_duty, 0.0f, 0.0f);
-    for (int k = 0; k < 201; k++)
-        vcu_step(&s, &p, &in, 10000, &out);
+    assert_int_equal(out.generator_duty_permille, 0);
+    for (int n = 0; n < 201; n++)
+        vcu_step(&s, &k, &in, 10000, &out);
     assert_int_equal(out.engine_state, VCU_ENGINE_CRANKING);
     /* a start that never catches: fault after crank_timeout_ms */
-    for (int k = 0; k < 301; k++)
-        vcu_step(&s, &p, &in, 10000, &out);
+    for (int n = 0; n < 301; n++)
+        vcu_step(&s, &k, &in, 10000, &out);
     assert_int_equal(out.engine_state, VCU_ENGINE_FAULT);
 }
 
@@ -170,23 +189,26 @@ static void split_brakes_the_free_sun_while_the_engine_is_off(void **state)
 {
     (void)state;
     vcu_params_t p;
+    vcu_coef_t k;
     vcu_state_t s;
-    setup(&p, &s, VCU_CONFIG_SPLIT, 700000); /* charge depleting: engine off */
+    setup(&p, &k, &s, VCU_CONFIG_SPLIT, 700000); /* charge depleting: engine off */
     vcu_inputs_t in = rest_inputs();
     in.run = true;
-    in.ref_speed_mps = 2.0f;
-    in.generator_speed_rpm = 6000.0f;
+    in.ref_speed_mmps = 2000;
+    in.generator_speed_rpm = 6000;
     vcu_outputs_t out;
-    vcu_step(&s, &p, &in, 10000, &out);
+    vcu_step(&s, &k, &in, 10000, &out);
     assert_int_equal(out.engine_state, VCU_ENGINE_OFF);
-    assert_float_equal(out.generator_duty, p.generator_duty_max, 1e-6);
-    in.generator_speed_rpm = 100.0f; /* slow enough: converter off */
-    vcu_step(&s, &p, &in, 10000, &out);
-    assert_float_equal(out.generator_duty, 0.0f, 0.0f);
-    setup(&p, &s, VCU_CONFIG_ELECTRIC, 700000); /* other configurations leave it off */
-    in.generator_speed_rpm = 6000.0f;
-    vcu_step(&s, &p, &in, 10000, &out);
-    assert_float_equal(out.generator_duty, 0.0f, 0.0f);
+    /* was 1e-6 of duty; the duty limit is the integer coefficient itself: exact */
+    assert_int_equal(out.generator_duty_permille, k.generator_duty_max_permille);
+    assert_int_equal(k.generator_duty_max_permille, 950);
+    in.generator_speed_rpm = 100; /* slow enough: converter off */
+    vcu_step(&s, &k, &in, 10000, &out);
+    assert_int_equal(out.generator_duty_permille, 0);
+    setup(&p, &k, &s, VCU_CONFIG_ELECTRIC, 700000); /* other configurations leave it off */
+    in.generator_speed_rpm = 6000;
+    vcu_step(&s, &k, &in, 10000, &out);
+    assert_int_equal(out.generator_duty_permille, 0);
 }
 
 /* us -> ms without a division (common/hev_timer.c): exact over the fast range and beyond. */
@@ -199,13 +221,21 @@ static void us_to_ms_is_exact_and_timers_saturate(void **state)
     for (uint32_t us = UINT32_MAX - 100000u; us != 0; us++)
         if (hev_ms_from_us(us) != us / 1000u)
             fail_msg("hev_ms_from_us(%u)", us);
-    assert_int_equal(hev_timer_add_ms(5, 10999), 15);
-    assert_int_equal(hev_timer_add_ms(UINT32_MAX - 3, 10000), UINT32_MAX);
+    /* the timers add whole ms: 10,999 us is 10 ms */
+    assert_int_equal(hev_timer_add_ms(5, hev_ms_from_us(10999)), 15);
+    assert_int_equal(hev_timer_add_ms(5, 10), 15);
+    assert_int_equal(hev_timer_add_ms(UINT32_MAX - 3, 10), UINT32_MAX);
+    assert_int_equal(hev_timer_add_ms(UINT32_MAX - 3, 3), UINT32_MAX);
+    assert_int_equal(hev_timer_add_ms(UINT32_MAX, UINT32_MAX), UINT32_MAX);
 }
 
 /* The drive-cycle reference from the cached 1 s segment equals the interpolation of
- * drive_cycle_speed_mps() at the VCU's clock (float rounding only), with periods that are and are
- * not whole ms, across every segment, after the end and after the clock restarts. */
+ * drive_cycle_speed_mps() at the VCU's clock, with periods that are and are not whole ms, across
+ * every segment, after the end and after the clock restarts. Was within 2e-6 m/s (float rounding);
+ * now within 1.01 mm/s: the segment end speeds are rounded to 1 mm/s (an interpolation of two
+ * errors of at most 0.5 mm/s stays within 0.5), the output is rounded to 1 mm/s (0.5), the Q16
+ * slope adds at most 0.5 / 65536 x 1000 ms = 0.008 mm/s, float rounding of the reference below
+ * 0.001 mm/s. Measured worst 0.501 mm/s. */
 static void cycle_reference_matches_the_interpolation(void **state)
 {
     (void)state;
@@ -214,11 +244,13 @@ static void cycle_reference_matches_the_interpolation(void **state)
     assert_int_equal(drive_cycle_init_array(&c, NULL, speed_mps, 10, 1.0f), CORE_OK);
     c.speed_scale = 1.3f;
     const uint32_t periods_us[] = {10000, 7300, 20000};
-    for (int k = 0; k < 3; k++) {
+    double worst_mmps = 0.0;
+    for (int j = 0; j < 3; j++) {
         vcu_params_t p;
+        vcu_coef_t k;
         vcu_state_t s;
-        setup(&p, &s, VCU_CONFIG_ELECTRIC, 600000);
-        p.cycle = &c;
+        setup(&p, &k, &s, VCU_CONFIG_ELECTRIC, 600000);
+        k.cycle = &c; /* before the first step: the segment cache is still empty */
         vcu_inputs_t in = {0};
         in.run = true;
         in.pack_voltage_mv = 7200;
@@ -230,12 +262,17 @@ static void cycle_reference_matches_the_interpolation(void **state)
                 s.time_frac_us = 0;
                 t_us = 0;
             }
-            float want = drive_cycle_speed_mps(&c, (float)(uint32_t)(t_us / 1000u) * 1e-3f);
-            vcu_step(&s, &p, &in, periods_us[k], &out);
-            assert_float_equal(out.ref_speed_mps, want, 2e-6);
-            t_us += periods_us[k];
+            double want_mmps =
+                1000.0 * (double)drive_cycle_speed_mps(&c, (float)(uint32_t)(t_us / 1000u) * 1e-3f);
+            vcu_step(&s, &k, &in, periods_us[j], &out);
+            double e = fabs((double)out.ref_speed_mmps - want_mmps);
+            worst_mmps = e > worst_mmps ? e : worst_mmps;
+            assert_float_equal(out.ref_speed_mmps, want_mmps, 1.01);
+            t_us += periods_us[j];
         }
     }
+    print_message("cycle reference: worst |fixed - float| %.3f mm/s\n", worst_mmps);
+    assert_true(worst_mmps > 0.0); /* the comparison is live: the reference is quantised */
 }
 
 static void validate_rejects_bad_params(void **state)
@@ -248,6 +285,109 @@ static void validate_rejects_bad_params(void **state)
     vcu_defaults(&p, VCU_CONFIG_SERIES);
     p.config = VCU_CONFIG_COUNT;
     assert_int_equal(vcu_validate(&p), CORE_ERR_PARAM);
+}
+
+/* vcu_compile() of the defaults with one field changed by edit(): the expected result. */
+static void expect_compile(void (*edit)(vcu_params_t *), core_err_t want)
+{
+    vcu_params_t p;
+    vcu_coef_t k;
+    vcu_defaults(&p, VCU_CONFIG_SERIES);
+    edit(&p);
+    assert_int_equal(vcu_compile(&p, &k), want);
+}
+
+static void edit_nothing(vcu_params_t *p)
+{
+    (void)p;
+}
+static void edit_period_zero(vcu_params_t *p)
+{
+    p->period_us = 0;
+}
+static void edit_running_rpm_u16(vcu_params_t *p)
+{
+    p->engine_running_rpm = 65535.0f;
+}
+static void edit_running_rpm_above(vcu_params_t *p)
+{
+    p->engine_running_rpm = 70000.0f;
+}
+static void edit_window_empty(vcu_params_t *p)
+{
+    p->thermostat.soc_low_ppm = p->thermostat.soc_high_ppm;
+}
+static void edit_window_inverted(vcu_params_t *p)
+{
+    p->thermostat.soc_low_ppm = 700000;
+}
+
+/* settings_apply_vcu_coef() on compiled defaults with one setting changed: the expected result. */
+static void expect_apply(int id, int32_t value, core_err_t want)
+{
+    vcu_params_t p;
+    vcu_coef_t k;
+    vcu_defaults(&p, VCU_CONFIG_SERIES);
+    assert_int_equal(vcu_compile(&p, &k), CORE_OK);
+    settings_t s;
+    settings_defaults(&s);
+    s.value[id] = value; /* directly: settings_set() would refuse some of these */
+    assert_int_equal(settings_apply_vcu_coef(&s, &k), want);
+}
+
+static void compile_and_settings_reject_bad_params(void **state)
+{
+    (void)state;
+    expect_compile(edit_nothing, CORE_OK);
+    expect_compile(edit_period_zero, CORE_ERR_PARAM);
+    expect_compile(edit_running_rpm_u16, CORE_ERR_PARAM);
+    expect_compile(edit_running_rpm_above, CORE_ERR_PARAM);
+    expect_compile(edit_window_empty, CORE_ERR_PARAM);
+    expect_compile(edit_window_inverted, CORE_ERR_PARAM);
+    settings_t d;
+    settings_defaults(&d);
+    expect_apply(SET_CONFIG, d.value[SET_CONFIG], CORE_OK);
+    /* SOC window low = high, low > high (settings_validate() refuses these first) */
+    expect_apply(SET_SOC_LOW_PERMILLE, d.value[SET_SOC_HIGH_PERMILLE], CORE_ERR_PARAM);
+    expect_apply(SET_SOC_LOW_PERMILLE, d.value[SET_SOC_HIGH_PERMILLE] + 1, CORE_ERR_PARAM);
+    expect_apply(SET_BASE_SPEED_RPM, 0, CORE_ERR_PARAM);
+    expect_apply(SET_BASE_SPEED_RPM, 1, CORE_OK);
+}
+
+/* k->ocv is copied from a vcu_params_t by struct assignment, which may carry that struct's padding
+ * (2 bytes after ocv_params_t.cells; settings_to_vcu_coef() compiles from its own stack copy):
+ * rewritten here from its fields over zeroed bytes, so memcmp compares values only. */
+static void zero_ocv_padding(vcu_coef_t *k)
+{
+    ocv_params_t o;
+    memset(&o, 0, sizeof o);
+    o.degree = k->ocv.degree;
+    o.cells = k->ocv.cells;
+    memcpy(o.coef_v, k->ocv.coef_v, sizeof o.coef_v);
+    memcpy(&k->ocv, &o, sizeof o);
+}
+
+/* The host path (settings -> float params -> compile -> settings over the coef) gives the same
+ * bytes as the firmware path (the compiled defaults, then the settings in integers). */
+static void settings_to_coef_equals_compile_then_apply(void **state)
+{
+    (void)state;
+    settings_t s;
+    settings_defaults(&s);
+    vcu_params_t p;
+    vcu_coef_t host, fw;
+    memset(&host, 0, sizeof host);
+    memset(&fw, 0, sizeof fw);
+    vcu_defaults(&p, (vcu_config_t)s.value[SET_CONFIG]);
+    assert_int_equal(vcu_compile(&p, &fw), CORE_OK);
+    assert_int_equal(settings_apply_vcu_coef(&s, &fw), CORE_OK);
+    assert_int_equal(settings_to_vcu_coef(&s, &host), CORE_OK);
+    zero_ocv_padding(&host);
+    zero_ocv_padding(&fw);
+    assert_memory_equal(&host, &fw, sizeof host);
+    /* and the settings landed */
+    assert_int_equal(fw.thermostat.soc_low_ppm, s.value[SET_SOC_LOW_PERMILLE] * 1000);
+    assert_int_equal(fw.follower.base_motor_speed_rpm, s.value[SET_BASE_SPEED_RPM]);
 }
 
 int main(void)
@@ -263,6 +403,8 @@ int main(void)
         cmocka_unit_test(us_to_ms_is_exact_and_timers_saturate),
         cmocka_unit_test(cycle_reference_matches_the_interpolation),
         cmocka_unit_test(validate_rejects_bad_params),
+        cmocka_unit_test(compile_and_settings_reject_bad_params),
+        cmocka_unit_test(settings_to_coef_equals_compile_then_apply),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
