@@ -50,10 +50,57 @@ core_err_t fix_q16_from_float(fix_q16_t *g, float value)
     return CORE_OK;
 }
 
-/* |x| < 2^16: round(x g) from two products, in registers the caller need not save */
-static FIX_NOINLINE uint32_t q16_apply_u16(fix_q16_t g, uint16_t x)
+/* |x| < 2^16: x g_hi + round(x g_lo / 2^16). On the AVR as eight MULs in one block (about 45
+ * cycles, in the registers a call may clobber: no saves): byte 0 of x g_lo cannot carry into byte
+ * 1, so only its high byte is kept (in the result's low byte until the rounding), and the rounding
+ * bit is bit 7 of byte 1. r1 is the zero register again after every product pair. */
+static inline FIX_ALWAYS_INLINE uint32_t q16_apply_u16(fix_q16_t g, uint16_t x)
 {
-    return fix_umul16(x, (uint16_t)(g >> 16)) + ((fix_umul16(x, (uint16_t)g) + 0x8000u) >> 16);
+    uint16_t gl = (uint16_t)g, gh = (uint16_t)(g >> 16);
+#if defined(__AVR_HAVE_MUL__)
+    uint32_t r;
+    uint16_t t;
+    __asm__("mul  %A[x], %A[gl]\n\t"
+            "mov  %A[r], r1\n\t"
+            "mul  %B[x], %B[gl]\n\t"
+            "movw %A[t], r0\n\t"
+            "mul  %A[x], %B[gl]\n\t"
+            "add  %A[r], r0\n\t"
+            "adc  %A[t], r1\n\t"
+            "clr  __zero_reg__\n\t"
+            "adc  %B[t], __zero_reg__\n\t"
+            "mul  %B[x], %A[gl]\n\t"
+            "add  %A[r], r0\n\t"
+            "adc  %A[t], r1\n\t"
+            "clr  __zero_reg__\n\t"
+            "adc  %B[t], __zero_reg__\n\t"
+            "lsl  %A[r]\n\t"
+            "adc  %A[t], __zero_reg__\n\t"
+            "adc  %B[t], __zero_reg__\n\t"
+            "mul  %A[x], %A[gh]\n\t"
+            "movw %A[r], r0\n\t"
+            "mul  %B[x], %B[gh]\n\t"
+            "movw %C[r], r0\n\t"
+            "mul  %A[x], %B[gh]\n\t"
+            "add  %B[r], r0\n\t"
+            "adc  %C[r], r1\n\t"
+            "clr  __zero_reg__\n\t"
+            "adc  %D[r], __zero_reg__\n\t"
+            "mul  %B[x], %A[gh]\n\t"
+            "add  %B[r], r0\n\t"
+            "adc  %C[r], r1\n\t"
+            "clr  __zero_reg__\n\t"
+            "adc  %D[r], __zero_reg__\n\t"
+            "add  %A[r], %A[t]\n\t"
+            "adc  %B[r], %B[t]\n\t"
+            "adc  %C[r], __zero_reg__\n\t"
+            "adc  %D[r], __zero_reg__"
+            : [r] "=&r"(r), [t] "=&r"(t)
+            : [x] "r"(x), [gl] "r"(gl), [gh] "r"(gh));
+    return r;
+#else
+    return (uint32_t)x * gh + (((uint32_t)x * gl + 0x8000u) >> 16);
+#endif
 }
 
 /* |x| >= 2^16: two more products for the high half */
@@ -64,12 +111,22 @@ static FIX_NOINLINE uint32_t q16_apply_u32(fix_q16_t g, uint32_t x)
            fix_umul16(xh, (uint16_t)g);
 }
 
-int32_t fix_q16_apply(fix_q16_t g, int32_t x)
+/* |x| >= 2^16, either sign */
+static FIX_NOINLINE int32_t q16_apply_wide(fix_q16_t g, int32_t x)
 {
     bool neg = x < 0;
-    uint32_t ux = neg ? 0u - (uint32_t)x : (uint32_t)x;
-    uint32_t r = ux < 0x10000ul ? q16_apply_u16(g, (uint16_t)ux) : q16_apply_u32(g, ux);
+    uint32_t r = q16_apply_u32(g, neg ? 0u - (uint32_t)x : (uint32_t)x);
     return neg ? -(int32_t)r : (int32_t)r;
+}
+
+int32_t fix_q16_apply(fix_q16_t g, int32_t x)
+{
+    uint16_t hi = (uint16_t)((uint32_t)x >> 16); /* the usual cases: |x| < 2^16 */
+    if (hi == 0u)
+        return (int32_t)q16_apply_u16(g, (uint16_t)x);
+    if (hi == 0xFFFFu && (uint16_t)x != 0u)
+        return -(int32_t)q16_apply_u16(g, (uint16_t)(0u - (uint16_t)x));
+    return q16_apply_wide(g, x); /* nothing live across the call: no saved registers here */
 }
 
 /* v >> sh for sh < 64, by bytes then bits: avr-gcc makes a constant byte shift a register move,
@@ -89,50 +146,29 @@ static uint32_t shr_u32(uint32_t v, uint8_t sh)
     return v >> sh;
 }
 
-/* round(p / 2^sh), halves up */
-static uint32_t shr_round_u32(uint32_t p, uint8_t sh)
-{
-    if (sh == 0)
-        return p;
-    if (sh > 32u)
-        return 0u;
-    return (shr_u32(p, (uint8_t)(sh - 1u)) + 1u) >> 1;
-}
-
+/* x m / 2^sh for a reciprocal (sh >= 16: fix_recip()), rounded, halves away from zero */
 static int32_t fix_gain_apply(fix_gain_t g, int32_t x)
 {
     bool neg = x < 0;
     uint32_t ux = neg ? 0u - (uint32_t)x : (uint32_t)x;
-    if (ux < 0x10000ul) { /* the usual case: one 16 x 16 -> 32 product */
-        uint32_t r = shr_round_u32(fix_umul16((uint16_t)ux, g.m), g.sh);
-        return neg ? -(int32_t)r : (int32_t)r;
-    }
-    uint32_t hi = fix_umul16((uint16_t)(ux >> 16), g.m); /* two 16 x 16 -> 32 products */
-    uint32_t lo = fix_umul16((uint16_t)ux, g.m);
-    uint32_t r;
-    if (g.sh >= 16u) {
-        /* floor(|x| m / 2^16), then the remaining shift with rounding */
-        uint32_t t = hi + (lo >> 16);
-        uint8_t s = (uint8_t)(g.sh - 16u);
-        if (s == 0)
-            r = t + ((lo >> 15) & 1u);
-        else
-            r = (shr_u32(t, (uint8_t)(s - 1u)) + 1u) >> 1;
-    } else if (g.sh == 0) {
-        r = (hi << 16) + lo;
-    } else {
-        r = (hi << (16u - g.sh)) + ((shr_u32(lo, (uint8_t)(g.sh - 1u)) + 1u) >> 1);
-    }
+    uint32_t lo = fix_umul16((uint16_t)ux, g.m); /* two 16 x 16 -> 32 products */
+    uint32_t t = fix_umul16((uint16_t)(ux >> 16), g.m) + (lo >> 16); /* floor(|x| m / 2^16) */
+    uint8_t s = (uint8_t)(g.sh - 16u);
+    uint32_t r = s == 0 ? t + ((uint16_t)lo >> 15) : (shr_u32(t, (uint8_t)(s - 1u)) + 1u) >> 1;
     return neg ? -(int32_t)r : (int32_t)r;
 }
 
 fix_gain_t fix_recip(uint32_t d)
 {
-    fix_gain_t g = {65535u, 0};
-    if (d == 0)
-        return g;
-    /* d = dn 2^-e with dn in [2^15, 2^16) */
+    fix_gain_t g;
+    if (d == 0) /* as 1: the largest gain */
+        d = 1;
+    /* d = dn 2^-e with dn in [2^15, 2^16): bytes first, then bits */
     int8_t e = 0;
+    while (d >= 0x1000000ul) {
+        d >>= 8;
+        e = (int8_t)(e - 8);
+    }
     while (d >= 0x10000ul) {
         d >>= 1;
         e--;
@@ -145,19 +181,21 @@ fix_gain_t fix_recip(uint32_t d)
         d <<= 1;
         e++;
     }
-    /* m = 2^31 / dn: seed 2^15 (48/17 - 32/17 D), D = dn / 2^16 (error within 1/17), then
-     * m <- m + m (2^31 - dn m) / 2^31 twice (error squared each time) */
-    int32_t m = 92521L - (int32_t)(fix_umul16((uint16_t)d, 61681u) >> 16);
+    uint16_t dn = (uint16_t)d;
+    /* m = 2^31 / dn: seed 2^15 (48/17 - 32/17 D), D = dn / 2^16 (error within 1/17), then twice
+     * m <- m + m (2^31 - dn m) / 2^31 (the error squared each time), in 16 x 16 products: the
+     * correction's factor (2^31 - dn m) / 2^15 is below 2^12 in magnitude */
+    uint32_t m = 92521ul - (fix_umul16(dn, 61681u) >> 16);
     for (uint8_t i = 0; i < 2u; i++) {
-        /* m <= 2^16 + small: dn m as 16 x 16 plus dn for the 17th bit */
-        uint32_t dm = m >= 65536L ? fix_umul16((uint16_t)d, (uint16_t)(m - 65536L)) + ((uint32_t)d << 16)
-                                  : fix_umul16((uint16_t)d, (uint16_t)m);
-        int32_t err = (int32_t)(0x80000000ul - dm);
-        m += (int32_t)((m * (err >> 15)) >> 16);
+        uint16_t m16 = m > 65535ul ? 65535u : (uint16_t)m;
+        int32_t err = (int32_t)(0x80000000ul - fix_umul16(dn, m16));
+        uint32_t abs_err = err < 0 ? 0u - (uint32_t)err : (uint32_t)err;
+        /* abs_err >> 15 without a 15-pass shift loop: the high word doubled plus bit 15 */
+        uint16_t mag = (uint16_t)((uint16_t)(abs_err >> 16) * 2u + ((uint16_t)abs_err >> 15));
+        uint32_t corr = fix_umul16(m16, mag) >> 16;
+        m = err < 0 ? m16 - corr : m16 + corr;
     }
-    if (m > 65535L)
-        m = 65535L;
-    g.m = (uint16_t)m;
+    g.m = m > 65535ul ? 65535u : (uint16_t)m;
     g.sh = (uint8_t)(31 - e);
     return g;
 }

@@ -18,14 +18,15 @@ core_err_t fix_q16_from_float(fix_q16_t *g, float value);
  * |x g| must be below 2^31. */
 int32_t fix_q16_apply(fix_q16_t g, int32_t x);
 
-/* A reciprocal m / 2^sh (m in [2^15, 2^16)): the shift follows the divisor. */
+/* A reciprocal m / 2^sh (m in [2^15 - 1, 2^16)): the shift follows the divisor. */
 typedef struct {
     uint16_t m;
     uint8_t sh; /* 16..47 */
 } fix_gain_t;
 
 /* 1 / d for d >= 1 (d = 0 gives the largest gain): Newton-Raphson from a linear seed, two
- * iterations; relative error below 3e-5 (tested against the exact quotient). */
+ * iterations in 16 x 16 products; relative error below 6e-5 (worst 5.54e-5 at d = 65,331;
+ * tests/unit/test_fix_math.c). */
 fix_gain_t fix_recip(uint32_t d);
 /* num / den through fix_recip() (den >= 1). */
 int32_t fix_div(int32_t num, uint32_t den);

@@ -101,7 +101,8 @@ uint16_t hev_engine_map_throttle_permille(const hev_engine_map_fix_t *m, int32_t
         speed_rpm = 0;
     /* curve c(n) = peak (1 - (n / N_top)^2), r = n / N_top in Q15 */
     int32_t r_q15 = fix_clamp_i32(fix_q16_apply(m->top_q15_per_rpm, speed_rpm), 0, 32768);
-    int32_t r2_q15 = (int32_t)(((uint32_t)r_q15 * (uint32_t)r_q15) >> 15);
+    uint32_t r2 = (uint32_t)r_q15 * (uint32_t)r_q15; /* >> 15 as word move, double, bit 15 */
+    int32_t r2_q15 = (int32_t)((r2 >> 16) * 2u + ((uint16_t)r2 >> 15));
     int32_t c_unm = m->peak_unm - fix_q16_apply(m->peak_unm_per_q15, r2_q15);
     if (c_unm < 1)
         return 0;

@@ -16,14 +16,18 @@ typedef struct {
 } hev_strategy_in_t;
 
 /* What every strategy asks for: the set-points of the source (motor speed, engine start/stop and
- * throttle, generator converter). The VCU turns them into actuator commands. */
+ * its operating point, generator). The VCU turns them into actuator commands; it solves the engine
+ * operating point (power at a speed -> throttle and generator current feed-forwards) itself. */
 typedef struct {
-    int32_t motor_speed_cmd_rpm;     /* motor drive speed set-point (the motor is always speed-controlled) */
-    bool engine_on;                  /* true = start / keep running, false = stop */
-    int32_t engine_speed_cmd_rpm;    /* engine speed the generator must hold; 0 = not speed-held */
-    uint16_t throttle_permille;      /* throttle feed-forward, 0..1000 (0 = idle stop) */
-    int32_t generator_current_cmd_ma;/* generator current feed-forward (>= 0; 0 = converter off) */
-    uint8_t phase;                   /* strategy-specific phase, see each strategy header */
+    int32_t motor_speed_cmd_rpm;  /* motor drive speed set-point (the motor is always speed-controlled) */
+    bool engine_on;               /* true = start / keep running, false = stop */
+    int32_t engine_speed_cmd_rpm; /* engine speed the generator must hold; 0 = not speed-held */
+    int32_t engine_power_mw;      /* engine power asked for at engine_op_speed_rpm; HEV_ENGINE_IDLE = throttle closed */
+    int32_t engine_op_speed_rpm;  /* the engine speed that power is asked at */
+    bool generator_reacts;        /* the generator carries the engine torque (series, split): current feed-forward */
+    uint8_t phase;                /* strategy-specific phase, see each strategy header */
 } hev_strategy_out_t;
+
+#define HEV_ENGINE_IDLE (-1) /* engine_power_mw: idle, throttle closed */
 
 #endif

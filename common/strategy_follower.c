@@ -57,9 +57,11 @@ void strategy_follower_step(strategy_follower_state_t *s, const strategy_followe
     out->motor_speed_cmd_rpm = in->ref_motor_rpm;
     out->engine_on = true; /* baseline: the engine runs all the time, idling when not needed */
     out->engine_speed_cmd_rpm = 0;   /* speed set by the vehicle through the locked sun */
-    out->generator_current_cmd_ma = 0;
+    out->generator_reacts = false;
+    /* engine speed is tied to the motor once the clutch is engaged (sun locked) */
+    out->engine_op_speed_rpm = fix_q16_apply(d->engine_per_ring, in->motor_speed_rpm);
     if (in->motor_speed_rpm < p->base_motor_speed_rpm) {
-        out->throttle_permille = 0;
+        out->engine_power_mw = HEV_ENGINE_IDLE;
         out->phase = FOLLOWER_PHASE_IDLE;
         return;
     }
@@ -67,10 +69,6 @@ void strategy_follower_step(strategy_follower_state_t *s, const strategy_followe
     int32_t power_mw = fix_q16_apply(p->power_mw_per_mmps, ref_mmps);
     if (s->charging)
         power_mw += p->charge_power_mw;
-    power_mw = fix_clamp_i32(power_mw, 0, p->engine_power_max_mw);
-    /* engine speed is tied to the motor once the clutch is engaged (sun locked) */
-    int32_t engine_rpm = fix_q16_apply(d->engine_per_ring, in->motor_speed_rpm);
-    out->throttle_permille = hev_engine_map_throttle_permille(
-        &d->engine, hev_engine_torque_unm_from_power(power_mw, engine_rpm), engine_rpm);
+    out->engine_power_mw = fix_clamp_i32(power_mw, 0, p->engine_power_max_mw);
     out->phase = s->charging ? FOLLOWER_PHASE_CHARGE : FOLLOWER_PHASE_ASSIST;
 }

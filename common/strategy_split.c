@@ -1,7 +1,6 @@
 /* Series-parallel: charge depleting until the CS level, then charge sustaining with the engine speed decoupled. */
 #include "strategy_split.h"
 
-#include "hev_generator_ff.h"
 #include "hev_timer.h"
 
 void strategy_split_defaults(strategy_split_params_t *p)
@@ -96,8 +95,9 @@ void strategy_split_step(strategy_split_state_t *s, const strategy_split_fix_t *
         s->sustaining = true;
     out->motor_speed_cmd_rpm = in->ref_motor_rpm;
     out->engine_speed_cmd_rpm = 0;
-    out->throttle_permille = 0;
-    out->generator_current_cmd_ma = 0;
+    out->engine_power_mw = HEV_ENGINE_IDLE;
+    out->engine_op_speed_rpm = 0;
+    out->generator_reacts = true;
     out->engine_on = false;
     out->phase = SPLIT_PHASE_CD;
     if (!s->sustaining)
@@ -116,10 +116,9 @@ void strategy_split_step(strategy_split_state_t *s, const strategy_split_fix_t *
     int32_t engine_rpm = hev_engine_rpm_for_generator(d, ring_rpm, p->generator_speed_rpm);
     engine_rpm = fix_clamp_i32(engine_rpm > floor_rpm ? engine_rpm : floor_rpm, p->engine_speed_min_rpm,
                                p->engine_speed_max_rpm);
-    int32_t power_mw = fix_clamp_i32(p->engine_power_base_mw + fix_q16_apply(p->engine_mw_per_soc_16ppm, soc_deficit_ppm / 16),
+    int32_t power_mw = fix_clamp_i32(p->engine_power_base_mw + fix_q16_apply(p->engine_mw_per_soc_16ppm, soc_deficit_ppm >> 4),
                                      0, p->engine_power_max_mw);
-    int32_t torque_unm = hev_engine_torque_unm_from_power(power_mw, engine_rpm);
     out->engine_speed_cmd_rpm = engine_rpm;
-    out->throttle_permille = hev_engine_map_throttle_permille(&d->engine, torque_unm, engine_rpm);
-    out->generator_current_cmd_ma = hev_generator_current_ma_for_engine_torque(d, torque_unm);
+    out->engine_op_speed_rpm = engine_rpm;
+    out->engine_power_mw = power_mw;
 }

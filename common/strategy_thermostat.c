@@ -27,12 +27,12 @@ core_err_t strategy_thermostat_validate(const strategy_thermostat_params_t *p)
 }
 
 core_err_t strategy_thermostat_fix(const strategy_thermostat_params_t *p, const hev_drivetrain_t *d,
-                                   const hev_drivetrain_fix_t *dk, strategy_thermostat_fix_t *k)
+                                   strategy_thermostat_fix_t *k)
 {
     core_err_t err = strategy_thermostat_validate(p);
     if (err != CORE_OK)
         return err;
-    if (!d || !dk || !k)
+    if (!d || !k)
         return CORE_ERR_NULL;
     k->soc_low_ppm = p->soc_low_ppm;
     k->soc_high_ppm = p->soc_high_ppm;
@@ -40,9 +40,12 @@ core_err_t strategy_thermostat_fix(const strategy_thermostat_params_t *p, const 
     k->min_off_ms = p->min_off_ms;
     k->engine_speed_rpm = (int32_t)(p->engine_speed_rpm + 0.5f);
     k->charge_current_ma = (int32_t)(p->charge_current_a * 1e3f + 0.5f);
+    /* the operating point as a power at the speed: the reaction torque of the charge current */
     float torque_nm = hev_engine_torque_for_generator_current(d, p->charge_current_a);
-    k->throttle_permille = hev_engine_map_throttle_permille(&dk->engine, (int32_t)(torque_nm * 1e6f + 0.5f),
-                                                            k->engine_speed_rpm);
+    float power_w = torque_nm * radps_from_rpm((float)k->engine_speed_rpm);
+    if (!(power_w * 1e3f < (float)HEV_ENGINE_POWER_MAX_MW))
+        return CORE_ERR_PARAM;
+    k->charge_power_mw = (int32_t)(power_w * 1e3f + 0.5f);
     return CORE_OK;
 }
 
@@ -71,13 +74,13 @@ void strategy_thermostat_step(strategy_thermostat_state_t *s, const strategy_the
     out->motor_speed_cmd_rpm = in->ref_motor_rpm;
     out->engine_on = s->engine_on;
     out->phase = s->engine_on ? THERMOSTAT_PHASE_CHARGING : THERMOSTAT_PHASE_OFF;
+    out->engine_op_speed_rpm = p->engine_speed_rpm;
+    out->generator_reacts = true;
     if (!s->engine_on) {
         out->engine_speed_cmd_rpm = 0;
-        out->throttle_permille = 0;
-        out->generator_current_cmd_ma = 0;
+        out->engine_power_mw = HEV_ENGINE_IDLE;
         return;
     }
     out->engine_speed_cmd_rpm = p->engine_speed_rpm;
-    out->throttle_permille = p->throttle_permille;
-    out->generator_current_cmd_ma = p->charge_current_ma;
+    out->engine_power_mw = p->charge_power_mw;
 }

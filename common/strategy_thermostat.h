@@ -26,7 +26,7 @@ typedef struct {
     uint32_t min_off_ms;
     int32_t engine_speed_rpm;
     int32_t charge_current_ma;
-    uint16_t throttle_permille;   /* throttle of the operating point (engine map inverse) */
+    int32_t charge_power_mw;      /* the operating point: the engine power that reacts charge_current_ma */
 } strategy_thermostat_fix_t;
 
 enum { THERMOSTAT_PHASE_OFF = 0, THERMOSTAT_PHASE_CHARGING = 1 };
@@ -39,9 +39,9 @@ typedef struct {
 void strategy_thermostat_defaults(strategy_thermostat_params_t *p);
 core_err_t strategy_thermostat_validate(const strategy_thermostat_params_t *p);
 /* Validates p and derives its fixed-point form with the operating point on the drivetrain d
- * (validated) and its fixed-point form dk. */
+ * (validated). */
 core_err_t strategy_thermostat_fix(const strategy_thermostat_params_t *p, const hev_drivetrain_t *d,
-                                   const hev_drivetrain_fix_t *dk, strategy_thermostat_fix_t *k);
+                                   strategy_thermostat_fix_t *k);
 void strategy_thermostat_init(strategy_thermostat_state_t *s, const strategy_thermostat_fix_t *k);
 void strategy_thermostat_step(strategy_thermostat_state_t *s, const strategy_thermostat_fix_t *p,
                               const hev_strategy_in_t *in, hev_strategy_out_t *out);

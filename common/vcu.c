@@ -1,6 +1,7 @@
 /* Vehicle control unit: reference, SOC, strategy, engine sequencer, speed PI and generator converter. */
 #include "vcu.h"
 
+#include "hev_generator_ff.h"
 #include "hev_timer.h"
 #include "strategy_electric.h"
 #include "units.h"
@@ -10,6 +11,11 @@
 #define VCU_SUN_BRAKE_RPM 300 /* split, engine off: the generator brakes the sun above this */
 #define VCU_AT_REST_MPS 0.05f /* reference 0 and slower than this: hold zero, bleed the speed trim */
 #define VCU_REF_MAX_MMPS 100000 /* references are clipped here (100 m/s) */
+/* The firmware build sets this to 1: its drive-cycle reference is always the integer table, so the
+ * float interpolation of coef.cycle is not linked in (flash). */
+#ifndef VCU_TABLE_REFERENCE_ONLY
+#define VCU_TABLE_REFERENCE_ONLY 0
+#endif
 
 void vcu_defaults(vcu_params_t *p, vcu_config_t config)
 {
@@ -106,6 +112,7 @@ core_err_t vcu_compile(vcu_params_t *p, vcu_coef_t *k)
     k->config = (uint8_t)p->config;
     k->mode = (uint8_t)p->mode;
     k->cycle = p->cycle;
+    k->ref_table = 0;
     k->soc = p->soc;
     k->ocv = p->ocv;
     k->soc_empty_ppm = p->soc_empty_ppm;
@@ -118,11 +125,11 @@ core_err_t vcu_compile(vcu_params_t *p, vcu_coef_t *k)
     if (err == CORE_OK)
         err = pi_fix_from_float(&k->speed_pi, &p->speed_pi, rpm_per_mps, rpm_per_mps, p->period_us);
     if (err == CORE_OK)
-        err = pi_fix_from_float(&k->gen_pi, &p->gen_pi, 1.0f, 1e3f, p->period_us);
+        err = pi_fix_from_float(&k->gen_pi, &p->gen_pi, 1.0f, 1e3f, p->period_us * 2u); /* 50 Hz loop */
     if (err == CORE_OK)
         err = hev_drivetrain_fix(d, &k->drivetrain);
     if (err == CORE_OK)
-        err = strategy_thermostat_fix(&p->thermostat, d, &k->drivetrain, &k->thermostat);
+        err = strategy_thermostat_fix(&p->thermostat, d, &k->thermostat);
     if (err == CORE_OK)
         err = strategy_follower_fix(&p->follower, &k->follower);
     if (err == CORE_OK)
@@ -136,6 +143,24 @@ core_err_t vcu_compile(vcu_params_t *p, vcu_coef_t *k)
         k->throttle_step_q8 = 1;
     k->generator_duty_max_permille = (uint16_t)vcu_round(p->generator_duty_max * 1000.0f);
     return err;
+}
+
+/* The strategy's decision and the engine operating point as after a stop: engine off, idle. */
+static void vcu_idle_strategy(vcu_state_t *s)
+{
+    s->so.engine_on = false;
+    s->so.engine_speed_cmd_rpm = 0;
+    s->so.engine_power_mw = HEV_ENGINE_IDLE;
+    s->so.engine_op_speed_rpm = 0;
+    s->so.generator_reacts = false;
+    s->so.phase = 0;
+    s->op_torque_unm = 0;
+    s->op_throttle_permille = 0;
+    s->op_current_ma = 0;
+    s->gen_current_ma = 0;
+    s->gen_duty_permille = 0;
+    s->gen_saturated = false;
+    s->tick = 0;
 }
 
 core_err_t vcu_init(vcu_state_t *s, const vcu_coef_t *p, int32_t soc0_ppm, int32_t rested_pack_mv)
@@ -162,6 +187,7 @@ core_err_t vcu_init(vcu_state_t *s, const vcu_coef_t *p, int32_t soc0_ppm, int32
     s->low_voltage_ms = 0;
     pi_fix_reset(&s->speed_pi, &p->speed_pi, 0, 0);
     pi_fix_reset(&s->gen_pi, &p->gen_pi, 0, 0);
+    vcu_idle_strategy(s);
     strategy_thermostat_init(&s->thermostat, &p->thermostat);
     strategy_follower_init(&s->follower);
     strategy_split_init(&s->split);
@@ -187,25 +213,59 @@ static int32_t vcu_mmps_from_mps(float speed_mps)
 /* mm/s per s -> mm/s per ms x 2^16: x 65.536, as a Q16 gain */
 static const fix_q16_t vcu_q16_per_ms_per_s = 4294967ul;
 
+core_err_t vcu_ref_table_init(vcu_ref_table_t *t, uint16_t (*read_raw)(const void *ctx, uint32_t index),
+                              const void *ctx, uint32_t count, float mmps_per_raw)
+{
+    if (!t || !read_raw)
+        return CORE_ERR_NULL;
+    if (count < 2)
+        return CORE_ERR_EMPTY;
+    t->read_raw = read_raw;
+    t->ctx = ctx;
+    t->count = count;
+    return fix_q16_from_float(&t->mmps_per_raw, mmps_per_raw);
+}
+
+/* Sample i of the reference in mm/s: from the integer table when there is one, else the cycle. */
+static int32_t vcu_sample_mmps(const vcu_coef_t *p, uint32_t i)
+{
+    const vcu_ref_table_t *t = p->ref_table;
+    if (VCU_TABLE_REFERENCE_ONLY || t)
+        return fix_clamp_i32(fix_q16_apply(t->mmps_per_raw, t->read_raw(t->ctx, i)), 0, VCU_REF_MAX_MMPS);
+    const drive_cycle_t *c = p->cycle;
+    return vcu_mmps_from_mps(c->speed_scale * c->read_speed(c->ctx, i));
+}
+
+/* The reference is linear over [seg, seg + 1) s: a single pass sampled every second. */
+static bool vcu_segmented(const vcu_coef_t *p, uint32_t seg)
+{
+    if (VCU_TABLE_REFERENCE_ONLY || p->ref_table)
+        return seg < p->ref_table->count - 1u;
+    const drive_cycle_t *c = p->cycle;
+    return !c->time_s && c->repeat_count == 1 && c->sample_period_s == 1.0f && seg < c->sample_count - 1;
+}
+
 /* Drive-cycle reference at the clock. A single pass sampled every 1 s (the UDDS in the VCU's
  * flash; the usual cycle files) is linear over each second: the segment's start speed and slope
- * are derived when the clock enters it (one sample read, the previous segment's end is its start),
- * every other step costs one multiply and one add. Other cycles, and the time after the end, take
- * the general interpolation drive_cycle_speed_mps() (float; host cycle files). */
-static int32_t vcu_cycle_reference(vcu_state_t *s, const drive_cycle_t *c)
+ * are derived when the clock enters it (one sample read: the previous segment's end is its start),
+ * every other step costs one multiply and one add. From the integer table (the firmware) that
+ * read is one Q16 multiply; from a float cycle it is a float read and conversion. Other cycles
+ * take the general interpolation drive_cycle_speed_mps() (float; host cycle files); after its
+ * last sample a table holds that sample. */
+static int32_t vcu_cycle_reference(vcu_state_t *s, const vcu_coef_t *p)
 {
     uint32_t t_ms = s->time_ms;
     uint32_t into_ms = t_ms - s->ref_seg_t0_ms; /* wraps (a miss) when the clock went back */
     if (!s->ref_seg_valid || into_ms >= 1000u) {
-        uint32_t seg = s->ref_seg_valid && into_ms < 2000u ? s->ref_seg_index + 1u
-                                                            : hev_ms_from_us(t_ms); /* floor(t / 1000) */
-        bool next = s->ref_seg_valid && seg == s->ref_seg_index + 1u;
-        s->ref_seg_valid = !c->time_s && c->repeat_count == 1 && c->sample_period_s == 1.0f &&
-                           seg < c->sample_count - 1;
+        bool next = s->ref_seg_valid && into_ms < 2000u;
+        uint32_t seg = next ? s->ref_seg_index + 1u : hev_ms_from_us(t_ms); /* floor(t / 1000) */
+        s->ref_seg_valid = vcu_segmented(p, seg);
         if (!s->ref_seg_valid)
-            return vcu_mmps_from_mps(drive_cycle_speed_mps(c, (float)t_ms * 1e-3f));
-        s->ref_seg_v0_mmps = next ? s->ref_seg_v1_mmps : vcu_mmps_from_mps(c->speed_scale * c->read_speed(c->ctx, seg));
-        s->ref_seg_v1_mmps = vcu_mmps_from_mps(c->speed_scale * c->read_speed(c->ctx, seg + 1u));
+            return VCU_TABLE_REFERENCE_ONLY || p->ref_table
+                       ? vcu_sample_mmps(p, p->ref_table->count - 1u)
+                       : vcu_mmps_from_mps(drive_cycle_speed_mps(p->cycle, (float)t_ms * 1e-3f));
+        s->ref_seg_v0_mmps = next ? s->ref_seg_v1_mmps : vcu_sample_mmps(p, seg);
+        s->ref_seg_v1_mmps = vcu_sample_mmps(p, seg + 1u);
         s->ref_seg_index = seg;
         s->ref_seg_t0_ms = seg * 1000u;
         /* |dv| <= 30 m/s in 1 s (cycle files are refused above 10 m/s^2): x 1000 ms stays in int32 */
@@ -213,15 +273,18 @@ static int32_t vcu_cycle_reference(vcu_state_t *s, const drive_cycle_t *c)
         s->ref_seg_q16 = fix_q16_apply(vcu_q16_per_ms_per_s, dv_mmps);
         into_ms = t_ms - s->ref_seg_t0_ms;
     }
-    return s->ref_seg_v0_mmps + ((s->ref_seg_q16 * (int32_t)into_ms + 32768) >> 16);
+    /* slope x time as a Q16 gain on the 16-bit time: no 32 x 32 product */
+    int32_t q16 = s->ref_seg_q16;
+    int32_t dv_mmps = fix_q16_apply((fix_q16_t)(q16 < 0 ? -q16 : q16), (int32_t)into_ms);
+    return s->ref_seg_v0_mmps + (q16 < 0 ? -dv_mmps : dv_mmps);
 }
 
 static int32_t vcu_reference_mmps(vcu_state_t *s, const vcu_coef_t *p, const vcu_inputs_t *in)
 {
     if (p->mode == VCU_MODE_DRIVER)
         return fix_q16_apply(p->dial_mmps_per_permille, in->dial_permille > 1000u ? 1000 : in->dial_permille);
-    if (p->cycle)
-        return vcu_cycle_reference(s, p->cycle);
+    if (p->ref_table || (!VCU_TABLE_REFERENCE_ONLY && p->cycle))
+        return vcu_cycle_reference(s, p);
     return fix_clamp_i32(in->ref_speed_mmps, 0, VCU_REF_MAX_MMPS);
 }
 
@@ -355,18 +418,55 @@ static uint16_t vcu_motor_command(vcu_state_t *s, const vcu_coef_t *p, int32_t r
     }
     if (ref_rpm <= 0 && meas_rpm < p->at_rest_motor_rpm) {
         cmd_rpm = 0; /* at rest: hold zero and bleed the trim (no creep) */
-        pi_fix_reset(&s->speed_pi, &p->speed_pi, 0, 0);
+        if (s->speed_pi.integral_q8 != 0 || s->speed_pi.saturated)
+            pi_fix_reset(&s->speed_pi, &p->speed_pi, 0, 0);
     }
     return (uint16_t)(cmd_rpm > 0 ? cmd_rpm : 0); /* max_rpm < 65535 */
 }
 
-static void vcu_engine_outputs(vcu_state_t *s, const vcu_coef_t *p, const vcu_inputs_t *in,
-                               const hev_strategy_out_t *so, vcu_outputs_t *out)
+/* The generator loop (50 Hz, even steps): the engine-speed PI trims the operating point's current
+ * feed-forward, the converter duty follows from the current. Held between its steps. */
+static void vcu_generator_loop(vcu_state_t *s, const vcu_coef_t *p, const vcu_inputs_t *in)
+{
+    int32_t current_ma = 0;
+    if (s->engine_state == VCU_ENGINE_RUNNING && s->so.engine_speed_cmd_rpm > 0) {
+        /* generator torque holds the engine speed: too fast -> more current */
+        int32_t trim = pi_fix_step(&s->gen_pi, &p->gen_pi, (int32_t)in->engine_speed_rpm - s->so.engine_speed_cmd_rpm, 0);
+        current_ma = fix_clamp_i32(s->op_current_ma + trim, 0, p->drivetrain.generator_max_current_ma);
+    } else if (s->gen_pi.integral_q8 != 0 || s->gen_pi.saturated) { /* a reset once it is idle */
+        pi_fix_reset(&s->gen_pi, &p->gen_pi, 0, 0);
+    }
+    s->gen_current_ma = current_ma;
+    s->gen_duty_permille = vcu_generator_duty(p, current_ma, in->generator_speed_rpm, in->pack_voltage_mv,
+                                              &s->gen_saturated);
+}
+
+/* The engine operating point, one stage per odd step after the strategy: power at a speed ->
+ * torque (a reciprocal), -> throttle feed-forward (a reciprocal), -> generator current
+ * feed-forward. Each stage's division-free reciprocal costs a few hundred cycles: spread, no
+ * step carries more than one. */
+static void vcu_op_point_stage(vcu_state_t *s, const vcu_coef_t *p, uint8_t tick)
+{
+    const hev_strategy_out_t *so = &s->so;
+    bool idle = so->engine_power_mw < 0;
+    if (tick == VCU_TICK_OP_TORQUE)
+        s->op_torque_unm = idle ? 0 : hev_engine_torque_unm_from_power(so->engine_power_mw, so->engine_op_speed_rpm);
+    else if (tick == VCU_TICK_OP_THROTTLE)
+        s->op_throttle_permille =
+            idle ? 0 : hev_engine_map_throttle_permille(&p->drivetrain.engine, s->op_torque_unm, so->engine_op_speed_rpm);
+    else if (tick == VCU_TICK_OP_CURRENT)
+        s->op_current_ma = idle || !so->generator_reacts
+                               ? 0
+                               : hev_generator_current_ma_for_engine_torque(&p->drivetrain, s->op_torque_unm);
+}
+
+static void vcu_engine_outputs(vcu_state_t *s, const vcu_coef_t *p, const vcu_inputs_t *in, bool generator_step,
+                               vcu_outputs_t *out)
 {
     out->engine_ignition = s->engine_state == VCU_ENGINE_CRANKING || s->engine_state == VCU_ENGINE_RUNNING;
     out->starter_on = s->engine_state == VCU_ENGINE_CRANKING;
     int32_t want_q8 = s->engine_state == VCU_ENGINE_CRANKING  ? p->crank_throttle_q8
-                      : s->engine_state == VCU_ENGINE_RUNNING ? (int32_t)so->throttle_permille * 256
+                      : s->engine_state == VCU_ENGINE_RUNNING ? (int32_t)s->op_throttle_permille * 256
                                                               : 0;
     if (want_q8 > 256000)
         want_q8 = 256000;
@@ -376,17 +476,11 @@ static void vcu_engine_outputs(vcu_state_t *s, const vcu_coef_t *p, const vcu_in
     out->throttle_permille = (uint16_t)((want_q8 + 128) >> 8);
     if (s->engine_state == VCU_ENGINE_FAULT)
         out->flags |= VCU_FLAG_ENGINE_FAULT;
-    int32_t current_ma = 0;
-    if (s->engine_state == VCU_ENGINE_RUNNING && so->engine_speed_cmd_rpm > 0) {
-        /* generator torque holds the engine speed: too fast -> more current */
-        int32_t trim = pi_fix_step(&s->gen_pi, &p->gen_pi, (int32_t)in->engine_speed_rpm - so->engine_speed_cmd_rpm, 0);
-        current_ma = fix_clamp_i32(so->generator_current_cmd_ma + trim, 0, p->drivetrain.generator_max_current_ma);
-    } else {
-        pi_fix_reset(&s->gen_pi, &p->gen_pi, 0, 0);
-    }
-    bool sat = false;
-    out->generator_current_cmd_ma = current_ma;
-    out->generator_duty_permille = vcu_generator_duty(p, current_ma, in->generator_speed_rpm, in->pack_voltage_mv, &sat);
+    if (generator_step)
+        vcu_generator_loop(s, p, in);
+    bool sat = s->gen_saturated;
+    out->generator_current_cmd_ma = s->gen_current_ma;
+    out->generator_duty_permille = s->gen_duty_permille;
     if (p->config == VCU_CONFIG_SPLIT && s->engine_state != VCU_ENGINE_RUNNING &&
         in->generator_speed_rpm > VCU_SUN_BRAKE_RPM) {
         /* engine off in the split: brake the free-wheeling sun so the carrier stays near its lowest
@@ -398,6 +492,14 @@ static void vcu_engine_outputs(vcu_state_t *s, const vcu_coef_t *p, const vcu_in
         out->flags |= VCU_FLAG_GEN_SATURATED;
 }
 
+
+/* The rate groups of the step (tick = steps since start modulo VCU_TICKS):
+ *   every step (100 Hz): SOC, reference, vehicle speed PI and motor command, engine sequencer,
+ *     throttle slew, outputs;
+ *   even steps (50 Hz): the generator loop (engine-speed PI and converter duty);
+ *   odd steps (10 Hz each): the strategy's decision, then the operating point's torque, throttle
+ *     and generator current, one stage per step.
+ * The budget is 2,000 AVR cycles for any step (docs/firmware.md). */
 void vcu_step(vcu_state_t *s, const vcu_coef_t *p, const vcu_inputs_t *in, uint32_t dt_us,
               vcu_outputs_t *out)
 {
@@ -418,6 +520,7 @@ void vcu_step(vcu_state_t *s, const vcu_coef_t *p, const vcu_inputs_t *in, uint3
         vcu_outputs_off(out);
         vcu_engine_goto(s, VCU_ENGINE_OFF);
         pi_fix_reset(&s->speed_pi, &p->speed_pi, 0, 0);
+        vcu_idle_strategy(s);
         out->ref_speed_mmps = 0;
         out->engine_state = s->engine_state;
         out->strategy_phase = 0;
@@ -431,14 +534,19 @@ void vcu_step(vcu_state_t *s, const vcu_coef_t *p, const vcu_inputs_t *in, uint3
         out->flags |= VCU_FLAG_BATTERY_EMPTY;
     }
     int32_t ref_rpm = hev_motor_rpm_from_mmps(&p->drivetrain, ref_mmps);
-    hev_strategy_in_t si = {ref_mmps, ref_rpm, in->motor_speed_rpm, out->soc_ppm, s->dt_ms};
-    hev_strategy_out_t so;
-    vcu_run_strategy(s, p, &si, &so);
-    vcu_engine_sequence(s, p, so.engine_on, in->engine_speed_rpm);
+    uint8_t tick = s->tick;
+    s->tick = (uint8_t)(tick + 1u < VCU_TICKS ? tick + 1u : 0u);
+    if (tick == VCU_TICK_STRATEGY) {
+        hev_strategy_in_t si = {ref_mmps, ref_rpm, in->motor_speed_rpm, out->soc_ppm, s->dt_ms * VCU_TICKS};
+        vcu_run_strategy(s, p, &si, &s->so);
+    } else if (tick & 1u) {
+        vcu_op_point_stage(s, p, tick);
+    }
+    vcu_engine_sequence(s, p, s->so.engine_on, in->engine_speed_rpm);
     out->motor_enable = true;
     out->motor_speed_cmd_rpm = vcu_motor_command(s, p, ref_rpm, in->motor_speed_rpm, &out->flags);
-    vcu_engine_outputs(s, p, in, &so, out);
+    vcu_engine_outputs(s, p, in, (tick & 1u) == 0, out);
     out->ref_speed_mmps = ref_mmps;
     out->engine_state = s->engine_state;
-    out->strategy_phase = so.phase;
+    out->strategy_phase = s->so.phase;
 }

@@ -77,6 +77,16 @@ typedef struct {
                                     * for (default 10,000 us) */
 } vcu_params_t;
 
+/* A drive cycle for the VCU's reference in integers (the firmware's UDDS in flash): one raw sample
+ * per second, raw x mmps_per_raw = mm/s. When coef.ref_table is set it replaces coef.cycle, and
+ * the drive-cycle reference costs no float operation even when a new 1 s segment starts. */
+typedef struct {
+    uint16_t (*read_raw)(const void *ctx, uint32_t index);
+    const void *ctx;
+    uint32_t count;          /* samples (>= 2) */
+    fix_q16_t mmps_per_raw;
+} vcu_ref_table_t;
+
 /* The compiled form of vcu_params_t that the control step runs on: integers and Q16 gains only
  * (mm/s, rpm, mA, mV, per mille), produced by vcu_compile() on the host and, for the firmware, at
  * build time (its image lives in flash; the settings are applied over it). */
@@ -84,6 +94,7 @@ typedef struct {
     uint8_t config;                /* vcu_config_t */
     uint8_t mode;                  /* vcu_mode_t */
     const drive_cycle_t *cycle;    /* as vcu_params_t.cycle */
+    const vcu_ref_table_t *ref_table; /* set by the caller: the reference from this table instead */
     soc_counter_params_t soc;
     ocv_params_t ocv;              /* SOC_0 from the rested voltage (init and calibration only) */
     int32_t soc_empty_ppm;
@@ -156,11 +167,33 @@ typedef struct {
     uint16_t dt_rem_us;         /* dt_us % 1000 */
     pi_fix_state_t speed_pi;
     pi_fix_state_t gen_pi;
+    uint8_t tick;                  /* rate-group slot of the next step, 0..VCU_TICKS - 1 (vcu_step) */
+    hev_strategy_out_t so;         /* the strategy's last decision (10 Hz) */
+    int32_t op_torque_unm;         /* its engine operating point, solved one stage per odd step */
+    uint16_t op_throttle_permille;
+    int32_t op_current_ma;
+    int32_t gen_current_ma;        /* the generator loop's outputs (50 Hz), held between its steps */
+    uint16_t gen_duty_permille;
+    bool gen_saturated;
     soc_counter_state_t soc;
     strategy_thermostat_state_t thermostat;
     strategy_follower_state_t follower;
     strategy_split_state_t split;
 } vcu_state_t;
+
+/* t from a raw reader; mmps_per_raw as a float (e.g. 44.704 x the cycle's scale for 0.1 mph). */
+core_err_t vcu_ref_table_init(vcu_ref_table_t *t, uint16_t (*read_raw)(const void *ctx, uint32_t index),
+                              const void *ctx, uint32_t count, float mmps_per_raw);
+/* Rate groups of vcu_step(): every step the SOC, reference, vehicle speed PI, engine sequencer and
+ * throttle slew; even steps the generator loop (engine-speed PI and converter duty, 50 Hz; gen_pi
+ * is derived for twice the period); odd steps, each at 10 Hz, the strategy's decision and then the
+ * three stages of the engine operating point. So no step carries more than one of the costly
+ * parts and every step stays within the ATmega328P budget of 2,000 cycles. */
+#define VCU_TICKS 10u
+#define VCU_TICK_STRATEGY 1u
+#define VCU_TICK_OP_TORQUE 3u
+#define VCU_TICK_OP_THROTTLE 5u
+#define VCU_TICK_OP_CURRENT 7u
 
 /* Fills p with the project defaults for config (the car of data/hev/car.ini). */
 void vcu_defaults(vcu_params_t *p, vcu_config_t config);

@@ -9,7 +9,7 @@
 FW_BOARD   ?= uno
 FW_ROLES   := speed vcu
 FW_OPT     := -flto -mcall-prologues -fno-inline-small-functions -fno-split-wide-types -fno-move-loop-invariants
-FW_CFLAGS   = $(AVR_CFLAGS) $(FW_OPT) -Iboards -Iboards/$(FW_BOARD)
+FW_CFLAGS   = $(AVR_CFLAGS) $(FW_OPT) -Iboards -Iboards/$(FW_BOARD) -DVCU_TABLE_REFERENCE_ONLY=1
 FW_LDFLAGS := -mmcu=$(AVR_MCU) -Os $(FW_OPT) -Wl,--gc-sections -Wl,--relax
 FWB        := $(AVRB)/fw
 FW_UDDS_GEN := $(FWB)/gen/udds_mmps.c

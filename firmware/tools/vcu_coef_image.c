@@ -65,9 +65,9 @@ int main(void)
            (long)e->idle_span_permille);
     const strategy_thermostat_fix_t *t = &k.thermostat;
     printf("    .thermostat = {.soc_low_ppm = %ld, .soc_high_ppm = %ld, .min_on_ms = %luu, .min_off_ms = %luu,\n"
-           "                   .engine_speed_rpm = %ld, .charge_current_ma = %ld, .throttle_permille = %u},\n",
+           "                   .engine_speed_rpm = %ld, .charge_current_ma = %ld, .charge_power_mw = %ld},\n",
            (long)t->soc_low_ppm, (long)t->soc_high_ppm, (unsigned long)t->min_on_ms, (unsigned long)t->min_off_ms,
-           (long)t->engine_speed_rpm, (long)t->charge_current_ma, t->throttle_permille);
+           (long)t->engine_speed_rpm, (long)t->charge_current_ma, (long)t->charge_power_mw);
     const strategy_follower_fix_t *f = &k.follower;
     printf("    .follower = {.base_motor_speed_rpm = %ld, .power_mw_per_mmps = %luu, .engine_power_max_mw = %ld,\n"
            "                 .soc_min_ppm = %ld, .soc_charge_stop_ppm = %ld, .charge_power_mw = %ld},\n",

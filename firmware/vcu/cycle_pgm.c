@@ -8,15 +8,19 @@ extern const uint16_t fw_udds_samples PROGMEM;
 
 #define MPS_PER_DECIMPH 0.044704f /* 0.1 mph, exact by definition */
 
-/* Sample i: bits 10(i%4) .. 10(i%4)+9 of the 5-byte little-endian group i/4. */
-static float read_packed(const void *ctx, uint32_t index)
+/* Sample i in 0.1 mph: bits 10(i%4) .. 10(i%4)+9 of the 5-byte little-endian group i/4. */
+static uint16_t read_packed_raw(const void *ctx, uint32_t index)
 {
     const uint8_t *g = (const uint8_t *)ctx + (index / 4u) * 5u;
     uint8_t k = (uint8_t)(index % 4u);
     uint8_t lo = pgm_read_byte(g + k);
     uint8_t hi = pgm_read_byte(g + k + 1u);
-    uint16_t v = (uint16_t)(((uint16_t)hi << 8 | lo) >> (2u * k)) & 0x3FFu;
-    return (float)v * MPS_PER_DECIMPH;
+    return (uint16_t)(((uint16_t)hi << 8 | lo) >> (2u * k)) & 0x3FFu;
+}
+
+static float read_packed(const void *ctx, uint32_t index)
+{
+    return (float)read_packed_raw(ctx, index) * MPS_PER_DECIMPH;
 }
 
 core_err_t cycle_pgm_udds(drive_cycle_t *c, float max_mps)
@@ -26,4 +30,10 @@ core_err_t cycle_pgm_udds(drive_cycle_t *c, float max_mps)
     if (err == CORE_OK)
         err = drive_cycle_scale_to_max(c, max_mps);
     return err;
+}
+
+core_err_t cycle_pgm_udds_table(vcu_ref_table_t *t, const drive_cycle_t *c)
+{
+    return vcu_ref_table_init(t, read_packed_raw, fw_udds_packed, c->sample_count,
+                              MPS_PER_DECIMPH * 1000.0f * c->speed_scale);
 }

@@ -32,6 +32,7 @@ core_err_t app_apply_settings(vcu_app_t *a)
     memcpy_P(&a->coef, &fw_vcu_coef_image, sizeof a->coef);
     core_err_t err = settings_apply_vcu_coef(&a->settings, &a->coef);
     a->coef.cycle = &a->cycle;
+    a->coef.ref_table = &a->ref_table;
     if (err != CORE_OK)
         return err;
     a->mode = (uint8_t)a->settings.value[SET_MODE];
@@ -215,9 +216,7 @@ static void control_tick(vcu_app_t *a, uint8_t missed)
         a->step_cycles = (uint16_t)((t1 - t0) * (uint16_t)(BOARD_F_CPU_HZ / HAL_TIMER_HZ));
         if (a->step_cycles > a->step_cycles_max)
             a->step_cycles_max = a->step_cycles;
-        if (running && a->out.engine_state == VCU_ENGINE_FAULT)
-            a->faults |= 0; /* engine faults are retried by the VCU and shown in outputs */
-        if (running && a->mode == MSG_MODE_CYCLE && (float)a->vcu.time_ms * 1e-3f >= a->cycle_duration_s)
+        if (running && a->mode == MSG_MODE_CYCLE && a->vcu.time_ms >= a->cycle_duration_ms)
             a->run_state = MSG_RUN_DONE;
     }
     apply_outputs(a, safe);
@@ -253,7 +252,8 @@ int main(void)
     hal_nv_read(FW_NV_SETTINGS_ADDR, img, sizeof img);
     a->settings_status = settings_decode(&a->settings, img, sizeof img) == CORE_OK ? 0u : 1u;
     cycle_pgm_udds(&a->cycle, mps_from_mph(10.0f));
-    a->cycle_duration_s = drive_cycle_duration_s(&a->cycle);
+    cycle_pgm_udds_table(&a->ref_table, &a->cycle);
+    a->cycle_duration_ms = (uint32_t)(drive_cycle_duration_s(&a->cycle) * 1000.0f + 0.5f);
     a->in.pack_voltage_mv = 7200;
     if (app_apply_settings(a) != CORE_OK) {
         settings_defaults(&a->settings);

@@ -96,6 +96,7 @@ typedef struct {
     vcu_state_t host_vcu;
     bool host_init;
     drive_cycle_t cycle;
+    vcu_ref_table_t ref_table;
     uint8_t *cycle_packed;
     /* I/O mode: the host strategy */
     vcu_state_t io_vcu;
@@ -110,7 +111,8 @@ typedef struct {
     avr_cycle_count_t plant_last; /* VCU cycle of the last plant step (simavr's reset cancels timers) */
     uint32_t pending_cycles;      /* the last control step's test-point time */
     bool uart_xoff; /* simavr's 64-byte RX FIFO is full: hold the PC's bytes (flow control) */
-    uint32_t *pc_hist; /* HEVLAB_FIL_PROFILE=FILE: flash-address histogram inside the control step */
+    FILE *steps_out;   /* HEVLAB_FIL_STEPS=FILE: one line per control step (timing) */
+    uint32_t *pc_hist; /* HEVLAB_FIL_PROFILE=FILE: cycles per flash address inside the control step */
     bool isr_timing;   /* HEVLAB_FIL_ISR=1: worst-case cycles per interrupt vector, both cores */
     int isr_vec[2];
     avr_cycle_count_t isr_t0[2];
@@ -134,12 +136,18 @@ static double sim_s(const fil_t *f)
 }
 
 /* ---- the drive cycle as the firmware has it (read back from the ELF) ------------------------ */
-static float read_packed(const void *ctx, uint32_t index)
+#define FIL_MPS_PER_DECIMPH 0.044704f /* as firmware/vcu/cycle_pgm.c */
+
+static uint16_t read_packed_raw(const void *ctx, uint32_t index)
 {
     const uint8_t *g = (const uint8_t *)ctx + (index / 4u) * 5u;
     unsigned k = index % 4u;
-    uint16_t v = (uint16_t)(((uint16_t)g[k + 1] << 8 | g[k]) >> (2u * k)) & 0x3FFu;
-    return (float)v * 0.044704f;
+    return (uint16_t)(((uint16_t)g[k + 1] << 8 | g[k]) >> (2u * k)) & 0x3FFu;
+}
+
+static float read_packed(const void *ctx, uint32_t index)
+{
+    return (float)read_packed_raw(ctx, index) * FIL_MPS_PER_DECIMPH;
 }
 
 static int load_cycle(fil_t *f)
@@ -160,6 +168,12 @@ static int load_cycle(fil_t *f)
     uint16_t n = (uint16_t)(nb[0] | nb[1] << 8);
     if (drive_cycle_init_reader(&f->cycle, read_packed, f->cycle_packed, n, 1.0f) != CORE_OK ||
         drive_cycle_scale_to_max(&f->cycle, 10.0f * 0.44704f) != CORE_OK) {
+        snprintf(f->err, (size_t)f->err_len, "vcu.elf: bad cycle table");
+        return -1;
+    }
+    /* the integer table the firmware's step reads, derived by the same float operations */
+    if (vcu_ref_table_init(&f->ref_table, read_packed_raw, f->cycle_packed, n,
+                           FIL_MPS_PER_DECIMPH * 1000.0f * f->cycle.speed_scale) != CORE_OK) {
         snprintf(f->err, (size_t)f->err_len, "vcu.elf: bad cycle table");
         return -1;
     }
@@ -358,6 +372,7 @@ static void conform(fil_t *f, uint32_t step, uint32_t dt_us, const vcu_inputs_t 
     if (step == 1 || !f->host_init) {
         settings_to_vcu_coef(&f->cfg->settings, &f->host_coef);
         f->host_coef.cycle = &f->cycle;
+        f->host_coef.ref_table = &f->ref_table;
         vcu_init(&f->host_vcu, &f->host_coef, f->cfg->settings.value[SET_SOC_INIT_PERMILLE] * 1000, 7200);
         f->host_init = true;
         if (step != 1)
@@ -415,6 +430,9 @@ static void on_vcu_tp(avr_irq_t *irq, uint32_t value, void *param)
                 if (f->pending_cycles > s->step_window_cycles_max)
                     s->step_window_cycles_max = f->pending_cycles;
                 s->steps++;
+                if (f->steps_out) /* HEVLAB_FIL_STEPS=file: step, cycles, interrupt cycles, phase */
+                    fprintf(f->steps_out, "%lu %lu %lu %u %u\n", (unsigned long)step, (unsigned long)cyc,
+                            (unsigned long)isr, out.engine_state, out.strategy_phase);
                 f->cyc_sum += cyc;
                 if (cyc > s->step_cycles_max)
                     s->step_cycles_max = cyc;
@@ -697,6 +715,7 @@ static int setup(fil_t *f, fil_config_t *cfg_rw)
         return -1;
     }
     f->host_coef.cycle = &f->cycle;
+    f->host_coef.ref_table = &f->ref_table;
     vcu_init(&f->io_vcu, &f->host_coef, s->value[SET_SOC_INIT_PERMILLE] * 1000, 7200);
     uint32_t size;
     if (fil_elf_symbol(c->vcu_elf, "fw_trace", &f->trace_addr, &size) != 0 || size != MSG_TRACE_BYTES) {
@@ -815,6 +834,9 @@ int fil_run(const fil_config_t *cfg_in, hev_run_sample_fn on_sample, void *ctx, 
     if (rc == 0 && cfg.seconds <= 0)
         cfg.seconds = drive_cycle_duration_s(&f->cycle);
     const char *prof = getenv("HEVLAB_FIL_PROFILE");
+    const char *steps_path = getenv("HEVLAB_FIL_STEPS");
+    if (steps_path)
+        f->steps_out = fopen(steps_path, "w");
     f->isr_timing = getenv("HEVLAB_FIL_ISR") != NULL;
     f->isr_vec[0] = f->isr_vec[1] = -1;
     if (prof)
@@ -825,8 +847,7 @@ int fil_run(const fil_config_t *cfg_in, hev_run_sample_fn on_sample, void *ctx, 
         avr_t *a = f->vcu.avr, *b = f->spd.avr;
         bool stalled = fil_twi_bridge_master_stalled(&f->bridge);
         avr_t *next = (!stalled && a->cycle <= b->cycle) ? a : b;
-        if (f->pc_hist && next == a && f->tp_high && a->pc < 32768u)
-            f->pc_hist[a->pc]++;
+        uint32_t prof_pc = next == a && f->tp_high && a->pc < 32768u ? a->pc : UINT32_MAX;
         if (a->cycle > f->plant_last + 4u * PLANT_STEP_CYCLES) {
             /* the VCU was reset (watchdog): simavr's reset cancels every cycle timer and forgets
              * the external pin levels and the extint mode */
@@ -856,6 +877,8 @@ int fil_run(const fil_config_t *cfg_in, hev_run_sample_fn on_sample, void *ctx, 
             vcu_reti = f->vcu_in_isr && next->flash[next->pc] == 0x18 && next->flash[next->pc + 1] == 0x95;
         }
         int st = avr_run(next);
+        if (f->pc_hist && prof_pc != UINT32_MAX) /* cycles spent at each flash address */
+            f->pc_hist[prof_pc] += (uint32_t)(next->cycle - c0);
         if (core == 0 && f->vcu_in_isr) {
             if (f->tp_high)
                 f->tp_isr_cycles += (uint32_t)(next->cycle - c0);
@@ -940,6 +963,8 @@ int fil_run(const fil_config_t *cfg_in, hev_run_sample_fn on_sample, void *ctx, 
             fclose(pf);
         free(f->pc_hist);
     }
+    if (f->steps_out)
+        fclose(f->steps_out);
     if (f->pty_master >= 0)
         close(f->pty_master);
     if (f->pty_slave >= 0)
