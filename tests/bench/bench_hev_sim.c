@@ -42,7 +42,19 @@ static int bench_config(vcu_config_t config, const char *name, const drive_cycle
     return 0;
 }
 
-/* VCU step cost on the host: a split-configuration step with realistic, varying inputs. */
+/* Realistic, varying split-configuration inputs for step j. */
+static void vcu_bench_inputs(const vcu_coef_t *k, long j, vcu_inputs_t *in)
+{
+    in->ref_speed_mmps = 2000 + 1500 * (int32_t)((j >> 10) & 3);
+    in->motor_speed_rpm = (uint16_t)hev_motor_rpm_from_mmps(&k->drivetrain, in->ref_speed_mmps * 99 / 100);
+    in->engine_speed_rpm = (uint16_t)(12000 + (j & 255));
+    in->generator_speed_rpm = 9000;
+    in->pack_current_ma = -800 + (int32_t)(j & 1023);
+}
+
+/* VCU step cost on the host: a split-configuration step with realistic, varying inputs. Then the
+ * mean per rate-group slot (vcu.h VCU_TICK_*), each call timed on its own with the cost of an
+ * empty timing pair subtracted: the slots, not the mean, bound the step on the ATmega328P. */
 static int bench_vcu_step(void)
 {
     vcu_params_t p;
@@ -62,18 +74,31 @@ static int bench_vcu_step(void)
     double sink = 0.0;
     double t0 = now_s();
     for (long j = 0; j < n; j++) {
-        in.ref_speed_mmps = 2000 + 1500 * (int32_t)((j >> 10) & 3);
-        in.motor_speed_rpm =
-            (uint16_t)hev_motor_rpm_from_mmps(&k.drivetrain, in.ref_speed_mmps * 99 / 100);
-        in.engine_speed_rpm = (uint16_t)(12000 + (j & 255));
-        in.generator_speed_rpm = 9000;
-        in.pack_current_ma = -800 + (int32_t)(j & 1023);
+        vcu_bench_inputs(&k, j, &in);
         vcu_step(&s, &k, &in, 10000, &out);
         sink += (double)out.motor_speed_cmd_rpm + (double)out.generator_duty_permille;
     }
     double dt = now_s() - t0;
     printf("vcu_step (split, host, -O3): %.1f ns per call over %ld calls (checksum %.3g)\n",
            dt / n * 1e9, n, sink);
+    double timer_s = 0.0;
+    for (long j = 0; j < n / 10; j++) {
+        double a = now_s();
+        timer_s += now_s() - a;
+    }
+    timer_s /= (double)(n / 10);
+    double slot_s[VCU_TICKS] = {0};
+    for (long j = 0; j < n; j++) {
+        vcu_bench_inputs(&k, j, &in);
+        unsigned tick = s.tick;
+        double a = now_s();
+        vcu_step(&s, &k, &in, 10000, &out);
+        slot_s[tick] += now_s() - a - timer_s;
+    }
+    printf("vcu_step per rate-group slot (ns, timer %.0f ns subtracted):", timer_s * 1e9);
+    for (unsigned t = 0; t < VCU_TICKS; t++)
+        printf(" %u:%.0f", t, slot_s[t] / (double)(n / (long)VCU_TICKS) * 1e9);
+    printf("\n");
     return 0;
 }
 

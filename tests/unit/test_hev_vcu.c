@@ -7,8 +7,11 @@
 #include <string.h>
 #include <cmocka.h>
 
+#include "hev_engine_map.h"
+#include "hev_generator_ff.h"
 #include "hev_timer.h"
 #include "settings_vcu.h"
+#include "units.h"
 #include "vcu.h"
 
 /* The float configuration p, its compiled coefficients k and a state started at soc0_ppm. */
@@ -144,6 +147,13 @@ static void empty_battery_stops_the_motor_with_a_flag(void **state)
     assert_true(out.flags & VCU_FLAG_BATTERY_EMPTY);
 }
 
+/* n control steps of 10 ms with the same inputs; out is the last step's. */
+static void steps(vcu_state_t *s, const vcu_coef_t *k, const vcu_inputs_t *in, int n, vcu_outputs_t *out)
+{
+    for (int i = 0; i < n; i++)
+        vcu_step(s, k, in, 10000, out);
+}
+
 static void engine_sequencer_cranks_runs_and_faults(void **state)
 {
     (void)state;
@@ -154,6 +164,9 @@ static void engine_sequencer_cranks_runs_and_faults(void **state)
     vcu_inputs_t in = rest_inputs();
     in.run = true;
     vcu_outputs_t out;
+    /* the strategy decides in its own step (VCU_TICK_STRATEGY); until then the decision is idle */
+    steps(&s, &k, &in, (int)VCU_TICK_STRATEGY, &out);
+    assert_int_equal(out.engine_state, VCU_ENGINE_OFF);
     vcu_step(&s, &k, &in, 10000, &out);
     assert_int_equal(out.engine_state, VCU_ENGINE_CRANKING);
     assert_true(out.starter_on && out.engine_ignition);
@@ -162,26 +175,36 @@ static void engine_sequencer_cranks_runs_and_faults(void **state)
     assert_int_equal(out.engine_state, VCU_ENGINE_RUNNING);
     assert_false(out.starter_on);
     /* running: the generator holds the engine speed; too fast -> more current than the feed-forward
-     */
+     * (solved at VCU_TICK_OP_CURRENT, applied by the next generator step: through the tick 8) */
     in.engine_speed_rpm = (uint16_t)(k.thermostat.engine_speed_rpm + 2000);
     in.generator_speed_rpm = 20000;
-    vcu_step(&s, &k, &in, 10000, &out);
+    steps(&s, &k, &in, (int)(VCU_TICK_OP_CURRENT + 2u - s.tick), &out);
+    assert_int_equal(s.tick, VCU_TICK_OP_CURRENT + 2u);
+    assert_true(s.op_current_ma > 0);
+    assert_true(out.generator_current_cmd_ma > s.op_current_ma);
     assert_true(out.generator_current_cmd_ma > k.thermostat.charge_current_ma);
     assert_true(out.generator_duty_permille > 0 &&
                 out.generator_duty_permille < k.generator_duty_max_permille);
-    /* stall -> fault, outputs safe, retry after 2 s */
+    /* stall -> fault, outputs safe, retry after 2 s. The stall is seen in an odd step (tick 9):
+     * ignition, starter and throttle go at once; the converter duty is the generator loop's and
+     * is held until its next (even) step, one step later */
+    assert_true(s.tick & 1u);
+    uint16_t held_duty_permille = out.generator_duty_permille;
     in.engine_speed_rpm = 1000;
     vcu_step(&s, &k, &in, 10000, &out);
+    assert_int_equal(out.generator_duty_permille, held_duty_permille);
     assert_int_equal(out.engine_state, VCU_ENGINE_FAULT);
     assert_true(out.flags & VCU_FLAG_ENGINE_FAULT);
     assert_false(out.engine_ignition);
+    assert_false(out.starter_on);
+    assert_int_equal(out.throttle_permille, 0);
+    vcu_step(&s, &k, &in, 10000, &out);
     assert_int_equal(out.generator_duty_permille, 0);
-    for (int n = 0; n < 201; n++)
-        vcu_step(&s, &k, &in, 10000, &out);
+    assert_int_equal(out.generator_current_cmd_ma, 0);
+    steps(&s, &k, &in, 200, &out);
     assert_int_equal(out.engine_state, VCU_ENGINE_CRANKING);
     /* a start that never catches: fault after crank_timeout_ms */
-    for (int n = 0; n < 301; n++)
-        vcu_step(&s, &k, &in, 10000, &out);
+    steps(&s, &k, &in, 301, &out);
     assert_int_equal(out.engine_state, VCU_ENGINE_FAULT);
 }
 
@@ -197,18 +220,165 @@ static void split_brakes_the_free_sun_while_the_engine_is_off(void **state)
     in.ref_speed_mmps = 2000;
     in.generator_speed_rpm = 6000;
     vcu_outputs_t out;
-    vcu_step(&s, &k, &in, 10000, &out);
-    assert_int_equal(out.engine_state, VCU_ENGINE_OFF);
-    /* was 1e-6 of duty; the duty limit is the integer coefficient itself: exact */
-    assert_int_equal(out.generator_duty_permille, k.generator_duty_max_permille);
+    /* one whole rate-group cycle: the strategy has decided (charge depleting), the brake holds in
+     * every step, odd and even */
+    for (unsigned n = 0; n < VCU_TICKS; n++) {
+        vcu_step(&s, &k, &in, 10000, &out);
+        assert_int_equal(out.engine_state, VCU_ENGINE_OFF);
+        /* was 1e-6 of duty; the duty limit is the integer coefficient itself: exact */
+        assert_int_equal(out.generator_duty_permille, k.generator_duty_max_permille);
+    }
+    assert_int_equal(out.strategy_phase, SPLIT_PHASE_CD);
     assert_int_equal(k.generator_duty_max_permille, 950);
     in.generator_speed_rpm = 100; /* slow enough: converter off */
     vcu_step(&s, &k, &in, 10000, &out);
     assert_int_equal(out.generator_duty_permille, 0);
     setup(&p, &k, &s, VCU_CONFIG_ELECTRIC, 700000); /* other configurations leave it off */
     in.generator_speed_rpm = 6000;
-    vcu_step(&s, &k, &in, 10000, &out);
+    steps(&s, &k, &in, (int)VCU_TICKS, &out);
     assert_int_equal(out.generator_duty_permille, 0);
+}
+
+/* The thermostat's operating point through the VCU (strategy at tick 1, torque, throttle and
+ * current in the odd steps after it, the generator loop in the even steps), with the engine held
+ * at its speed (no PI trim), against the float chain: the reaction torque of the charge current
+ * (hev_engine_torque_for_generator_current) and the float map's throttle for it. Bounds: 2 mA,
+ * 2 per mille. Measured: current 0 mA (3000), throttle 0.96 per mille (181 against 180.04). */
+static void thermostat_operating_point_through_the_vcu_matches_the_float_map(void **state)
+{
+    (void)state;
+    vcu_params_t p;
+    vcu_coef_t k;
+    vcu_state_t s;
+    setup(&p, &k, &s, VCU_CONFIG_SERIES, 300000); /* below the window: charging */
+    vcu_inputs_t in = rest_inputs();
+    in.run = true;
+    in.engine_speed_rpm = (uint16_t)k.thermostat.engine_speed_rpm; /* catches at once, held there */
+    in.generator_speed_rpm = 20000;
+    vcu_outputs_t out;
+    /* >= 10 steps for the operating point; 200 for the throttle slew from the crank throttle */
+    steps(&s, &k, &in, 200, &out);
+    const hev_drivetrain_t *d = &p.drivetrain;
+    float torque_nm = hev_engine_torque_for_generator_current(d, p.thermostat.charge_current_a);
+    double want_permille =
+        1000.0 * (double)hev_engine_map_throttle(&d->engine, torque_nm, radps_from_rpm(p.thermostat.engine_speed_rpm));
+    double want_ma = 1000.0 * (double)p.thermostat.charge_current_a;
+    double worst_ma = 0.0, worst_permille = 0.0;
+    for (unsigned n = 0; n < VCU_TICKS; n++) { /* every rate group: the outputs hold */
+        vcu_step(&s, &k, &in, 10000, &out);
+        assert_int_equal(out.engine_state, VCU_ENGINE_RUNNING);
+        assert_int_equal(out.strategy_phase, THERMOSTAT_PHASE_CHARGING);
+        assert_int_equal(out.generator_current_cmd_ma, s.op_current_ma); /* no trim: speed held */
+        double e_ma = fabs((double)out.generator_current_cmd_ma - want_ma);
+        double e_permille = fabs((double)out.throttle_permille - want_permille);
+        worst_ma = e_ma > worst_ma ? e_ma : worst_ma;
+        worst_permille = e_permille > worst_permille ? e_permille : worst_permille;
+    }
+    print_message("thermostat op point via the VCU: %d mA (float %.1f), throttle %u (float %.2f) per mille\n",
+                  out.generator_current_cmd_ma, want_ma, out.throttle_permille, want_permille);
+    assert_true(worst_ma <= 2.0);
+    assert_true(worst_permille <= 2.0);
+    assert_true(want_permille > 50.0 && want_permille < 950.0); /* a throttle inside the map */
+}
+
+/* The operating point of a strategy decision solved directly (as vcu_op_point_stage does). */
+typedef struct {
+    uint16_t throttle_permille;
+    int32_t current_ma;
+} op_point_t;
+
+static op_point_t op_point(const hev_drivetrain_fix_t *k, const hev_strategy_out_t *so)
+{
+    op_point_t op = {0, 0};
+    if (so->engine_power_mw == HEV_ENGINE_IDLE)
+        return op;
+    int32_t torque_unm = hev_engine_torque_unm_from_power(so->engine_power_mw, so->engine_op_speed_rpm);
+    op.throttle_permille = hev_engine_map_throttle_permille(&k->engine, torque_unm, so->engine_op_speed_rpm);
+    op.current_ma = so->generator_reacts ? hev_generator_current_ma_for_engine_torque(k, torque_unm) : 0;
+    return op;
+}
+
+static int32_t abs_i32(int32_t x)
+{
+    return x < 0 ? -x : x;
+}
+
+/* Rate groups in the split, charge sustaining, engine held at its commanded speed: the reference
+ * alternates every 37 steps (so its change falls on every tick), the generator speed and pack
+ * voltage change every step. Each new decision (tick 1) reaches the outputs within 10 steps: the
+ * generator current equals the directly solved feed-forward, the op-point throttle equals the
+ * solved one and the throttle output has slewed towards it at throttle_step per step since tick
+ * 5. The converter duty changes only in even steps. Measured: decision -> current 7 steps,
+ * reference change -> current 16 steps at the worst. */
+static void rate_groups_decision_within_ten_steps_duty_on_even_steps(void **state)
+{
+    (void)state;
+    vcu_params_t p;
+    vcu_coef_t k;
+    vcu_state_t s;
+    setup(&p, &k, &s, VCU_CONFIG_SPLIT, 470000); /* below the CS level: engine on */
+    vcu_inputs_t in = rest_inputs();
+    in.run = true;
+    vcu_outputs_t out;
+    uint16_t prev_duty = 0, thr_before = 0;
+    int decisions = 0, duty_changes = 0, worst_decision = 0, worst_input = 0;
+    long decided = -100, changed = 0, since_change = -1; /* steps from a reference change to its decision */
+    op_point_t want = {0, 0};
+    bool current_seen = true;
+    int32_t step_permille = k.throttle_step_q8 / 256;
+    for (long n = 0; n < 1200; n++) {
+        int32_t ref_mmps = (n / 37) % 2 ? 1500 : 3000;
+        if (ref_mmps != in.ref_speed_mmps)
+            changed = n;
+        in.ref_speed_mmps = ref_mmps;
+        in.motor_speed_rpm = (uint16_t)hev_motor_rpm_from_mmps(&k.drivetrain, ref_mmps);
+        in.engine_speed_rpm = (uint16_t)(s.so.engine_speed_cmd_rpm > 0 ? s.so.engine_speed_cmd_rpm : 0);
+        in.generator_speed_rpm = (uint16_t)(8000 + (n * 113) % 3000);
+        in.pack_voltage_mv = 7600 + (int32_t)((n * 7) % 200);
+        unsigned tick = s.tick;
+        hev_strategy_out_t before = s.so;
+        vcu_step(&s, &k, &in, 10000, &out);
+        if (n > 0 && out.generator_duty_permille != prev_duty) {
+            assert_int_equal(tick & 1u, 0);
+            duty_changes++;
+        }
+        prev_duty = out.generator_duty_permille;
+        if (tick == VCU_TICK_STRATEGY && (before.engine_power_mw != s.so.engine_power_mw ||
+                                          before.engine_op_speed_rpm != s.so.engine_op_speed_rpm ||
+                                          before.engine_speed_cmd_rpm != s.so.engine_speed_cmd_rpm)) {
+            assert_true(current_seen); /* the previous decision reached the current */
+            since_change = changed > decided ? n - changed : -1;
+            decided = n;
+            want = op_point(&k.drivetrain, &s.so);
+            current_seen = want.current_ma == out.generator_current_cmd_ma;
+            decisions++;
+        }
+        if (!current_seen && out.generator_current_cmd_ma == want.current_ma) {
+            current_seen = true;
+            int lat = (int)(n - decided), lat_in = (int)(since_change + lat);
+            worst_decision = lat > worst_decision ? lat : worst_decision;
+            worst_input = since_change >= 0 && lat_in > worst_input ? lat_in : worst_input;
+        }
+        if (n == decided + (long)VCU_TICK_OP_THROTTLE - (long)VCU_TICK_STRATEGY - 1)
+            thr_before = out.throttle_permille; /* the last step on the previous op throttle */
+        if (n == decided + (long)VCU_TICKS - 1) { /* the last step before the next decision */
+            assert_int_equal(out.engine_state, VCU_ENGINE_RUNNING);
+            assert_int_equal(out.strategy_phase, SPLIT_PHASE_CS_ENGINE);
+            assert_true(current_seen);
+            assert_int_equal(out.generator_current_cmd_ma, want.current_ma); /* no trim: speed held */
+            assert_int_equal(s.op_throttle_permille, want.throttle_permille);
+            int32_t slewed = (int32_t)(VCU_TICKS + VCU_TICK_STRATEGY - VCU_TICK_OP_THROTTLE) * step_permille;
+            int32_t left = abs_i32((int32_t)thr_before - want.throttle_permille) - slewed;
+            assert_true(abs_i32((int32_t)out.throttle_permille - want.throttle_permille) <= (left > 0 ? left : 0) + 1);
+        }
+    }
+    print_message("rate groups: %d decisions, %d duty changes (even steps only); decision -> current %d steps, "
+                  "reference change -> current %d steps\n",
+                  decisions, duty_changes, worst_decision, worst_input);
+    assert_true(decisions >= 20); /* the reference changes every 37 steps: the checks are live */
+    assert_true(duty_changes >= 100);
+    assert_true(worst_decision > 0 && worst_decision < (int)VCU_TICKS);
+    assert_true(worst_input < (int)(VCU_TICKS + VCU_TICKS)); /* the next decision, then the stages */
 }
 
 /* us -> ms without a division (common/hev_timer.c): exact over the fast range and beyond. */
@@ -400,6 +570,8 @@ int main(void)
         cmocka_unit_test(empty_battery_stops_the_motor_with_a_flag),
         cmocka_unit_test(engine_sequencer_cranks_runs_and_faults),
         cmocka_unit_test(split_brakes_the_free_sun_while_the_engine_is_off),
+        cmocka_unit_test(thermostat_operating_point_through_the_vcu_matches_the_float_map),
+        cmocka_unit_test(rate_groups_decision_within_ten_steps_duty_on_even_steps),
         cmocka_unit_test(us_to_ms_is_exact_and_timers_saturate),
         cmocka_unit_test(cycle_reference_matches_the_interpolation),
         cmocka_unit_test(validate_rejects_bad_params),

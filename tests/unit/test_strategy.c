@@ -6,6 +6,8 @@
 #include <string.h>
 #include <cmocka.h>
 
+#include "hev_engine_map.h"
+#include "hev_generator_ff.h"
 #include "strategy_electric.h"
 #include "strategy_follower.h"
 #include "strategy_split.h"
@@ -30,6 +32,28 @@ static drivetrain_pair_t drivetrain(void)
     return dp;
 }
 
+/* The engine operating point a strategy asks for, solved as the VCU does (vcu_op_point_stage):
+ * power at a speed -> torque -> throttle feed-forward and, when the generator reacts, the
+ * generator current feed-forward. HEV_ENGINE_IDLE: throttle closed, no current. */
+typedef struct {
+    int32_t torque_unm;
+    uint16_t throttle_permille;
+    int32_t current_ma;
+} op_point_t;
+
+static op_point_t op_point(const hev_drivetrain_fix_t *k, const hev_strategy_out_t *out)
+{
+    op_point_t op = {0, 0, 0};
+    if (out->engine_power_mw == HEV_ENGINE_IDLE)
+        return op;
+    assert_true(out->engine_power_mw >= 0 && out->engine_op_speed_rpm >= 1);
+    op.torque_unm = hev_engine_torque_unm_from_power(out->engine_power_mw, out->engine_op_speed_rpm);
+    op.throttle_permille = hev_engine_map_throttle_permille(&k->engine, op.torque_unm, out->engine_op_speed_rpm);
+    if (out->generator_reacts)
+        op.current_ma = hev_generator_current_ma_for_engine_torque(k, op.torque_unm);
+    return op;
+}
+
 static hev_strategy_in_t input(int32_t ref_mmps, int32_t soc_ppm, const hev_drivetrain_fix_t *k)
 {
     hev_strategy_in_t in = {0};
@@ -51,35 +75,45 @@ static void electric_never_starts_the_engine(void **state)
     assert_false(out.engine_on);
     /* was 1e-3 rpm (float); the set-point is the reference's motor speed: exact */
     assert_int_equal(out.motor_speed_cmd_rpm, hev_motor_rpm_from_mmps(&dp.k, 3000));
-    assert_int_equal(out.generator_current_cmd_ma, 0);
-    assert_int_equal(out.throttle_permille, 0);
+    /* no operating point: throttle closed, no generator current */
+    assert_int_equal(out.engine_power_mw, HEV_ENGINE_IDLE);
+    assert_false(out.generator_reacts);
+    assert_int_equal(out.engine_speed_cmd_rpm, 0);
+    op_point_t op = op_point(&dp.k, &out);
+    assert_int_equal(op.throttle_permille, 0);
+    assert_int_equal(op.current_ma, 0);
 }
 
-static void thermostat_fix(const drivetrain_pair_t *dp, strategy_thermostat_params_t *p,
-                           strategy_thermostat_fix_t *k, strategy_thermostat_state_t *s)
+/* A thermostat on the default drivetrain: parameters p, compiled k, state s after init. */
+typedef struct {
+    drivetrain_pair_t dp;
+    strategy_thermostat_params_t p;
+    strategy_thermostat_fix_t k;
+    strategy_thermostat_state_t s;
+} thermostat_case_t;
+
+static void thermostat_case(thermostat_case_t *t)
 {
-    strategy_thermostat_defaults(p);
-    assert_int_equal(strategy_thermostat_fix(p, &dp->d, &dp->k, k), CORE_OK);
-    strategy_thermostat_init(s, k);
+    t->dp = drivetrain();
+    strategy_thermostat_defaults(&t->p);
+    assert_int_equal(strategy_thermostat_fix(&t->p, &t->dp.d, &t->k), CORE_OK);
+    strategy_thermostat_init(&t->s, &t->k);
 }
 
 /* SOC falls 0.05 %/s with the engine off and rises 0.08 %/s with it on; one hour at 100 Hz. */
 static void thermostat_stays_in_window_and_respects_min_times(void **state)
 {
     (void)state;
-    drivetrain_pair_t dp = drivetrain();
-    strategy_thermostat_params_t p;
-    strategy_thermostat_fix_t k;
-    strategy_thermostat_state_t s;
-    thermostat_fix(&dp, &p, &k, &s);
+    thermostat_case_t t;
+    thermostat_case(&t);
     double soc = 0.7;
     int reached = 0, switches = 0;
     long last_switch = -1000000, min_gap = 1000000;
     bool prev = false;
     for (long n = 0; n < 360000; n++) {
-        hev_strategy_in_t in = input(2000, (int32_t)(soc * 1e6), &dp.k);
+        hev_strategy_in_t in = input(2000, (int32_t)(soc * 1e6), &t.dp.k);
         hev_strategy_out_t out;
-        strategy_thermostat_step(&s, &k, &in, &out);
+        strategy_thermostat_step(&t.s, &t.k, &in, &out);
         if (out.engine_on != prev) {
             switches++;
             if (n - last_switch < min_gap)
@@ -94,37 +128,60 @@ static void thermostat_stays_in_window_and_respects_min_times(void **state)
             assert_true(soc >= 0.40 - 0.0005 * 0.01 * 2); /* the switch happens at the limit */
             assert_true(soc <= 0.60 + 0.0008 * 0.01 * 2);
         }
+        /* the operating point is asked for, not solved, by the strategy: the charge power at the
+         * engine speed the generator holds, reacted by the generator */
+        assert_true(out.generator_reacts);
+        assert_int_equal(out.engine_op_speed_rpm, t.k.engine_speed_rpm);
         if (out.engine_on) {
+            assert_int_equal(out.engine_speed_cmd_rpm, t.k.engine_speed_rpm);
             assert_true(out.engine_speed_cmd_rpm > 0);
-            assert_true(out.throttle_permille > 0 && out.throttle_permille < 1000);
-            /* was 1e-6 A; now the compiled current itself (exact), within 0.5 mA of the float one
-             */
-            assert_int_equal(out.generator_current_cmd_ma, k.charge_current_ma);
-            assert_float_equal(out.generator_current_cmd_ma, (double)p.charge_current_a * 1000.0,
-                               0.5);
+            assert_int_equal(out.engine_power_mw, t.k.charge_power_mw);
+        } else {
+            assert_int_equal(out.engine_speed_cmd_rpm, 0);
+            assert_int_equal(out.engine_power_mw, HEV_ENGINE_IDLE);
         }
     }
     assert_true(reached);
     assert_true(switches >= 4);
-    assert_true(min_gap * 10 >= (long)p.min_on_ms); /* both minimum times are 20 s */
+    assert_true(min_gap * 10 >= (long)t.p.min_on_ms); /* both minimum times are 20 s */
+}
+
+/* The thermostat's operating point solved as the VCU solves it: a throttle inside the map and the
+ * charge current back. Was: the throttle and current the strategy gave (current exact, 1e-6 A in
+ * float). Now the charge power (float torque of the current x speed, rounded to 1 mW) goes
+ * through the integer torque and the current feed-forward: bound 2 mA. Measured 0 mA (32,314 mW at
+ * 12,000 rpm -> 25,714 uN m -> 3,000 mA; throttle 181 per mille). */
+static void thermostat_operating_point_reacts_the_charge_current(void **state)
+{
+    (void)state;
+    thermostat_case_t t;
+    thermostat_case(&t);
+    hev_strategy_in_t in = input(2000, 300000, &t.dp.k); /* below the window: charging */
+    hev_strategy_out_t out;
+    strategy_thermostat_step(&t.s, &t.k, &in, &out);
+    assert_true(out.engine_on);
+    op_point_t op = op_point(&t.dp.k, &out);
+    print_message("thermostat op point: %d mW at %d rpm -> %d uNm, throttle %u, current %d mA (charge %d mA)\n",
+                  out.engine_power_mw, out.engine_op_speed_rpm, op.torque_unm, op.throttle_permille,
+                  op.current_ma, t.k.charge_current_ma);
+    assert_true(op.throttle_permille > 0 && op.throttle_permille < 1000);
+    assert_int_equal(t.k.charge_current_ma, (int32_t)(t.p.charge_current_a * 1000.0f + 0.5f));
+    assert_true(op.current_ma >= t.k.charge_current_ma - 2 && op.current_ma <= t.k.charge_current_ma + 2);
 }
 
 static void thermostat_min_times_stop_chatter(void **state)
 {
     (void)state;
-    drivetrain_pair_t dp = drivetrain();
-    strategy_thermostat_params_t p;
-    strategy_thermostat_fix_t k;
-    strategy_thermostat_state_t s;
-    thermostat_fix(&dp, &p, &k, &s);
+    thermostat_case_t t;
+    thermostat_case(&t);
     /* SOC noise around both limits: at most one switch per minimum time */
     long last = -100000, switches = 0;
     bool prev = false;
     for (long n = 0; n < 60000; n++) {
         int32_t soc = (n / 7) % 2 ? 390000 : 610000;
-        hev_strategy_in_t in = input(0, soc, &dp.k);
+        hev_strategy_in_t in = input(0, soc, &t.dp.k);
         hev_strategy_out_t out;
-        strategy_thermostat_step(&s, &k, &in, &out);
+        strategy_thermostat_step(&t.s, &t.k, &in, &out);
         if (out.engine_on != prev) {
             if (switches)
                 assert_true((n - last) * 10 >= 20000);
@@ -153,25 +210,38 @@ static void follower_idles_below_base_speed(void **state)
         hev_strategy_in_t in = input(v_mmps, 600000, &dp.k);
         strategy_follower_step(&s, &k, &dp.k, &in, &out);
         assert_true(out.engine_on);
+        /* the engine speed is tied to the motor (sun locked); the motor reacts, not the generator */
+        assert_int_equal(out.engine_op_speed_rpm, fix_q16_apply(dp.k.engine_per_ring, in.motor_speed_rpm));
+        assert_false(out.generator_reacts);
+        assert_int_equal(op_point(&dp.k, &out).current_ma, 0);
         if (in.motor_speed_rpm < k.base_motor_speed_rpm) {
-            assert_int_equal(out.throttle_permille, 0);
+            assert_int_equal(out.engine_power_mw, HEV_ENGINE_IDLE);
+            assert_int_equal(op_point(&dp.k, &out).throttle_permille, 0);
             assert_int_equal(out.phase, FOLLOWER_PHASE_IDLE);
             idle++;
         } else {
-            assert_true(out.throttle_permille > 0);
+            assert_true(out.engine_power_mw > 0 && out.engine_power_mw <= k.engine_power_max_mw);
+            assert_true(op_point(&dp.k, &out).throttle_permille > 0);
             assert_int_equal(out.phase, FOLLOWER_PHASE_ASSIST);
             assist++;
         }
     }
     assert_true(idle > 0 && assist > 0); /* both sides of the base speed were visited */
-    /* low SOC above the base speed: more throttle (the motor generates) */
+    /* low SOC above the base speed: the charge power on top, so more throttle at the same engine
+     * speed (the motor generates) */
     hev_strategy_in_t in = input(4000, 600000, &dp.k);
     strategy_follower_step(&s, &k, &dp.k, &in, &out);
-    uint16_t assist_permille = out.throttle_permille;
+    hev_strategy_out_t assist_out = out;
     in = input(4000, 300000, &dp.k);
     strategy_follower_step(&s, &k, &dp.k, &in, &out);
     assert_int_equal(out.phase, FOLLOWER_PHASE_CHARGE);
-    assert_true(out.throttle_permille > assist_permille);
+    assert_int_equal(out.engine_op_speed_rpm, assist_out.engine_op_speed_rpm);
+    assert_int_equal(out.engine_power_mw,
+                     (assist_out.engine_power_mw + k.charge_power_mw < k.engine_power_max_mw
+                          ? assist_out.engine_power_mw + k.charge_power_mw
+                          : k.engine_power_max_mw));
+    assert_true(out.engine_power_mw > assist_out.engine_power_mw);
+    assert_true(op_point(&dp.k, &out).throttle_permille > op_point(&dp.k, &assist_out).throttle_permille);
     in = input(4000, 420000, &dp.k); /* hysteresis: still charging until soc_charge_stop */
     strategy_follower_step(&s, &k, &dp.k, &in, &out);
     assert_int_equal(out.phase, FOLLOWER_PHASE_CHARGE);
@@ -196,6 +266,8 @@ static void split_depletes_then_sustains(void **state)
     strategy_split_step(&s, &k, &dp.k, &in, &out);
     assert_int_equal(out.phase, SPLIT_PHASE_CD);
     assert_false(out.engine_on);
+    assert_int_equal(out.engine_power_mw, HEV_ENGINE_IDLE);
+    assert_int_equal(op_point(&dp.k, &out).current_ma, 0);
     in = input(3000, 499000, &dp.k);
     strategy_split_step(&s, &k, &dp.k, &in, &out);
     assert_int_equal(out.phase, SPLIT_PHASE_CS_ENGINE);
@@ -209,12 +281,20 @@ static void split_depletes_then_sustains(void **state)
         planetary_sun_speed(&d->gear, (float)out.engine_speed_cmd_rpm / d->engine_per_carrier,
                             (float)out.motor_speed_cmd_rpm);
     assert_float_equal(gen_rpm, p.generator_speed_rpm, 2.0);
-    assert_true(out.generator_current_cmd_ma > 0);
+    /* the generator reacts the engine torque at the speed it holds */
+    assert_true(out.generator_reacts);
+    assert_int_equal(out.engine_op_speed_rpm, out.engine_speed_cmd_rpm);
+    assert_true(out.engine_power_mw > 0 && out.engine_power_mw <= k.engine_power_max_mw);
+    op_point_t op = op_point(&dp.k, &out);
+    assert_true(op.current_ma > 0);
     /* lower SOC -> more engine power (more throttle at the same speed) */
-    uint16_t thr = out.throttle_permille;
+    hev_strategy_out_t at_level = out;
     in = input(3000, 470000, &dp.k);
     strategy_split_step(&s, &k, &dp.k, &in, &out);
-    assert_true(out.throttle_permille > thr);
+    assert_true(out.engine_power_mw > at_level.engine_power_mw);
+    assert_int_equal(out.engine_op_speed_rpm, at_level.engine_op_speed_rpm);
+    assert_true(op_point(&dp.k, &out).throttle_permille > op.throttle_permille);
+    assert_true(op_point(&dp.k, &out).current_ma > op.current_ma);
     /* at low speed the engine speed floor rises as SOC falls (SOC enters the optimal speed) */
     in = input(1500, 499000, &dp.k);
     strategy_split_step(&s, &k, &dp.k, &in, &out);
@@ -238,6 +318,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(electric_never_starts_the_engine),
         cmocka_unit_test(thermostat_stays_in_window_and_respects_min_times),
+        cmocka_unit_test(thermostat_operating_point_reacts_the_charge_current),
         cmocka_unit_test(thermostat_min_times_stop_chatter),
         cmocka_unit_test(follower_idles_below_base_speed),
         cmocka_unit_test(split_depletes_then_sustains),
