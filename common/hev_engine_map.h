@@ -45,7 +45,8 @@ float hev_engine_map_torque_nm(const hev_engine_map_t *m, float throttle_frac, f
 /* Throttle 0..1 that gives net shaft torque torque_nm at omega (clamped). */
 float hev_engine_map_throttle(const hev_engine_map_t *m, float torque_nm, float omega_radps);
 /* The same in fixed point for the control step: throttle 0..1000 per mille for a net torque
- * (uN m) at a speed (rpm); within 1 per mille of the float version (unit test). */
+ * (uN m) at a speed (rpm); within 2 per mille of the float version (worst measured 1.04, near the
+ * top speed where the curve is small; tests/unit/test_fix_math.c). */
 uint16_t hev_engine_map_throttle_permille(const hev_engine_map_fix_t *k, int32_t torque_unm, int32_t speed_rpm);
 /* Torque (uN m) that delivers power_mw (0..HEV_ENGINE_POWER_MAX_MW) at speed_rpm (>= 1). */
 int32_t hev_engine_torque_unm_from_power(int32_t power_mw, int32_t speed_rpm);

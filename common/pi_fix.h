@@ -32,7 +32,8 @@ core_err_t pi_fix_from_float(pi_fix_params_t *f, const pi_params_t *p, float err
                              float out_per_unit, uint32_t period_us);
 /* Gains from kp and ki (per s) given x1000, for a PI whose error and output share one unit (a
  * speed trim): integers only (the firmware's settings). kp_x1000 <= 100,000, ki_x1000 x period_us
- * < 2^32. */
+ * < 2^32. kp within 0.5 LSB of Q16; ki x dt within 1 LSB plus 4e-6 relative (its 2^24 / 1e9 is
+ * taken as 1 + 4833 / 2^16 after a shift by 6). */
 void pi_fix_set_gains_x1000(pi_fix_params_t *f, int32_t kp_x1000, int32_t ki_x1000, uint32_t period_us);
 /* Bumpless reset (as pi_reset()); inline: the VCU calls it every step at rest. */
 static inline void pi_fix_reset(pi_fix_state_t *s, const pi_fix_params_t *p, int32_t output_now,

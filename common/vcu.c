@@ -161,6 +161,7 @@ static void vcu_idle_strategy(vcu_state_t *s)
     s->gen_duty_permille = 0;
     s->gen_saturated = false;
     s->tick = 0;
+    s->strategy_elapsed_ms = 0;
 }
 
 core_err_t vcu_init(vcu_state_t *s, const vcu_coef_t *p, int32_t soc0_ppm, int32_t rested_pack_mv)
@@ -202,6 +203,7 @@ static void vcu_advance_clock(vcu_state_t *s)
     uint32_t carry = us >= 1000u ? 1u : 0u;
     s->time_frac_us = us - carry * 1000u;
     s->time_ms = hev_timer_add_ms(s->time_ms, s->dt_ms + carry);
+    s->strategy_elapsed_ms = hev_timer_add_ms(s->strategy_elapsed_ms, s->dt_ms + carry);
 }
 
 static int32_t vcu_mmps_from_mps(float speed_mps)
@@ -476,6 +478,11 @@ static void vcu_engine_outputs(vcu_state_t *s, const vcu_coef_t *p, const vcu_in
     out->throttle_permille = (uint16_t)((want_q8 + 128) >> 8);
     if (s->engine_state == VCU_ENGINE_FAULT)
         out->flags |= VCU_FLAG_ENGINE_FAULT;
+    if (s->engine_state != VCU_ENGINE_RUNNING || s->so.engine_speed_cmd_rpm <= 0) {
+        s->gen_current_ma = 0; /* off at once (the loop only runs on even steps) */
+        s->gen_duty_permille = 0;
+        s->gen_saturated = false;
+    }
     if (generator_step)
         vcu_generator_loop(s, p, in);
     bool sat = s->gen_saturated;
@@ -536,8 +543,9 @@ void vcu_step(vcu_state_t *s, const vcu_coef_t *p, const vcu_inputs_t *in, uint3
     int32_t ref_rpm = hev_motor_rpm_from_mmps(&p->drivetrain, ref_mmps);
     uint8_t tick = s->tick;
     s->tick = (uint8_t)(tick + 1u < VCU_TICKS ? tick + 1u : 0u);
-    if (tick == VCU_TICK_STRATEGY) {
-        hev_strategy_in_t si = {ref_mmps, ref_rpm, in->motor_speed_rpm, out->soc_ppm, s->dt_ms * VCU_TICKS};
+    if (tick == VCU_TICK_STRATEGY) { /* told the time since its previous decision (or the start) */
+        hev_strategy_in_t si = {ref_mmps, ref_rpm, in->motor_speed_rpm, out->soc_ppm, s->strategy_elapsed_ms};
+        s->strategy_elapsed_ms = 0;
         vcu_run_strategy(s, p, &si, &s->so);
     } else if (tick & 1u) {
         vcu_op_point_stage(s, p, tick);

@@ -168,6 +168,7 @@ typedef struct {
     pi_fix_state_t speed_pi;
     pi_fix_state_t gen_pi;
     uint8_t tick;                  /* rate-group slot of the next step, 0..VCU_TICKS - 1 (vcu_step) */
+    uint32_t strategy_elapsed_ms;  /* clock time since the strategy's previous decision */
     hev_strategy_out_t so;         /* the strategy's last decision (10 Hz) */
     int32_t op_torque_unm;         /* its engine operating point, solved one stage per odd step */
     uint16_t op_throttle_permille;

@@ -40,14 +40,18 @@ def link_clean():
     t("telemetry: no CRC/length errors at the PC", f["crc_errors"] == 0 and f["length_errors"] == 0, f)
     t("telemetry: no sequence gaps", f["seq_gaps"] == 0, f["seq_gaps"])
 def conformance():
-    # bound: bit-exact expected (IEEE single add/mul/div/sqrt round the same on avr-libc and x86-64
-    # SSE); at most 0.1 % of steps may differ in the last bits, never in a discrete output
+    # bound: bit-exact (the step is integer arithmetic on both targets: vcu_coef_t, fix_math)
     n, e = f["conf_steps"], f["conf_bitexact"]
     t("conformance: every AVR step replayed on the host", n >= f["steps"] > 0, (n, f["steps"]))
     t("conformance: discrete outputs identical", f["conf_discrete_mismatch"] == 0, f["conf_discrete_mismatch"])
-    t("conformance: >= 99.9 %% bit-exact (%d/%d)" % (e, n), e >= 0.999 * n, (e, n))
-    t("conformance: floats within 1e-3", max(f["conf_max_throttle"], f["conf_max_duty"], f["conf_max_ref_mps"]) < 1e-3
-      and f["conf_max_motor_rpm"] < 0.5 and f["conf_max_soc_ppm"] == 0, f)
+    t("conformance: every step bit-exact (%d/%d)" % (e, n), e == n, (e, n))
+    t("conformance: no output differs", max(f["conf_max_throttle"], f["conf_max_duty"], f["conf_max_ref_mps"]) == 0
+      and f["conf_max_motor_rpm"] == 0 and f["conf_max_soc_ppm"] == 0, f)
+def step_cycles(max_cycles, mean_cycles):
+    # regression guards on the cycle-exact step time (interrupts excluded), measured + about 10 %;
+    # the issue's budget is 2,000 (docs/firmware.md has where it is met and where not)
+    t("control step: max %d <= %d AVR cycles" % (f["step_cycles_max"], max_cycles), 0 < f["step_cycles_max"] <= max_cycles, f)
+    t("control step: mean %.0f <= %d AVR cycles" % (f["step_cycles_mean"], mean_cycles), f["step_cycles_mean"] <= mean_cycles, f)
 $code
 PYEOF
 }
@@ -81,17 +85,21 @@ run_config() { # name config soc0 python
 
 run_config electric electric 0.6 '
 t("electric: SOC falls", d["soc_end"] < d["soc_start"] - 0.01, d["soc_end"])
-t("electric: engine never on", d["engine_on_s"] == 0 and d["engine_starts"] == 0, d["engine_on_s"])' &
+t("electric: engine never on", d["engine_on_s"] == 0 and d["engine_starts"] == 0, d["engine_on_s"])
+step_cycles(2800, 2000)' &
 run_config series series 0.405 '
 t("series: thermostat starts the engine at the 40 % limit", d["engine_starts"] >= 1 and d["soc_min"] > 0.39, (d["engine_starts"], d["soc_min"]))
-t("series: then charges (SOC rises 1 %+ above its minimum)", d["soc_end"] > d["soc_min"] + 0.01, (d["soc_min"], d["soc_end"]))'
+t("series: then charges (SOC rises 1 %+ above its minimum)", d["soc_end"] > d["soc_min"] + 0.01, (d["soc_min"], d["soc_end"]))
+step_cycles(4400, 2600)'
 wait
 run_config parallel parallel 0.6 '
 t("parallel: engine runs (idles below base speed)", d["engine_on_s"] > 60, d["engine_on_s"])
-t("parallel: SOC above the 40 % minimum", d["soc_min"] > 0.4, d["soc_min"])' &
+t("parallel: SOC above the 40 % minimum", d["soc_min"] > 0.4, d["soc_min"])
+step_cycles(2850, 2100)' &
 run_config split split 0.505 '
 t("split: charge sustaining holds SOC within +/- 1.5 % of the 50 % level", 0.485 < d["soc_min"] and d["soc_max"] < 0.52, (d["soc_min"], d["soc_max"]))
-t("split: engine started in CS mode", d["engine_starts"] >= 1, d["engine_starts"])'
+t("split: engine started in CS mode", d["engine_starts"] >= 1, d["engine_starts"])
+step_cycles(4400, 2600)'
 wait
 
 # safety scenarios (series, first 45 s)

@@ -26,8 +26,8 @@ t("final SOC within 0.01 of hev sim (%.4f vs %.4f)" % (d["soc_end"], s["soc_end"
 t("coulomb counter within 0.5 % SOC of the plant", abs(d["soc_end"] - d["true_soc_end"]) < 0.005, (d["soc_end"], d["true_soc_end"]))
 t("telemetry clean (no CRC errors, no gaps, none dropped)", f["crc_errors"] == 0 and f["seq_gaps"] == 0 and f["vcu_bad_frames"] == 0, f)
 t("no fault, no I2C error", f["faults_seen"] == 0 and f["vcu_i2c_errors"] == 0, f)
-t("conformance: discrete identical, >= 99.9 %% bit-exact (%d/%d)" % (f["conf_bitexact"], f["conf_steps"]),
-  f["conf_discrete_mismatch"] == 0 and f["conf_bitexact"] >= 0.999 * f["conf_steps"], f)
+t("conformance: every step bit-exact (%d/%d)" % (f["conf_bitexact"], f["conf_steps"]),
+  f["conf_discrete_mismatch"] == 0 and f["conf_bitexact"] == f["conf_steps"] > 0, f)
 $2
 PYEOF
 }

@@ -185,14 +185,14 @@ static void engine_sequencer_cranks_runs_and_faults(void **state)
     assert_true(out.generator_current_cmd_ma > k.thermostat.charge_current_ma);
     assert_true(out.generator_duty_permille > 0 &&
                 out.generator_duty_permille < k.generator_duty_max_permille);
-    /* stall -> fault, outputs safe, retry after 2 s. The stall is seen in an odd step (tick 9):
-     * ignition, starter and throttle go at once; the converter duty is the generator loop's and
-     * is held until its next (even) step, one step later */
+    /* stall -> fault, outputs safe, retry after 2 s. The stall is seen in an odd step (tick 9),
+     * where the generator loop does not run: ignition, starter, throttle and the converter (duty
+     * and current) still go to zero in that same step */
     assert_true(s.tick & 1u);
-    uint16_t held_duty_permille = out.generator_duty_permille;
     in.engine_speed_rpm = 1000;
     vcu_step(&s, &k, &in, 10000, &out);
-    assert_int_equal(out.generator_duty_permille, held_duty_permille);
+    assert_int_equal(out.generator_duty_permille, 0);
+    assert_int_equal(out.generator_current_cmd_ma, 0);
     assert_int_equal(out.engine_state, VCU_ENGINE_FAULT);
     assert_true(out.flags & VCU_FLAG_ENGINE_FAULT);
     assert_false(out.engine_ignition);
