@@ -3,43 +3,6 @@
 
 #include <stdbool.h>
 
-/* a b, 16 x 16 -> 32 bits. avr-gcc 5.4 only emits its widening multiply for operands it sees as
- * 16-bit from the start (not for halves cut out of 32-bit values): it calls the 32 x 32 __mulsi3
- * (about 60 cycles) instead. On cores with MUL the product is four MULs (about 20 cycles). */
-#if defined(__GNUC__)
-#define FIX_ALWAYS_INLINE __attribute__((always_inline))
-#define FIX_NOINLINE __attribute__((noinline))
-#else
-#define FIX_ALWAYS_INLINE
-#define FIX_NOINLINE
-#endif
-
-static inline FIX_ALWAYS_INLINE uint32_t fix_umul16(uint16_t a, uint16_t b)
-{
-#if defined(__AVR_HAVE_MUL__)
-    uint32_t r;
-    __asm__("mul  %A1, %A2\n\t"
-            "movw %A0, r0\n\t"
-            "mul  %B1, %B2\n\t"
-            "movw %C0, r0\n\t"
-            "mul  %A1, %B2\n\t"
-            "add  %B0, r0\n\t"
-            "adc  %C0, r1\n\t"
-            "clr  __zero_reg__\n\t" /* eor: the carry survives */
-            "adc  %D0, __zero_reg__\n\t"
-            "mul  %B1, %A2\n\t"
-            "add  %B0, r0\n\t"
-            "adc  %C0, r1\n\t"
-            "clr  __zero_reg__\n\t"
-            "adc  %D0, __zero_reg__"
-            : "=&r"(r)
-            : "r"(a), "r"(b));
-    return r;
-#else
-    return (uint32_t)a * b;
-#endif
-}
-
 core_err_t fix_q16_from_float(fix_q16_t *g, float value)
 {
     if (!g)
@@ -163,19 +126,11 @@ fix_gain_t fix_recip(uint32_t d)
     fix_gain_t g;
     if (d == 0) /* as 1: the largest gain */
         d = 1;
-    /* d = dn 2^-e with dn in [2^15, 2^16): bytes first, then bits */
+    /* d = dn 2^-e with dn in [2^15, 2^16) (the step's divisors have 13 to 18 bits: a few passes) */
     int8_t e = 0;
-    while (d >= 0x1000000ul) {
-        d >>= 8;
-        e = (int8_t)(e - 8);
-    }
     while (d >= 0x10000ul) {
         d >>= 1;
         e--;
-    }
-    if (d < 0x80u) {
-        d <<= 8;
-        e = (int8_t)(e + 8);
     }
     while (d < 0x8000ul) {
         d <<= 1;

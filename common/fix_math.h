@@ -31,6 +31,43 @@ fix_gain_t fix_recip(uint32_t d);
 /* num / den through fix_recip() (den >= 1). */
 int32_t fix_div(int32_t num, uint32_t den);
 
+/* a b, 16 x 16 -> 32 bits. avr-gcc 5.4 only emits its widening multiply for operands it sees as
+ * 16-bit from the start (not for halves cut out of 32-bit values): it calls the 32 x 32 __mulsi3
+ * (about 60 cycles) instead. On cores with MUL the product is four MULs (about 20 cycles). */
+#if defined(__GNUC__)
+#define FIX_ALWAYS_INLINE __attribute__((always_inline))
+#define FIX_NOINLINE __attribute__((noinline))
+#else
+#define FIX_ALWAYS_INLINE
+#define FIX_NOINLINE
+#endif
+
+static inline FIX_ALWAYS_INLINE uint32_t fix_umul16(uint16_t a, uint16_t b)
+{
+#if defined(__AVR_HAVE_MUL__)
+    uint32_t r;
+    __asm__("mul  %A1, %A2\n\t"
+            "movw %A0, r0\n\t"
+            "mul  %B1, %B2\n\t"
+            "movw %C0, r0\n\t"
+            "mul  %A1, %B2\n\t"
+            "add  %B0, r0\n\t"
+            "adc  %C0, r1\n\t"
+            "clr  __zero_reg__\n\t" /* eor: the carry survives */
+            "adc  %D0, __zero_reg__\n\t"
+            "mul  %B1, %A2\n\t"
+            "add  %B0, r0\n\t"
+            "adc  %C0, r1\n\t"
+            "clr  __zero_reg__\n\t"
+            "adc  %D0, __zero_reg__"
+            : "=&r"(r)
+            : "r"(a), "r"(b));
+    return r;
+#else
+    return (uint32_t)a * b;
+#endif
+}
+
 static inline int32_t fix_clamp_i32(int32_t x, int32_t lo, int32_t hi)
 {
     return x < lo ? lo : (x > hi ? hi : x);

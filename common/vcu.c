@@ -181,6 +181,7 @@ core_err_t vcu_init(vcu_state_t *s, const vcu_coef_t *p, int32_t soc0_ppm, int32
     s->dt_ms = 0;
     s->dt_rem_us = 0;
     s->ref_seg_valid = false;
+    s->ref_next_valid = false;
     s->engine_timer_ms = 0;
     s->engine_state = VCU_ENGINE_OFF;
     s->throttle_q8 = 0;
@@ -229,7 +230,7 @@ core_err_t vcu_ref_table_init(vcu_ref_table_t *t, uint16_t (*read_raw)(const voi
 }
 
 /* Sample i of the reference in mm/s: from the integer table when there is one, else the cycle. */
-static int32_t vcu_sample_mmps(const vcu_coef_t *p, uint32_t i)
+static FIX_NOINLINE int32_t vcu_sample_mmps(const vcu_coef_t *p, uint32_t i)
 {
     const vcu_ref_table_t *t = p->ref_table;
     if (VCU_TABLE_REFERENCE_ONLY || t)
@@ -247,13 +248,55 @@ static bool vcu_segmented(const vcu_coef_t *p, uint32_t seg)
     return !c->time_s && c->repeat_count == 1 && c->sample_period_s == 1.0f && seg < c->sample_count - 1;
 }
 
+/* mm/s per s -> slope in mm/s per ms x 2^16; |dv| <= 30 m/s in 1 s (cycle files are refused above
+ * 10 m/s^2), so slope x 1000 ms stays in int32 */
+static FIX_NOINLINE int32_t vcu_seg_slope_q16(int32_t v0_mmps, int32_t v1_mmps)
+{
+    return fix_q16_apply(vcu_q16_per_ms_per_s, fix_clamp_i32(v1_mmps - v0_mmps, -30000, 30000));
+}
+
+/* Makes 1 s segment seg the current one (next: it follows the current one): its start speed, end
+ * speed and slope, copied from the prefetched sample when there is one. false: not segmented. */
+static bool vcu_seg_enter(vcu_state_t *s, const vcu_coef_t *p, uint32_t seg, bool next)
+{
+    s->ref_seg_valid = vcu_segmented(p, seg);
+    if (!s->ref_seg_valid)
+        return false;
+    if (next && s->ref_next_valid) { /* prefetched in the spare slot: copies only */
+        s->ref_seg_v0_mmps = s->ref_seg_v1_mmps;
+        s->ref_seg_v1_mmps = s->ref_next_v1_mmps;
+        s->ref_seg_q16 = s->ref_next_q16;
+    } else {
+        s->ref_seg_v0_mmps = next ? s->ref_seg_v1_mmps : vcu_sample_mmps(p, seg);
+        s->ref_seg_v1_mmps = vcu_sample_mmps(p, seg + 1u);
+        s->ref_seg_q16 = vcu_seg_slope_q16(s->ref_seg_v0_mmps, s->ref_seg_v1_mmps);
+    }
+    s->ref_next_valid = false;
+    s->ref_seg_t0_ms = next ? s->ref_seg_t0_ms + 1000u : seg * 1000u;
+    s->ref_seg_index = seg;
+    return true;
+}
+
+/* The spare slot (VCU_TICK_PREFETCH): reads the sample that ends the next segment, so entering it
+ * costs no read and no multiply. */
+static void vcu_seg_prefetch(vcu_state_t *s, const vcu_coef_t *p)
+{
+    if (!s->ref_seg_valid || s->ref_next_valid || !(p->ref_table || (!VCU_TABLE_REFERENCE_ONLY && p->cycle)))
+        return;
+    uint32_t seg = s->ref_seg_index + 1u;
+    if (!vcu_segmented(p, seg))
+        return;
+    s->ref_next_v1_mmps = vcu_sample_mmps(p, seg + 1u);
+    s->ref_next_q16 = vcu_seg_slope_q16(s->ref_seg_v1_mmps, s->ref_next_v1_mmps);
+    s->ref_next_valid = true;
+}
+
 /* Drive-cycle reference at the clock. A single pass sampled every 1 s (the UDDS in the VCU's
  * flash; the usual cycle files) is linear over each second: the segment's start speed and slope
- * are derived when the clock enters it (one sample read: the previous segment's end is its start),
- * every other step costs one multiply and one add. From the integer table (the firmware) that
- * read is one Q16 multiply; from a float cycle it is a float read and conversion. Other cycles
- * take the general interpolation drive_cycle_speed_mps() (float; host cycle files); after its
- * last sample a table holds that sample. */
+ * are set when the clock enters it (from the sample prefetched in the spare slot; the segment at
+ * the clock's start is prepared while stopped), every other step costs one multiply and one add.
+ * Other cycles take the general interpolation drive_cycle_speed_mps() (float; host cycle files);
+ * after its last sample a table holds that sample. */
 static int32_t vcu_cycle_reference(vcu_state_t *s, const vcu_coef_t *p)
 {
     uint32_t t_ms = s->time_ms;
@@ -261,18 +304,10 @@ static int32_t vcu_cycle_reference(vcu_state_t *s, const vcu_coef_t *p)
     if (!s->ref_seg_valid || into_ms >= 1000u) {
         bool next = s->ref_seg_valid && into_ms < 2000u;
         uint32_t seg = next ? s->ref_seg_index + 1u : hev_ms_from_us(t_ms); /* floor(t / 1000) */
-        s->ref_seg_valid = vcu_segmented(p, seg);
-        if (!s->ref_seg_valid)
+        if (!vcu_seg_enter(s, p, seg, next))
             return VCU_TABLE_REFERENCE_ONLY || p->ref_table
                        ? vcu_sample_mmps(p, p->ref_table->count - 1u)
                        : vcu_mmps_from_mps(drive_cycle_speed_mps(p->cycle, (float)t_ms * 1e-3f));
-        s->ref_seg_v0_mmps = next ? s->ref_seg_v1_mmps : vcu_sample_mmps(p, seg);
-        s->ref_seg_v1_mmps = vcu_sample_mmps(p, seg + 1u);
-        s->ref_seg_index = seg;
-        s->ref_seg_t0_ms = seg * 1000u;
-        /* |dv| <= 30 m/s in 1 s (cycle files are refused above 10 m/s^2): x 1000 ms stays in int32 */
-        int32_t dv_mmps = fix_clamp_i32(s->ref_seg_v1_mmps - s->ref_seg_v0_mmps, -30000, 30000);
-        s->ref_seg_q16 = fix_q16_apply(vcu_q16_per_ms_per_s, dv_mmps);
         into_ms = t_ms - s->ref_seg_t0_ms;
     }
     /* slope x time as a Q16 gain on the 16-bit time: no 32 x 32 product */
@@ -505,7 +540,7 @@ static void vcu_engine_outputs(vcu_state_t *s, const vcu_coef_t *p, const vcu_in
  *     throttle slew, outputs;
  *   even steps (50 Hz): the generator loop (engine-speed PI and converter duty);
  *   odd steps (10 Hz each): the strategy's decision, then the operating point's torque, throttle
- *     and generator current, one stage per step.
+ *     and generator current, one stage per step, then the drive-cycle prefetch.
  * The budget is 2,000 AVR cycles for any step (docs/firmware.md). */
 void vcu_step(vcu_state_t *s, const vcu_coef_t *p, const vcu_inputs_t *in, uint32_t dt_us,
               vcu_outputs_t *out)
@@ -526,6 +561,13 @@ void vcu_step(vcu_state_t *s, const vcu_coef_t *p, const vcu_inputs_t *in, uint3
     if (!in->run) {
         vcu_outputs_off(out);
         vcu_engine_goto(s, VCU_ENGINE_OFF);
+        /* the drive-cycle clock restarts with the next run; its first segment is prepared here,
+         * outside the running steps */
+        s->time_ms = 0;
+        s->time_frac_us = 0;
+        if (p->mode == VCU_MODE_DRIVE_CYCLE && (p->ref_table || (!VCU_TABLE_REFERENCE_ONLY && p->cycle)) &&
+            !(s->ref_seg_valid && s->ref_seg_t0_ms == 0u))
+            vcu_seg_enter(s, p, 0u, false);
         pi_fix_reset(&s->speed_pi, &p->speed_pi, 0, 0);
         vcu_idle_strategy(s);
         out->ref_speed_mmps = 0;
@@ -547,6 +589,8 @@ void vcu_step(vcu_state_t *s, const vcu_coef_t *p, const vcu_inputs_t *in, uint3
         hev_strategy_in_t si = {ref_mmps, ref_rpm, in->motor_speed_rpm, out->soc_ppm, s->strategy_elapsed_ms};
         s->strategy_elapsed_ms = 0;
         vcu_run_strategy(s, p, &si, &s->so);
+    } else if (tick == VCU_TICK_PREFETCH) {
+        vcu_seg_prefetch(s, p);
     } else if (tick & 1u) {
         vcu_op_point_stage(s, p, tick);
     }

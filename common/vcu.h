@@ -146,7 +146,7 @@ typedef struct {
 } vcu_outputs_t;
 
 typedef struct {
-    uint32_t time_ms;           /* drive-cycle clock (advances while run) */
+    uint32_t time_ms;           /* drive-cycle clock: advances while run, restarts at 0 when stopped */
     uint32_t time_frac_us;      /* sub-millisecond remainder */
     uint32_t engine_timer_ms;   /* time in the current engine state */
     uint8_t engine_state;
@@ -162,6 +162,9 @@ typedef struct {
     int32_t ref_seg_v0_mmps;
     int32_t ref_seg_v1_mmps;    /* the sample at t0 + 1 s (the next segment's start) */
     int32_t ref_seg_q16;        /* slope, mm/s per ms x 65536 */
+    bool ref_next_valid;        /* the next segment's end speed and slope are prefetched: */
+    int32_t ref_next_v1_mmps;
+    int32_t ref_next_q16;
     uint32_t dt_us;             /* the step period the next two were derived for (0 = none yet) */
     uint32_t dt_ms;             /* dt_us / 1000 (whole ms) */
     uint16_t dt_rem_us;         /* dt_us % 1000 */
@@ -188,13 +191,15 @@ core_err_t vcu_ref_table_init(vcu_ref_table_t *t, uint16_t (*read_raw)(const voi
 /* Rate groups of vcu_step(): every step the SOC, reference, vehicle speed PI, engine sequencer and
  * throttle slew; even steps the generator loop (engine-speed PI and converter duty, 50 Hz; gen_pi
  * is derived for twice the period); odd steps, each at 10 Hz, the strategy's decision and then the
- * three stages of the engine operating point. So no step carries more than one of the costly
- * parts and every step stays within the ATmega328P budget of 2,000 cycles. */
+ * three stages of the engine operating point, and in the last one the prefetch of the drive-cycle
+ * sample that ends the next 1 s segment. So no step carries more than one of the costly parts
+ * (docs/firmware.md has the cycle counts on the ATmega328P). */
 #define VCU_TICKS 10u
 #define VCU_TICK_STRATEGY 1u
 #define VCU_TICK_OP_TORQUE 3u
 #define VCU_TICK_OP_THROTTLE 5u
 #define VCU_TICK_OP_CURRENT 7u
+#define VCU_TICK_PREFETCH 9u   /* the drive-cycle sample that ends the next 1 s segment */
 
 /* Fills p with the project defaults for config (the car of data/hev/car.ini). */
 void vcu_defaults(vcu_params_t *p, vcu_config_t config);

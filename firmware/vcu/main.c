@@ -80,8 +80,8 @@ bool app_start(vcu_app_t *a, int8_t *status)
         *status = MSG_ACK_FAULT;
         return false;
     }
-    a->vcu.time_ms = 0; /* the drive-cycle clock restarts; SOC and calibration carry on */
-    a->vcu.time_frac_us = 0;
+    /* the VCU's drive-cycle clock restarts by itself (it is held at 0 while stopped); SOC and
+     * calibration carry on */
     a->last_rx_ms = a->now_ms;
     a->last_io_ms = a->now_ms;
     a->io.motor_speed_cmd_rpm = 0;
