@@ -22,7 +22,8 @@ static void compare_help(FILE *f)
           "fits d = m A + c by least squares (SPEC 5: slope and offset near zero = agreement).\n"
           "Prints slope m, offset c, RMS and max |d|.\n\n"
           "  --signal NAME   column to compare (e.g. dm_torque_nm)\n"
-          "  --time NAME     time column (default time_s)\n"
+          "  --time NAME     time column (default: time_s, or t_s where there is no time_s:\n"
+          "                  bench traces use time_s, hev sim / hev fil traces t_s)\n"
           "  --json          one JSON object on stdout\n"
           "Exit status: 0 ok, 2 bad input (missing file or column, one line on stderr).\n",
           f);
@@ -66,7 +67,7 @@ int cmd_compare(int argc, char **argv)
         compare_help(stdout);
         return EXIT_OK;
     }
-    const char *files[2] = {0}, *signal = NULL, *tname = "time_s";
+    const char *files[2] = {0}, *signal = NULL, *tname_opt = NULL, *tname = "time_s";
     bool json = false;
     int nfiles = 0;
     for (int i = 1; i < argc; i++) {
@@ -78,7 +79,7 @@ int cmd_compare(int argc, char **argv)
             if (!strcmp(argv[i], "--signal"))
                 signal = argv[++i];
             else
-                tname = argv[++i];
+                tname_opt = argv[++i];
         } else if (!strncmp(argv[i], "--", 2))
             return cli_usage_error("compare: unknown option '%s' (see --help)", argv[i]);
         else if (nfiles < 2)
@@ -97,6 +98,7 @@ int cmd_compare(int argc, char **argv)
                 csv_table_free(&t[0]);
             return cli_usage_error("compare: %s", err);
         }
+        tname = tname_opt ? tname_opt : csv_table_column(&t[k], "time_s") >= 0 ? "time_s" : "t_s";
         cols[k][0] = csv_table_column(&t[k], tname);
         cols[k][1] = csv_table_column(&t[k], signal);
         if (cols[k][0] < 0 || cols[k][1] < 0) {

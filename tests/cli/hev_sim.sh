@@ -60,6 +60,16 @@ grep -q '^ok' "$T/track" && ok "series follows the short cycle within 0.1 m/s" |
 
 { echo "time_s,dial_frac"; echo "0,0"; echo "10,0.5"; echo "30,0.5"; echo "40,0"; } >"$T/dial.csv"
 check "driver mode with a dial trace" "$H" hev sim --config electric --mode driver --dial "$T/dial.csv" --out "$T/run2" --no-plots
+# hev traces have t_s (bench traces time_s): compare finds it without --time
+"$H" hev sim --config electric --cycle "$T/short.csv" --out "$T/run3" --no-plots >/dev/null 2>&1
+if "$H" compare "$T/run3/trace.csv" "$T/run3/trace.csv" --signal speed_mps --json >"$T/cmp" 2>"$T/err" &&
+   python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); assert d["points"] > 500 and d["max_abs_difference"] == 0' "$T/cmp"; then
+  ok "compare two hev traces without --time (t_s found)"
+else
+  no "compare two hev traces without --time (t_s found)"; head -3 "$T/err"
+fi
+expect_bad "compare --time time_s on a hev trace: no such column" "no column 'time_s'" \
+  "$H" compare "$T/run3/trace.csv" "$T/run3/trace.csv" --signal speed_mps --time time_s
 python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); assert abs(d["duration_s"]-40)<0.1 and d["distance_m"]>50' "$T/run2/summary.json" \
   && ok "driver mode drives the dial's 40 s" || no "driver mode drives the dial's 40 s"
 
