@@ -13,12 +13,13 @@
 int cmd_ocv_fit(int argc, char **argv);
 
 static const char ocv_fit_help[] =
-    "usage: hevlab ocv-fit FILE.csv [--cells N] [--degree K] [--json]\n\n"
+    "usage: hevlab ocv-fit FILE.csv [--column NAME] [--cells N] [--degree K] [--json]\n\n"
     "Fits the per-cell open-circuit voltage v(soc) = sum_k c_k x^k, x = 2 soc - 1 (the form of\n"
     "common/ocv.h) by least squares and prints the coefficients and the residual of every point.\n"
-    "FILE: header 'soc_frac,<voltage column>' then one 'soc,voltage' row per point (SOC 0..1,\n"
+    "FILE: header 'soc_frac,<voltage column>[,...]' then one row of numbers per point (SOC 0..1,\n"
     "strictly increasing). A voltage column whose name ends in '_per_cell' holds cell voltages;\n"
     "any other holds the voltage of N cells in series and is divided by N.\n"
+    "  --column NAME the voltage column to fit (needed when the file has several)\n"
     "  --cells N    cells in series of the measured pack (default 6)\n"
     "  --degree K   polynomial degree 1..9 (default 7; NiMH needs 6-7 for the steep top)\n"
     "  --json       one JSON object on stdout\n"
@@ -26,6 +27,7 @@ static const char ocv_fit_help[] =
 
 typedef struct {
     const char *path;
+    const char *column;
     int cells;
     int degree;
     bool json;
@@ -44,6 +46,7 @@ static int parse_int_opt(const char *name, const char *val, int lo, int hi, int 
 static int parse_opts(int argc, char **argv, ocv_fit_opts_t *o)
 {
     o->path = NULL;
+    o->column = NULL;
     o->cells = 6;
     o->degree = 7;
     o->json = false;
@@ -51,7 +54,11 @@ static int parse_opts(int argc, char **argv, ocv_fit_opts_t *o)
         int rc = 0;
         if (!strcmp(argv[i], "--json"))
             o->json = true;
-        else if (!strcmp(argv[i], "--cells"))
+        else if (!strcmp(argv[i], "--column")) {
+            if (i + 1 >= argc)
+                return cli_usage_error("ocv-fit: --column needs a column name");
+            o->column = argv[++i];
+        } else if (!strcmp(argv[i], "--cells"))
             rc = parse_int_opt("--cells", i + 1 < argc ? argv[++i] : NULL, 1, 200, &o->cells);
         else if (!strcmp(argv[i], "--degree"))
             rc = parse_int_opt("--degree", i + 1 < argc ? argv[++i] : NULL, 1, HEV_POLYFIT_MAX_DEGREE,
@@ -131,7 +138,7 @@ static int fit_and_print(const ocv_fit_opts_t *op, hev_ocv_points_t *pts)
 {
     ocv_fit_opts_t o = *op;
     char err[600];
-    if (hev_ocv_csv_load(o.path, pts, err, sizeof err) != 0) {
+    if (hev_ocv_csv_load(o.path, o.column, pts, err, sizeof err) != 0) {
         fprintf(stderr, "hevlab: %s\n", err);
         return EXIT_BAD_INPUT;
     }

@@ -23,26 +23,61 @@ static void strip(char *s)
         s[--n] = '\0';
 }
 
-static int parse_header(char *line, hev_ocv_points_t *out)
+/* Splits line at commas in place; returns the number of fields (at most max) or -1 if more. */
+static int split_fields(char *line, char **field, int max)
 {
-    char *comma = strchr(line, ',');
-    if (!comma || strncmp(line, "soc_frac", (size_t)(comma - line)) != 0 || comma - line != 8)
+    int n = 0;
+    for (char *p = line;; p++) {
+        if (n == max)
+            return -1;
+        field[n++] = p;
+        p = strchr(p, ',');
+        if (!p)
+            return n;
+        *p = '\0';
+    }
+}
+
+/* The header: soc_frac first, then the voltage columns; picks the one to read (*col). */
+static int parse_header(char *line, const char *column, hev_ocv_points_t *out, int *ncols, int *col,
+                        char *why, size_t why_len)
+{
+    char *field[HEV_OCV_CSV_MAX_COLUMNS];
+    int n = split_fields(line, field, HEV_OCV_CSV_MAX_COLUMNS);
+    if (n < 2 || strcmp(field[0], "soc_frac") != 0) {
+        snprintf(why, why_len, "expected header 'soc_frac,<voltage column>[,...]' (at most %d columns)",
+                 HEV_OCV_CSV_MAX_COLUMNS);
         return -1;
-    const char *vcol = comma + 1;
-    if (!*vcol || strchr(vcol, ','))
+    }
+    *ncols = n;
+    *col = -1;
+    if (!column && n > 2) {
+        snprintf(why, why_len, "%d voltage columns: name one with --column (first: '%s')", n - 1, field[1]);
         return -1;
-    size_t n = strlen(vcol);
-    out->per_cell = n > 9 && !strcmp(vcol + n - 9, "_per_cell");
+    }
+    for (int k = 1; k < n; k++)
+        if (!column || !strcmp(field[k], column))
+            *col = k;
+    if (*col < 0) {
+        snprintf(why, why_len, "no voltage column '%s'", column);
+        return -1;
+    }
+    const char *vcol = field[*col];
+    size_t len = strlen(vcol);
+    if (!len) {
+        snprintf(why, why_len, "empty column name");
+        return -1;
+    }
+    out->per_cell = len > 9 && !strcmp(vcol + len - 9, "_per_cell");
     return 0;
 }
 
-static int parse_row(char *line, double *soc, double *v)
+static int parse_row(char *line, int ncols, int col, double *soc, double *v)
 {
-    char *comma = strchr(line, ',');
-    if (!comma)
+    char *field[HEV_OCV_CSV_MAX_COLUMNS];
+    if (split_fields(line, field, HEV_OCV_CSV_MAX_COLUMNS) != ncols)
         return -1;
-    *comma = '\0';
-    return cli_parse_double(line, soc) && cli_parse_double(comma + 1, v) ? 0 : -1;
+    return cli_parse_double(field[0], soc) && cli_parse_double(field[col], v) ? 0 : -1;
 }
 
 static int check_point(const hev_ocv_points_t *out, double soc, double v, const char **why)
@@ -60,7 +95,7 @@ static int check_point(const hev_ocv_points_t *out, double soc, double v, const 
     return -1;
 }
 
-int hev_ocv_csv_load(const char *path, hev_ocv_points_t *out, char *err, size_t err_len)
+int hev_ocv_csv_load(const char *path, const char *column, hev_ocv_points_t *out, char *err, size_t err_len)
 {
     FILE *f = fopen(path, "r");
     if (!f) {
@@ -70,6 +105,7 @@ int hev_ocv_csv_load(const char *path, hev_ocv_points_t *out, char *err, size_t 
     char line[LINE_MAX_CHARS];
     unsigned lineno = 0;
     bool header = false;
+    int ncols = 2, col = 1;
     out->count = 0;
     int rc = 0;
     while (rc == 0 && fgets(line, sizeof line, f)) {
@@ -84,14 +120,16 @@ int hev_ocv_csv_load(const char *path, hev_ocv_points_t *out, char *err, size_t 
         if (!line[0] || line[0] == '#')
             continue;
         if (!header) {
-            if (parse_header(line, out) != 0)
-                rc = fail(err, err_len, path, lineno, "expected header 'soc_frac,<voltage column>'");
+            char why[160];
+            if (parse_header(line, column, out, &ncols, &col, why, sizeof why) != 0)
+                rc = fail(err, err_len, path, lineno, why);
             header = true;
             continue;
         }
         double soc, v;
-        const char *why = "expected two numbers 'soc_frac,voltage'";
-        if (parse_row(line, &soc, &v) != 0 || check_point(out, soc, v, &why) != 0) {
+        const char *why = ncols == 2 ? "expected two numbers 'soc_frac,voltage'"
+                                     : "expected one number per header column";
+        if (parse_row(line, ncols, col, &soc, &v) != 0 || check_point(out, soc, v, &why) != 0) {
             rc = fail(err, err_len, path, lineno, why);
             break;
         }

@@ -14,9 +14,12 @@ typedef struct {
     bool per_cell;                            /* header's voltage column ends in "_per_cell" */
 } hev_ocv_points_t;
 
-/* Header line "soc_frac,<voltage column>" then rows "soc,voltage"; '#' comments and blank lines
- * skipped. SOC in [0,1] strictly increasing, voltage in (0, 1000) V. On error returns -1 with
- * "FILE:LINE: problem" in err. */
-int hev_ocv_csv_load(const char *path, hev_ocv_points_t *out, char *err, size_t err_len);
+#define HEV_OCV_CSV_MAX_COLUMNS 16
+
+/* Header line "soc_frac,<voltage column>[,<voltage column>...]" then one row per point with as
+ * many numbers; '#' comments and blank lines skipped. column: the voltage column to read, or NULL
+ * when the file has exactly one. SOC in [0,1] strictly increasing, voltage in (0, 1000) V. On
+ * error returns -1 with "FILE:LINE: problem" in err. */
+int hev_ocv_csv_load(const char *path, const char *column, hev_ocv_points_t *out, char *err, size_t err_len);
 
 #endif

@@ -97,3 +97,9 @@ expect_bad "ocv-fit bad row names file and line" "bad_ocv.csv:3:" "$H" ocv-fit "
 printf 'soc_frac,ocv_v\n0.0,7.2\n0.5,7.6\n1.0,8.3\n' >"$T/few.csv"
 expect_bad "ocv-fit too few points for the degree" "cannot determine a degree-7" "$H" ocv-fit "$T/few.csv"
 expect_bad "ocv-fit unknown option" "unknown option '--fast'" "$H" ocv-fit "$T/few.csv" --fast
+# several voltage columns (the shipped alternates): --column picks one, without it a clear error
+check "ocv-fit --column on a multi-column file" "$H" ocv-fit "$D/battery/nimh_ocv_alternates.csv" --column ovonic93_burke_v_per_cell --degree 5 --json
+python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); assert d["rms_residual_mv_per_cell"] > 0' "$T/out" 2>/dev/null \
+  && ok "ocv-fit --column: JSON fit of that column" || no "ocv-fit --column: JSON fit of that column ($(head -c 200 "$T/out"))"
+expect_bad "ocv-fit several columns without --column" "name one with --column" "$H" ocv-fit "$D/battery/nimh_ocv_alternates.csv"
+expect_bad "ocv-fit --column that is not there" "no voltage column 'nope'" "$H" ocv-fit "$D/battery/nimh_ocv_alternates.csv" --column nope
