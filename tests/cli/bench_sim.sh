@@ -37,11 +37,21 @@ assert abs(d["inertia_wheel_kgm2"]["computed"] - 33.029) < 0.01
 ' "$T/a.json" "$T/a/summary.json" 2>"$T/err" && ok "summary.json has every key and equals --json" ||
   { no "summary.json has every key and equals --json"; tail -2 "$T/err"; }
 grep -q null "$T/a.json" && no "summary has no NaN (null)" || ok "summary has no NaN (null)"
-head -2 "$T/a/trace.csv" | tail -1 | grep -q "^time_s,speed_ref_mps,speed_mps,.*dm_torque_ref_nm,dm_torque_nm,dyno_torque_ref_nm,dyno_torque_nm,regen_torque_nm,friction_front_wheel_nm,friction_rear_wheel_nm.*dc_voltage_v,dc_current_a,dc_power_w,consumed_wh,recovered_wh,net_wh,friction_wh$" &&
+head -2 "$T/a/trace.csv" | tail -1 | grep -q "^time_s,speed_ref_mps,speed_mps,.*dm_torque_ref_nm,dm_torque_nm,dyno_torque_ref_nm,dyno_torque_nm,regen_torque_nm,friction_front_wheel_nm,friction_rear_wheel_nm.*dc_voltage_v,dc_current_a,dc_power_w,consumed_wh,recovered_wh,net_wh,friction_wh,dc_power_mean_w$" &&
   ok "trace.csv header names the signals with units" || no "trace.csv header names the signals with units"
 rows=$(grep -vc '^#' "$T/a/trace.csv")
 [ "$rows" -eq 12002 ] && ok "trace.csv has one row per 10 ms tick" || no "trace.csv has one row per 10 ms tick ($rows)"
 grep -qi nan "$T/a/trace.csv" && no "trace.csv has no NaN" || ok "trace.csv has no NaN"
+# the interval-mean DC power integrates to the ledger's net energy (the instant dc_power_w does not)
+python3 - "$T/a/trace.csv" <<'PY' && ok "trace: dc_power_mean_w integrates to net_wh (within 0.01 %)" || no "trace: dc_power_mean_w integrates to net_wh"
+import csv, sys
+rows = list(csv.DictReader(l for l in open(sys.argv[1]) if not l.startswith("#")))
+e = 0.0
+for a, b in zip(rows, rows[1:]):
+    e += float(b["dc_power_mean_w"]) * (float(b["time_s"]) - float(a["time_s"])) / 3600.0
+net = float(rows[-1]["net_wh"]) - float(rows[0]["net_wh"])
+sys.exit(0 if abs(e - net) <= 1e-4 * max(1e-3, abs(float(rows[-1]["consumed_wh"]))) else 1)
+PY
 # gnuplot is in docs/packages.txt: a missing one fails here rather than skipping.
 n=0; for p in speed torque braking energy; do [ -s "$T/a/$p.png" ] && n=$((n + 1)); done
 [ "$n" -eq 4 ] && ok "four PNG plots written" || no "four PNG plots written ($n; is gnuplot-nox installed?)"
