@@ -146,6 +146,8 @@ int hev_run(hev_run_config_t *cfg, hev_run_sample_fn on_sample, void *ctx, hev_r
             sum->engine_starts++;
         hev_run_sample_t x;
         hev_record_fill(&x, t + cfg->dt_s - cfg->rest_s, &vo, hev_car_outputs(car));
+        if (cfg->vcu.mode == VCU_MODE_DRIVE_CYCLE && cfg->cycle) /* at the instant the VCU used */
+            x.cycle_mps = drive_cycle_speed_mps(cfg->cycle, (float)(t - cfg->rest_s));
         if (t + 1e-9 >= cfg->rest_s) {
             hev_record_add(sum, &x, first, cfg->dt_s);
             first = 0;

@@ -57,6 +57,8 @@ void hev_summary_fields(json_out_t *j, const char *config, const char *cycle, co
     json_num(j, "fuel_g", s->fuel_g);
     json_num(j, "speed_error_rms_mps", s->speed_error_rms_mps);
     json_num(j, "speed_error_max_mps", s->speed_error_max_mps);
+    json_num(j, "speed_error_cycle_rms_mps", s->speed_error_cycle_rms_mps);
+    json_num(j, "speed_error_cycle_max_mps", s->speed_error_cycle_max_mps);
     json_key_object(j, "energy_j");
     json_num(j, "battery_net_into_pack", s->battery_j);
     json_num(j, "motor_drive_input", s->motor_j);

@@ -20,6 +20,7 @@ void hev_record_fill(hev_run_sample_t *x, double t_s, const vcu_outputs_t *vo,
 {
     x->t_s = t_s;
     x->ref_mps = vo->ref_speed_mmps * 1e-3;
+    x->cycle_mps = x->ref_mps;
     x->speed_mps = o->vehicle_speed_mps;
     x->motor_rpm = o->motor_speed_rpm;
     x->engine_rpm = o->engine_speed_rpm;
@@ -54,6 +55,9 @@ void hev_record_add(hev_run_summary_t *s, const hev_run_sample_t *x, bool first,
     double e = x->ref_mps - x->speed_mps;
     s->speed_error_rms_mps += e * e * dt_s;
     s->speed_error_max_mps = fmax(s->speed_error_max_mps, fabs(e));
+    double ec = x->cycle_mps - x->speed_mps;
+    s->speed_error_cycle_rms_mps += ec * ec * dt_s;
+    s->speed_error_cycle_max_mps = fmax(s->speed_error_cycle_max_mps, fabs(ec));
     s->engine_on_s += x->engine_firing ? dt_s : 0.0;
     s->distance_m += x->speed_mps * dt_s;
     s->flags_seen |= x->flags;
@@ -63,4 +67,6 @@ void hev_record_add(hev_run_summary_t *s, const hev_run_sample_t *x, bool first,
 void hev_record_finish(hev_run_summary_t *s)
 {
     s->speed_error_rms_mps = s->duration_s > 0 ? sqrt(s->speed_error_rms_mps / s->duration_s) : 0.0;
+    s->speed_error_cycle_rms_mps =
+        s->duration_s > 0 ? sqrt(s->speed_error_cycle_rms_mps / s->duration_s) : 0.0;
 }

@@ -10,6 +10,8 @@
 
 typedef struct {
     double t_s, ref_mps, speed_mps;
+    double cycle_mps; /* the drive cycle at the VCU's instant (= ref_mps without a cycle): the VCU
+                       * holds its reference at 0 with an empty battery, the cycle does not */
     double motor_rpm, engine_rpm, generator_rpm;
     double motor_a, generator_a, battery_a; /* + consuming / charging, - generating / discharging */
     double soc_vcu, soc_true, pack_v, throttle, generator_duty, fuel_g;
@@ -20,7 +22,8 @@ typedef struct {
 typedef struct {
     double duration_s, soc_start, soc_end, soc_min, soc_max;
     double true_soc_start, true_soc_end, true_soc_min, true_soc_max;
-    double engine_on_s, fuel_g, speed_error_rms_mps, speed_error_max_mps;
+    double engine_on_s, fuel_g, speed_error_rms_mps, speed_error_max_mps; /* against the VCU's reference */
+    double speed_error_cycle_rms_mps, speed_error_cycle_max_mps;         /* against the drive cycle */
     double battery_j, motor_j, generator_j, engine_j, dyno_j, rolling_j, starter_j;
     double distance_m, wall_s, realtime_ratio;
     long engine_starts, solver_steps, solver_rhs, solver_reinits;
@@ -32,7 +35,8 @@ typedef int (*hev_run_sample_fn)(void *ctx, const hev_run_sample_t *s);
 /* The plant's gear locks for a configuration (SPEC 4.2). */
 hev_car_locks_t hev_run_locks(vcu_config_t config);
 
-/* One sample at time t from the VCU's outputs and the plant's outputs. */
+/* One sample at time t from the VCU's outputs and the plant's outputs (cycle_mps = the reference;
+ * a caller with a drive cycle sets it). */
 void hev_record_fill(hev_run_sample_t *x, double t_s, const vcu_outputs_t *vo,
                      const hev_car_outputs_t *o);
 

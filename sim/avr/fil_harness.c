@@ -360,6 +360,8 @@ static void emit_sample(fil_t *f, const vcu_outputs_t *vo, bool run)
     const hev_car_outputs_t *o = hev_car_outputs(f->car);
     hev_run_sample_t x;
     hev_record_fill(&x, sim_s(f) - f->run0_s, vo, o);
+    if (f->cfg->mode == FIL_MODE_CYCLE) /* the step's instant: its sample is read 10 ms after it */
+        x.cycle_mps = drive_cycle_speed_mps(&f->cycle, (float)(x.t_s - 0.01 > 0.0 ? x.t_s - 0.01 : 0.0));
     summary_add(f, &x, 0.01);
     if (f->on_sample && f->on_sample(f->ctx, &x) != 0)
         f->fail = 1;
