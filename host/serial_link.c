@@ -24,6 +24,7 @@ int serial_link_open(serial_link_t *l, const char *port, uint32_t baud, char *er
 {
     memset(l, 0, sizeof *l);
     frame_decoder_init(&l->dec);
+    l->rx_len = l->rx_pos = 0;
     l->fd = open(port, O_RDWR | O_NOCTTY | O_NONBLOCK);
     if (l->fd < 0) {
         snprintf(err, (size_t)err_len, "%s: %s", port, strerror(errno));
@@ -80,7 +81,12 @@ int serial_link_recv(serial_link_t *l, frame_t *out, int timeout_ms)
 {
     long end = now_ms() + timeout_ms;
     for (;;) {
-        if (frame_decoder_poll(&l->dec, out)) {
+        bool got = frame_decoder_poll(&l->dec, out);
+        while (!got && l->rx_pos < l->rx_len) { /* one byte, then poll: no frame is pushed out */
+            frame_decoder_push(&l->dec, l->rx[l->rx_pos++]);
+            got = frame_decoder_poll(&l->dec, out);
+        }
+        if (got) {
             if (out->id == MSG_INFO)
                 l->have_seq = 0; /* the board (re)booted */
             if (l->have_seq && (uint8_t)(l->last_seq + 1u) != out->seq)
@@ -98,12 +104,11 @@ int serial_link_recv(serial_link_t *l, frame_t *out, int timeout_ms)
             return -1;
         if (r <= 0)
             continue;
-        uint8_t buf[256];
-        ssize_t n = read(l->fd, buf, sizeof buf);
+        ssize_t n = read(l->fd, l->rx, sizeof l->rx);
         if (n == 0 || (n < 0 && errno != EAGAIN && errno != EINTR))
             return -1;
-        for (ssize_t i = 0; i < n; i++)
-            frame_decoder_push(&l->dec, buf[i]);
+        l->rx_pos = 0;
+        l->rx_len = n > 0 ? (size_t)n : 0u;
     }
 }
 

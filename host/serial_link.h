@@ -14,6 +14,9 @@ typedef struct {
     int have_seq;
     uint8_t last_seq;
     uint32_t seq_gaps; /* frames from the board missing in the sequence */
+    uint8_t rx[256];   /* bytes read but not yet given to the decoder: it holds one frame, so it */
+    size_t rx_len;     /* is fed one byte at a time and polled after each (several frames can */
+    size_t rx_pos;     /* arrive in one read) */
 } serial_link_t;
 
 /* Opens port raw 8N1 at baud (ignored on a pseudo-terminal). 0, or -1 with err. */
