@@ -197,6 +197,8 @@ static void summary_json(FILE *f, const fil_opts_t *o, const fil_config_t *c, co
     json_int(&j, "watchdog_resets", x->watchdog_resets);
     json_num(&j, "watchdog_info_s", x->watchdog_info_s);
     json_int(&j, "run_state_after_reset", x->run_state_after_reset);
+    json_int(&j, "soc_before_reset_ppm", x->soc_before_reset_ppm);
+    json_int(&j, "soc_after_reset_ppm", x->soc_after_reset_ppm);
     json_int(&j, "steps", x->steps);
     json_int(&j, "step_cycles_min", x->step_cycles_min);
     json_int(&j, "step_cycles_max", x->step_cycles_max);

@@ -2,9 +2,11 @@
 #include <avr/interrupt.h>
 #include <avr/io.h>
 #include <avr/pgmspace.h>
+#include <stddef.h>
 #include <string.h>
 
 #include "app.h"
+#include "crc.h"
 #include "board.h"
 #include "cycle_pgm.h"
 #include "hal_adc.h"
@@ -181,10 +183,48 @@ static void led_update(vcu_app_t *a)
     hal_out_set(HAL_OUT_LED, on);
 }
 
-/* The 10 ms tick: sensors, safety, control step, actuators, next I2C read, telemetry.
- * Measured in simavr (docs/firmware.md, test point D12 around vcu_step, interrupts included):
- * 4,563-15,881 cycles (0.29-0.99 ms, 3-10 % of the period), over the 2,000-cycle budget: float
- * multiply/add/compare of the speed PI, the strategy and the converter dominate. Also in telemetry. */
+/* The coulomb counter kept across a watchdog reset: .noinit is not cleared at boot, and what a
+ * power-on leaves there fails the magic or the CRC. Saved after every step (15 bytes). */
+typedef struct {
+    uint16_t magic;
+    int32_t soc_ppm;
+    int32_t rem_nc;
+    int16_t offset_ma;
+    uint8_t flags;
+    uint16_t crc; /* CRC-16 of the bytes before it */
+} fw_soc_keep_t;
+
+#define FW_SOC_KEEP_MAGIC 0x50C5u
+static fw_soc_keep_t soc_keep __attribute__((section(".noinit")));
+
+static void soc_keep_save(const soc_counter_state_t *s)
+{
+    soc_keep.magic = FW_SOC_KEEP_MAGIC;
+    soc_keep.soc_ppm = s->soc_ppm;
+    soc_keep.rem_nc = s->rem_nc;
+    soc_keep.offset_ma = (int16_t)(s->offset_ma > 32767 ? 32767 : (s->offset_ma < -32768 ? -32768 : s->offset_ma));
+    soc_keep.flags = s->flags;
+    soc_keep.crc = crc16((const uint8_t *)&soc_keep, offsetof(fw_soc_keep_t, crc));
+}
+
+/* After a watchdog reset: the counter as it was (SOC, remainder, sensor offset, calibrated). */
+static bool soc_keep_restore(soc_counter_state_t *s)
+{
+    if (soc_keep.magic != FW_SOC_KEEP_MAGIC ||
+        soc_keep.crc != crc16((const uint8_t *)&soc_keep, offsetof(fw_soc_keep_t, crc)) ||
+        soc_keep.soc_ppm < 0 || soc_keep.soc_ppm > SOC_PPM_FULL || soc_keep.rem_nc < 0 ||
+        soc_keep.rem_nc >= s->nc_per_ppm)
+        return false;
+    s->soc_ppm = soc_keep.soc_ppm;
+    s->rem_nc = soc_keep.rem_nc;
+    s->offset_ma = soc_keep.offset_ma;
+    s->flags = soc_keep.flags;
+    return true;
+}
+
+/* The 10 ms tick: sensors, safety, control step, actuators, next I2C read, telemetry. The
+ * control step's cycles (test point D12, cycle-exact in simavr) are in docs/firmware.md and in
+ * telemetry. */
 static void control_tick(vcu_app_t *a, uint8_t missed)
 {
     a->now_ms = hal_time_ms();
@@ -220,6 +260,7 @@ static void control_tick(vcu_app_t *a, uint8_t missed)
             a->run_state = MSG_RUN_DONE;
     }
     apply_outputs(a, safe);
+    soc_keep_save(&a->vcu.soc);
     a->steps++;
     msg_trace_pack(fw_trace, a->steps, HAL_TICK_PERIOD_US, &a->in, &a->out);
     speed_link_start(a);
@@ -262,8 +303,11 @@ int main(void)
     }
     if (a->settings_status)
         a->faults |= MSG_FAULT_SETTINGS;
-    if (fw_reset_cause & HAL_RESET_WATCHDOG)
+    if (fw_reset_cause & HAL_RESET_WATCHDOG) {
         a->faults |= MSG_FAULT_WATCHDOG;
+        if (soc_keep_restore(&a->vcu.soc))
+            a->vcu.soc_from_ocv = false; /* not re-taken from the rested voltage */
+    }
     a->run_state = MSG_RUN_IDLE; /* every restart comes up stopped, outputs safe */
     sei();
     hal_wdt_start();

@@ -266,6 +266,7 @@ static void on_frame(fil_t *f, const frame_t *fr)
             }
             if (info.reset_cause & 0x08u) {
                 s->watchdog_resets++;
+                s->soc_before_reset_ppm = s->telemetry ? (int32_t)f->last_tm.soc_ppm : -1;
                 s->watchdog_info_s = f->running_seen ? sim_s(f) - f->run0_s : -1.0;
                 f->vcu_reset_seen = true;
             }
@@ -294,6 +295,7 @@ static void on_frame(fil_t *f, const frame_t *fr)
         s->last_run_state = t.run_state;
         if (f->vcu_reset_seen) { /* the first telemetry after a watchdog reset */
             s->run_state_after_reset = t.run_state;
+            s->soc_after_reset_ppm = (int32_t)t.soc_ppm;
             f->vcu_reset_seen = false;
         }
         double ta = f->running_seen ? sim_s(f) - f->run0_s : 0.0;
@@ -823,6 +825,7 @@ int fil_run(const fil_config_t *cfg_in, hev_run_sample_fn on_sample, void *ctx, 
     }
     memset(sum, 0, sizeof *sum);
     sum->deadman_fault_s = sum->motor_zero_s = sum->watchdog_info_s = -1.0;
+    sum->soc_before_reset_ppm = sum->soc_after_reset_ppm = -1;
     f->cfg = &cfg;
     f->sum = sum;
     f->on_sample = on_sample;

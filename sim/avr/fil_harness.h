@@ -49,6 +49,8 @@ typedef struct {
     uint32_t vcu_resets, watchdog_resets; /* MSG_INFO frames after boot / with the watchdog cause */
     double watchdog_info_s;
     uint8_t run_state_after_reset;
+    int32_t soc_before_reset_ppm; /* telemetry SOC: the last frame before a watchdog reset ... */
+    int32_t soc_after_reset_ppm;  /* ... and the first after it (-1: none) */
     /* timing */
     uint32_t steps;
     uint32_t step_cycles_min, step_cycles_max; /* vcu_step() alone: interrupts taken inside excluded */

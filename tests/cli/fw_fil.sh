@@ -118,6 +118,9 @@ link_clean()
 t("watchdog: one reset, reported with the watchdog cause", f["watchdog_resets"] == 1 and f["vcu_resets"] == 1, f)
 t("watchdog: reset 120-250 ms after the hang", 30.1 <= f["watchdog_info_s"] <= 30.3, f["watchdog_info_s"])
 t("watchdog: restarts stopped (safe state)", f["run_state_after_reset"] == 0, f["run_state_after_reset"])
+t("watchdog: the coulomb counter is kept across the reset (SOC %d -> %d ppm)" % (f["soc_before_reset_ppm"], f["soc_after_reset_ppm"]),
+  f["soc_before_reset_ppm"] > 0 and abs(f["soc_after_reset_ppm"] - f["soc_before_reset_ppm"]) <= 100, f)
+t("watchdog: SOC at the end still within 0.3 % of the plant", abs(d["soc_end"] - d["true_soc_end"]) < 0.003, (d["soc_end"], d["true_soc_end"]))
 t("watchdog: fault visible in telemetry", f["faults_seen"] & 2, f["faults_seen"])
 t("watchdog: runs again after STOP+START", f["last_run_state"] == 1, f["last_run_state"])'
 
