@@ -110,7 +110,7 @@ static uint32_t shr_u32(uint32_t v, uint8_t sh)
 }
 
 /* x m / 2^sh for a reciprocal (sh >= 16: fix_recip()), rounded, halves away from zero */
-static int32_t fix_gain_apply(fix_gain_t g, int32_t x)
+static int32_t recip_apply(fix_recip_t g, int32_t x)
 {
     bool neg = x < 0;
     uint32_t ux = neg ? 0u - (uint32_t)x : (uint32_t)x;
@@ -121,9 +121,9 @@ static int32_t fix_gain_apply(fix_gain_t g, int32_t x)
     return neg ? -(int32_t)r : (int32_t)r;
 }
 
-fix_gain_t fix_recip(uint32_t d)
+fix_recip_t fix_recip(uint32_t d)
 {
-    fix_gain_t g;
+    fix_recip_t g;
     if (d == 0) /* as 1: the largest gain */
         d = 1;
     /* d = dn 2^-e with dn in [2^15, 2^16) (the step's divisors have 13 to 18 bits: a few passes) */
@@ -157,5 +157,5 @@ fix_gain_t fix_recip(uint32_t d)
 
 int32_t fix_div(int32_t num, uint32_t den)
 {
-    return fix_gain_apply(fix_recip(den), num);
+    return recip_apply(fix_recip(den), num);
 }

@@ -1,5 +1,5 @@
-/* Fixed-point arithmetic of the VCU control step: gains as a 16-bit mantissa and a shift, and a
- * division-free reciprocal. The ATmega328P has an 8x8 multiplier and no divider: a float
+/* Fixed-point arithmetic of the VCU control step: Q16 gains, 16 x 16 products and a division-free
+ * reciprocal. The ATmega328P has an 8x8 multiplier and no divider: a float
  * multiply costs about 154 cycles and a 32-bit division about 650 (docs/firmware.md has the figures). */
 #ifndef FIX_MATH_H
 #define FIX_MATH_H
@@ -22,12 +22,12 @@ int32_t fix_q16_apply(fix_q16_t g, int32_t x);
 typedef struct {
     uint16_t m;
     uint8_t sh; /* 16..47 */
-} fix_gain_t;
+} fix_recip_t;
 
 /* 1 / d for d >= 1 (d = 0 gives the largest gain): Newton-Raphson from a linear seed, two
  * iterations in 16 x 16 products; relative error below 6e-5 (worst 5.54e-5 at d = 65,331;
  * tests/unit/test_fix_math.c). */
-fix_gain_t fix_recip(uint32_t d);
+fix_recip_t fix_recip(uint32_t d);
 /* num / den through fix_recip() (den >= 1). */
 int32_t fix_div(int32_t num, uint32_t den);
 
@@ -66,6 +66,12 @@ static inline FIX_ALWAYS_INLINE uint32_t fix_umul16(uint16_t a, uint16_t b)
 #else
     return (uint32_t)a * b;
 #endif
+}
+
+/* The nearest integer (halves away from zero), for deriving the step's integers from floats. */
+static inline int32_t fix_round_i32(float x)
+{
+    return (int32_t)(x < 0.0f ? x - 0.5f : x + 0.5f);
 }
 
 static inline int32_t fix_clamp_i32(int32_t x, int32_t lo, int32_t hi)

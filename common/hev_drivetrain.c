@@ -41,8 +41,8 @@ core_err_t hev_drivetrain_fix(const hev_drivetrain_t *d, hev_drivetrain_fix_t *k
                                   d->engine_per_carrier * sun_share / d->generator_k_vs_per_rad * 1e-3f);
     if (err != CORE_OK)
         return err;
-    k->motor_max_speed_rpm = (int32_t)(d->motor_max_speed_rpm + 0.5f);
-    k->generator_max_current_ma = (int32_t)(d->generator_max_current_a * 1e3f + 0.5f);
+    k->motor_max_speed_rpm = fix_round_i32(d->motor_max_speed_rpm);
+    k->generator_max_current_ma = fix_round_i32(d->generator_max_current_a * 1e3f);
     return hev_engine_map_fix(&d->engine, &k->engine);
 }
 

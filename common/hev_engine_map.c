@@ -50,8 +50,8 @@ core_err_t hev_engine_map_fix(const hev_engine_map_t *m, hev_engine_map_fix_t *k
     float need_max_unm = (2.0f * m->peak_torque_nm + friction_nm(m, radps_from_rpm(65535.0f))) * unm;
     if (!(m->top_omega_radps > 0.0f) || !(need_max_unm * 1000.0f * m->inv_throttle_span < 2e9f))
         return CORE_ERR_PARAM; /* the step's products stay in int32 */
-    k->peak_unm = (int32_t)(m->peak_torque_nm * unm + 0.5f);
-    k->friction_unm = (int32_t)(m->friction_nm * unm + 0.5f);
+    k->peak_unm = fix_round_i32(m->peak_torque_nm * unm);
+    k->friction_unm = fix_round_i32(m->friction_nm * unm);
     core_err_t err = fix_q16_from_float(&k->friction_unm_per_rpm, radps_from_rpm(m->friction_nms_per_rad) * unm);
     if (err == CORE_OK)
         err = fix_q16_from_float(&k->top_q15_per_rpm, 32768.0f / rpm_from_radps(m->top_omega_radps));
@@ -59,7 +59,7 @@ core_err_t hev_engine_map_fix(const hev_engine_map_t *m, hev_engine_map_fix_t *k
         err = fix_q16_from_float(&k->peak_unm_per_q15, (float)k->peak_unm / 32768.0f);
     if (err == CORE_OK)
         err = fix_q16_from_float(&k->span_permille, 1000.0f * m->inv_throttle_span);
-    k->idle_span_permille = (int32_t)(1000.0f * m->idle_frac * m->inv_throttle_span + 0.5f);
+    k->idle_span_permille = fix_round_i32(1000.0f * m->idle_frac * m->inv_throttle_span);
     return err;
 }
 
@@ -68,13 +68,6 @@ static float curve_nm(const hev_engine_map_t *m, float omega_radps)
     float r = omega_radps * m->inv_top_omega_s;
     float c = m->peak_torque_nm * (1.0f - r * r);
     return c > 0.0f ? c : 0.0f;
-}
-
-float hev_engine_map_torque_nm(const hev_engine_map_t *m, float throttle_frac, float omega_radps)
-{
-    float thr = clampf(throttle_frac, 0.0f, 1.0f);
-    float eff = m->idle_frac + (1.0f - m->idle_frac) * thr;
-    return eff * curve_nm(m, omega_radps) - friction_nm(m, omega_radps);
 }
 
 float hev_engine_map_throttle(const hev_engine_map_t *m, float torque_nm, float omega_radps)

@@ -40,9 +40,8 @@ typedef struct {
 core_err_t hev_engine_map_init(hev_engine_map_t *m);
 /* The fixed-point form of an initialised map; CORE_ERR_PARAM when its products would leave int32. */
 core_err_t hev_engine_map_fix(const hev_engine_map_t *m, hev_engine_map_fix_t *k);
-/* Net shaft torque at omega with throttle 0..1 (engine running). */
-float hev_engine_map_torque_nm(const hev_engine_map_t *m, float throttle_frac, float omega_radps);
-/* Throttle 0..1 that gives net shaft torque torque_nm at omega (clamped). */
+/* Throttle 0..1 that gives net shaft torque torque_nm at omega (clamped): the float reference of
+ * the fixed-point map below (tests). */
 float hev_engine_map_throttle(const hev_engine_map_t *m, float torque_nm, float omega_radps);
 /* The same in fixed point for the control step: throttle 0..1000 per mille for a net torque
  * (uN m) at a speed (rpm); within 2 per mille of the float version (worst measured 1.04, near the

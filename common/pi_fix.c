@@ -20,8 +20,8 @@ core_err_t pi_fix_from_float(pi_fix_params_t *f, const pi_params_t *p, float err
     err = fix_q16_from_float(&f->kp_q8, p->kp * per_err);
     if (err == CORE_OK)
         err = fix_q16_from_float(&f->ki_dt_q8, p->ki_ps * (float)period_us * 1e-6f * per_err);
-    f->out_min_q8 = (int32_t)(lo * 256.0f + (lo < 0.0f ? -0.5f : 0.5f));
-    f->out_max_q8 = (int32_t)(hi * 256.0f + (hi < 0.0f ? -0.5f : 0.5f));
+    f->out_min_q8 = fix_round_i32(lo * 256.0f);
+    f->out_max_q8 = fix_round_i32(hi * 256.0f);
     if (err == CORE_OK && !(f->out_min_q8 < f->out_max_q8))
         err = CORE_ERR_PARAM;
     return err;

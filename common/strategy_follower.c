@@ -33,11 +33,11 @@ core_err_t strategy_follower_fix(const strategy_follower_params_t *p, strategy_f
         return err;
     if (!k)
         return CORE_ERR_NULL;
-    k->base_motor_speed_rpm = (int32_t)(p->base_motor_speed_rpm + 0.5f);
-    k->engine_power_max_mw = (int32_t)(p->engine_power_max_w * 1e3f + 0.5f);
+    k->base_motor_speed_rpm = fix_round_i32(p->base_motor_speed_rpm);
+    k->engine_power_max_mw = fix_round_i32(p->engine_power_max_w * 1e3f);
     k->soc_min_ppm = p->soc_min_ppm;
     k->soc_charge_stop_ppm = p->soc_charge_stop_ppm;
-    k->charge_power_mw = (int32_t)(p->charge_power_w * 1e3f + 0.5f);
+    k->charge_power_mw = fix_round_i32(p->charge_power_w * 1e3f);
     return fix_q16_from_float(&k->power_mw_per_mmps, p->engine_power_w_per_mps); /* W per m/s = mW per mm/s */
 }
 

@@ -19,11 +19,6 @@ void strategy_split_defaults(strategy_split_params_t *p)
     p->min_off_ms = 10000;
 }
 
-static int32_t split_round(float x)
-{
-    return (int32_t)(x + 0.5f);
-}
-
 core_err_t strategy_split_validate(const strategy_split_params_t *p)
 {
     if (!p)
@@ -51,12 +46,12 @@ core_err_t strategy_split_fix(const strategy_split_params_t *p, strategy_split_f
     k->soc_force_on_ppm = p->soc_force_on_ppm;
     k->min_on_ms = p->min_on_ms;
     k->min_off_ms = p->min_off_ms;
-    k->engine_speed_min_rpm = split_round(p->engine_speed_min_rpm);
-    k->engine_speed_max_rpm = split_round(p->engine_speed_max_rpm);
-    k->generator_speed_rpm = split_round(p->generator_speed_rpm);
-    k->engine_power_base_mw = split_round(p->engine_power_base_w * 1e3f);
-    k->engine_power_max_mw = split_round(p->engine_power_max_w * 1e3f);
-    k->engine_on_speed_mmps = split_round(p->engine_on_speed_mps * 1e3f);
+    k->engine_speed_min_rpm = fix_round_i32(p->engine_speed_min_rpm);
+    k->engine_speed_max_rpm = fix_round_i32(p->engine_speed_max_rpm);
+    k->generator_speed_rpm = fix_round_i32(p->generator_speed_rpm);
+    k->engine_power_base_mw = fix_round_i32(p->engine_power_base_w * 1e3f);
+    k->engine_power_max_mw = fix_round_i32(p->engine_power_max_w * 1e3f);
+    k->engine_on_speed_mmps = fix_round_i32(p->engine_on_speed_mps * 1e3f);
     err = fix_q16_from_float(&k->engine_rpm_per_soc_16ppm, p->engine_speed_per_soc_rpm * 16e-6f);
     if (err == CORE_OK) /* W per unit SOC = mW per 1,000 ppm */
         err = fix_q16_from_float(&k->engine_mw_per_soc_16ppm, p->engine_power_per_soc_w * 16e-3f);

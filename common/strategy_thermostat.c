@@ -38,14 +38,14 @@ core_err_t strategy_thermostat_fix(const strategy_thermostat_params_t *p, const 
     k->soc_high_ppm = p->soc_high_ppm;
     k->min_on_ms = p->min_on_ms;
     k->min_off_ms = p->min_off_ms;
-    k->engine_speed_rpm = (int32_t)(p->engine_speed_rpm + 0.5f);
-    k->charge_current_ma = (int32_t)(p->charge_current_a * 1e3f + 0.5f);
+    k->engine_speed_rpm = fix_round_i32(p->engine_speed_rpm);
+    k->charge_current_ma = fix_round_i32(p->charge_current_a * 1e3f);
     /* the operating point as a power at the speed: the reaction torque of the charge current */
     float torque_nm = hev_engine_torque_for_generator_current(d, p->charge_current_a);
     float power_w = torque_nm * radps_from_rpm((float)k->engine_speed_rpm);
     if (!(power_w * 1e3f < (float)HEV_ENGINE_POWER_MAX_MW))
         return CORE_ERR_PARAM;
-    k->charge_power_mw = (int32_t)(power_w * 1e3f + 0.5f);
+    k->charge_power_mw = fix_round_i32(power_w * 1e3f);
     return CORE_OK;
 }
 

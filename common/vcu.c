@@ -65,11 +65,6 @@ void vcu_defaults(vcu_params_t *p, vcu_config_t config)
     strategy_split_defaults(&p->split);
 }
 
-static int32_t vcu_round(float x)
-{
-    return (int32_t)(x < 0.0f ? x - 0.5f : x + 0.5f);
-}
-
 core_err_t vcu_validate(vcu_params_t *p)
 {
     if (!p)
@@ -120,7 +115,7 @@ core_err_t vcu_compile(vcu_params_t *p, vcu_coef_t *k)
     k->low_voltage_ms = p->low_voltage_ms;
     k->crank_timeout_ms = p->crank_timeout_ms;
     k->period_us = p->period_us;
-    k->dial_max_speed_mmps = (uint16_t)vcu_round(p->dial_max_speed_mps * 1e3f);
+    k->dial_max_speed_mmps = (uint16_t)fix_round_i32(p->dial_max_speed_mps * 1e3f);
     err = fix_q16_from_float(&k->dial_mmps_per_permille, p->dial_max_speed_mps);
     if (err == CORE_OK)
         err = pi_fix_from_float(&k->speed_pi, &p->speed_pi, rpm_per_mps, rpm_per_mps, p->period_us);
@@ -134,14 +129,14 @@ core_err_t vcu_compile(vcu_params_t *p, vcu_coef_t *k)
         err = strategy_follower_fix(&p->follower, &k->follower);
     if (err == CORE_OK)
         err = strategy_split_fix(&p->split, &k->split);
-    k->at_rest_motor_rpm = vcu_round(VCU_AT_REST_MPS * rpm_per_mps);
-    k->engine_running_rpm = vcu_round(p->engine_running_rpm);
-    k->engine_stall_rpm = vcu_round(p->engine_stall_rpm);
-    k->crank_throttle_q8 = vcu_round(p->crank_throttle_frac * 256000.0f);
-    k->throttle_step_q8 = vcu_round(p->throttle_rate_per_s * (float)p->period_us * 1e-6f * 256000.0f);
+    k->at_rest_motor_rpm = fix_round_i32(VCU_AT_REST_MPS * rpm_per_mps);
+    k->engine_running_rpm = fix_round_i32(p->engine_running_rpm);
+    k->engine_stall_rpm = fix_round_i32(p->engine_stall_rpm);
+    k->crank_throttle_q8 = fix_round_i32(p->crank_throttle_frac * 256000.0f);
+    k->throttle_step_q8 = fix_round_i32(p->throttle_rate_per_s * (float)p->period_us * 1e-6f * 256000.0f);
     if (k->throttle_step_q8 < 1)
         k->throttle_step_q8 = 1;
-    k->generator_duty_max_permille = (uint16_t)vcu_round(p->generator_duty_max * 1000.0f);
+    k->generator_duty_max_permille = (uint16_t)fix_round_i32(p->generator_duty_max * 1000.0f);
     return err;
 }
 
@@ -229,6 +224,12 @@ core_err_t vcu_ref_table_init(vcu_ref_table_t *t, uint16_t (*read_raw)(const voi
     return fix_q16_from_float(&t->mmps_per_raw, mmps_per_raw);
 }
 
+/* The drive-cycle reference has samples: the integer table, or (not in the firmware) a cycle. */
+static bool vcu_has_cycle(const vcu_coef_t *p)
+{
+    return p->ref_table || (!VCU_TABLE_REFERENCE_ONLY && p->cycle);
+}
+
 /* Sample i of the reference in mm/s: from the integer table when there is one, else the cycle. */
 static FIX_NOINLINE int32_t vcu_sample_mmps(const vcu_coef_t *p, uint32_t i)
 {
@@ -281,7 +282,7 @@ static bool vcu_seg_enter(vcu_state_t *s, const vcu_coef_t *p, uint32_t seg, boo
  * costs no read and no multiply. */
 static void vcu_seg_prefetch(vcu_state_t *s, const vcu_coef_t *p)
 {
-    if (!s->ref_seg_valid || s->ref_next_valid || !(p->ref_table || (!VCU_TABLE_REFERENCE_ONLY && p->cycle)))
+    if (!s->ref_seg_valid || s->ref_next_valid || !vcu_has_cycle(p))
         return;
     uint32_t seg = s->ref_seg_index + 1u;
     if (!vcu_segmented(p, seg))
@@ -320,7 +321,7 @@ static int32_t vcu_reference_mmps(vcu_state_t *s, const vcu_coef_t *p, const vcu
 {
     if (p->mode == VCU_MODE_DRIVER)
         return fix_q16_apply(p->dial_mmps_per_permille, in->dial_permille > 1000u ? 1000 : in->dial_permille);
-    if (p->ref_table || (!VCU_TABLE_REFERENCE_ONLY && p->cycle))
+    if (vcu_has_cycle(p))
         return vcu_cycle_reference(s, p);
     return fix_clamp_i32(in->ref_speed_mmps, 0, VCU_REF_MAX_MMPS);
 }
@@ -565,7 +566,7 @@ void vcu_step(vcu_state_t *s, const vcu_coef_t *p, const vcu_inputs_t *in, uint3
          * outside the running steps */
         s->time_ms = 0;
         s->time_frac_us = 0;
-        if (p->mode == VCU_MODE_DRIVE_CYCLE && (p->ref_table || (!VCU_TABLE_REFERENCE_ONLY && p->cycle)) &&
+        if (p->mode == VCU_MODE_DRIVE_CYCLE && vcu_has_cycle(p) &&
             !(s->ref_seg_valid && s->ref_seg_t0_ms == 0u))
             vcu_seg_enter(s, p, 0u, false);
         pi_fix_reset(&s->speed_pi, &p->speed_pi, 0, 0);

@@ -86,7 +86,6 @@ typedef struct {
     /* test points */
     avr_cycle_count_t tp_rise_vcu, tp_rise_spd;
     double cyc_sum;
-    bool vcu_in_isr;            /* the VCU core is between a vector entry and its RETI */
     uint32_t tp_isr_cycles;     /* interrupt cycles inside the current step window */
     uint32_t pending_isr_cycles;
     /* trace/replay */
@@ -114,7 +113,7 @@ typedef struct {
     FILE *steps_out;   /* HEVLAB_FIL_STEPS=FILE: one line per control step (timing) */
     uint32_t *pc_hist; /* HEVLAB_FIL_PROFILE=FILE: cycles per flash address inside the control step */
     bool isr_timing;   /* HEVLAB_FIL_ISR=1: worst-case cycles per interrupt vector, both cores */
-    int isr_vec[2];
+    int isr_vec[2];    /* per core: the vector being serviced, -1 = none */
     avr_cycle_count_t isr_t0[2];
     uint32_t isr_max[2][26];
     uint8_t hall_ext_b, hall_ext_d; /* external levels of the speed core's Hall pins */
@@ -860,39 +859,28 @@ int fil_run(const fil_config_t *cfg_in, hev_run_sample_fn on_sample, void *ctx, 
             avr_cycle_timer_register(a, PLANT_STEP_CYCLES, plant_step, f);
             avr_cycle_timer_register(a, UART_BYTE_CYCLES, uart_feed, f);
             f->uart_xoff = false;
-            f->vcu_in_isr = false;
+            f->isr_vec[0] = -1;
             vcu_pins_after_reset(f);
         }
+        /* interrupts, on both cores: vector entry = pc at a vector slot, exit = RETI (0x9518)
+         * executed (the firmware does not nest interrupts). The VCU's inside its step window are not
+         * the step's cycles; with HEVLAB_FIL_ISR=1 each vector's worst case is kept. */
         int core = next == a ? 0 : 1;
-        if (f->isr_timing) { /* vector entry: pc at a vector slot; exit: RETI (0x9518) executed */
-            if (f->isr_vec[core] < 0 && next->pc < 26u * 4u && (next->pc & 3u) == 0 && next->pc > 0) {
-                f->isr_vec[core] = (int)(next->pc / 4u);
-                f->isr_t0[core] = next->cycle;
-            }
+        if (f->isr_vec[core] < 0 && next->pc > 0 && next->pc < 26u * 4u && (next->pc & 3u) == 0) {
+            f->isr_vec[core] = (int)(next->pc / 4u);
+            f->isr_t0[core] = next->cycle;
         }
-        bool reti = f->isr_timing && f->isr_vec[core] >= 0 && next->flash[next->pc] == 0x18 &&
-                    next->flash[next->pc + 1] == 0x95;
-        /* interrupts inside the VCU's step window are not the step's cycles: vector entry = pc at a
-         * vector slot, exit = RETI (0x9518) executed (the firmware does not nest interrupts) */
-        bool vcu_reti = false;
+        bool in_isr = f->isr_vec[core] >= 0;
+        bool reti = in_isr && next->flash[next->pc] == 0x18 && next->flash[next->pc + 1] == 0x95;
         avr_cycle_count_t c0 = next->cycle;
-        if (core == 0) {
-            if (!f->vcu_in_isr && next->pc > 0 && next->pc < 26u * 4u && (next->pc & 3u) == 0)
-                f->vcu_in_isr = true;
-            vcu_reti = f->vcu_in_isr && next->flash[next->pc] == 0x18 && next->flash[next->pc + 1] == 0x95;
-        }
         int st = avr_run(next);
         if (f->pc_hist && prof_pc != UINT32_MAX) /* cycles spent at each flash address */
             f->pc_hist[prof_pc] += (uint32_t)(next->cycle - c0);
-        if (core == 0 && f->vcu_in_isr) {
-            if (f->tp_high)
-                f->tp_isr_cycles += (uint32_t)(next->cycle - c0);
-            if (vcu_reti)
-                f->vcu_in_isr = false;
-        }
+        if (core == 0 && in_isr && f->tp_high)
+            f->tp_isr_cycles += (uint32_t)(next->cycle - c0);
         if (reti) {
             uint32_t dc = (uint32_t)(next->cycle - f->isr_t0[core]);
-            if (dc > f->isr_max[core][f->isr_vec[core]])
+            if (f->isr_timing && dc > f->isr_max[core][f->isr_vec[core]])
                 f->isr_max[core][f->isr_vec[core]] = dc;
             f->isr_vec[core] = -1;
         }

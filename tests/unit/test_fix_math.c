@@ -152,7 +152,7 @@ static void recip_and_div_are_within_1e4_relative(void **state)
                                   : (i < 1100000u ? 0xFFFFFFFFu - (uint32_t)i : rng_log(&rs));
         if (d == 0)
             continue;
-        fix_gain_t g = fix_recip(d);
+        fix_recip_t g = fix_recip(d);
         assert_true(g.m >= 32767u && g.sh >= 16u && g.sh <= 47u); /* 32767: see above */
         double rel = fabs((double)g.m / ldexp(1.0, g.sh) * (double)d - 1.0);
         if (rel > worst_recip) {
