@@ -1,25 +1,5 @@
-/* Maps the VCU settings onto vcu_params_t (see settings_vcu.h). */
+/* Maps the VCU settings onto the compiled VCU (see settings_vcu.h). */
 #include "settings_vcu.h"
-
-core_err_t settings_to_vcu_params(const settings_t *s, vcu_params_t *p)
-{
-    core_err_t err = settings_validate(s);
-    if (err != CORE_OK)
-        return err;
-    vcu_defaults(p, (vcu_config_t)s->value[SET_CONFIG]);
-    p->mode = s->value[SET_MODE] == 1 ? VCU_MODE_DRIVER : VCU_MODE_DRIVE_CYCLE;
-    int32_t low_ppm = s->value[SET_SOC_LOW_PERMILLE] * 1000;
-    int32_t high_ppm = s->value[SET_SOC_HIGH_PERMILLE] * 1000;
-    p->thermostat.soc_low_ppm = low_ppm;
-    p->thermostat.soc_high_ppm = high_ppm;
-    p->follower.soc_min_ppm = low_ppm;
-    p->follower.soc_charge_stop_ppm = high_ppm;
-    p->follower.base_motor_speed_rpm = (float)s->value[SET_BASE_SPEED_RPM];
-    p->split.cs_soc_ppm = s->value[SET_CS_SOC_PERMILLE] * 1000;
-    p->speed_pi.kp = (float)s->value[SET_SPEED_KP_X1000] * 1e-3f;
-    p->speed_pi.ki_ps = (float)s->value[SET_SPEED_KI_X1000] * 1e-3f;
-    return vcu_validate(p);
-}
 
 core_err_t settings_apply_vcu_coef(const settings_t *s, vcu_coef_t *k)
 {
@@ -46,10 +26,9 @@ core_err_t settings_apply_vcu_coef(const settings_t *s, vcu_coef_t *k)
 
 core_err_t settings_to_vcu_coef(const settings_t *s, vcu_coef_t *k)
 {
-    vcu_params_t p;
-    core_err_t err = settings_to_vcu_params(s, &p);
-    if (err == CORE_OK)
-        err = vcu_compile(&p, k);
+    vcu_params_t p; /* the firmware's path: the compiled defaults, the settings over them */
+    vcu_defaults(&p, VCU_CONFIG_ELECTRIC);
+    core_err_t err = vcu_compile(&p, k);
     if (err == CORE_OK)
         err = settings_apply_vcu_coef(s, k);
     return err;

@@ -6,14 +6,12 @@
 #include "settings.h"
 #include "vcu.h"
 
-/* vcu_defaults(config) then the settings on top (SOC window, CS level, base speed, speed PI, mode);
- * the drive cycle pointer is left NULL (the caller attaches its cycle). Validates the result. */
-core_err_t settings_to_vcu_params(const settings_t *s, vcu_params_t *p);
 /* The settings over a compiled VCU, in integers only: configuration, mode, SOC window, CS level,
  * base speed and the speed PI gains. The firmware applies them over its build-time image of the
  * compiled defaults; the host the same way, so both run on identical coefficients. */
 core_err_t settings_apply_vcu_coef(const settings_t *s, vcu_coef_t *k);
-/* Host: settings_to_vcu_params(), vcu_compile(), then settings_apply_vcu_coef(). */
+/* Host: vcu_defaults() compiled, then settings_apply_vcu_coef() (what the firmware's image and
+ * boot do); the drive cycle pointers are left NULL (the caller attaches its cycle). */
 core_err_t settings_to_vcu_coef(const settings_t *s, vcu_coef_t *k);
 
 #endif

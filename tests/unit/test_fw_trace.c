@@ -78,18 +78,7 @@ static void test_trace_round_trip_bit_exact(void **st)
     assert_memory_equal(rec, rec2, MSG_TRACE_BYTES);
 }
 
-/* The settings of test_settings_map_onto_vcu landed in x (a vcu_params_t or a vcu_coef_t: the
- * fields share their names and integer units). */
-#define ASSERT_SPLIT_SETTINGS(x)                                                                   \
-    do {                                                                                           \
-        assert_int_equal((x).config, VCU_CONFIG_SPLIT);                                            \
-        assert_int_equal((x).mode, VCU_MODE_DRIVER);                                               \
-        assert_int_equal((x).thermostat.soc_low_ppm, 350000);                                      \
-        assert_int_equal((x).thermostat.soc_high_ppm, 650000);                                     \
-        assert_int_equal((x).split.cs_soc_ppm, 450000);                                            \
-        assert_true((x).cycle == NULL);                                                            \
-    } while (0)
-
+/* The EEPROM settings land in the compiled VCU (the firmware's path and the host's replay). */
 static void test_settings_map_onto_vcu(void **st)
 {
     (void)st;
@@ -100,15 +89,17 @@ static void test_settings_map_onto_vcu(void **st)
     settings_set(&s, SET_SOC_HIGH_PERMILLE, 650);
     settings_set(&s, SET_CS_SOC_PERMILLE, 450);
     settings_set(&s, SET_MODE, 1);
-    vcu_params_t p;
-    assert_int_equal(settings_to_vcu_params(&s, &p), CORE_OK);
-    ASSERT_SPLIT_SETTINGS(p);
-    /* the same settings over the compiled defaults (the firmware's path), in integers */
+    /* the settings over the compiled defaults (the firmware's path), in integers */
     vcu_coef_t k;
     assert_int_equal(settings_to_vcu_coef(&s, &k), CORE_OK);
-    ASSERT_SPLIT_SETTINGS(k);
+    assert_int_equal(k.config, VCU_CONFIG_SPLIT);
+    assert_int_equal(k.mode, VCU_MODE_DRIVER);
+    assert_int_equal(k.thermostat.soc_low_ppm, 350000);
+    assert_int_equal(k.thermostat.soc_high_ppm, 650000);
+    assert_int_equal(k.follower.soc_min_ppm, 350000);
+    assert_int_equal(k.split.cs_soc_ppm, 450000);
+    assert_true(k.cycle == NULL && k.ref_table == NULL);
     s.value[SET_SOC_LOW_PERMILLE] = 700; /* inconsistent window */
-    assert_int_not_equal(settings_to_vcu_params(&s, &p), CORE_OK);
     assert_int_not_equal(settings_to_vcu_coef(&s, &k), CORE_OK);
 }
 
