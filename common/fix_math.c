@@ -1,4 +1,4 @@
-/* Fixed-point gains and reciprocal (see fix_math.h). */
+/* Fixed-point gains and division (see fix_math.h). */
 #include "fix_math.h"
 
 #include <stdbool.h>
@@ -21,8 +21,11 @@ static inline FIX_ALWAYS_INLINE uint32_t q16_apply_u16(fix_q16_t g, uint16_t x)
 {
     uint16_t gl = (uint16_t)g, gh = (uint16_t)(g >> 16);
 #if defined(__AVR_HAVE_MUL__)
-    uint32_t r;
-    uint16_t t;
+    /* in call-clobbered registers beside the arguments (g r22-r25, x r18-r19 in fix_q16_apply()):
+     * no register is saved */
+    register uint32_t r __asm__("r18");
+    register uint16_t t __asm__("r26");
+    register uint16_t xz __asm__("r30") = x;
     __asm__("mul  %A[x], %A[gl]\n\t"
             "mov  %A[r], r1\n\t"
             "mul  %B[x], %B[gl]\n\t"
@@ -59,7 +62,7 @@ static inline FIX_ALWAYS_INLINE uint32_t q16_apply_u16(fix_q16_t g, uint16_t x)
             "adc  %C[r], __zero_reg__\n\t"
             "adc  %D[r], __zero_reg__"
             : [r] "=&r"(r), [t] "=&r"(t)
-            : [x] "r"(x), [gl] "r"(gl), [gh] "r"(gh));
+            : [x] "r"(xz), [gl] "r"(gl), [gh] "r"(gh));
     return r;
 #else
     return (uint32_t)x * gh + (((uint32_t)x * gl + 0x8000u) >> 16);
@@ -92,70 +95,66 @@ int32_t fix_q16_apply(fix_q16_t g, int32_t x)
     return q16_apply_wide(g, x); /* nothing live across the call: no saved registers here */
 }
 
-/* v >> sh for sh < 64, by bytes then bits: avr-gcc makes a constant byte shift a register move,
- * a variable shift a loop of one bit per pass */
-static uint32_t shr_u32(uint32_t v, uint8_t sh)
+/* On the AVR a restoring division with a 16-bit remainder: the
+ * leading quotient bytes that are zero are skipped whole (byte moves), then one pass of about 14
+ * cycles per quotient bit, so a quotient below 2^16 (every division of the step) costs about
+ * 16 x 14 cycles instead of the ~650 of the 32-bit __udivmodsi4. */
+FIX_NOINLINE uint32_t fix_udiv32_16(uint32_t n, uint16_t d)
 {
-    if (sh >= 32u)
-        return 0u;
-    if (sh >= 16u) {
-        v >>= 16;
-        sh = (uint8_t)(sh - 16u);
+#if defined(__AVR__)
+    uint16_t r = 0;
+    uint8_t bits = 32;
+    if ((uint16_t)(n >> 16) < d) { /* the quotient has at most 16 bits */
+        r = (uint16_t)(n >> 16);
+        n <<= 16;
+        bits = 16;
     }
-    if (sh >= 8u) {
-        v >>= 8;
-        sh = (uint8_t)(sh - 8u);
+    while (bits > 8u && r < 256u) { /* another zero quotient byte: shift a byte in */
+        uint16_t t = (uint16_t)(r << 8 | (uint8_t)(n >> 24));
+        if (t >= d)
+            break;
+        r = t;
+        n <<= 8;
+        bits = (uint8_t)(bits - 8u);
     }
-    return v >> sh;
-}
-
-/* x m / 2^sh for a reciprocal (sh >= 16: fix_recip()), rounded, halves away from zero */
-static int32_t recip_apply(fix_recip_t g, int32_t x)
-{
-    bool neg = x < 0;
-    uint32_t ux = neg ? 0u - (uint32_t)x : (uint32_t)x;
-    uint32_t lo = fix_umul16((uint16_t)ux, g.m); /* two 16 x 16 -> 32 products */
-    uint32_t t = fix_umul16((uint16_t)(ux >> 16), g.m) + (lo >> 16); /* floor(|x| m / 2^16) */
-    uint8_t s = (uint8_t)(g.sh - 16u);
-    uint32_t r = s == 0 ? t + ((uint16_t)lo >> 15) : (shr_u32(t, (uint8_t)(s - 1u)) + 1u) >> 1;
-    return neg ? -(int32_t)r : (int32_t)r;
-}
-
-fix_recip_t fix_recip(uint32_t d)
-{
-    fix_recip_t g;
-    if (d == 0) /* as 1: the largest gain */
-        d = 1;
-    /* d = dn 2^-e with dn in [2^15, 2^16) (the step's divisors have 13 to 18 bits: a few passes) */
-    int8_t e = 0;
-    while (d >= 0x10000ul) {
-        d >>= 1;
-        e--;
-    }
-    while (d < 0x8000ul) {
-        d <<= 1;
-        e++;
-    }
-    uint16_t dn = (uint16_t)d;
-    /* m = 2^31 / dn: seed 2^15 (48/17 - 32/17 D), D = dn / 2^16 (error within 1/17), then twice
-     * m <- m + m (2^31 - dn m) / 2^31 (the error squared each time), in 16 x 16 products: the
-     * correction's factor (2^31 - dn m) / 2^15 is below 2^12 in magnitude */
-    uint32_t m = 92521ul - (fix_umul16(dn, 61681u) >> 16);
-    for (uint8_t i = 0; i < 2u; i++) {
-        uint16_t m16 = m > 65535ul ? 65535u : (uint16_t)m;
-        int32_t err = (int32_t)(0x80000000ul - fix_umul16(dn, m16));
-        uint32_t abs_err = err < 0 ? 0u - (uint32_t)err : (uint32_t)err;
-        /* abs_err >> 15 without a 15-pass shift loop: the high word doubled plus bit 15 */
-        uint16_t mag = (uint16_t)((uint16_t)(abs_err >> 16) * 2u + ((uint16_t)abs_err >> 15));
-        uint32_t corr = fix_umul16(m16, mag) >> 16;
-        m = err < 0 ? m16 - corr : m16 + corr;
-    }
-    g.m = m > 65535ul ? 65535u : (uint16_t)m;
-    g.sh = (uint8_t)(31 - e);
-    return g;
+    /* n shifts left through r; each quotient bit enters n's low bit (r >= 2^16 after the shift
+     * means r > d: subtract) */
+    __asm__("1:\n\t"
+            "lsl  %A[n]\n\t"
+            "rol  %B[n]\n\t"
+            "rol  %C[n]\n\t"
+            "rol  %D[n]\n\t"
+            "rol  %A[r]\n\t"
+            "rol  %B[r]\n\t"
+            "brcs 2f\n\t"
+            "cp   %A[r], %A[d]\n\t"
+            "cpc  %B[r], %B[d]\n\t"
+            "brcs 3f\n"
+            "2:\n\t"
+            "sub  %A[r], %A[d]\n\t"
+            "sbc  %B[r], %B[d]\n\t"
+            "inc  %A[n]\n"
+            "3:\n\t"
+            "dec  %[bits]\n\t"
+            "brne 1b"
+            : [n] "+r"(n), [r] "+r"(r), [bits] "+r"(bits)
+            : [d] "r"(d));
+    return n;
+#else
+    return n / d;
+#endif
 }
 
 int32_t fix_div(int32_t num, uint32_t den)
 {
-    return recip_apply(fix_recip(den), num);
+    bool neg = num < 0;
+    uint32_t un = neg ? 0u - (uint32_t)num : (uint32_t)num;
+    if (den == 0u)
+        den = 1u;
+    while (den > 0xFFFFu) { /* both halved until the divisor has 16 bits */
+        den >>= 1;
+        un >>= 1;
+    }
+    uint32_t q = fix_udiv32_16(un + (den >> 1), (uint16_t)den); /* un <= 2^31: no overflow */
+    return neg ? -(int32_t)q : (int32_t)q;
 }

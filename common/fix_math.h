@@ -1,6 +1,6 @@
-/* Fixed-point arithmetic of the VCU control step: Q16 gains, 16 x 16 products and a division-free
- * reciprocal. The ATmega328P has an 8x8 multiplier and no divider: a float
- * multiply costs about 154 cycles and a 32-bit division about 650 (docs/firmware.md has the figures). */
+/* Fixed-point arithmetic of the VCU control step: Q16 gains, 16 x 16 products and a short
+ * division. The ATmega328P has an 8x8 multiplier and no divider: a float multiply costs about 154
+ * cycles and a 32-bit division about 650 (docs/firmware.md has the figures). */
 #ifndef FIX_MATH_H
 #define FIX_MATH_H
 
@@ -18,18 +18,13 @@ core_err_t fix_q16_from_float(fix_q16_t *g, float value);
  * |x g| must be below 2^31. */
 int32_t fix_q16_apply(fix_q16_t g, int32_t x);
 
-/* A reciprocal m / 2^sh (m in [2^15 - 1, 2^16)): the shift follows the divisor. */
-typedef struct {
-    uint16_t m;
-    uint8_t sh; /* 16..47 */
-} fix_recip_t;
-
-/* 1 / d for d >= 1 (d = 0 gives the largest gain): Newton-Raphson from a linear seed, two
- * iterations in 16 x 16 products; relative error below 6e-5 (worst 5.54e-5 at d = 65,331;
- * tests/unit/test_fix_math.c). */
-fix_recip_t fix_recip(uint32_t d);
-/* num / den through fix_recip() (den >= 1). */
+/* num / den rounded to the nearest (halves away from zero), den >= 1 (0 counts as 1). Exact for
+ * den < 2^16; a larger den is halved, and num with it, until it has 16 bits (relative error below
+ * 2^-15 then). About 280 AVR cycles for a quotient below 2^16 (a shift-and-subtract division with
+ * a 16-bit remainder: no 32-bit division routine). */
 int32_t fix_div(int32_t num, uint32_t den);
+/* floor(n / d), d >= 1, exact (fix_div's division). */
+uint32_t fix_udiv32_16(uint32_t n, uint16_t d);
 
 /* a b, 16 x 16 -> 32 bits. avr-gcc 5.4 only emits its widening multiply for operands it sees as
  * 16-bit from the start (not for halves cut out of 32-bit values): it calls the 32 x 32 __mulsi3

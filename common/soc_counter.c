@@ -1,6 +1,8 @@
 /* Integer coulomb counter: exact nano-coulomb accumulation, offset calibration, clamp to [0, Q_T]. */
 #include "soc_counter.h"
 
+#include "fix_math.h"
+
 core_err_t soc_counter_validate(const soc_counter_params_t *p)
 {
     if (!p)
@@ -90,21 +92,27 @@ static uint32_t udiv_small(uint32_t x, uint32_t d)
     return q;
 }
 
-static void soc_counter_add(soc_counter_state_t *s, int32_t dq_nc)
+/* The whole ppm of rem into soc_ppm; returns the rest, in [0, nc_per_ppm) (|rem| < 2^31). */
+static FIX_NOINLINE int32_t carry_ppm(soc_counter_state_t *s, int32_t rem)
 {
-    /* the quotient truncated toward zero, as dq_nc / nc_per_ppm (|dq| <= 2e9) */
-    int32_t whole = (int32_t)udiv_small(dq_nc >= 0 ? (uint32_t)dq_nc : (uint32_t)-dq_nc, (uint32_t)s->nc_per_ppm);
-    if (dq_nc < 0)
+    if (rem >= 0 && rem < s->nc_per_ppm)
+        return rem;
+    /* the quotient truncated toward zero, as rem / nc_per_ppm */
+    int32_t whole = (int32_t)udiv_small(rem >= 0 ? (uint32_t)rem : 0u - (uint32_t)rem, (uint32_t)s->nc_per_ppm);
+    if (rem < 0)
         whole = -whole;
     s->soc_ppm += whole;
-    s->rem_nc += dq_nc - whole * s->nc_per_ppm; /* |.| < 2 nc_per_ppm <= 7.2e8 */
-    if (s->rem_nc >= s->nc_per_ppm) {
-        s->rem_nc -= s->nc_per_ppm;
-        s->soc_ppm++;
-    } else if (s->rem_nc < 0) {
-        s->rem_nc += s->nc_per_ppm;
+    rem -= whole * s->nc_per_ppm; /* |.| < nc_per_ppm */
+    if (rem < 0) {
+        rem += s->nc_per_ppm;
         s->soc_ppm--;
     }
+    return rem;
+}
+
+void soc_counter_normalize(soc_counter_state_t *s)
+{
+    s->rem_nc = carry_ppm(s, s->rem_nc);
     if (s->soc_ppm < 0) {
         s->soc_ppm = 0;
         s->rem_nc = 0;
@@ -116,8 +124,10 @@ static void soc_counter_add(soc_counter_state_t *s, int32_t dq_nc)
     }
 }
 
-void soc_counter_step(soc_counter_state_t *s, const soc_counter_params_t *p, int32_t raw_current_ma,
-                      uint32_t dt_us)
+#define SOC_REM_LIMIT_NC 0x40000000L /* 2^30: a remainder and a sample below it cannot overflow */
+
+void soc_counter_accumulate(soc_counter_state_t *s, const soc_counter_params_t *p, int32_t raw_current_ma,
+                            uint32_t dt_us)
 {
     int32_t current_ma = raw_current_ma - s->offset_ma;
     if (current_ma > SOC_COUNTER_MAX_CURRENT_MA) {
@@ -131,10 +141,24 @@ void soc_counter_step(soc_counter_state_t *s, const soc_counter_params_t *p, int
         dt_us = SOC_COUNTER_MAX_DT_US;
         s->flags |= SOC_FLAG_INPUT_CLAMPED;
     }
-    int32_t dq_nc = current_ma * (int32_t)dt_us; /* |.| <= 1e5 * 2e4 = 2e9 < 2^31 */
-    if (dq_nc > 0)
-        dq_nc = mul_q16(dq_nc, p->charge_eff_q16); /* coulombic efficiency on charge only */
-    soc_counter_add(s, dq_nc);
+    bool charging = current_ma > 0;
+    uint32_t dq = (uint32_t)(charging ? current_ma : -current_ma) * dt_us; /* <= 1e5 x 2e4 = 2e9 */
+    int32_t dq_nc = charging ? mul_q16((int32_t)dq, p->charge_eff_q16) /* coulombic efficiency on charge */
+                             : -(int32_t)dq;
+    int32_t rem = s->rem_nc;
+    if (rem >= SOC_REM_LIMIT_NC || rem <= -SOC_REM_LIMIT_NC || dq >= (uint32_t)SOC_REM_LIMIT_NC) {
+        /* large currents only: both carried first, the sum is then below 2 nc_per_ppm */
+        rem = carry_ppm(s, rem) + carry_ppm(s, dq_nc);
+        dq_nc = 0;
+    }
+    s->rem_nc = rem + dq_nc;
+}
+
+void soc_counter_step(soc_counter_state_t *s, const soc_counter_params_t *p, int32_t raw_current_ma,
+                      uint32_t dt_us)
+{
+    soc_counter_accumulate(s, p, raw_current_ma, dt_us);
+    soc_counter_normalize(s);
 }
 
 int32_t soc_counter_soc_ppm(const soc_counter_state_t *s)

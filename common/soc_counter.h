@@ -39,7 +39,8 @@ typedef struct {
 
 typedef struct {
     int32_t soc_ppm;         /* whole ppm of Q_T in the pack, 0..1,000,000 */
-    int32_t rem_nc;          /* charge beyond soc_ppm, 0..nc_per_ppm - 1 (nano-coulombs) */
+    int32_t rem_nc;          /* charge beyond soc_ppm, 0..nc_per_ppm - 1 (nano-coulombs) after
+                              * soc_counter_normalize(); |.| < 2^31 between (accumulate) */
     int32_t nc_per_ppm;      /* capacity_mah x 3600 */
     int32_t offset_ma;       /* current-sensor offset subtracted from every sample */
     int32_t cal_sum_ma;      /* calibration accumulator */
@@ -53,9 +54,18 @@ core_err_t soc_counter_init(soc_counter_state_t *s, const soc_counter_params_t *
 /* Feeds one raw sensor sample taken at rest (true current 0). After calibration_samples samples the
  * mean becomes the offset and SOC_FLAG_CALIBRATED is set. Returns true when calibrated. */
 bool soc_counter_calibrate(soc_counter_state_t *s, const soc_counter_params_t *p, int32_t raw_current_ma);
-/* Integrates one sample: raw sensor current (offset is subtracted here) held over dt_us. */
+/* Integrates one sample: raw sensor current (offset is subtracted here) held over dt_us
+ * (soc_counter_accumulate() then soc_counter_normalize()). */
 void soc_counter_step(soc_counter_state_t *s, const soc_counter_params_t *p, int32_t raw_current_ma,
                       uint32_t dt_us);
+/* Adds one sample's charge to the remainder only (rem_nc may then leave [0, nc_per_ppm); it is
+ * carried into soc_ppm at once only when it nears 2^30 nC). The charge is the same as with
+ * soc_counter_step(): soc_ppm and rem_nc are exact after soc_counter_normalize(). For a control
+ * step that integrates every sample and reads SOC less often. */
+void soc_counter_accumulate(soc_counter_state_t *s, const soc_counter_params_t *p, int32_t raw_current_ma,
+                            uint32_t dt_us);
+/* Carries the remainder's whole ppm into soc_ppm and clamps the charge to [0, Q_T]. */
+void soc_counter_normalize(soc_counter_state_t *s);
 /* SOC in ppm (0..1,000,000), rounded to the nearest ppm. */
 int32_t soc_counter_soc_ppm(const soc_counter_state_t *s);
 void soc_counter_clear_flags(soc_counter_state_t *s);

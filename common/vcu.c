@@ -156,6 +156,7 @@ static void vcu_idle_strategy(vcu_state_t *s)
     s->gen_duty_permille = 0;
     s->gen_saturated = false;
     s->tick = 0;
+    s->soc_turn = false;
     s->strategy_elapsed_ms = 0;
 }
 
@@ -180,8 +181,10 @@ core_err_t vcu_init(vcu_state_t *s, const vcu_coef_t *p, int32_t soc0_ppm, int32
     s->engine_timer_ms = 0;
     s->engine_state = VCU_ENGINE_OFF;
     s->throttle_q8 = 0;
-    s->battery_empty = false;
     s->low_voltage_ms = 0;
+    s->soc_ppm = s->soc.soc_ppm; /* no remainder yet */
+    s->battery_empty = s->soc_ppm <= p->soc_empty_ppm;
+    s->soc_read_ms = 0;
     pi_fix_reset(&s->speed_pi, &p->speed_pi, 0, 0);
     pi_fix_reset(&s->gen_pi, &p->gen_pi, 0, 0);
     vcu_idle_strategy(s);
@@ -212,16 +215,24 @@ static int32_t vcu_mmps_from_mps(float speed_mps)
 static const fix_q16_t vcu_q16_per_ms_per_s = 4294967ul;
 
 core_err_t vcu_ref_table_init(vcu_ref_table_t *t, uint16_t (*read_raw)(const void *ctx, uint32_t index),
-                              const void *ctx, uint32_t count, float mmps_per_raw)
+                              const void *ctx, uint32_t count, uint16_t max_mmps)
 {
     if (!t || !read_raw)
         return CORE_ERR_NULL;
     if (count < 2)
         return CORE_ERR_EMPTY;
+    uint16_t max_raw = 0;
+    for (uint32_t i = 0; i < count; i++) {
+        uint16_t v = read_raw(ctx, i);
+        max_raw = v > max_raw ? v : max_raw;
+    }
+    if (max_raw == 0 || max_mmps == 0)
+        return CORE_ERR_PARAM;
     t->read_raw = read_raw;
     t->ctx = ctx;
     t->count = count;
-    return fix_q16_from_float(&t->mmps_per_raw, mmps_per_raw);
+    t->mmps_per_raw = (fix_q16_t)fix_div((int32_t)((uint32_t)max_mmps << 15), max_raw) * 2u; /* Q16 */
+    return CORE_OK;
 }
 
 /* The drive-cycle reference has samples: the integer table, or (not in the firmware) a cycle. */
@@ -384,29 +395,33 @@ static void vcu_engine_sequence(vcu_state_t *s, const vcu_coef_t *p, bool reques
 /* Buck-boost averaged converter: generator terminal voltage V_t = V_b (1 - D) / D, so the duty for a
  * generator current i is D = V_b / (V_b + E_g - i R). Returns the duty in per mille; *saturated
  * when clipped. */
-static uint16_t vcu_generator_duty(const vcu_coef_t *p, int32_t current_ma, int32_t generator_rpm,
+static uint16_t vcu_generator_duty(const vcu_coef_t *p, int32_t current_ma, uint16_t generator_rpm,
                                    int32_t pack_mv, bool *saturated)
 {
     *saturated = false;
     if (current_ma <= 0 || pack_mv <= 500)
         return 0;
     const hev_drivetrain_fix_t *d = &p->drivetrain;
-    pack_mv = pack_mv < 1000000 ? pack_mv : 1000000; /* x 1000 < 2^31 */
+    uint16_t pack16 = (uint16_t)(pack_mv < 32767 ? pack_mv : 32767);
     int32_t terminal_mv = fix_q16_apply(d->generator_mv_per_rpm, generator_rpm) -
                           fix_q16_apply(d->generator_mv_per_ma, current_ma);
-    int32_t duty = terminal_mv > 0 ? fix_div(pack_mv * 1000, (uint32_t)(pack_mv + terminal_mv))
-                                   : p->generator_duty_max_permille;
+    uint16_t duty = p->generator_duty_max_permille;
+    if (terminal_mv > 0) { /* D = V_b / (V_b + V_t), rounded; the sum clipped to 16 bits */
+        uint16_t den = (uint16_t)(terminal_mv < 65535 - pack16 ? pack16 + terminal_mv : 65535);
+        duty = (uint16_t)fix_udiv32_16(fix_umul16(pack16, 1000u) + (den >> 1), den); /* <= 1000 */
+    }
     if (duty > p->generator_duty_max_permille) {
         *saturated = true;
         duty = p->generator_duty_max_permille;
     }
-    return (uint16_t)duty;
+    return duty;
 }
 
-/* Returns the SOC in ppm after this sample. */
-static int32_t vcu_update_soc(vcu_state_t *s, const vcu_coef_t *p, const vcu_inputs_t *in, uint32_t dt_us)
+/* While stopped and not calibrated: one current-offset calibration sample (and the rested
+ * voltage for SOC_0); afterwards while stopped the charge is integrated and read at once. */
+static void vcu_soc_stopped(vcu_state_t *s, const vcu_coef_t *p, const vcu_inputs_t *in, uint32_t dt_us)
 {
-    if (!in->run && !(s->soc.flags & SOC_FLAG_CALIBRATED)) {
+    if (!(s->soc.flags & SOC_FLAG_CALIBRATED)) {
         s->cal_voltage_sum_mv += in->pack_voltage_mv; /* <= 1000 samples x < 2,000 V: fits int32 */
         if (soc_counter_calibrate(&s->soc, &p->soc, in->pack_current_ma) && s->soc_from_ocv) {
             int32_t mean_mv = s->cal_voltage_sum_mv / (int32_t)p->soc.calibration_samples;
@@ -416,16 +431,25 @@ static int32_t vcu_update_soc(vcu_state_t *s, const vcu_coef_t *p, const vcu_inp
             s->soc.flags |= SOC_FLAG_CALIBRATED;
         }
     } else
-        soc_counter_step(&s->soc, &p->soc, in->pack_current_ma, dt_us);
+        soc_counter_accumulate(&s->soc, &p->soc, in->pack_current_ma, dt_us);
+}
+
+/* The SOC read (VCU_TICK_SOC and while stopped): the accumulated charge carried into whole ppm,
+ * then the battery-empty latch: SOC at the empty level, or the pack below the cutoff for
+ * low_voltage_ms (timed by the elapsed_ms since the previous read, whole ms). */
+static void vcu_soc_read(vcu_state_t *s, const vcu_coef_t *p, const vcu_inputs_t *in, uint32_t elapsed_ms)
+{
+    soc_counter_normalize(&s->soc);
+    s->soc_read_ms = (uint16_t)s->time_ms;
     int32_t soc = soc_counter_soc_ppm(&s->soc);
+    s->soc_ppm = soc;
     bool low_v = in->run && in->pack_voltage_mv < p->pack_cutoff_mv;
-    uint32_t low_ms = low_v ? hev_timer_add_ms(s->low_voltage_ms, s->dt_ms) : 0u;
+    uint32_t low_ms = low_v ? hev_timer_add_ms(s->low_voltage_ms, elapsed_ms) : 0u;
     s->low_voltage_ms = (uint16_t)(low_ms > 60000u ? 60000u : low_ms);
     if (soc <= p->soc_empty_ppm || s->low_voltage_ms >= p->low_voltage_ms)
         s->battery_empty = true;
     else if (soc >= p->soc_empty_ppm + VCU_EMPTY_RELEASE_PPM && !low_v)
         s->battery_empty = false;
-    return soc;
 }
 
 static void vcu_outputs_off(vcu_outputs_t *out)
@@ -536,6 +560,16 @@ static void vcu_engine_outputs(vcu_state_t *s, const vcu_coef_t *p, const vcu_in
 }
 
 
+/* The SOC as last read, and the counter's flags. */
+static void vcu_soc_flags(const vcu_state_t *s, vcu_outputs_t *out)
+{
+    out->soc_ppm = s->soc_ppm;
+    if (s->soc.flags & (SOC_FLAG_EMPTY | SOC_FLAG_FULL))
+        out->flags |= VCU_FLAG_SOC_CLAMPED;
+    if (!(s->soc.flags & SOC_FLAG_CALIBRATED))
+        out->flags |= VCU_FLAG_NOT_CALIBRATED;
+}
+
 /* The rate groups of the step (tick = steps since start modulo VCU_TICKS):
  *   every step (100 Hz): SOC, reference, vehicle speed PI and motor command, engine sequencer,
  *     throttle slew, outputs;
@@ -554,18 +588,17 @@ void vcu_step(vcu_state_t *s, const vcu_coef_t *p, const vcu_inputs_t *in, uint3
     }
     if (dt_us != p->period_us)
         out->flags |= VCU_FLAG_PERIOD;
-    out->soc_ppm = vcu_update_soc(s, p, in, dt_us);
-    if (s->soc.flags & (SOC_FLAG_EMPTY | SOC_FLAG_FULL))
-        out->flags |= VCU_FLAG_SOC_CLAMPED;
-    if (!(s->soc.flags & SOC_FLAG_CALIBRATED))
-        out->flags |= VCU_FLAG_NOT_CALIBRATED;
     if (!in->run) {
+        vcu_soc_stopped(s, p, in, dt_us);
+        vcu_soc_read(s, p, in, 0u);
+        vcu_soc_flags(s, out);
         vcu_outputs_off(out);
         vcu_engine_goto(s, VCU_ENGINE_OFF);
         /* the drive-cycle clock restarts with the next run; its first segment is prepared here,
          * outside the running steps */
         s->time_ms = 0;
         s->time_frac_us = 0;
+        s->soc_read_ms = 0;
         if (p->mode == VCU_MODE_DRIVE_CYCLE && vcu_has_cycle(p) &&
             !(s->ref_seg_valid && s->ref_seg_t0_ms == 0u))
             vcu_seg_enter(s, p, 0u, false);
@@ -577,6 +610,7 @@ void vcu_step(vcu_state_t *s, const vcu_coef_t *p, const vcu_inputs_t *in, uint3
         out->flags |= VCU_FLAG_STOPPED;
         return;
     }
+    soc_counter_accumulate(&s->soc, &p->soc, in->pack_current_ma, dt_us);
     int32_t ref_mmps = vcu_reference_mmps(s, p, in);
     vcu_advance_clock(s);
     if (s->battery_empty) {
@@ -587,11 +621,15 @@ void vcu_step(vcu_state_t *s, const vcu_coef_t *p, const vcu_inputs_t *in, uint3
     uint8_t tick = s->tick;
     s->tick = (uint8_t)(tick + 1u < VCU_TICKS ? tick + 1u : 0u);
     if (tick == VCU_TICK_STRATEGY) { /* told the time since its previous decision (or the start) */
-        hev_strategy_in_t si = {ref_mmps, ref_rpm, in->motor_speed_rpm, out->soc_ppm, s->strategy_elapsed_ms};
+        hev_strategy_in_t si = {ref_mmps, ref_rpm, in->motor_speed_rpm, s->soc_ppm, s->strategy_elapsed_ms};
         s->strategy_elapsed_ms = 0;
         vcu_run_strategy(s, p, &si, &s->so);
-    } else if (tick == VCU_TICK_PREFETCH) {
-        vcu_seg_prefetch(s, p);
+    } else if (tick == VCU_TICK_SOC) { /* the prefetch and the SOC read take turns (5 Hz each) */
+        s->soc_turn = !s->soc_turn;
+        if (s->soc_turn)
+            vcu_soc_read(s, p, in, (uint16_t)((uint16_t)s->time_ms - s->soc_read_ms));
+        else
+            vcu_seg_prefetch(s, p);
     } else if (tick & 1u) {
         vcu_op_point_stage(s, p, tick);
     }
@@ -602,4 +640,5 @@ void vcu_step(vcu_state_t *s, const vcu_coef_t *p, const vcu_inputs_t *in, uint3
     out->ref_speed_mmps = ref_mmps;
     out->engine_state = s->engine_state;
     out->strategy_phase = s->so.phase;
+    vcu_soc_flags(s, out);
 }

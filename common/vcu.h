@@ -151,7 +151,7 @@ typedef struct {
     uint32_t engine_timer_ms;   /* time in the current engine state */
     uint8_t engine_state;
     int32_t throttle_q8;        /* last throttle command (slew-limited), per mille x 256 */
-    bool battery_empty;         /* latched (see vcu_update_soc), released 2 % above the empty SOC */
+    bool battery_empty;         /* latched (see vcu_soc_read), released 2 % above the empty SOC */
     uint16_t low_voltage_ms;    /* time the pack has been below pack_cutoff_mv (debounce) */
     bool soc_from_ocv;          /* SOC_0 is re-taken from the mean rested voltage when calibration ends */
     int32_t cal_voltage_sum_mv; /* sum of the pack voltage over the calibration samples */
@@ -171,7 +171,10 @@ typedef struct {
     pi_fix_state_t speed_pi;
     pi_fix_state_t gen_pi;
     uint8_t tick;                  /* rate-group slot of the next step, 0..VCU_TICKS - 1 (vcu_step) */
+    bool soc_turn;                 /* the last VCU_TICK_SOC step read the SOC (else it prefetched) */
     uint32_t strategy_elapsed_ms;  /* clock time since the strategy's previous decision */
+    int32_t soc_ppm;               /* the SOC as last read (5 Hz; every step while stopped) */
+    uint16_t soc_read_ms;          /* the clock (low 16 bits) at that read */
     hev_strategy_out_t so;         /* the strategy's last decision (10 Hz) */
     int32_t op_torque_unm;         /* its engine operating point, solved one stage per odd step */
     uint16_t op_throttle_permille;
@@ -185,9 +188,10 @@ typedef struct {
     strategy_split_state_t split;
 } vcu_state_t;
 
-/* t from a raw reader; mmps_per_raw as a float (e.g. 44.704 x the cycle's scale for 0.1 mph). */
+/* t from a raw reader, scaled so that its largest sample is max_mmps (integers only: the firmware
+ * and the host derive the same table; the scale's resolution is 2^-15 mm/s per raw unit). */
 core_err_t vcu_ref_table_init(vcu_ref_table_t *t, uint16_t (*read_raw)(const void *ctx, uint32_t index),
-                              const void *ctx, uint32_t count, float mmps_per_raw);
+                              const void *ctx, uint32_t count, uint16_t max_mmps);
 /* Rate groups of vcu_step(): every step the SOC, reference, vehicle speed PI, engine sequencer and
  * throttle slew; even steps the generator loop (engine-speed PI and converter duty, 50 Hz; gen_pi
  * is derived for twice the period); odd steps, each at 10 Hz, the strategy's decision and then the
@@ -199,7 +203,8 @@ core_err_t vcu_ref_table_init(vcu_ref_table_t *t, uint16_t (*read_raw)(const voi
 #define VCU_TICK_OP_TORQUE 3u
 #define VCU_TICK_OP_THROTTLE 5u
 #define VCU_TICK_OP_CURRENT 7u
-#define VCU_TICK_PREFETCH 9u   /* the drive-cycle sample that ends the next 1 s segment */
+#define VCU_TICK_PREFETCH 9u   /* the drive-cycle sample that ends the next 1 s segment, and in */
+#define VCU_TICK_SOC 9u        /* turns with it (5 Hz each) the SOC read (the charge is integrated every step) */
 
 /* Fills p with the project defaults for config (the car of data/hev/car.ini). */
 void vcu_defaults(vcu_params_t *p, vcu_config_t config);

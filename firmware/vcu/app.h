@@ -38,8 +38,7 @@ typedef struct {
     vcu_state_t vcu;
     vcu_inputs_t in;
     vcu_outputs_t out;
-    drive_cycle_t cycle;
-    vcu_ref_table_t ref_table; /* the same cycle in integers: the step's reference */
+    vcu_ref_table_t ref_table; /* the UDDS in flash: the step's reference */
     uint32_t cycle_duration_ms; /* the stored cycle's length: the run ends there */
     frame_decoder_t rx;
     speed_link_t link;

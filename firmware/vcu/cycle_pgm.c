@@ -1,12 +1,10 @@
-/* VCU firmware: the UDDS trace in flash (generated, 10-bit packed 0.1 mph samples) behind the drive_cycle reader. */
+/* VCU firmware: the UDDS trace in flash (generated, 10-bit packed 0.1 mph samples) as the VCU's integer reference table. */
 #include <avr/pgmspace.h>
 
 #include "cycle_pgm.h"
 
 extern const uint8_t fw_udds_packed[] PROGMEM; /* build/avr/gen/udds_mmps.c: 1 Hz, 0.1 mph units */
 extern const uint16_t fw_udds_samples PROGMEM;
-
-#define MPS_PER_DECIMPH 0.044704f /* 0.1 mph, exact by definition */
 
 /* Sample i in 0.1 mph: bits 10(i%4) .. 10(i%4)+9 of the 5-byte little-endian group i/4. */
 static uint16_t read_packed_raw(const void *ctx, uint32_t index)
@@ -18,22 +16,12 @@ static uint16_t read_packed_raw(const void *ctx, uint32_t index)
     return (uint16_t)(((uint16_t)hi << 8 | lo) >> (2u * k)) & 0x3FFu;
 }
 
-static float read_packed(const void *ctx, uint32_t index)
+core_err_t cycle_pgm_udds_table(vcu_ref_table_t *t, uint16_t max_mmps)
 {
-    return (float)read_packed_raw(ctx, index) * MPS_PER_DECIMPH;
+    return vcu_ref_table_init(t, read_packed_raw, fw_udds_packed, pgm_read_word(&fw_udds_samples), max_mmps);
 }
 
-core_err_t cycle_pgm_udds(drive_cycle_t *c, float max_mps)
+uint32_t cycle_pgm_udds_duration_ms(void)
 {
-    core_err_t err = drive_cycle_init_reader(c, read_packed, fw_udds_packed,
-                                             pgm_read_word(&fw_udds_samples), 1.0f);
-    if (err == CORE_OK)
-        err = drive_cycle_scale_to_max(c, max_mps);
-    return err;
-}
-
-core_err_t cycle_pgm_udds_table(vcu_ref_table_t *t, const drive_cycle_t *c)
-{
-    return vcu_ref_table_init(t, read_packed_raw, fw_udds_packed, c->sample_count,
-                              MPS_PER_DECIMPH * 1000.0f * c->speed_scale);
+    return ((uint32_t)pgm_read_word(&fw_udds_samples) - 1u) * 1000u; /* 1 Hz samples, one pass */
 }

@@ -2,13 +2,17 @@
 #ifndef FW_CYCLE_PGM_H
 #define FW_CYCLE_PGM_H
 
+#include <stdint.h>
+
 #include "core_error.h"
-#include "drive_cycle.h"
 #include "vcu.h"
 
-/* The UDDS (1 Hz) scaled so that its maximum is max_mps (the source: 10 mph). */
-core_err_t cycle_pgm_udds(drive_cycle_t *c, float max_mps);
-/* The same samples as an integer table for the VCU's reference (c from cycle_pgm_udds()). */
-core_err_t cycle_pgm_udds_table(vcu_ref_table_t *t, const drive_cycle_t *c);
+/* 10 mph (the source's scaled UDDS), 4,470.4 mm/s */
+#define FW_UDDS_MAX_MMPS 4470u
+
+/* The UDDS (1 Hz) as the VCU's integer reference, scaled so that its maximum is max_mmps. */
+core_err_t cycle_pgm_udds_table(vcu_ref_table_t *t, uint16_t max_mmps);
+/* Its length: the run ends there. */
+uint32_t cycle_pgm_udds_duration_ms(void);
 
 #endif

@@ -33,7 +33,7 @@ core_err_t app_apply_settings(vcu_app_t *a)
     bool first = a->coef.soc.capacity_mah == 0;
     memcpy_P(&a->coef, &fw_vcu_coef_image, sizeof a->coef);
     core_err_t err = settings_apply_vcu_coef(&a->settings, &a->coef);
-    a->coef.cycle = &a->cycle;
+    a->coef.cycle = 0; /* the reference is the integer table */
     a->coef.ref_table = &a->ref_table;
     if (err != CORE_OK)
         return err;
@@ -212,13 +212,14 @@ static bool soc_keep_restore(soc_counter_state_t *s)
 {
     if (soc_keep.magic != FW_SOC_KEEP_MAGIC ||
         soc_keep.crc != crc16((const uint8_t *)&soc_keep, offsetof(fw_soc_keep_t, crc)) ||
-        soc_keep.soc_ppm < 0 || soc_keep.soc_ppm > SOC_PPM_FULL || soc_keep.rem_nc < 0 ||
-        soc_keep.rem_nc >= s->nc_per_ppm)
+        soc_keep.soc_ppm < 0 || soc_keep.soc_ppm > SOC_PPM_FULL || soc_keep.rem_nc < -0x40000000L ||
+        soc_keep.rem_nc > 0x40000000L) /* the remainder is carried into ppm at the SOC read (10 Hz) */
         return false;
     s->soc_ppm = soc_keep.soc_ppm;
     s->rem_nc = soc_keep.rem_nc;
     s->offset_ma = soc_keep.offset_ma;
     s->flags = soc_keep.flags;
+    soc_counter_normalize(s);
     return true;
 }
 
@@ -292,9 +293,8 @@ int main(void)
     uint8_t img[SETTINGS_IMAGE_BYTES];
     hal_nv_read(FW_NV_SETTINGS_ADDR, img, sizeof img);
     a->settings_status = settings_decode(&a->settings, img, sizeof img) == CORE_OK ? 0u : 1u;
-    cycle_pgm_udds(&a->cycle, mps_from_mph(10.0f));
-    cycle_pgm_udds_table(&a->ref_table, &a->cycle);
-    a->cycle_duration_ms = (uint32_t)(drive_cycle_duration_s(&a->cycle) * 1000.0f + 0.5f);
+    cycle_pgm_udds_table(&a->ref_table, FW_UDDS_MAX_MMPS);
+    a->cycle_duration_ms = cycle_pgm_udds_duration_ms();
     a->in.pack_voltage_mv = 7200;
     if (app_apply_settings(a) != CORE_OK) {
         settings_defaults(&a->settings);

@@ -37,6 +37,7 @@
 #define UART_BYTE_CYCLES 1500u    /* simavr 1.6 models 11 bits per byte at 115200: 1496 cycles */
 #define PC_QUEUE 8192u
 #define HEARTBEAT_MS 100u
+#define FIL_PROF_WIN 20000u      /* instructions kept per step window (HEVLAB_FIL_PROFILE_MIN) */
 #define STACK_PAINT 0xA5u
 
 /* Analog front ends of boards/uno/board.h (the same numbers as the firmware) */
@@ -112,6 +113,9 @@ typedef struct {
     bool uart_xoff; /* simavr's 64-byte RX FIFO is full: hold the PC's bytes (flow control) */
     FILE *steps_out;   /* HEVLAB_FIL_STEPS=FILE: one line per control step (timing) */
     uint32_t *pc_hist; /* HEVLAB_FIL_PROFILE=FILE: cycles per flash address inside the control step */
+    uint32_t prof_min_cycles; /* HEVLAB_FIL_PROFILE_MIN=N: only the steps of N cycles or more */
+    uint32_t (*prof_win)[2];  /* with it: the current window's (address, cycles), committed at its end */
+    uint32_t prof_win_n, prof_steps;
     bool isr_timing;   /* HEVLAB_FIL_ISR=1: worst-case cycles per interrupt vector, both cores */
     int isr_vec[2];    /* per core: the vector being serviced, -1 = none */
     avr_cycle_count_t isr_t0[2];
@@ -170,9 +174,9 @@ static int load_cycle(fil_t *f)
         snprintf(f->err, (size_t)f->err_len, "vcu.elf: bad cycle table");
         return -1;
     }
-    /* the integer table the firmware's step reads, derived by the same float operations */
-    if (vcu_ref_table_init(&f->ref_table, read_packed_raw, f->cycle_packed, n,
-                           FIL_MPS_PER_DECIMPH * 1000.0f * f->cycle.speed_scale) != CORE_OK) {
+    /* the integer table the firmware's step reads, derived by the same integer operations
+     * (firmware/vcu/cycle_pgm.c: 10 mph = 4,470 mm/s) */
+    if (vcu_ref_table_init(&f->ref_table, read_packed_raw, f->cycle_packed, n, 4470u) != CORE_OK) {
         snprintf(f->err, (size_t)f->err_len, "vcu.elf: bad cycle table");
         return -1;
     }
@@ -454,6 +458,13 @@ static void on_vcu_tp(avr_irq_t *irq, uint32_t value, void *param)
     } else if (f->tp_rise_vcu) {
         f->pending_cycles = (uint32_t)(avr->cycle - f->tp_rise_vcu); /* counted with its record */
         f->pending_isr_cycles = f->tp_isr_cycles < f->pending_cycles ? f->tp_isr_cycles : f->pending_cycles;
+        if (f->prof_win) {
+            bool keep = f->pending_cycles - f->pending_isr_cycles >= f->prof_min_cycles;
+            for (uint32_t i = 0; keep && i < f->prof_win_n; i++)
+                f->pc_hist[f->prof_win[i][0]] += f->prof_win[i][1];
+            f->prof_steps += keep ? 1u : 0u;
+            f->prof_win_n = 0;
+        }
     }
 }
 
@@ -843,8 +854,13 @@ int fil_run(const fil_config_t *cfg_in, hev_run_sample_fn on_sample, void *ctx, 
         f->steps_out = fopen(steps_path, "w");
     f->isr_timing = getenv("HEVLAB_FIL_ISR") != NULL;
     f->isr_vec[0] = f->isr_vec[1] = -1;
-    if (prof)
+    if (prof) {
         f->pc_hist = calloc(32768u, sizeof *f->pc_hist);
+        const char *min = getenv("HEVLAB_FIL_PROFILE_MIN");
+        f->prof_min_cycles = min ? (uint32_t)strtoul(min, NULL, 10) : 0u;
+        if (min)
+            f->prof_win = calloc(FIL_PROF_WIN, sizeof *f->prof_win);
+    }
     double wall0 = wall_now();
     avr_cycle_count_t end = (avr_cycle_count_t)((cfg.rest_s + cfg.seconds + 0.05) * FIL_F_CPU_HZ);
     while (rc == 0 && !f->fail) {
@@ -874,8 +890,15 @@ int fil_run(const fil_config_t *cfg_in, hev_run_sample_fn on_sample, void *ctx, 
         bool reti = in_isr && next->flash[next->pc] == 0x18 && next->flash[next->pc + 1] == 0x95;
         avr_cycle_count_t c0 = next->cycle;
         int st = avr_run(next);
-        if (f->pc_hist && prof_pc != UINT32_MAX) /* cycles spent at each flash address */
-            f->pc_hist[prof_pc] += (uint32_t)(next->cycle - c0);
+        if (f->pc_hist && prof_pc != UINT32_MAX) { /* cycles spent at each flash address */
+            uint32_t dc = (uint32_t)(next->cycle - c0);
+            if (!f->prof_win)
+                f->pc_hist[prof_pc] += dc;
+            else if (f->prof_win_n < FIL_PROF_WIN) {
+                f->prof_win[f->prof_win_n][0] = prof_pc;
+                f->prof_win[f->prof_win_n++][1] = dc;
+            }
+        }
         if (core == 0 && in_isr && f->tp_high)
             f->tp_isr_cycles += (uint32_t)(next->cycle - c0);
         if (reti) {
@@ -949,12 +972,15 @@ int fil_run(const fil_config_t *cfg_in, hev_run_sample_fn on_sample, void *ctx, 
                         core ? "speed" : "vcu", v, f->isr_max[core][v]);
     if (f->pc_hist) {
         FILE *pf = fopen(prof, "w");
+        if (pf && f->prof_win)
+            fprintf(pf, "# steps of %u cycles or more: %u\n", f->prof_min_cycles, f->prof_steps);
         for (uint32_t i = 0; pf && i < 32768u; i++)
             if (f->pc_hist[i])
                 fprintf(pf, "%u %u\n", i, f->pc_hist[i]);
         if (pf)
             fclose(pf);
         free(f->pc_hist);
+        free(f->prof_win);
     }
     if (f->steps_out)
         fclose(f->steps_out);

@@ -87,20 +87,20 @@ run_config() { # name config soc0 python
 run_config electric electric 0.6 '
 t("electric: SOC falls", d["soc_end"] < d["soc_start"] - 0.01, d["soc_end"])
 t("electric: engine never on", d["engine_on_s"] == 0 and d["engine_starts"] == 0, d["engine_on_s"])
-step_cycles(2600, 2050)' &
+step_cycles(2600, 1700)' &
 run_config series series 0.405 '
 t("series: thermostat starts the engine at the 40 % limit", d["engine_starts"] >= 1 and d["soc_min"] > 0.39, (d["engine_starts"], d["soc_min"]))
 t("series: then charges (SOC rises 1 %+ above its minimum)", d["soc_end"] > d["soc_min"] + 0.01, (d["soc_min"], d["soc_end"]))
-step_cycles(4100, 2650)'
+step_cycles(3700, 2120)'
 wait
 run_config parallel parallel 0.6 '
 t("parallel: engine runs (idles below base speed)", d["engine_on_s"] > 60, d["engine_on_s"])
 t("parallel: SOC above the 40 % minimum", d["soc_min"] > 0.4, d["soc_min"])
-step_cycles(2700, 2150)' &
+step_cycles(2800, 1780)' &
 run_config split split 0.505 '
 t("split: charge sustaining holds SOC within +/- 1.5 % of the 50 % level", 0.485 < d["soc_min"] and d["soc_max"] < 0.52, (d["soc_min"], d["soc_max"]))
 t("split: engine started in CS mode", d["engine_starts"] >= 1, d["engine_starts"])
-step_cycles(4100, 2650)'
+step_cycles(3700, 2150)'
 wait
 
 # safety scenarios (series, first 45 s)

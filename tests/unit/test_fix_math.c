@@ -119,65 +119,54 @@ static void q16_from_float_rounds_and_rejects(void **state)
     assert_int_equal(fix_q16_from_float(NULL, 1.0f), CORE_ERR_NULL);
 }
 
-/* |fix_div(num, den) - num / den| against the bound of the test below; returns the error in units
- * of the bound's relative part (for the worst-case report). */
-static double div_check(int32_t num, uint32_t den, double *worst_rel)
+/* num / den rounded half away from zero, in 64-bit integers */
+static int64_t div_rounded(int32_t num, uint32_t den)
 {
-    double q = (double)num / (double)den;
-    int32_t got = fix_div(num, den);
-    double e = fabs((double)got - q);
-    double rel = (e - 0.5) / fabs(q);
-    if (e > 0.5 && rel > *worst_rel)
-        *worst_rel = rel;
-    if (e > 1e-4 * fabs(q) + 0.5)
-        fail_msg("fix_div(%d, %u) = %d, exact %.4f", num, den, got, q);
-    return e;
+    int64_t n = num < 0 ? -(int64_t)num : num;
+    int64_t q = (n + den / 2) / den;
+    return num < 0 ? -q : q;
 }
 
-/* fix_recip(d) = m / 2^sh within 1e-4 of 1 / d (relative) for every d >= 1, and fix_div within
- * 1e-4 of the quotient plus 0.5 (the final rounding). Measured worst (printed; an exhaustive scan
- * of every mantissa with and without the bits the normalisation drops agrees): recip 5.54e-5
- * relative at d = 65331 (Newton-Raphson residual near dn = 2^16), fix_div 5.2e-5 of the quotient
- * beyond the 0.5 rounding (5.52e-5 at 268435455 / 65333 in a denser scan). common/fix_math.h
- * states "relative error below 3e-5" and "m in [2^15, 2^16)": both are contradicted (d = 65535
- * gives m = 32767), reported, not asserted. */
-static void recip_and_div_are_within_1e4_relative(void **state)
+/* fix_div is the exactly rounded quotient for every divisor below 2^16 and within
+ * 0.5 + (|q| + 1) 2^-15 of the exact quotient above (the halved operands; the worst is printed). */
+static void fix_div_is_exact_below_2p16(void **state)
 {
     (void)state;
-    double worst_recip = 0.0, worst_div = 0.0;
-    uint32_t worst_d = 0;
     uint32_t rs = 777u;
-    for (uint64_t i = 0; i < 3000000u; i++) {
-        uint32_t d = i < 1000000u ? (uint32_t)i + 1u
-                                  : (i < 1100000u ? 0xFFFFFFFFu - (uint32_t)i : rng_log(&rs));
-        if (d == 0)
+    double worst = 0.0;
+    for (uint32_t i = 0; i < 3000000u; i++) {
+        uint32_t d = i < 65535u ? i + 1u : (i < 1000000u ? (uint32_t)rng_range(&rs, 1, 65535) : rng_log(&rs));
+        if (d == 0u)
             continue;
-        fix_recip_t g = fix_recip(d);
-        assert_true(g.m >= 32767u && g.sh >= 16u && g.sh <= 47u); /* 32767: see above */
-        double rel = fabs((double)g.m / ldexp(1.0, g.sh) * (double)d - 1.0);
-        if (rel > worst_recip) {
-            worst_recip = rel;
-            worst_d = d;
-        }
-        if (rel > 1e-4)
-            fail_msg("fix_recip(%u) = %u / 2^%u: relative error %.3g", d, g.m, g.sh, rel);
         int32_t num = (int32_t)rng_range(&rs, -2147483647, 2147483647) >> (rng_next(&rs) % 31u);
-        div_check(num, d, &worst_div);
+        int32_t got = fix_div(num, d);
+        if (d < 65536u) {
+            if (got != div_rounded(num, d))
+                fail_msg("fix_div(%d, %u) = %d, rounded quotient %lld", num, d, got, (long long)div_rounded(num, d));
+        } else {
+            double q = (double)num / (double)d;
+            double e = fabs((double)got - q) - 0.5;
+            double bound = (fabs(q) + 1.0) / 32768.0;
+            if (e / (fabs(q) + 1.0) > worst)
+                worst = e / (fabs(q) + 1.0);
+            if (e > bound)
+                fail_msg("fix_div(%d, %u) = %d, exact %.4f", num, d, got, q);
+        }
     }
-    /* powers of two and their neighbours, exact small quotients */
-    for (int b = 0; b < 32; b++) {
+    for (int b = 0; b < 32; b++) { /* powers of two and their neighbours */
         uint32_t p = 1u << b;
-        div_check(2147483647, p, &worst_div);
-        div_check(-2147483647, p + 1u, &worst_div);
-        div_check(123456789, p > 1u ? p - 1u : 1u, &worst_div);
+        int32_t nums[] = {2147483647, -2147483647, 123456789, 1, -1, 0};
+        for (unsigned k = 0; k < sizeof nums / sizeof nums[0]; k++)
+            for (uint32_t d = p > 1u ? p - 1u : 1u; d <= p + 1u && d >= p - 1u && d < 65536u; d++)
+                assert_int_equal(fix_div(nums[k], d), div_rounded(nums[k], d));
     }
     assert_int_equal(fix_div(1000, 10), 100);
     assert_int_equal(fix_div(-1000, 10), -100);
-    assert_int_equal(fix_div(7, 7), 1);
+    assert_int_equal(fix_div(5, 10), 1);   /* halves away from zero */
+    assert_int_equal(fix_div(-5, 10), -1);
+    assert_int_equal(fix_div(7, 0), 7);    /* 0 counts as 1 */
     assert_int_equal(fix_div(0, 12345), 0);
-    print_message(
-        "fix_recip: worst relative error %.3g (d = %u); fix_div: worst (|e| - 0.5) / |q| %.3g\n",
-        worst_recip, worst_d, worst_div);
+    print_message("fix_div above 2^16: worst (|e| - 0.5) / (|q| + 1) %.3g (bound 3.05e-5)\n", worst);
 }
 
 /* The float PI and its fixed form driven side by side with integer errors and feed-forwards. */
@@ -377,7 +366,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(q16_apply_is_exactly_rounded),
         cmocka_unit_test(q16_from_float_rounds_and_rejects),
-        cmocka_unit_test(recip_and_div_are_within_1e4_relative),
+        cmocka_unit_test(fix_div_is_exact_below_2p16),
         cmocka_unit_test(pi_fix_matches_float_pi_exact_gains),
         cmocka_unit_test(pi_fix_matches_float_pi_vcu_gains),
         cmocka_unit_test(set_gains_x1000_matches_from_float),
