@@ -60,8 +60,10 @@ void soc_counter_step(soc_counter_state_t *s, const soc_counter_params_t *p, int
                       uint32_t dt_us);
 /* Adds one sample's charge to the remainder only (rem_nc may then leave [0, nc_per_ppm); it is
  * carried into soc_ppm at once only when it nears 2^30 nC). The charge is the same as with
- * soc_counter_step(): soc_ppm and rem_nc are exact after soc_counter_normalize(). For a control
- * step that integrates every sample and reads SOC less often. */
+ * soc_counter_step(): soc_ppm and rem_nc are exact after soc_counter_normalize() as long as the
+ * charge stays inside [0, Q_T] between the two (the clamp then applies to the net of the samples,
+ * soc_counter_step() clamps each one). For a control step that integrates every sample and reads
+ * SOC less often. */
 void soc_counter_accumulate(soc_counter_state_t *s, const soc_counter_params_t *p, int32_t raw_current_ma,
                             uint32_t dt_us);
 /* Carries the remainder's whole ppm into soc_ppm and clamps the charge to [0, Q_T]. */

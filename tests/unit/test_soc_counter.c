@@ -109,6 +109,40 @@ static void overflow_bounds(void **state)
     assert_true(s.flags & SOC_FLAG_INPUT_CLAMPED);
 }
 
+/* Accumulating samples and carrying at a later read gives exactly the state of carrying every
+ * sample (soc_ppm and rem_nc equal after each read) while the charge stays inside [0, Q_T]: the
+ * 1-hour profile read every 20 samples, the largest samples on the largest capacity and 5 A on
+ * 100 mAh (both with the remainder's early carry near 2^30 nC). */
+static void accumulate_then_normalize_equals_step(void **state)
+{
+    (void)state;
+    soc_counter_params_t caps[] = {P, {SOC_COUNTER_MAX_CAPACITY_MAH, 65535, 1}, {100, 65535, 1}};
+    for (unsigned c = 0; c < sizeof caps / sizeof caps[0]; c++) {
+        soc_counter_state_t a, b;
+        soc_counter_init(&a, &caps[c], 500000);
+        soc_counter_init(&b, &caps[c], 500000);
+        long early = 0;
+        for (long k = 0; k < 200000; k++) {
+            int32_t big = c == 1 ? SOC_COUNTER_MAX_CURRENT_MA : 5000; /* neither reaches 0 or full */
+            int32_t i = c == 0 ? profile_ma(k) : (int32_t)((k / 777) % 2 ? big : -big + 1);
+            uint32_t dt = c == 0 ? 10000u : (k % 3 ? SOC_COUNTER_MAX_DT_US : 7777u);
+            soc_counter_step(&a, &caps[c], i, dt);
+            int32_t before = b.soc_ppm;
+            soc_counter_accumulate(&b, &caps[c], i, dt);
+            early += b.soc_ppm != before;
+            if (k % 20 == 19) {
+                soc_counter_normalize(&b);
+                if (a.soc_ppm != b.soc_ppm || a.rem_nc != b.rem_nc || a.flags != b.flags)
+                    fail_msg("capacity %u mAh, sample %ld: step %d ppm + %d nC, accumulate %d ppm + %d nC",
+                             caps[c].capacity_mah, k, a.soc_ppm, a.rem_nc, b.soc_ppm, b.rem_nc);
+            }
+        }
+        if (c > 0)
+            assert_true(early > 0); /* the early carry was exercised */
+        print_message("capacity %u mAh: equal at every read, %ld early carries\n", caps[c].capacity_mah, early);
+    }
+}
+
 static void validate(void **state)
 {
     (void)state;
@@ -125,6 +159,7 @@ int main(void)
         cmocka_unit_test(offset_calibration_at_rest),
         cmocka_unit_test(clamps_and_flags_outside_zero_one),
         cmocka_unit_test(overflow_bounds),
+        cmocka_unit_test(accumulate_then_normalize_equals_step),
         cmocka_unit_test(validate),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
