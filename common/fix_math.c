@@ -117,28 +117,7 @@ FIX_NOINLINE uint32_t fix_udiv32_16(uint32_t n, uint16_t d)
         n <<= 8;
         bits = (uint8_t)(bits - 8u);
     }
-    /* n shifts left through r; each quotient bit enters n's low bit (r >= 2^16 after the shift
-     * means r > d: subtract) */
-    __asm__("1:\n\t"
-            "lsl  %A[n]\n\t"
-            "rol  %B[n]\n\t"
-            "rol  %C[n]\n\t"
-            "rol  %D[n]\n\t"
-            "rol  %A[r]\n\t"
-            "rol  %B[r]\n\t"
-            "brcs 2f\n\t"
-            "cp   %A[r], %A[d]\n\t"
-            "cpc  %B[r], %B[d]\n\t"
-            "brcs 3f\n"
-            "2:\n\t"
-            "sub  %A[r], %A[d]\n\t"
-            "sbc  %B[r], %B[d]\n\t"
-            "inc  %A[n]\n"
-            "3:\n\t"
-            "dec  %[bits]\n\t"
-            "brne 1b"
-            : [n] "+r"(n), [r] "+r"(r), [bits] "+r"(bits)
-            : [d] "r"(d));
+    n = fix_udiv_passes(n, r, d, bits);
     return n;
 #else
     return n / d;

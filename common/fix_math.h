@@ -8,6 +8,14 @@
 
 #include "core_error.h"
 
+#if defined(__GNUC__)
+#define FIX_ALWAYS_INLINE __attribute__((always_inline))
+#define FIX_NOINLINE __attribute__((noinline))
+#else
+#define FIX_ALWAYS_INLINE
+#define FIX_NOINLINE
+#endif
+
 /* A constant non-negative gain x 65536 (0 .. 65535.99998, absolute resolution 2^-16): every
  * coefficient of the step is one, derived from the float parameters outside it. */
 typedef uint32_t fix_q16_t;
@@ -26,16 +34,51 @@ int32_t fix_div(int32_t num, uint32_t den);
 /* floor(n / d), d >= 1, exact (fix_div's division). */
 uint32_t fix_udiv32_16(uint32_t n, uint16_t d);
 
+/* The passes of the restoring division: n shifts left through the remainder r (< d), each
+ * quotient bit enters n's low bit (r >= 2^16 after the shift means r > d: subtract); about 14
+ * AVR cycles a pass. bits >= 1. (Host builds divide.) */
+#if defined(__AVR__)
+static inline FIX_ALWAYS_INLINE uint32_t fix_udiv_passes(uint32_t n, uint16_t r, uint16_t d, uint8_t bits)
+{
+    __asm__("1:\n\t"
+            "lsl  %A[n]\n\t"
+            "rol  %B[n]\n\t"
+            "rol  %C[n]\n\t"
+            "rol  %D[n]\n\t"
+            "rol  %A[r]\n\t"
+            "rol  %B[r]\n\t"
+            "brcs 2f\n\t"
+            "cp   %A[r], %A[d]\n\t"
+            "cpc  %B[r], %B[d]\n\t"
+            "brcs 3f\n"
+            "2:\n\t"
+            "sub  %A[r], %A[d]\n\t"
+            "sbc  %B[r], %B[d]\n\t"
+            "inc  %A[n]\n"
+            "3:\n\t"
+            "dec  %[bits]\n\t"
+            "brne 1b"
+            : [n] "+r"(n), [r] "+r"(r), [bits] "+r"(bits)
+            : [d] "r"(d));
+    return n;
+}
+#endif
+
+/* floor(n / d) for a quotient known to be below 2^bits (n < d 2^bits; bits a constant, 1..16):
+ * only `bits` passes, no skipping. */
+static inline FIX_ALWAYS_INLINE uint16_t fix_udiv_bounded(uint32_t n, uint16_t d, uint8_t bits)
+{
+#if defined(__AVR__)
+    return (uint16_t)fix_udiv_passes(n << (32u - bits), (uint16_t)(n >> bits), d, bits);
+#else
+    (void)bits;
+    return (uint16_t)(n / d);
+#endif
+}
+
 /* a b, 16 x 16 -> 32 bits. avr-gcc 5.4 only emits its widening multiply for operands it sees as
  * 16-bit from the start (not for halves cut out of 32-bit values): it calls the 32 x 32 __mulsi3
  * (about 60 cycles) instead. On cores with MUL the product is four MULs (about 20 cycles). */
-#if defined(__GNUC__)
-#define FIX_ALWAYS_INLINE __attribute__((always_inline))
-#define FIX_NOINLINE __attribute__((noinline))
-#else
-#define FIX_ALWAYS_INLINE
-#define FIX_NOINLINE
-#endif
 
 static inline FIX_ALWAYS_INLINE uint32_t fix_umul16(uint16_t a, uint16_t b)
 {

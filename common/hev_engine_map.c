@@ -103,6 +103,14 @@ uint16_t hev_engine_map_throttle_permille(const hev_engine_map_fix_t *m, int32_t
     int32_t need_unm = torque_unm + m->friction_unm + fix_q16_apply(m->friction_unm_per_rpm, speed_rpm);
     if (need_unm <= 0)
         return 0;
-    int32_t thr = fix_div(fix_q16_apply(m->span_permille, need_unm), (uint32_t)c_unm) - m->idle_span_permille;
-    return (uint16_t)fix_clamp_i32(thr, 0, 1000);
+    /* (span need) / c rounded (fix_div's arithmetic: both halved until c has 16 bits); the
+     * quotient is only needed below 2^11 (the throttle clips at 1000 per mille) */
+    uint32_t num = (uint32_t)fix_q16_apply(m->span_permille, need_unm), den = (uint32_t)c_unm;
+    while (den > 0xFFFFu) {
+        den >>= 1;
+        num >>= 1;
+    }
+    num += den >> 1;
+    int32_t q = num >= den << 11 ? 2047 : fix_udiv_bounded(num, (uint16_t)den, 11);
+    return (uint16_t)fix_clamp_i32(q - m->idle_span_permille, 0, 1000);
 }

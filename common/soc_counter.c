@@ -62,12 +62,12 @@ bool soc_counter_calibrate(soc_counter_state_t *s, const soc_counter_params_t *p
     return true;
 }
 
-/* x * q16 / 65536 for 0 <= x < 2^31 in 32-bit arithmetic (exact floor). */
+/* x * q16 / 65536 for 0 <= x < 2^31 in 32-bit arithmetic (exact floor) */
 static int32_t mul_q16(int32_t x, uint16_t q16)
 {
     uint32_t ux = (uint32_t)x;
-    uint32_t hi = (ux >> 16) * q16;            /* <= 32767 x 65535 < 2^31 */
-    uint32_t lo = ((ux & 0xffffu) * q16) >> 16; /* <= 65535 x 65535 < 2^32 */
+    uint32_t hi = fix_umul16((uint16_t)(ux >> 16), q16);         /* <= 32767 x 65535 < 2^31 */
+    uint32_t lo = fix_umul16((uint16_t)ux, q16) >> 16;            /* <= 65535 x 65535 < 2^32 */
     return (int32_t)(hi + lo);
 }
 
@@ -124,7 +124,7 @@ void soc_counter_normalize(soc_counter_state_t *s)
     }
 }
 
-#define SOC_REM_LIMIT_NC 0x40000000L /* 2^30: a remainder and a sample below it cannot overflow */
+#define SOC_REM_LIMIT_NC 0x40000000L /* 2^30: a carried remainder and a sample below it cannot overflow */
 
 void soc_counter_accumulate(soc_counter_state_t *s, const soc_counter_params_t *p, int32_t raw_current_ma,
                             uint32_t dt_us)
@@ -142,14 +142,21 @@ void soc_counter_accumulate(soc_counter_state_t *s, const soc_counter_params_t *
         s->flags |= SOC_FLAG_INPUT_CLAMPED;
     }
     bool charging = current_ma > 0;
-    uint32_t dq = (uint32_t)(charging ? current_ma : -current_ma) * dt_us; /* <= 1e5 x 2e4 = 2e9 */
+    uint32_t mag_ma = (uint32_t)(charging ? current_ma : -current_ma);
+    /* |i| dt <= 1e5 x 2e4 = 2e9 < 2^31: one 16 x 16 product below 65.5 A */
+    uint32_t dq = mag_ma < 65536u ? fix_umul16((uint16_t)mag_ma, (uint16_t)dt_us) : mag_ma * dt_us;
     int32_t dq_nc = charging ? mul_q16((int32_t)dq, p->charge_eff_q16) /* coulombic efficiency on charge */
                              : -(int32_t)dq;
     int32_t rem = s->rem_nc;
-    if (rem >= SOC_REM_LIMIT_NC || rem <= -SOC_REM_LIMIT_NC || dq >= (uint32_t)SOC_REM_LIMIT_NC) {
-        /* large currents only: both carried first, the sum is then below 2 nc_per_ppm */
-        rem = carry_ppm(s, rem) + carry_ppm(s, dq_nc);
-        dq_nc = 0;
+    if (dq_nc >= 0 ? rem > INT32_MAX - dq_nc : rem < INT32_MIN - dq_nc) {
+        /* the sum would overflow (a long time between reads, or large currents): the remainder's
+         * whole ppm carried first (it is then below nc_per_ppm <= 3.6e8), and the sample's too
+         * when it alone is 2^30 nC or more */
+        rem = carry_ppm(s, rem);
+        if (dq >= (uint32_t)SOC_REM_LIMIT_NC) {
+            rem += carry_ppm(s, dq_nc);
+            dq_nc = 0;
+        }
     }
     s->rem_nc = rem + dq_nc;
 }

@@ -59,7 +59,7 @@ bool soc_counter_calibrate(soc_counter_state_t *s, const soc_counter_params_t *p
 void soc_counter_step(soc_counter_state_t *s, const soc_counter_params_t *p, int32_t raw_current_ma,
                       uint32_t dt_us);
 /* Adds one sample's charge to the remainder only (rem_nc may then leave [0, nc_per_ppm); it is
- * carried into soc_ppm at once only when it nears 2^30 nC). The charge is the same as with
+ * carried into soc_ppm at once only when adding the sample would overflow int32). The charge is the same as with
  * soc_counter_step(): soc_ppm and rem_nc are exact after soc_counter_normalize() as long as the
  * charge stays inside [0, Q_T] between the two (the clamp then applies to the net of the samples,
  * soc_counter_step() clamps each one). For a control step that integrates every sample and reads

@@ -157,7 +157,7 @@ static void vcu_idle_strategy(vcu_state_t *s)
     s->gen_saturated = false;
     s->tick = 0;
     s->soc_turn = false;
-    s->strategy_elapsed_ms = 0;
+    s->strategy_at_ms = s->time_ms;
 }
 
 core_err_t vcu_init(vcu_state_t *s, const vcu_coef_t *p, int32_t soc0_ppm, int32_t rested_pack_mv)
@@ -178,7 +178,7 @@ core_err_t vcu_init(vcu_state_t *s, const vcu_coef_t *p, int32_t soc0_ppm, int32
     s->dt_rem_us = 0;
     s->ref_seg_valid = false;
     s->ref_next_valid = false;
-    s->engine_timer_ms = 0;
+    s->engine_since_ms = 0;
     s->engine_state = VCU_ENGINE_OFF;
     s->throttle_q8 = 0;
     s->low_voltage_ms = 0;
@@ -198,11 +198,16 @@ core_err_t vcu_init(vcu_state_t *s, const vcu_coef_t *p, int32_t soc0_ppm, int32
  * carry is at most one ms): no division per step */
 static void vcu_advance_clock(vcu_state_t *s)
 {
-    uint32_t us = s->time_frac_us + s->dt_rem_us;
-    uint32_t carry = us >= 1000u ? 1u : 0u;
-    s->time_frac_us = us - carry * 1000u;
-    s->time_ms = hev_timer_add_ms(s->time_ms, s->dt_ms + carry);
-    s->strategy_elapsed_ms = hev_timer_add_ms(s->strategy_elapsed_ms, s->dt_ms + carry);
+    uint32_t add_ms = s->dt_ms;
+    if (s->dt_rem_us) { /* periods of whole ms skip this */
+        uint16_t us = (uint16_t)(s->time_frac_us + s->dt_rem_us);
+        if (us >= 1000u) {
+            us = (uint16_t)(us - 1000u);
+            add_ms++;
+        }
+        s->time_frac_us = us;
+    }
+    s->time_ms = hev_timer_add_ms(s->time_ms, add_ms);
 }
 
 static int32_t vcu_mmps_from_mps(float speed_mps)
@@ -359,13 +364,13 @@ static void vcu_run_strategy(vcu_state_t *s, const vcu_coef_t *p, const hev_stra
 static void vcu_engine_goto(vcu_state_t *s, vcu_engine_state_t next)
 {
     s->engine_state = (uint8_t)next;
-    s->engine_timer_ms = 0;
+    s->engine_since_ms = s->time_ms;
 }
 
 /* Engine start/stop sequencer: OFF -> CRANKING -> RUNNING, FAULT on a failed start or a stall. */
 static void vcu_engine_sequence(vcu_state_t *s, const vcu_coef_t *p, bool request, int32_t engine_rpm)
 {
-    s->engine_timer_ms = hev_timer_add_ms(s->engine_timer_ms, s->dt_ms);
+    uint32_t in_state_ms = s->time_ms - s->engine_since_ms; /* the clock only restarts in OFF */
     switch (s->engine_state) {
     case VCU_ENGINE_OFF:
         if (request)
@@ -376,7 +381,7 @@ static void vcu_engine_sequence(vcu_state_t *s, const vcu_coef_t *p, bool reques
             vcu_engine_goto(s, VCU_ENGINE_OFF);
         else if (engine_rpm >= p->engine_running_rpm)
             vcu_engine_goto(s, VCU_ENGINE_RUNNING);
-        else if (s->engine_timer_ms >= p->crank_timeout_ms)
+        else if (in_state_ms >= p->crank_timeout_ms)
             vcu_engine_goto(s, VCU_ENGINE_FAULT);
         break;
     case VCU_ENGINE_RUNNING:
@@ -386,7 +391,7 @@ static void vcu_engine_sequence(vcu_state_t *s, const vcu_coef_t *p, bool reques
             vcu_engine_goto(s, VCU_ENGINE_FAULT);
         break;
     default:
-        if (s->engine_timer_ms >= VCU_FAULT_RETRY_MS)
+        if (in_state_ms >= VCU_FAULT_RETRY_MS)
             vcu_engine_goto(s, VCU_ENGINE_OFF);
         break;
     }
@@ -408,7 +413,7 @@ static uint16_t vcu_generator_duty(const vcu_coef_t *p, int32_t current_ma, uint
     uint16_t duty = p->generator_duty_max_permille;
     if (terminal_mv > 0) { /* D = V_b / (V_b + V_t), rounded; the sum clipped to 16 bits */
         uint16_t den = (uint16_t)(terminal_mv < 65535 - pack16 ? pack16 + terminal_mv : 65535);
-        duty = (uint16_t)fix_udiv32_16(fix_umul16(pack16, 1000u) + (den >> 1), den); /* <= 1000 */
+        duty = fix_udiv_bounded(fix_umul16(pack16, 1000u) + (den >> 1), den, 10); /* den >= pack: <= 1000 */
     }
     if (duty > p->generator_duty_max_permille) {
         *saturated = true;
@@ -593,12 +598,12 @@ void vcu_step(vcu_state_t *s, const vcu_coef_t *p, const vcu_inputs_t *in, uint3
         vcu_soc_read(s, p, in, 0u);
         vcu_soc_flags(s, out);
         vcu_outputs_off(out);
-        vcu_engine_goto(s, VCU_ENGINE_OFF);
         /* the drive-cycle clock restarts with the next run; its first segment is prepared here,
          * outside the running steps */
         s->time_ms = 0;
         s->time_frac_us = 0;
         s->soc_read_ms = 0;
+        vcu_engine_goto(s, VCU_ENGINE_OFF);
         if (p->mode == VCU_MODE_DRIVE_CYCLE && vcu_has_cycle(p) &&
             !(s->ref_seg_valid && s->ref_seg_t0_ms == 0u))
             vcu_seg_enter(s, p, 0u, false);
@@ -621,8 +626,8 @@ void vcu_step(vcu_state_t *s, const vcu_coef_t *p, const vcu_inputs_t *in, uint3
     uint8_t tick = s->tick;
     s->tick = (uint8_t)(tick + 1u < VCU_TICKS ? tick + 1u : 0u);
     if (tick == VCU_TICK_STRATEGY) { /* told the time since its previous decision (or the start) */
-        hev_strategy_in_t si = {ref_mmps, ref_rpm, in->motor_speed_rpm, s->soc_ppm, s->strategy_elapsed_ms};
-        s->strategy_elapsed_ms = 0;
+        hev_strategy_in_t si = {ref_mmps, ref_rpm, in->motor_speed_rpm, s->soc_ppm, s->time_ms - s->strategy_at_ms};
+        s->strategy_at_ms = s->time_ms;
         vcu_run_strategy(s, p, &si, &s->so);
     } else if (tick == VCU_TICK_SOC) { /* the prefetch and the SOC read take turns (5 Hz each) */
         s->soc_turn = !s->soc_turn;

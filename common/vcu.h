@@ -147,8 +147,8 @@ typedef struct {
 
 typedef struct {
     uint32_t time_ms;           /* drive-cycle clock: advances while run, restarts at 0 when stopped */
-    uint32_t time_frac_us;      /* sub-millisecond remainder */
-    uint32_t engine_timer_ms;   /* time in the current engine state */
+    uint16_t time_frac_us;      /* sub-millisecond remainder */
+    uint32_t engine_since_ms;   /* the clock when the engine state was entered */
     uint8_t engine_state;
     int32_t throttle_q8;        /* last throttle command (slew-limited), per mille x 256 */
     bool battery_empty;         /* latched (see vcu_soc_read), released 2 % above the empty SOC */
@@ -172,7 +172,7 @@ typedef struct {
     pi_fix_state_t gen_pi;
     uint8_t tick;                  /* rate-group slot of the next step, 0..VCU_TICKS - 1 (vcu_step) */
     bool soc_turn;                 /* the last VCU_TICK_SOC step read the SOC (else it prefetched) */
-    uint32_t strategy_elapsed_ms;  /* clock time since the strategy's previous decision */
+    uint32_t strategy_at_ms;       /* the clock at the strategy's previous decision (or the start) */
     int32_t soc_ppm;               /* the SOC as last read (5 Hz; every step while stopped) */
     uint16_t soc_read_ms;          /* the clock (low 16 bits) at that read */
     hev_strategy_out_t so;         /* the strategy's last decision (10 Hz) */

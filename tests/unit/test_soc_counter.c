@@ -112,7 +112,7 @@ static void overflow_bounds(void **state)
 /* Accumulating samples and carrying at a later read gives exactly the state of carrying every
  * sample (soc_ppm and rem_nc equal after each read) while the charge stays inside [0, Q_T]: the
  * 1-hour profile read every 20 samples, the largest samples on the largest capacity and 5 A on
- * 100 mAh (both with the remainder's early carry near 2^30 nC). */
+ * 100 mAh read every 60 (both with the remainder's early carry before an int32 overflow). */
 static void accumulate_then_normalize_equals_step(void **state)
 {
     (void)state;
@@ -130,7 +130,7 @@ static void accumulate_then_normalize_equals_step(void **state)
             int32_t before = b.soc_ppm;
             soc_counter_accumulate(&b, &caps[c], i, dt);
             early += b.soc_ppm != before;
-            if (k % 20 == 19) {
+            if (k % (c == 0 ? 20 : 60) == 0) { /* the large samples read every 60: early carries */
                 soc_counter_normalize(&b);
                 if (a.soc_ppm != b.soc_ppm || a.rem_nc != b.rem_nc || a.flags != b.flags)
                     fail_msg("capacity %u mAh, sample %ld: step %d ppm + %d nC, accumulate %d ppm + %d nC",
