@@ -13,8 +13,8 @@ core_err_t fix_q16_from_float(fix_q16_t *g, float value)
     return CORE_OK;
 }
 
-/* |x| < 2^16: x g_hi + round(x g_lo / 2^16). On the AVR as eight MULs in one block (about 45
- * cycles, in the registers a call may clobber: no saves): byte 0 of x g_lo cannot carry into byte
+/* |x| < 2^16: x g_hi + round(x g_lo / 2^16). On the AVR as eight MULs in one block, four for a
+ * gain below 1 (about 45 / 27 cycles, in the registers a call may clobber: no saves): byte 0 of x g_lo cannot carry into byte
  * 1, so only its high byte is kept (in the result's low byte until the rounding), and the rounding
  * bit is bit 7 of byte 1. r1 is the zero register again after every product pair. */
 static inline FIX_ALWAYS_INLINE uint32_t q16_apply_u16(fix_q16_t g, uint16_t x)
@@ -43,6 +43,14 @@ static inline FIX_ALWAYS_INLINE uint32_t q16_apply_u16(fix_q16_t g, uint16_t x)
             "lsl  %A[r]\n\t"
             "adc  %A[t], __zero_reg__\n\t"
             "adc  %B[t], __zero_reg__\n\t"
+            "cp   %A[gh], __zero_reg__\n\t" /* a gain below 1: the rounded x g_lo / 2^16 is all */
+            "cpc  %B[gh], __zero_reg__\n\t"
+            "brne 1f\n\t"
+            "movw %A[r], %A[t]\n\t"
+            "clr  %C[r]\n\t"
+            "clr  %D[r]\n\t"
+            "rjmp 2f\n"
+            "1:\n\t"
             "mul  %A[x], %A[gh]\n\t"
             "movw %A[r], r0\n\t"
             "mul  %B[x], %B[gh]\n\t"
@@ -60,7 +68,8 @@ static inline FIX_ALWAYS_INLINE uint32_t q16_apply_u16(fix_q16_t g, uint16_t x)
             "add  %A[r], %A[t]\n\t"
             "adc  %B[r], %B[t]\n\t"
             "adc  %C[r], __zero_reg__\n\t"
-            "adc  %D[r], __zero_reg__"
+            "adc  %D[r], __zero_reg__\n"
+            "2:"
             : [r] "=&r"(r), [t] "=&r"(t)
             : [x] "r"(xz), [gl] "r"(gl), [gh] "r"(gh));
     return r;

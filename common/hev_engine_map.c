@@ -88,24 +88,31 @@ int32_t hev_engine_torque_unm_from_power(int32_t power_mw, int32_t speed_rpm)
     return fix_div(fix_q16_apply(unm_rpm_per_mw, power_mw), speed_rpm > 0 ? (uint32_t)speed_rpm : 1u);
 }
 
-uint16_t hev_engine_map_throttle_permille(const hev_engine_map_fix_t *m, int32_t torque_unm, int32_t speed_rpm)
+hev_engine_curve_t hev_engine_map_curve(const hev_engine_map_fix_t *m, int32_t speed_rpm)
 {
+    hev_engine_curve_t c;
     if (speed_rpm < 0)
         speed_rpm = 0;
     /* curve c(n) = peak (1 - (n / N_top)^2), r = n / N_top in Q15 */
     int32_t r_q15 = fix_clamp_i32(fix_q16_apply(m->top_q15_per_rpm, speed_rpm), 0, 32768);
-    uint32_t r2 = (uint32_t)r_q15 * (uint32_t)r_q15; /* >> 15 as word move, double, bit 15 */
+    uint32_t r2 = fix_umul16((uint16_t)r_q15, (uint16_t)r_q15); /* >> 15 as word move, double, bit 15 */
     int32_t r2_q15 = (int32_t)((r2 >> 16) * 2u + ((uint16_t)r2 >> 15));
-    int32_t c_unm = m->peak_unm - fix_q16_apply(m->peak_unm_per_q15, r2_q15);
-    if (c_unm < 1)
+    c.full_unm = m->peak_unm - fix_q16_apply(m->peak_unm_per_q15, r2_q15);
+    c.loss_unm = m->friction_unm + fix_q16_apply(m->friction_unm_per_rpm, speed_rpm);
+    return c;
+}
+
+uint16_t hev_engine_map_throttle_at(const hev_engine_map_fix_t *m, hev_engine_curve_t c, int32_t torque_unm)
+{
+    if (c.full_unm < 1)
         return 0;
     torque_unm = fix_clamp_i32(torque_unm, -m->peak_unm, 2 * m->peak_unm); /* throttle clips anyway */
-    int32_t need_unm = torque_unm + m->friction_unm + fix_q16_apply(m->friction_unm_per_rpm, speed_rpm);
+    int32_t need_unm = torque_unm + c.loss_unm;
     if (need_unm <= 0)
         return 0;
     /* (span need) / c rounded (fix_div's arithmetic: both halved until c has 16 bits); the
      * quotient is only needed below 2^11 (the throttle clips at 1000 per mille) */
-    uint32_t num = (uint32_t)fix_q16_apply(m->span_permille, need_unm), den = (uint32_t)c_unm;
+    uint32_t num = (uint32_t)fix_q16_apply(m->span_permille, need_unm), den = (uint32_t)c.full_unm;
     while (den > 0xFFFFu) {
         den >>= 1;
         num >>= 1;
@@ -113,4 +120,9 @@ uint16_t hev_engine_map_throttle_permille(const hev_engine_map_fix_t *m, int32_t
     num += den >> 1;
     int32_t q = num >= den << 11 ? 2047 : fix_udiv_bounded(num, (uint16_t)den, 11);
     return (uint16_t)fix_clamp_i32(q - m->idle_span_permille, 0, 1000);
+}
+
+uint16_t hev_engine_map_throttle_permille(const hev_engine_map_fix_t *m, int32_t torque_unm, int32_t speed_rpm)
+{
+    return hev_engine_map_throttle_at(m, hev_engine_map_curve(m, speed_rpm), torque_unm);
 }

@@ -47,6 +47,17 @@ float hev_engine_map_throttle(const hev_engine_map_t *m, float torque_nm, float 
  * (uN m) at a speed (rpm); within 2 per mille of the float version (worst measured 1.04, near the
  * top speed where the curve is small; tests/unit/test_fix_math.c). */
 uint16_t hev_engine_map_throttle_permille(const hev_engine_map_fix_t *k, int32_t torque_unm, int32_t speed_rpm);
+
+/* The speed-dependent half of it (the control step solves the two halves in different steps):
+ * the full-throttle curve and the friction at one speed. */
+typedef struct {
+    int32_t full_unm; /* peak (1 - (n / N_top)^2) */
+    int32_t loss_unm; /* friction + viscous friction x n */
+} hev_engine_curve_t;
+hev_engine_curve_t hev_engine_map_curve(const hev_engine_map_fix_t *k, int32_t speed_rpm);
+/* The throttle for a net torque on that curve: hev_engine_map_throttle_permille(k, t, n) =
+ * hev_engine_map_throttle_at(k, hev_engine_map_curve(k, n), t). */
+uint16_t hev_engine_map_throttle_at(const hev_engine_map_fix_t *k, hev_engine_curve_t c, int32_t torque_unm);
 /* Torque (uN m) that delivers power_mw (0..HEV_ENGINE_POWER_MAX_MW) at speed_rpm (>= 1). */
 int32_t hev_engine_torque_unm_from_power(int32_t power_mw, int32_t speed_rpm);
 

@@ -276,14 +276,14 @@ static FIX_NOINLINE int32_t vcu_seg_slope_q16(int32_t v0_mmps, int32_t v1_mmps)
  * speed and slope, copied from the prefetched sample when there is one. false: not segmented. */
 static bool vcu_seg_enter(vcu_state_t *s, const vcu_coef_t *p, uint32_t seg, bool next)
 {
-    s->ref_seg_valid = vcu_segmented(p, seg);
-    if (!s->ref_seg_valid)
-        return false;
-    if (next && s->ref_next_valid) { /* prefetched in the spare slot: copies only */
+    if (next && s->ref_next_valid) { /* prefetched in the spare slot (segmented): copies only */
         s->ref_seg_v0_mmps = s->ref_seg_v1_mmps;
         s->ref_seg_v1_mmps = s->ref_next_v1_mmps;
         s->ref_seg_q16 = s->ref_next_q16;
     } else {
+        s->ref_seg_valid = vcu_segmented(p, seg);
+        if (!s->ref_seg_valid)
+            return false;
         s->ref_seg_v0_mmps = next ? s->ref_seg_v1_mmps : vcu_sample_mmps(p, seg);
         s->ref_seg_v1_mmps = vcu_sample_mmps(p, seg + 1u);
         s->ref_seg_q16 = vcu_seg_slope_q16(s->ref_seg_v0_mmps, s->ref_seg_v1_mmps);
@@ -509,22 +509,24 @@ static void vcu_generator_loop(vcu_state_t *s, const vcu_coef_t *p, const vcu_in
 }
 
 /* The engine operating point, one stage per odd step after the strategy: power at a speed ->
- * torque (a reciprocal), -> throttle feed-forward (a reciprocal), -> generator current
- * feed-forward. Each stage's division-free reciprocal costs a few hundred cycles: spread, no
- * step carries more than one. */
+ * torque (a division); the engine curve at that speed and the generator current feed-forward for
+ * the torque; the throttle feed-forward from the two (a division). No step carries more than one
+ * division. */
 static void vcu_op_point_stage(vcu_state_t *s, const vcu_coef_t *p, uint8_t tick)
 {
     const hev_strategy_out_t *so = &s->so;
     bool idle = so->engine_power_mw < 0;
-    if (tick == VCU_TICK_OP_TORQUE)
+    if (tick == VCU_TICK_OP_TORQUE) {
         s->op_torque_unm = idle ? 0 : hev_engine_torque_unm_from_power(so->engine_power_mw, so->engine_op_speed_rpm);
-    else if (tick == VCU_TICK_OP_THROTTLE)
-        s->op_throttle_permille =
-            idle ? 0 : hev_engine_map_throttle_permille(&p->drivetrain.engine, s->op_torque_unm, so->engine_op_speed_rpm);
-    else if (tick == VCU_TICK_OP_CURRENT)
+    } else if (tick == VCU_TICK_OP_CURRENT) {
+        if (!idle)
+            s->op_curve = hev_engine_map_curve(&p->drivetrain.engine, so->engine_op_speed_rpm);
         s->op_current_ma = idle || !so->generator_reacts
                                ? 0
                                : hev_generator_current_ma_for_engine_torque(&p->drivetrain, s->op_torque_unm);
+    } else if (tick == VCU_TICK_OP_THROTTLE) {
+        s->op_throttle_permille = idle ? 0 : hev_engine_map_throttle_at(&p->drivetrain.engine, s->op_curve, s->op_torque_unm);
+    }
 }
 
 static void vcu_engine_outputs(vcu_state_t *s, const vcu_coef_t *p, const vcu_inputs_t *in, bool generator_step,

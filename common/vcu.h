@@ -177,6 +177,7 @@ typedef struct {
     uint16_t soc_read_ms;          /* the clock (low 16 bits) at that read */
     hev_strategy_out_t so;         /* the strategy's last decision (10 Hz) */
     int32_t op_torque_unm;         /* its engine operating point, solved one stage per odd step */
+    hev_engine_curve_t op_curve;   /* the engine curve at its speed */
     uint16_t op_throttle_permille;
     int32_t op_current_ma;
     int32_t gen_current_ma;        /* the generator loop's outputs (50 Hz), held between its steps */
@@ -192,17 +193,18 @@ typedef struct {
  * and the host derive the same table; the scale's resolution is 2^-15 mm/s per raw unit). */
 core_err_t vcu_ref_table_init(vcu_ref_table_t *t, uint16_t (*read_raw)(const void *ctx, uint32_t index),
                               const void *ctx, uint32_t count, uint16_t max_mmps);
-/* Rate groups of vcu_step(): every step the SOC, reference, vehicle speed PI, engine sequencer and
- * throttle slew; even steps the generator loop (engine-speed PI and converter duty, 50 Hz; gen_pi
- * is derived for twice the period); odd steps, each at 10 Hz, the strategy's decision and then the
- * three stages of the engine operating point, and in the last one the prefetch of the drive-cycle
- * sample that ends the next 1 s segment. So no step carries more than one of the costly parts
- * (docs/firmware.md has the cycle counts on the ATmega328P). */
+/* Rate groups of vcu_step(): every step the coulomb counter's sample, reference, vehicle speed
+ * PI, engine sequencer and throttle slew; even steps the generator loop (engine-speed PI and
+ * converter duty, 50 Hz; gen_pi is derived for twice the period); odd steps, each at 10 Hz, the
+ * strategy's decision and then the three stages of the engine operating point (torque; engine
+ * curve and generator current; throttle), and in the last one, in turns at 5 Hz, the SOC read and
+ * the prefetch of the drive-cycle sample that ends the next 1 s segment. So no step carries more
+ * than one of the costly parts (docs/firmware.md has the cycle counts on the ATmega328P). */
 #define VCU_TICKS 10u
 #define VCU_TICK_STRATEGY 1u
 #define VCU_TICK_OP_TORQUE 3u
-#define VCU_TICK_OP_THROTTLE 5u
-#define VCU_TICK_OP_CURRENT 7u
+#define VCU_TICK_OP_CURRENT 5u  /* with the engine curve at the operating speed */
+#define VCU_TICK_OP_THROTTLE 7u
 #define VCU_TICK_PREFETCH 9u   /* the drive-cycle sample that ends the next 1 s segment, and in */
 #define VCU_TICK_SOC 9u        /* turns with it (5 Hz each) the SOC read (the charge is integrated every step) */
 
