@@ -156,7 +156,8 @@ static void vcu_idle_strategy(vcu_state_t *s)
     s->gen_duty_permille = 0;
     s->gen_saturated = false;
     s->tick = 0;
-    s->soc_turn = false;
+    s->soc_turn = true; /* the first VCU_TICK_SOC step prefetches (then the 1 s segment starts, every
+                         * 100th step at 10 ms, fall on prefetch turns: 10 frames, an even count) */
     s->strategy_at_ms = s->time_ms;
 }
 
@@ -637,13 +638,13 @@ void vcu_step(vcu_state_t *s, const vcu_coef_t *p, const vcu_inputs_t *in, uint3
             vcu_soc_read(s, p, in, (uint16_t)((uint16_t)s->time_ms - s->soc_read_ms));
         else
             vcu_seg_prefetch(s, p);
-    } else if (tick & 1u) {
+    } else if (!(tick & 1u)) {
         vcu_op_point_stage(s, p, tick);
     }
     vcu_engine_sequence(s, p, s->so.engine_on, in->engine_speed_rpm);
     out->motor_enable = true;
     out->motor_speed_cmd_rpm = vcu_motor_command(s, p, ref_rpm, in->motor_speed_rpm, &out->flags);
-    vcu_engine_outputs(s, p, in, (tick & 1u) == 0, out);
+    vcu_engine_outputs(s, p, in, (tick & 1u) != 0, out);
     out->ref_speed_mmps = ref_mmps;
     out->engine_state = s->engine_state;
     out->strategy_phase = s->so.phase;

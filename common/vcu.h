@@ -194,19 +194,20 @@ typedef struct {
 core_err_t vcu_ref_table_init(vcu_ref_table_t *t, uint16_t (*read_raw)(const void *ctx, uint32_t index),
                               const void *ctx, uint32_t count, uint16_t max_mmps);
 /* Rate groups of vcu_step(): every step the coulomb counter's sample, reference, vehicle speed
- * PI, engine sequencer and throttle slew; even steps the generator loop (engine-speed PI and
- * converter duty, 50 Hz; gen_pi is derived for twice the period); odd steps, each at 10 Hz, the
- * strategy's decision and then the three stages of the engine operating point (torque; engine
- * curve and generator current; throttle), and in the last one, in turns at 5 Hz, the SOC read and
- * the prefetch of the drive-cycle sample that ends the next 1 s segment. So no step carries more
- * than one of the costly parts (docs/firmware.md has the cycle counts on the ATmega328P). */
+ * PI, engine sequencer and throttle slew; odd steps the generator loop (engine-speed PI and
+ * converter duty, 50 Hz; gen_pi is derived for twice the period); even steps, each at 10 Hz, in
+ * turns at 5 Hz the SOC read and the prefetch of the drive-cycle sample that ends the next 1 s
+ * segment (slot 0: with a 10 ms period the segment starts fall there, on prefetch turns), the
+ * strategy's decision, and the three stages of the engine operating point (torque; engine curve
+ * and generator current; throttle). So no step carries more than one of the costly parts
+ * (docs/firmware.md has the cycle counts on the ATmega328P). */
 #define VCU_TICKS 10u
-#define VCU_TICK_STRATEGY 1u
-#define VCU_TICK_OP_TORQUE 3u
-#define VCU_TICK_OP_CURRENT 5u  /* with the engine curve at the operating speed */
-#define VCU_TICK_OP_THROTTLE 7u
-#define VCU_TICK_PREFETCH 9u   /* the drive-cycle sample that ends the next 1 s segment, and in */
-#define VCU_TICK_SOC 9u        /* turns with it (5 Hz each) the SOC read (the charge is integrated every step) */
+#define VCU_TICK_SOC 0u        /* the SOC read (the charge is integrated every step) and, in */
+#define VCU_TICK_PREFETCH 0u   /* turns with it, the sample that ends the next 1 s segment */
+#define VCU_TICK_STRATEGY 2u
+#define VCU_TICK_OP_TORQUE 4u
+#define VCU_TICK_OP_CURRENT 6u  /* with the engine curve at the operating speed */
+#define VCU_TICK_OP_THROTTLE 8u
 
 /* Fills p with the project defaults for config (the car of data/hev/car.ini). */
 void vcu_defaults(vcu_params_t *p, vcu_config_t config);

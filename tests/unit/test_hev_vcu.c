@@ -181,20 +181,20 @@ static void engine_sequencer_cranks_runs_and_faults(void **state)
     assert_int_equal(out.engine_state, VCU_ENGINE_RUNNING);
     assert_false(out.starter_on);
     /* running: the generator holds the engine speed; too fast -> more current than the feed-forward
-     * (solved at VCU_TICK_OP_CURRENT, applied by the next generator step: through the tick 8) */
+     * (solved at VCU_TICK_OP_CURRENT, applied by the next generator step: through the tick 7) */
     in.engine_speed_rpm = (uint16_t)(k.thermostat.engine_speed_rpm + 2000);
     in.generator_speed_rpm = 20000;
     steps(&s, &k, &in, (int)(VCU_TICK_OP_CURRENT + 2u - s.tick), &out);
-    assert_int_equal(s.tick, VCU_TICK_OP_CURRENT + 2u);
+    assert_int_equal(s.tick, VCU_TICK_OP_CURRENT + 2u); /* the generator step 7 is done */
     assert_true(s.op_current_ma > 0);
     assert_true(out.generator_current_cmd_ma > s.op_current_ma);
     assert_true(out.generator_current_cmd_ma > k.thermostat.charge_current_ma);
     assert_true(out.generator_duty_permille > 0 &&
                 out.generator_duty_permille < k.generator_duty_max_permille);
-    /* stall -> fault, outputs safe, retry after 2 s. The stall is seen in an odd step (tick 9),
+    /* stall -> fault, outputs safe, retry after 2 s. The stall is seen in an even step (tick 8),
      * where the generator loop does not run: ignition, starter, throttle and the converter (duty
      * and current) still go to zero in that same step */
-    assert_true(s.tick & 1u);
+    assert_false(s.tick & 1u);
     in.engine_speed_rpm = 1000;
     vcu_step(&s, &k, &in, 10000, &out);
     assert_int_equal(out.generator_duty_permille, 0);
@@ -245,8 +245,8 @@ static void split_brakes_the_free_sun_while_the_engine_is_off(void **state)
     assert_int_equal(out.generator_duty_permille, 0);
 }
 
-/* The thermostat's operating point through the VCU (strategy at tick 1, torque, throttle and
- * current in the odd steps after it, the generator loop in the even steps), with the engine held
+/* The thermostat's operating point through the VCU (strategy at tick 2, torque, curve and current,
+ * throttle in the even steps after it, the generator loop in the odd steps), with the engine held
  * at its speed (no PI trim), against the float chain: the reaction torque of the charge current
  * (hev_engine_torque_for_generator_current) and the float map's throttle for it. Bounds: 2 mA,
  * 2 per mille. Measured: current 0 mA (3000), throttle 0.96 per mille (181 against 180.04). */
@@ -311,12 +311,11 @@ static int32_t abs_i32(int32_t x)
 
 /* Rate groups in the split, charge sustaining, engine held at its commanded speed: the reference
  * alternates every 37 steps (so its change falls on every tick), the generator speed and pack
- * voltage change every step. Each new decision (tick 1) reaches the outputs within 10 steps: the
- * generator current equals the directly solved feed-forward, the op-point throttle equals the
- * solved one and the throttle output has slewed towards it at throttle_step per step since tick
- * 5. The converter duty changes only in even steps. Measured: decision -> current 7 steps,
- * reference change -> current 16 steps at the worst. */
-static void rate_groups_decision_within_ten_steps_duty_on_even_steps(void **state)
+ * voltage change every step. Each new decision (VCU_TICK_STRATEGY) reaches the outputs within 10
+ * steps: the generator current equals the directly solved feed-forward, the op-point throttle
+ * equals the solved one and the throttle output has slewed towards it at throttle_step per step
+ * since VCU_TICK_OP_THROTTLE. The converter duty changes only in odd steps. */
+static void rate_groups_decision_within_ten_steps_duty_on_odd_steps(void **state)
 {
     (void)state;
     vcu_params_t p;
@@ -345,7 +344,7 @@ static void rate_groups_decision_within_ten_steps_duty_on_even_steps(void **stat
         hev_strategy_out_t before = s.so;
         vcu_step(&s, &k, &in, 10000, &out);
         if (n > 0 && out.generator_duty_permille != prev_duty) {
-            assert_int_equal(tick & 1u, 0);
+            assert_int_equal(tick & 1u, 1);
             duty_changes++;
         }
         prev_duty = out.generator_duty_permille;
@@ -378,7 +377,7 @@ static void rate_groups_decision_within_ten_steps_duty_on_even_steps(void **stat
             assert_true(abs_i32((int32_t)out.throttle_permille - want.throttle_permille) <= (left > 0 ? left : 0) + 1);
         }
     }
-    print_message("rate groups: %d decisions, %d duty changes (even steps only); decision -> current %d steps, "
+    print_message("rate groups: %d decisions, %d duty changes (odd steps only); decision -> current %d steps, "
                   "reference change -> current %d steps\n",
                   decisions, duty_changes, worst_decision, worst_input);
     assert_true(decisions >= 20); /* the reference changes every 37 steps: the checks are live */
@@ -577,7 +576,7 @@ int main(void)
         cmocka_unit_test(engine_sequencer_cranks_runs_and_faults),
         cmocka_unit_test(split_brakes_the_free_sun_while_the_engine_is_off),
         cmocka_unit_test(thermostat_operating_point_through_the_vcu_matches_the_float_map),
-        cmocka_unit_test(rate_groups_decision_within_ten_steps_duty_on_even_steps),
+        cmocka_unit_test(rate_groups_decision_within_ten_steps_duty_on_odd_steps),
         cmocka_unit_test(us_to_ms_is_exact_and_timers_saturate),
         cmocka_unit_test(cycle_reference_matches_the_interpolation),
         cmocka_unit_test(validate_rejects_bad_params),
