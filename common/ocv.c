@@ -65,3 +65,33 @@ int32_t ocv_soc_ppm_from_mv(const ocv_params_t *p, int32_t voltage_mv, uint8_t *
         *flags = f;
     return f == OCV_FLAG_BELOW ? 0 : (f == OCV_FLAG_ABOVE ? 1000000 : lo);
 }
+
+core_err_t ocv_table_from_params(const ocv_params_t *p, ocv_table_t *t)
+{
+    core_err_t err = ocv_validate(p);
+    if (err != CORE_OK || !t)
+        return err != CORE_OK ? err : CORE_ERR_NULL;
+    for (int i = 0; i < OCV_TABLE_POINTS; i++) {
+        float mv = ocv_pack_v(p, (float)i / (float)(OCV_TABLE_POINTS - 1)) * 1000.0f;
+        if (!(mv > 0.0f && mv < 32767.0f))
+            return CORE_ERR_PARAM;
+        t->pack_mv[i] = (int16_t)fix_round_i32(mv);
+        if (i > 0 && t->pack_mv[i] <= t->pack_mv[i - 1])
+            return CORE_ERR_PARAM;
+    }
+    return CORE_OK;
+}
+
+int32_t ocv_table_soc_ppm(const ocv_table_t *t, int32_t voltage_mv)
+{
+    if (voltage_mv <= t->pack_mv[0])
+        return 0;
+    if (voltage_mv >= t->pack_mv[OCV_TABLE_POINTS - 1])
+        return 1000000;
+    uint8_t i = 0;
+    while (voltage_mv >= t->pack_mv[i + 1]) /* stops before the last point (above) */
+        i++;
+    int32_t span_mv = t->pack_mv[i + 1] - t->pack_mv[i]; /* > 0, < 32767 */
+    int32_t step_ppm = 1000000 / (OCV_TABLE_POINTS - 1);
+    return (int32_t)i * step_ppm + fix_div((voltage_mv - t->pack_mv[i]) * step_ppm, (uint32_t)span_mv);
+}

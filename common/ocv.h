@@ -5,6 +5,7 @@
 #include <stdint.h>
 
 #include "core_error.h"
+#include "fix_math.h"
 
 #define OCV_MAX_DEGREE 9
 
@@ -30,5 +31,18 @@ float ocv_pack_v(const ocv_params_t *p, float soc_frac);
 /* SOC (ppm) whose pack OCV equals voltage_mv, by bisection on the monotone polynomial (22 steps,
  * < 1 ppm of interval); out-of-range voltages return 0 or 1,000,000 with *flags set (flags may be NULL). */
 int32_t ocv_soc_ppm_from_mv(const ocv_params_t *p, int32_t voltage_mv, uint8_t *flags);
+
+/* The pack OCV every 5 % of SOC in whole mV, for the control step's SOC_0 in integers (the
+ * firmware carries no float code): ocv_table_from_params() derives it (host, at compile time),
+ * ocv_table_soc_ppm() inverts it by linear interpolation (tests/unit/test_ocv.c has its error
+ * against the polynomial's inverse). */
+#define OCV_TABLE_POINTS 21
+typedef struct {
+    int16_t pack_mv[OCV_TABLE_POINTS]; /* at SOC = i x 5 % */
+} ocv_table_t;
+/* CORE_ERR_PARAM when the OCV is not increasing (to the mV) or beyond 32.7 V. */
+core_err_t ocv_table_from_params(const ocv_params_t *p, ocv_table_t *t);
+/* SOC (ppm) whose table OCV is voltage_mv; 0 below the first point, 1e6 above the last. */
+int32_t ocv_table_soc_ppm(const ocv_table_t *t, int32_t voltage_mv);
 
 #endif

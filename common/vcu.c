@@ -109,7 +109,9 @@ core_err_t vcu_compile(vcu_params_t *p, vcu_coef_t *k)
     k->cycle = p->cycle;
     k->ref_table = 0;
     k->soc = p->soc;
-    k->ocv = p->ocv;
+    err = ocv_table_from_params(&p->ocv, &k->ocv);
+    if (err != CORE_OK)
+        return err;
     k->soc_empty_ppm = p->soc_empty_ppm;
     k->pack_cutoff_mv = p->pack_cutoff_mv;
     k->low_voltage_ms = p->low_voltage_ms;
@@ -168,7 +170,7 @@ core_err_t vcu_init(vcu_state_t *s, const vcu_coef_t *p, int32_t soc0_ppm, int32
     s->soc_from_ocv = soc0_ppm < 0;
     s->cal_voltage_sum_mv = 0;
     if (soc0_ppm < 0)
-        soc0_ppm = ocv_soc_ppm_from_mv(&p->ocv, rested_pack_mv, 0);
+        soc0_ppm = ocv_table_soc_ppm(&p->ocv, rested_pack_mv);
     core_err_t err = soc_counter_init(&s->soc, &p->soc, soc0_ppm);
     if (err != CORE_OK)
         return err;
@@ -432,7 +434,7 @@ static void vcu_soc_stopped(vcu_state_t *s, const vcu_coef_t *p, const vcu_input
         if (soc_counter_calibrate(&s->soc, &p->soc, in->pack_current_ma) && s->soc_from_ocv) {
             int32_t mean_mv = s->cal_voltage_sum_mv / (int32_t)p->soc.calibration_samples;
             int32_t offset_ma = s->soc.offset_ma;
-            soc_counter_init(&s->soc, &p->soc, ocv_soc_ppm_from_mv(&p->ocv, mean_mv, 0));
+            soc_counter_init(&s->soc, &p->soc, ocv_table_soc_ppm(&p->ocv, mean_mv));
             s->soc.offset_ma = offset_ma;
             s->soc.flags |= SOC_FLAG_CALIBRATED;
         }

@@ -96,7 +96,7 @@ typedef struct {
     const drive_cycle_t *cycle;    /* as vcu_params_t.cycle */
     const vcu_ref_table_t *ref_table; /* set by the caller: the reference from this table instead */
     soc_counter_params_t soc;
-    ocv_params_t ocv;              /* SOC_0 from the rested voltage (init and calibration only) */
+    ocv_table_t ocv;               /* SOC_0 from the rested voltage (init and calibration only) */
     int32_t soc_empty_ppm;
     int32_t pack_cutoff_mv;
     uint16_t low_voltage_ms;

@@ -32,9 +32,9 @@ int main(void)
     printf("    .config = %u,\n    .mode = %u,\n    .cycle = 0,\n", k.config, k.mode);
     printf("    .soc = {.capacity_mah = %luu, .charge_eff_q16 = %uu, .calibration_samples = %uu},\n",
            (unsigned long)k.soc.capacity_mah, k.soc.charge_eff_q16, k.soc.calibration_samples);
-    printf("    .ocv = {.degree = %u, .cells = %u, .coef_v = {", k.ocv.degree, k.ocv.cells);
-    for (int i = 0; i <= OCV_MAX_DEGREE; i++)
-        printf("%s%af", i ? ", " : "", (double)k.ocv.coef_v[i]);
+    printf("    .ocv = {.pack_mv = {");
+    for (int i = 0; i < OCV_TABLE_POINTS; i++)
+        printf("%s%d", i ? ", " : "", k.ocv.pack_mv[i]);
     printf("}},\n");
     printf("    .soc_empty_ppm = %ld,\n    .pack_cutoff_mv = %ld,\n    .low_voltage_ms = %u,\n",
            (long)k.soc_empty_ppm, (long)k.pack_cutoff_mv, k.low_voltage_ms);

@@ -60,8 +60,9 @@ grep -q '^ok' "$T/track" && ok "series follows the short cycle within 0.1 m/s" |
 
 { echo "time_s,dial_frac"; echo "0,0"; echo "10,0.5"; echo "30,0.5"; echo "40,0"; } >"$T/dial.csv"
 check "driver mode with a dial trace" "$H" hev sim --config electric --mode driver --dial "$T/dial.csv" --out "$T/run2" --no-plots
-# an empty battery: the VCU holds its reference at 0, so only the error against the cycle shows it
-"$H" hev sim --config electric --cycle "$T/short.csv" --soc0 0.03 --no-plots --out "$T/empty" --json >"$T/empty.json" 2>"$T/err"
+# an empty battery (2 %: the VCU reads it from the rested OCV at or below its 2 % empty level):
+# the VCU holds its reference at 0, so only the error against the cycle shows it
+"$H" hev sim --config electric --cycle "$T/short.csv" --soc0 0.02 --no-plots --out "$T/empty" --json >"$T/empty.json" 2>"$T/err"
 python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); assert d["flags_seen"] & 2 and d["speed_error_cycle_rms_mps"] > 0.5 > 0.1 > d["speed_error_rms_mps"], d' "$T/empty.json" 2>"$T/err" \
   && ok "empty battery: the error against the cycle shows it (the VCU-reference error does not)" \
   || { no "empty battery: the error against the cycle shows it"; tail -1 "$T/err"; }

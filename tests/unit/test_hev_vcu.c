@@ -529,19 +529,6 @@ static void compile_and_settings_reject_bad_params(void **state)
     expect_apply(SET_BASE_SPEED_RPM, 1, CORE_OK);
 }
 
-/* k->ocv is copied from a vcu_params_t by struct assignment, which may carry that struct's padding
- * (2 bytes after ocv_params_t.cells; settings_to_vcu_coef() compiles from its own stack copy):
- * rewritten here from its fields over zeroed bytes, so memcmp compares values only. */
-static void zero_ocv_padding(vcu_coef_t *k)
-{
-    ocv_params_t o;
-    memset(&o, 0, sizeof o);
-    o.degree = k->ocv.degree;
-    o.cells = k->ocv.cells;
-    memcpy(o.coef_v, k->ocv.coef_v, sizeof o.coef_v);
-    memcpy(&k->ocv, &o, sizeof o);
-}
-
 /* The host path (settings -> float params -> compile -> settings over the coef) gives the same
  * bytes as the firmware path (the compiled defaults, then the settings in integers). */
 static void settings_to_coef_equals_compile_then_apply(void **state)
@@ -557,8 +544,6 @@ static void settings_to_coef_equals_compile_then_apply(void **state)
     assert_int_equal(vcu_compile(&p, &fw), CORE_OK);
     assert_int_equal(settings_apply_vcu_coef(&s, &fw), CORE_OK);
     assert_int_equal(settings_to_vcu_coef(&s, &host), CORE_OK);
-    zero_ocv_padding(&host);
-    zero_ocv_padding(&fw);
     assert_memory_equal(&host, &fw, sizeof host);
     /* and the settings landed */
     assert_int_equal(fw.thermostat.soc_low_ppm, s.value[SET_SOC_LOW_PERMILLE] * 1000);

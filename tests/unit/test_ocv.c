@@ -66,6 +66,40 @@ static void out_of_range_is_clamped_and_flagged(void **state)
     assert_int_equal(ocv_soc_ppm_from_mv(&p, -3, NULL), 0);
 }
 
+/* The integer table (5 % steps, whole mV) inverted by linear interpolation against the
+ * polynomial's inverse, for the shipped 6-cell fit at every 0.1 % of SOC: worst error printed;
+ * bound 0.6 % of SOC (the chord of the curve between two points). Exact at the points, clamped
+ * outside, and a non-increasing fit is refused. */
+static void table_inverse_tracks_the_polynomial(void **state)
+{
+    (void)state;
+    ocv_params_t p;
+    ocv_nimh_default(&p, 6);
+    ocv_table_t t;
+    assert_int_equal(ocv_table_from_params(&p, &t), CORE_OK);
+    double worst = 0.0;
+    int worst_at = 0;
+    for (int i = 0; i <= 1000; i++) {
+        int32_t mv = (int32_t)lround(ocv_pack_v(&p, (float)i / 1000.0f) * 1000.0f);
+        int32_t a = ocv_soc_ppm_from_mv(&p, mv, NULL), b = ocv_table_soc_ppm(&t, mv);
+        double e = fabs((double)(a - b)) * 1e-6;
+        if (e > worst) {
+            worst = e;
+            worst_at = i;
+        }
+        if (i % 50 == 0 && i > 0 && i < 1000)
+            assert_true(abs(b - i * 1000) <= 1000); /* at a point: the rounding of its mV only */
+    }
+    print_message("OCV table inverse: worst %.4f of SOC at SOC %.3f\n", worst, worst_at / 1000.0);
+    assert_true(worst < 0.006);
+    assert_int_equal(ocv_table_soc_ppm(&t, t.pack_mv[0] - 100), 0);
+    assert_int_equal(ocv_table_soc_ppm(&t, t.pack_mv[OCV_TABLE_POINTS - 1] + 100), 1000000);
+    ocv_params_t flat = p;
+    flat.degree = 1;
+    flat.coef_v[1] = 0.0f; /* constant: not increasing */
+    assert_int_equal(ocv_table_from_params(&flat, &t), CORE_ERR_PARAM);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -73,6 +107,7 @@ int main(void)
         cmocka_unit_test(monotone_on_zero_one),
         cmocka_unit_test(inverse_round_trip),
         cmocka_unit_test(out_of_range_is_clamped_and_flagged),
+        cmocka_unit_test(table_inverse_tracks_the_polynomial),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
