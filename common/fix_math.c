@@ -13,68 +13,19 @@ core_err_t fix_q16_from_float(fix_q16_t *g, float value)
     return CORE_OK;
 }
 
-/* |x| < 2^16: x g_hi + round(x g_lo / 2^16). On the AVR as eight MULs in one block, four for a
- * gain below 1 (about 45 / 27 cycles, in the registers a call may clobber: no saves): byte 0 of x g_lo cannot carry into byte
- * 1, so only its high byte is kept (in the result's low byte until the rounding), and the rounding
- * bit is bit 7 of byte 1. r1 is the zero register again after every product pair. */
+/* |x| < 2^16 in fix_q16_apply(): the product in call-clobbered registers beside the arguments
+ * (g r22-r25, x r18-r19), so that the function saves no register. */
 static inline FIX_ALWAYS_INLINE uint32_t q16_apply_u16(fix_q16_t g, uint16_t x)
 {
-    uint16_t gl = (uint16_t)g, gh = (uint16_t)(g >> 16);
 #if defined(__AVR_HAVE_MUL__)
-    /* in call-clobbered registers beside the arguments (g r22-r25, x r18-r19 in fix_q16_apply()):
-     * no register is saved */
+    uint16_t gl = (uint16_t)g, gh = (uint16_t)(g >> 16);
     register uint32_t r __asm__("r18");
     register uint16_t t __asm__("r26");
     register uint16_t xz __asm__("r30") = x;
-    __asm__("mul  %A[x], %A[gl]\n\t"
-            "mov  %A[r], r1\n\t"
-            "mul  %B[x], %B[gl]\n\t"
-            "movw %A[t], r0\n\t"
-            "mul  %A[x], %B[gl]\n\t"
-            "add  %A[r], r0\n\t"
-            "adc  %A[t], r1\n\t"
-            "clr  __zero_reg__\n\t"
-            "adc  %B[t], __zero_reg__\n\t"
-            "mul  %B[x], %A[gl]\n\t"
-            "add  %A[r], r0\n\t"
-            "adc  %A[t], r1\n\t"
-            "clr  __zero_reg__\n\t"
-            "adc  %B[t], __zero_reg__\n\t"
-            "lsl  %A[r]\n\t"
-            "adc  %A[t], __zero_reg__\n\t"
-            "adc  %B[t], __zero_reg__\n\t"
-            "cp   %A[gh], __zero_reg__\n\t" /* a gain below 1: the rounded x g_lo / 2^16 is all */
-            "cpc  %B[gh], __zero_reg__\n\t"
-            "brne 1f\n\t"
-            "movw %A[r], %A[t]\n\t"
-            "clr  %C[r]\n\t"
-            "clr  %D[r]\n\t"
-            "rjmp 2f\n"
-            "1:\n\t"
-            "mul  %A[x], %A[gh]\n\t"
-            "movw %A[r], r0\n\t"
-            "mul  %B[x], %B[gh]\n\t"
-            "movw %C[r], r0\n\t"
-            "mul  %A[x], %B[gh]\n\t"
-            "add  %B[r], r0\n\t"
-            "adc  %C[r], r1\n\t"
-            "clr  __zero_reg__\n\t"
-            "adc  %D[r], __zero_reg__\n\t"
-            "mul  %B[x], %A[gh]\n\t"
-            "add  %B[r], r0\n\t"
-            "adc  %C[r], r1\n\t"
-            "clr  __zero_reg__\n\t"
-            "adc  %D[r], __zero_reg__\n\t"
-            "add  %A[r], %A[t]\n\t"
-            "adc  %B[r], %B[t]\n\t"
-            "adc  %C[r], __zero_reg__\n\t"
-            "adc  %D[r], __zero_reg__\n"
-            "2:"
-            : [r] "=&r"(r), [t] "=&r"(t)
-            : [x] "r"(xz), [gl] "r"(gl), [gh] "r"(gh));
+    __asm__(FIX_Q16_U16_ASM : [r] "=&r"(r), [t] "=&r"(t) : [x] "r"(xz), [gl] "r"(gl), [gh] "r"(gh));
     return r;
 #else
-    return (uint32_t)x * gh + (((uint32_t)x * gl + 0x8000u) >> 16);
+    return fix_q16_apply_u16(g, x);
 #endif
 }
 

@@ -26,6 +26,77 @@ core_err_t fix_q16_from_float(fix_q16_t *g, float value);
  * |x g| must be below 2^31. */
 int32_t fix_q16_apply(fix_q16_t g, int32_t x);
 
+/* round(x g) for 0 <= x < 2^16, inline (the hot products of the step; fix_q16_apply() takes any
+ * x). x g_hi + round(x g_lo / 2^16): on the AVR eight MULs in one block, four for a gain below 1
+ * (about 45 / 27 cycles): byte 0 of x g_lo cannot carry into byte 1, so only its high byte is
+ * kept (in the result's low byte until the rounding), and the rounding bit is bit 7 of byte 1. r1
+ * is the zero register again after every product pair. */
+#define FIX_Q16_U16_ASM \
+    "mul  %A[x], %A[gl]\n\t" \
+    "mov  %A[r], r1\n\t" \
+    "mul  %B[x], %B[gl]\n\t" \
+    "movw %A[t], r0\n\t" \
+    "mul  %A[x], %B[gl]\n\t" \
+    "add  %A[r], r0\n\t" \
+    "adc  %A[t], r1\n\t" \
+    "clr  __zero_reg__\n\t" \
+    "adc  %B[t], __zero_reg__\n\t" \
+    "mul  %B[x], %A[gl]\n\t" \
+    "add  %A[r], r0\n\t" \
+    "adc  %A[t], r1\n\t" \
+    "clr  __zero_reg__\n\t" \
+    "adc  %B[t], __zero_reg__\n\t" \
+    "lsl  %A[r]\n\t" \
+    "adc  %A[t], __zero_reg__\n\t" \
+    "adc  %B[t], __zero_reg__\n\t" \
+    "cp   %A[gh], __zero_reg__\n\t" /* a gain below 1: the rounded x g_lo / 2^16 is all */ \
+    "cpc  %B[gh], __zero_reg__\n\t" \
+    "brne 1f\n\t" \
+    "movw %A[r], %A[t]\n\t" \
+    "clr  %C[r]\n\t" \
+    "clr  %D[r]\n\t" \
+    "rjmp 2f\n" \
+    "1:\n\t" \
+    "mul  %A[x], %A[gh]\n\t" \
+    "movw %A[r], r0\n\t" \
+    "mul  %B[x], %B[gh]\n\t" \
+    "movw %C[r], r0\n\t" \
+    "mul  %A[x], %B[gh]\n\t" \
+    "add  %B[r], r0\n\t" \
+    "adc  %C[r], r1\n\t" \
+    "clr  __zero_reg__\n\t" \
+    "adc  %D[r], __zero_reg__\n\t" \
+    "mul  %B[x], %A[gh]\n\t" \
+    "add  %B[r], r0\n\t" \
+    "adc  %C[r], r1\n\t" \
+    "clr  __zero_reg__\n\t" \
+    "adc  %D[r], __zero_reg__\n\t" \
+    "add  %A[r], %A[t]\n\t" \
+    "adc  %B[r], %B[t]\n\t" \
+    "adc  %C[r], __zero_reg__\n\t" \
+    "adc  %D[r], __zero_reg__\n" \
+    "2:"
+
+static inline FIX_ALWAYS_INLINE uint32_t fix_q16_apply_u16(fix_q16_t g, uint16_t x)
+{
+    uint16_t gl = (uint16_t)g, gh = (uint16_t)(g >> 16);
+#if defined(__AVR_HAVE_MUL__)
+    uint32_t r;
+    uint16_t t;
+    __asm__(FIX_Q16_U16_ASM : [r] "=&r"(r), [t] "=&r"(t) : [x] "r"(x), [gl] "r"(gl), [gh] "r"(gh));
+    return r;
+#else
+    return (uint32_t)x * gh + (((uint32_t)x * gl + 0x8000u) >> 16);
+#endif
+}
+
+/* round(x g) for |x| <= 32767 (halves away from zero), inline. */
+static inline FIX_ALWAYS_INLINE int32_t fix_q16_apply_i16(fix_q16_t g, int16_t x)
+{
+    uint32_t r = fix_q16_apply_u16(g, (uint16_t)(x < 0 ? -x : x));
+    return x < 0 ? -(int32_t)r : (int32_t)r;
+}
+
 /* num / den rounded to the nearest (halves away from zero), den >= 1 (0 counts as 1). Exact for
  * den < 2^16; a larger den is halved, and num with it, until it has 16 bits (relative error below
  * 2^-15 then). About 280 AVR cycles for a quotient below 2^16 (a shift-and-subtract division with
@@ -65,7 +136,8 @@ static inline FIX_ALWAYS_INLINE uint32_t fix_udiv_passes(uint32_t n, uint16_t r,
 #endif
 
 /* floor(n / d) for a quotient known to be below 2^bits (n < d 2^bits; bits a constant, 1..16):
- * only `bits` passes, no skipping. */
+ * only `bits` passes, no skipping. avr-gcc -Os shifts by a constant in a loop of single-bit
+ * shifts: bits = 16 (or 8) makes the two shifts word (byte) moves, cheaper than fewer passes. */
 static inline FIX_ALWAYS_INLINE uint16_t fix_udiv_bounded(uint32_t n, uint16_t d, uint8_t bits)
 {
 #if defined(__AVR__)

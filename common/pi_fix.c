@@ -37,29 +37,3 @@ void pi_fix_set_gains_x1000(pi_fix_params_t *f, int32_t kp_x1000, int32_t ki_x10
     uint32_t a = (ki * period_us) >> 6;
     f->ki_dt_q8 = a + (uint32_t)fix_q16_apply(4833u, (int32_t)a); /* 0.0737418 x 2^16 */
 }
-
-int32_t pi_fix_step(pi_fix_state_t *s, const pi_fix_params_t *p, int32_t error, int32_t feedforward)
-{
-    error = fix_clamp_i32(error, -PI_FIX_ERROR_MAX, PI_FIX_ERROR_MAX); /* x gain < 2^31 */
-    /* the two products first: little is live across the calls (no spills on the AVR) */
-    int32_t i_term = fix_q16_apply(p->ki_dt_q8, error);
-    int32_t ff_p = fix_q16_apply(p->kp_q8, error) + feedforward * 256;
-    int32_t lo = p->out_min_q8, hi = p->out_max_q8;
-    int32_t integral = s->integral_q8;
-    int32_t proposed = fix_clamp_i32(integral + i_term, lo, hi);
-    int32_t u = ff_p + proposed;
-    /* integrate only if that does not push further into the limit */
-    if (u > hi ? proposed > integral : (u < lo && proposed < integral))
-        u = ff_p + integral;
-    else
-        s->integral_q8 = proposed;
-    bool sat = true;
-    if (u > hi)
-        u = hi;
-    else if (u < lo)
-        u = lo;
-    else
-        sat = false;
-    s->saturated = sat;
-    return (u + 128) >> 8; /* arithmetic shift: rounds halves up */
-}

@@ -43,7 +43,34 @@ static inline void pi_fix_reset(pi_fix_state_t *s, const pi_fix_params_t *p, int
     s->integral_q8 = fix_clamp_i32(u - feedforward * 256, p->out_min_q8, p->out_max_q8);
     s->saturated = false;
 }
-/* One step; error and feed-forward in the fixed units; returns the output rounded to them. */
-int32_t pi_fix_step(pi_fix_state_t *s, const pi_fix_params_t *p, int32_t error, int32_t feedforward);
+/* One step; error and feed-forward in the fixed units; returns the output rounded to them. Inline:
+ * in the VCU step it then needs no register saves of its own (about 100 AVR cycles a call). */
+static inline FIX_ALWAYS_INLINE int32_t pi_fix_step(pi_fix_state_t *s, const pi_fix_params_t *p, int32_t error,
+                                                   int32_t feedforward)
+{
+    error = fix_clamp_i32(error, -PI_FIX_ERROR_MAX, PI_FIX_ERROR_MAX); /* x gain < 2^31 */
+    /* the two products first (inline: |error| < 2^15), then the limits */
+    int32_t i_term = fix_q16_apply_i16(p->ki_dt_q8, (int16_t)error);
+    int32_t ff_p = fix_q16_apply_i16(p->kp_q8, (int16_t)error) + feedforward * 256;
+    int32_t lo = p->out_min_q8, hi = p->out_max_q8;
+    int32_t integral = s->integral_q8;
+    int32_t proposed = fix_clamp_i32(integral + i_term, lo, hi);
+    int32_t u = ff_p + proposed;
+    /* integrate only if that does not push further into the limit */
+    if (u > hi ? proposed > integral : (u < lo && proposed < integral))
+        u = ff_p + integral;
+    else
+        s->integral_q8 = proposed;
+    bool sat = true;
+    if (u > hi)
+        u = hi;
+    else if (u < lo)
+        u = lo;
+    else
+        sat = false;
+    s->saturated = sat;
+    return (u + 128) >> 8; /* arithmetic shift: rounds halves up */
+}
+
 
 #endif

@@ -187,7 +187,7 @@ core_err_t vcu_init(vcu_state_t *s, const vcu_coef_t *p, int32_t soc0_ppm, int32
     s->low_voltage_ms = 0;
     s->soc_ppm = s->soc.soc_ppm; /* no remainder yet */
     s->battery_empty = s->soc_ppm <= p->soc_empty_ppm;
-    s->soc_read_ms = 0;
+    s->battery_check_ms = 0;
     pi_fix_reset(&s->speed_pi, &p->speed_pi, 0, 0);
     pi_fix_reset(&s->gen_pi, &p->gen_pi, 0, 0);
     vcu_idle_strategy(s);
@@ -332,7 +332,7 @@ static int32_t vcu_cycle_reference(vcu_state_t *s, const vcu_coef_t *p)
     }
     /* slope x time as a Q16 gain on the 16-bit time: no 32 x 32 product */
     int32_t q16 = s->ref_seg_q16;
-    int32_t dv_mmps = fix_q16_apply((fix_q16_t)(q16 < 0 ? -q16 : q16), (int32_t)into_ms);
+    int32_t dv_mmps = (int32_t)fix_q16_apply_u16((fix_q16_t)(q16 < 0 ? -q16 : q16), (uint16_t)into_ms); /* < 1000 */
     return s->ref_seg_v0_mmps + (q16 < 0 ? -dv_mmps : dv_mmps);
 }
 
@@ -411,12 +411,13 @@ static uint16_t vcu_generator_duty(const vcu_coef_t *p, int32_t current_ma, uint
         return 0;
     const hev_drivetrain_fix_t *d = &p->drivetrain;
     uint16_t pack16 = (uint16_t)(pack_mv < 32767 ? pack_mv : 32767);
-    int32_t terminal_mv = fix_q16_apply(d->generator_mv_per_rpm, generator_rpm) -
-                          fix_q16_apply(d->generator_mv_per_ma, current_ma);
+    uint16_t i16 = (uint16_t)(current_ma < 65535 ? current_ma : 65535);
+    int32_t terminal_mv = (int32_t)fix_q16_apply_u16(d->generator_mv_per_rpm, generator_rpm) -
+                          (int32_t)fix_q16_apply_u16(d->generator_mv_per_ma, i16);
     uint16_t duty = p->generator_duty_max_permille;
     if (terminal_mv > 0) { /* D = V_b / (V_b + V_t), rounded; the sum clipped to 16 bits */
         uint16_t den = (uint16_t)(terminal_mv < 65535 - pack16 ? pack16 + terminal_mv : 65535);
-        duty = fix_udiv_bounded(fix_umul16(pack16, 1000u) + (den >> 1), den, 10); /* den >= pack: <= 1000 */
+        duty = fix_udiv_bounded(fix_umul16(pack16, 1000u) + (den >> 1), den, 16); /* den >= pack: <= 1000 */
     }
     if (duty > p->generator_duty_max_permille) {
         *saturated = true;
@@ -442,17 +443,23 @@ static void vcu_soc_stopped(vcu_state_t *s, const vcu_coef_t *p, const vcu_input
         soc_counter_accumulate(&s->soc, &p->soc, in->pack_current_ma, dt_us);
 }
 
-/* The SOC read (VCU_TICK_SOC and while stopped): the accumulated charge carried into whole ppm,
- * then the battery-empty latch: SOC at the empty level, or the pack below the cutoff for
- * low_voltage_ms (timed by the elapsed_ms since the previous read, whole ms). */
-static void vcu_soc_read(vcu_state_t *s, const vcu_coef_t *p, const vcu_inputs_t *in, uint32_t elapsed_ms)
+/* The SOC read (VCU_TICK_SOC and while stopped): the accumulated charge carried into whole ppm. */
+static void vcu_soc_read(vcu_state_t *s)
 {
     soc_counter_normalize(&s->soc);
-    s->soc_read_ms = (uint16_t)s->time_ms;
-    int32_t soc = soc_counter_soc_ppm(&s->soc);
-    s->soc_ppm = soc;
+    s->soc_ppm = soc_counter_soc_ppm(&s->soc);
+}
+
+/* The battery-empty latch (VCU_TICK_BATTERY and while stopped): the SOC as last read at the empty
+ * level, or the pack below the cutoff for low_voltage_ms (timed by the clock since the previous
+ * check). */
+static void vcu_battery_check(vcu_state_t *s, const vcu_coef_t *p, const vcu_inputs_t *in)
+{
+    uint16_t elapsed_ms = (uint16_t)((uint16_t)s->time_ms - s->battery_check_ms);
+    s->battery_check_ms = (uint16_t)s->time_ms;
+    int32_t soc = s->soc_ppm;
     bool low_v = in->run && in->pack_voltage_mv < p->pack_cutoff_mv;
-    uint32_t low_ms = low_v ? hev_timer_add_ms(s->low_voltage_ms, elapsed_ms) : 0u;
+    uint32_t low_ms = low_v ? (uint32_t)s->low_voltage_ms + elapsed_ms : 0u;
     s->low_voltage_ms = (uint16_t)(low_ms > 60000u ? 60000u : low_ms);
     if (soc <= p->soc_empty_ppm || s->low_voltage_ms >= p->low_voltage_ms)
         s->battery_empty = true;
@@ -600,14 +607,15 @@ void vcu_step(vcu_state_t *s, const vcu_coef_t *p, const vcu_inputs_t *in, uint3
         out->flags |= VCU_FLAG_PERIOD;
     if (!in->run) {
         vcu_soc_stopped(s, p, in, dt_us);
-        vcu_soc_read(s, p, in, 0u);
+        vcu_soc_read(s);
+        vcu_battery_check(s, p, in);
         vcu_soc_flags(s, out);
         vcu_outputs_off(out);
         /* the drive-cycle clock restarts with the next run; its first segment is prepared here,
          * outside the running steps */
         s->time_ms = 0;
         s->time_frac_us = 0;
-        s->soc_read_ms = 0;
+        s->battery_check_ms = 0;
         vcu_engine_goto(s, VCU_ENGINE_OFF);
         if (p->mode == VCU_MODE_DRIVE_CYCLE && vcu_has_cycle(p) &&
             !(s->ref_seg_valid && s->ref_seg_t0_ms == 0u))
@@ -637,11 +645,13 @@ void vcu_step(vcu_state_t *s, const vcu_coef_t *p, const vcu_inputs_t *in, uint3
     } else if (tick == VCU_TICK_SOC) { /* the prefetch and the SOC read take turns (5 Hz each) */
         s->soc_turn = !s->soc_turn;
         if (s->soc_turn)
-            vcu_soc_read(s, p, in, (uint16_t)((uint16_t)s->time_ms - s->soc_read_ms));
+            vcu_soc_read(s);
         else
             vcu_seg_prefetch(s, p);
     } else if (!(tick & 1u)) {
         vcu_op_point_stage(s, p, tick);
+        if (tick == VCU_TICK_BATTERY)
+            vcu_battery_check(s, p, in);
     }
     vcu_engine_sequence(s, p, s->so.engine_on, in->engine_speed_rpm);
     out->motor_enable = true;

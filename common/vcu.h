@@ -151,7 +151,7 @@ typedef struct {
     uint32_t engine_since_ms;   /* the clock when the engine state was entered */
     uint8_t engine_state;
     int32_t throttle_q8;        /* last throttle command (slew-limited), per mille x 256 */
-    bool battery_empty;         /* latched (see vcu_soc_read), released 2 % above the empty SOC */
+    bool battery_empty;         /* latched (see vcu_battery_check), released 2 % above the empty SOC */
     uint16_t low_voltage_ms;    /* time the pack has been below pack_cutoff_mv (debounce) */
     bool soc_from_ocv;          /* SOC_0 is re-taken from the mean rested voltage when calibration ends */
     int32_t cal_voltage_sum_mv; /* sum of the pack voltage over the calibration samples */
@@ -174,7 +174,7 @@ typedef struct {
     bool soc_turn;                 /* the last VCU_TICK_SOC step read the SOC (else it prefetched) */
     uint32_t strategy_at_ms;       /* the clock at the strategy's previous decision (or the start) */
     int32_t soc_ppm;               /* the SOC as last read (5 Hz; every step while stopped) */
-    uint16_t soc_read_ms;          /* the clock (low 16 bits) at that read */
+    uint16_t battery_check_ms;     /* the clock (low 16 bits) at the last battery-empty check */
     hev_strategy_out_t so;         /* the strategy's last decision (10 Hz) */
     int32_t op_torque_unm;         /* its engine operating point, solved one stage per odd step */
     hev_engine_curve_t op_curve;   /* the engine curve at its speed */
@@ -199,7 +199,7 @@ core_err_t vcu_ref_table_init(vcu_ref_table_t *t, uint16_t (*read_raw)(const voi
  * turns at 5 Hz the SOC read and the prefetch of the drive-cycle sample that ends the next 1 s
  * segment (slot 0: with a 10 ms period the segment starts fall there, on prefetch turns), the
  * strategy's decision, and the three stages of the engine operating point (torque; engine curve
- * and generator current; throttle). So no step carries more than one of the costly parts
+ * and generator current, with the battery-empty check; throttle). So no step carries more than one of the costly parts
  * (docs/firmware.md has the cycle counts on the ATmega328P). */
 #define VCU_TICKS 10u
 #define VCU_TICK_SOC 0u        /* the SOC read (the charge is integrated every step) and, in */
@@ -207,6 +207,7 @@ core_err_t vcu_ref_table_init(vcu_ref_table_t *t, uint16_t (*read_raw)(const voi
 #define VCU_TICK_STRATEGY 2u
 #define VCU_TICK_OP_TORQUE 4u
 #define VCU_TICK_OP_CURRENT 6u  /* with the engine curve at the operating speed */
+#define VCU_TICK_BATTERY 6u     /* with it: the battery-empty check (10 Hz) */
 #define VCU_TICK_OP_THROTTLE 8u
 
 /* Fills p with the project defaults for config (the car of data/hev/car.ini). */
