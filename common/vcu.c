@@ -484,6 +484,12 @@ static void vcu_outputs_off(vcu_outputs_t *out)
 static uint16_t vcu_motor_command(vcu_state_t *s, const vcu_coef_t *p, int32_t ref_rpm, int32_t meas_rpm,
                                   uint16_t *flags)
 {
+    if (ref_rpm <= 0 && meas_rpm < p->at_rest_motor_rpm) {
+        /* at rest: hold zero and bleed the trim (no creep); the PI's output would be discarded */
+        if (s->speed_pi.integral_q8 != 0 || s->speed_pi.saturated)
+            pi_fix_reset(&s->speed_pi, &p->speed_pi, 0, 0);
+        return 0;
+    }
     int32_t max_rpm = p->drivetrain.motor_max_speed_rpm;
     int32_t trim = pi_fix_step(&s->speed_pi, &p->speed_pi, ref_rpm - meas_rpm, 0);
     if (s->speed_pi.saturated)
@@ -492,11 +498,6 @@ static uint16_t vcu_motor_command(vcu_state_t *s, const vcu_coef_t *p, int32_t r
     if (ref_rpm > max_rpm || cmd_rpm > max_rpm) {
         *flags |= VCU_FLAG_SPEED_LIMITED;
         cmd_rpm = max_rpm;
-    }
-    if (ref_rpm <= 0 && meas_rpm < p->at_rest_motor_rpm) {
-        cmd_rpm = 0; /* at rest: hold zero and bleed the trim (no creep) */
-        if (s->speed_pi.integral_q8 != 0 || s->speed_pi.saturated)
-            pi_fix_reset(&s->speed_pi, &p->speed_pi, 0, 0);
     }
     return (uint16_t)(cmd_rpm > 0 ? cmd_rpm : 0); /* max_rpm < 65535 */
 }

@@ -47,10 +47,10 @@ def conformance():
     t("conformance: every step bit-exact (%d/%d)" % (e, n), e == n, (e, n))
     t("conformance: no output differs", max(f["conf_max_throttle"], f["conf_max_duty"], f["conf_max_ref_mps"]) == 0
       and f["conf_max_motor_rpm"] == 0 and f["conf_max_soc_ppm"] == 0, f)
-def step_cycles(max_cycles, mean_cycles):
-    # regression guards on the cycle-exact step time (interrupts excluded), measured + about 10 %;
-    # the issue's budget is 2,000 (docs/firmware.md has where it is met and where not)
-    t("control step: max %d <= %d AVR cycles" % (f["step_cycles_max"], max_cycles), 0 < f["step_cycles_max"] <= max_cycles, f)
+def step_cycles(mean_cycles):
+    # the issue's budget on every step (cycle-exact, interrupts excluded: deterministic), and the
+    # mean as a regression guard (measured + about 10 %)
+    t("control step: max %d <= 2000 AVR cycles (the budget)" % f["step_cycles_max"], 0 < f["step_cycles_max"] <= 2000, f)
     t("control step: mean %.0f <= %d AVR cycles" % (f["step_cycles_mean"], mean_cycles), f["step_cycles_mean"] <= mean_cycles, f)
 $code
 PYEOF
@@ -87,20 +87,20 @@ run_config() { # name config soc0 python
 run_config electric electric 0.6 '
 t("electric: SOC falls", d["soc_end"] < d["soc_start"] - 0.01, d["soc_end"])
 t("electric: engine never on", d["engine_on_s"] == 0 and d["engine_starts"] == 0, d["engine_on_s"])
-step_cycles(2600, 1700)' &
+step_cycles(1320)' &
 run_config series series 0.405 '
 t("series: thermostat starts the engine at the 40 % limit", d["engine_starts"] >= 1 and d["soc_min"] > 0.39, (d["engine_starts"], d["soc_min"]))
 t("series: then charges (SOC rises 1 %+ above its minimum)", d["soc_end"] > d["soc_min"] + 0.01, (d["soc_min"], d["soc_end"]))
-step_cycles(3700, 2120)'
+step_cycles(1620)'
 wait
 run_config parallel parallel 0.6 '
 t("parallel: engine runs (idles below base speed)", d["engine_on_s"] > 60, d["engine_on_s"])
 t("parallel: SOC above the 40 % minimum", d["soc_min"] > 0.4, d["soc_min"])
-step_cycles(2800, 1780)' &
+step_cycles(1430)' &
 run_config split split 0.505 '
 t("split: charge sustaining holds SOC within +/- 1.5 % of the 50 % level", 0.485 < d["soc_min"] and d["soc_max"] < 0.52, (d["soc_min"], d["soc_max"]))
 t("split: engine started in CS mode", d["engine_starts"] >= 1, d["engine_starts"])
-step_cycles(3700, 2150)'
+step_cycles(1650)'
 wait
 
 # safety scenarios (series, first 45 s)
