@@ -98,7 +98,7 @@ $(HEVLAB): $(HOSTB)/host/main.o $(LIB)
 $(HOSTB)/tests/%: tests/unit/%.c $(LIB)
 	$(MSG) TEST $@
 	@mkdir -p $(@D)
-	$(Q)$(CC) $(HOST_CFLAGS) -Itests/unit -MMD -MP -o $@ $< $(LIB) $(HOST_LIBS) $(CMOCKA_LIBS)
+	$(Q)$(CC) $(HOST_CFLAGS) $(SIMAVR_CFLAGS) -Itests/unit -Isim/avr -MMD -MP -o $@ $< $(LIB) $(HOST_LIBS) $(CMOCKA_LIBS)
 
 $(HOSTB)/bench/%: tests/bench/%.c $(LIB)
 	$(MSG) BENCH $@
@@ -123,12 +123,12 @@ deps:
 
 test: deps
 	$(Q)$(MAKE) --no-print-directory all
-	$(Q)$(MAKE) --no-print-directory $(if $(wildcard firmware/firmware.mk),firmware)
+	$(Q)$(MAKE) --no-print-directory $(if $(wildcard firmware/firmware.mk),firmware avr-tests)
 	$(Q)sh tests/run_suites.sh $(BUILD) quick
 
 test-long: deps
 	$(Q)$(MAKE) --no-print-directory all
-	$(Q)$(MAKE) --no-print-directory $(if $(wildcard firmware/firmware.mk),firmware)
+	$(Q)$(MAKE) --no-print-directory $(if $(wildcard firmware/firmware.mk),firmware avr-tests)
 	$(Q)sh tests/run_suites.sh $(BUILD) long
 
 bench: deps

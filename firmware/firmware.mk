@@ -89,6 +89,20 @@ $(AVRB)/vcu.elf: $(FW_VCU_OBJ) $(FW_COMMON_LIB)
 	$(Q)$(AVR_CC) $(FW_LDFLAGS) -Wl,-Map,$(@:.elf=.map) -o $@ $(FW_VCU_OBJ) $(FW_COMMON_LIB) -lm
 	$(Q)avr-size $@
 
+# AVR test images (tests/avr/): the cross-target arithmetic check run by tests/unit/test_avr_arith.c,
+# built with the firmware's flags (the same inlining and assembly as in the control step).
+.PHONY: avr-tests
+avr-tests: $(AVRB)/test_arith.elf
+
+$(FWB)/tests/avr/%.o: tests/avr/%.c
+	$(MSG) AVRCC $<
+	@mkdir -p $(@D)
+	$(Q)$(AVR_CC) $(FW_CFLAGS) -Itests/avr -MMD -MP -c $< -o $@
+
+$(AVRB)/test_arith.elf: $(FWB)/tests/avr/arith_main.o $(FWB)/tests/avr/arith_cases.o $(FW_COMMON_LIB)
+	$(MSG) LD $@
+	$(Q)$(AVR_CC) $(FW_LDFLAGS) -o $@ $^
+
 $(AVRB)/%.hex: $(AVRB)/%.elf
 	$(MSG) HEX $@
 	$(Q)avr-objcopy -O ihex -R .eeprom $< $@
