@@ -21,6 +21,7 @@ static const char fil_help[] =
     "                      [--soc-window LO,HI] [--cs-level F] [--build DIR] [--trace-hz F]\n"
     "                      [--no-conformance] [--no-plots] [--json] [--param ID=VALUE]...\n"
     "                      [--deadman-at S] [--io-stop-at S] [--hang-at S] [--restart-at S]\n"
+    "                      [--speed-reset-at S [--speed-off S]]\n"
     "                      [--garbage-at S] [--garbage-bytes N]\n\n"
     "Firmware in the loop: runs build/avr/vcu.elf and build/avr/speed.elf unmodified in simavr\n"
     "(two ATmega328P cores, their I2C link bridged), with the simulated small-scale HEV (sim/hev_car)\n"
@@ -43,7 +44,8 @@ static const char fil_help[] =
     "  --param ID=VALUE   any VCU setting (docs/protocol-serial.md, parameter table)\n"
     "  scenarios (seconds after START): --deadman-at (PC stops talking), --io-stop-at (set-points\n"
     "  stop), --hang-at (firmware hang: watchdog), --restart-at (STOP+START), --garbage-at (hostile\n"
-    "  serial input, --garbage-bytes N, default 2000)\n"
+    "  serial input, --garbage-bytes N, default 2000), --speed-reset-at (the speed board resets;\n"
+    "  with --speed-off S it is first without power for S seconds)\n"
     "The VCU settings are pre-programmed in its EEPROM image (as a configured board would be).\n";
 
 typedef struct {
@@ -140,6 +142,10 @@ static int parse(int argc, char **argv, fil_opts_t *o, fil_config_t *c)
             rc = num(a, v, 0, 100000, &c->hang_at_s);
         else if (!strcmp(a, "--restart-at"))
             rc = num(a, v, 0, 100000, &c->restart_at_s);
+        else if (!strcmp(a, "--speed-reset-at"))
+            rc = num(a, v, 0, 100000, &c->speed_reset_at_s);
+        else if (!strcmp(a, "--speed-off"))
+            rc = num(a, v, 0, 60, &c->speed_off_s);
         else if (!strcmp(a, "--garbage-at"))
             rc = num(a, v, 0, 100000, &c->garbage_at_s);
         else if (!strcmp(a, "--garbage-bytes")) {
@@ -195,6 +201,9 @@ static void summary_json(FILE *f, const fil_opts_t *o, const fil_config_t *c, co
     json_num(&j, "motor_zero_s", x->motor_zero_s);
     json_int(&j, "vcu_resets", x->vcu_resets);
     json_int(&j, "watchdog_resets", x->watchdog_resets);
+    json_int(&j, "speed_resets", x->speed_resets);
+    json_num(&j, "speed_link_fault_s", x->speed_link_fault_s);
+    json_int(&j, "i2c_errors_at_restart", x->i2c_errors_at_restart);
     json_num(&j, "watchdog_info_s", x->watchdog_info_s);
     json_int(&j, "run_state_after_reset", x->run_state_after_reset);
     json_int(&j, "soc_before_reset_ppm", x->soc_before_reset_ppm);

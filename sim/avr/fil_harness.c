@@ -77,7 +77,10 @@ typedef struct {
     uint32_t oq_head, oq_tail;
     uint8_t pc_seq;
     double next_hb_s;
-    bool started, start_sent, stopped_sent, hang_sent, restart_sent, garbage_done;
+    bool started, start_sent, stopped_sent, hang_sent, restart_sent, garbage_done, speed_reset_done;
+    bool restart_seen;
+    bool spd_off;     /* the speed board is without power until spd_on_at_s (s after START) */
+    double spd_on_at_s;
     double start_s;   /* sim time START was sent */
     double run0_s;    /* sim time of the first running step */
     bool running_seen;
@@ -254,6 +257,7 @@ static avr_cycle_count_t uart_feed(avr_t *avr, avr_cycle_count_t when, void *par
 /* ---- VCU -> PC bytes --------------------------------------------------------------------------- */
 static void io_strategy(fil_t *f, const msg_telemetry_t *t);
 static void vcu_pins_after_reset(fil_t *f);
+static void spd_after_reset(fil_t *f);
 
 static void on_frame(fil_t *f, const frame_t *fr)
 {
@@ -304,7 +308,15 @@ static void on_frame(fil_t *f, const frame_t *fr)
         double ta = f->running_seen ? sim_s(f) - f->run0_s : 0.0;
         if ((t.fault_flags & MSG_FAULT_DEADMAN) && s->deadman_fault_s < 0)
             s->deadman_fault_s = ta;
-        double scen = f->cfg->heartbeat_stop_s >= 0 ? f->cfg->heartbeat_stop_s : f->cfg->io_stop_s;
+        if ((t.fault_flags & MSG_FAULT_SPEED_LINK) && s->speed_link_fault_s < 0)
+            s->speed_link_fault_s = ta;
+        if (f->restart_sent && !f->restart_seen) {
+            s->i2c_errors_at_restart = t.i2c_errors;
+            f->restart_seen = true;
+        }
+        double scen = f->cfg->heartbeat_stop_s >= 0   ? f->cfg->heartbeat_stop_s
+                      : f->cfg->speed_reset_at_s >= 0 ? f->cfg->speed_reset_at_s
+                                                      : f->cfg->io_stop_s;
         if (scen >= 0 && ta > scen && t.motor_speed_cmd_rpm == 0 && s->motor_zero_s < 0)
             s->motor_zero_s = ta;
         f->last_tm = t;
@@ -580,6 +592,18 @@ static void pc_tick(fil_t *f)
         pc_send(f, MSG_START, NULL, 0);
         f->restart_sent = true;
     }
+    if (c->speed_reset_at_s >= 0 && !f->speed_reset_done && ta >= c->speed_reset_at_s) {
+        f->spd_off = c->speed_off_s > 0;
+        f->spd_on_at_s = ta + c->speed_off_s;
+        f->sum->speed_resets++;
+        f->speed_reset_done = true;
+    }
+    if (f->speed_reset_done && f->spd_on_at_s >= 0 && ta >= f->spd_on_at_s) {
+        avr_reset(f->spd.avr); /* power back, or the reset line released: the firmware boots */
+        spd_after_reset(f);
+        f->spd_off = false;
+        f->spd_on_at_s = -1.0;
+    }
     if (c->garbage_at_s >= 0 && !f->garbage_done && ta >= c->garbage_at_s) {
         pc_garbage(f);
         f->garbage_done = true;
@@ -660,6 +684,27 @@ static void vcu_pins_after_reset(fil_t *f)
     fil_core_after_reset(&f->vcu);
 }
 
+/* What simavr's reset of the speed core forgets: the extint polling mode, the Hall pins' external
+ * levels, the Hall edge timers and the bridge's delivery timer (a reset cancels the core's cycle
+ * timers); a TWI transfer in flight is lost. */
+static void spd_after_reset(fil_t *f)
+{
+    fil_core_after_reset(&f->spd);
+    fil_twi_bridge_slave_reset(&f->bridge);
+    for (int i = 0; i < 3; i++) {
+        hall_ch_t *h = &f->hall[i];
+        avr_ioport_external_t x;
+        x.name = (unsigned)h->port & 0x7Fu;
+        x.mask = h->ext_mask;
+        x.value = *h->ext;
+        avr_ioctl(h->avr, AVR_IOCTL_IOPORT_SET_EXTERNAL(h->port), &x);
+        avr_raise_irq(h->pin, !h->level);
+        avr_raise_irq(h->pin, h->level ? 1 : 0);
+        h->last = h->avr->cycle;
+        avr_cycle_timer_register(h->avr, PLANT_STEP_CYCLES, hall_toggle, h);
+    }
+}
+
 static void paint_stack(fil_core_t *c, uint32_t from)
 {
     for (uint32_t a = from; a < RAM_END - 8u; a++)
@@ -698,6 +743,8 @@ void fil_defaults(fil_config_t *c, const char *build_dir)
     settings_defaults(&c->settings);
     hev_car_defaults(&c->car);
     c->heartbeat_stop_s = c->io_stop_s = c->hang_at_s = c->restart_at_s = c->garbage_at_s = -1.0;
+    c->speed_reset_at_s = -1.0;
+    c->speed_off_s = 0.0;
     c->garbage_bytes = 2000;
     c->conformance = true;
 }
@@ -834,7 +881,7 @@ int fil_run(const fil_config_t *cfg_in, hev_run_sample_fn on_sample, void *ctx, 
         return -1;
     }
     memset(sum, 0, sizeof *sum);
-    sum->deadman_fault_s = sum->motor_zero_s = sum->watchdog_info_s = -1.0;
+    sum->deadman_fault_s = sum->motor_zero_s = sum->watchdog_info_s = sum->speed_link_fault_s = -1.0;
     sum->soc_before_reset_ppm = sum->soc_after_reset_ppm = -1;
     f->cfg = &cfg;
     f->sum = sum;
@@ -867,6 +914,11 @@ int fil_run(const fil_config_t *cfg_in, hev_run_sample_fn on_sample, void *ctx, 
         avr_t *a = f->vcu.avr, *b = f->spd.avr;
         bool stalled = fil_twi_bridge_master_stalled(&f->bridge);
         avr_t *next = (!stalled && a->cycle <= b->cycle) ? a : b;
+        if (next == b && f->spd_off) { /* unpowered: its time passes, nothing runs (a stalled TWI
+                                         * read of the VCU then times out in the bridge) */
+            b->cycle = (a->cycle > b->cycle ? a->cycle : b->cycle) + 160u;
+            continue;
+        }
         uint32_t prof_pc = next == a && f->tp_high && a->pc < 32768u ? a->pc : UINT32_MAX;
         if (a->cycle > f->plant_last + 4u * PLANT_STEP_CYCLES) {
             /* the VCU was reset (watchdog): simavr's reset cancels every cycle timer and forgets

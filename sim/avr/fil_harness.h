@@ -28,6 +28,8 @@ typedef struct {
     double io_stop_s;        /* I/O mode: set-points stop (heartbeats continue) */
     double hang_at_s;        /* MSG_TEST_HANG: watchdog reset of the VCU */
     double restart_at_s;     /* STOP + START again (after a watchdog reset) */
+    double speed_reset_at_s; /* the speed board resets (its reset line), or loses power for */
+    double speed_off_s;      /* this long first (0: a reset only) */
     double garbage_at_s;     /* hostile serial input: random bytes, false syncs, bad CRCs */
     uint32_t garbage_bytes;
     const char *vcd_path;    /* optional waveform file of the key pins */
@@ -47,6 +49,9 @@ typedef struct {
     double deadman_fault_s;      /* time (after START) the VCU reported the dead-man fault, -1 none */
     double motor_zero_s;         /* first time after the scenario the motor command was 0 */
     uint32_t vcu_resets, watchdog_resets; /* MSG_INFO frames after boot / with the watchdog cause */
+    uint32_t speed_resets;       /* resets of the speed core (speed_reset_at_s) */
+    double speed_link_fault_s;   /* first telemetry with the speed-link fault (s after START; -1) */
+    uint16_t i2c_errors_at_restart; /* the VCU's I2C error count at the first telemetry after the restart */
     double watchdog_info_s;
     uint8_t run_state_after_reset;
     int32_t soc_before_reset_ppm; /* telemetry SOC: the last frame before a watchdog reset ... */

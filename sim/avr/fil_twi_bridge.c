@@ -180,6 +180,12 @@ void fil_twi_bridge_flush(fil_twi_bridge_t *b)
     }
 }
 
+void fil_twi_bridge_slave_reset(fil_twi_bridge_t *b)
+{
+    fil_twi_bridge_flush(b);
+    b->timer_armed = false; /* simavr's reset of the slave core cancelled the delivery timer */
+}
+
 bool fil_twi_bridge_master_stalled(fil_twi_bridge_t *b)
 {
     if (b->master_stalled && b->slave->cycle - b->stall_slave_cycle > FIL_TWI_STALL_TIMEOUT_CYCLES) {

@@ -43,7 +43,9 @@ typedef struct {
 int fil_twi_bridge_init(fil_twi_bridge_t *b, avr_t *master, avr_t *slave, char *err, int err_len);
 /* Scheduler hook: true while the master core must not be stepped. Handles the stall timeout. */
 bool fil_twi_bridge_master_stalled(fil_twi_bridge_t *b);
-/* Forget everything in flight (slave reset). */
+/* Forget everything in flight (a stall timeout). */
 void fil_twi_bridge_flush(fil_twi_bridge_t *b);
+/* After a reset of the slave core: flush, and its delivery timer is gone. */
+void fil_twi_bridge_slave_reset(fil_twi_bridge_t *b);
 
 #endif

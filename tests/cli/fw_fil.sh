@@ -138,6 +138,23 @@ t("I/O dead-man: fault 0.2-0.3 s after the set-points stopped", 30.15 <= f["dead
 t("I/O dead-man: motor command 0", 0 <= f["motor_zero_s"] - f["deadman_fault_s"] < 0.05, (f["motor_zero_s"], f["deadman_fault_s"]))
 t("I/O dead-man: fault state", f["last_run_state"] == 2, f["last_run_state"])'
 
+# the speed board resets (reset line: it boots again at once), or loses power for 0.5 s
+fil spdreset --config series --seconds 40 --speed-reset-at 30 &
+fil spdoff --config series --seconds 45 --speed-reset-at 30 --speed-off 0.5 --restart-at 35
+wait
+checks spdreset '
+link_clean(); conformance()
+t("speed-board reset: one reset, ridden through (no fault, still running)", f["speed_resets"] == 1 and f["faults_seen"] == 0 and f["last_run_state"] == 1, f)
+t("speed-board reset: at most 3 failed reads", 1 <= f["vcu_i2c_errors"] <= 3, f["vcu_i2c_errors"])
+t("speed-board reset: tracking held (max error < 0.2 m/s)", d["speed_error_max_mps"] < 0.2, d["speed_error_max_mps"])'
+checks spdoff '
+link_clean(); conformance()
+t("speed board off: speed-link fault 50-150 ms after the power went", 30.05 <= f["speed_link_fault_s"] <= 30.15, f["speed_link_fault_s"])
+t("speed board off: motor command 0 with the fault", 0 <= f["motor_zero_s"] - f["speed_link_fault_s"] < 0.02, (f["motor_zero_s"], f["speed_link_fault_s"]))
+t("speed board off: fault visible in telemetry", f["faults_seen"] & 4, f["faults_seen"])
+t("speed board back: the link is clean again (no I2C error after STOP+START)", f["i2c_errors_at_restart"] == f["vcu_i2c_errors"] > 0, (f["i2c_errors_at_restart"], f["vcu_i2c_errors"]))
+t("speed board back: runs again after STOP+START", f["last_run_state"] == 1, f["last_run_state"])'
+
 # I/O mode (host strategy on telemetry, board applies set-points) vs stand-alone, 60 s
 fil standalone --config series --seconds 60 --soc0 0.405 &
 fil io --config series --seconds 60 --soc0 0.405 --mode io
