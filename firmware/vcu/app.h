@@ -5,7 +5,6 @@
 #include <stdbool.h>
 #include <stdint.h>
 
-#include "drive_cycle.h"
 #include "frame.h"
 #include "i2c_regmap.h"
 #include "msg_serial.h"

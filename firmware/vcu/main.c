@@ -17,7 +17,6 @@
 #include "hal_uart.h"
 #include "hal_wdt.h"
 #include "settings_vcu.h"
-#include "units.h"
 
 static vcu_app_t app;
 uint8_t fw_reset_cause;
