@@ -37,6 +37,7 @@ static const char fil_help[] =
     "  --pty              expose the VCU serial port as a pseudo-terminal (name printed), run at real\n"
     "                     time; the program on it (hevlab hev monitor --port ...) is the PC\n"
     "  --soc0 F           initial SOC of the pack and of the VCU (default 0.6)\n"
+    "  --vcu-soc0-ocv     the VCU finds SOC_0 from the rested pack voltage instead (setting -1)\n"
     "  --soc-window LO,HI SOC window (thermostat, follower) (default 0.40,0.60)\n"
     "  --cs-level F       series-parallel charge-sustaining level (default 0.50)\n"
     "  --build DIR        where avr/vcu.elf and avr/speed.elf are (default $HEVLAB_BUILD or build)\n"
@@ -85,6 +86,8 @@ static int parse(int argc, char **argv, fil_opts_t *o, fil_config_t *c)
             c->pty = true, used = 0;
         else if (!strcmp(a, "--no-conformance"))
             c->conformance = false, used = 0;
+        else if (!strcmp(a, "--vcu-soc0-ocv"))
+            c->vcu_soc0_ocv = true, used = 0;
         else if (!strcmp(a, "--no-plots"))
             o->no_plots = 1, used = 0;
         else if (!strcmp(a, "--json"))

@@ -60,6 +60,7 @@ typedef struct {
     uint8_t outputs;     /* MSG_OUT_* */
     bool hang;           /* MSG_TEST_HANG received: stop kicking the watchdog */
     int32_t soc_init_permille; /* SOC_0 the VCU state was initialised with */
+    bool soc_ocv_pending;      /* SOC_0 from the rested voltage: taken at the first tick (measured) */
 } vcu_app_t;
 
 /* build/avr/fw/gen/vcu_coef_image.c: vcu_defaults() compiled on the host at build time */

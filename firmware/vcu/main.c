@@ -230,6 +230,10 @@ static void control_tick(vcu_app_t *a, uint8_t missed)
     a->now_ms = hal_time_ms();
     speed_link_collect(a);
     read_sensors(a);
+    if (a->soc_ocv_pending) {
+        vcu_init(&a->vcu, &a->coef, -1, a->in.pack_voltage_mv);
+        a->soc_ocv_pending = false;
+    }
     if (missed && a->run_state == MSG_RUN_RUNNING)
         a->faults |= MSG_FAULT_OVERRUN;
     bool running = a->run_state == MSG_RUN_RUNNING;
@@ -302,10 +306,15 @@ int main(void)
     }
     if (a->settings_status)
         a->faults |= MSG_FAULT_SETTINGS;
+    /* SOC_0 from the rested voltage: the first tick's measured pack voltage, not the placeholder
+     * above (the calibration's mean refines it) */
+    a->soc_ocv_pending = a->soc_init_permille < 0;
     if (fw_reset_cause & HAL_RESET_WATCHDOG) {
         a->faults |= MSG_FAULT_WATCHDOG;
-        if (soc_keep_restore(&a->vcu.soc))
+        if (soc_keep_restore(&a->vcu.soc)) {
             a->vcu.soc_from_ocv = false; /* not re-taken from the rested voltage */
+            a->soc_ocv_pending = false;
+        }
     }
     a->run_state = MSG_RUN_IDLE; /* every restart comes up stopped, outputs safe */
     sei();

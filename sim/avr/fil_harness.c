@@ -392,7 +392,9 @@ static void conform(fil_t *f, uint32_t step, uint32_t dt_us, const vcu_inputs_t 
         settings_to_vcu_coef(&f->cfg->settings, &f->host_coef);
         f->host_coef.cycle = &f->cycle;
         f->host_coef.ref_table = &f->ref_table;
-        vcu_init(&f->host_vcu, &f->host_coef, f->cfg->settings.value[SET_SOC_INIT_PERMILLE] * 1000, 7200);
+        /* SOC_0 from the rested voltage: the firmware takes its first tick's measurement too */
+        vcu_init(&f->host_vcu, &f->host_coef, f->cfg->settings.value[SET_SOC_INIT_PERMILLE] * 1000,
+                 in->pack_voltage_mv);
         f->host_init = true;
         if (step != 1)
             s->conf_gaps++;
@@ -755,7 +757,7 @@ static int setup(fil_t *f, fil_config_t *cfg_rw)
     settings_t *s = &cfg_rw->settings;
     settings_set(s, SET_CONFIG, (int32_t)c->config);
     settings_set(s, SET_MODE, c->mode == FIL_MODE_IO ? 2 : (int32_t)c->mode);
-    settings_set(s, SET_SOC_INIT_PERMILLE, (int32_t)lround(c->soc0_frac * 1000.0));
+    settings_set(s, SET_SOC_INIT_PERMILLE, c->vcu_soc0_ocv ? -1 : (int32_t)lround(c->soc0_frac * 1000.0));
     settings_set(s, SET_MOTOR_EPR, (int32_t)lround(2.0 * c->car.motor_hall_ppr)); /* both edges */
     settings_set(s, SET_ENGINE_EPR, (int32_t)lround(2.0 * c->car.engine_hall_ppr));
     settings_set(s, SET_GEN_EPR, (int32_t)lround(2.0 * c->car.gen_hall_ppr));

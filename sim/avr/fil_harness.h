@@ -19,6 +19,7 @@ typedef struct {
     double seconds;          /* run length after START (<= 0: the whole scaled UDDS) */
     double rest_s;           /* boot and current-offset calibration before START (>= 1) */
     double soc0_frac;        /* plant and VCU initial SOC */
+    bool vcu_soc0_ocv;       /* the VCU finds SOC_0 from the rested pack voltage instead */
     settings_t settings;     /* pre-programmed into the VCU's EEPROM (config, mode, soc0 set from the above) */
     hev_car_params_t car;
     bool pty;                /* expose the VCU serial port as a pseudo-terminal, paced to real time */

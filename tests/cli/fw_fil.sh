@@ -169,7 +169,16 @@ t("io: SOC at 60 s within 0.005 of stand-alone (%.4f vs %.4f)" % (d["soc_end"], 
 t("io: same engine starts as stand-alone", d["engine_starts"] == s["engine_starts"], (d["engine_starts"], s["engine_starts"]))
 t("io: distance within 1 % of stand-alone", abs(d["distance_m"] - s["distance_m"]) < 0.01 * s["distance_m"], (d["distance_m"], s["distance_m"]))'
 
+fil ocv --config electric --seconds 20 --soc0 0.6 --vcu-soc0-ocv &
 fil driver --config electric --seconds 60 --mode driver
+wait
+# bound: the pack OCV rises 4 mV per 1 % of SOC at 60 % and one ADC step is 9.8 mV of pack
+# (10 bits of 5 V, divider 2): 2.4 % of SOC, plus the VCU's table of the fit against the plant's
+# data table (a few mV)
+checks ocv '
+link_clean(); conformance()
+t("SOC_0 from the rested voltage within 6 %% of the true 0.6 (VCU %.3f)" % d["soc_start"], abs(d["soc_start"] - 0.6) < 0.06, d["soc_start"])
+t("SOC_0 from the rested voltage: no fault", f["faults_seen"] == 0, f["faults_seen"])'
 checks driver '
 link_clean(); conformance()
 t("driver: the dial (ADC2) sets the reference (max ref 1.5-2.5 m/s in the first 60 s)", 1.5 < max(float(r["ref_speed_mps"]) for r in rows) < 2.5, "")
