@@ -84,16 +84,30 @@ FIX_NOINLINE uint32_t fix_udiv32_16(uint32_t n, uint16_t d)
 #endif
 }
 
+/* den (0 counts as 1) and num halved together until den has 16 bits */
+static uint16_t halve_to_16(uint32_t *num, uint32_t den)
+{
+    if (den == 0u)
+        den = 1u;
+    while (den > 0xFFFFu) {
+        den >>= 1;
+        *num >>= 1;
+    }
+    return (uint16_t)den;
+}
+
 int32_t fix_div(int32_t num, uint32_t den)
 {
     bool neg = num < 0;
     uint32_t un = neg ? 0u - (uint32_t)num : (uint32_t)num;
-    if (den == 0u)
-        den = 1u;
-    while (den > 0xFFFFu) { /* both halved until the divisor has 16 bits */
-        den >>= 1;
-        un >>= 1;
-    }
-    uint32_t q = fix_udiv32_16(un + (den >> 1), (uint16_t)den); /* un <= 2^31: no overflow */
+    uint16_t d = halve_to_16(&un, den);
+    uint32_t q = fix_udiv32_16(un + (d >> 1), d); /* un <= 2^31: no overflow */
     return neg ? -(int32_t)q : (int32_t)q;
+}
+
+uint16_t fix_div_sat16(uint32_t num, uint32_t den)
+{
+    uint16_t d = halve_to_16(&num, den);
+    num = num > 0xFFFFFFFFu - (d >> 1) ? 0xFFFFFFFFu : num + (d >> 1); /* rounding, no wrap */
+    return (uint16_t)(num >> 16) >= d ? 65535u : fix_udiv_short(num, d);
 }

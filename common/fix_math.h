@@ -104,6 +104,10 @@ static inline FIX_ALWAYS_INLINE int32_t fix_q16_apply_i16(fix_q16_t g, int16_t x
 int32_t fix_div(int32_t num, uint32_t den);
 /* floor(n / d), d >= 1, exact (fix_div's division). */
 uint32_t fix_udiv32_16(uint32_t n, uint16_t d);
+/* num / den rounded (halves up) for num >= 0, with fix_div()'s arithmetic (den halved, and num
+ * with it, until it has 16 bits), saturated at 65535: a short division only (a quotient the
+ * caller clips anyway, like the throttle's). */
+uint16_t fix_div_sat16(uint32_t num, uint32_t den);
 
 /* The passes of the restoring division: n shifts left through the remainder r (< d), each
  * quotient bit enters n's low bit (r >= 2^16 after the shift means r > d: subtract); about 14
@@ -135,15 +139,13 @@ static inline FIX_ALWAYS_INLINE uint32_t fix_udiv_passes(uint32_t n, uint16_t r,
 }
 #endif
 
-/* floor(n / d) for a quotient known to be below 2^bits (n < d 2^bits; bits a constant, 1..16):
- * only `bits` passes, no skipping. avr-gcc -Os shifts by a constant in a loop of single-bit
- * shifts: bits = 16 (or 8) makes the two shifts word (byte) moves, cheaper than fewer passes. */
-static inline FIX_ALWAYS_INLINE uint16_t fix_udiv_bounded(uint32_t n, uint16_t d, uint8_t bits)
+/* floor(n / d) for a quotient known to fit 16 bits (n < d 2^16, d >= 1): the 16 passes of the
+ * division with no skipping, inline (about 240 AVR cycles; the shifts are word moves). */
+static inline FIX_ALWAYS_INLINE uint16_t fix_udiv_short(uint32_t n, uint16_t d)
 {
 #if defined(__AVR__)
-    return (uint16_t)fix_udiv_passes(n << (32u - bits), (uint16_t)(n >> bits), d, bits);
+    return (uint16_t)fix_udiv_passes(n << 16, (uint16_t)(n >> 16), d, 16);
 #else
-    (void)bits;
     return (uint16_t)(n / d);
 #endif
 }

@@ -110,15 +110,8 @@ uint16_t hev_engine_map_throttle_at(const hev_engine_map_fix_t *m, hev_engine_cu
     int32_t need_unm = torque_unm + c.loss_unm;
     if (need_unm <= 0)
         return 0;
-    /* (span need) / c rounded (fix_div's arithmetic: both halved until c has 16 bits); a quotient
-     * of 2^16 or more is clipped (the throttle clips at 1000 per mille anyway) */
-    uint32_t num = (uint32_t)fix_q16_apply(m->span_permille, need_unm), den = (uint32_t)c.full_unm;
-    while (den > 0xFFFFu) {
-        den >>= 1;
-        num >>= 1;
-    }
-    num += den >> 1;
-    int32_t q = (uint16_t)(num >> 16) >= den ? 65535 : fix_udiv_bounded(num, (uint16_t)den, 16);
+    /* (span need) / c rounded; a quotient of 2^16 or more saturates (the throttle clips anyway) */
+    int32_t q = fix_div_sat16((uint32_t)fix_q16_apply(m->span_permille, need_unm), (uint32_t)c.full_unm);
     return (uint16_t)fix_clamp_i32(q - m->idle_span_permille, 0, 1000);
 }
 

@@ -410,14 +410,14 @@ static uint16_t vcu_generator_duty(const vcu_coef_t *p, int32_t current_ma, uint
     if (current_ma <= 0 || pack_mv <= 500)
         return 0;
     const hev_drivetrain_fix_t *d = &p->drivetrain;
-    uint16_t pack16 = (uint16_t)(pack_mv < 32767 ? pack_mv : 32767);
+    uint16_t pack16 = (uint16_t)(pack_mv < 32767 ? pack_mv : 32767); /* x 1000 < 2^25 (the pack: 7.2 V) */
     uint16_t i16 = (uint16_t)(current_ma < 65535 ? current_ma : 65535);
     int32_t terminal_mv = (int32_t)fix_q16_apply_u16(d->generator_mv_per_rpm, generator_rpm) -
                           (int32_t)fix_q16_apply_u16(d->generator_mv_per_ma, i16);
     uint16_t duty = p->generator_duty_max_permille;
     if (terminal_mv > 0) { /* D = V_b / (V_b + V_t), rounded; the sum clipped to 16 bits */
         uint16_t den = (uint16_t)(terminal_mv < 65535 - pack16 ? pack16 + terminal_mv : 65535);
-        duty = fix_udiv_bounded(fix_umul16(pack16, 1000u) + (den >> 1), den, 16); /* den >= pack: <= 1000 */
+        duty = fix_udiv_short(fix_umul16(pack16, 1000u) + (den >> 1), den); /* den >= pack: <= 1000 */
     }
     if (duty > p->generator_duty_max_permille) {
         *saturated = true;

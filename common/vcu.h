@@ -193,6 +193,8 @@ typedef struct {
  * and the host derive the same table; the scale's resolution is 2^-15 mm/s per raw unit). */
 core_err_t vcu_ref_table_init(vcu_ref_table_t *t, uint16_t (*read_raw)(const void *ctx, uint32_t index),
                               const void *ctx, uint32_t count, uint16_t max_mmps);
+/* The small car's UDDS scaled to 10 mph (the source), 4,470.4 mm/s: the firmware's flash cycle. */
+#define VCU_SCALED_UDDS_MAX_MMPS 4470u
 /* Rate groups of vcu_step(): every step the coulomb counter's sample, reference, vehicle speed
  * PI, engine sequencer and throttle slew; odd steps the generator loop (engine-speed PI and
  * converter duty, 50 Hz; gen_pi is derived for twice the period); even steps, each at 10 Hz, in

@@ -7,9 +7,6 @@
 #include "core_error.h"
 #include "vcu.h"
 
-/* 10 mph (the source's scaled UDDS), 4,470.4 mm/s */
-#define FW_UDDS_MAX_MMPS 4470u
-
 /* The UDDS (1 Hz) as the VCU's integer reference, scaled so that its maximum is max_mmps. */
 core_err_t cycle_pgm_udds_table(vcu_ref_table_t *t, uint16_t max_mmps);
 /* Its length: the run ends there. */

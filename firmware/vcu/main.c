@@ -296,7 +296,7 @@ int main(void)
     uint8_t img[SETTINGS_IMAGE_BYTES];
     hal_nv_read(FW_NV_SETTINGS_ADDR, img, sizeof img);
     a->settings_status = settings_decode(&a->settings, img, sizeof img) == CORE_OK ? 0u : 1u;
-    cycle_pgm_udds_table(&a->ref_table, FW_UDDS_MAX_MMPS);
+    cycle_pgm_udds_table(&a->ref_table, VCU_SCALED_UDDS_MAX_MMPS);
     a->cycle_duration_ms = cycle_pgm_udds_duration_ms();
     a->in.pack_voltage_mv = 7200;
     if (app_apply_settings(a) != CORE_OK) {

@@ -177,9 +177,8 @@ static int load_cycle(fil_t *f)
         snprintf(f->err, (size_t)f->err_len, "vcu.elf: bad cycle table");
         return -1;
     }
-    /* the integer table the firmware's step reads, derived by the same integer operations
-     * (firmware/vcu/cycle_pgm.c: 10 mph = 4,470 mm/s) */
-    if (vcu_ref_table_init(&f->ref_table, read_packed_raw, f->cycle_packed, n, 4470u) != CORE_OK) {
+    /* the integer table the firmware's step reads, derived by the same integer operations */
+    if (vcu_ref_table_init(&f->ref_table, read_packed_raw, f->cycle_packed, n, VCU_SCALED_UDDS_MAX_MMPS) != CORE_OK) {
         snprintf(f->err, (size_t)f->err_len, "vcu.elf: bad cycle table");
         return -1;
     }
@@ -521,6 +520,17 @@ static void io_strategy(fil_t *f, const msg_telemetry_t *t)
     pc_send(f, MSG_IO_SETPOINT, p, msg_pack_io_setpoint(p, &sp));
 }
 
+/* The pin's external level (the port's declared external bits) and its IRQ at h->level. */
+static void hall_drive(hall_ch_t *h)
+{
+    avr_ioport_external_t x;
+    x.name = (unsigned)h->port & 0x7Fu;
+    x.mask = h->ext_mask;
+    x.value = *h->ext;
+    avr_ioctl(h->avr, AVR_IOCTL_IOPORT_SET_EXTERNAL(h->port), &x);
+    avr_raise_irq(h->pin, h->level ? 1 : 0);
+}
+
 /* ---- plant: every 1 ms of VCU time -------------------------------------------------------------- */
 /* Hall pulse generator on the speed core: the phase advances with the plant's pulse frequency;
  * the timer lands exactly on each edge when the edge is within 1 ms, else it re-checks at 1 ms
@@ -549,17 +559,22 @@ static avr_cycle_count_t hall_toggle(avr_t *avr, avr_cycle_count_t when, void *p
         *h->ext |= (uint8_t)(1u << h->bit);
     else
         *h->ext &= (uint8_t)~(1u << h->bit);
-    avr_ioport_external_t x;
-    x.name = (unsigned)h->port & 0x7Fu;
-    x.mask = h->ext_mask;
-    x.value = *h->ext;
-    avr_ioctl(h->avr, AVR_IOCTL_IOPORT_SET_EXTERNAL(h->port), &x);
-    avr_raise_irq(h->pin, h->level ? 1 : 0);
+    hall_drive(h);
     double wait_s = h->hz > 1e-6 ? (1.0 - h->phase) / (2.0 * h->hz) : 1.0;
     if (wait_s > 1e-3)
         wait_s = 1e-3;
     avr_cycle_count_t w = (avr_cycle_count_t)llround(wait_s * FIL_F_CPU_HZ);
     return when + (w > 0 ? w : 1);
+}
+
+/* Drives the pin at its level (through the opposite one: simavr filters an unchanged IRQ value)
+ * and starts the edge timer (at set-up and after a reset of the speed core, which cancels it). */
+static void hall_arm(hall_ch_t *h)
+{
+    avr_raise_irq(h->pin, !h->level);
+    hall_drive(h);
+    h->last = h->avr->cycle;
+    avr_cycle_timer_register(h->avr, PLANT_STEP_CYCLES, hall_toggle, h);
 }
 
 static void pc_tick(fil_t *f)
@@ -693,18 +708,8 @@ static void spd_after_reset(fil_t *f)
 {
     fil_core_after_reset(&f->spd);
     fil_twi_bridge_slave_reset(&f->bridge);
-    for (int i = 0; i < 3; i++) {
-        hall_ch_t *h = &f->hall[i];
-        avr_ioport_external_t x;
-        x.name = (unsigned)h->port & 0x7Fu;
-        x.mask = h->ext_mask;
-        x.value = *h->ext;
-        avr_ioctl(h->avr, AVR_IOCTL_IOPORT_SET_EXTERNAL(h->port), &x);
-        avr_raise_irq(h->pin, !h->level);
-        avr_raise_irq(h->pin, h->level ? 1 : 0);
-        h->last = h->avr->cycle;
-        avr_cycle_timer_register(h->avr, PLANT_STEP_CYCLES, hall_toggle, h);
-    }
+    for (int i = 0; i < 3; i++)
+        hall_arm(&f->hall[i]);
 }
 
 static void paint_stack(fil_core_t *c, uint32_t from)
@@ -838,15 +843,8 @@ static int setup(fil_t *f, fil_config_t *cfg_rw)
         h->bit = bits[i];
         h->ext = ports[i] == 'B' ? &f->hall_ext_b : &f->hall_ext_d;
         h->ext_mask = ports[i] == 'B' ? 0x01u : 0x0Cu;
-        avr_ioport_external_t x;
-        x.name = (unsigned)h->port & 0x7Fu;
-        x.mask = h->ext_mask;
-        x.value = 0;
-        avr_ioctl(h->avr, AVR_IOCTL_IOPORT_SET_EXTERNAL(h->port), &x);
-        avr_raise_irq(h->pin, 1);
-        avr_raise_irq(h->pin, 0);
-        h->last = h->avr->cycle;
-        avr_cycle_timer_register(h->avr, PLANT_STEP_CYCLES, hall_toggle, h);
+        h->level = false; /* low, its external bit clear (*h->ext starts at 0) */
+        hall_arm(h);
     }
     avr_raise_irq(f->adc[2], 0);
     const hev_car_outputs_t *o = hev_car_outputs(f->car);

@@ -61,7 +61,8 @@ uint32_t arith_cases_hash(uint16_t n, uint32_t *count)
             put(&a, (uint32_t)fix_div((int32_t)(edge_n[j] >> 1), edge_d[i]));
             put(&a, (uint32_t)fix_div(-(int32_t)(edge_n[j] >> 1), edge_d[i] << 8));
             uint32_t nb = (edge_n[j] & 0xFFFFu) | ((uint32_t)(edge_d[i] - 1u) << 16); /* quotient < 2^16 */
-            put(&a, fix_udiv_bounded(nb, (uint16_t)edge_d[i], 16));
+            put(&a, fix_udiv_short(nb, (uint16_t)edge_d[i]));
+            put(&a, fix_div_sat16(edge_n[j], edge_d[i] << (i & 7u)));
             put(&a, fix_q16_apply_u16(edge_n[j], (uint16_t)edge_d[i]));
             put(&a, (uint32_t)fix_q16_apply_i16(edge_n[j], (int16_t)(edge_d[i] == 32768u ? -32767 : -(int32_t)(edge_d[i] & 0x7FFFu))));
         }
@@ -81,7 +82,8 @@ uint32_t arith_cases_hash(uint16_t n, uint32_t *count)
         d16 = d16 ? d16 : 1u;
         put(&a, fix_udiv32_16(next(&a) >> (s % 32u), d16));
         uint32_t nb = (r & 0xFFFFu) | ((uint32_t)(s % d16) << 16);
-        put(&a, fix_udiv_bounded(nb, d16, 16));
+        put(&a, fix_udiv_short(nb, d16));
+        put(&a, fix_div_sat16(r >> 1, den));
     }
     *count = a.count;
     return a.hash;

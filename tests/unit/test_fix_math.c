@@ -165,6 +165,18 @@ static void fix_div_is_exact_below_2p16(void **state)
     assert_int_equal(fix_div(5, 10), 1);   /* halves away from zero */
     assert_int_equal(fix_div(-5, 10), -1);
     assert_int_equal(fix_div(7, 0), 7);    /* 0 counts as 1 */
+    /* fix_div_sat16: the same rounding for num >= 0, saturated at 65535 */
+    for (uint32_t i = 0; i < 200000u; i++) {
+        uint32_t d = (uint32_t)rng_range(&rs, 1, 65535), n = rng_next(&rs) >> (rng_next(&rs) % 32u);
+        uint64_t q = ((uint64_t)n + d / 2u) / d;
+        if (fix_div_sat16(n, d) != (q > 65535u ? 65535u : q))
+            fail_msg("fix_div_sat16(%u, %u) = %u, rounded quotient %llu", n, d, fix_div_sat16(n, d), (unsigned long long)q);
+    }
+    assert_int_equal(fix_div_sat16(0xFFFFFFFFu, 1), 65535);
+    assert_int_equal(fix_div_sat16(131071, 2), 65535);    /* 65535.5 rounds up: saturated */
+    assert_int_equal(fix_div_sat16(131069, 2), 65535);
+    assert_int_equal(fix_div_sat16(131068, 2), 65534);
+    assert_int_equal(fix_div_sat16(3u << 20, 3u << 17), 8); /* halved divisor */
     assert_int_equal(fix_div(0, 12345), 0);
     print_message("fix_div above 2^16: worst (|e| - 0.5) / (|q| + 1) %.3g (bound 3.05e-5)\n", worst);
 }

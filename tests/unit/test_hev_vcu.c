@@ -142,15 +142,15 @@ static void empty_battery_stops_the_motor_with_a_flag(void **state)
     for (int n = 0; n < 99; n++)
         vcu_step(&s, &k, &in, 10000, &out);
     assert_false(out.flags & VCU_FLAG_BATTERY_EMPTY);
-    /* the SOC and the pack are read at 5 Hz (VCU_TICK_SOC): empty at the first read at or after
-     * 1 s below the cutoff, within one read period (20 steps) */
+    /* the battery is checked at 10 Hz (VCU_TICK_BATTERY): empty at the first check at or after
+     * 1 s below the cutoff, within one check period (10 steps) */
     int more = 0;
     while (!(out.flags & VCU_FLAG_BATTERY_EMPTY) && more < 40) {
         vcu_step(&s, &k, &in, 10000, &out);
         more++;
     }
     assert_true(out.flags & VCU_FLAG_BATTERY_EMPTY);
-    assert_true(more >= 1 && more <= 21);
+    assert_true(more >= 1 && more <= 11);
 }
 
 /* n control steps of 10 ms with the same inputs; out is the last step's. */
