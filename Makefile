@@ -16,7 +16,7 @@ WARN      := -Wall -Wextra -Werror -Wshadow -Wstrict-prototypes -Wmissing-protot
 # -flto: the core is many small translation units (one concept per file); link-time inlining
 # makes the backward loop ~3x faster (docs/performance.md).
 HOST_LTO  := -flto=auto
-HOST_CFLAGS := -std=c99 -O2 -g $(HOST_LTO) $(WARN) -D_POSIX_C_SOURCE=200809L -D_DEFAULT_SOURCE -Icommon -Ihost -Isim
+HOST_CFLAGS := -std=c99 -O2 -g $(HOST_LTO) $(WARN) -D_POSIX_C_SOURCE=200809L -D_DEFAULT_SOURCE -I.
 COMMON_EXTRA := -Wdouble-promotion
 SIMAVR_CFLAGS := $(shell pkg-config --cflags simavr 2>/dev/null)
 HOST_LIBS := -lsundials_cvode -lsundials_nvecserial -lsundials_sunmatrixdense -lsundials_sunlinsoldense \
@@ -25,13 +25,15 @@ CMOCKA_LIBS := -lcmocka
 
 AVR_MCU    := atmega328p
 AVR_CFLAGS := -std=c99 -mmcu=$(AVR_MCU) -DF_CPU=16000000UL -Os -Wall -Wextra -Werror -Wdouble-promotion \
-              -ffunction-sections -fdata-sections -Icommon
+              -ffunction-sections -fdata-sections -I.
 
 # ---- sources (found by folder; adding a file needs no Makefile edit) ----------------------------
-COMMON_SRC := $(wildcard common/*.c)
-HOSTLIB_SRC := $(filter-out host/main.c,$(wildcard host/*.c))
-SIM_SRC    := $(wildcard sim/*.c)
-SIMAVR_SRC := $(wildcard sim/avr/*.c)
+# Includes are root-relative ("common/base/units.h"): -I. is the only include path.
+srcs_under = $(shell find $(1) -name '*.c' 2>/dev/null | LC_ALL=C sort)
+COMMON_SRC := $(call srcs_under,common)
+HOSTLIB_SRC := $(filter-out host/cli/main.c,$(call srcs_under,host))
+SIMAVR_SRC := $(call srcs_under,sim/avr)
+SIM_SRC    := $(filter-out $(SIMAVR_SRC),$(call srcs_under,sim))
 TEST_SRC   := $(wildcard tests/unit/test_*.c)
 BENCH_SRC  := $(wildcard tests/bench/bench_*.c)
 
@@ -49,7 +51,7 @@ ifneq ($(SIMAVR_SRC),)
 HOST_LIBS += $(shell pkg-config --libs simavr 2>/dev/null) -lelf
 endif
 
-.PHONY: all help host avr-check test test-long bench demo deps clean firmware flash
+.PHONY: all help host avr-check include-check test test-long bench demo deps clean firmware flash
 all: host $(if $(HAVE_AVR),avr-check)
 
 help:
@@ -60,6 +62,7 @@ help:
 	@echo "  make test-long  the long runs (full cycles in firmware-in-the-loop, ...)"
 	@echo "  make bench      benchmarks; figures go to docs/performance.md by hand"
 	@echo "  make avr-check  compile every common/ source with avr-gcc for the ATmega328P"
+	@echo "  make include-check  check the include rule (which folder may include what)"
 	@echo "  make firmware   build the AVR firmware images (.elf/.hex, avr-size)"
 	@echo "  make flash BOARD=vcu|speed PORT=/dev/ttyACM0   flash a board with avrdude"
 	@echo "  make deps       install the system packages listed in docs/packages.txt"
@@ -85,20 +88,20 @@ $(HOSTB)/%.o: %.c
 	$(Q)$(CC) $(HOST_CFLAGS) -MMD -MP -c $< -o $@
 
 # Flags live here: a Makefile change rebuilds the host objects.
-$(COMMON_OBJ) $(HOSTLIB_OBJ) $(SIM_OBJ) $(SIMAVR_OBJ) $(HOSTB)/host/main.o: Makefile
+$(COMMON_OBJ) $(HOSTLIB_OBJ) $(SIM_OBJ) $(SIMAVR_OBJ) $(HOSTB)/host/cli/main.o: Makefile
 
 $(LIB): $(COMMON_OBJ) $(HOSTLIB_OBJ) $(SIM_OBJ) $(SIMAVR_OBJ)
 	$(MSG) AR $@
 	$(Q)rm -f $@ && gcc-ar rcs $@ $^
 
-$(HEVLAB): $(HOSTB)/host/main.o $(LIB)
+$(HEVLAB): $(HOSTB)/host/cli/main.o $(LIB)
 	$(MSG) LD $@
 	$(Q)$(CC) $(HOST_LTO) -O2 -o $@ $< $(LIB) $(HOST_LIBS)
 
 $(HOSTB)/tests/%: tests/unit/%.c $(LIB)
 	$(MSG) TEST $@
 	@mkdir -p $(@D)
-	$(Q)$(CC) $(HOST_CFLAGS) $(SIMAVR_CFLAGS) -Itests/unit -Isim/avr -MMD -MP -o $@ $< $(LIB) $(HOST_LIBS) $(CMOCKA_LIBS)
+	$(Q)$(CC) $(HOST_CFLAGS) $(SIMAVR_CFLAGS) -MMD -MP -o $@ $< $(LIB) $(HOST_LIBS) $(CMOCKA_LIBS)
 
 $(HOSTB)/bench/%: tests/bench/%.c $(LIB)
 	$(MSG) BENCH $@
@@ -113,6 +116,10 @@ $(AVRB)/common/%.o: common/%.c
 
 avr-check: $(AVR_COMMON_OBJ)
 	@echo "  avr-check: $(words $(AVR_COMMON_OBJ)) common/ sources compile for $(AVR_MCU)"
+
+# ---- the include rule of docs/architecture.md, checked -------------------------------------------
+include-check:
+	$(Q)python3 tests/tools/include_rules.py .
 
 # ---- firmware rules live beside the firmware ---------------------------------------------------
 -include firmware/firmware.mk

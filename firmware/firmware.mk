@@ -9,10 +9,10 @@
 FW_BOARD   ?= uno
 FW_ROLES   := speed vcu
 FW_OPT     := -flto -mcall-prologues -fno-inline-small-functions -fno-split-wide-types -fno-move-loop-invariants
-FW_CFLAGS   = $(AVR_CFLAGS) $(FW_OPT) -Iboards -Iboards/$(FW_BOARD) -DVCU_TABLE_REFERENCE_ONLY=1
+FW_CFLAGS   = $(AVR_CFLAGS) $(FW_OPT) -DVCU_TABLE_REFERENCE_ONLY=1
 FW_LDFLAGS := -mmcu=$(AVR_MCU) -Os $(FW_OPT) -Wl,--gc-sections -Wl,--relax
 FWB        := $(AVRB)/fw
-FW_UDDS_GEN := $(FWB)/gen/udds_mmps.c
+FW_UDDS_GEN := $(FWB)/gen/udds_0p1mph.c
 FW_COEF_GEN := $(FWB)/gen/vcu_coef_image.c
 FW_COEF_TOOL := $(FWB)/tools/vcu_coef_image
 FW_COMMON_LIB := $(FWB)/libcommon.a
@@ -42,7 +42,7 @@ $(FWB)/boards/%.o: boards/%.c
 $(FWB)/firmware/%.o: firmware/%.c
 	$(MSG) AVRCC $<
 	@mkdir -p $(@D)
-	$(Q)$(AVR_CC) $(FW_CFLAGS) -Ifirmware/$(firstword $(subst /, ,$*)) -MMD -MP -c $< -o $@
+	$(Q)$(AVR_CC) $(FW_CFLAGS) -MMD -MP -c $< -o $@
 
 $(FWB)/gen/%.o: $(FWB)/gen/%.c
 	$(MSG) AVRCC $<
@@ -69,10 +69,10 @@ $(FW_UDDS_GEN): data/cycles/udds.csv firmware/firmware.mk
 
 # The VCU's compiled coefficients (vcu_coef_t) in flash: a host build tool runs vcu_defaults() and
 # vcu_compile() and prints the result, so the firmware carries no float derivation code.
-$(FW_COEF_TOOL): firmware/tools/vcu_coef_image.c $(COMMON_SRC) $(wildcard common/*.h) firmware/firmware.mk
+$(FW_COEF_TOOL): firmware/tools/vcu_coef_image.c $(COMMON_SRC) $(shell find common -name '*.h') firmware/firmware.mk
 	$(MSG) HOSTCC $@
 	@mkdir -p $(@D)
-	$(Q)$(CC) -std=c99 -O2 -Wall -Wextra -Werror -Icommon -o $@ firmware/tools/vcu_coef_image.c $(COMMON_SRC) -lm
+	$(Q)$(CC) -std=c99 -O2 -Wall -Wextra -Werror -I. -o $@ firmware/tools/vcu_coef_image.c $(COMMON_SRC) -lm
 
 $(FW_COEF_GEN): $(FW_COEF_TOOL)
 	$(MSG) GEN $@
@@ -97,7 +97,7 @@ avr-tests: $(AVRB)/test_arith.elf
 $(FWB)/tests/avr/%.o: tests/avr/%.c
 	$(MSG) AVRCC $<
 	@mkdir -p $(@D)
-	$(Q)$(AVR_CC) $(FW_CFLAGS) -Itests/avr -MMD -MP -c $< -o $@
+	$(Q)$(AVR_CC) $(FW_CFLAGS) -MMD -MP -c $< -o $@
 
 $(AVRB)/test_arith.elf: $(FWB)/tests/avr/arith_main.o $(FWB)/tests/avr/arith_cases.o $(FW_COMMON_LIB)
 	$(MSG) LD $@

@@ -2,8 +2,8 @@
 #include <avr/interrupt.h>
 #include <avr/io.h>
 
-#include "board.h"
-#include "hal_adc.h"
+#include "boards/uno/board.h"
+#include "boards/hal_adc.h"
 
 static volatile uint16_t adc_sum[HAL_ADC_MAX_CHANNELS];
 static volatile uint8_t adc_count[HAL_ADC_MAX_CHANNELS];

@@ -1,8 +1,8 @@
 /* Uno digital outputs (LED D13, test point D12, starter D4, ignition D8, drive enable D2) and gear jumpers (D5-D7). */
 #include <avr/io.h>
 
-#include "board.h"
-#include "hal_gpio.h"
+#include "boards/uno/board.h"
+#include "boards/hal_gpio.h"
 
 typedef struct {
     volatile uint8_t *port;

@@ -2,8 +2,8 @@
 #include <avr/interrupt.h>
 #include <avr/io.h>
 
-#include "board.h"
-#include "hal_hall.h"
+#include "boards/uno/board.h"
+#include "boards/hal_hall.h"
 
 extern volatile uint16_t hal_time_overflows; /* hal_time.c, free-running mode */
 

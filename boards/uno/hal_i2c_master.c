@@ -2,8 +2,8 @@
 #include <avr/interrupt.h>
 #include <avr/io.h>
 
-#include "board.h"
-#include "hal_i2c.h"
+#include "boards/uno/board.h"
+#include "boards/hal_i2c.h"
 
 #define TW_EN ((1 << TWEN) | (1 << TWIE) | (1 << TWINT))
 

@@ -1,7 +1,7 @@
 /* Uno EEPROM through avr-libc (update = write only changed bytes). */
 #include <avr/eeprom.h>
 
-#include "hal_nv.h"
+#include "boards/hal_nv.h"
 
 void hal_nv_read(uint16_t addr, uint8_t *buf, uint16_t n)
 {

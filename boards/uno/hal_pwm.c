@@ -1,8 +1,8 @@
 /* Uno PWM: servo pulses on OC1A/OC1B (Timer1 servo frame), converter PWM on OC2A (Timer2, 31.4 kHz). */
 #include <avr/io.h>
 
-#include "board.h"
-#include "hal_pwm.h"
+#include "boards/uno/board.h"
+#include "boards/hal_pwm.h"
 
 void hal_servo_set_us(uint8_t channel, uint16_t pulse_us)
 {

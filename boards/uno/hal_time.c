@@ -4,8 +4,8 @@
 #include <avr/sleep.h>
 #include <util/atomic.h>
 
-#include "board.h"
-#include "hal_time.h"
+#include "boards/uno/board.h"
+#include "boards/hal_time.h"
 
 #define TICK_COUNTS ((uint16_t)(HAL_TIMER_HZ / 100u)) /* 20,000 */
 

@@ -2,8 +2,8 @@
 #include <avr/interrupt.h>
 #include <avr/io.h>
 
-#include "board.h"
-#include "hal_uart.h"
+#include "boards/uno/board.h"
+#include "boards/hal_uart.h"
 
 #define RX_SIZE 32u  /* powers of two */
 #define TX_SIZE 128u

@@ -2,7 +2,7 @@
 #include <avr/io.h>
 #include <avr/wdt.h>
 
-#include "hal_wdt.h"
+#include "boards/hal_wdt.h"
 
 uint8_t hal_wdt_mcusr __attribute__((section(".noinit")));
 

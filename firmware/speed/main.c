@@ -3,14 +3,14 @@
 #include <stdbool.h>
 #include <stdint.h>
 
-#include "board.h"
-#include "hal_gpio.h"
-#include "hal_hall.h"
-#include "hal_i2c.h"
-#include "hal_time.h"
-#include "hal_wdt.h"
-#include "hall_speed.h"
-#include "i2c_regmap.h"
+#include "boards/uno/board.h"
+#include "boards/hal_gpio.h"
+#include "boards/hal_hall.h"
+#include "boards/hal_i2c.h"
+#include "boards/hal_time.h"
+#include "boards/hal_wdt.h"
+#include "common/hev/hall_speed.h"
+#include "common/link/i2c_regmap.h"
 
 #define MASTER_LOST_TICKS 50u /* 500 ms without a completed I2C transaction */
 

@@ -5,12 +5,12 @@
 #include <stdbool.h>
 #include <stdint.h>
 
-#include "frame.h"
-#include "i2c_regmap.h"
-#include "msg_serial.h"
-#include "msg_trace.h"
-#include "settings.h"
-#include "vcu.h"
+#include "common/link/frame.h"
+#include "common/link/i2c_regmap.h"
+#include "common/link/msg_serial.h"
+#include "common/link/msg_trace.h"
+#include "common/hev/settings.h"
+#include "common/hev/vcu.h"
 
 #define FW_VERSION 0x0100u
 #define FW_ROLE_VCU 1u

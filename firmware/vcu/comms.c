@@ -1,6 +1,6 @@
 /* VCU firmware: PC serial link (frames in, commands, ACKs, telemetry out). Main loop only. */
-#include "app.h"
-#include "hal_uart.h"
+#include "firmware/vcu/app.h"
+#include "boards/hal_uart.h"
 
 static void send(vcu_app_t *a, uint8_t id, const uint8_t *payload, uint8_t len)
 {

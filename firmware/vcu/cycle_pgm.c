@@ -1,9 +1,9 @@
 /* VCU firmware: the UDDS trace in flash (generated, 10-bit packed 0.1 mph samples) as the VCU's integer reference table. */
 #include <avr/pgmspace.h>
 
-#include "cycle_pgm.h"
+#include "firmware/vcu/cycle_pgm.h"
 
-extern const uint8_t fw_udds_packed[] PROGMEM; /* build/avr/gen/udds_mmps.c: 1 Hz, 0.1 mph units */
+extern const uint8_t fw_udds_packed[] PROGMEM; /* build/avr/gen/udds_0p1mph.c: 1 Hz, 0.1 mph units */
 extern const uint16_t fw_udds_samples PROGMEM;
 
 /* Sample i in 0.1 mph: bits 10(i%4) .. 10(i%4)+9 of the 5-byte little-endian group i/4. */

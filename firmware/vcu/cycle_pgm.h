@@ -4,8 +4,8 @@
 
 #include <stdint.h>
 
-#include "core_error.h"
-#include "vcu.h"
+#include "common/base/core_error.h"
+#include "common/hev/vcu.h"
 
 /* The UDDS (1 Hz) as the VCU's integer reference, scaled so that its maximum is max_mmps. */
 core_err_t cycle_pgm_udds_table(vcu_ref_table_t *t, uint16_t max_mmps);

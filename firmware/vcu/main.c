@@ -5,22 +5,22 @@
 #include <stddef.h>
 #include <string.h>
 
-#include "app.h"
-#include "crc.h"
-#include "board.h"
-#include "cycle_pgm.h"
-#include "hal_adc.h"
-#include "hal_gpio.h"
-#include "hal_nv.h"
-#include "hal_pwm.h"
-#include "hal_time.h"
-#include "hal_uart.h"
-#include "hal_wdt.h"
-#include "settings_vcu.h"
+#include "firmware/vcu/app.h"
+#include "common/base/crc.h"
+#include "boards/uno/board.h"
+#include "firmware/vcu/cycle_pgm.h"
+#include "boards/hal_adc.h"
+#include "boards/hal_gpio.h"
+#include "boards/hal_nv.h"
+#include "boards/hal_pwm.h"
+#include "boards/hal_time.h"
+#include "boards/hal_uart.h"
+#include "boards/hal_wdt.h"
+#include "common/hev/settings_vcu.h"
 
 static vcu_app_t app;
 uint8_t fw_reset_cause;
-/* The last step's record (common/msg_trace.h): the FIL harness reads it from SRAM for the
+/* The last step's record (common/link/msg_trace.h): the FIL harness reads it from SRAM for the
  * cross-target conformance check. 67 bytes of RAM, about 300 cycles after the step. */
 uint8_t fw_trace[MSG_TRACE_BYTES];
 

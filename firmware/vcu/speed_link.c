@@ -1,6 +1,6 @@
 /* VCU firmware: I2C master side of the speed-board link (one 16-byte block read per 10 ms tick). */
-#include "app.h"
-#include "hal_i2c.h"
+#include "firmware/vcu/app.h"
+#include "boards/hal_i2c.h"
 
 static const uint8_t reg_block = I2C_REG_WHO_AM_I;
 

@@ -95,7 +95,7 @@ fig() { # tag caption
   echo
   echo "## Simulated full-scale bench [bench-sim]"
   echo
-  echo "\`hevlab bench sim\`: the supervisory controller (host/supervisor.c, 10 ms period) against"
+  echo "\`hevlab bench sim\`: the supervisory controller (host/bench/supervisor.c, 10 ms period) against"
   echo "the simulated bench: PMSM drive (d-q model, analytic FOC current loop 1 kHz, own speed loop"
   echo "20 Hz) + separately excited DC-machine dynamometer (averaged 4-quadrant chopper, current"
   echo "loop 500 Hz) + torsional shaft (5e3 N m/rad, 2 N m s/rad) + battery emulator (320 V),"

@@ -38,7 +38,7 @@ row() { # config soc0 strategy
   echo "## Small-scale hybrid car [hev-sim]"
   echo
   echo "\`hevlab hev sim\`: the common/ vehicle control unit (the code the VCU board runs) in closed loop"
-  echo "at 100 Hz with the simulated car on its chassis dynamometer (SUNDIALS CVODE plant, sim/hev_car,"
+  echo "at 100 Hz with the simulated car on its chassis dynamometer (SUNDIALS CVODE plant, sim/hev/hev_car,"
   echo "parameters data/hev/car.ini). Cycle: UDDS scaled to a 10 mph maximum (source), driven twice"
   echo "(2,738 s) so the SOC reaches the series window (40-60 %) and the series-parallel CS level (50 %)."
   echo "SOC is the VCU's coulomb counter, SOC_0 found from the rested pack voltage through the OCV fit."

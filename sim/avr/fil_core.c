@@ -1,5 +1,5 @@
 /* simavr core set-up for firmware-in-the-loop (see fil_core.h). */
-#include "fil_core.h"
+#include "sim/avr/fil_core.h"
 
 #include <fcntl.h>
 #include <gelf.h>

@@ -1,5 +1,5 @@
 /* Firmware-in-the-loop run (see fil_harness.h): scheduler, plant coupling, serial PC side, replay. */
-#include "fil_harness.h"
+#include "sim/avr/fil_harness.h"
 
 #include <errno.h>
 #include <fcntl.h>
@@ -18,12 +18,12 @@
 #include <avr_uart.h>
 #include <sim_cycle_timers.h>
 
-#include "fil_core.h"
-#include "fil_twi_bridge.h"
-#include "frame.h"
-#include "msg_serial.h"
-#include "msg_trace.h"
-#include "settings_vcu.h"
+#include "sim/avr/fil_core.h"
+#include "sim/avr/fil_twi_bridge.h"
+#include "common/link/frame.h"
+#include "common/link/msg_serial.h"
+#include "common/link/msg_trace.h"
+#include "common/hev/settings_vcu.h"
 
 /* ATmega328P data-space addresses of the registers the plant reads (datasheet register summary) */
 #define REG_PORTB 0x25u

@@ -5,10 +5,10 @@
 #include <stdbool.h>
 #include <stdint.h>
 
-#include "hev_car.h"
-#include "hev_record.h"
-#include "settings.h"
-#include "vcu.h"
+#include "sim/hev/hev_car.h"
+#include "sim/hev/hev_record.h"
+#include "common/hev/settings.h"
+#include "common/hev/vcu.h"
 
 typedef enum { FIL_MODE_CYCLE = 0, FIL_MODE_DRIVER = 1, FIL_MODE_IO = 2 } fil_mode_t;
 

@@ -1,5 +1,5 @@
 /* TWI bridge between two simulated AVR cores (see fil_twi_bridge.h); written for simavr 1.6. */
-#include "fil_twi_bridge.h"
+#include "sim/avr/fil_twi_bridge.h"
 
 #include <stdio.h>
 #include <string.h>

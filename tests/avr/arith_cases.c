@@ -1,7 +1,7 @@
 /* The cases of arith_cases.h: integers only, the same on every target (no float, no libc). */
-#include "arith_cases.h"
+#include "tests/avr/arith_cases.h"
 
-#include "fix_math.h"
+#include "common/base/fix_math.h"
 
 typedef struct {
     uint32_t hash;

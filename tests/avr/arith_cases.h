@@ -1,4 +1,4 @@
-/* Cross-target check of common/fix_math: the same pseudo-random cases on the host and on the
+/* Cross-target check of common/base/fix_math: the same pseudo-random cases on the host and on the
  * ATmega328P (in simavr), hashed; the two hashes must be equal (tests/unit/test_avr_arith.c). */
 #ifndef ARITH_CASES_H
 #define ARITH_CASES_H

@@ -2,7 +2,7 @@
  * for the simavr runner (tests/unit/test_avr_arith.c), then idles. */
 #include <stdint.h>
 
-#include "arith_cases.h"
+#include "tests/avr/arith_cases.h"
 
 volatile uint32_t avr_arith_hash;
 volatile uint32_t avr_arith_count;

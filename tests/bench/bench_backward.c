@@ -2,9 +2,9 @@
 #include <stdio.h>
 #include <time.h>
 
-#include "backward_run.h"
-#include "cycle_file.h"
-#include "vehicle_file.h"
+#include "common/vehicle/backward_run.h"
+#include "host/files/cycle_file.h"
+#include "host/files/vehicle_file.h"
 
 static double now_s(void)
 {

@@ -7,11 +7,11 @@
 #include <stdlib.h>
 #include <time.h>
 
-#include "cycle_file.h"
-#include "driver_model.h"
-#include "plant_file.h"
-#include "sim_drive.h"
-#include "vehicle_file.h"
+#include "host/files/cycle_file.h"
+#include "host/bench/driver_model.h"
+#include "host/files/plant_file.h"
+#include "host/bench/sim_drive.h"
+#include "host/files/vehicle_file.h"
 
 #define REPEATS 3
 

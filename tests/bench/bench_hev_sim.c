@@ -4,9 +4,9 @@
 #include <stdio.h>
 #include <time.h>
 
-#include "cycle_file.h"
-#include "hev_run.h"
-#include "units.h"
+#include "host/files/cycle_file.h"
+#include "host/hev/hev_run.h"
+#include "common/base/units.h"
 
 static double now_s(void)
 {

@@ -65,15 +65,15 @@ expect_exit "cycle file over the size limit" 2 "limit" "$H" cycle info "$T/huge.
 
 # The portable core: every common/ source through avr-gcc for the ATmega328P.
 if command -v avr-gcc >/dev/null 2>&1; then
-  for f in common/*.c; do
-    if avr-gcc -std=c99 -mmcu=atmega328p -Os -Wall -Wextra -Werror -Wdouble-promotion -Icommon \
+  for f in $(find common -name '*.c' | LC_ALL=C sort); do
+    if avr-gcc -std=c99 -mmcu=atmega328p -Os -Wall -Wextra -Werror -Wdouble-promotion -I. \
         -c "$f" -o "$T/avr.o" 2>"$T/err"; then ok "avr-gcc compiles $f"; else no "avr-gcc compiles $f"; head -5 "$T/err"; fi
   done
-  # and common/ includes no host-only headers
-  if grep -lE '#include <(stdio|stdlib|avr/|linux/|unistd)' common/*.c common/*.h >"$T/bad" 2>/dev/null; then
-    no "common/ includes no stdio/stdlib/avr/linux headers: $(cat "$T/bad" | tr '\n' ' ')"
+  # and every folder keeps the include rule (docs/architecture.md)
+  if python3 tests/tools/include_rules.py . >"$T/inc" 2>&1; then
+    ok "include rule: $(tail -n 1 "$T/inc")"
   else
-    ok "common/ includes no stdio/stdlib/avr/linux headers"
+    no "include rule kept"; head -20 "$T/inc" | sed 's/^/    /'
   fi
 else
   no "avr-gcc is installed (make deps)"

@@ -8,7 +8,7 @@ D=${HEVLAB_DATA:-data}
 A="$D/vehicles/bench_a.ini"
 mkdir "$T/adir"
 
-# --- INI files (host/ini_file.c, shared by vehicle, plant and car loaders)
+# --- INI files (host/util/ini_file.c, shared by vehicle, plant and car loaders)
 printf '[vehicle]\nmass_kg = 400\nmass_kg = 500\n' >"$T/dup.ini"
 expect_exit "ini: duplicate key names both lines" 2 "dup.ini:3: duplicate key 'mass_kg' in \[vehicle\] (first given on line 2)" \
   "$H" road --vehicle "$T/dup.ini" --cycle udds

@@ -1,4 +1,4 @@
-/* Cross-target check of common/fix_math's AVR inline assembly: the cases of tests/avr/arith_cases.c
+/* Cross-target check of common/base/fix_math's AVR inline assembly: the cases of tests/avr/arith_cases.c
  * run on the ATmega328P in simavr (build/avr/test_arith.elf) and here; the two hashes of every
  * result must be equal (bit-exact). */
 #include <setjmp.h>
@@ -9,9 +9,9 @@
 #include <stdlib.h>
 #include <cmocka.h>
 
-#include "fil_core.h"
+#include "sim/avr/fil_core.h"
 
-#include "../avr/arith_cases.c"
+#include "tests/avr/arith_cases.c"
 
 static uint32_t ram_u32(const avr_t *avr, uint32_t addr)
 {

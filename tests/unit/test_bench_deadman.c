@@ -8,7 +8,7 @@
 
 #include <cmocka.h>
 
-#include "sim_drive.h"
+#include "host/bench/sim_drive.h"
 
 static void master_dies_drives_go_safe(void **state)
 {

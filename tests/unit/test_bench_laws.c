@@ -1,4 +1,4 @@
-/* Unit tests of common/bench_laws and common/backward: SPEC 3.1/3.2 closed forms, zero-speed
+/* Unit tests of common/vehicle/bench_laws and common/vehicle/backward: SPEC 3.1/3.2 closed forms, zero-speed
  * rule, driver-mode integrator, and ledger closure on a synthetic trapezoid speed profile. */
 #include <math.h>
 #include <setjmp.h>
@@ -7,9 +7,9 @@
 #include <stdint.h>
 #include <cmocka.h>
 
-#include "backward_run.h"
-#include "bench_laws.h"
-#include "vehicle_file.h"
+#include "common/vehicle/backward_run.h"
+#include "common/vehicle/bench_laws.h"
+#include "host/files/vehicle_file.h"
 
 static vehicle_params_t load(const char *name)
 {

@@ -9,7 +9,7 @@
 
 #include <cmocka.h>
 
-#include "bench_plant.h"
+#include "sim/bench/bench_plant.h"
 
 static void cmd_torque(bench_plant_t *bp, plant_drive_id_t d, double torque_nm)
 {

@@ -1,4 +1,4 @@
-/* Tests of the simulated bench with the supervisor (host/supervisor + sim/): forward simulation
+/* Tests of the simulated bench with the supervisor (host/bench/supervisor + sim/): forward simulation
  * against the backward calculator, duality of the two modes, braking-model limits, the energy
  * ledger's closure, the driver model, a 1 ms period. Short UDDS segments keep it quick. */
 #include <math.h>
@@ -13,14 +13,14 @@
 
 #include <cmocka.h>
 
-#include "backward.h"
-#include "cycle_file.h"
-#include "driver_model.h"
-#include "driver_replay.h"
-#include "plant_file.h"
-#include "sim_drive.h"
-#include "trace_write.h"
-#include "vehicle_file.h"
+#include "common/vehicle/backward.h"
+#include "host/files/cycle_file.h"
+#include "host/bench/driver_model.h"
+#include "host/bench/driver_replay.h"
+#include "host/files/plant_file.h"
+#include "host/bench/sim_drive.h"
+#include "host/bench/trace_write.h"
+#include "host/files/vehicle_file.h"
 
 #define SEGMENT_S 300.0 /* UDDS 0-300 s: the first hills, stops, a 90 km/h peak */
 

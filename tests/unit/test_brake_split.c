@@ -1,4 +1,4 @@
-/* Unit tests of common/brake_split: I curve, regen limit, low-speed fade, friction referral. */
+/* Unit tests of common/vehicle/brake_split: I curve, regen limit, low-speed fade, friction referral. */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -6,8 +6,8 @@
 #include <stdint.h>
 #include <cmocka.h>
 
-#include "brake_split.h"
-#include "units.h"
+#include "common/vehicle/brake_split.h"
+#include "common/base/units.h"
 
 static brake_params_t bench_b(void)
 {

@@ -1,11 +1,11 @@
-/* Unit tests of common/crc: published check values and incremental use. */
+/* Unit tests of common/base/crc: published check values and incremental use. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
 #include <cmocka.h>
 
-#include "crc.h"
+#include "common/base/crc.h"
 
 static const uint8_t check[] = "123456789";
 

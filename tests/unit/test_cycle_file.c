@@ -9,7 +9,7 @@
 #include <unistd.h>
 #include <cmocka.h>
 
-#include "cycle_file.h"
+#include "host/files/cycle_file.h"
 
 static char err[512];
 

@@ -6,9 +6,9 @@
 #include <stdio.h>
 #include <cmocka.h>
 
-#include "cycle_file.h"
-#include "cycle_stats.h"
-#include "units.h"
+#include "host/files/cycle_file.h"
+#include "common/vehicle/cycle_stats.h"
+#include "common/base/units.h"
 
 typedef struct {
     const char *name;

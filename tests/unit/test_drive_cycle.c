@@ -1,13 +1,13 @@
-/* Unit tests of common/drive_cycle and common/grade_profile. */
+/* Unit tests of common/vehicle/drive_cycle and common/vehicle/grade_profile. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
 #include <cmocka.h>
 
-#include "cycle_stats.h"
-#include "drive_cycle.h"
-#include "grade_profile.h"
+#include "common/vehicle/cycle_stats.h"
+#include "common/vehicle/drive_cycle.h"
+#include "common/vehicle/grade_profile.h"
 
 static const float speeds[] = {0.0f, 2.0f, 6.0f, 6.0f, 0.0f};
 

@@ -7,13 +7,13 @@
 #include <string.h>
 #include <cmocka.h>
 
-#include "fix_math.h"
-#include "hev_drivetrain.h"
-#include "hev_engine_map.h"
-#include "pi_ctrl.h"
-#include "pi_fix.h"
-#include "units.h"
-#include "vcu.h"
+#include "common/base/fix_math.h"
+#include "common/hev/hev_drivetrain.h"
+#include "common/hev/hev_engine_map.h"
+#include "common/base/pi_ctrl.h"
+#include "common/base/pi_fix.h"
+#include "common/base/units.h"
+#include "common/hev/vcu.h"
 
 /* Deterministic xorshift32: the same sequence on every run. */
 static uint32_t rng_next(uint32_t *s)
@@ -273,7 +273,7 @@ static void pi_fix_matches_float_pi_vcu_gains(void **state)
  * ulp of the value (from_float forms kp x 2^24 in float: 24 bits).
  * ki dt: NOT within 2 LSB over the whole range. (ki period) >> 6 truncates (up to 1.07 LSB) and the
  * factor 1.073741824 is applied as 1 + 4833 / 2^16 = 1.0737457 (3.6e-6 relative too large):
- * measured 37 LSB above exact at ki 30 / s, 20 ms (reported as a defect of common/pi_fix.c). So
+ * measured 37 LSB above exact at ki 30 / s, 20 ms (reported as a defect of common/base/pi_fix.c). So
  * ki dt is asserted within 2 LSB + 4e-6 relative (+ the float ulp) of from_float, and within
  * 2 LSB at the default gains (kp = ki = 0.3, 10 ms). */
 static void set_gains_x1000_matches_from_float(void **state)
@@ -321,7 +321,7 @@ static void set_gains_x1000_matches_from_float(void **state)
 /* Throttle of the fixed engine map against the float map, default engine (vcu_defaults()), over
  * 6,000..30,000 rpm (10 rpm steps) and 0..0.3 N m (100 uN m steps): within 2 per mille. Measured
  * worst 1.035 per mille at 29,000 rpm, 9,100 uN m (near the top speed the curve is small, so its
- * rounding weighs more). common/hev_engine_map.h says "within 1 per mille": not quite (reported).
+ * rounding weighs more). common/hev/hev_engine_map.h says "within 1 per mille": not quite (reported).
  */
 static void engine_throttle_permille_matches_float(void **state)
 {

@@ -1,4 +1,4 @@
-/* Unit tests of common/frame and common/msg_serial: round trips, corrupted and hostile streams. */
+/* Unit tests of common/link/frame and common/link/msg_serial: round trips, corrupted and hostile streams. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -7,8 +7,8 @@
 #include <string.h>
 #include <cmocka.h>
 
-#include "frame.h"
-#include "msg_serial.h"
+#include "common/link/frame.h"
+#include "common/link/msg_serial.h"
 
 static uint32_t rng_state = 12345u;
 static uint32_t rng(void)

@@ -1,11 +1,11 @@
-/* Unit tests of common/hall_speed: constant speed, low speed over several windows, decay, timeout. */
+/* Unit tests of common/hev/hall_speed: constant speed, low speed over several windows, decay, timeout. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
 #include <cmocka.h>
 
-#include "hall_speed.h"
+#include "common/hev/hall_speed.h"
 
 static const hall_speed_params_t P = {2000000u, 2, 1000000u}; /* 0.5 us ticks, 2 edges/rev, 0.5 s */
 

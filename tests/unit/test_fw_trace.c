@@ -1,4 +1,4 @@
-/* Unit tests of common/msg_trace (AVR <-> host step record) and common/settings_vcu. */
+/* Unit tests of common/link/msg_trace (AVR <-> host step record) and common/hev/settings_vcu. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -6,8 +6,8 @@
 #include <string.h>
 #include <cmocka.h>
 
-#include "msg_trace.h"
-#include "settings_vcu.h"
+#include "common/link/msg_trace.h"
+#include "common/hev/settings_vcu.h"
 
 /* Every field at an extreme of its type (sign bits, all bits of u16) survives the 52-byte record.
  */

@@ -1,4 +1,4 @@
-/* Plant tests of sim/hev_car: engine idle and top speed, locks and Willis, sensors, parameter file. */
+/* Plant tests of sim/hev/hev_car: engine idle and top speed, locks and Willis, sensors, parameter file. */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -9,9 +9,9 @@
 #include <string.h>
 #include <cmocka.h>
 
-#include "hev_car.h"
-#include "hev_car_file.h"
-#include "hev_run.h"
+#include "sim/hev/hev_car.h"
+#include "host/files/hev_car_file.h"
+#include "host/hev/hev_run.h"
 
 static hev_car_t *make_car(vcu_config_t config, hev_car_params_t *p)
 {

@@ -8,9 +8,9 @@
 #include <string.h>
 #include <cmocka.h>
 
-#include "cycle_file.h"
-#include "hev_run.h"
-#include "units.h"
+#include "host/files/cycle_file.h"
+#include "host/hev/hev_run.h"
+#include "common/base/units.h"
 
 /* Stated tracking limits on UDDS scaled to 10 mph (docs/hev-sim.md), the same for every configuration. */
 #define RMS_LIMIT_MPS 0.02

@@ -1,4 +1,4 @@
-/* Unit tests of common/vcu: reference, flags, engine sequencer, calibration, vcu_compile. */
+/* Unit tests of common/hev/vcu: reference, flags, engine sequencer, calibration, vcu_compile. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -7,12 +7,12 @@
 #include <string.h>
 #include <cmocka.h>
 
-#include "hev_engine_map.h"
-#include "hev_generator_ff.h"
-#include "hev_timer.h"
-#include "settings_vcu.h"
-#include "units.h"
-#include "vcu.h"
+#include "common/hev/hev_engine_map.h"
+#include "common/hev/hev_generator_ff.h"
+#include "common/hev/hev_timer.h"
+#include "common/hev/settings_vcu.h"
+#include "common/base/units.h"
+#include "common/hev/vcu.h"
 
 /* The float configuration p, its compiled coefficients k and a state started at soc0_ppm. */
 static void setup(vcu_params_t *p, vcu_coef_t *k, vcu_state_t *s, vcu_config_t config,
@@ -386,7 +386,7 @@ static void rate_groups_decision_within_ten_steps_duty_on_odd_steps(void **state
     assert_true(worst_input < (int)(VCU_TICKS + VCU_TICKS)); /* the next decision, then the stages */
 }
 
-/* us -> ms without a division (common/hev_timer.c): exact over the fast range and beyond. */
+/* us -> ms without a division (common/hev/hev_timer.c): exact over the fast range and beyond. */
 static void us_to_ms_is_exact_and_timers_saturate(void **state)
 {
     (void)state;

@@ -1,11 +1,11 @@
-/* Unit tests of common/i2c_regmap: snapshot, auto-increment, config writes, CRC check on the master. */
+/* Unit tests of common/link/i2c_regmap: snapshot, auto-increment, config writes, CRC check on the master. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
 #include <cmocka.h>
 
-#include "i2c_regmap.h"
+#include "common/link/i2c_regmap.h"
 
 static void read_block(i2c_regmap_t *r, uint8_t *b)
 {

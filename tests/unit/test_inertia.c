@@ -1,11 +1,11 @@
-/* Unit tests of common/inertia: SPEC 2.2 closed forms and the source's bench A value. */
+/* Unit tests of common/vehicle/inertia: SPEC 2.2 closed forms and the source's bench A value. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
 #include <cmocka.h>
 
-#include "inertia.h"
+#include "common/vehicle/inertia.h"
 
 static void bench_a_jew_is_33_029(void **state)
 {

@@ -1,4 +1,4 @@
-/* Unit tests of common/ocv: fit against the data, monotone, inverse round trip, out-of-range flags. */
+/* Unit tests of common/hev/ocv: fit against the data, monotone, inverse round trip, out-of-range flags. */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -7,7 +7,7 @@
 #include <stdlib.h>
 #include <cmocka.h>
 
-#include "ocv.h"
+#include "common/hev/ocv.h"
 
 /* data/battery/nimh_ocv.csv, per cell */
 static const double data_v[11] = {1.20617, 1.23412, 1.25177, 1.26455, 1.27432, 1.28182,

@@ -1,11 +1,11 @@
-/* Unit tests of common/pi_ctrl: proportional/integral action, limits, anti-windup, bumpless. */
+/* Unit tests of common/base/pi_ctrl: proportional/integral action, limits, anti-windup, bumpless. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
 #include <cmocka.h>
 
-#include "pi_ctrl.h"
+#include "common/base/pi_ctrl.h"
 
 static const pi_params_t P = {2.0f, 10.0f, -5.0f, 5.0f};
 

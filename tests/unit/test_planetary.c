@@ -1,11 +1,11 @@
-/* Unit tests of common/planetary: Willis identities, lock ratios, ideal torque balance and power. */
+/* Unit tests of common/hev/planetary: Willis identities, lock ratios, ideal torque balance and power. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
 #include <cmocka.h>
 
-#include "planetary.h"
+#include "common/hev/planetary.h"
 
 static const planetary_params_t G = {14, 46};
 

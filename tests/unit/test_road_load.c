@@ -1,4 +1,4 @@
-/* Unit tests of common/road_load: closed-form forces, zero-speed rule, wind, grade, coast-down. */
+/* Unit tests of common/vehicle/road_load: closed-form forces, zero-speed rule, wind, grade, coast-down. */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -6,7 +6,7 @@
 #include <stdint.h>
 #include <cmocka.h>
 
-#include "road_load.h"
+#include "common/vehicle/road_load.h"
 
 static road_load_params_t bench_a(void)
 {

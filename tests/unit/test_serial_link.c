@@ -1,4 +1,4 @@
-/* Unit tests of host/serial_link: several frames arriving in one read are all delivered, in order. */
+/* Unit tests of host/link/serial_link: several frames arriving in one read are all delivered, in order. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -7,8 +7,8 @@
 #include <unistd.h>
 #include <cmocka.h>
 
-#include "frame.h"
-#include "serial_link.h"
+#include "common/link/frame.h"
+#include "host/link/serial_link.h"
 
 /* The link on the read end of a pipe (serial_link_open() is for tty devices). */
 static void link_on_pipe(serial_link_t *l, int fd)

@@ -1,4 +1,4 @@
-/* Unit tests of common/settings: image round trip, every corruption falls back to defaults. */
+/* Unit tests of common/hev/settings: image round trip, every corruption falls back to defaults. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -6,7 +6,7 @@
 #include <string.h>
 #include <cmocka.h>
 
-#include "settings.h"
+#include "common/hev/settings.h"
 
 static void test_defaults_valid(void **st)
 {

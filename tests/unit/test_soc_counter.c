@@ -1,4 +1,4 @@
-/* Unit tests of common/soc_counter: exact integral over 1 h, charge efficiency, offset, clamps, bounds. */
+/* Unit tests of common/hev/soc_counter: exact integral over 1 h, charge efficiency, offset, clamps, bounds. */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -6,7 +6,7 @@
 #include <stdint.h>
 #include <cmocka.h>
 
-#include "soc_counter.h"
+#include "common/hev/soc_counter.h"
 
 static const soc_counter_params_t P = {1200, 59310, 50};
 

@@ -6,13 +6,13 @@
 #include <string.h>
 #include <cmocka.h>
 
-#include "hev_engine_map.h"
-#include "hev_generator_ff.h"
-#include "strategy_electric.h"
-#include "strategy_follower.h"
-#include "strategy_split.h"
-#include "strategy_thermostat.h"
-#include "vcu.h"
+#include "common/hev/hev_engine_map.h"
+#include "common/hev/hev_generator_ff.h"
+#include "common/hev/strategy_electric.h"
+#include "common/hev/strategy_follower.h"
+#include "common/hev/strategy_split.h"
+#include "common/hev/strategy_thermostat.h"
+#include "common/hev/vcu.h"
 
 /* The default drivetrain, float (d) and compiled (k). */
 typedef struct {

@@ -9,8 +9,8 @@
 #include <unistd.h>
 #include <cmocka.h>
 
-#include "units.h"
-#include "vehicle_file.h"
+#include "common/base/units.h"
+#include "host/files/vehicle_file.h"
 
 static char err[512];
 

@@ -1,0 +1,92 @@
+/* VCU settings: ranges, defaults, EEPROM image encode/decode with version, length and CRC-16. */
+#include "common/hev/settings.h"
+
+#include "common/base/crc.h"
+#include "common/link/msg_wire.h"
+
+static const settings_range_t ranges[SETTINGS_COUNT] = {
+    [SET_CONFIG] = {0, 3, 1},
+    [SET_MODE] = {0, 2, 0},
+    [SET_SOC_LOW_PERMILLE] = {50, 950, 400},
+    [SET_SOC_HIGH_PERMILLE] = {100, 1000, 600},
+    [SET_TELEM_PERIOD_MS] = {0, 30000, 100},
+    [SET_DEADMAN_MS] = {100, 30000, 2000},
+    [SET_CYCLE_ID] = {0, 0, 0},
+    [SET_MOTOR_EPR] = {1, 48, 4},
+    [SET_ENGINE_EPR] = {1, 48, 2},
+    [SET_GEN_EPR] = {1, 48, 2},
+    [SET_SPEED_KP_X1000] = {0, 30000, 300},
+    [SET_SPEED_KI_X1000] = {0, 30000, 300},
+    [SET_CS_SOC_PERMILLE] = {50, 950, 500},
+    [SET_BASE_SPEED_RPM] = {0, 18000, 5000},
+    [SET_IO_DEADMAN_MS] = {20, 10000, 200},
+    [SET_SOC_INIT_PERMILLE] = {-1, 1000, 600},
+};
+
+const settings_range_t *settings_range(uint8_t id)
+{
+    return id < SETTINGS_COUNT ? &ranges[id] : 0;
+}
+
+void settings_defaults(settings_t *s)
+{
+    for (uint8_t i = 0; i < SETTINGS_COUNT; i++)
+        s->value[i] = ranges[i].def;
+}
+
+core_err_t settings_set(settings_t *s, uint8_t id, int32_t value)
+{
+    const settings_range_t *r = settings_range(id);
+    if (!r)
+        return CORE_ERR_RANGE;
+    if (value < r->min || value > r->max)
+        return CORE_ERR_PARAM;
+    s->value[id] = value;
+    return CORE_OK;
+}
+
+core_err_t settings_validate(const settings_t *s)
+{
+    for (uint8_t i = 0; i < SETTINGS_COUNT; i++)
+        if (s->value[i] < ranges[i].min || s->value[i] > ranges[i].max)
+            return CORE_ERR_PARAM;
+    if (s->value[SET_SOC_LOW_PERMILLE] >= s->value[SET_SOC_HIGH_PERMILLE])
+        return CORE_ERR_PARAM;
+    if (s->value[SET_TELEM_PERIOD_MS] % 10 != 0)
+        return CORE_ERR_PARAM;
+    return CORE_OK;
+}
+
+size_t settings_encode(const settings_t *s, uint8_t *out, size_t out_size)
+{
+    if (!s || !out || out_size < SETTINGS_IMAGE_BYTES)
+        return 0;
+    out[0] = SETTINGS_MAGIC0;
+    out[1] = SETTINGS_MAGIC1;
+    out[2] = SETTINGS_VERSION;
+    out[3] = (uint8_t)(4u * SETTINGS_COUNT);
+    for (uint8_t i = 0; i < SETTINGS_COUNT; i++)
+        wire_put_i32(out + 4 + 4 * i, s->value[i]);
+    uint16_t crc = crc16(out, SETTINGS_IMAGE_BYTES - 2u);
+    wire_put_u16(out + SETTINGS_IMAGE_BYTES - 2u, crc);
+    return SETTINGS_IMAGE_BYTES;
+}
+
+core_err_t settings_decode(settings_t *s, const uint8_t *in, size_t len)
+{
+    settings_defaults(s);
+    if (!in || len < SETTINGS_IMAGE_BYTES)
+        return CORE_ERR_EMPTY;
+    if (in[0] != SETTINGS_MAGIC0 || in[1] != SETTINGS_MAGIC1 || in[2] != SETTINGS_VERSION ||
+        in[3] != (uint8_t)(4u * SETTINGS_COUNT))
+        return CORE_ERR_PARAM;
+    if (crc16(in, SETTINGS_IMAGE_BYTES - 2u) != wire_get_u16(in + SETTINGS_IMAGE_BYTES - 2u))
+        return CORE_ERR_PARAM;
+    settings_t t;
+    for (uint8_t i = 0; i < SETTINGS_COUNT; i++)
+        t.value[i] = wire_get_i32(in + 4 + 4 * i);
+    if (settings_validate(&t) != CORE_OK)
+        return CORE_ERR_RANGE;
+    *s = t;
+    return CORE_OK;
+}

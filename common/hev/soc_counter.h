@@ -1,0 +1,75 @@
+/* Battery state of charge by integer coulomb counting: offset calibration, charge efficiency, clamp. */
+#ifndef SOC_COUNTER_H
+#define SOC_COUNTER_H
+
+#include <stdbool.h>
+#include <stdint.h>
+
+#include "common/base/core_error.h"
+
+/* Sign convention (SPEC 5 plots): current_ma > 0 = charging (battery consuming),
+ * current_ma < 0 = discharging. SOC = SOC_0 + (1/Q_T) * integral(eta * i dt), eta = coulombic
+ * efficiency on charge only (1 on discharge).
+ *
+ * Resolution and range: the charge is held exactly, in 32-bit integers only (cheap on the AVR):
+ * whole ppm of Q_T (soc_ppm, 0..1,000,000) plus a remainder in nano-coulombs (mA x us, 0 ..
+ * nc_per_ppm - 1, nc_per_ppm = capacity_mah x 3600 = 4.32e6 nC for 1.2 Ah). Resolution 1 nC
+ * (2.3e-10 of 1.2 Ah). One sample adds current_ma * dt_us nC, which fits int32 for
+ * |current_ma| <= SOC_COUNTER_MAX_CURRENT_MA and dt_us <= SOC_COUNTER_MAX_DT_US (larger values
+ * are clamped and flagged); capacity up to SOC_COUNTER_MAX_CAPACITY_MAH keeps every intermediate
+ * sum inside int32. The charge is kept inside [0, Q_T], so a run of any length neither drifts nor
+ * overflows. Charge efficiency is applied in Q16 (resolution 1.5e-5) with 32-bit arithmetic. */
+#define SOC_COUNTER_MAX_CURRENT_MA 100000L /* 100 A */
+#define SOC_COUNTER_MAX_DT_US 20000UL      /* 20 ms (the VCU runs at 10 ms) */
+#define SOC_PPM_FULL 1000000L
+#define SOC_COUNTER_MAX_CAPACITY_MAH 100000UL /* 100 Ah */
+
+enum {
+    SOC_FLAG_EMPTY = 1u << 0,        /* the SOC tried to go below 0 and was clamped */
+    SOC_FLAG_FULL = 1u << 1,         /* the SOC tried to go above 1 and was clamped */
+    SOC_FLAG_INPUT_CLAMPED = 1u << 2,/* a sample's current or dt was beyond the documented range */
+    SOC_FLAG_CALIBRATED = 1u << 3,   /* the current-sensor offset has been measured at rest */
+};
+
+typedef struct {
+    uint32_t capacity_mah;         /* Q_T, e.g. 1200 */
+    uint16_t charge_eff_q16;       /* coulombic efficiency on charge x 65536 (0.905 -> 59310) */
+    uint16_t calibration_samples;  /* samples averaged at rest to find the sensor offset (>= 1) */
+} soc_counter_params_t;
+
+typedef struct {
+    int32_t soc_ppm;         /* whole ppm of Q_T in the pack, 0..1,000,000 */
+    int32_t rem_nc;          /* charge beyond soc_ppm, 0..nc_per_ppm - 1 (nano-coulombs) after
+                              * soc_counter_normalize(); |.| < 2^31 between (accumulate) */
+    int32_t nc_per_ppm;      /* capacity_mah x 3600 */
+    int32_t offset_ma;       /* current-sensor offset subtracted from every sample */
+    int32_t cal_sum_ma;      /* calibration accumulator */
+    uint16_t cal_count;
+    uint8_t flags;           /* SOC_FLAG_*, latched until soc_counter_clear_flags() */
+} soc_counter_state_t;
+
+core_err_t soc_counter_validate(const soc_counter_params_t *p);
+/* Sets SOC to soc0_ppm (clamped to 0..1e6 and flagged) and clears calibration. */
+core_err_t soc_counter_init(soc_counter_state_t *s, const soc_counter_params_t *p, int32_t soc0_ppm);
+/* Feeds one raw sensor sample taken at rest (true current 0). After calibration_samples samples the
+ * mean becomes the offset and SOC_FLAG_CALIBRATED is set. Returns true when calibrated. */
+bool soc_counter_calibrate(soc_counter_state_t *s, const soc_counter_params_t *p, int32_t raw_current_ma);
+/* Integrates one sample: raw sensor current (offset is subtracted here) held over dt_us
+ * (soc_counter_accumulate() then soc_counter_normalize()). */
+void soc_counter_step(soc_counter_state_t *s, const soc_counter_params_t *p, int32_t raw_current_ma,
+                      uint32_t dt_us);
+/* Adds one sample's charge to the remainder only (rem_nc may then leave [0, nc_per_ppm); it is
+ * carried into soc_ppm at once only when adding the sample would overflow int32). The charge is the same as with
+ * soc_counter_step(): soc_ppm and rem_nc are exact after soc_counter_normalize() as long as the
+ * charge stays inside [0, Q_T] between the two (the clamp then applies to the net of the samples,
+ * soc_counter_step() clamps each one). For a control step that integrates every sample and reads
+ * SOC less often. */
+void soc_counter_accumulate(soc_counter_state_t *s, const soc_counter_params_t *p, int32_t raw_current_ma,
+                            uint32_t dt_us);
+/* Carries the remainder's whole ppm into soc_ppm and clamps the charge to [0, Q_T]. */
+void soc_counter_normalize(soc_counter_state_t *s);
+/* SOC in ppm (0..1,000,000), rounded to the nearest ppm. */
+int32_t soc_counter_soc_ppm(const soc_counter_state_t *s);
+void soc_counter_clear_flags(soc_counter_state_t *s);
+
+#endif

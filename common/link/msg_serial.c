@@ -1,0 +1,189 @@
+/* PC <-> VCU serial messages v1: explicit little-endian pack/unpack with length and range checks. */
+#include "common/link/msg_serial.h"
+
+#include "common/link/msg_wire.h"
+
+uint8_t msg_pack_telemetry(uint8_t *p, const msg_telemetry_t *m)
+{
+    wire_put_u32(p + 0, m->time_ms);
+    wire_put_u32(p + 4, m->run_time_ms);
+    p[8] = m->mode;
+    p[9] = m->run_state;
+    p[10] = m->config;
+    p[11] = m->outputs;
+    wire_put_u16(p + 12, m->fault_flags);
+    wire_put_u16(p + 14, m->ref_speed_mmps);
+    wire_put_u16(p + 16, m->speed_mmps);
+    wire_put_u16(p + 18, m->motor_rpm);
+    wire_put_u16(p + 20, m->engine_rpm);
+    wire_put_u16(p + 22, m->generator_rpm);
+    wire_put_u16(p + 24, m->pack_mv);
+    wire_put_i16(p + 26, m->pack_current_ma);
+    wire_put_u32(p + 28, m->soc_ppm);
+    wire_put_u16(p + 32, m->motor_speed_cmd_rpm);
+    wire_put_u16(p + 34, m->throttle_permille);
+    wire_put_u16(p + 36, m->gen_duty_permille);
+    wire_put_u16(p + 38, m->step_cycles);
+    wire_put_u16(p + 40, m->step_cycles_max);
+    wire_put_u16(p + 42, m->rx_bad_frames);
+    wire_put_u16(p + 44, m->i2c_errors);
+    return MSG_TELEMETRY_LEN;
+}
+
+bool msg_unpack_telemetry(const uint8_t *p, uint8_t len, msg_telemetry_t *m)
+{
+    if (len != MSG_TELEMETRY_LEN)
+        return false;
+    m->time_ms = wire_get_u32(p + 0);
+    m->run_time_ms = wire_get_u32(p + 4);
+    m->mode = p[8];
+    m->run_state = p[9];
+    m->config = p[10];
+    m->outputs = p[11];
+    m->fault_flags = wire_get_u16(p + 12);
+    m->ref_speed_mmps = wire_get_u16(p + 14);
+    m->speed_mmps = wire_get_u16(p + 16);
+    m->motor_rpm = wire_get_u16(p + 18);
+    m->engine_rpm = wire_get_u16(p + 20);
+    m->generator_rpm = wire_get_u16(p + 22);
+    m->pack_mv = wire_get_u16(p + 24);
+    m->pack_current_ma = wire_get_i16(p + 26);
+    m->soc_ppm = wire_get_u32(p + 28);
+    m->motor_speed_cmd_rpm = wire_get_u16(p + 32);
+    m->throttle_permille = wire_get_u16(p + 34);
+    m->gen_duty_permille = wire_get_u16(p + 36);
+    m->step_cycles = wire_get_u16(p + 38);
+    m->step_cycles_max = wire_get_u16(p + 40);
+    m->rx_bad_frames = wire_get_u16(p + 42);
+    m->i2c_errors = wire_get_u16(p + 44);
+    return m->mode < MSG_MODE_COUNT && m->config < MSG_CONFIG_COUNT && m->run_state <= MSG_RUN_DONE &&
+           m->soc_ppm <= 1000000u;
+}
+
+uint8_t msg_pack_soc_window(uint8_t *p, const msg_soc_window_t *m)
+{
+    wire_put_u16(p, m->soc_low_permille);
+    wire_put_u16(p + 2, m->soc_high_permille);
+    return MSG_SOC_WINDOW_LEN;
+}
+
+bool msg_unpack_soc_window(const uint8_t *p, uint8_t len, msg_soc_window_t *m)
+{
+    if (len != MSG_SOC_WINDOW_LEN)
+        return false;
+    m->soc_low_permille = wire_get_u16(p);
+    m->soc_high_permille = wire_get_u16(p + 2);
+    return m->soc_low_permille < m->soc_high_permille && m->soc_high_permille <= 1000u;
+}
+
+uint8_t msg_pack_driver_speed(uint8_t *p, const msg_driver_speed_t *m)
+{
+    wire_put_u16(p, m->speed_mmps);
+    return MSG_DRIVER_SPEED_LEN;
+}
+
+bool msg_unpack_driver_speed(const uint8_t *p, uint8_t len, msg_driver_speed_t *m)
+{
+    if (len != MSG_DRIVER_SPEED_LEN)
+        return false;
+    m->speed_mmps = wire_get_u16(p);
+    return m->speed_mmps <= 10000u;
+}
+
+uint8_t msg_pack_telem_rate(uint8_t *p, const msg_telem_rate_t *m)
+{
+    wire_put_u16(p, m->period_ms);
+    return MSG_TELEM_RATE_LEN;
+}
+
+bool msg_unpack_telem_rate(const uint8_t *p, uint8_t len, msg_telem_rate_t *m)
+{
+    if (len != MSG_TELEM_RATE_LEN)
+        return false;
+    m->period_ms = wire_get_u16(p);
+    return m->period_ms == 0 || (m->period_ms >= 10u && m->period_ms % 10u == 0 && m->period_ms <= 60000u);
+}
+
+uint8_t msg_pack_param(uint8_t *p, const msg_param_t *m)
+{
+    p[0] = m->param_id;
+    wire_put_i32(p + 1, m->value);
+    return MSG_PARAM_LEN;
+}
+
+bool msg_unpack_param(const uint8_t *p, uint8_t len, msg_param_t *m)
+{
+    if (len != MSG_PARAM_LEN)
+        return false;
+    m->param_id = p[0];
+    m->value = wire_get_i32(p + 1);
+    return true;
+}
+
+uint8_t msg_pack_io_setpoint(uint8_t *p, const msg_io_setpoint_t *m)
+{
+    wire_put_u16(p, m->motor_speed_cmd_rpm);
+    wire_put_u16(p + 2, m->throttle_permille);
+    wire_put_u16(p + 4, m->gen_duty_permille);
+    p[6] = m->flags;
+    return MSG_IO_SETPOINT_LEN;
+}
+
+bool msg_unpack_io_setpoint(const uint8_t *p, uint8_t len, msg_io_setpoint_t *m)
+{
+    if (len != MSG_IO_SETPOINT_LEN)
+        return false;
+    m->motor_speed_cmd_rpm = wire_get_u16(p);
+    m->throttle_permille = wire_get_u16(p + 2);
+    m->gen_duty_permille = wire_get_u16(p + 4);
+    m->flags = p[6];
+    return m->motor_speed_cmd_rpm <= 18000u &&
+           m->throttle_permille <= 1000u && m->gen_duty_permille <= 1000u &&
+           (m->flags & (uint8_t)~(MSG_IO_STARTER | MSG_IO_RUN | MSG_IO_DRIVE)) == 0;
+}
+
+uint8_t msg_pack_ack(uint8_t *p, const msg_ack_t *m)
+{
+    p[0] = m->acked_id;
+    p[1] = (uint8_t)m->status;
+    return MSG_ACK_LEN;
+}
+
+bool msg_unpack_ack(const uint8_t *p, uint8_t len, msg_ack_t *m)
+{
+    if (len != MSG_ACK_LEN)
+        return false;
+    m->acked_id = p[0];
+    m->status = (int8_t)p[1];
+    return true;
+}
+
+uint8_t msg_pack_info(uint8_t *p, const msg_info_t *m)
+{
+    p[0] = m->protocol_version;
+    p[1] = m->board_role;
+    p[2] = m->reset_cause;
+    p[3] = m->settings_status;
+    wire_put_u16(p + 4, m->fw_version);
+    return MSG_INFO_LEN;
+}
+
+bool msg_unpack_info(const uint8_t *p, uint8_t len, msg_info_t *m)
+{
+    if (len != MSG_INFO_LEN)
+        return false;
+    m->protocol_version = p[0];
+    m->board_role = p[1];
+    m->reset_cause = p[2];
+    m->settings_status = p[3];
+    m->fw_version = wire_get_u16(p + 4);
+    return true;
+}
+
+bool msg_unpack_u8(const uint8_t *p, uint8_t len, msg_u8_t *m)
+{
+    if (len != MSG_U8_LEN)
+        return false;
+    m->value = p[0];
+    return true;
+}

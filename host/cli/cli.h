@@ -1,0 +1,24 @@
+/* The hevlab command: subcommand table and shared option helpers. */
+#ifndef CLI_H
+#define CLI_H
+
+#include <stdbool.h>
+
+/* A subcommand: argv[0] is the subcommand word. Returns the process exit status. */
+typedef struct {
+    const char *name;    /* "cycle", "road", "bench", ... */
+    const char *summary; /* one line for `hevlab --help` */
+    int (*run)(int argc, char **argv);
+} cli_command_t;
+
+/* The table lives in host/cli/commands.c: one line per subcommand. */
+extern const cli_command_t cli_commands[];
+
+/* Prints "hevlab: message" on stderr and returns EXIT_BAD_INPUT. */
+int cli_usage_error(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
+/* True if argv has -h or --help. */
+bool cli_wants_help(int argc, char **argv);
+/* Strict number parsing: the whole string must be a finite number. */
+bool cli_parse_double(const char *s, double *out);
+
+#endif

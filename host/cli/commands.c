@@ -1,0 +1,19 @@
+/* The subcommand table of `hevlab`: one line per subcommand (each lives in cmd_<name>.c). */
+#include "host/cli/cli.h"
+
+int cmd_cycle(int argc, char **argv);
+int cmd_road(int argc, char **argv);
+int cmd_bench(int argc, char **argv);
+int cmd_compare(int argc, char **argv);
+int cmd_ocv_fit(int argc, char **argv);
+int cmd_hev(int argc, char **argv);
+
+const cli_command_t cli_commands[] = {
+    {"cycle", "drive cycles: statistics of a built-in cycle or a file", cmd_cycle},
+    {"road", "backward (quasi-static) calculation of a vehicle over a cycle", cmd_road},
+    {"bench", "simulated full-scale bench: hevlab bench sim (supervisor + CVODE plant)", cmd_bench},
+    {"compare", "compare one signal of two traces: (B - A) = m A + c, RMS, max", cmd_compare},
+    {"hev", "small-scale hybrid vehicle: closed-loop simulation (hev sim)", cmd_hev},
+    {"ocv-fit", "fit an OCV-vs-SOC polynomial to battery measurements (CSV)", cmd_ocv_fit},
+    {0, 0, 0},
+};

@@ -1,0 +1,27 @@
+/* trace.csv and summary.json of the small car's runs, shared by `hev sim` and `hev fil`. */
+#ifndef HEV_TRACE_H
+#define HEV_TRACE_H
+
+#include <stdio.h>
+
+#include "host/hev/hev_run.h"
+#include "host/util/json_out.h"
+
+typedef struct {
+    FILE *f;
+    long every; /* write every N-th 10 ms sample */
+    long n;
+} hev_trace_t;
+
+/* Creates path with its header (units in the names); rows_per_s <= 100. 0, or -1 (errno set). */
+int hev_trace_open(hev_trace_t *t, const char *path, double rows_per_s);
+/* The row callback of hev_run / fil_run (ctx = hev_trace_t *). */
+int hev_trace_row(void *ctx, const hev_run_sample_t *s);
+/* Closes; 0, or -1 if a write failed. */
+int hev_trace_close(hev_trace_t *t);
+
+/* The summary keys common to both runs, into an open JSON object. */
+void hev_summary_fields(json_out_t *j, const char *config, const char *cycle, const char *dir,
+                        const hev_run_summary_t *s);
+
+#endif

@@ -1,0 +1,137 @@
+/* Host side of the PC <-> VCU serial link (see serial_link.h). */
+#include "host/link/serial_link.h"
+
+#include <errno.h>
+#include <fcntl.h>
+#include <poll.h>
+#include <stdio.h>
+#include <string.h>
+#include <termios.h>
+#include <time.h>
+#include <unistd.h>
+
+static speed_t baud_code(uint32_t baud)
+{
+    switch (baud) {
+    case 9600: return B9600;
+    case 57600: return B57600;
+    case 230400: return B230400;
+    default: return B115200;
+    }
+}
+
+int serial_link_open(serial_link_t *l, const char *port, uint32_t baud, char *err, int err_len)
+{
+    memset(l, 0, sizeof *l);
+    frame_decoder_init(&l->dec);
+    l->rx_len = l->rx_pos = 0;
+    l->fd = open(port, O_RDWR | O_NOCTTY | O_NONBLOCK);
+    if (l->fd < 0) {
+        snprintf(err, (size_t)err_len, "%s: %s", port, strerror(errno));
+        return -1;
+    }
+    struct termios t;
+    if (tcgetattr(l->fd, &t) == 0) {
+        cfmakeraw(&t);
+        cfsetispeed(&t, baud_code(baud));
+        cfsetospeed(&t, baud_code(baud));
+        t.c_cflag |= CLOCAL | CREAD;
+        t.c_cflag &= (tcflag_t)~CRTSCTS;
+        t.c_cc[VMIN] = 0;
+        t.c_cc[VTIME] = 0;
+        tcsetattr(l->fd, TCSANOW, &t);
+    }
+    return 0;
+}
+
+void serial_link_close(serial_link_t *l)
+{
+    if (l->fd >= 0)
+        close(l->fd);
+    l->fd = -1;
+}
+
+int serial_link_send(serial_link_t *l, uint8_t id, const uint8_t *payload, uint8_t len)
+{
+    uint8_t buf[FRAME_MAX_BYTES];
+    size_t n = frame_encode(buf, sizeof buf, id, l->tx_seq++, payload, len);
+    size_t off = 0;
+    while (off < n) {
+        ssize_t w = write(l->fd, buf + off, n - off);
+        if (w < 0 && errno != EAGAIN && errno != EINTR)
+            return -1;
+        if (w < 0) {
+            struct pollfd p = {l->fd, POLLOUT, 0};
+            poll(&p, 1, 100);
+            continue;
+        }
+        off += (size_t)w;
+    }
+    return 0;
+}
+
+static long now_ms(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (long)ts.tv_sec * 1000 + ts.tv_nsec / 1000000;
+}
+
+int serial_link_recv(serial_link_t *l, frame_t *out, int timeout_ms)
+{
+    long end = now_ms() + timeout_ms;
+    for (;;) {
+        bool got = frame_decoder_poll(&l->dec, out);
+        while (!got && l->rx_pos < l->rx_len) { /* one byte, then poll: no frame is pushed out */
+            frame_decoder_push(&l->dec, l->rx[l->rx_pos++]);
+            got = frame_decoder_poll(&l->dec, out);
+        }
+        if (got) {
+            if (out->id == MSG_INFO)
+                l->have_seq = 0; /* the board (re)booted */
+            if (l->have_seq && (uint8_t)(l->last_seq + 1u) != out->seq)
+                l->seq_gaps++;
+            l->have_seq = 1;
+            l->last_seq = out->seq;
+            return 1;
+        }
+        long left = end - now_ms();
+        if (left <= 0)
+            return 0;
+        struct pollfd p = {l->fd, POLLIN, 0};
+        int r = poll(&p, 1, (int)left);
+        if (r < 0 && errno != EINTR)
+            return -1;
+        if (r <= 0)
+            continue;
+        ssize_t n = read(l->fd, l->rx, sizeof l->rx);
+        if (n == 0 || (n < 0 && errno != EAGAIN && errno != EINTR))
+            return -1;
+        l->rx_pos = 0;
+        l->rx_len = n > 0 ? (size_t)n : 0u;
+    }
+}
+
+int serial_link_command(serial_link_t *l, uint8_t id, const uint8_t *payload, uint8_t len, int timeout_ms,
+                        void (*on_other)(void *ctx, const frame_t *f), void *ctx)
+{
+    if (serial_link_send(l, id, payload, len) != 0)
+        return -100;
+    long end = now_ms() + timeout_ms;
+    for (;;) {
+        long left = end - now_ms();
+        if (left <= 0)
+            return 1;
+        frame_t f;
+        int r = serial_link_recv(l, &f, (int)left);
+        if (r < 0)
+            return -100;
+        if (r == 0)
+            return 1;
+        msg_ack_t a;
+        if (f.id == MSG_ACK && msg_unpack_ack(f.payload, f.len, &a) && a.acked_id == id)
+            return a.status;
+        if (on_other)
+            on_other(ctx, &f);
+    }
+}
