@@ -32,7 +32,7 @@ void ledger_step(energy_ledger_t *l, const ledger_powers_t *p, float kinetic_now
     ksum_add(&l->loss_j, p->loss_power_w * dt_s);
     ksum_add(&l->aux_j, p->aux_power_w * dt_s);
     l->kinetic_j = kinetic_now_j;
-    l->elapsed_s += dt_s;
+    ksum_add(&l->elapsed_s, dt_s);
 }
 
 float ledger_consumed_wh(const energy_ledger_t *l)

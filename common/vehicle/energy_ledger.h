@@ -34,7 +34,8 @@ typedef struct {
     ksum_t aux_j;
     float kinetic_start_j; /* kinetic energy of the equivalent flywheel at the start */
     float kinetic_j;       /* now */
-    float elapsed_s;
+    ksum_t elapsed_s;      /* time integrated (.sum): compensated too, a plain float sum of 1 ms
+                            * steps is 1.9 % short after an hour */
 } energy_ledger_t;
 
 void ledger_init(energy_ledger_t *l, float kinetic_j);
