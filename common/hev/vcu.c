@@ -633,7 +633,10 @@ void vcu_step(vcu_state_t *s, const vcu_coef_t *p, const vcu_inputs_t *in, uint3
     int32_t ref_mmps = vcu_reference_mmps(s, p, in);
     vcu_advance_clock(s);
     if (s->battery_empty) {
+        /* the motor is held at 0: without its integral the trim of a 0 reference is <= 0, so the
+         * command is 0 (a trim wound up positive would otherwise drive a crawling car on) */
         ref_mmps = 0;
+        pi_fix_reset(&s->speed_pi, &p->speed_pi, 0, 0);
         out->flags |= VCU_FLAG_BATTERY_EMPTY;
     }
     int32_t ref_rpm = hev_motor_rpm_from_mmps(&p->drivetrain, ref_mmps);

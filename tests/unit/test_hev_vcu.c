@@ -160,6 +160,43 @@ static void steps(vcu_state_t *s, const vcu_coef_t *k, const vcu_inputs_t *in, i
         vcu_step(s, k, in, 10000, out);
 }
 
+/* The latch while the car still moves: from the first latched step on, the motor command is 0 in
+ * every step, also when the speed trim was wound up positive (the car lagging its reference) and
+ * the car is crawling just above the rest band, where the trim alone would drive it forward. */
+static void empty_battery_zeroes_the_moving_motor_command(void **state)
+{
+    (void)state;
+    for (int crawl = 0; crawl <= 1; crawl++) {
+        vcu_params_t p;
+        vcu_coef_t k;
+        vcu_state_t s;
+        setup(&p, &k, &s, VCU_CONFIG_ELECTRIC, 500000);
+        vcu_inputs_t in = rest_inputs();
+        in.run = true;
+        in.ref_speed_mmps = 3000;
+        /* 0.2 m/s behind for 12 s: the integral winds up (kp x error stays inside the limits) */
+        in.motor_speed_rpm = (uint16_t)hev_motor_rpm_from_mmps(&k.drivetrain, 2800);
+        vcu_outputs_t out;
+        steps(&s, &k, &in, 1200, &out);
+        int32_t ref_rpm = hev_motor_rpm_from_mmps(&k.drivetrain, 3000);
+        assert_true(s.speed_pi.integral_q8 > k.speed_pi.out_max_q8 / 2); /* wound up positive */
+        assert_true(out.motor_speed_cmd_rpm > ref_rpm);
+        if (crawl)
+            in.motor_speed_rpm = (uint16_t)(k.at_rest_motor_rpm + 20);
+        in.pack_voltage_mv = 5800; /* sagging: empty after 1 s below the cut-off */
+        int latched = 0, bad = 0;
+        for (int n = 0; n < 300; n++) {
+            vcu_step(&s, &k, &in, 10000, &out);
+            if (out.flags & VCU_FLAG_BATTERY_EMPTY)
+                latched++;
+            if (latched && (out.motor_speed_cmd_rpm != 0 || out.ref_speed_mmps != 0))
+                bad++;
+        }
+        assert_true(latched > 150); /* latched after about 1 s, and held */
+        assert_int_equal(bad, 0);
+    }
+}
+
 static void engine_sequencer_cranks_runs_and_faults(void **state)
 {
     (void)state;
@@ -295,7 +332,7 @@ typedef struct {
 
 static op_point_t op_point(const hev_drivetrain_fix_t *k, const hev_strategy_out_t *so)
 {
-    op_point_t op = {0, 0};
+    op_point_t op = {.throttle_permille = 0, .current_ma = 0};
     if (so->engine_power_mw == HEV_ENGINE_IDLE)
         return op;
     int32_t torque_unm = hev_engine_torque_unm_from_power(so->engine_power_mw, so->engine_op_speed_rpm);
@@ -328,7 +365,7 @@ static void rate_groups_decision_within_ten_steps_duty_on_odd_steps(void **state
     uint16_t prev_duty = 0, thr_before = 0;
     int decisions = 0, duty_changes = 0, worst_decision = 0, worst_input = 0;
     long decided = -100, changed = 0, since_change = -1; /* steps from a reference change to its decision */
-    op_point_t want = {0, 0};
+    op_point_t want = {.throttle_permille = 0, .current_ma = 0};
     bool current_seen = true;
     int32_t step_permille = k.throttle_step_q8 / 256;
     for (long n = 0; n < 1200; n++) {
@@ -558,6 +595,7 @@ int main(void)
         cmocka_unit_test(follows_the_reference_and_saturates_beyond_the_motor),
         cmocka_unit_test(driver_mode_uses_the_dial),
         cmocka_unit_test(empty_battery_stops_the_motor_with_a_flag),
+        cmocka_unit_test(empty_battery_zeroes_the_moving_motor_command),
         cmocka_unit_test(engine_sequencer_cranks_runs_and_faults),
         cmocka_unit_test(split_brakes_the_free_sun_while_the_engine_is_off),
         cmocka_unit_test(thermostat_operating_point_through_the_vcu_matches_the_float_map),
