@@ -11,8 +11,18 @@
 
 static brake_params_t bench_b(void)
 {
-    brake_params_t p = {BRAKE_POLICY_SPLIT, 600.0f, 9.81f, 2.2f, 0.5f, 0.95f, 0.28f, 2.6f, 0.95f,
-                        -50.0f, radps_from_rpm(200.0f), radps_from_rpm(100.0f)};
+    brake_params_t p = {.policy = BRAKE_POLICY_SPLIT,
+                        .mass_kg = 600.0f,
+                        .gravity_mps2 = 9.81f,
+                        .wheelbase_m = 2.2f,
+                        .cg_height_m = 0.5f,
+                        .cg_to_front_m = 0.95f,
+                        .wheel_radius_m = 0.28f,
+                        .gear_ratio = 2.6f,
+                        .drivetrain_eff = 0.95f,
+                        .regen_limit_nm = -50.0f,
+                        .regen_cutoff_radps = radps_from_rpm(200.0f),
+                        .regen_fade_band_radps = radps_from_rpm(100.0f)};
     return p;
 }
 

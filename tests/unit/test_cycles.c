@@ -18,15 +18,24 @@ typedef struct {
 /* data/README (docs/data.md) table: statistics computed from the files, checked against EPA,
  * GTR 15 and R83 figures there. */
 static const published_t published[] = {
-    {"udds", 1369, 11.9902f, 91.25f, 31.53f, 1.475f, -1.475f},
-    {"hwfet", 765, 16.5065f, 96.40f, 77.68f, 1.431f, -1.475f},
-    {"us06", 600, 12.8876f, 129.23f, 77.33f, 3.755f, -3.085f},
-    {"sc03", 600, 5.7606f, 88.19f, 34.56f, 2.280f, -2.727f},
-    {"nycc", 598, 1.8984f, 44.58f, 11.43f, 2.682f, -2.638f},
-    {"la92", 1435, 15.7974f, 108.15f, 39.63f, 3.085f, -3.934f},
-    {"ftp75", 1874, 17.7694f, 91.25f, 34.14f, 1.475f, -1.475f},
-    {"wltc3b", 1800, 23.2663f, 131.30f, 46.53f, 1.667f, -1.500f},
-    {"nedc", 1180, 11.0132f, 120.00f, 33.60f, 1.042f, -1.389f},
+    {.name = "udds", .duration_s = 1369, .distance_km = 11.9902f, .max_kmh = 91.25f, .mean_kmh = 31.53f,
+     .max_accel = 1.475f, .max_decel = -1.475f},
+    {.name = "hwfet", .duration_s = 765, .distance_km = 16.5065f, .max_kmh = 96.40f, .mean_kmh = 77.68f,
+     .max_accel = 1.431f, .max_decel = -1.475f},
+    {.name = "us06", .duration_s = 600, .distance_km = 12.8876f, .max_kmh = 129.23f, .mean_kmh = 77.33f,
+     .max_accel = 3.755f, .max_decel = -3.085f},
+    {.name = "sc03", .duration_s = 600, .distance_km = 5.7606f, .max_kmh = 88.19f, .mean_kmh = 34.56f,
+     .max_accel = 2.280f, .max_decel = -2.727f},
+    {.name = "nycc", .duration_s = 598, .distance_km = 1.8984f, .max_kmh = 44.58f, .mean_kmh = 11.43f,
+     .max_accel = 2.682f, .max_decel = -2.638f},
+    {.name = "la92", .duration_s = 1435, .distance_km = 15.7974f, .max_kmh = 108.15f, .mean_kmh = 39.63f,
+     .max_accel = 3.085f, .max_decel = -3.934f},
+    {.name = "ftp75", .duration_s = 1874, .distance_km = 17.7694f, .max_kmh = 91.25f, .mean_kmh = 34.14f,
+     .max_accel = 1.475f, .max_decel = -1.475f},
+    {.name = "wltc3b", .duration_s = 1800, .distance_km = 23.2663f, .max_kmh = 131.30f, .mean_kmh = 46.53f,
+     .max_accel = 1.667f, .max_decel = -1.500f},
+    {.name = "nedc", .duration_s = 1180, .distance_km = 11.0132f, .max_kmh = 120.00f, .mean_kmh = 33.60f,
+     .max_accel = 1.042f, .max_decel = -1.389f},
 };
 
 #define REL_TOL 1e-3 /* 0.1 % */

@@ -67,7 +67,7 @@ static void grade_profile(void **state)
     (void)state;
     static const float d[] = {0.0f, 100.0f, 200.0f};
     static const float g[] = {0.0f, 0.04f, -0.02f};
-    grade_profile_t p = {d, g, 3};
+    grade_profile_t p = {.distance_m = d, .grade_rad = g, .count = 3};
     assert_int_equal(grade_profile_validate(&p), CORE_OK);
     assert_float_equal(grade_profile_rad(&p, 50.0f), 0.02, 1e-6);
     assert_float_equal(grade_profile_rad(&p, 150.0f), 0.01, 1e-6);
@@ -75,7 +75,7 @@ static void grade_profile(void **state)
     grade_profile_t flat = {0};
     assert_float_equal(grade_profile_rad(&flat, 10.0f), 0.0, 0);
     static const float bad_d[] = {0.0f, 0.0f};
-    grade_profile_t bad = {bad_d, g, 2};
+    grade_profile_t bad = {.distance_m = bad_d, .grade_rad = g, .count = 2};
     assert_int_equal(grade_profile_validate(&bad), CORE_ERR_ORDER);
 }
 

@@ -287,7 +287,7 @@ static void set_gains_x1000_matches_from_float(void **state)
             int32_t ki = 30000 - kp;
             pi_fix_params_t a, b;
             pi_fix_set_gains_x1000(&a, kp, ki, per);
-            pi_params_t p = {(float)kp * 1e-3f, (float)ki * 1e-3f, -1.0f, 1.0f};
+            pi_params_t p = {.kp = (float)kp * 1e-3f, .ki_ps = (float)ki * 1e-3f, .out_min = -1.0f, .out_max = 1.0f};
             assert_int_equal(pi_fix_from_float(&b, &p, 1.0f, 1.0f, per), CORE_OK);
             double kp_exact = (double)kp * 1e-3 * 256.0 * 65536.0;
             double ki_exact = (double)ki * 1e-3 * (double)per * 1e-6 * 256.0 * 65536.0;
@@ -312,7 +312,7 @@ static void set_gains_x1000_matches_from_float(void **state)
     /* the default speed PI of the settings */
     pi_fix_params_t a, b;
     pi_fix_set_gains_x1000(&a, 300, 300, 10000);
-    pi_params_t p = {0.3f, 0.3f, -1.0f, 1.0f};
+    pi_params_t p = {.kp = 0.3f, .ki_ps = 0.3f, .out_min = -1.0f, .out_max = 1.0f};
     assert_int_equal(pi_fix_from_float(&b, &p, 1.0f, 1.0f, 10000), CORE_OK);
     assert_true(fabs((double)a.kp_q8 - (double)b.kp_q8) <= 2.0);
     assert_true(fabs((double)a.ki_dt_q8 - (double)b.ki_dt_q8) <= 2.0);

@@ -188,17 +188,19 @@ static void test_command_ranges(void **st)
 {
     (void)st;
     uint8_t p[8];
-    msg_io_setpoint_t io = {500, 300, 200, MSG_IO_RUN}, io2;
+    msg_io_setpoint_t io = {.motor_speed_cmd_rpm = 500, .throttle_permille = 300, .gen_duty_permille = 200,
+                            .flags = MSG_IO_RUN},
+                      io2;
     assert_int_equal(msg_pack_io_setpoint(p, &io), MSG_IO_SETPOINT_LEN);
     assert_true(msg_unpack_io_setpoint(p, MSG_IO_SETPOINT_LEN, &io2));
     assert_int_equal(io2.motor_speed_cmd_rpm, 500);
     io.motor_speed_cmd_rpm = 18001;
     msg_pack_io_setpoint(p, &io);
     assert_false(msg_unpack_io_setpoint(p, MSG_IO_SETPOINT_LEN, &io2));
-    msg_soc_window_t w = {600, 400}, w2;
+    msg_soc_window_t w = {.soc_low_permille = 600, .soc_high_permille = 400}, w2;
     msg_pack_soc_window(p, &w);
     assert_false(msg_unpack_soc_window(p, 4, &w2));
-    msg_telem_rate_t r = {15}, r2;
+    msg_telem_rate_t r = {.period_ms = 15}, r2;
     msg_pack_telem_rate(p, &r);
     assert_false(msg_unpack_telem_rate(p, 2, &r2));
     assert_int_equal(MSG_ID_VERSION(MSG_TELEMETRY), MSG_PROTOCOL_VERSION);

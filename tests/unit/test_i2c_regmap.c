@@ -20,7 +20,9 @@ static void test_block_round_trip(void **st)
     (void)st;
     i2c_regmap_t r;
     i2c_regmap_init(&r);
-    i2c_speed_report_t rep = {I2C_STATUS_RUNNING, 42, 17999, 8000, 30000, 3, 1, 8}, got;
+    i2c_speed_report_t rep = {.status = I2C_STATUS_RUNNING, .seq = 42, .motor_rpm = 17999, .engine_rpm = 8000,
+                              .generator_rpm = 30000, .age_ms = 3, .errors = 1, .reset_cause = 8},
+                       got;
     i2c_regmap_set_report(&r, &rep);
     uint8_t b[I2C_BLOCK_LEN];
     read_block(&r, b);
@@ -37,7 +39,8 @@ static void test_snapshot_is_consistent(void **st)
     (void)st;
     i2c_regmap_t r;
     i2c_regmap_init(&r);
-    i2c_speed_report_t a = {0, 1, 100, 200, 300, 0, 0, 0}, b2 = {0, 2, 101, 201, 301, 0, 0, 0}, got;
+    i2c_speed_report_t a = {.seq = 1, .motor_rpm = 100, .engine_rpm = 200, .generator_rpm = 300},
+                       b2 = {.seq = 2, .motor_rpm = 101, .engine_rpm = 201, .generator_rpm = 301}, got;
     i2c_regmap_set_report(&r, &a);
     i2c_regmap_on_start(&r);
     i2c_regmap_on_write(&r, 0); /* latch */
@@ -55,7 +58,7 @@ static void test_snapshot_is_consistent(void **st)
 static void test_corruption_rejected(void **st)
 {
     (void)st;
-    i2c_speed_report_t rep = {0, 9, 1234, 5678, 9012, 0, 0, 0}, got;
+    i2c_speed_report_t rep = {.seq = 9, .motor_rpm = 1234, .engine_rpm = 5678, .generator_rpm = 9012}, got;
     uint8_t b[I2C_BLOCK_LEN];
     i2c_speed_encode_block(b, &rep);
     for (int i = 0; i < I2C_BLOCK_LEN; i++)

@@ -7,7 +7,7 @@
 
 #include "common/base/pi_ctrl.h"
 
-static const pi_params_t P = {2.0f, 10.0f, -5.0f, 5.0f};
+static const pi_params_t P = {.kp = 2.0f, .ki_ps = 10.0f, .out_min = -5.0f, .out_max = 5.0f};
 
 static void integrates_and_adds_feedforward(void **state)
 {
@@ -54,7 +54,7 @@ static void limits_and_validation(void **state)
     (void)state;
     pi_state_t s = {0};
     assert_float_equal(pi_step(&s, &P, -100.0f, 0.0f, 0.01f), -5.0, 0);
-    pi_params_t bad = {1.0f, 1.0f, 1.0f, -1.0f};
+    pi_params_t bad = {.kp = 1.0f, .ki_ps = 1.0f, .out_min = 1.0f, .out_max = -1.0f};
     assert_int_equal(pi_validate(&bad), CORE_ERR_PARAM);
     assert_int_equal(pi_validate(&P), CORE_OK);
 }

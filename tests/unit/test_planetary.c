@@ -7,7 +7,7 @@
 
 #include "common/hev/planetary.h"
 
-static const planetary_params_t G = {14, 46};
+static const planetary_params_t G = {.sun_teeth = 14, .ring_teeth = 46};
 
 static void willis_identity_and_inverses(void **state)
 {
@@ -47,9 +47,9 @@ static void torque_balance_and_power(void **state)
 static void validate_rejects_bad_teeth(void **state)
 {
     (void)state;
-    planetary_params_t bad = {46, 14};
+    planetary_params_t bad = {.sun_teeth = 46, .ring_teeth = 14};
     assert_int_equal(planetary_validate(&bad), CORE_ERR_PARAM);
-    planetary_params_t zero = {0, 46};
+    planetary_params_t zero = {.sun_teeth = 0, .ring_teeth = 46};
     assert_int_equal(planetary_validate(&zero), CORE_ERR_PARAM);
     assert_int_equal(planetary_validate(&G), CORE_OK);
 }

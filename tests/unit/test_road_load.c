@@ -10,8 +10,13 @@
 
 static road_load_params_t bench_a(void)
 {
-    road_load_params_t p = {ROAD_LOAD_PHYSICAL, 400.0f, 9.81f, 0.01f, 1.22f, 0.19f * 1.6f,
-                            0, 0, 0, ROAD_LOAD_ZERO_SPEED_BAND_MPS};
+    road_load_params_t p = {.model = ROAD_LOAD_PHYSICAL,
+                            .mass_kg = 400.0f,
+                            .gravity_mps2 = 9.81f,
+                            .rolling_coeff = 0.01f,
+                            .air_density_kgpm3 = 1.22f,
+                            .drag_area_m2 = 0.19f * 1.6f,
+                            .zero_speed_band_mps = ROAD_LOAD_ZERO_SPEED_BAND_MPS};
     return p;
 }
 
@@ -69,8 +74,13 @@ static void zero_speed_rule_and_continuity(void **state)
 static void coastdown_abc(void **state)
 {
     (void)state;
-    road_load_params_t p = {ROAD_LOAD_COASTDOWN, 1500.0f, 9.81f, 0, 0, 0, 130.0f, 1.2f, 0.42f,
-                            ROAD_LOAD_ZERO_SPEED_BAND_MPS};
+    road_load_params_t p = {.model = ROAD_LOAD_COASTDOWN,
+                            .mass_kg = 1500.0f,
+                            .gravity_mps2 = 9.81f,
+                            .coast_a_n = 130.0f,
+                            .coast_b_nspm = 1.2f,
+                            .coast_c_ns2pm2 = 0.42f,
+                            .zero_speed_band_mps = ROAD_LOAD_ZERO_SPEED_BAND_MPS};
     assert_int_equal(road_load_validate(&p), CORE_OK);
     assert_float_equal(road_load_forces(&p, 25.0f, 0, 0).total_n, 130.0 + 1.2 * 25 + 0.42 * 625,
                        1e-2);

@@ -8,7 +8,7 @@
 
 #include "common/hev/soc_counter.h"
 
-static const soc_counter_params_t P = {1200, 59310, 50};
+static const soc_counter_params_t P = {.capacity_mah = 1200, .charge_eff_q16 = 59310, .calibration_samples = 50};
 
 /* Synthetic 1-hour profile at 100 Hz: discharge pulses, regen, a sine ripple (mA, + charging). */
 static int32_t profile_ma(long k)
@@ -87,7 +87,8 @@ static void overflow_bounds(void **state)
 {
     (void)state;
     /* The largest capacity and the largest sample over 2 h at 100 Hz: exact, no overflow. */
-    soc_counter_params_t big = {SOC_COUNTER_MAX_CAPACITY_MAH, 65535, 1};
+    soc_counter_params_t big = {.capacity_mah = SOC_COUNTER_MAX_CAPACITY_MAH, .charge_eff_q16 = 65535,
+                                .calibration_samples = 1};
     soc_counter_state_t s;
     soc_counter_init(&s, &big, 0);
     for (long k = 0; k < 90000; k++) /* 100 A for 1,800 s at 20 ms: 50 Ah of 100 Ah, x 65535/65536 */
@@ -99,7 +100,8 @@ static void overflow_bounds(void **state)
     assert_int_equal(soc_counter_soc_ppm(&s), 0);
     assert_true(s.flags & SOC_FLAG_EMPTY);
     assert_false(s.flags & SOC_FLAG_INPUT_CLAMPED);
-    soc_counter_params_t too_big = {SOC_COUNTER_MAX_CAPACITY_MAH + 1, 65535, 1};
+    soc_counter_params_t too_big = {.capacity_mah = SOC_COUNTER_MAX_CAPACITY_MAH + 1, .charge_eff_q16 = 65535,
+                                    .calibration_samples = 1};
     assert_int_equal(soc_counter_validate(&too_big), CORE_ERR_PARAM);
     /* beyond the documented per-sample range: clamped and flagged */
     soc_counter_step(&s, &big, 200000, 10000);
@@ -116,7 +118,11 @@ static void overflow_bounds(void **state)
 static void accumulate_then_normalize_equals_step(void **state)
 {
     (void)state;
-    soc_counter_params_t caps[] = {P, {SOC_COUNTER_MAX_CAPACITY_MAH, 65535, 1}, {100, 65535, 1}};
+    soc_counter_params_t caps[] = {
+        P,
+        {.capacity_mah = SOC_COUNTER_MAX_CAPACITY_MAH, .charge_eff_q16 = 65535, .calibration_samples = 1},
+        {.capacity_mah = 100, .charge_eff_q16 = 65535, .calibration_samples = 1},
+    };
     for (unsigned c = 0; c < sizeof caps / sizeof caps[0]; c++) {
         soc_counter_state_t a, b;
         soc_counter_init(&a, &caps[c], 500000);
@@ -146,7 +152,7 @@ static void accumulate_then_normalize_equals_step(void **state)
 static void validate(void **state)
 {
     (void)state;
-    soc_counter_params_t bad = {0, 59310, 50};
+    soc_counter_params_t bad = {.capacity_mah = 0, .charge_eff_q16 = 59310, .calibration_samples = 50};
     assert_int_equal(soc_counter_validate(&bad), CORE_ERR_PARAM);
     assert_int_equal(soc_counter_validate(NULL), CORE_ERR_NULL);
 }

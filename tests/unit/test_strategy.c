@@ -43,7 +43,7 @@ typedef struct {
 
 static op_point_t op_point(const hev_drivetrain_fix_t *k, const hev_strategy_out_t *out)
 {
-    op_point_t op = {0, 0, 0};
+    op_point_t op = {.torque_unm = 0, .throttle_permille = 0, .current_ma = 0};
     if (out->engine_power_mw == HEV_ENGINE_IDLE)
         return op;
     assert_true(out->engine_power_mw >= 0 && out->engine_op_speed_rpm >= 1);
