@@ -73,7 +73,7 @@ static int32_t mul_q16(int32_t x, uint16_t q16)
 
 /* floor(x / d) for 0 <= x < 2^31, 0 < d < 2^30 by shift and subtract, starting at the highest
  * multiple needed: log2(x / d) + 1 rounds (1-2 at a 10 ms sample of a few amps, at most 20 for the
- * documented range), exact, about 15 AVR cycles a round instead of ~600 for a 32-bit division. */
+ * documented range), exact, about 15 AVR cycles a round instead of ~650 for a 32-bit division. */
 static uint32_t udiv_small(uint32_t x, uint32_t d)
 {
     uint32_t q = 0, bit = 1;

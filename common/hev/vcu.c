@@ -502,7 +502,7 @@ static uint16_t vcu_motor_command(vcu_state_t *s, const vcu_coef_t *p, int32_t r
     return (uint16_t)(cmd_rpm > 0 ? cmd_rpm : 0); /* max_rpm < 65535 */
 }
 
-/* The generator loop (50 Hz, even steps): the engine-speed PI trims the operating point's current
+/* The generator loop (50 Hz, odd steps): the engine-speed PI trims the operating point's current
  * feed-forward, the converter duty follows from the current. Held between its steps. */
 static void vcu_generator_loop(vcu_state_t *s, const vcu_coef_t *p, const vcu_inputs_t *in)
 {
@@ -519,10 +519,10 @@ static void vcu_generator_loop(vcu_state_t *s, const vcu_coef_t *p, const vcu_in
                                               &s->gen_saturated);
 }
 
-/* The engine operating point, one stage per odd step after the strategy: power at a speed ->
- * torque (a division); the engine curve at that speed and the generator current feed-forward for
- * the torque; the throttle feed-forward from the two (a division). No step carries more than one
- * division. */
+/* The engine operating point, one stage per even slot after the strategy (4, 6, 8): power at a
+ * speed -> torque (a division); the engine curve at that speed and the generator current
+ * feed-forward for the torque; the throttle feed-forward from the two (a division). No step
+ * carries more than one division. */
 static void vcu_op_point_stage(vcu_state_t *s, const vcu_coef_t *p, uint8_t tick)
 {
     const hev_strategy_out_t *so = &s->so;
@@ -557,7 +557,7 @@ static void vcu_engine_outputs(vcu_state_t *s, const vcu_coef_t *p, const vcu_in
     if (s->engine_state == VCU_ENGINE_FAULT)
         out->flags |= VCU_FLAG_ENGINE_FAULT;
     if (s->engine_state != VCU_ENGINE_RUNNING || s->so.engine_speed_cmd_rpm <= 0) {
-        s->gen_current_ma = 0; /* off at once (the loop only runs on even steps) */
+        s->gen_current_ma = 0; /* off at once (the loop only runs on odd steps) */
         s->gen_duty_permille = 0;
         s->gen_saturated = false;
     }
@@ -588,13 +588,15 @@ static void vcu_soc_flags(const vcu_state_t *s, vcu_outputs_t *out)
         out->flags |= VCU_FLAG_NOT_CALIBRATED;
 }
 
-/* The rate groups of the step (tick = steps since start modulo VCU_TICKS):
- *   every step (100 Hz): SOC, reference, vehicle speed PI and motor command, engine sequencer,
- *     throttle slew, outputs;
- *   even steps (50 Hz): the generator loop (engine-speed PI and converter duty);
- *   odd steps (10 Hz each): the strategy's decision, then the operating point's torque, throttle
- *     and generator current, one stage per step, then the drive-cycle prefetch.
- * The budget is 2,000 AVR cycles for any step (docs/firmware.md). */
+/* The rate groups of the step (tick = steps since start modulo VCU_TICKS; VCU_TICK_* in vcu.h):
+ *   every step (100 Hz): the coulomb counter's sample, reference, vehicle speed PI and motor
+ *     command, engine sequencer, throttle slew, outputs;
+ *   odd steps (50 Hz): the generator loop (engine-speed PI and converter duty);
+ *   even slots (10 Hz each): 0 the SOC read and the drive-cycle prefetch in turns (5 Hz each),
+ *     2 the strategy's decision, 4 / 6 / 8 the operating point's torque, engine curve and
+ *     generator current (with the battery-empty check), throttle.
+ * The budget is 2,000 AVR cycles for any step; the measured cycles per configuration and per
+ * slot are in docs/firmware.md (re-measure them there after a change to the step). */
 void vcu_step(vcu_state_t *s, const vcu_coef_t *p, const vcu_inputs_t *in, uint32_t dt_us,
               vcu_outputs_t *out)
 {

@@ -176,7 +176,7 @@ typedef struct {
     int32_t soc_ppm;               /* the SOC as last read (5 Hz; every step while stopped) */
     uint16_t battery_check_ms;     /* the clock (low 16 bits) at the last battery-empty check */
     hev_strategy_out_t so;         /* the strategy's last decision (10 Hz) */
-    int32_t op_torque_unm;         /* its engine operating point, solved one stage per odd step */
+    int32_t op_torque_unm;         /* its engine operating point, solved one stage per even slot */
     hev_engine_curve_t op_curve;   /* the engine curve at its speed */
     uint16_t op_throttle_permille;
     int32_t op_current_ma;
