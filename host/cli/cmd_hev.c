@@ -286,8 +286,10 @@ static int sim_execute(const hev_sim_opts_t *o, hev_run_config_t *cfg, const cha
     if (hev_trace_open(&t, path, o->trace_hz) != 0)
         return fprintf(stderr, "hevlab: %s: cannot write: %s\n", path, strerror(errno)), EXIT_BAD_INPUT;
     hev_run_summary_t s;
-    int rc = hev_run(cfg, hev_trace_row, &t, &s, err, (int)sizeof err);
-    if (hev_trace_close(&t) != 0 && rc == 0) {
+    sample_sink_t sink = hev_trace_sink_bind(&t);
+    int rc = hev_run(cfg, sink_put_hev, &sink, &s, err, (int)sizeof err);
+    char close_err[64];
+    if (sink.close(sink.ctx, close_err, sizeof close_err) != 0 && rc == 0) {
         rc = -1;
         snprintf(err, sizeof err, "%s: write failed", path);
     }

@@ -36,6 +36,25 @@ int hev_trace_close(hev_trace_t *t)
     return (fclose(t->f) != 0 || bad) ? -1 : 0;
 }
 
+static int trace_put(void *ctx, const sample_t *s)
+{
+    return s->kind == SAMPLE_HEV ? hev_trace_row(ctx, &s->u.hev) : 0;
+}
+
+static int trace_close(void *ctx, char *err, size_t err_len)
+{
+    if (hev_trace_close(ctx)) {
+        snprintf(err, err_len, "trace.csv: write failed");
+        return -1;
+    }
+    return 0;
+}
+
+sample_sink_t hev_trace_sink_bind(hev_trace_t *t)
+{
+    return (sample_sink_t){.ctx = t, .name = "trace.csv", .put = trace_put, .close = trace_close};
+}
+
 void hev_summary_fields(json_out_t *j, const char *config, const char *cycle, const char *dir,
                         const hev_run_summary_t *s)
 {

@@ -5,6 +5,7 @@
 #include <stdio.h>
 
 #include "host/hev/hev_run.h"
+#include "host/sink/sample_sink.h"
 #include "host/util/json_out.h"
 
 typedef struct {
@@ -19,6 +20,8 @@ int hev_trace_open(hev_trace_t *t, const char *path, double rows_per_s);
 int hev_trace_row(void *ctx, const hev_run_sample_t *s);
 /* Closes; 0, or -1 if a write failed. */
 int hev_trace_close(hev_trace_t *t);
+/* The trace as a sample sink (SAMPLE_HEV samples; close() = hev_trace_close with a message). */
+sample_sink_t hev_trace_sink_bind(hev_trace_t *t);
 
 /* The summary keys common to both runs, into an open JSON object. */
 void hev_summary_fields(json_out_t *j, const char *config, const char *cycle, const char *dir,

@@ -10,7 +10,8 @@
 #include "host/files/cycle_file.h"
 #include "host/bench/driver_model.h"
 #include "host/files/plant_file.h"
-#include "host/bench/sim_drive.h"
+#include "host/bench/bench_loop.h"
+#include "host/bench/sim_bench.h"
 #include "host/files/vehicle_file.h"
 
 #define REPEATS 3
@@ -36,9 +37,8 @@ static int bench_case(const char *name, const char *bench, sup_mode_t mode, bool
     }
     pp.shaft.rigid = rigid;
     double dur = drive_cycle_duration_s(&c.cycle);
-    size_t cap = (size_t)(dur / 0.01) + 4;
     uint32_t every = period_s >= 0.01 ? 1u : (uint32_t)lround(0.01 / period_s);
-    sim_row_t *rows = malloc(cap * sizeof *rows);
+    uint32_t period_us = (uint32_t)lround(period_s * 1e6);
     driver_model_t dm;
     driver_if_t drv = {0};
     if (mode == SUP_MODE_DRIVER) {
@@ -46,70 +46,64 @@ static int bench_case(const char *name, const char *bench, sup_mode_t mode, bool
         driver_model_bind(&dm, &drv);
     }
     double best_wall = 1e30, best_cpu = 1e30;
-    sim_run_result_t r = {0};
+    bench_loop_result_t r = {0};
+    bench_plant_counts_t counts = {0};
+    static sim_bench_t sb;
     for (int k = 0; k < REPEATS; k++) {
-        sim_run_config_t cfg = {.plant = &pp, .duration_s = dur, .record_every = every,
-                                .rows = rows, .rows_capacity = cap};
-        cfg.sup = (supervisor_params_t){.mode = mode, .braking_model = brake,
-                                        .period_s = (float)period_s, .vehicle = &v,
-                                        .cycle = &c.cycle, .driver = drv,
-                                        .dm_torque_max_nm = v.motor_peak_torque_nm,
-                                        .torque_feedforward = true};
+        supervisor_params_t sp = {.mode = mode, .braking_model = brake, .period_us = period_us,
+                                  .period_s = (float)period_s, .vehicle = &v,
+                                  .cycle = &c.cycle, .driver = drv,
+                                  .dm_torque_max_nm = v.motor_peak_torque_nm,
+                                  .torque_feedforward = true};
         if (mode == SUP_MODE_DRIVER)
             driver_model_init(&dm, &v, &c.cycle, 2.0f, v.motor_peak_torque_nm);
+        if (sim_bench_create(&sb, &pp, period_us, err, sizeof err)) {
+            fprintf(stderr, "%s: %s\n", name, err);
+            return 1;
+        }
+        /* the samples go to the statistics only, as in `bench sim --no-plots` without files */
+        bench_loop_config_t lc = {.sup = &sp, .dm = &sb.dm, .dyno = &sb.dyno, .clock = &sb.clock,
+                                  .meter = &sb.meter, .duration_us = (uint64_t)llround(dur * 1e6),
+                                  .record_every = every};
         double c0 = cpu_s();
-        if (sim_run(&cfg, &r, err, sizeof err)) {
+        if (bench_loop_run(&lc, &r, err, sizeof err)) {
             fprintf(stderr, "%s: %s\n", name, err);
             return 1;
         }
         double cpu = cpu_s() - c0;
+        bench_plant_counts(&sb.plant, &counts);
+        sim_bench_destroy(&sb);
         best_wall = fmin(best_wall, r.wall_s);
         best_cpu = fmin(best_cpu, cpu);
     }
-    double per_tick = (double)r.counts.steps / (double)r.ticks;
+    double per_tick = (double)counts.steps / (double)r.ticks;
     printf("%-44s %7.0fx real time (best of %d: wall %.3f s, CPU %.3f s) | CVODE %ld steps, "
            "%ld RHS, %ld Jac, %ld setups, %ld reinit | %.2f steps/tick\n",
-           name, dur / best_wall, REPEATS, best_wall, best_cpu, r.counts.steps, r.counts.rhs_evals,
-           r.counts.jac_evals, r.counts.lin_setups, r.counts.reinits, per_tick);
-    free(rows);
+           name, dur / best_wall, REPEATS, best_wall, best_cpu, counts.steps, counts.rhs_evals,
+           counts.jac_evals, counts.lin_setups, counts.reinits, per_tick);
     cycle_free(&c);
     return per_tick > 4.0 ? 1 : 0;
 }
 
 /* A drive that answers instantly: isolates the supervisor's own cost per tick. */
-static int st_mode(void *ctx, drive_mode_t m)
+typedef struct {
+    float w;
+} stub_drive_t;
+
+static drive_err_t st_read(void *ctx, uint64_t now_us, drive_feedback_t *f)
+{
+    const stub_drive_t *d = ctx;
+    *f = (drive_feedback_t){.speed_radps = d->w, .torque_nm = 0.5f * d->w,
+                            .state = DRIVE_STATE_ENABLED, .sample_us = now_us};
+    return DRIVE_OK;
+}
+
+static drive_err_t st_command(void *ctx, uint64_t now_us, const drive_command_t *c)
 {
     (void)ctx;
-    (void)m;
-    return 0;
-}
-static int st_ref(void *ctx, float r, float rate)
-{
-    (void)ctx;
-    (void)r;
-    (void)rate;
-    return 0;
-}
-static int st_one(void *ctx, float x)
-{
-    (void)ctx;
-    (void)x;
-    return 0;
-}
-static int st_lim(void *ctx, float lo, float hi)
-{
-    (void)ctx;
-    (void)lo;
-    (void)hi;
-    return 0;
-}
-static float st_speed(void *ctx)
-{
-    return *(float *)ctx;
-}
-static float st_torque(void *ctx)
-{
-    return 0.5f * *(float *)ctx;
+    (void)now_us;
+    (void)c;
+    return DRIVE_OK;
 }
 
 static double mono_ns(void)
@@ -126,27 +120,25 @@ static int bench_tick(const char *bench, sup_mode_t mode)
     cycle_data_t c;
     if (vehicle_load(bench, &v, err, sizeof err) || cycle_load("udds", &c, err, sizeof err))
         return 1;
-    float w = 0.0f;
-    drive_if_t d = {.ctx = &w, .set_mode = st_mode, .set_reference = st_ref,
-                    .set_torque_feedforward = st_one, .set_torque_limits = st_lim,
-                    .speed_radps = st_speed, .torque_nm = st_torque};
+    stub_drive_t stub = {0};
+    drive_if_t d = {.ctx = &stub, .name = "stub", .read = st_read, .command = st_command};
     driver_model_t dm;
     driver_model_init(&dm, &v, &c.cycle, 2.0f, v.motor_peak_torque_nm);
     driver_if_t drv;
     driver_model_bind(&dm, &drv);
-    supervisor_params_t sp = {.mode = mode, .braking_model = true, .period_s = 0.01f,
+    supervisor_params_t sp = {.mode = mode, .braking_model = true, .period_us = 10000, .period_s = 0.01f,
                               .vehicle = &v, .cycle = &c.cycle, .driver = drv,
                               .dm_torque_max_nm = 120.0f, .torque_feedforward = true};
     supervisor_state_t st;
-    supervisor_init(&st, &sp, &d, &d);
+    supervisor_init(&st, &sp);
     double worst = 0.0, total = 0.0;
     uint32_t n = 136900;
     for (uint32_t k = 0; k < n; k++) {
         float t = 0.01f * (float)k;
-        w = 8.2f * drive_cycle_speed_mps(&c.cycle, t);
+        stub.w = 8.2f * drive_cycle_speed_mps(&c.cycle, t);
         supervisor_sample_t s;
         double t0 = mono_ns();
-        supervisor_tick(&st, &sp, &d, &d, t, &s);
+        supervisor_tick(&st, &sp, &d, &d, (uint64_t)k * 10000u, &s);
         double dt = mono_ns() - t0;
         total += dt;
         worst = dt > worst ? dt : worst;

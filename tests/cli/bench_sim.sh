@@ -114,3 +114,33 @@ expect_exit "solver failure: exit 1 with the SUNDIALS message" 1 "SUNDIALS" "$H"
 expect_exit "compare: missing column" 2 "no column 'nosuch'" "$H" compare "$T/a/trace.csv" "$T/b/trace.csv" --signal nosuch
 printf 'time_s,x\n0,1\n1,oops\n' >"$T/bad.csv"
 expect_exit "compare: bad number names file:line" 2 "bad.csv:3" "$H" compare "$T/bad.csv" "$T/a/trace.csv" --signal x
+expect_exit "--period-ms not a whole number of microseconds" 2 "whole number of microseconds" "$H" bench sim --bench bench_a --cycle udds --out "$T/x" --period-ms 1.0005
+
+# Paced to the wall clock (real-time clock seam, outputs through the ring and its thread): the
+# same trace as the unpaced run of the same 3 s (the clock only waits; the plant is the same).
+"$H" bench sim --bench bench_a --cycle udds --duration 3 --out "$T/u" --no-plots --json >"$T/u.json" 2>"$T/err"
+if timeout 30 "$H" bench sim --bench bench_a --cycle udds --duration 3 --out "$T/rt" --no-plots --realtime >"$T/rt.txt" 2>"$T/err" &&
+   cmp -s "$T/u/trace.csv" "$T/rt/trace.csv" && grep -q "paced: 300 ticks" "$T/rt.txt" &&
+   grep -q " 0 samples dropped" "$T/rt.txt"; then
+  ok "bench sim --realtime: paced run, trace identical to the unpaced one, nothing dropped ($(grep paced "$T/rt.txt" | sed 's/^ *//'))"
+else
+  no "bench sim --realtime (stdout: $(head -c 300 "$T/rt.txt"); stderr: $(head -c 300 "$T/err"))"
+fi
+wall=$(python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); print(d["duration_s"])' "$T/u.json" 2>/dev/null)
+[ "$wall" = "3" ] && ok "bench sim --duration 3 summary says 3 s" || no "bench sim --duration 3 summary says 3 s (got $wall)"
+
+# Ctrl-C during a paced run: exit 1 with one line, the trace ends in a whole row, summary kept.
+timeout 30 "$H" bench sim --bench bench_a --cycle udds --duration 20 --out "$T/int" --no-plots --realtime >"$T/int.txt" 2>"$T/err" &
+pid=$!
+sleep 2
+kill -INT $pid
+wait $pid
+rc=$?
+last=$(tail -n 1 "$T/int/trace.csv")
+fields=$(printf '%s\n' "$last" | awk -F, '{print NF}')
+if [ "$rc" -eq 1 ] && grep -q "interrupted at t = " "$T/err" && [ "$fields" -eq 26 ] &&
+   [ -s "$T/int/summary.json" ] && json_ok "$T/int/summary.json" energy_wh; then
+  ok "bench sim: SIGINT ends the run with exit 1, a whole last row ($(printf '%s' "$last" | cut -d, -f1) s) and a summary"
+else
+  no "bench sim: SIGINT (rc=$rc, fields=$fields, stderr: $(head -c 300 "$T/err"))"
+fi

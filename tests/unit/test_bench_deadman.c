@@ -1,5 +1,5 @@
-/* The simulated drives' dead-man: when the master stops sending references the drives drop to
- * zero torque within the dead-man time and stay there (the bench coasts to a stop). */
+/* The simulated CiA 402 drives: the state machine, and the dead-man (quick stop, then a fault
+ * that needs a reset) when the master stops sending commands. */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -8,60 +8,154 @@
 
 #include <cmocka.h>
 
-#include "host/bench/sim_drive.h"
+#include "host/bench/sim_bench.h"
+
+#define PERIOD_US 10000u
+
+static drive_command_t cmd(drive_request_t r, drive_mode_t m, float ref)
+{
+    return (drive_command_t){.request = r, .mode = m, .reference = ref,
+                             .torque_min_nm = -100.0f, .torque_max_nm = 100.0f};
+}
+
+static drive_state_t state_of(const drive_if_t *d, uint64_t t_us)
+{
+    drive_feedback_t f;
+    assert_int_equal(d->read(d->ctx, t_us, &f), DRIVE_OK);
+    return f.state;
+}
+
+static void make(sim_bench_t *sb)
+{
+    bench_plant_params_t p;
+    bench_plant_defaults(&p);
+    char err[256];
+    assert_int_equal(sim_bench_create(sb, &p, PERIOD_US, err, sizeof err), 0);
+}
+
+/* CiA 402 transitions 2, 3, 4 (and the shortcut 2 + 3 + 4 refused: enable from switch on
+ * disabled does nothing), 5, 8, 11 and 15; torque only in operation enabled. */
+static void state_machine(void **state)
+{
+    (void)state;
+    static sim_bench_t sb;
+    make(&sb);
+    const drive_if_t *dm = &sb.dm;
+    assert_int_equal(state_of(dm, 0), DRIVE_STATE_SWITCH_ON_DISABLED);
+    assert_int_equal(dm->command(dm->ctx, 0, &(drive_command_t){.request = DRIVE_REQ_ENABLE,
+                                                                 .torque_min_nm = -1, .torque_max_nm = 1}),
+                     DRIVE_OK);
+    assert_int_equal(state_of(dm, 0), DRIVE_STATE_SWITCH_ON_DISABLED);
+    drive_state_t path[] = {DRIVE_STATE_READY, DRIVE_STATE_SWITCHED_ON, DRIVE_STATE_ENABLED};
+    for (int i = 0; i < 3; i++) {
+        drive_request_t r = drive_request_towards_enabled(state_of(dm, 0));
+        drive_command_t c = cmd(r, DRIVE_MODE_TORQUE, 20.0f);
+        assert_int_equal(dm->command(dm->ctx, 0, &c), DRIVE_OK);
+        assert_int_equal(state_of(dm, 0), path[i]);
+    }
+    /* enabled: 20 N m into the free shaft accelerates it */
+    char err[256];
+    drive_command_t run = cmd(DRIVE_REQ_ENABLE, DRIVE_MODE_TORQUE, 20.0f);
+    for (uint64_t t = PERIOD_US; t <= 20 * PERIOD_US; t += PERIOD_US) {
+        assert_int_equal(sb.clock.wait_until(sb.clock.ctx, t, err, sizeof err), 0);
+        assert_int_equal(dm->command(dm->ctx, t, &run), DRIVE_OK);
+    }
+    drive_feedback_t f;
+    dm->read(dm->ctx, 0, &f);
+    assert_true(f.speed_radps > 1.0f);
+    assert_true(fabsf(f.torque_nm - 20.0f) < 1.0f);
+    assert_int_equal(f.sample_us, 20 * PERIOD_US);
+    /* a malformed command is refused and changes nothing */
+    drive_command_t bad = run;
+    bad.reference = NAN;
+    assert_int_equal(dm->command(dm->ctx, 0, &bad), DRIVE_ERR_INVALID);
+    bad = run;
+    bad.torque_min_nm = 5.0f, bad.torque_max_nm = -5.0f;
+    assert_int_equal(dm->command(dm->ctx, 0, &bad), DRIVE_ERR_INVALID);
+    assert_int_equal(state_of(dm, 0), DRIVE_STATE_ENABLED);
+    /* requested quick stop: zero torque, then switch on disabled after the reaction time */
+    drive_command_t qs = cmd(DRIVE_REQ_QUICK_STOP, DRIVE_MODE_TORQUE, 20.0f);
+    uint64_t t0 = 20 * PERIOD_US;
+    assert_int_equal(dm->command(dm->ctx, t0, &qs), DRIVE_OK);
+    assert_int_equal(state_of(dm, t0), DRIVE_STATE_QUICK_STOP);
+    assert_int_equal(sb.clock.wait_until(sb.clock.ctx, t0 + PERIOD_US, err, sizeof err), 0);
+    dm->read(dm->ctx, 0, &f);
+    assert_true(fabsf(f.torque_nm) < 0.5f);
+    for (uint64_t t = t0 + 2 * PERIOD_US; t <= t0 + SIM_DRIVE_REACTION_US + PERIOD_US; t += PERIOD_US)
+        assert_int_equal(sb.clock.wait_until(sb.clock.ctx, t, err, sizeof err), 0);
+    assert_int_equal(state_of(dm, 0), DRIVE_STATE_SWITCH_ON_DISABLED);
+    assert_int_equal(f.fault_code, 0);
+    sim_bench_destroy(&sb);
+}
 
 static void master_dies_drives_go_safe(void **state)
 {
     (void)state;
-    bench_plant_params_t p;
-    bench_plant_defaults(&p);
-    bench_plant_t bp;
-    char err[256];
-    assert_int_equal(bench_plant_create(&bp, &p, 0.0, 0.0, err, sizeof err), 0);
-    sim_drive_t dm_sim, dyno_sim;
-    drive_if_t dm, dyno;
-    sim_drive_bind(&dm_sim, &bp, PLANT_DRIVE_DM, &dm);
-    sim_drive_bind(&dyno_sim, &bp, PLANT_DRIVE_DYNO, &dyno);
-    assert_int_equal(dm.set_mode(dm.ctx, DRIVE_MODE_SPEED), 0);
-    assert_int_equal(dyno.set_mode(dyno.ctx, DRIVE_MODE_TORQUE), 0);
-    dm.set_torque_limits(dm.ctx, -100.0f, 100.0f);
+    static sim_bench_t sb;
+    make(&sb);
+    const drive_if_t *dm = &sb.dm, *dyno = &sb.dyno;
+    for (int i = 0; i < 3; i++) {
+        drive_command_t a = cmd(drive_request_towards_enabled(state_of(dm, 0)), DRIVE_MODE_SPEED, 0);
+        drive_command_t b = cmd(drive_request_towards_enabled(state_of(dyno, 0)), DRIVE_MODE_TORQUE, 0);
+        dm->command(dm->ctx, 0, &a);
+        dyno->command(dyno->ctx, 0, &b);
+    }
+    assert_int_equal(state_of(dm, 0), DRIVE_STATE_ENABLED);
+    assert_int_equal(state_of(dyno, 0), DRIVE_STATE_ENABLED);
     /* 1 s of a healthy master at 10 ms: DM to 200 rad/s against 10 N m of dyno load. */
-    double t = 0.0;
+    char err[256];
+    drive_command_t a = cmd(DRIVE_REQ_ENABLE, DRIVE_MODE_SPEED, 200.0f);
+    drive_command_t b = cmd(DRIVE_REQ_ENABLE, DRIVE_MODE_TORQUE, -10.0f);
+    uint64_t t = 0;
     for (int k = 0; k < 100; k++) {
-        t = 0.01 * k;
-        assert_false(sim_drive_watch(&dm_sim, t));
-        assert_false(sim_drive_watch(&dyno_sim, t));
-        assert_int_equal(dm.set_reference(dm.ctx, 200.0f, 0.0f), 0);
-        assert_int_equal(dyno.set_reference(dyno.ctx, -10.0f, 0.0f), 0);
-        assert_int_equal(bench_plant_advance(&bp, t + 0.01, err, sizeof err), 0);
+        t = (uint64_t)k * PERIOD_US;
+        assert_int_equal(sb.clock.wait_until(sb.clock.ctx, t, err, sizeof err), 0);
+        assert_int_equal(state_of(dm, t), DRIVE_STATE_ENABLED);
+        dm->command(dm->ctx, t, &a);
+        dyno->command(dyno->ctx, t, &b);
     }
-    assert_true(fabs(dm.speed_radps(dm.ctx) - 200.0f) < 5.0f);
-    assert_true(dm.torque_nm(dm.ctx) > 5.0f);
-    /* The master dies at t = 1 s: nothing but the plant clock goes on. */
-    double last_ref = t;
-    double tripped_at = -1.0;
-    for (int k = 101; k < 200; k++) {
-        t = 0.01 * k;
-        bool tripped_dm = sim_drive_watch(&dm_sim, t);
-        sim_drive_watch(&dyno_sim, t);
-        if (tripped_dm && tripped_at < 0)
-            tripped_at = t;
-        assert_int_equal(bench_plant_advance(&bp, t + 0.01, err, sizeof err), 0);
+    drive_feedback_t f;
+    dm->read(dm->ctx, t, &f);
+    assert_true(fabsf(f.speed_radps - 200.0f) < 5.0f);
+    assert_true(f.torque_nm > 5.0f);
+    /* The master dies at t = 0.99 s: nothing but the plant clock goes on. */
+    uint64_t last_cmd = t, quick_at = 0, fault_at = 0;
+    for (int k = 100; k < 200; k++) {
+        t = (uint64_t)k * PERIOD_US;
+        assert_int_equal(sb.clock.wait_until(sb.clock.ctx, t, err, sizeof err), 0);
+        drive_state_t s = state_of(dm, t);
+        if (s == DRIVE_STATE_QUICK_STOP && !quick_at)
+            quick_at = t;
+        if (s == DRIVE_STATE_FAULT && !fault_at)
+            fault_at = t;
     }
-    assert_true(tripped_at > last_ref + SIM_DRIVE_DEADMAN_S - 1e-9);
-    assert_true(tripped_at <= last_ref + SIM_DRIVE_DEADMAN_S + 0.0101);
-    assert_true(dyno_sim.tripped);
-    /* Safe state: both machines at zero torque, the bench coasting down, commands refused. */
-    assert_true(fabs(dm.torque_nm(dm.ctx)) < 0.5f);
-    assert_true(fabs(dyno.torque_nm(dyno.ctx)) < 0.5f);
-    assert_int_equal(dm.set_reference(dm.ctx, 200.0f, 0.0f), -1);
-    assert_int_equal(dm.set_mode(dm.ctx, DRIVE_MODE_SPEED), -1);
-    bench_plant_destroy(&bp);
+    assert_true(quick_at > last_cmd + SIM_DRIVE_DEADMAN_US);
+    assert_true(quick_at <= last_cmd + SIM_DRIVE_DEADMAN_US + PERIOD_US);
+    assert_true(fault_at >= quick_at + SIM_DRIVE_REACTION_US);
+    assert_true(fault_at <= quick_at + SIM_DRIVE_REACTION_US + PERIOD_US);
+    assert_int_equal(state_of(dyno, t), DRIVE_STATE_FAULT);
+    /* Safe state: both machines at zero torque, the bench coasting down; an enable is ignored
+     * until a fault reset, and the error code says why (RPDO timeout). */
+    dm->read(dm->ctx, t, &f);
+    assert_true(fabsf(f.torque_nm) < 0.5f);
+    assert_int_equal(f.fault_code, SIM_DRIVE_FAULT_RPDO_TIMEOUT);
+    dyno->read(dyno->ctx, t, &f);
+    assert_true(fabsf(f.torque_nm) < 0.5f);
+    dm->command(dm->ctx, t, &a);
+    assert_int_equal(state_of(dm, t), DRIVE_STATE_FAULT);
+    drive_command_t reset = cmd(DRIVE_REQ_FAULT_RESET, DRIVE_MODE_SPEED, 0.0f);
+    dm->command(dm->ctx, t, &reset);
+    dm->read(dm->ctx, t, &f);
+    assert_int_equal(f.state, DRIVE_STATE_SWITCH_ON_DISABLED);
+    assert_int_equal(f.fault_code, 0);
+    assert_int_equal(sb.dm_sim.deadman_trips, 1);
+    sim_bench_destroy(&sb);
 }
 
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(state_machine),
         cmocka_unit_test(master_dies_drives_go_safe),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

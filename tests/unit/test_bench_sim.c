@@ -18,8 +18,10 @@
 #include "host/bench/driver_model.h"
 #include "host/bench/driver_replay.h"
 #include "host/files/plant_file.h"
-#include "host/bench/sim_drive.h"
-#include "host/bench/trace_write.h"
+#include "host/bench/bench_loop.h"
+#include "host/bench/sim_bench.h"
+#include "host/sink/bench_trace_sink.h"
+#include "host/sink/sample_buffer.h"
 #include "host/files/vehicle_file.h"
 
 #define SEGMENT_S 300.0 /* UDDS 0-300 s: the first hills, stops, a 90 km/h peak */
@@ -28,8 +30,14 @@ typedef struct {
     vehicle_params_t v;
     bench_plant_params_t plant;
     cycle_data_t cycle;
-    sim_row_t *rows;
-    sim_run_result_t res;
+    bench_sample_t *rows; /* every tick's sample */
+    struct {
+        size_t rows;
+        uint64_t ticks;
+        double friction_j;
+        bench_plant_outputs_t final;
+        bench_plant_counts_t counts;
+    } res;
 } run_t;
 
 static void load(run_t *r, const char *bench)
@@ -49,21 +57,58 @@ static void run(run_t *r, sup_mode_t mode, bool brake, double period_s, double d
 {
     char err[512];
     size_t cap = (size_t)(duration_s / period_s) + 4;
-    r->rows = calloc(cap, sizeof *r->rows);
+    uint32_t period_us = (uint32_t)llround(period_s * 1e6);
+    sample_buffer_t buf;
+    assert_int_equal(sample_buffer_init(&buf, cap), 0);
+    sample_sink_t sink = sample_buffer_bind(&buf);
+    sim_bench_t *sb = malloc(sizeof *sb);
+    assert_non_null(sb);
+    if (sim_bench_create(sb, &r->plant, period_us, err, sizeof err))
+        fail_msg("sim_bench_create: %s", err);
+    supervisor_params_t sp = {.mode = mode, .braking_model = brake, .period_us = period_us,
+                              .period_s = (float)period_s, .vehicle = &r->v,
+                              .cycle = &r->cycle.cycle, .driver = driver,
+                              .dm_torque_max_nm = r->v.motor_peak_torque_nm,
+                              .torque_feedforward = true};
+    bench_loop_config_t lc = {.sup = &sp, .dm = &sb->dm, .dyno = &sb->dyno, .clock = &sb->clock,
+                              .meter = &sb->meter, .sink = &sink,
+                              .duration_us = (uint64_t)llround(duration_s * 1e6),
+                              .record_every = 1};
+    bench_loop_result_t lr;
+    if (bench_loop_run(&lc, &lr, err, sizeof err))
+        fail_msg("bench_loop_run: %s", err);
+    assert_int_equal(buf.dropped, 0);
+    r->rows = calloc(buf.count, sizeof *r->rows);
     assert_non_null(r->rows);
-    sim_run_config_t cfg = {.plant = &r->plant, .duration_s = duration_s, .record_every = 1,
-                            .rows = r->rows, .rows_capacity = cap};
-    cfg.sup = (supervisor_params_t){.mode = mode, .braking_model = brake,
-                                    .period_s = (float)period_s, .vehicle = &r->v,
-                                    .cycle = &r->cycle.cycle, .driver = driver,
-                                    .dm_torque_max_nm = r->v.motor_peak_torque_nm,
-                                    .torque_feedforward = true};
-    if (sim_run(&cfg, &r->res, err, sizeof err))
-        fail_msg("sim_run: %s", err);
+    for (size_t i = 0; i < buf.count; i++)
+        r->rows[i] = buf.items[i].u.bench;
+    r->res.rows = buf.count;
+    r->res.ticks = lr.ticks;
+    r->res.friction_j = lr.friction_j;
+    r->res.final = lr.last.meter;
+    bench_plant_counts(&sb->plant, &r->res.counts);
+    sim_bench_destroy(sb);
+    free(sb);
+    sample_buffer_free(&buf);
     for (size_t i = 0; i < r->res.rows; i++) {
         assert_true(isfinite(r->rows[i].sup.dm_torque_nm));
-        assert_true(isfinite(r->rows[i].plant.dc_power_w));
+        assert_true(isfinite(r->rows[i].meter.dc_power_w));
     }
+}
+
+/* trace.csv of a run, through the trace sink */
+static int write_trace(const char *path, const char *title, const run_t *r, char *err, size_t n)
+{
+    bench_trace_sink_t t;
+    if (bench_trace_sink_open(&t, path, title, err, n))
+        return -1;
+    sample_sink_t s = bench_trace_sink_bind(&t);
+    for (size_t i = 0; i < r->res.rows; i++) {
+        sample_t x = {.kind = SAMPLE_BENCH};
+        x.u.bench = r->rows[i];
+        s.put(s.ctx, &x);
+    }
+    return s.close(s.ctx, err, n);
 }
 
 static void unload(run_t *r)
@@ -141,7 +186,7 @@ static void test_duality(void **state)
     assert_true(fd >= 0);
     close(fd);
     char err[512];
-    assert_int_equal(trace_write_csv(path, "duality", a.rows, a.res.rows, err, sizeof err), 0);
+    assert_int_equal(write_trace(path, "duality", &a, err, sizeof err), 0);
     driver_replay_t rep;
     if (driver_replay_load(&rep, path, "dm_torque_nm", err, sizeof err))
         fail_msg("%s", err);
@@ -183,12 +228,12 @@ static void test_braking_model(void **state)
     const brake_params_t *bp = &r.v.brake;
     size_t low_braking = 0;
     for (size_t i = 0; i < r.res.rows; i++) {
-        const sim_row_t *w = &r.rows[i];
+        const bench_sample_t *w = &r.rows[i];
         assert_true(w->sup.dm_torque_nm >= bp->regen_limit_nm - 1e-3f);
-        assert_true(w->plant.torque_dm_ref_nm >= bp->regen_limit_nm - 1e-9);
+        assert_true(w->meter.torque_dm_ref_nm >= bp->regen_limit_nm - 1e-9);
         if (fabsf(w->sup.omega_dm_radps) <= bp->regen_cutoff_radps) {
             assert_true(w->sup.regen_torque_nm == 0.0f);
-            assert_true(w->plant.dc_power_w >= 0.0);
+            assert_true(w->meter.dc_power_w >= 0.0);
             if (w->sup.friction_motor_nm > 0.0f)
                 low_braking++;
         }
