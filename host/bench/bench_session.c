@@ -381,6 +381,8 @@ int bench_session_run(const bench_session_opts_t *o)
     ss->safety_stop = fault;
     ss->safety_stop_t_s = ss->loop.last.sup.t_s;
     if (run_rc && !fault) {
+        /* a failed run leaves no partial trace that could pass for a result */
+        clear_outputs(o->out);
         fprintf(stderr, "hevlab: bench sim: %s\n", err);
         rc = EXIT_FAILURE_RUN;
         goto done;
