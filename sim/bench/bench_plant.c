@@ -3,17 +3,16 @@
 
 #include <math.h>
 #include <stdio.h>
-#include <stdlib.h>
 #include <string.h>
 
-#include <cvode/cvode.h>
-#include <sunlinsol/sunlinsol_dense.h>
+#include <nvector/nvector_serial.h>
 #include <sunmatrix/sunmatrix_dense.h>
 
 #define I_ID 0
 #define I_IQ 1
 #define I_IA 2
 #define I_W1 3
+#define N_MAX 8 /* states of the torsional layout (rigid: 6) */
 /* energy integrals (bench_plant_t.energy) */
 enum { E_DC_POS, E_DC_NEG, E_PMSM_CU, E_INV, E_VISC, E_DAMP, E_DYNO, E_DCM_CU, E_ANGLE, E_COUNT };
 
@@ -140,7 +139,7 @@ static void plant_powers(const bench_plant_t *bp, const sunrealtype *y, const pl
 static void powers_now(bench_plant_t *bp)
 {
     plant_eval_t e;
-    const sunrealtype *y = N_VGetArrayPointer(bp->y);
+    const sunrealtype *y = bp->y;
     plant_eval(bp, bp->t_s, y, &e);
     plant_powers(bp, y, &e, bp->power_prev);
     bp->powers_stale = false;
@@ -229,24 +228,6 @@ static int plant_jac(sunrealtype t, N_Vector yv, N_Vector fy, SUNMatrix J, void 
     return 0;
 }
 
-static void plant_err_handler(int code, const char *module, const char *function, char *msg,
-                              void *user)
-{
-    bench_plant_t *bp = user;
-    (void)code;
-    (void)module;
-    snprintf(bp->cvode_msg, sizeof bp->cvode_msg, "%s: %s", function, msg);
-}
-
-static int sun_fail(bench_plant_t *bp, const char *what, int flag, char *err, size_t err_len)
-{
-    char *name = CVodeGetReturnFlagName(flag);
-    snprintf(err, err_len, "SUNDIALS %s failed at t = %.6f s (%s)%s%s", what, (double)bp->t_s,
-             name ? name : "?", bp->cvode_msg[0] ? ": " : "", bp->cvode_msg);
-    free(name);
-    return -1;
-}
-
 static void layout(bench_plant_t *bp)
 {
     if (bp->p.shaft.rigid) {
@@ -262,9 +243,8 @@ static void layout(bench_plant_t *bp)
     bp->n = bp->i_x2 + 1;
 }
 
-static void fill_atol(bench_plant_t *bp)
+static void fill_atol(const bench_plant_t *bp, sunrealtype *a)
 {
-    sunrealtype *a = N_VGetArrayPointer(bp->atol);
     const bench_plant_params_t *p = &bp->p;
     a[I_ID] = a[I_IQ] = a[I_IA] = p->atol_current_a;
     a[I_W1] = a[bp->i_w2] = p->atol_speed_radps;
@@ -276,9 +256,9 @@ static void fill_atol(bench_plant_t *bp)
 static sunrealtype stored_energy_j(const bench_plant_t *bp)
 {
     plant_eval_t e;
-    plant_eval(bp, bp->t_s, N_VGetArrayPointer(bp->y), &e);
+    plant_eval(bp, bp->t_s, bp->y, &e);
     return e.sh.stored_j + e.pm.magnetic_energy_j +
-           0.5 * bp->p.dcm.la_h * N_VGetArrayPointer(bp->y)[I_IA] * N_VGetArrayPointer(bp->y)[I_IA];
+           0.5 * bp->p.dcm.la_h * bp->y[I_IA] * bp->y[I_IA];
 }
 
 int bench_plant_create(bench_plant_t *bp, const bench_plant_params_t *p, sunrealtype t0_s,
@@ -298,55 +278,21 @@ int bench_plant_create(bench_plant_t *bp, const bench_plant_params_t *p, sunreal
         bp->cmd[d] = (plant_drive_cmd_t){.mode = PLANT_MODE_TORQUE, .t0_s = t0_s,
                                          .torque_min_nm = -1e9, .torque_max_nm = 1e9};
     }
-    int flag = SUNContext_Create(NULL, &bp->sun);
-    if (flag) {
-        snprintf(err, err_len, "SUNDIALS SUNContext_Create failed (%d)", flag);
-        return -1;
-    }
-    bp->y = N_VNew_Serial(bp->n, bp->sun);
-    bp->atol = N_VNew_Serial(bp->n, bp->sun);
-    bp->jac = SUNDenseMatrix(bp->n, bp->n, bp->sun);
-    if (!bp->y || !bp->atol || !bp->jac) {
-        bench_plant_destroy(bp);
-        snprintf(err, err_len, "SUNDIALS: out of memory creating the plant vectors");
-        return -1;
-    }
-    N_VConst(0.0, bp->y);
-    N_VGetArrayPointer(bp->y)[I_W1] = omega0_radps;
-    N_VGetArrayPointer(bp->y)[bp->i_w2] = omega0_radps;
-    fill_atol(bp);
-    bp->ls = SUNLinSol_Dense(bp->y, bp->jac, bp->sun);
-    bp->cvode = CVodeCreate(CV_BDF, bp->sun);
-    if (!bp->ls || !bp->cvode) {
-        bench_plant_destroy(bp);
-        snprintf(err, err_len, "SUNDIALS: cannot create the CVODE solver");
-        return -1;
-    }
-    const char *step = "CVodeSetErrHandlerFn";
-    flag = CVodeSetErrHandlerFn(bp->cvode, plant_err_handler, bp);
-    if (flag == CV_SUCCESS && (step = "CVodeInit"))
-        flag = CVodeInit(bp->cvode, plant_rhs, t0_s, bp->y);
-    if (flag == CV_SUCCESS && (step = "CVodeSVtolerances"))
-        flag = CVodeSVtolerances(bp->cvode, p->rtol, bp->atol);
-    if (flag == CV_SUCCESS && (step = "CVodeSetUserData"))
-        flag = CVodeSetUserData(bp->cvode, bp);
-    if (flag == CV_SUCCESS && (step = "CVodeSetLinearSolver"))
-        flag = CVodeSetLinearSolver(bp->cvode, bp->ls, bp->jac);
-    if (flag == CV_SUCCESS && (step = "CVodeSetJacFn"))
-        flag = CVodeSetJacFn(bp->cvode, plant_jac);
+    sunrealtype y0[N_MAX] = {0}, atol[N_MAX];
+    y0[I_W1] = omega0_radps;
+    y0[bp->i_w2] = omega0_radps;
+    fill_atol(bp, atol);
     /* The stop at every control instant changes h (and gamma = h/l1) all the time; with the
      * default 30 % threshold CVODE refactors the Newton matrix every ~3 steps. Newton still
      * converges with a matrix up to 100 % off in gamma here (measured: 4.5x fewer setups, same
-     * step count), so allow that. */
-    if (flag == CV_SUCCESS && (step = "CVodeSetDeltaGammaMaxLSetup"))
-        flag = CVodeSetDeltaGammaMaxLSetup(bp->cvode, 1.0);
-    if (flag == CV_SUCCESS && (step = "CVodeSetMaxNumSteps"))
-        flag = CVodeSetMaxNumSteps(bp->cvode, p->max_steps_per_interval);
-    if (flag != CV_SUCCESS) {
-        sun_fail(bp, step, flag, err, err_len);
-        bench_plant_destroy(bp);
+     * step count), so allow that (dgmax_lsetup). */
+    cvode_solver_params_t sp = {.rhs = plant_rhs, .jac = plant_jac, .user = bp, .size = bp->n,
+                                .t0_s = t0_s, .y0 = y0, .rtol = p->rtol, .atol = atol,
+                                .max_steps = p->max_steps_per_interval, .dgmax_lsetup = 1.0};
+    bp->solver = cvode_solver_create(&sp, err, err_len);
+    if (!bp->solver)
         return -1;
-    }
+    bp->y = cvode_solver_state(bp->solver);
     bp->stored_start_j = stored_energy_j(bp);
     powers_now(bp);
     return 0;
@@ -354,23 +300,9 @@ int bench_plant_create(bench_plant_t *bp, const bench_plant_params_t *p, sunreal
 
 void bench_plant_destroy(bench_plant_t *bp)
 {
-    if (bp->cvode)
-        CVodeFree(&bp->cvode);
-    if (bp->ls)
-        SUNLinSolFree(bp->ls);
-    if (bp->jac)
-        SUNMatDestroy(bp->jac);
-    if (bp->y)
-        N_VDestroy(bp->y);
-    if (bp->atol)
-        N_VDestroy(bp->atol);
-    if (bp->sun)
-        SUNContext_Free(&bp->sun);
-    bp->cvode = NULL;
-    bp->ls = NULL;
-    bp->jac = NULL;
+    cvode_solver_destroy(bp->solver);
+    bp->solver = NULL;
     bp->y = NULL;
-    bp->atol = NULL;
 }
 
 static const speed_loop_params_t *loop_of(const bench_plant_t *bp, plant_drive_id_t d)
@@ -380,7 +312,7 @@ static const speed_loop_params_t *loop_of(const bench_plant_t *bp, plant_drive_i
 
 void bench_plant_command(bench_plant_t *bp, plant_drive_id_t drive, const plant_drive_cmd_t *c)
 {
-    sunrealtype *y = N_VGetArrayPointer(bp->y);
+    sunrealtype *y = bp->y;
     const speed_loop_params_t *lp = loop_of(bp, drive);
     int iw = drive == PLANT_DRIVE_DM ? I_W1 : bp->i_w2;
     int ix = drive == PLANT_DRIVE_DM ? bp->i_x1 : bp->i_x2;
@@ -415,7 +347,7 @@ int bench_plant_set_source_voltage(bench_plant_t *bp, sunrealtype voltage_v)
 
 int bench_plant_advance(bench_plant_t *bp, sunrealtype t_next_s, char *err, size_t err_len)
 {
-    if (!bp->cvode) {
+    if (!bp->solver || bp->failed) {
         snprintf(err, err_len, "bench plant: advance after a failure");
         return -1;
     }
@@ -424,19 +356,13 @@ int bench_plant_advance(bench_plant_t *bp, sunrealtype t_next_s, char *err, size
                  (double)bp->t_s);
         return -1;
     }
-    bp->cvode_msg[0] = '\0';
-    int flag;
     if (bp->need_reinit) {
-        bench_plant_counts(bp, &bp->before_reinit);
-        flag = CVodeReInit(bp->cvode, bp->t_s, bp->y);
-        if (flag != CV_SUCCESS)
-            return sun_fail(bp, "CVodeReInit", flag, err, err_len);
+        if (cvode_solver_reinit(bp->solver, bp->t_s, err, err_len))
+            return -1;
         bp->need_reinit = false;
-        bp->reinits++;
     }
-    flag = CVodeSetStopTime(bp->cvode, t_next_s);
-    if (flag != CV_SUCCESS)
-        return sun_fail(bp, "CVodeSetStopTime", flag, err, err_len);
+    if (cvode_solver_set_stop_time(bp->solver, t_next_s, err, err_len))
+        return -1;
     if (bp->powers_stale)
         powers_now(bp);
     /* One internal step at a time, so the energy integrals follow the solver's own steps
@@ -447,22 +373,21 @@ int bench_plant_advance(bench_plant_t *bp, sunrealtype t_next_s, char *err, size
                      "SUNDIALS CVode failed at t = %.6f s (too much work: more than %ld steps "
                      "before the next control instant %.6f s; loosen [solver] tolerances)",
                      (double)bp->t_s, bp->p.max_steps_per_interval, (double)t_next_s);
-            CVodeFree(&bp->cvode);
+            bp->failed = true;
             return -1;
         }
         sunrealtype t_ret = bp->t_s;
-        flag = CVode(bp->cvode, t_next_s, bp->y, &t_ret, CV_ONE_STEP);
+        int flag = cvode_solver_step(bp->solver, t_next_s, &t_ret, err, err_len);
         if (flag < 0) {
-            sun_fail(bp, "CVode", flag, err, err_len);
-            CVodeFree(&bp->cvode);
+            bp->failed = true;
             return -1;
         }
-        const sunrealtype *y = N_VGetArrayPointer(bp->y);
+        const sunrealtype *y = bp->y;
         for (int i = 0; i < bp->n; i++) {
             if (!isfinite(y[i])) {
                 snprintf(err, err_len, "bench plant: state %d not finite at t = %.6f s", i,
                          (double)t_ret);
-                CVodeFree(&bp->cvode);
+                bp->failed = true;
                 return -1;
             }
         }
@@ -482,7 +407,7 @@ int bench_plant_advance(bench_plant_t *bp, sunrealtype t_next_s, char *err, size
 
 void bench_plant_outputs(const bench_plant_t *bp, bench_plant_outputs_t *o)
 {
-    const sunrealtype *y = N_VGetArrayPointer(bp->y);
+    const sunrealtype *y = bp->y;
     plant_eval_t e;
     plant_eval(bp, bp->t_s, y, &e);
     memset(o, 0, sizeof *o);
@@ -523,24 +448,10 @@ void bench_plant_outputs(const bench_plant_t *bp, bench_plant_outputs_t *o)
 
 void bench_plant_counts(const bench_plant_t *bp, bench_plant_counts_t *c)
 {
-    *c = bp->before_reinit;
-    c->reinits = bp->reinits;
-    if (!bp->cvode)
-        return;
-    /* a counter CVODE cannot report stays at the total so far (flag checked, never garbage) */
-    long v = 0;
-    if (CVodeGetNumSteps(bp->cvode, &v) == CV_SUCCESS)
-        c->steps += v;
-    if (CVodeGetNumRhsEvals(bp->cvode, &v) == CV_SUCCESS)
-        c->rhs_evals += v;
-    if (CVodeGetNumJacEvals(bp->cvode, &v) == CV_SUCCESS)
-        c->jac_evals += v;
-    if (CVodeGetNumLinSolvSetups(bp->cvode, &v) == CV_SUCCESS)
-        c->lin_setups += v;
-    if (CVodeGetNumErrTestFails(bp->cvode, &v) == CV_SUCCESS)
-        c->err_test_fails += v;
-    if (CVodeGetNumNonlinSolvConvFails(bp->cvode, &v) == CV_SUCCESS)
-        c->nonlin_fails += v;
+    if (bp->solver)
+        cvode_solver_counts(bp->solver, c);
+    else
+        memset(c, 0, sizeof *c);
 }
 
 const plant_drive_cmd_t *bench_plant_command_of(const bench_plant_t *bp, plant_drive_id_t drive)
@@ -555,13 +466,13 @@ sunrealtype bench_plant_angle_dm_rad(const bench_plant_t *bp)
 
 sunrealtype bench_plant_speed_radps(const bench_plant_t *bp, plant_drive_id_t drive)
 {
-    const sunrealtype *y = N_VGetArrayPointer(bp->y);
+    const sunrealtype *y = bp->y;
     return drive == PLANT_DRIVE_DM ? y[I_W1] : y[bp->i_w2];
 }
 
 sunrealtype bench_plant_torque_nm(const bench_plant_t *bp, plant_drive_id_t drive)
 {
-    const sunrealtype *y = N_VGetArrayPointer(bp->y);
+    const sunrealtype *y = bp->y;
     if (drive == PLANT_DRIVE_DYNO)
         return bp->p.dcm.k_vspr * y[I_IA];
     const pmsm_params_t *m = &bp->p.pmsm;

@@ -5,10 +5,7 @@
 #include <stdbool.h>
 #include <stddef.h>
 
-#include <nvector/nvector_serial.h>
-#include <sundials/sundials_context.h>
-#include <sundials/sundials_linearsolver.h>
-#include <sundials/sundials_matrix.h>
+#include <sundials/sundials_types.h>
 
 #include "sim/bench/dc_machine.h"
 #include "sim/bench/dc_source.h"
@@ -16,6 +13,7 @@
 #include "sim/bench/pmsm.h"
 #include "sim/bench/shaft.h"
 #include "sim/bench/speed_loop.h"
+#include "sim/solver/cvode_solver.h"
 
 typedef enum { PLANT_DRIVE_DM = 0, PLANT_DRIVE_DYNO = 1 } plant_drive_id_t;
 
@@ -55,23 +53,16 @@ typedef struct {
     sunrealtype stored_j;         /* rotor kinetic + spring + PMSM magnetic energy now */
 } bench_plant_outputs_t;
 
-typedef struct {
-    long steps, rhs_evals, jac_evals, lin_setups, err_test_fails, nonlin_fails, reinits;
-} bench_plant_counts_t;
+typedef cvode_solver_counts_t bench_plant_counts_t; /* CVODE totals since create */
 
 typedef struct {
     bench_plant_params_t p;
-    SUNContext sun;
-    void *cvode;
-    N_Vector y;
-    N_Vector atol;
-    SUNMatrix jac;
-    SUNLinearSolver ls;
+    cvode_solver_t *solver;
+    sunrealtype *y;          /* the solver's state vector */
+    bool failed;             /* a failed advance: the plant refuses to go on */
     plant_drive_cmd_t cmd[2];
     sunrealtype t_s;
     bool need_reinit;
-    long reinits;
-    bench_plant_counts_t before_reinit; /* CVodeReInit zeroes CVODE's counters: totals so far */
     int n;                   /* state size */
     int i_w2, i_twist, i_x1, i_x2; /* indices (rigid: i_w2 = omega_dm, i_twist = -1) */
     /* energy integrals (J, angle rad), trapezoidal over CVODE's internal steps */
@@ -79,7 +70,6 @@ typedef struct {
     sunrealtype power_prev[BENCH_PLANT_ENERGY_COUNT];
     bool powers_stale;
     sunrealtype stored_start_j;
-    char cvode_msg[200];     /* last message from CVODE's error handler */
 } bench_plant_t;
 
 /* Project defaults (docs/bench-sim.md; SPEC 3.5). Vehicle-side numbers (inertias, viscous

@@ -6,12 +6,10 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include <cvode/cvode.h>
 #include <nvector/nvector_serial.h>
-#include <sunlinsol/sunlinsol_dense.h>
-#include <sunmatrix/sunmatrix_dense.h>
 
 #include "sim/hev/hev_car_model.h"
+#include "sim/solver/cvode_solver.h"
 
 #define RADPS_TO_RPM (30.0 / M_PI)
 
@@ -21,17 +19,12 @@ struct hev_car {
     hev_car_inputs_t in;      /* inputs of the current step (read by the RHS) */
     hev_car_inputs_t last_in; /* inputs of the previous step (re-init decision) */
     int have_last;
-    SUNContext ctx;
-    void *cvode;
-    N_Vector y, atol;
-    SUNMatrix jac;
-    SUNLinearSolver ls;
+    cvode_solver_t *solver;
+    sunrealtype *y; /* the solver's state vector */
     sunrealtype t;
     hev_car_aux_t aux;
     hev_sensors_state_t sensors;
     sunrealtype motor_revs, engine_revs; /* Hall phase accumulators (pulses) */
-    long reinits;
-    long steps_before, rhs_before; /* counters of earlier CVODE runs (ReInit resets them) */
     hev_car_outputs_t out;
 };
 
@@ -48,7 +41,7 @@ static void fill_outputs(struct hev_car *c)
 {
     hev_car_outputs_t *o = &c->out;
     const hev_car_aux_t *a = &c->aux;
-    const sunrealtype *y = N_VGetArrayPointer(c->y);
+    const sunrealtype *y = c->y;
     o->time_s = c->t;
     o->vehicle_speed_mps = a->vehicle_mps;
     o->motor_speed_rpm = a->motor_radps * RADPS_TO_RPM;
@@ -82,32 +75,22 @@ static void fill_outputs(struct hev_car *c)
 static void eval_aux(struct hev_car *c)
 {
     sunrealtype dy[HEV_Y_COUNT];
-    hev_car_rhs(&c->p, &c->d, &c->in, N_VGetArrayPointer(c->y), dy, &c->aux);
+    hev_car_rhs(&c->p, &c->d, &c->in, c->y, dy, &c->aux);
 }
 
 static int setup_solver(struct hev_car *c, char *err, int err_len)
 {
-    if (SUNContext_Create(NULL, &c->ctx) != 0)
-        return snprintf(err, (size_t)err_len, "SUNContext_Create failed"), -1;
-    c->y = N_VNew_Serial(HEV_Y_COUNT, c->ctx);
-    c->atol = N_VNew_Serial(HEV_Y_COUNT, c->ctx);
-    if (!c->y || !c->atol)
-        return snprintf(err, (size_t)err_len, "N_VNew_Serial failed"), -1;
-    N_VConst(0.0, c->y);
-    sunrealtype *at = N_VGetArrayPointer(c->atol);
+    sunrealtype atol[HEV_Y_COUNT];
     for (int i = 0; i < HEV_Y_COUNT; i++)
-        at[i] = c->p.atol_radps;
-    at[HEV_Y_DRIVE] = 1e-5;  /* N m */
-    at[HEV_Y_CHARGE] = 1e-2; /* C: 2.3e-6 of the 1.2 Ah capacity */
-    c->cvode = CVodeCreate(CV_BDF, c->ctx);
-    if (!c->cvode || CVodeInit(c->cvode, car_rhs, 0.0, c->y) != CV_SUCCESS ||
-        CVodeSVtolerances(c->cvode, c->p.rtol, c->atol) != CV_SUCCESS ||
-        CVodeSetUserData(c->cvode, c) != CV_SUCCESS || CVodeSetMaxNumSteps(c->cvode, 20000) != CV_SUCCESS)
-        return snprintf(err, (size_t)err_len, "CVODE set-up failed"), -1;
-    c->jac = SUNDenseMatrix(HEV_Y_COUNT, HEV_Y_COUNT, c->ctx);
-    c->ls = SUNLinSol_Dense(c->y, c->jac, c->ctx);
-    if (!c->jac || !c->ls || CVodeSetLinearSolver(c->cvode, c->ls, c->jac) != CV_SUCCESS)
-        return snprintf(err, (size_t)err_len, "CVODE dense linear solver set-up failed"), -1;
+        atol[i] = c->p.atol_radps;
+    atol[HEV_Y_DRIVE] = 1e-5;  /* N m */
+    atol[HEV_Y_CHARGE] = 1e-2; /* C: 2.3e-6 of the 1.2 Ah capacity */
+    cvode_solver_params_t sp = {.rhs = car_rhs, .user = c, .size = HEV_Y_COUNT, .t0_s = 0.0,
+                                .rtol = c->p.rtol, .atol = atol, .max_steps = 20000};
+    c->solver = cvode_solver_create(&sp, err, (size_t)err_len);
+    if (!c->solver)
+        return -1;
+    c->y = cvode_solver_state(c->solver);
     return 0;
 }
 
@@ -135,18 +118,7 @@ void hev_car_destroy(hev_car_t *c)
 {
     if (!c)
         return;
-    if (c->cvode)
-        CVodeFree(&c->cvode);
-    if (c->ls)
-        SUNLinSolFree(c->ls);
-    if (c->jac)
-        SUNMatDestroy(c->jac);
-    if (c->y)
-        N_VDestroy(c->y);
-    if (c->atol)
-        N_VDestroy(c->atol);
-    if (c->ctx)
-        SUNContext_Free(&c->ctx);
+    cvode_solver_destroy(c->solver);
     free(c);
 }
 
@@ -165,7 +137,7 @@ static int needs_reinit(const struct hev_car *c, const hev_car_inputs_t *in)
 /* A lock that engages stops its member at once; coupling the ring puts it at the motor's speed. */
 static void apply_locks(struct hev_car *c, const hev_car_inputs_t *in)
 {
-    sunrealtype *y = N_VGetArrayPointer(c->y);
+    sunrealtype *y = c->y;
     if (in->locks.ring_coupled && !c->in.locks.ring_coupled)
         y[HEV_Y_RING] = y[HEV_Y_MOTOR];
     if (!in->locks.ring_coupled && c->in.locks.ring_coupled)
@@ -190,7 +162,7 @@ static void accumulate(struct hev_car *c, const hev_car_aux_t *a0, sunrealtype d
     o->starter_energy_j += h * (a0->starter_power_w + a1->starter_power_w);
     o->fuel_g += h * (a0->fuel_gps + a1->fuel_gps);
     c->motor_revs += h * (fabs(a0->motor_radps) + fabs(a1->motor_radps)) / (2 * M_PI) * c->p.motor_hall_ppr;
-    const sunrealtype *y = N_VGetArrayPointer(c->y);
+    const sunrealtype *y = c->y;
     c->engine_revs += dt * fabs(y[HEV_Y_ENGINE]) / (2 * M_PI) * c->p.engine_hall_ppr;
 }
 
@@ -209,25 +181,12 @@ int hev_car_advance(hev_car_t *c, const hev_car_inputs_t *in, sunrealtype dt_s, 
     c->in = *in;
     eval_aux(c); /* flows at the start of the step with the new inputs */
     hev_car_aux_t a0 = c->aux;
-    if (reinit) {
-        long ns = 0, nr = 0;
-        CVodeGetNumSteps(c->cvode, &ns);
-        CVodeGetNumRhsEvals(c->cvode, &nr);
-        c->steps_before += ns;
-        c->rhs_before += nr;
-        if (CVodeReInit(c->cvode, c->t, c->y) != CV_SUCCESS) {
-            snprintf(err, (size_t)err_len, "CVodeReInit failed at t=%.3f s", (double)c->t);
-            return -102;
-        }
-        c->reinits++;
-    }
-    sunrealtype tout = c->t + dt_s, tret = c->t;
-    CVodeSetStopTime(c->cvode, tout);
-    int flag = CVode(c->cvode, tout, c->y, &tret, CV_NORMAL);
-    if (flag < 0) {
-        snprintf(err, (size_t)err_len, "CVODE failed at t=%.3f s (flag %d)", (double)c->t, flag);
+    if (reinit && cvode_solver_reinit(c->solver, c->t, err, (size_t)err_len) != 0)
+        return -102;
+    sunrealtype tout = c->t + dt_s;
+    int flag = cvode_solver_advance(c->solver, tout, err, (size_t)err_len);
+    if (flag < 0)
         return flag;
-    }
     c->t = tout;
     c->last_in = *in;
     c->have_last = 1;
@@ -244,10 +203,9 @@ const hev_car_outputs_t *hev_car_outputs(const hev_car_t *c)
 
 void hev_car_stats(const hev_car_t *c, long *steps, long *rhs_evals, long *reinits)
 {
-    long s = 0, r = 0;
-    CVodeGetNumSteps(c->cvode, &s);
-    CVodeGetNumRhsEvals(c->cvode, &r);
-    *steps = c->steps_before + s;
-    *rhs_evals = c->rhs_before + r;
-    *reinits = c->reinits;
+    cvode_solver_counts_t n;
+    cvode_solver_counts(c->solver, &n);
+    *steps = n.steps;
+    *rhs_evals = n.rhs_evals;
+    *reinits = n.reinits;
 }
