@@ -1,142 +1,114 @@
-/* Loader of the simulated-plant sections of a bench INI file (inih). */
+/* Loader of the simulated-plant sections of a bench INI file: a typed key table (host/util/ini_file). */
 #include "host/files/plant_file.h"
 
-#include <errno.h>
 #include <limits.h>
-#include <math.h>
 #include <stdio.h>
-#include <stdlib.h>
 #include <string.h>
-#include <strings.h>
-#include <unistd.h>
 
 #include "host/util/ini_file.h"
 
 #define PF_TWO_PI 6.283185307179586
-
-typedef enum { PK_REAL, PK_RPM, PK_INT, PK_SHAFT_MODEL, PK_LONG } pk_kind_t;
-
-typedef struct {
-    const char *section, *key;
-    size_t offset; /* into the load context */
-    pk_kind_t kind;
-    double lo, hi;  /* allowed range (inclusive) */
-} plant_key_t;
 
 typedef struct {
     bench_plant_params_t p;
     double dm_speed_bw_hz, dyno_speed_bw_hz;
 } pf_ctx_t;
 
-#define PO(field) offsetof(pf_ctx_t, field)
+static void store_rpm(void *dst, double rpm)
+{
+    *(sunrealtype *)dst = rpm * PF_TWO_PI / 60.0;
+}
 
-static const plant_key_t plant_keys[] = {
-    {"pmsm", "pole_pairs", PO(p.pmsm.pole_pairs), PK_INT, 1, 50},
-    {"pmsm", "rs_ohm", PO(p.pmsm.rs_ohm), PK_REAL, 1e-6, 100},
-    {"pmsm", "ld_h", PO(p.pmsm.ld_h), PK_REAL, 1e-7, 1},
-    {"pmsm", "lq_h", PO(p.pmsm.lq_h), PK_REAL, 1e-7, 1},
-    {"pmsm", "flux_wb", PO(p.pmsm.flux_wb), PK_REAL, 1e-4, 10},
-    {"pmsm", "current_max_a", PO(p.pmsm.current_max_a), PK_REAL, 1e-3, 1e5},
-    {"pmsm", "current_bw_hz", PO(p.pmsm.current_bw_hz), PK_REAL, 1, 1e5},
-    {"pmsm", "modulation_max", PO(p.pmsm.modulation_max), PK_REAL, 0.01, 1},
-    {"pmsm", "torque_max_nm", PO(p.pmsm.loop.torque_max_nm), PK_REAL, 1e-3, 1e5},
-    {"pmsm", "power_max_w", PO(p.pmsm.loop.power_max_w), PK_REAL, 1, 1e8},
-    {"pmsm", "speed_max_rpm", PO(p.pmsm.loop.speed_max_radps), PK_RPM, 1, 1e6},
-    {"pmsm", "speed_bw_hz", PO(dm_speed_bw_hz), PK_REAL, 0.01, 1e3},
-    {"dcm", "k_vspr", PO(p.dcm.k_vspr), PK_REAL, 1e-4, 100},
-    {"dcm", "ra_ohm", PO(p.dcm.ra_ohm), PK_REAL, 1e-6, 100},
-    {"dcm", "la_h", PO(p.dcm.la_h), PK_REAL, 1e-7, 10},
-    {"dcm", "current_max_a", PO(p.dcm.current_max_a), PK_REAL, 1e-3, 1e5},
-    {"dcm", "current_bw_hz", PO(p.dcm.current_bw_hz), PK_REAL, 1, 1e5},
-    {"dcm", "link_voltage_v", PO(p.dcm.link_voltage_v), PK_REAL, 1, 1e5},
-    {"dcm", "torque_max_nm", PO(p.dcm.loop.torque_max_nm), PK_REAL, 1e-3, 1e5},
-    {"dcm", "power_max_w", PO(p.dcm.loop.power_max_w), PK_REAL, 1, 1e8},
-    {"dcm", "speed_max_rpm", PO(p.dcm.loop.speed_max_radps), PK_RPM, 1, 1e6},
-    {"dcm", "speed_bw_hz", PO(dyno_speed_bw_hz), PK_REAL, 0.01, 1e3},
-    {"shaft", "model", PO(p.shaft.rigid), PK_SHAFT_MODEL, 0, 0},
-    {"shaft", "stiffness_nmpr", PO(p.shaft.stiffness_nmpr), PK_REAL, 1e-3, 1e9},
-    {"shaft", "damping_nmspr", PO(p.shaft.damping_nmspr), PK_REAL, 0, 1e6},
-    {"inverter", "const_w", PO(p.inverter.const_w), PK_REAL, 0, 1e5},
-    {"inverter", "linear_w_per_a", PO(p.inverter.linear_w_per_a), PK_REAL, 0, 1e3},
-    {"inverter", "square_ohm", PO(p.inverter.square_ohm), PK_REAL, 0, 100},
-    {"inverter", "standby_w", PO(p.inverter.standby_w), PK_REAL, 0, 1e5},
-    {"dc_source", "voltage_v", PO(p.source.voltage_v), PK_REAL, 1, 1e5},
-    {"dc_source", "voltage_max_v", PO(p.source.voltage_max_v), PK_REAL, 1, 1e5},
-    {"solver", "rtol", PO(p.rtol), PK_REAL, 1e-12, 0.01},
-    {"solver", "atol_current_a", PO(p.atol_current_a), PK_REAL, 1e-15, 100},
-    {"solver", "atol_speed_radps", PO(p.atol_speed_radps), PK_REAL, 1e-15, 100},
-    {"solver", "atol_twist_rad", PO(p.atol_twist_rad), PK_REAL, 1e-15, 1},
-    {"solver", "atol_torque_nm", PO(p.atol_torque_nm), PK_REAL, 1e-15, 100},
-    {"solver", "reinit_jump_nm", PO(p.reinit_jump_nm), PK_REAL, 1e-9, 1e4},
-    {"solver", "max_steps", PO(p.max_steps_per_interval), PK_LONG, 10, 1e9},
+static const ini_name_t shaft_models[] = {{"torsional", 0}, {"rigid", 1}, {NULL, 0}};
+
+#define PO(field) offsetof(pf_ctx_t, field)
+/* {section, key, field of pf_ctx_t, min, max}: a double / an rpm stored in rad/s / a whole number */
+#define R(sec, k, field, lo, hi) \
+    {.section = sec, .key = k, .type = INI_DOUBLE, .offset = PO(field), .min = lo, .max = hi}
+#define RPM(sec, k, field, lo, hi)                                                             \
+    {.section = sec, .key = k, .type = INI_DOUBLE, .offset = PO(field), .min = lo, .max = hi, \
+     .store = store_rpm}
+#define W(sec, k, type_, field, lo, hi) \
+    {.section = sec, .key = k, .type = type_, .offset = PO(field), .min = lo, .max = hi}
+
+static const ini_key_t plant_keys[] = {
+    W("pmsm", "pole_pairs", INI_INT, p.pmsm.pole_pairs, 1, 50),
+    R("pmsm", "rs_ohm", p.pmsm.rs_ohm, 1e-6, 100),
+    R("pmsm", "ld_h", p.pmsm.ld_h, 1e-7, 1),
+    R("pmsm", "lq_h", p.pmsm.lq_h, 1e-7, 1),
+    R("pmsm", "flux_wb", p.pmsm.flux_wb, 1e-4, 10),
+    R("pmsm", "current_max_a", p.pmsm.current_max_a, 1e-3, 1e5),
+    R("pmsm", "current_bw_hz", p.pmsm.current_bw_hz, 1, 1e5),
+    R("pmsm", "modulation_max", p.pmsm.modulation_max, 0.01, 1),
+    R("pmsm", "torque_max_nm", p.pmsm.loop.torque_max_nm, 1e-3, 1e5),
+    R("pmsm", "power_max_w", p.pmsm.loop.power_max_w, 1, 1e8),
+    RPM("pmsm", "speed_max_rpm", p.pmsm.loop.speed_max_radps, 1, 1e6),
+    R("pmsm", "speed_bw_hz", dm_speed_bw_hz, 0.01, 1e3),
+    R("dcm", "k_vspr", p.dcm.k_vspr, 1e-4, 100),
+    R("dcm", "ra_ohm", p.dcm.ra_ohm, 1e-6, 100),
+    R("dcm", "la_h", p.dcm.la_h, 1e-7, 10),
+    R("dcm", "current_max_a", p.dcm.current_max_a, 1e-3, 1e5),
+    R("dcm", "current_bw_hz", p.dcm.current_bw_hz, 1, 1e5),
+    R("dcm", "link_voltage_v", p.dcm.link_voltage_v, 1, 1e5),
+    R("dcm", "torque_max_nm", p.dcm.loop.torque_max_nm, 1e-3, 1e5),
+    R("dcm", "power_max_w", p.dcm.loop.power_max_w, 1, 1e8),
+    RPM("dcm", "speed_max_rpm", p.dcm.loop.speed_max_radps, 1, 1e6),
+    R("dcm", "speed_bw_hz", dyno_speed_bw_hz, 0.01, 1e3),
+    {"shaft", "model", INI_BOOL, PO(p.shaft.rigid), .names = shaft_models},
+    R("shaft", "stiffness_nmpr", p.shaft.stiffness_nmpr, 1e-3, 1e9),
+    R("shaft", "damping_nmspr", p.shaft.damping_nmspr, 0, 1e6),
+    R("inverter", "const_w", p.inverter.const_w, 0, 1e5),
+    R("inverter", "linear_w_per_a", p.inverter.linear_w_per_a, 0, 1e3),
+    R("inverter", "square_ohm", p.inverter.square_ohm, 0, 100),
+    R("inverter", "standby_w", p.inverter.standby_w, 0, 1e5),
+    R("dc_source", "voltage_v", p.source.voltage_v, 1, 1e5),
+    R("dc_source", "voltage_max_v", p.source.voltage_max_v, 1, 1e5),
+    R("solver", "rtol", p.rtol, 1e-12, 0.01),
+    R("solver", "atol_current_a", p.atol_current_a, 1e-15, 100),
+    R("solver", "atol_speed_radps", p.atol_speed_radps, 1e-15, 100),
+    R("solver", "atol_twist_rad", p.atol_twist_rad, 1e-15, 1),
+    R("solver", "atol_torque_nm", p.atol_torque_nm, 1e-15, 100),
+    R("solver", "reinit_jump_nm", p.reinit_jump_nm, 1e-9, 1e4),
+    W("solver", "max_steps", INI_LONG, p.max_steps_per_interval, 10, 1e9),
 };
 
-static const char *const plant_sections[] = {"pmsm", "dcm", "shaft", "inverter", "dc_source",
-                                             "solver", NULL};
+/* Exactly the sections of plant_keys (the vehicle loader skips them). */
+const char *const plant_file_sections[] = {"pmsm", "dcm", "shaft", "inverter", "dc_source",
+                                           "solver", NULL};
 
-static bool is_plant_section(const char *s)
+/* This loader's wording (the shell suites check parts of it); the rest is the default. */
+static void plant_message(const ini_issue_t *is, char *msg, size_t len)
 {
-    for (const char *const *p = plant_sections; *p; p++)
-        if (!strcasecmp(*p, s))
-            return true;
-    return false;
-}
-
-static int set_value(ini_file_t *f, const plant_key_t *k, const char *value)
-{
-    pf_ctx_t *c = f->user;
-    char *base = (char *)c;
-    if (k->kind == PK_SHAFT_MODEL) {
-        bool *rigid = (bool *)(base + k->offset);
-        if (!strcasecmp(value, "rigid"))
-            *rigid = true;
-        else if (!strcasecmp(value, "torsional"))
-            *rigid = false;
-        else
-            return ini_file_fail(f, "[shaft] model must be torsional or rigid, not '%s'%s", value,
-                           "");
-        return 1;
-    }
-    double v;
-    if (!ini_parse_number(value, &v))
-        return ini_file_fail(f, "'%s' is not a number (key %s)", value, k->key);
-    if (v < k->lo || v > k->hi) {
-        char range[96];
-        snprintf(range, sizeof range, "%s out of range [%g, %g]", k->key, k->lo, k->hi);
-        return ini_file_fail(f, "%s (got %s)", range, value);
-    }
-    switch (k->kind) {
-    case PK_INT:
-        if (v != floor(v))
-            return ini_file_fail(f, "%s must be an integer (got %s)", k->key, value);
-        *(int *)(base + k->offset) = (int)v;
+    const ini_key_t *k = is->key;
+    char names[96];
+    switch (is->problem) {
+    case INI_NOT_NUMBER:
+        snprintf(msg, len, "'%s' is not a number (key %s)", is->value, k->key);
         break;
-    case PK_LONG:
-        if (v != floor(v))
-            return ini_file_fail(f, "%s must be an integer (got %s)", k->key, value);
-        *(long *)(base + k->offset) = (long)v;
+    case INI_OUT_OF_RANGE:
+        snprintf(msg, len, "%s out of range [%g, %g] (got %s)", k->key, k->min, k->max, is->value);
         break;
-    case PK_RPM:
-        *(sunrealtype *)(base + k->offset) = v * PF_TWO_PI / 60.0;
+    case INI_NOT_WHOLE:
+        snprintf(msg, len, "%s must be an integer (got %s)", k->key, is->value);
+        break;
+    case INI_BAD_NAME:
+        ini_table_names(k, names, sizeof names);
+        snprintf(msg, len, "[%s] %s must be %s, not '%s'", k->section, k->key, names, is->value);
         break;
     default:
-        *(double *)(base + k->offset) = v;
+        ini_table_message(is, msg, len);
         break;
     }
-    return 1;
 }
 
-static int on_key(ini_file_t *f, const char *section, const char *name, const char *value)
-{
-    if (!is_plant_section(section))
-        return 1; /* vehicle sections belong to host/files/vehicle_file */
-    for (size_t i = 0; i < sizeof plant_keys / sizeof plant_keys[0]; i++) {
-        const plant_key_t *k = &plant_keys[i];
-        if (!strcasecmp(k->section, section) && !strcasecmp(k->key, name))
-            return set_value(f, k, value);
-    }
-    return ini_file_fail(f, "unknown key '%s' in [%s]", name, section);
-}
+/* Case does not matter here; sections that are not the plant's are the vehicle loader's. */
+static const ini_table_t plant_table = {
+    .keys = plant_keys,
+    .count = sizeof plant_keys / sizeof plant_keys[0],
+    .nocase = true,
+    .skip_unknown_sections = true,
+    .message = plant_message,
+};
 
 int plant_params_from_vehicle(bench_plant_params_t *p, const vehicle_params_t *v, char *err,
                               size_t err_len)
@@ -172,7 +144,7 @@ int plant_file_load(const char *path_or_name, const vehicle_params_t *v, bench_p
     c.dyno_speed_bw_hz = c.p.dcm.loop.bandwidth_hz;
     if (plant_params_from_vehicle(&c.p, v, err, err_len))
         return -1;
-    if (ini_file_read(path, on_key, &c, err, err_len) != 0)
+    if (ini_table_read(path, &plant_table, &c, NULL, err, err_len) != 0)
         return -1;
     double j = shaft_total_inertia_kgm2(&c.p.shaft);
     speed_loop_tune(&c.p.pmsm.loop, j, c.dm_speed_bw_hz);

@@ -15,6 +15,9 @@
 int plant_file_load(const char *path_or_name, const vehicle_params_t *v, bench_plant_params_t *out,
                     char *err, size_t err_len);
 
+/* The sections this loader reads (NULL-terminated); the vehicle loader skips them. */
+extern const char *const plant_file_sections[];
+
 /* Only the vehicle -> plant step (no file): inertias split DM + coupling/2 | dyno + coupling/2
  * (a total-only rotor inertia is split in the default proportions 0.016 : 0.019 : 0.003). */
 int plant_params_from_vehicle(bench_plant_params_t *p, const vehicle_params_t *v, char *err,

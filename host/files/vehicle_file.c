@@ -1,84 +1,122 @@
-/* Vehicle/bench parameter files: INI through inih, a key table with units and ranges. */
+/* Vehicle/bench parameter files: INI through inih, declared as a typed key table (host/util/ini_file). */
 #include "host/files/vehicle_file.h"
 
-#include <errno.h>
 #include <limits.h>
 #include <math.h>
 #include <stddef.h>
 #include <stdio.h>
-#include <stdlib.h>
 #include <string.h>
-#include <strings.h>
-#include <unistd.h>
 
-#include "host/files/cycle_file.h"
-#include "host/util/ini_file.h"
 #include "common/base/units.h"
+#include "host/files/plant_file.h"
+#include "host/util/ini_file.h"
 
-typedef enum { K_FLOAT, K_RPM, K_PERCENT_GRADE, K_DEG_GRADE } key_kind_t;
-
+/* What the table fills: the parameters and the two numbers that make drag_area_m2. */
 typedef struct {
-    const char *section;
-    const char *key;
-    size_t offset; /* into vehicle_params_t, a float */
-    key_kind_t kind;
-    float min, max; /* accepted range in the file's unit */
-} key_def_t;
-
-#define VP(field) offsetof(vehicle_params_t, field)
-
-static const key_def_t key_table[] = {
-    {"vehicle", "mass_kg", VP(mass_kg), K_FLOAT, 1.0f, 1e5f},
-    {"vehicle", "wheel_radius_m", VP(wheel_radius_m), K_FLOAT, 0.01f, 5.0f},
-    {"vehicle", "gear_ratio", VP(gear_ratio), K_FLOAT, 0.01f, 100.0f},
-    {"vehicle", "drivetrain_eff", VP(drivetrain_eff), K_FLOAT, 0.01f, 1.0f},
-    {"inertia", "wheels_kgm2", VP(wheels_inertia_kgm2), K_FLOAT, 0.0f, 1e4f},
-    {"inertia", "powerplant_kgm2", VP(powerplant_inertia_kgm2), K_FLOAT, 0.0f, 1e3f},
-    {"inertia", "mass_factor", VP(mass_factor_override), K_FLOAT, 1.0f, 3.0f},
-    {"inertia", "vehicle_wheel_override_kgm2", VP(inertia_wheel_override_kgm2), K_FLOAT, 0.0f, 1e5f},
-    {"road", "rolling_coeff", VP(road.rolling_coeff), K_FLOAT, 0.0f, 0.5f},
-    {"road", "air_density_kgpm3", VP(road.air_density_kgpm3), K_FLOAT, 0.0f, 5.0f},
-    {"road", "drag_area_m2", VP(road.drag_area_m2), K_FLOAT, 0.0f, 50.0f},
-    {"road", "coast_a_n", VP(road.coast_a_n), K_FLOAT, 0.0f, 1e5f},
-    {"road", "coast_b_nspm", VP(road.coast_b_nspm), K_FLOAT, 0.0f, 1e4f},
-    {"road", "coast_c_ns2pm2", VP(road.coast_c_ns2pm2), K_FLOAT, 0.0f, 1e3f},
-    {"road", "zero_speed_band_mps", VP(road.zero_speed_band_mps), K_FLOAT, 1e-4f, 2.0f},
-    {"road", "gravity_mps2", VP(road.gravity_mps2), K_FLOAT, 1.0f, 30.0f},
-    {"road", "grade_pct", VP(grade_rad), K_PERCENT_GRADE, -40.0f, 40.0f},
-    {"road", "grade_deg", VP(grade_rad), K_DEG_GRADE, -20.0f, 20.0f},
-    {"road", "headwind_mps", VP(headwind_mps), K_FLOAT, -50.0f, 50.0f},
-    {"bench", "inertia_dm_kgm2", VP(inertia_dm_kgm2), K_FLOAT, 0.0f, 100.0f},
-    {"bench", "inertia_dyno_kgm2", VP(inertia_dyno_kgm2), K_FLOAT, 0.0f, 100.0f},
-    {"bench", "inertia_coupling_kgm2", VP(inertia_coupling_kgm2), K_FLOAT, 0.0f, 100.0f},
-    {"bench", "rotor_inertia_kgm2", VP(rotor_inertia_override_kgm2), K_FLOAT, 0.0f, 300.0f},
-    {"bench", "viscous_dm_nmsprad", VP(viscous_dm_nmsprad), K_FLOAT, 0.0f, 100.0f},
-    {"bench", "viscous_dyno_nmsprad", VP(viscous_dyno_nmsprad), K_FLOAT, 0.0f, 100.0f},
-    {"motor", "peak_power_w", VP(motor_peak_power_w), K_FLOAT, 1.0f, 1e7f},
-    {"motor", "peak_torque_nm", VP(motor_peak_torque_nm), K_FLOAT, 0.01f, 1e5f},
-    {"motor", "rated_power_w", VP(motor_rated_power_w), K_FLOAT, 1.0f, 1e7f},
-    {"motor", "efficiency", VP(motor_eff), K_FLOAT, 0.01f, 1.0f},
-    {"battery", "discharge_eff", VP(battery_discharge_eff), K_FLOAT, 0.01f, 1.0f},
-    {"battery", "charge_eff", VP(battery_charge_eff), K_FLOAT, 0.01f, 1.0f},
-    {"aux", "power_w", VP(aux_power_w), K_FLOAT, 0.0f, 1e6f},
-    {"brake", "wheelbase_m", VP(brake.wheelbase_m), K_FLOAT, 0.1f, 20.0f},
-    {"brake", "cg_height_m", VP(brake.cg_height_m), K_FLOAT, 0.0f, 5.0f},
-    {"brake", "cg_to_front_m", VP(brake.cg_to_front_m), K_FLOAT, 0.01f, 20.0f},
-    {"brake", "regen_limit_nm", VP(brake.regen_limit_nm), K_FLOAT, -1e5f, 0.0f},
-    {"brake", "regen_cutoff_rpm", VP(brake.regen_cutoff_radps), K_RPM, 0.0f, 1e5f},
-    {"brake", "regen_fade_band_rpm", VP(brake.regen_fade_band_radps), K_RPM, 0.0f, 1e5f},
-};
-
-/* Sections read by the simulated bench's loader (host/files/plant_file, exactly its sections): skipped.
- * Any other section is unknown here, so a misspelt plant section is an error, not ignored. */
-static const char *const foreign_sections[] = {"pmsm", "dcm", "shaft", "inverter", "dc_source",
-                                               "solver", NULL};
-
-typedef struct {
-    vehicle_params_t *v;
+    vehicle_params_t v;
     float drag_coeff, frontal_area_m2;
-    bool have_drag_coeff, have_frontal_area, have_drag_area, have_physical;
-    unsigned coast_keys; /* bit 0 A, bit 1 B, bit 2 C */
 } load_ctx_t;
+
+/* Keys whose presence vehicle_load checks after the file (ini_key_t.mark). */
+enum {
+    M_EXPLICIT_INERTIA = 1u << 0, /* [inertia] wheels/powerplant: the inertias are given */
+    M_DRAG_AREA = 1u << 1,
+    M_DRAG_COEFF = 1u << 2,
+    M_FRONTAL_AREA = 1u << 3,
+    M_COAST_A = 1u << 4,
+    M_COAST_B = 1u << 5,
+    M_COAST_C = 1u << 6,
+};
+#define M_COAST_ALL (M_COAST_A | M_COAST_B | M_COAST_C)
+
+_Static_assert(sizeof(road_load_model_t) == sizeof(int), "INI_ENUM stores an int");
+_Static_assert(sizeof(brake_policy_t) == sizeof(int), "INI_ENUM stores an int");
+
+static void store_rpm(void *dst, double rpm)
+{
+    *(float *)dst = radps_from_rpm((float)rpm);
+}
+
+static void store_grade_pct(void *dst, double pct)
+{
+    *(float *)dst = atanf((float)pct / 100.0f);
+}
+
+static void store_grade_deg(void *dst, double deg)
+{
+    *(float *)dst = (float)deg * UNITS_PI_F / 180.0f;
+}
+
+static int parse_eff_table(ini_file_t *f, const ini_key_t *k, void *base, const char *value);
+static int parse_round_trip(ini_file_t *f, const ini_key_t *k, void *base, const char *value);
+
+static const ini_name_t road_models[] = {
+    {"physical", ROAD_LOAD_PHYSICAL}, {"coastdown", ROAD_LOAD_COASTDOWN}, {NULL, 0}};
+static const ini_name_t brake_policies[] = {{"split", BRAKE_POLICY_SPLIT},
+                                            {"all-regen", BRAKE_POLICY_ALL_REGEN},
+                                            {"none", BRAKE_POLICY_NONE},
+                                            {NULL, 0}};
+
+#define VO(field) offsetof(load_ctx_t, v.field)
+/* a float key of vehicle_params_t */
+#define F(sec, k, field, lo, hi) \
+    {.section = sec, .key = k, .type = INI_FLOAT, .offset = VO(field), .min = lo, .max = hi}
+/* the same with a loader mark / a unit conversion */
+#define FM(sec, k, field, lo, hi, m)                                                           \
+    {.section = sec, .key = k, .type = INI_FLOAT, .offset = VO(field), .min = lo, .max = hi, \
+     .mark = m}
+#define FS(sec, k, field, lo, hi, fn)                                                          \
+    {.section = sec, .key = k, .type = INI_FLOAT, .offset = VO(field), .min = lo, .max = hi, \
+     .store = fn}
+
+static const ini_key_t vehicle_keys[] = {
+    F("vehicle", "mass_kg", mass_kg, 1.0, 1e5),
+    F("vehicle", "wheel_radius_m", wheel_radius_m, 0.01, 5.0),
+    F("vehicle", "gear_ratio", gear_ratio, 0.01, 100.0),
+    F("vehicle", "drivetrain_eff", drivetrain_eff, 0.01, 1.0),
+    FM("inertia", "wheels_kgm2", wheels_inertia_kgm2, 0.0, 1e4, M_EXPLICIT_INERTIA),
+    FM("inertia", "powerplant_kgm2", powerplant_inertia_kgm2, 0.0, 1e3, M_EXPLICIT_INERTIA),
+    F("inertia", "mass_factor", mass_factor_override, 1.0, 3.0),
+    F("inertia", "vehicle_wheel_override_kgm2", inertia_wheel_override_kgm2, 0.0, 1e5),
+    {"road", "model", INI_ENUM, VO(road.model), .names = road_models},
+    F("road", "rolling_coeff", road.rolling_coeff, 0.0, 0.5),
+    F("road", "air_density_kgpm3", road.air_density_kgpm3, 0.0, 5.0),
+    FM("road", "drag_area_m2", road.drag_area_m2, 0.0, 50.0, M_DRAG_AREA),
+    {"road", "drag_coeff", INI_FLOAT, offsetof(load_ctx_t, drag_coeff), 0.0, 50.0,
+     .mark = M_DRAG_COEFF},
+    {"road", "frontal_area_m2", INI_FLOAT, offsetof(load_ctx_t, frontal_area_m2), 0.0, 50.0,
+     .mark = M_FRONTAL_AREA},
+    FM("road", "coast_a_n", road.coast_a_n, 0.0, 1e5, M_COAST_A),
+    FM("road", "coast_b_nspm", road.coast_b_nspm, 0.0, 1e4, M_COAST_B),
+    FM("road", "coast_c_ns2pm2", road.coast_c_ns2pm2, 0.0, 1e3, M_COAST_C),
+    F("road", "zero_speed_band_mps", road.zero_speed_band_mps, 1e-4, 2.0),
+    F("road", "gravity_mps2", road.gravity_mps2, 1.0, 30.0),
+    FS("road", "grade_pct", grade_rad, -40.0, 40.0, store_grade_pct),
+    FS("road", "grade_deg", grade_rad, -20.0, 20.0, store_grade_deg),
+    F("road", "headwind_mps", headwind_mps, -50.0, 50.0),
+    F("bench", "inertia_dm_kgm2", inertia_dm_kgm2, 0.0, 100.0),
+    F("bench", "inertia_dyno_kgm2", inertia_dyno_kgm2, 0.0, 100.0),
+    F("bench", "inertia_coupling_kgm2", inertia_coupling_kgm2, 0.0, 100.0),
+    F("bench", "rotor_inertia_kgm2", rotor_inertia_override_kgm2, 0.0, 300.0),
+    F("bench", "viscous_dm_nmsprad", viscous_dm_nmsprad, 0.0, 100.0),
+    F("bench", "viscous_dyno_nmsprad", viscous_dyno_nmsprad, 0.0, 100.0),
+    F("motor", "peak_power_w", motor_peak_power_w, 1.0, 1e7),
+    F("motor", "peak_torque_nm", motor_peak_torque_nm, 0.01, 1e5),
+    F("motor", "rated_power_w", motor_rated_power_w, 1.0, 1e7),
+    F("motor", "efficiency", motor_eff, 0.01, 1.0),
+    {"motor", "efficiency_table", INI_CUSTOM, 0, .parse = parse_eff_table},
+    F("battery", "discharge_eff", battery_discharge_eff, 0.01, 1.0),
+    F("battery", "charge_eff", battery_charge_eff, 0.01, 1.0),
+    {"battery", "round_trip_eff", INI_CUSTOM, 0, .parse = parse_round_trip},
+    F("aux", "power_w", aux_power_w, 0.0, 1e6),
+    F("brake", "wheelbase_m", brake.wheelbase_m, 0.1, 20.0),
+    F("brake", "cg_height_m", brake.cg_height_m, 0.0, 5.0),
+    F("brake", "cg_to_front_m", brake.cg_to_front_m, 0.01, 20.0),
+    F("brake", "regen_limit_nm", brake.regen_limit_nm, -1e5, 0.0),
+    FS("brake", "regen_cutoff_rpm", brake.regen_cutoff_radps, 0.0, 1e5, store_rpm),
+    FS("brake", "regen_fade_band_rpm", brake.regen_fade_band_radps, 0.0, 1e5, store_rpm),
+    {"brake", "policy", INI_ENUM, VO(brake.policy), .names = brake_policies},
+};
 
 static bool parse_float(const char *s, float *out)
 {
@@ -89,19 +127,11 @@ static bool parse_float(const char *s, float *out)
     return isfinite(*out);
 }
 
-static bool is_foreign(const char *section)
-{
-    for (const char *const *f = foreign_sections; *f; f++)
-        if (!strcasecmp(*f, section))
-            return true;
-    return false;
-}
-
 /* motor.efficiency_table = "frac:eff frac:eff ..." against |P| / rated power. */
-static int parse_eff_table(ini_file_t *f, const char *value)
+static int parse_eff_table(ini_file_t *f, const ini_key_t *k, void *base, const char *value)
 {
-    load_ctx_t *c = f->user;
-    vehicle_params_t *v = c->v;
+    (void)k;
+    vehicle_params_t *v = &((load_ctx_t *)base)->v;
     char buf[512];
     snprintf(buf, sizeof buf, "%s", value);
     v->eff_table_count = 0;
@@ -109,118 +139,51 @@ static int parse_eff_table(ini_file_t *f, const char *value)
         char *colon = strchr(tok, ':');
         float frac, eff;
         if (!colon)
-            return ini_file_fail(f, "efficiency_table entry '%s' is not frac:eff%s", tok, "");
+            return ini_file_fail(f, "efficiency_table entry '%s' is not frac:eff", tok);
         *colon = '\0';
         if (!parse_float(tok, &frac) || !parse_float(colon + 1, &eff))
-            return ini_file_fail(f, "efficiency_table entry '%s' has a non-number%s", tok, "");
+            return ini_file_fail(f, "efficiency_table entry '%s' has a non-number", tok);
         if (v->eff_table_count >= VEHICLE_EFF_TABLE_MAX)
-            return ini_file_fail(f, "efficiency_table has more than 16 points%s%s", "", "");
+            return ini_file_fail(f, "efficiency_table has more than 16 points");
         v->eff_table_power_frac[v->eff_table_count] = frac;
         v->eff_table_eff[v->eff_table_count] = eff;
         v->eff_table_count++;
     }
     if (v->eff_table_count == 0)
-        return ini_file_fail(f, "efficiency_table is empty%s%s", "", "");
+        return ini_file_fail(f, "efficiency_table is empty");
     return 1;
 }
 
-static int handle_special(ini_file_t *f, const char *section, const char *name,
-                          const char *value)
+/* battery.round_trip_eff in (0, 1]: both efficiencies its square root. */
+static int parse_round_trip(ini_file_t *f, const ini_key_t *k, void *base, const char *value)
 {
-    load_ctx_t *c = f->user;
-    vehicle_params_t *v = c->v;
+    (void)k;
+    vehicle_params_t *v = &((load_ctx_t *)base)->v;
     float x;
-    if (!strcmp(section, "road") && !strcmp(name, "model")) {
-        if (!strcmp(value, "physical"))
-            v->road.model = ROAD_LOAD_PHYSICAL;
-        else if (!strcmp(value, "coastdown"))
-            v->road.model = ROAD_LOAD_COASTDOWN;
-        else
-            return ini_file_fail(f, "road.model '%s' is not physical or coastdown%s", value, "");
-        return 1;
-    }
-    if (!strcmp(section, "brake") && !strcmp(name, "policy")) {
-        if (!strcmp(value, "split"))
-            v->brake.policy = BRAKE_POLICY_SPLIT;
-        else if (!strcmp(value, "all-regen"))
-            v->brake.policy = BRAKE_POLICY_ALL_REGEN;
-        else if (!strcmp(value, "none"))
-            v->brake.policy = BRAKE_POLICY_NONE;
-        else
-            return ini_file_fail(f, "brake.policy '%s' is not split, all-regen or none%s", value, "");
-        return 1;
-    }
-    if (!strcmp(section, "motor") && !strcmp(name, "efficiency_table"))
-        return parse_eff_table(f, value);
-    if (!strcmp(section, "road") && (!strcmp(name, "drag_coeff") || !strcmp(name, "frontal_area_m2"))) {
-        if (!parse_float(value, &x) || x < 0.0f || x > 50.0f)
-            return ini_file_fail(f, "%s = '%s' is not a number in [0, 50]", name, value);
-        if (name[0] == 'd') {
-            c->drag_coeff = x;
-            c->have_drag_coeff = true;
-        } else {
-            c->frontal_area_m2 = x;
-            c->have_frontal_area = true;
-        }
-        return 1;
-    }
-    if (!strcmp(section, "battery") && !strcmp(name, "round_trip_eff")) {
-        if (!parse_float(value, &x) || !(x > 0.0f) || x > 1.0f)
-            return ini_file_fail(f, "round_trip_eff = '%s' is not in (0, 1]%s", value, "");
-        v->battery_charge_eff = v->battery_discharge_eff = sqrtf(x);
-        return 1;
-    }
-    return -1; /* not special */
+    if (!parse_float(value, &x) || !(x > 0.0f) || x > 1.0f)
+        return ini_file_fail(f, "round_trip_eff = '%s' is not in (0, 1]", value);
+    v->battery_charge_eff = v->battery_discharge_eff = sqrtf(x);
+    return 1;
 }
 
-static int on_ini_key(ini_file_t *f, const char *section, const char *name, const char *value)
+/* The default wording, but drag_coeff and frontal_area_m2 say their range in both cases. */
+static void vehicle_message(const ini_issue_t *is, char *msg, size_t len)
 {
-    load_ctx_t *c = f->user;
-    if (is_foreign(section))
-        return 1;
-    if (!*section)
-        return ini_file_fail(f, "key '%s' before any [section]%s", name, "");
-    int special = handle_special(f, section, name, value);
-    if (special >= 0)
-        return special;
-    bool section_known = false;
-    for (size_t i = 0; i < sizeof key_table / sizeof key_table[0]; i++) {
-        const key_def_t *k = &key_table[i];
-        if (strcmp(k->section, section))
-            continue;
-        section_known = true;
-        if (strcmp(k->key, name))
-            continue;
-        float x;
-        if (!parse_float(value, &x))
-            return ini_file_fail(f, "%s = '%s' is not a number", name, value);
-        if (x < k->min || x > k->max) {
-            char range[64];
-            snprintf(range, sizeof range, "%g .. %g", (double)k->min, (double)k->max);
-            return ini_file_fail(f, "%s is outside its range %s", name, range);
-        }
-        float *dst = (float *)((char *)c->v + k->offset);
-        switch (k->kind) {
-        case K_RPM: *dst = radps_from_rpm(x); break;
-        case K_PERCENT_GRADE: *dst = atanf(x / 100.0f); break;
-        case K_DEG_GRADE: *dst = x * UNITS_PI_F / 180.0f; break;
-        default: *dst = x; break;
-        }
-        if (!strcmp(section, "inertia") && strncmp(name, "vehicle_wheel", 13) && strcmp(name, "mass_factor"))
-            c->v->explicit_inertia = true;
-        if (!strcmp(name, "drag_area_m2"))
-            c->have_drag_area = true;
-        if (!strncmp(name, "coast_", 6))
-            c->coast_keys |= name[6] == 'a' ? 1u : name[6] == 'b' ? 2u : 4u;
-        if (!strcmp(name, "rolling_coeff"))
-            c->have_physical = true;
-        return 1;
-    }
-    if (!section_known && strcmp(section, "road") && strcmp(section, "brake") &&
-        strcmp(section, "motor") && strcmp(section, "battery"))
-        return ini_file_fail(f, "unknown section [%s]%s", section, "");
-    return ini_file_fail(f, "unknown key '%s' in [%s]", name, section);
+    const ini_key_t *k = is->key;
+    bool drag_part = k && (k->mark & (M_DRAG_COEFF | M_FRONTAL_AREA));
+    if (drag_part && (is->problem == INI_NOT_NUMBER || is->problem == INI_OUT_OF_RANGE))
+        snprintf(msg, len, "%s = '%s' is not a number in [%g, %g]", is->name, is->value, k->min,
+                 k->max);
+    else
+        ini_table_message(is, msg, len);
 }
+
+static const ini_table_t vehicle_table = {
+    .keys = vehicle_keys,
+    .count = sizeof vehicle_keys / sizeof vehicle_keys[0],
+    .skip_sections = plant_file_sections, /* the simulated bench's: host/files/plant_file */
+    .message = vehicle_message,
+};
 
 static const char *finalize_message(core_err_t e)
 {
@@ -236,23 +199,29 @@ int vehicle_load(const char *path_or_name, vehicle_params_t *out, char *err, siz
 {
     char path[PATH_MAX];
     ini_file_resolve(path_or_name, "vehicles", path, sizeof path);
-    vehicle_defaults(out);
-    load_ctx_t c = {.v = out};
-    if (ini_file_read(path, on_ini_key, &c, err, err_len) != 0)
+    load_ctx_t c = {0};
+    vehicle_defaults(&c.v);
+    unsigned given = 0;
+    int rc = ini_table_read(path, &vehicle_table, &c, &given, err, err_len);
+    *out = c.v;
+    if (rc != 0)
         return -1;
-    if (c.have_drag_coeff != c.have_frontal_area) {
+    if (given & M_EXPLICIT_INERTIA)
+        out->explicit_inertia = true;
+    bool have_drag_coeff = given & M_DRAG_COEFF, have_frontal_area = given & M_FRONTAL_AREA;
+    if (have_drag_coeff != have_frontal_area) {
         snprintf(err, err_len, "%s: road.drag_coeff and road.frontal_area_m2 go together", path);
         return -1;
     }
-    if (c.have_drag_coeff) {
-        if (c.have_drag_area) {
+    if (have_drag_coeff) {
+        if (given & M_DRAG_AREA) {
             snprintf(err, err_len, "%s: give road.drag_area_m2 or drag_coeff with frontal_area_m2, "
                                    "not both", path);
             return -1;
         }
         out->road.drag_area_m2 = c.drag_coeff * c.frontal_area_m2;
     }
-    if (out->road.model == ROAD_LOAD_COASTDOWN && c.coast_keys != 7u) {
+    if (out->road.model == ROAD_LOAD_COASTDOWN && (given & M_COAST_ALL) != M_COAST_ALL) {
         snprintf(err, err_len, "%s: road.model = coastdown needs coast_a_n, coast_b_nspm, coast_c_ns2pm2",
                  path);
         return -1;

@@ -1,12 +1,14 @@
-/* Strict INI reading shared by the parameter-file loaders (inih with counted lines). */
+/* Strict INI reading shared by the parameter-file loaders (inih with counted lines) and their typed key tables. */
 #include "host/util/ini_file.h"
 
 #include <errno.h>
 #include <ini.h>
 #include <math.h>
 #include <stdarg.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
 #include <unistd.h>
 
 #include "host/files/cycle_file.h"
@@ -162,4 +164,197 @@ void ini_file_resolve(const char *path_or_name, const char *subdir, char *out, s
         snprintf(out, len, "%s", path_or_name);
     else
         snprintf(out, len, "%s/%s/%s.ini", hevlab_data_dir(), subdir, path_or_name);
+}
+
+/* ---- Typed key tables ---- */
+
+typedef struct {
+    const ini_table_t *t;
+    char *base;
+    unsigned marks;
+    bool *given; /* per row */
+} table_ctx_t;
+
+static const ini_name_t bool_names[] = {{"true", 1}, {"false", 0}, {NULL, 0}};
+
+static bool same(const ini_table_t *t, const char *a, const char *b)
+{
+    return t->nocase ? !strcasecmp(a, b) : !strcmp(a, b);
+}
+
+static int issue(ini_file_t *f, ini_problem_t problem, const char *section, const char *name,
+                 const char *value, const ini_key_t *k)
+{
+    const table_ctx_t *c = f->user;
+    ini_issue_t is = {problem, section, name, value, k};
+    char msg[320];
+    (c->t->message ? c->t->message : ini_table_message)(&is, msg, sizeof msg);
+    return ini_file_fail(f, "%s", msg);
+}
+
+static const ini_name_t *names_of(const ini_key_t *k)
+{
+    return k->names ? k->names : k->type == INI_BOOL ? bool_names : NULL;
+}
+
+static int store_number(ini_file_t *f, const ini_key_t *k, void *dst, const char *section,
+                        const char *name, const char *value)
+{
+    double x;
+    if (!ini_parse_number(value, &x))
+        return issue(f, INI_NOT_NUMBER, section, name, value, k);
+    if (x < k->min || x > k->max)
+        return issue(f, INI_OUT_OF_RANGE, section, name, value, k);
+    bool whole = k->type == INI_INT || k->type == INI_LONG || k->type == INI_U32;
+    if (whole && x != floor(x))
+        return issue(f, INI_NOT_WHOLE, section, name, value, k);
+    if (k->store) {
+        k->store(dst, x);
+        return 1;
+    }
+    switch (k->type) {
+    case INI_FLOAT: *(float *)dst = (float)x; break;
+    case INI_INT: *(int *)dst = (int)x; break;
+    case INI_LONG: *(long *)dst = (long)x; break;
+    case INI_U32: *(uint32_t *)dst = (uint32_t)x; break;
+    default: *(double *)dst = x; break;
+    }
+    return 1;
+}
+
+static int store_value(ini_file_t *f, const ini_key_t *k, const char *section, const char *name,
+                       const char *value)
+{
+    const table_ctx_t *c = f->user;
+    void *dst = c->base + k->offset;
+    switch (k->type) {
+    case INI_CUSTOM:
+        return k->parse(f, k, c->base, value);
+    case INI_BOOL:
+    case INI_ENUM:
+        for (const ini_name_t *n = names_of(k); n && n->name; n++) {
+            if (!same(c->t, n->name, value))
+                continue;
+            if (k->type == INI_BOOL)
+                *(bool *)dst = n->value != 0;
+            else
+                *(int *)dst = n->value;
+            return 1;
+        }
+        return issue(f, INI_BAD_NAME, section, name, value, k);
+    case INI_STRING:
+        if (strlen(value) + 1 > k->size)
+            return issue(f, INI_TOO_LONG, section, name, value, k);
+        memcpy(dst, value, strlen(value) + 1);
+        return 1;
+    default:
+        return store_number(f, k, dst, section, name, value);
+    }
+}
+
+static int table_on_key(ini_file_t *f, const char *section, const char *name, const char *value)
+{
+    table_ctx_t *c = f->user;
+    const ini_table_t *t = c->t;
+    for (const char *const *s = t->skip_sections; s && *s; s++)
+        if (!strcasecmp(*s, section))
+            return 1;
+    if (!*section)
+        return t->skip_unknown_sections ? 1 : issue(f, INI_NO_SECTION, section, name, value, NULL);
+    bool section_known = false;
+    for (size_t i = 0; i < t->count; i++) {
+        const ini_key_t *k = &t->keys[i];
+        if (!same(t, k->section, section))
+            continue;
+        section_known = true;
+        if (!same(t, k->key, name))
+            continue;
+        int rc = store_value(f, k, section, name, value);
+        if (rc) {
+            c->marks |= k->mark;
+            c->given[i] = true;
+        }
+        return rc;
+    }
+    if (!section_known)
+        return t->skip_unknown_sections ? 1
+                                        : issue(f, INI_UNKNOWN_SECTION, section, name, value, NULL);
+    return issue(f, INI_UNKNOWN_KEY, section, name, value, NULL);
+}
+
+int ini_table_read(const char *path, const ini_table_t *t, void *base, unsigned *marks, char *err,
+                   size_t err_len)
+{
+    table_ctx_t c = {.t = t, .base = base, .given = calloc(t->count + 1, sizeof(bool))};
+    if (!c.given) {
+        snprintf(err, err_len, "%s: out of memory", path);
+        return -1;
+    }
+    int rc = ini_file_read(path, table_on_key, &c, err, err_len);
+    for (size_t i = 0; rc == 0 && i < t->count; i++) {
+        const ini_key_t *k = &t->keys[i];
+        if ((k->flags & INI_REQUIRED) && !c.given[i]) {
+            ini_issue_t is = {INI_MISSING, k->section, k->key, NULL, k};
+            char msg[320];
+            (t->message ? t->message : ini_table_message)(&is, msg, sizeof msg);
+            snprintf(err, err_len, "%s: %s", path, msg);
+            rc = -1;
+        }
+    }
+    free(c.given);
+    if (marks)
+        *marks |= c.marks;
+    return rc;
+}
+
+void ini_table_names(const ini_key_t *k, char *out, size_t len)
+{
+    size_t n = 0, used = 0;
+    const ini_name_t *names = names_of(k);
+    while (names && names[n].name)
+        n++;
+    out[0] = '\0';
+    for (size_t i = 0; i < n && used < len; i++) {
+        const char *sep = i == 0 ? "" : i + 1 == n ? " or " : ", ";
+        int w = snprintf(out + used, len - used, "%s%s", sep, names[i].name);
+        if (w < 0)
+            break;
+        used += (size_t)w;
+    }
+}
+
+void ini_table_message(const ini_issue_t *is, char *msg, size_t len)
+{
+    const ini_key_t *k = is->key;
+    char names[160];
+    switch (is->problem) {
+    case INI_NO_SECTION:
+        snprintf(msg, len, "key '%s' before any [section]", is->name);
+        break;
+    case INI_UNKNOWN_SECTION:
+        snprintf(msg, len, "unknown section [%s]", is->section);
+        break;
+    case INI_UNKNOWN_KEY:
+        snprintf(msg, len, "unknown key '%s' in [%s]", is->name, is->section);
+        break;
+    case INI_NOT_NUMBER:
+        snprintf(msg, len, "%s = '%s' is not a number", is->name, is->value);
+        break;
+    case INI_OUT_OF_RANGE:
+        snprintf(msg, len, "%s is outside its range %g .. %g", is->name, k->min, k->max);
+        break;
+    case INI_NOT_WHOLE:
+        snprintf(msg, len, "%s must be a whole number (got %s)", is->name, is->value);
+        break;
+    case INI_BAD_NAME:
+        ini_table_names(k, names, sizeof names);
+        snprintf(msg, len, "%s.%s '%s' is not %s", is->section, is->name, is->value, names);
+        break;
+    case INI_TOO_LONG:
+        snprintf(msg, len, "%s is longer than %zu characters", is->name, k->size - 1);
+        break;
+    case INI_MISSING:
+        snprintf(msg, len, "missing key '%s' in [%s]", is->name, is->section);
+        break;
+    }
 }
