@@ -78,3 +78,12 @@ if command -v avr-gcc >/dev/null 2>&1; then
 else
   no "avr-gcc is installed (make deps)"
 fi
+
+# docs/architecture.md lists every module of every folder (a module: a .h, or a .c without one)
+missing=""
+for f in $(find common boards firmware sim host -name '*.[ch]' | LC_ALL=C sort); do
+  stem=${f%.*}
+  case "$f" in *.c) [ -f "$stem.h" ] && continue ;; esac
+  grep -q -- "\`$stem[.\`]" docs/architecture.md || grep -q -- "\`$stem\`" docs/architecture.md || missing="$missing $f"
+done
+[ -z "$missing" ] && ok "docs/architecture.md lists every module" || no "docs/architecture.md lists every module (missing:$missing)"
