@@ -1,22 +1,12 @@
 /* `hevlab hev`: the small-scale HEV (sub-table: sim; others add monitor, fil). */
-#include <errno.h>
 #include <math.h>
 #include <stdio.h>
-#include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
-#include <unistd.h>
 
 #include "host/cli/cli.h"
-#include "host/files/cycle_file.h"
-#include "host/files/hev_car_file.h"
-#include "host/files/hev_dial_file.h"
-#include "host/hev/hev_plots.h"
 #include "host/hev/hev_run.h"
-#include "host/hev/hev_trace.h"
+#include "host/hev/hev_session.h"
 #include "host/util/host_error.h"
-#include "host/util/json_out.h"
-#include "common/base/units.h"
 
 int cmd_hev(int argc, char **argv);
 
@@ -47,13 +37,6 @@ static const char hev_sim_help[] =
     "  --json             print the summary as one JSON object on stdout\n"
     "Currents: + consuming, - generating; battery + charging, - discharging.\n"
     "Bad input: one line on stderr naming what and where, exit status 2.\n";
-
-typedef struct {
-    const char *config_name, *cycle, *out, *dial, *car;
-    double scale_mph, soc0, soc_lo, soc_hi, cs_level, trace_hz;
-    long repeat;
-    int mode, vcu_exact, no_plots, json, have_window, have_cs;
-} hev_sim_opts_t;
 
 typedef int (*opt_fn)(hev_sim_opts_t *o, const char *val);
 
@@ -177,143 +160,6 @@ static int config_from_name(const char *name, vcu_config_t *out)
     return cli_usage_error("hev sim: --config '%s' is not electric, series, parallel or split", name);
 }
 
-static void write_summary_json(FILE *f, const char *config, const char *cycle, const hev_run_summary_t *s,
-                               const char *dir)
-{
-    json_out_t j;
-    json_begin(&j, f);
-    hev_summary_fields(&j, config, cycle, dir, s);
-    json_end(&j);
-}
-
-static void print_text(const char *config, const hev_run_summary_t *s, const char *dir)
-{
-    printf("hev sim %s: %.0f s, %.0f m, SOC %.3f -> %.3f (min %.3f, max %.3f), engine on %.0f s "
-           "(%ld starts), fuel %.2f g, speed error rms %.4f m/s, %.0fx real time\nwrote %s/trace.csv, "
-           "%s/summary.json\n",
-           config, s->duration_s, s->distance_m, s->soc_start, s->soc_end, s->soc_min, s->soc_max, s->engine_on_s,
-           s->engine_starts, s->fuel_g, s->speed_error_rms_mps, s->realtime_ratio, dir, dir);
-}
-
-/* Creates dir and removes an earlier run's outputs in it, so a failed run never leaves a stale
- * summary or plots that look like its own result. */
-static int make_dir(const char *dir)
-{
-    static const char *const outputs[] = {"trace.csv", "summary.json", "plot_a_speed.png",
-                                          "plot_b_component_speeds.png", "plot_c_currents.png",
-                                          "plot_d_soc.png", NULL};
-    char buf[1024];
-    snprintf(buf, sizeof buf, "%s", dir);
-    for (char *p = buf + 1; *p; p++) { /* parents too, as bench sim does */
-        if (*p != '/')
-            continue;
-        *p = '\0';
-        if (mkdir(buf, 0777) != 0 && errno != EEXIST) {
-            fprintf(stderr, "hevlab: %s: cannot create directory: %s\n", buf, strerror(errno));
-            return EXIT_BAD_INPUT;
-        }
-        *p = '/';
-    }
-    struct stat st;
-    if (mkdir(dir, 0777) != 0 && errno != EEXIST) {
-        fprintf(stderr, "hevlab: %s: cannot create directory: %s\n", dir, strerror(errno));
-        return EXIT_BAD_INPUT;
-    }
-    if (stat(dir, &st) != 0 || !S_ISDIR(st.st_mode)) {
-        fprintf(stderr, "hevlab: %s: --out is not a directory\n", dir);
-        return EXIT_BAD_INPUT;
-    }
-    for (const char *const *o = outputs; *o; o++) {
-        char path[1200];
-        snprintf(path, sizeof path, "%s/%s", dir, *o);
-        if (unlink(path) != 0 && errno != ENOENT) {
-            fprintf(stderr, "hevlab: %s: cannot replace: %s\n", path, strerror(errno));
-            return EXIT_BAD_INPUT;
-        }
-    }
-    return 0;
-}
-
-/* Loads the parameters, the cycle and the dial into cfg; exit status on failure. */
-static int sim_setup(const hev_sim_opts_t *o, vcu_config_t config, hev_run_config_t *cfg, cycle_data_t *cyc,
-                     hev_dial_t *dial, int *have_cycle, int *have_dial)
-{
-    char err[700];
-    hev_run_defaults(cfg, config);
-    if (o->car && hev_car_file_load(o->car, &cfg->car, &cfg->vcu, err, sizeof err) != 0)
-        return fprintf(stderr, "hevlab: %s\n", err), EXIT_BAD_INPUT;
-    hev_run_sync_drivetrain(cfg);
-    cfg->vcu.mode = (vcu_mode_t)o->mode;
-    cfg->soc0_frac = o->soc0;
-    cfg->vcu_soc0_exact = o->vcu_exact;
-    if (o->have_window) {
-        cfg->vcu.thermostat.soc_low_ppm = (int32_t)lround(o->soc_lo * 1e6);
-        cfg->vcu.thermostat.soc_high_ppm = (int32_t)lround(o->soc_hi * 1e6);
-    }
-    if (o->have_cs)
-        cfg->vcu.split.cs_soc_ppm = (int32_t)lround(o->cs_level * 1e6);
-    if (o->cycle) {
-        if (cycle_load(o->cycle, cyc, err, sizeof err) != 0)
-            return fprintf(stderr, "hevlab: %s\n", err), EXIT_BAD_INPUT;
-        *have_cycle = 1;
-        if (o->repeat > 1 && cyc->speed_mps[0] != cyc->speed_mps[cyc->count - 1])
-            /* Back to back, the pass's last sample would be replaced by the next pass's first. */
-            return cli_usage_error("hev sim: %s: --repeat needs a cycle that ends at its starting "
-                                   "speed (%g m/s at the end, %g m/s at the start)",
-                                   o->cycle, (double)cyc->speed_mps[cyc->count - 1],
-                                   (double)cyc->speed_mps[0]);
-        if (o->scale_mph > 0 && drive_cycle_scale_to_max(&cyc->cycle, mps_from_mph((float)o->scale_mph)) != CORE_OK)
-            return cli_usage_error("hev sim: cycle '%s' cannot be scaled (all speeds zero?)", o->cycle);
-        cyc->cycle.repeat_count = (uint16_t)o->repeat;
-        cfg->cycle = &cyc->cycle;
-    }
-    if (o->dial) {
-        if (hev_dial_load(o->dial, dial, err, sizeof err) != 0)
-            return fprintf(stderr, "hevlab: %s\n", err), EXIT_BAD_INPUT;
-        *have_dial = 1;
-        cfg->dial = &dial->trace;
-    }
-    return vcu_validate(&cfg->vcu) == CORE_OK ? 0
-                                               : cli_usage_error("hev sim: the VCU parameters are inconsistent "
-                                                                 "(check the SOC window and the strategy sections)");
-}
-
-static int sim_execute(const hev_sim_opts_t *o, hev_run_config_t *cfg, const char *cycle_name)
-{
-    char path[1200], err[700];
-    snprintf(path, sizeof path, "%s/trace.csv", o->out);
-    hev_trace_t t;
-    if (hev_trace_open(&t, path, o->trace_hz) != 0)
-        return fprintf(stderr, "hevlab: %s: cannot write: %s\n", path, strerror(errno)), EXIT_BAD_INPUT;
-    hev_run_summary_t s;
-    sample_sink_t sink = hev_trace_sink_bind(&t);
-    int rc = hev_run(cfg, sink_put_hev, &sink, &s, err, (int)sizeof err);
-    char close_err[64];
-    if (sink.close(sink.ctx, close_err, sizeof close_err) != 0 && rc == 0) {
-        rc = -1;
-        snprintf(err, sizeof err, "%s: write failed", path);
-    }
-    if (rc != 0) {
-        remove(path); /* a partial trace without a summary is not a result */
-        return fprintf(stderr, "hevlab: hev sim: %s\n", err), EXIT_FAILURE_RUN;
-    }
-    snprintf(path, sizeof path, "%s/summary.json", o->out);
-    FILE *f = fopen(path, "w");
-    if (!f)
-        return fprintf(stderr, "hevlab: %s: cannot write: %s\n", path, strerror(errno)), EXIT_BAD_INPUT;
-    write_summary_json(f, o->config_name, cycle_name, &s, o->out);
-    fclose(f);
-    char title[200];
-    snprintf(title, sizeof title, "%s, %s", o->config_name, cycle_name);
-    if (!o->no_plots && hev_plots_write(o->out, title, err, sizeof err) != 0)
-        return fprintf(stderr, "hevlab: hev sim: plots: %s\n", err), EXIT_FAILURE_RUN;
-    if (o->json)
-        write_summary_json(stdout, o->config_name, cycle_name, &s, o->out);
-    else
-        print_text(o->config_name, &s, o->out);
-    return EXIT_OK;
-}
-
 static int hev_sim(int argc, char **argv)
 {
     if (cli_wants_help(argc, argv))
@@ -323,22 +169,9 @@ static int hev_sim(int argc, char **argv)
     int rc = parse_sim_opts(argc, argv, &o);
     if (rc == 0)
         rc = config_from_name(o.config_name, &config);
-    if (rc == 0)
-        rc = make_dir(o.out);
     if (rc)
         return rc;
-    hev_run_config_t cfg;
-    cycle_data_t cyc;
-    hev_dial_t dial;
-    int have_cycle = 0, have_dial = 0;
-    rc = sim_setup(&o, config, &cfg, &cyc, &dial, &have_cycle, &have_dial);
-    if (rc == 0)
-        rc = sim_execute(&o, &cfg, have_cycle ? cyc.name : "dial");
-    if (have_cycle)
-        cycle_free(&cyc);
-    if (have_dial)
-        hev_dial_free(&dial);
-    return rc;
+    return hev_sim_session_run(&o, config);
 }
 
 int cmd_hev_fil(int argc, char **argv);     /* host/cli/cmd_hev_fil.c [firmware] */

@@ -7,8 +7,8 @@
 
 #include "host/sink/sample_sink.h"
 
-/* Points per plotted line: enough for a 1366-pixel-wide figure, a small part of the run's cost. */
-#define BENCH_PLOT_POINTS 4000
+/* Points per plotted line: two per pixel column of the 1000-pixel-wide figures. */
+#define BENCH_PLOT_POINTS 2000
 
 typedef struct {
     float t_s, speed_ref_mps, speed_mps, dm_nm, dyno_nm, regen_nm, front_nm, rear_nm;
