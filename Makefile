@@ -123,6 +123,8 @@ include-check:
 
 # ---- firmware rules live beside the firmware ---------------------------------------------------
 -include firmware/firmware.mk
+# ---- test families bring their own rules (tests/<family>/<family>.mk: fuzz, socketcan, ...) ----
+-include $(wildcard tests/*/*.mk)
 
 # ---- set-up, tests, demo -----------------------------------------------------------------------
 deps:
