@@ -1,4 +1,4 @@
-/* Uno digital outputs (LED D13, test point D12, starter D4, ignition D8, drive enable D2) and gear jumpers (D5-D7). */
+/* Uno digital outputs (LED D13, test point D12, starter D4, ignition D8, drive enable D2) and gear jumpers (D5-D7): pins of boards/uno/pins.h. */
 #include <avr/io.h>
 
 #include "boards/uno/board.h"
@@ -10,23 +10,30 @@ typedef struct {
     uint8_t bit;
 } pin_t;
 
+#define PIN(name) {BOARD_PORT_REG(BOARD_PIN_##name##_PORT), BOARD_DDR_REG(BOARD_PIN_##name##_PORT), BOARD_PIN_##name##_BIT}
 static const pin_t outs[HAL_OUT_COUNT] = {
-    [HAL_OUT_LED] = {&PORTB, &DDRB, PB5},
-    [HAL_OUT_TEST_POINT] = {&PORTB, &DDRB, PB4},
-    [HAL_OUT_STARTER] = {&PORTD, &DDRD, PD4},
-    [HAL_OUT_IGNITION] = {&PORTB, &DDRB, PB0},
-    [HAL_OUT_DRIVE_ENABLE] = {&PORTD, &DDRD, PD2},
+    [HAL_OUT_LED] = PIN(LED),
+    [HAL_OUT_TEST_POINT] = PIN(TEST_POINT),
+    [HAL_OUT_STARTER] = PIN(STARTER),
+    [HAL_OUT_IGNITION] = PIN(IGNITION),
+    [HAL_OUT_DRIVE_ENABLE] = PIN(DRIVE_ENABLE),
 };
-static const uint8_t in_bits[HAL_IN_COUNT] = {PD5, PD6, PD7};
+#define JUMPERS ((1u << BOARD_PIN_JUMPER_RING_COUPLED_BIT) | (1u << BOARD_PIN_JUMPER_RING_LOCKED_BIT) | \
+                 (1u << BOARD_PIN_JUMPER_SUN_LOCKED_BIT))
+static const uint8_t in_bits[HAL_IN_COUNT] = {BOARD_PIN_JUMPER_RING_COUPLED_BIT, BOARD_PIN_JUMPER_RING_LOCKED_BIT,
+                                              BOARD_PIN_JUMPER_SUN_LOCKED_BIT};
 
 void hal_gpio_init(void)
 {
     /* LED and test point always; starter and ignition are configured on first use, so the
      * speed board (Hall input on PB0) never drives them */
-    DDRB |= (1 << PB5) | (1 << PB4);
-    PORTB &= (uint8_t)~((1 << PB5) | (1 << PB4));
-    DDRD &= (uint8_t)~((1 << PD5) | (1 << PD6) | (1 << PD7));
-    PORTD |= (1 << PD5) | (1 << PD6) | (1 << PD7); /* pull-ups: fitted jumper reads low */
+#if BOARD_PIN_LED_PORT != 'B' || BOARD_PIN_TEST_POINT_PORT != 'B'
+#error "LED and test point are set up together on port B"
+#endif
+    DDRB |= (1 << BOARD_PIN_LED_BIT) | (1 << BOARD_PIN_TEST_POINT_BIT);
+    PORTB &= (uint8_t)~((1 << BOARD_PIN_LED_BIT) | (1 << BOARD_PIN_TEST_POINT_BIT));
+    *BOARD_DDR_REG(BOARD_PIN_JUMPER_PORT) &= (uint8_t)~JUMPERS;
+    *BOARD_PORT_REG(BOARD_PIN_JUMPER_PORT) |= JUMPERS; /* pull-ups: fitted jumper reads low */
 }
 
 void hal_out_set(hal_out_t o, bool on)
@@ -47,5 +54,5 @@ void hal_out_toggle(hal_out_t o)
 
 bool hal_in_get(hal_in_t i)
 {
-    return (PIND & (1u << in_bits[i])) == 0;
+    return (*BOARD_PIN_REG(BOARD_PIN_JUMPER_PORT) & (1u << in_bits[i])) == 0;
 }

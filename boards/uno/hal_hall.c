@@ -19,12 +19,17 @@ static uint32_t extend(uint16_t t16)
     return ((uint32_t)ovf << 16) | t16;
 }
 
+#if BOARD_PIN_HALL_ENGINE_PORT != BOARD_PIN_HALL_GEN_PORT
+#error "engine and generator Hall inputs are set up together"
+#endif
+
 void hal_hall_init(void)
 {
-    DDRB &= (uint8_t)~(1 << PB0);
-    DDRD &= (uint8_t)~((1 << PD2) | (1 << PD3));
-    PORTB |= (1 << PB0);
-    PORTD |= (1 << PD2) | (1 << PD3);
+    /* inputs with pull-up (open-collector sensors); ICP1, INT0 and INT1 are these pins */
+    *BOARD_DDR_REG(BOARD_PIN_HALL_MOTOR_PORT) &= (uint8_t)~(1 << BOARD_PIN_HALL_MOTOR_BIT);
+    *BOARD_DDR_REG(BOARD_PIN_HALL_ENGINE_PORT) &= (uint8_t)~((1 << BOARD_PIN_HALL_ENGINE_BIT) | (1 << BOARD_PIN_HALL_GEN_BIT));
+    *BOARD_PORT_REG(BOARD_PIN_HALL_MOTOR_PORT) |= (1 << BOARD_PIN_HALL_MOTOR_BIT);
+    *BOARD_PORT_REG(BOARD_PIN_HALL_ENGINE_PORT) |= (1 << BOARD_PIN_HALL_ENGINE_BIT) | (1 << BOARD_PIN_HALL_GEN_BIT);
     TCCR1B |= (1 << ICNC1) | (1 << ICES1); /* noise canceller, rising edge first */
     TIFR1 = (1 << ICF1);
     TIMSK1 |= (1 << ICIE1);

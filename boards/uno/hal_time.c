@@ -36,7 +36,7 @@ void hal_time_init(uint8_t mode)
 }
 
 /* Timer1 overflow: the 10 ms tick in servo-frame mode, the 32-bit time extension in free-running
- * mode. Measured worst case in simavr (HEVLAB_FIL_ISR, entry to reti): 73 cycles (VCU), 52 (speed). */
+ * mode. Measured worst case in simavr (hev fil --isr-timing, entry to reti): 73 cycles (VCU), 52 (speed). */
 ISR(TIMER1_OVF_vect)
 {
     if (time_mode == HAL_TIME_SERVO_FRAME) {

@@ -1,5 +1,4 @@
 /* Speed-board firmware: motor, engine and generator speeds from Hall edges, served as I2C slave 0x10. */
-#include <avr/interrupt.h>
 #include <stdbool.h>
 #include <stdint.h>
 
@@ -7,6 +6,7 @@
 #include "boards/hal_gpio.h"
 #include "boards/hal_hall.h"
 #include "boards/hal_i2c.h"
+#include "boards/hal_irq.h"
 #include "boards/hal_time.h"
 #include "boards/hal_wdt.h"
 #include "common/hev/hall_speed.h"
@@ -52,16 +52,16 @@ static uint16_t rpm_u16(float rpm)
 }
 
 /* One 10 ms update: Hall snapshots -> speeds -> register map. Measured in simavr (test point
- * D12, HEVLAB_FIL): at most 7,155 cycles (0.45 ms) with three channels turning. */
+ * D12, `hevlab hev fil`): at most 7,188 cycles (0.45 ms) with three channels turning (docs/firmware.md). */
 static void speed_update(speed_app_t *a)
 {
     uint8_t cfg[4];
-    cli();
+    hal_irq_disable();
     cfg[0] = regmap.live[I2C_REG_CFG_MOTOR_EPR];
     cfg[1] = regmap.live[I2C_REG_CFG_ENGINE_EPR];
     cfg[2] = regmap.live[I2C_REG_CFG_GEN_EPR];
     cfg[3] = regmap.live[I2C_REG_CFG_TIMEOUT_10MS];
-    sei();
+    hal_irq_enable();
     float rpm[HAL_HALL_CHANNELS];
     bool defaults = true;
     for (uint8_t ch = 0; ch < HAL_HALL_CHANNELS; ch++) {
@@ -96,9 +96,9 @@ static void speed_update(speed_app_t *a)
     r->errors = hal_i2c_slave_errors();
     r->reset_cause = hal_reset_cause();
     r->age_ms = (uint8_t)(hal_tick_phase_counts() / (uint16_t)(HAL_TIMER_HZ / 1000u));
-    cli();
+    hal_irq_disable();
     i2c_regmap_set_report(&regmap, r);
-    sei();
+    hal_irq_enable();
 }
 
 /* LED: 1 Hz blink when healthy, 5 Hz when the master is lost or after a watchdog reset. */
@@ -124,7 +124,7 @@ int main(void)
     }
     i2c_regmap_init(&regmap);
     hal_i2c_slave_init(I2C_SPEED_ADDR, &slave_ops);
-    sei();
+    hal_irq_enable();
     hal_wdt_start();
     for (;;) {
         if (hal_tick_take(0)) {

@@ -1,4 +1,4 @@
-/* VCU firmware: drive cycles stored in flash (PROGMEM). */
+/* VCU firmware: drive cycles stored in flash (boards/hal_flash.h). */
 #ifndef FW_CYCLE_PGM_H
 #define FW_CYCLE_PGM_H
 

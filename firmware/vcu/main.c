@@ -1,7 +1,4 @@
 /* VCU firmware: 100 Hz vehicle control unit (stand-alone) or I/O board (PC strategy), I2C master, USB serial. */
-#include <avr/interrupt.h>
-#include <avr/io.h>
-#include <avr/pgmspace.h>
 #include <stddef.h>
 #include <string.h>
 
@@ -10,7 +7,9 @@
 #include "boards/uno/board.h"
 #include "firmware/vcu/cycle_pgm.h"
 #include "boards/hal_adc.h"
+#include "boards/hal_flash.h"
 #include "boards/hal_gpio.h"
+#include "boards/hal_irq.h"
 #include "boards/hal_nv.h"
 #include "boards/hal_pwm.h"
 #include "boards/hal_time.h"
@@ -30,7 +29,7 @@ core_err_t app_apply_settings(vcu_app_t *a)
      * integers; on an error the caller restores the previous settings and applies them again */
     uint8_t old_config = a->coef.config;
     bool first = a->coef.soc.capacity_mah == 0;
-    memcpy_P(&a->coef, &fw_vcu_coef_image, sizeof a->coef);
+    hal_flash_copy(&a->coef, &fw_vcu_coef_image, sizeof a->coef);
     core_err_t err = settings_apply_vcu_coef(&a->settings, &a->coef);
     a->coef.cycle = 0; /* the reference is the integer table */
     a->coef.ref_table = &a->ref_table;
@@ -146,7 +145,8 @@ static void apply_outputs(vcu_app_t *a, bool safe)
         if (a->io.flags & MSG_IO_DRIVE)
             flags |= MSG_OUT_DRIVE_ENABLE;
     } else {
-        a->motor_cmd_rpm = a->out.motor_speed_cmd_rpm > 18000u ? 18000u : a->out.motor_speed_cmd_rpm;
+        a->motor_cmd_rpm =
+            a->out.motor_speed_cmd_rpm > BOARD_MOTOR_CMD_MAX_RPM ? BOARD_MOTOR_CMD_MAX_RPM : a->out.motor_speed_cmd_rpm;
         a->throttle_permille = a->out.throttle_permille;
         a->gen_duty_permille = a->out.generator_duty_permille;
         if (a->out.starter_on)
@@ -159,9 +159,11 @@ static void apply_outputs(vcu_app_t *a, bool safe)
             flags |= MSG_OUT_ENGINE_ON;
     }
     a->outputs = flags;
-    /* 0..18,000 rpm -> 1000..2000 us: 18 rpm per us */
-    hal_servo_set_us(1, (uint16_t)(HAL_SERVO_MIN_US + (a->motor_cmd_rpm + 9u) / 18u));
-    hal_servo_set_us(0, (uint16_t)(HAL_SERVO_MIN_US + a->throttle_permille));
+    /* 0..18,000 rpm -> 1000..2000 us: 18 rpm per us (rounded); throttle 1 us per permille */
+    hal_servo_set_us(BOARD_SERVO_MOTOR, (uint16_t)(BOARD_MOTOR_CMD_ZERO_US + (a->motor_cmd_rpm + BOARD_MOTOR_CMD_RPM_PER_US / 2u) /
+                                                                                 BOARD_MOTOR_CMD_RPM_PER_US));
+    hal_servo_set_us(BOARD_SERVO_THROTTLE,
+                     (uint16_t)(BOARD_THROTTLE_IDLE_US + a->throttle_permille * BOARD_THROTTLE_US_PER_PERMILLE));
     hal_fast_pwm_set_permille(a->gen_duty_permille);
     hal_out_set(HAL_OUT_STARTER, (flags & MSG_OUT_STARTER) != 0);
     hal_out_set(HAL_OUT_IGNITION, (flags & MSG_OUT_IGNITION) != 0);
@@ -285,8 +287,8 @@ int main(void)
     hal_out_set(HAL_OUT_STARTER, false);
     hal_out_set(HAL_OUT_DRIVE_ENABLE, false);
     hal_time_init(HAL_TIME_SERVO_FRAME);
-    hal_servo_set_us(0, HAL_SERVO_MIN_US);
-    hal_servo_set_us(1, HAL_SERVO_MIN_US);
+    hal_servo_set_us(BOARD_SERVO_THROTTLE, BOARD_THROTTLE_IDLE_US);
+    hal_servo_set_us(BOARD_SERVO_MOTOR, BOARD_MOTOR_CMD_ZERO_US);
     hal_fast_pwm_init();
     hal_adc_init((1u << BOARD_ADC_PACK_VOLTAGE) | (1u << BOARD_ADC_PACK_CURRENT) | (1u << BOARD_ADC_DIAL));
     hal_uart_init(HAL_UART_BAUD);
@@ -317,7 +319,7 @@ int main(void)
         }
     }
     a->run_state = MSG_RUN_IDLE; /* every restart comes up stopped, outputs safe */
-    sei();
+    hal_irq_enable();
     hal_wdt_start();
     comms_send_info(a);
     for (;;) {

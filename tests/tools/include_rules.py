@@ -13,9 +13,16 @@ STD_CORE = {'stdint.h', 'stdbool.h', 'stddef.h', 'math.h', 'string.h'}
 RULES = {
     'common':   (('common/',), STD_CORE),
     'boards':   (('boards/', 'common/'), None),   # avr-libc lives here, and only here
-    'firmware': (('firmware/', 'boards/', 'common/'), STD_CORE | {'avr/pgmspace.h', 'avr/interrupt.h', 'avr/io.h'}),
+    # the firmware reaches avr-libc only through the board seams (boards/hal_irq.h, hal_flash.h, ...)
+    'firmware': (('firmware/', 'boards/', 'common/'), STD_CORE),
     'sim':      (('sim/', 'common/'), None),
     'host':     (('host/', 'sim/', 'common/'), None),
+}
+# exact files a subfolder may include beyond its folder's prefixes: the FIL harness (sim/avr/)
+# takes the Uno's pin numbers and analog scaling from the one pure header the firmware uses too
+# (no avr-libc in it), and nothing else of boards/
+EXTRA = {
+    'sim/avr/': ('boards/uno/pins.h',),
 }
 # angle headers each folder must never include, even where "any" is allowed
 NEVER = {
@@ -43,8 +50,9 @@ def check(root):
                         continue
                     n += 1
                     kind, name = m.groups()
+                    extra = [x for d, files in EXTRA.items() if rel.startswith(d) for x in files]
                     if kind == '"':
-                        if not name.startswith(quoted):
+                        if not name.startswith(quoted) and name not in extra:
                             print(f'{rel}:{ln}: "{name}": {top}/ may include only {", ".join(quoted)}')
                             bad += 1
                         elif not os.path.exists(os.path.join(root, name)):
@@ -58,6 +66,13 @@ def check(root):
                         if never and never.match(name):
                             print(f'{rel}:{ln}: <{name}>: avr-libc only in boards/')
                             bad += 1
+    for files in EXTRA.values():  # what another folder may include must itself stay pure
+        for rel in files:
+            for ln, line in enumerate(open(os.path.join(root, rel), encoding='utf-8', errors='replace'), 1):
+                m = INC.match(line)
+                if m and (m.group(1) == '"' or m.group(2) not in STD_CORE):
+                    print(f'{rel}:{ln}: {m.group(2)}: {rel} is included from outside boards/: only <{">, <".join(sorted(STD_CORE))}>')
+                    bad += 1
     return n, bad
 
 
