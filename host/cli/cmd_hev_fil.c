@@ -22,7 +22,8 @@ static const char fil_help[] =
     "                      [--no-conformance] [--no-plots] [--json] [--param ID=VALUE]...\n"
     "                      [--deadman-at S] [--io-stop-at S] [--hang-at S] [--restart-at S]\n"
     "                      [--speed-reset-at S [--speed-off S]]\n"
-    "                      [--garbage-at S] [--garbage-bytes N]\n\n"
+    "                      [--garbage-at S] [--garbage-bytes N]\n"
+    "                      [--steps FILE] [--isr-timing] [--profile FILE [--profile-min N]]\n\n"
     "Firmware in the loop: runs build/avr/vcu.elf and build/avr/speed.elf unmodified in simavr\n"
     "(two ATmega328P cores, their I2C link bridged), with the simulated small-scale HEV (sim/hev/hev_car)\n"
     "attached as parts: Hall pulses into the speed board, pack voltage/current and dial on the VCU's\n"
@@ -47,6 +48,12 @@ static const char fil_help[] =
     "  stop), --hang-at (firmware hang: watchdog), --restart-at (STOP+START), --garbage-at (hostile\n"
     "  serial input, --garbage-bytes N, default 2000), --speed-reset-at (the speed board resets;\n"
     "  with --speed-off S it is first without power for S seconds)\n"
+    "  timing (cycle-exact; the control step's window is the test point D12 around vcu_step()):\n"
+    "  --steps FILE       one line per control step: step, AVR cycles (interrupts excluded), interrupt\n"
+    "                     cycles inside the window, engine state, strategy phase\n"
+    "  --isr-timing       print the worst-case cycles of every interrupt vector of both cores (stderr)\n"
+    "  --profile FILE     AVR cycles spent at each flash address inside the step window: \"ADDR CYCLES\"\n"
+    "  --profile-min N    with --profile: only the steps of N cycles or more (the costly ones)\n"
     "The VCU settings are pre-programmed in its EEPROM image (as a configured board would be).\n";
 
 typedef struct {
@@ -88,6 +95,8 @@ static int parse(int argc, char **argv, fil_opts_t *o, fil_config_t *c)
             c->conformance = false, used = 0;
         else if (!strcmp(a, "--vcu-soc0-ocv"))
             c->vcu_soc0_ocv = true, used = 0;
+        else if (!strcmp(a, "--isr-timing"))
+            c->isr_timing = true, used = 0;
         else if (!strcmp(a, "--no-plots"))
             o->no_plots = 1, used = 0;
         else if (!strcmp(a, "--json"))
@@ -154,6 +163,13 @@ static int parse(int argc, char **argv, fil_opts_t *o, fil_config_t *c)
         else if (!strcmp(a, "--garbage-bytes")) {
             rc = num(a, v, 1, 1000000, &d);
             c->garbage_bytes = (uint32_t)d;
+        } else if (!strcmp(a, "--steps"))
+            c->steps_path = v;
+        else if (!strcmp(a, "--profile"))
+            c->profile_path = v;
+        else if (!strcmp(a, "--profile-min")) {
+            rc = num(a, v, 0, 1000000, &d);
+            c->profile_min_cycles = (int32_t)d;
         } else
             return cli_usage_error("hev fil: unknown argument '%s' (hevlab hev fil --help)", a);
         if (rc)
@@ -162,6 +178,8 @@ static int parse(int argc, char **argv, fil_opts_t *o, fil_config_t *c)
     }
     if (!o->config)
         return cli_usage_error("hev fil: --config electric|series|parallel|split is required");
+    if (c->profile_min_cycles >= 0 && !c->profile_path)
+        return cli_usage_error("hev fil: --profile-min needs --profile FILE");
     int k = 0;
     while (k < VCU_CONFIG_COUNT && strcmp(o->config, config_names[k]))
         k++;

@@ -169,7 +169,9 @@ t("io: SOC at 60 s within 0.005 of stand-alone (%.4f vs %.4f)" % (d["soc_end"], 
 t("io: same engine starts as stand-alone", d["engine_starts"] == s["engine_starts"], (d["engine_starts"], s["engine_starts"]))
 t("io: distance within 1 % of stand-alone", abs(d["distance_m"] - s["distance_m"]) < 0.01 * s["distance_m"], (d["distance_m"], s["distance_m"]))'
 
-fil ocv --config electric --seconds 20 --soc0 0.6 --vcu-soc0-ocv &
+# the ocv run also takes the timing options (the profiler only reads the cores: its checks are unchanged)
+fil ocv --config electric --seconds 20 --soc0 0.6 --vcu-soc0-ocv \
+  --steps "$T/ocv.steps" --isr-timing --profile "$T/ocv.prof" --profile-min 1000 &
 fil driver --config electric --seconds 60 --mode driver
 wait
 # bound: the pack OCV rises 4 mV per 1 % of SOC at 60 % and one ADC step is 9.8 mV of pack
@@ -178,7 +180,18 @@ wait
 checks ocv '
 link_clean(); conformance()
 t("SOC_0 from the rested voltage within 6 %% of the true 0.6 (VCU %.3f)" % d["soc_start"], abs(d["soc_start"] - 0.6) < 0.06, d["soc_start"])
-t("SOC_0 from the rested voltage: no fault", f["faults_seen"] == 0, f["faults_seen"])'
+t("SOC_0 from the rested voltage: no fault", f["faults_seen"] == 0, f["faults_seen"])
+st = [[int(v) for v in l.split()] for l in open(T + "/ocv.steps")]
+cyc = [x[1] for x in st]
+t("--steps: one line per counted step (%d)" % len(st), len(st) == f["steps"] > 0, (len(st), f["steps"]))
+t("--steps: its cycles give the summary min/max/mean", (min(cyc), max(cyc)) == (f["step_cycles_min"], f["step_cycles_max"])
+  and abs(sum(cyc) / len(cyc) - f["step_cycles_mean"]) < 1e-6 * f["step_cycles_mean"], (min(cyc), max(cyc), f))
+log = open(T + "/ocv.log").read()
+t("--isr-timing: worst case per interrupt vector of both cores", "isr vcu vector" in log and "isr speed vector" in log, log[-300:])
+prof = open(T + "/ocv.prof").read().split("\n")
+head = prof[0].split()
+t("--profile --profile-min 1000: the steps of 1000 cycles or more profiled", prof[0].startswith("# steps of 1000 cycles or more:")
+  and int(head[-1]) >= sum(1 for c in cyc if c >= 1000) > 0 and len([l for l in prof[1:] if l]) > 100, prof[:3])'
 checks driver '
 link_clean(); conformance()
 t("driver: the dial (ADC2) sets the reference (max ref 1.5-2.5 m/s in the first 60 s)", 1.5 < max(float(r["ref_speed_mps"]) for r in rows) < 2.5, "")
@@ -213,6 +226,7 @@ wait $pid
 
 expect_exit "fil: only the flash cycle (exit 2)" 2 "udds" "$H" hev fil --config series --cycle hwfet --out "$T/x"
 expect_exit "fil: unknown config (exit 2)" 2 "config" "$H" hev fil --config hybrid --cycle udds --out "$T/x"
+expect_exit "fil: --profile-min needs --profile (exit 2)" 2 "profile" "$H" hev fil --config series --cycle udds --profile-min 10 --out "$T/x"
 expect_exit "monitor: missing port (exit 2)" 2 "port" "$H" hev monitor --seconds 1
 expect_exit "monitor: port that does not exist (exit 2)" 2 "/nonexistent" "$H" hev monitor --port /nonexistent/tty --seconds 1
 check "fil --help" "$H" hev fil --help
