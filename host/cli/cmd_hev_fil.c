@@ -10,6 +10,7 @@
 #include "host/cli/cli.h"
 #include "host/hev/hev_plots.h"
 #include "host/util/host_error.h"
+#include "host/hev/hev_session.h"
 #include "host/hev/hev_trace.h"
 #include "host/util/json_out.h"
 
@@ -195,13 +196,31 @@ static int parse(int argc, char **argv, fil_opts_t *o, fil_config_t *c)
     return 0;
 }
 
-static void summary_json(FILE *f, const fil_opts_t *o, const fil_config_t *c, const fil_summary_t *x)
+/* One FIL run as the session's runner: fil_run into the summary of the FIL, the car's part out. */
+typedef struct {
+    const fil_opts_t *o;
+    const fil_config_t *c;
+    fil_summary_t s;
+} fil_runner_t;
+
+static int run_fil(void *ctx, hev_run_sample_fn on_sample, void *sample_ctx, hev_run_summary_t *sum,
+                   char *err, size_t err_len)
 {
-    const hev_run_summary_t *s = &x->run;
+    fil_runner_t *r = ctx;
+    int rc = fil_run(r->c, on_sample, sample_ctx, &r->s, err, err_len);
+    *sum = r->s.run;
+    return rc;
+}
+
+/* summary.json's "fil" object beside the keys common to both runs */
+static void summary_fil(void *ctx, json_out_t *jp)
+{
+    const fil_runner_t *r = ctx;
+    const fil_config_t *c = r->c;
+    const fil_summary_t *x = &r->s;
     static const char *const modes[] = {"drive-cycle", "driver", "io"};
-    json_out_t j;
-    json_begin(&j, f);
-    hev_summary_fields(&j, o->config, "udds", o->out, s);
+    json_out_t *j0 = jp;
+    json_out_t j = *j0;
     json_key_object(&j, "fil");
     json_str(&j, "mode", modes[c->mode]);
     json_num(&j, "sim_s", x->sim_s);
@@ -254,8 +273,22 @@ static void summary_json(FILE *f, const fil_opts_t *o, const fil_config_t *c, co
     json_num(&j, "conf_max_ref_mps", x->conf_max_ref_mps);
     json_int(&j, "conf_max_soc_ppm", x->conf_max_soc_ppm);
     json_close(&j);
-    json_end(&j);
+    *j0 = j;
 }
+
+static void print_fil(void *ctx, const hev_run_summary_t *run, const char *dir)
+{
+    const fil_runner_t *r = ctx;
+    const fil_summary_t *s = &r->s;
+    printf("hev fil %s: %.0f s simulated in %.1f s wall (%.1fx real time), SOC %.3f -> %.3f, speed error rms "
+           "%.4f m/s, %u telemetry frames, %u CRC errors, %u sequence gaps, step %u-%u cycles, conformance "
+           "%u/%u steps bit-exact\nwrote %s/trace.csv, %s/summary.json\n",
+           r->o->config, s->sim_s, s->wall_s, s->realtime_ratio, run->soc_start, run->soc_end,
+           run->speed_error_rms_mps, s->telemetry, s->crc_errors, s->seq_gaps, s->step_cycles_min,
+           s->step_cycles_max, s->conf_bitexact, s->conf_steps, dir, dir);
+}
+
+
 
 int cmd_hev_fil(int argc, char **argv)
 {
@@ -266,40 +299,15 @@ int cmd_hev_fil(int argc, char **argv)
     int rc = parse(argc, argv, &o, &c);
     if (rc)
         return rc;
-    if (mkdir(o.out, 0777) != 0 && errno != EEXIST)
-        return fprintf(stderr, "hevlab: %s: cannot create directory: %s\n", o.out, strerror(errno)), EXIT_BAD_INPUT;
-    char path[1200], err[700];
-    snprintf(path, sizeof path, "%s/trace.csv", o.out);
-    hev_trace_t t;
-    if (hev_trace_open(&t, path, o.trace_hz) != 0)
-        return fprintf(stderr, "hevlab: %s: cannot write: %s\n", path, strerror(errno)), EXIT_BAD_INPUT;
-    fil_summary_t s;
-    rc = fil_run(&c, hev_trace_row, &t, &s, err, (int)sizeof err);
-    if (hev_trace_close(&t) != 0 && rc == 0) {
-        rc = -1;
-        snprintf(err, sizeof err, "%s: write failed", path);
-    }
-    if (rc != 0)
-        return fprintf(stderr, "hevlab: hev fil: %s\n", err), EXIT_FAILURE_RUN;
-    snprintf(path, sizeof path, "%s/summary.json", o.out);
-    FILE *f = fopen(path, "w");
-    if (!f)
-        return fprintf(stderr, "hevlab: %s: cannot write: %s\n", path, strerror(errno)), EXIT_BAD_INPUT;
-    summary_json(f, &o, &c, &s);
-    fclose(f);
+    if ((rc = hev_session_prepare_out("hev fil", o.out)))
+        return rc;
     char title[200];
     snprintf(title, sizeof title, "%s, udds (firmware in the loop)", o.config);
-    if (!o.no_plots && hev_plots_write(o.out, title, err, sizeof err) != 0)
-        return fprintf(stderr, "hevlab: hev fil: plots: %s\n", err), EXIT_FAILURE_RUN;
-    if (o.json) {
-        summary_json(stdout, &o, &c, &s);
-    } else {
-        printf("hev fil %s: %.0f s simulated in %.1f s wall (%.1fx real time), SOC %.3f -> %.3f, speed error rms "
-               "%.4f m/s, %u telemetry frames, %u CRC errors, %u sequence gaps, step %u-%u cycles, conformance "
-               "%u/%u steps bit-exact\nwrote %s/trace.csv, %s/summary.json\n",
-               o.config, s.sim_s, s.wall_s, s.realtime_ratio, s.run.soc_start, s.run.soc_end,
-               s.run.speed_error_rms_mps, s.telemetry, s.crc_errors, s.seq_gaps, s.step_cycles_min,
-               s.step_cycles_max, s.conf_bitexact, s.conf_steps, o.out, o.out);
-    }
-    return EXIT_OK;
+    fil_runner_t runner = {.o = &o, .c = &c};
+    hev_session_t session = {.tool = "hev fil", .out = o.out, .config_name = o.config,
+                             .cycle_name = "udds", .title = title, .trace_hz = o.trace_hz,
+                             .plots = !o.no_plots, .json = o.json != 0, .run = run_fil,
+                             .run_ctx = &runner, .summary_extra = summary_fil,
+                             .print_text = print_fil, .ctx = &runner};
+    return hev_session_run(&session);
 }

@@ -99,7 +99,7 @@ static void finish_summary(hev_run_summary_t *sum, hev_car_t *car, double run_s,
 
 /* One control period: read sensors, step the VCU, advance the plant. */
 static int run_step(hev_run_config_t *cfg, const vcu_coef_t *k, hev_car_t *car, vcu_state_t *vs,
-                    hev_car_locks_t locks, double t, vcu_outputs_t *vo, char *err, int err_len)
+                    hev_car_locks_t locks, double t, vcu_outputs_t *vo, char *err, size_t err_len)
 {
     vcu_inputs_t in;
     memset(&in, 0, sizeof in);
@@ -115,7 +115,7 @@ static int run_step(hev_run_config_t *cfg, const vcu_coef_t *k, hev_car_t *car, 
 }
 
 int hev_run(hev_run_config_t *cfg, hev_run_sample_fn on_sample, void *ctx, hev_run_summary_t *sum, char *err,
-            int err_len)
+            size_t err_len)
 {
     memset(sum, 0, sizeof *sum);
     cfg->vcu.cycle = cfg->cycle;

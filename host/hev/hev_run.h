@@ -2,6 +2,7 @@
 #ifndef HEV_RUN_H
 #define HEV_RUN_H
 
+#include <stddef.h>
 #include <stdint.h>
 
 #include "common/vehicle/drive_cycle.h"
@@ -27,6 +28,6 @@ void hev_run_defaults(hev_run_config_t *cfg, vcu_config_t config);
 void hev_run_sync_drivetrain(hev_run_config_t *cfg);
 /* Runs the loop. Returns 0, or -1 with a one-line reason in err (bad parameter, solver failure). */
 int hev_run(hev_run_config_t *cfg, hev_run_sample_fn on_sample, void *ctx, hev_run_summary_t *sum, char *err,
-            int err_len);
+            size_t err_len);
 
 #endif

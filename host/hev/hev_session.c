@@ -128,7 +128,7 @@ int hev_session_run(const hev_session_t *s)
         return fprintf(stderr, "hevlab: %s: cannot write: %s\n", path, strerror(errno)), EXIT_BAD_INPUT;
     hev_run_summary_t sum;
     sample_sink_t sink = hev_trace_sink_bind(&t);
-    int rc = s->run(s->run_ctx, sink_put_hev, &sink, &sum, err, (int)sizeof err);
+    int rc = s->run(s->run_ctx, sink_put_hev, &sink, &sum, err, sizeof err);
     char close_err[64];
     if (sink.close(sink.ctx, close_err, sizeof close_err) != 0 && rc == 0) {
         rc = -1;
@@ -164,7 +164,7 @@ typedef struct {
 } hev_sim_runner_t;
 
 static int run_host_loop(void *ctx, hev_run_sample_fn on_sample, void *sample_ctx,
-                         hev_run_summary_t *sum, char *err, int err_len)
+                         hev_run_summary_t *sum, char *err, size_t err_len)
 {
     hev_sim_runner_t *r = ctx;
     return hev_run(r->cfg, on_sample, sample_ctx, sum, err, err_len);

@@ -2,6 +2,7 @@
 #ifndef HEV_SESSION_H
 #define HEV_SESSION_H
 
+#include <stddef.h>
 #include <stdbool.h>
 
 #include "host/hev/hev_run.h"
@@ -10,7 +11,7 @@
 /* The run itself, behind a seam: the host closed loop (hev_run) or firmware in the loop
  * (fil_run). It hands every control step to on_sample and fills the summary; 0 or -1 with err. */
 typedef int (*hev_runner_fn)(void *ctx, hev_run_sample_fn on_sample, void *sample_ctx,
-                             hev_run_summary_t *sum, char *err, int err_len);
+                             hev_run_summary_t *sum, char *err, size_t err_len);
 
 typedef struct {
     const char *tool;                 /* "hev sim" or "hev fil", for messages */

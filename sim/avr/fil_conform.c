@@ -25,7 +25,7 @@ static float read_packed(const void *ctx, uint32_t index)
     return (float)read_packed_raw(ctx, index) * FIL_MPS_PER_DECIMPH;
 }
 
-static int load_cycle(fil_conform_t *c, const char *elf, char *err, int err_len)
+static int load_cycle(fil_conform_t *c, const char *elf, char *err, size_t err_len)
 {
     uint32_t addr, size, n_addr;
     uint8_t nb[2];
@@ -62,7 +62,7 @@ static core_err_t compile(fil_conform_t *c, const settings_t *settings)
     return e;
 }
 
-int fil_conform_load(fil_conform_t *c, const char *vcu_elf, const settings_t *settings, char *err, int err_len)
+int fil_conform_load(fil_conform_t *c, const char *vcu_elf, const settings_t *settings, char *err, size_t err_len)
 {
     if (load_cycle(c, vcu_elf, err, err_len) != 0)
         return -1;

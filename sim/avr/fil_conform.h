@@ -2,6 +2,7 @@
 #ifndef FIL_CONFORM_H
 #define FIL_CONFORM_H
 
+#include <stddef.h>
 #include <stdbool.h>
 #include <stdint.h>
 
@@ -24,7 +25,7 @@ typedef struct {
 
 /* Reads the cycle table and fw_trace's address from the VCU's ELF and compiles the settings. Returns
  * 0, or -1 with a reason in err. */
-int fil_conform_load(fil_conform_t *c, const char *vcu_elf, const settings_t *settings, char *err, int err_len);
+int fil_conform_load(fil_conform_t *c, const char *vcu_elf, const settings_t *settings, char *err, size_t err_len);
 /* Replays step (the AVR's inputs and outputs of its record) and counts the result into the summary's
  * conf_* fields. The replay starts at step 1 from the same settings and measured pack voltage. */
 void fil_conform_step(fil_conform_t *c, const settings_t *settings, uint32_t step, uint32_t dt_us,

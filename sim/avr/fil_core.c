@@ -33,7 +33,7 @@ void fil_quiet_logs(void)
     avr_global_logger_set(quiet_logger);
 }
 
-int fil_core_load(fil_core_t *c, const char *name, const char *elf_path, char *err, int err_len)
+int fil_core_load(fil_core_t *c, const char *name, const char *elf_path, char *err, size_t err_len)
 {
     memset(c, 0, sizeof *c);
     snprintf(c->name, sizeof c->name, "%s", name);
@@ -78,7 +78,7 @@ void fil_core_free(fil_core_t *c)
     }
 }
 
-avr_irq_t *fil_core_irq(fil_core_t *c, uint32_t ctl, int index, char *err, int err_len)
+avr_irq_t *fil_core_irq(fil_core_t *c, uint32_t ctl, int index, char *err, size_t err_len)
 {
     avr_irq_t *irq = avr_io_getirq(c->avr, ctl, index);
     if (!irq)

@@ -2,6 +2,7 @@
 #ifndef FIL_CORE_H
 #define FIL_CORE_H
 
+#include <stddef.h>
 #include <stdbool.h>
 #include <stdint.h>
 
@@ -17,12 +18,12 @@ typedef struct {
 
 /* Loads path into a new ATmega328P at 16 MHz, 5 V supplies, no-op sleep (P1-P4 of the notes),
  * UART flags cleared. Returns 0, or -1 with a reason in err. */
-int fil_core_load(fil_core_t *c, const char *name, const char *elf_path, char *err, int err_len);
+int fil_core_load(fil_core_t *c, const char *name, const char *elf_path, char *err, size_t err_len);
 void fil_core_free(fil_core_t *c);
 /* Settings simavr's reset of a core forgets (re-apply after a watchdog reset). */
 void fil_core_after_reset(fil_core_t *c);
 /* IRQ lookup that fails loudly (a wrong ctl returns NULL silently in simavr). */
-avr_irq_t *fil_core_irq(fil_core_t *c, uint32_t ctl, int index, char *err, int err_len);
+avr_irq_t *fil_core_irq(fil_core_t *c, uint32_t ctl, int index, char *err, size_t err_len);
 /* Address and size of an ELF symbol (data symbols: SRAM address without the 0x800000 offset;
  * text symbols: flash byte address). Returns 0, or -1 if absent. */
 int fil_elf_symbol(const char *elf_path, const char *name, uint32_t *addr, uint32_t *size);

@@ -16,7 +16,7 @@
 #define REG_PORT(letter) (REG_PORTB + 3u * (unsigned)((letter) - 'B'))
 #define REG_SERVO(channel) (REG_OCR1AL + 2u * (unsigned)(channel))
 
-int fil_front_end_init(fil_front_end_t *fe, fil_core_t *vcu, char *err, int err_len)
+int fil_front_end_init(fil_front_end_t *fe, fil_core_t *vcu, char *err, size_t err_len)
 {
     static const int adc[3] = {BOARD_ADC_PACK_VOLTAGE, BOARD_ADC_PACK_CURRENT, BOARD_ADC_DIAL};
     static const int jumper[3] = {BOARD_PIN_JUMPER_RING_COUPLED_BIT, BOARD_PIN_JUMPER_RING_LOCKED_BIT,

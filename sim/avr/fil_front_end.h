@@ -2,6 +2,7 @@
 #ifndef FIL_FRONT_END_H
 #define FIL_FRONT_END_H
 
+#include <stddef.h>
 #include <sim_avr.h>
 #include <sim_irq.h>
 
@@ -15,7 +16,7 @@ typedef struct {
 } fil_front_end_t;
 
 /* Finds the ADC and jumper IRQs on the VCU core. Returns 0, or -1 with a reason in err. */
-int fil_front_end_init(fil_front_end_t *fe, fil_core_t *vcu, char *err, int err_len);
+int fil_front_end_init(fil_front_end_t *fe, fil_core_t *vcu, char *err, size_t err_len);
 /* The plant's actuator inputs as the VCU drives them: servo pulse widths (OCR1A/OCR1B), converter
  * duty (OCR2A), starter, ignition and drive-enable pins. Sets every field but locks. */
 void fil_front_end_actuators(const fil_front_end_t *fe, hev_car_inputs_t *u);

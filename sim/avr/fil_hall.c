@@ -67,7 +67,7 @@ static void hall_arm(fil_hall_ch_t *h)
     avr_cycle_timer_register(h->avr, HALL_RECHECK_CYCLES, hall_toggle, h);
 }
 
-int fil_hall_init(fil_hall_t *h, fil_core_t *spd, char *err, int err_len)
+int fil_hall_init(fil_hall_t *h, fil_core_t *spd, char *err, size_t err_len)
 {
     static const char ports[FIL_HALL_CHANNELS] = {BOARD_PIN_HALL_MOTOR_PORT, BOARD_PIN_HALL_ENGINE_PORT,
                                                   BOARD_PIN_HALL_GEN_PORT};

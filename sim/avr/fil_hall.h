@@ -2,6 +2,7 @@
 #ifndef FIL_HALL_H
 #define FIL_HALL_H
 
+#include <stddef.h>
 #include <stdbool.h>
 #include <stdint.h>
 
@@ -32,7 +33,7 @@ typedef struct {
 
 /* Finds the pins on the speed core, drives them low and starts the edge timers. Returns 0, or -1
  * with a reason in err. */
-int fil_hall_init(fil_hall_t *h, fil_core_t *spd, char *err, int err_len);
+int fil_hall_init(fil_hall_t *h, fil_core_t *spd, char *err, size_t err_len);
 /* The plant's pulse frequencies (motor, engine, generator), Hz: followed within 1 ms. */
 void fil_hall_set_hz(fil_hall_t *h, const double hz[FIL_HALL_CHANNELS]);
 /* After a reset of the speed core (which cancels its cycle timers and forgets external levels). */

@@ -48,7 +48,7 @@ typedef struct {
     bool first_sample;
     avr_cycle_count_t plant_last; /* VCU cycle of the last plant step (simavr's reset cancels timers) */
     char *err;
-    int err_len;
+    size_t err_len;
     int fail;                     /* 1: the sample callback stopped the run, 2: the plant failed */
 } fil_t;
 
@@ -317,7 +317,7 @@ static void finish(fil_t *f, double wall0)
 }
 
 int fil_run(const fil_config_t *cfg_in, hev_run_sample_fn on_sample, void *ctx, fil_summary_t *sum, char *err,
-            int err_len)
+            size_t err_len)
 {
     fil_config_t cfg = *cfg_in;
     fil_t *f = calloc(1, sizeof *f);

@@ -147,7 +147,7 @@ static void on_uart_out(avr_irq_t *irq, uint32_t value, void *param)
 }
 
 int fil_pc_init(fil_pc_t *pc, const fil_config_t *cfg, fil_summary_t *sum, const fil_sched_t *clock,
-                fil_core_t *vcu, const fil_pc_hooks_t *hooks, char *err, int err_len)
+                fil_core_t *vcu, const fil_pc_hooks_t *hooks, char *err, size_t err_len)
 {
     pc->cfg = cfg;
     pc->sum = sum;
@@ -174,7 +174,7 @@ void fil_pc_io_init(fil_pc_t *pc, const vcu_coef_t *coef, int32_t soc_init_ppm)
     vcu_init(&pc->io_vcu, coef, soc_init_ppm, 7200);
 }
 
-int fil_pc_start(fil_pc_t *pc, char *err, int err_len)
+int fil_pc_start(fil_pc_t *pc, char *err, size_t err_len)
 {
     avr_cycle_timer_register(pc->avr, UART_BYTE_CYCLES, uart_feed, pc);
     frame_decoder_init(&pc->dec);

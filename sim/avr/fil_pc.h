@@ -54,11 +54,11 @@ typedef struct {
 
 /* Attaches to the VCU core's UART (IRQs and flow control). Returns 0, or -1 with a reason in err. */
 int fil_pc_init(fil_pc_t *pc, const fil_config_t *cfg, fil_summary_t *sum, const fil_sched_t *clock,
-                fil_core_t *vcu, const fil_pc_hooks_t *hooks, char *err, int err_len);
+                fil_core_t *vcu, const fil_pc_hooks_t *hooks, char *err, size_t err_len);
 /* The I/O-mode strategy's coefficients (kept by the caller) and initial SOC. */
 void fil_pc_io_init(fil_pc_t *pc, const vcu_coef_t *coef, int32_t soc_init_ppm);
 /* Starts feeding bytes into the UART; with cfg->pty opens the pseudo-terminal (name printed). */
-int fil_pc_start(fil_pc_t *pc, char *err, int err_len);
+int fil_pc_start(fil_pc_t *pc, char *err, size_t err_len);
 /* After a reset of the VCU core (which cancels its cycle timers). */
 void fil_pc_after_reset(fil_pc_t *pc);
 /* Every 1 ms of VCU time: bytes from the pty, or the PC's own frames (boot STOP/HELLO, START after

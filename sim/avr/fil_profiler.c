@@ -9,7 +9,7 @@
 #define PROFILE_ADDRS 32768u /* profile table: one entry per flash byte address (32 KB) */
 #define PROF_WIN 20000u     /* instructions kept per step window (profile_min_cycles) */
 
-int fil_profiler_init(fil_profiler_t *p, const fil_config_t *cfg, fil_summary_t *sum, char *err, int err_len)
+int fil_profiler_init(fil_profiler_t *p, const fil_config_t *cfg, fil_summary_t *sum, char *err, size_t err_len)
 {
     memset(p, 0, sizeof *p);
     p->sum = sum;
@@ -49,7 +49,7 @@ static uint32_t stack_peak(const fil_core_t *c, uint32_t from)
 }
 
 int fil_profiler_paint(fil_profiler_t *p, fil_core_t *vcu, fil_core_t *spd, const char *vcu_elf,
-                       const char *spd_elf, char *err, int err_len)
+                       const char *spd_elf, char *err, size_t err_len)
 {
     if (fil_elf_symbol(vcu_elf, "_end", &p->heap_start_vcu, NULL) != 0 ||
         fil_elf_symbol(spd_elf, "_end", &p->heap_start_spd, NULL) != 0) {

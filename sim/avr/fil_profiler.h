@@ -2,6 +2,7 @@
 #ifndef FIL_PROFILER_H
 #define FIL_PROFILER_H
 
+#include <stddef.h>
 #include <stdbool.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -48,10 +49,10 @@ typedef struct {
 } fil_insn_t;
 
 /* Opens the outputs of cfg (steps file, profile tables). Returns 0, or -1 with a reason in err. */
-int fil_profiler_init(fil_profiler_t *p, const fil_config_t *cfg, fil_summary_t *sum, char *err, int err_len);
+int fil_profiler_init(fil_profiler_t *p, const fil_config_t *cfg, fil_summary_t *sum, char *err, size_t err_len);
 /* Static RAM from the ELFs' _end, and SRAM above it painted (before the cores run). Returns 0 or -1. */
 int fil_profiler_paint(fil_profiler_t *p, fil_core_t *vcu, fil_core_t *spd, const char *vcu_elf,
-                       const char *spd_elf, char *err, int err_len);
+                       const char *spd_elf, char *err, size_t err_len);
 /* Around every instruction of either core (avr is the core about to run / that ran). */
 void fil_profiler_before(fil_profiler_t *p, int core, const avr_t *avr, fil_insn_t *x);
 void fil_profiler_after(fil_profiler_t *p, const avr_t *avr, const fil_insn_t *x);

@@ -150,7 +150,7 @@ static void on_master_output(avr_irq_t *irq, uint32_t value, void *param)
     }
 }
 
-int fil_twi_bridge_init(fil_twi_bridge_t *b, avr_t *master, avr_t *slave, char *err, int err_len)
+int fil_twi_bridge_init(fil_twi_bridge_t *b, avr_t *master, avr_t *slave, char *err, size_t err_len)
 {
     memset(b, 0, sizeof *b);
     b->master = master;

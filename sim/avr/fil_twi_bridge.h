@@ -2,6 +2,7 @@
 #ifndef FIL_TWI_BRIDGE_H
 #define FIL_TWI_BRIDGE_H
 
+#include <stddef.h>
 #include <stdbool.h>
 #include <stdint.h>
 
@@ -40,7 +41,7 @@ typedef struct {
 } fil_twi_bridge_t;
 
 /* Connects master's TWI to slave's. Returns 0 or -1 (err filled). */
-int fil_twi_bridge_init(fil_twi_bridge_t *b, avr_t *master, avr_t *slave, char *err, int err_len);
+int fil_twi_bridge_init(fil_twi_bridge_t *b, avr_t *master, avr_t *slave, char *err, size_t err_len);
 /* Scheduler hook: true while the master core must not be stepped. Handles the stall timeout. */
 bool fil_twi_bridge_master_stalled(fil_twi_bridge_t *b);
 /* Forget everything in flight (a stall timeout). */

@@ -78,7 +78,7 @@ static void eval_aux(struct hev_car *c)
     hev_car_rhs(&c->p, &c->d, &c->in, c->y, dy, &c->aux);
 }
 
-static int setup_solver(struct hev_car *c, char *err, int err_len)
+static int setup_solver(struct hev_car *c, char *err, size_t err_len)
 {
     sunrealtype atol[HEV_Y_COUNT];
     for (int i = 0; i < HEV_Y_COUNT; i++)
@@ -95,7 +95,7 @@ static int setup_solver(struct hev_car *c, char *err, int err_len)
 }
 
 hev_car_t *hev_car_create(const hev_car_params_t *p, const hev_car_locks_t *locks, sunrealtype soc0_frac,
-                          char *err, int err_len)
+                          char *err, size_t err_len)
 {
     struct hev_car *c = calloc(1, sizeof *c);
     if (!c) {
@@ -166,7 +166,7 @@ static void accumulate(struct hev_car *c, const hev_car_aux_t *a0, sunrealtype d
     c->engine_revs += dt * fabs(y[HEV_Y_ENGINE]) / (2 * M_PI) * c->p.engine_hall_ppr;
 }
 
-int hev_car_advance(hev_car_t *c, const hev_car_inputs_t *in, sunrealtype dt_s, char *err, int err_len)
+int hev_car_advance(hev_car_t *c, const hev_car_inputs_t *in, sunrealtype dt_s, char *err, size_t err_len)
 {
     if (!(dt_s > 0)) {
         snprintf(err, (size_t)err_len, "advance: dt must be > 0");

@@ -2,6 +2,7 @@
 #ifndef HEV_CAR_H
 #define HEV_CAR_H
 
+#include <stddef.h>
 #include <stdbool.h>
 #include <stdint.h>
 
@@ -94,10 +95,10 @@ typedef struct hev_car hev_car_t; /* opaque: owns the CVODE memory */
 void hev_car_defaults(hev_car_params_t *p);
 /* Returns NULL with a reason in err on a bad parameter or solver set-up failure. */
 hev_car_t *hev_car_create(const hev_car_params_t *p, const hev_car_locks_t *locks, sunrealtype soc0_frac,
-                          char *err, int err_len);
+                          char *err, size_t err_len);
 void hev_car_destroy(hev_car_t *car);
 /* Integrates dt_s with inputs held; returns 0, or a negative CVODE flag (err filled). */
-int hev_car_advance(hev_car_t *car, const hev_car_inputs_t *in, sunrealtype dt_s, char *err, int err_len);
+int hev_car_advance(hev_car_t *car, const hev_car_inputs_t *in, sunrealtype dt_s, char *err, size_t err_len);
 const hev_car_outputs_t *hev_car_outputs(const hev_car_t *car);
 /* Solver statistics since create. */
 void hev_car_stats(const hev_car_t *car, long *steps, long *rhs_evals, long *reinits);

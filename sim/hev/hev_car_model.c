@@ -11,7 +11,7 @@ static sunrealtype clampd(sunrealtype x, sunrealtype lo, sunrealtype hi)
     return x < lo ? lo : (x > hi ? hi : x);
 }
 
-int hev_car_derive(const hev_car_params_t *p, sunrealtype soc0, hev_car_derived_t *d, char *err, int err_len)
+int hev_car_derive(const hev_car_params_t *p, sunrealtype soc0, hev_car_derived_t *d, char *err, size_t err_len)
 {
     const char *bad = NULL;
     if (!(p->wheel_radius_m > 0 && p->motor_per_wheel > 0 && p->roller_radius_m > 0))

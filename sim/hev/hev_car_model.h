@@ -2,6 +2,7 @@
 #ifndef HEV_CAR_MODEL_H
 #define HEV_CAR_MODEL_H
 
+#include <stddef.h>
 #include "sim/hev/hev_car.h"
 
 enum {
@@ -34,7 +35,7 @@ typedef struct {
     int firing, motor_saturated;
 } hev_car_aux_t;
 
-int hev_car_derive(const hev_car_params_t *p, sunrealtype soc0, hev_car_derived_t *d, char *err, int err_len);
+int hev_car_derive(const hev_car_params_t *p, sunrealtype soc0, hev_car_derived_t *d, char *err, size_t err_len);
 void hev_car_rhs(const hev_car_params_t *p, const hev_car_derived_t *d, const hev_car_inputs_t *u,
                  const sunrealtype *y, sunrealtype *dy, hev_car_aux_t *aux);
 

@@ -27,7 +27,7 @@ static void avr_results_equal_the_hosts(void **state)
     snprintf(path, sizeof path, "%s/avr/test_arith.elf", build ? build : "build");
     fil_quiet_logs();
     fil_core_t c;
-    if (fil_core_load(&c, "arith", path, err, (int)sizeof err) != 0)
+    if (fil_core_load(&c, "arith", path, err, sizeof err) != 0)
         fail_msg("%s (make test builds it with the firmware)", err);
     uint32_t done_at, hash_at, count_at;
     assert_int_equal(fil_elf_symbol(path, "avr_arith_done", &done_at, NULL), 0);
