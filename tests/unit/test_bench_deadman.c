@@ -1,5 +1,6 @@
-/* The simulated CiA 402 drives: the state machine, and the dead-man (quick stop, then a fault
- * that needs a reset) when the master stops sending commands. */
+/* The simulated CiA 402 drives: the state machine, the dead-man (quick stop, then a fault that
+ * needs a reset) when the master stops sending commands, and what the bench loop makes of an
+ * unreachable drive and of a drive fault. */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -8,7 +9,13 @@
 
 #include <cmocka.h>
 
+#include "host/bench/bench_loop.h"
 #include "host/bench/sim_bench.h"
+#include "host/files/cycle_file.h"
+#include "host/files/vehicle_file.h"
+#include "host/sink/sample_buffer.h"
+
+#include <string.h>
 
 #define PERIOD_US 10000u
 
@@ -152,11 +159,107 @@ static void master_dies_drives_go_safe(void **state)
     sim_bench_destroy(&sb);
 }
 
+/* A drive between the loop and a simulated one that, from a given time on, either fails its
+ * reads (unreachable) or silently stops passing commands on (a master whose RPDOs are lost). */
+typedef struct {
+    const drive_if_t *inner;
+    uint64_t from_us;
+    bool fail_reads;
+    uint64_t dropped;
+} flaky_t;
+
+static drive_err_t flaky_read(void *ctx, uint64_t now_us, drive_feedback_t *out)
+{
+    flaky_t *f = ctx;
+    if (f->fail_reads && now_us >= f->from_us)
+        return DRIVE_ERR_UNREACHABLE;
+    return f->inner->read(f->inner->ctx, now_us, out);
+}
+
+static drive_err_t flaky_command(void *ctx, uint64_t now_us, const drive_command_t *c)
+{
+    flaky_t *f = ctx;
+    if (!f->fail_reads && now_us >= f->from_us) {
+        f->dropped++;
+        return DRIVE_OK; /* lost on the way: the drive never sees it */
+    }
+    return f->inner->command(f->inner->ctx, now_us, c);
+}
+
+static int run_with_flaky_dm(bool fail_reads, bench_loop_result_t *r, char *err, size_t n)
+{
+    vehicle_params_t v;
+    bench_plant_params_t p;
+    cycle_data_t c;
+    char e[512];
+    if (vehicle_load("bench_a", &v, e, sizeof e) || cycle_load("udds", &c, e, sizeof e))
+        fail_msg("%s", e);
+    bench_plant_defaults(&p);
+    static sim_bench_t sb;
+    assert_int_equal(sim_bench_create(&sb, &p, PERIOD_US, e, sizeof e), 0);
+    flaky_t f = {.inner = &sb.dm, .from_us = 500000, .fail_reads = fail_reads};
+    drive_if_t dm = {.ctx = &f, .name = "flaky-dm", .read = flaky_read, .command = flaky_command};
+    supervisor_params_t sp = {.mode = SUP_MODE_DRIVE_CYCLE, .period_us = PERIOD_US,
+                              .period_s = 0.01f, .vehicle = &v, .cycle = &c.cycle,
+                              .dm_torque_max_nm = v.motor_peak_torque_nm,
+                              .torque_feedforward = true};
+    sample_buffer_t buf;
+    assert_int_equal(sample_buffer_init(&buf, 200), 0);
+    sample_sink_t sink = sample_buffer_bind(&buf);
+    bench_loop_config_t lc = {.sup = &sp, .dm = &dm, .dyno = &sb.dyno, .clock = &sb.clock,
+                              .meter = &sb.meter, .sink = &sink, .duration_us = 1500000,
+                              .record_every = 1};
+    int rc = bench_loop_run(&lc, r, err, n);
+    /* the dyno ends disabled by the loop's safe stop */
+    drive_feedback_t fb;
+    sb.dyno.read(sb.dyno.ctx, 0, &fb);
+    assert_int_equal(fb.state, DRIVE_STATE_SWITCH_ON_DISABLED);
+    sample_buffer_free(&buf);
+    sim_bench_destroy(&sb);
+    cycle_free(&c);
+    return rc;
+}
+
+/* An unreachable drive: the loop stops at once and its message names the drive and the step. */
+static void loop_names_the_failing_drive(void **state)
+{
+    (void)state;
+    bench_loop_result_t r;
+    char err[512];
+    assert_int_equal(run_with_flaky_dm(true, &r, err, sizeof err), -1);
+    assert_int_equal(r.end, BENCH_END_ERROR);
+    assert_int_equal(r.status, SUP_ERR_DM_READ);
+    assert_int_equal(r.end_t_us, 500000);
+    assert_non_null(strstr(err, "flaky-dm"));
+    assert_non_null(strstr(err, "unreachable"));
+    assert_non_null(strstr(err, "t = 0.500 s"));
+}
+
+/* Lost commands: the DM's own dead-man trips (quick stop at 0.6 s), the supervisor sees the
+ * drive leave operation enabled and ends the run as a fault, keeping the DM's error code. */
+static void loop_stops_on_a_drive_fault(void **state)
+{
+    (void)state;
+    bench_loop_result_t r;
+    char err[512];
+    assert_int_equal(run_with_flaky_dm(false, &r, err, sizeof err), -1);
+    assert_int_equal(r.end, BENCH_END_FAULT);
+    assert_int_equal(r.status, SUP_FAULT_DM);
+    assert_int_equal(r.state.fault_drive_state, DRIVE_STATE_QUICK_STOP);
+    assert_int_equal(r.state.fault_code, SIM_DRIVE_FAULT_RPDO_TIMEOUT);
+    /* last command that arrived: t = 0.49 s; dead-man 100 ms; seen at the next tick */
+    assert_true(r.end_t_us > 490000 + SIM_DRIVE_DEADMAN_US);
+    assert_true(r.end_t_us <= 490000 + SIM_DRIVE_DEADMAN_US + PERIOD_US);
+    assert_true(r.last.sup.dm.state == DRIVE_STATE_QUICK_STOP);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(state_machine),
         cmocka_unit_test(master_dies_drives_go_safe),
+        cmocka_unit_test(loop_names_the_failing_drive),
+        cmocka_unit_test(loop_stops_on_a_drive_fault),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
