@@ -9,8 +9,9 @@
 void i2c_regmap_init(i2c_regmap_t *r)
 {
     memset(r, 0, sizeof *r);
-    r->live[I2C_REG_WHO_AM_I] = I2C_SPEED_WHO_AM_I;
-    r->live[I2C_REG_VERSION] = I2C_SPEED_VERSION;
+    /* A block read before the first report is a valid one (speeds 0, not running), CRC and all. */
+    const i2c_speed_report_t none = {0};
+    i2c_speed_encode_block(r->live, &none);
     r->live[I2C_REG_CFG_MOTOR_EPR] = 1;
     r->live[I2C_REG_CFG_ENGINE_EPR] = 1;
     r->live[I2C_REG_CFG_GEN_EPR] = 1;

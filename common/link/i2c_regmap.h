@@ -55,7 +55,9 @@ typedef struct {
 } i2c_regmap_t;
 
 void i2c_regmap_init(i2c_regmap_t *r);
-/* Application: writes the live measurement block (0x00..0x0E, CRC computed at snapshot). */
+/* Application: writes the live measurement block (0x00..0x0E and its CRC in 0x0F); the next
+ * pointer write of 0x00 copies it into the snapshot. Until the first report (after init) the
+ * block reads as a valid one with speeds 0 and status 0 (not running). */
 void i2c_regmap_set_report(i2c_regmap_t *r, const i2c_speed_report_t *rep);
 /* Bus events (called from the TWI ISR: integer work only). */
 void i2c_regmap_on_start(i2c_regmap_t *r);     /* addressed for write */

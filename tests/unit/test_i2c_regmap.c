@@ -55,6 +55,24 @@ static void test_snapshot_is_consistent(void **st)
     assert_int_equal(got.generator_rpm, 300);
 }
 
+/* Before the application's first report (the speed board's first tick after a reset) a block
+ * read is a valid block: speeds 0, not running. Its CRC byte was left at 0 and failed. */
+static void test_block_before_first_report_is_valid(void **st)
+{
+    (void)st;
+    i2c_regmap_t r;
+    i2c_regmap_init(&r);
+    uint8_t b[I2C_BLOCK_LEN];
+    read_block(&r, b);
+    i2c_speed_report_t got = {.status = 0xFF, .motor_rpm = 1};
+    assert_true(i2c_speed_decode_block(b, &got));
+    assert_int_equal(got.status & I2C_STATUS_RUNNING, 0);
+    assert_int_equal(got.motor_rpm, 0);
+    assert_int_equal(got.engine_rpm, 0);
+    assert_int_equal(got.generator_rpm, 0);
+    assert_int_equal(r.live[I2C_REG_CFG_TIMEOUT_10MS], 50); /* the configuration defaults stay */
+}
+
 static void test_corruption_rejected(void **st)
 {
     (void)st;
@@ -104,6 +122,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_block_round_trip),
         cmocka_unit_test(test_snapshot_is_consistent),
+        cmocka_unit_test(test_block_before_first_report_is_valid),
         cmocka_unit_test(test_corruption_rejected),
         cmocka_unit_test(test_config_writes_checked),
     };
