@@ -152,4 +152,4 @@ demo: deps
 clean:
 	rm -rf $(BUILD) results
 
--include $(shell find $(BUILD) -name '*.d' 2>/dev/null)
+-include $(shell find $(BUILD) -name '*.d' -type f 2>/dev/null)
