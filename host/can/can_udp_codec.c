@@ -208,11 +208,84 @@ static int check_type(int k, const msgpack_object *v, char *err, size_t n)
     return 0;
 }
 
+#define PAST_END ((size_t)-1)
+
+/* Length of the scalar starting at buf[i] (its header and body); 0 if it is a container, an
+ * extension or a reserved byte; PAST_END if it runs past len. */
+static size_t scalar_len(const uint8_t *buf, size_t len, size_t i)
+{
+    uint8_t t = buf[i];
+    size_t left = len - i, head, body = 0;
+    if (t <= 0x7f || t >= 0xe0 || t == 0xc0 || t == 0xc2 || t == 0xc3) /* fixint, nil, bools */
+        return 1;
+    if (t >= 0xa0 && t <= 0xbf) { /* fixstr */
+        head = 1, body = t & 0x1f;
+    } else {
+        switch (t) {
+        case 0xcc: case 0xd0: return left >= 2 ? 2 : PAST_END;
+        case 0xcd: case 0xd1: return left >= 3 ? 3 : PAST_END;
+        case 0xce: case 0xd2: case 0xca: return left >= 5 ? 5 : PAST_END;
+        case 0xcf: case 0xd3: case 0xcb: return left >= 9 ? 9 : PAST_END;
+        case 0xd9: case 0xc4: /* str8, bin8 */
+            if (left < 2)
+                return PAST_END;
+            head = 2, body = buf[i + 1];
+            break;
+        case 0xda: case 0xc5: /* str16, bin16 */
+            if (left < 3)
+                return PAST_END;
+            head = 3, body = (size_t)buf[i + 1] << 8 | buf[i + 2];
+            break;
+        case 0xdb: case 0xc6: /* str32, bin32 */
+            if (left < 5)
+                return PAST_END;
+            head = 5, body = (size_t)buf[i + 1] << 24 | (size_t)buf[i + 2] << 16 |
+                             (size_t)buf[i + 3] << 8 | buf[i + 4];
+            break;
+        default: return 0; /* arrays, maps, ext, 0xc1 */
+        }
+    }
+    return body <= left - head ? head + body : PAST_END;
+}
+
+/* The datagram must be one map of at most 15 (fixmap) scalar keys and values: checked before
+ * msgpack-c allocates anything, so no header can make it reserve memory for elements that the
+ * datagram does not hold. */
+static int flat_map_scan(const uint8_t *buf, size_t len, char *err, size_t errlen)
+{
+    if (buf[0] < 0x80 || buf[0] > 0x8f) {
+        if (buf[0] == 0xde || buf[0] == 0xdf)
+            return bad(err, errlen, "map with a 16/32-bit length (python-can sends a fixmap)");
+        return bad(err, errlen, "not a map (first byte 0x%02X)", (unsigned)buf[0]);
+    }
+    size_t i = 1, items = 2u * (buf[0] & 0x0f);
+    for (size_t k = 0; k < items; k++) {
+        if (i >= len)
+            return bad(err, errlen, "msgpack ends early (%zu bytes, %zu of %zu keys and values)", len,
+                       k, items);
+        size_t n = scalar_len(buf, len, i);
+        if (n == PAST_END)
+            return bad(err, errlen, "msgpack ends early (%zu bytes) inside the value at byte %zu", len, i);
+        if (!n)
+            return bad(err, errlen, "byte %zu (0x%02X): %s", i, (unsigned)buf[i],
+                       (buf[i] >= 0x80 && buf[i] <= 0x9f) || (buf[i] >= 0xdc && buf[i] <= 0xdf)
+                           ? "a nested array or map"
+                           : "an extension or a reserved byte");
+        i += n;
+    }
+    if (i != len)
+        return bad(err, errlen, "%zu bytes after the map at byte %zu", len - i, i);
+    return 0;
+}
+
 int can_udp_decode(can_udp_decoder_t *d, const uint8_t *buf, size_t len, can_frame_t *out,
                    char *err, size_t errlen)
 {
     if (len == 0)
         return bad(err, errlen, "empty datagram");
+    int rc = flat_map_scan(buf, len, err, errlen);
+    if (rc)
+        return rc;
     msgpack_zone_clear(&d->zone);
     msgpack_object root;
     size_t off = 0;
@@ -254,7 +327,7 @@ int can_udp_decode(can_udp_decoder_t *d, const uint8_t *buf, size_t len, can_fra
         }
         if (val[k])
             return bad(err, errlen, "key '%s' twice", key_names[k]);
-        int rc = check_type(k, &root.via.map.ptr[i].val, err, errlen);
+        rc = check_type(k, &root.via.map.ptr[i].val, err, errlen);
         if (rc)
             return rc;
         val[k] = &root.via.map.ptr[i].val;

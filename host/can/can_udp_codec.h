@@ -33,7 +33,8 @@ void can_udp_decoder_free(can_udp_decoder_t *d);
  * format, dlc 0..8, dlc equal to the data length except for remote frames, which carry no data,
  * not remote and error at once). Returns 0; CAN_BUS_UNSUPPORTED (can_bus.h) for a well-formed
  * CAN FD frame; CAN_BUS_INVALID with the reason in err ("key 'dlc': 9 is above 8") for anything
- * else. *f is written only on success. */
+ * else. The datagram is checked to be one flat map of scalars before msgpack-c sees it (no
+ * header can make the decoder reserve memory). *f is written only on success. */
 int can_udp_decode(can_udp_decoder_t *d, const uint8_t *buf, size_t len, can_frame_t *f, char *err,
                    size_t errlen);
 
