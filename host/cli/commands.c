@@ -7,6 +7,7 @@ int cmd_bench(int argc, char **argv);
 int cmd_compare(int argc, char **argv);
 int cmd_ocv_fit(int argc, char **argv);
 int cmd_hev(int argc, char **argv);
+int cmd_can(int argc, char **argv);
 
 const cli_command_t cli_commands[] = {
     {"cycle", "drive cycles: statistics of a built-in cycle or a file", cmd_cycle},
@@ -14,6 +15,7 @@ const cli_command_t cli_commands[] = {
     {"bench", "simulated full-scale bench: hevlab bench sim (supervisor + CVODE plant)", cmd_bench},
     {"compare", "compare one signal of two traces: (B - A) = m A + c, RMS, max", cmd_compare},
     {"hev", "small-scale hybrid vehicle: closed-loop simulation (hev sim)", cmd_hev},
+    {"can", "CAN bus: dump, send, stats on socketcan:, udp: (python-can) or mem: buses; bus budget", cmd_can},
     {"ocv-fit", "fit an OCV-vs-SOC polynomial to battery measurements (CSV)", cmd_ocv_fit},
     {0, 0, 0},
 };
