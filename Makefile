@@ -20,7 +20,7 @@ HOST_CFLAGS := -std=c99 -O2 -g $(HOST_LTO) $(WARN) -D_POSIX_C_SOURCE=200809L -D_
 COMMON_EXTRA := -Wdouble-promotion
 SIMAVR_CFLAGS := $(shell pkg-config --cflags simavr 2>/dev/null)
 HOST_LIBS := -lsundials_cvode -lsundials_nvecserial -lsundials_sunmatrixdense -lsundials_sunlinsoldense \
-             -linih -lmsgpackc -lm -pthread
+             -linih -lmsgpackc -lmicrohttpd -lxlsxwriter -lm -pthread
 CMOCKA_LIBS := -lcmocka
 
 AVR_MCU    := atmega328p

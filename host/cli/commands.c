@@ -7,6 +7,7 @@ int cmd_bench(int argc, char **argv);
 int cmd_compare(int argc, char **argv);
 int cmd_ocv_fit(int argc, char **argv);
 int cmd_hev(int argc, char **argv);
+int cmd_panel(int argc, char **argv);
 int cmd_can(int argc, char **argv);
 
 const cli_command_t cli_commands[] = {
@@ -15,6 +16,7 @@ const cli_command_t cli_commands[] = {
     {"bench", "simulated full-scale bench: hevlab bench sim (supervisor + CVODE plant)", cmd_bench},
     {"compare", "compare one signal of two traces: (B - A) = m A + c, RMS, max", cmd_compare},
     {"hev", "small-scale hybrid vehicle: closed-loop simulation (hev sim)", cmd_hev},
+    {"panel", "the front panel: a web page for both benches (live plots, run control, logs)", cmd_panel},
     {"can", "CAN bus: dump, send, stats on socketcan:, udp: (python-can) or mem: buses; bus budget", cmd_can},
     {"ocv-fit", "fit an OCV-vs-SOC polynomial to battery measurements (CSV)", cmd_ocv_fit},
     {0, 0, 0},

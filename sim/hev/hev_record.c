@@ -38,6 +38,10 @@ void hev_record_fill(hev_run_sample_t *x, double t_s, const vcu_outputs_t *vo,
     x->engine_firing = o->engine_firing;
     x->phase = vo->strategy_phase;
     x->flags = vo->flags;
+    const double radps_per_rpm = 3.14159265358979323846 / 30.0;
+    x->motor_w = o->motor_torque_nm * o->motor_speed_rpm * radps_per_rpm;
+    x->engine_w = o->engine_torque_nm * o->engine_speed_rpm * radps_per_rpm;
+    x->generator_w = -o->generator_torque_nm * o->generator_speed_rpm * radps_per_rpm;
 }
 
 void hev_record_add(hev_run_summary_t *s, const hev_run_sample_t *x, bool first, double dt_s)

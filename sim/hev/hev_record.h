@@ -17,6 +17,9 @@ typedef struct {
     double soc_vcu, soc_true, pack_v, throttle, generator_duty, fuel_g;
     int engine_state, engine_firing, phase;
     unsigned flags;
+    /* mechanical power into the drivetrain (W): motor and engine shafts (+ driving), generator
+     * on the sun (- generating); the wheels get their sum (ideal gear). Not in trace.csv. */
+    double motor_w, engine_w, generator_w;
 } hev_run_sample_t;
 
 typedef struct {
