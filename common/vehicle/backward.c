@@ -31,7 +31,11 @@ void backward_step(const vehicle_params_t *v, float t0_s, float v0_mps, float v1
     float road_torque_wheel = f.total_n * v->wheel_radius_m;
     out->wheel_torque_nm = v->inertia_wheel_kgm2 / v->wheel_radius_m * accel + road_torque_wheel;
     out->wheel_force_n = out->wheel_torque_nm / v->wheel_radius_m;
-    float needed = bench_dm_torque_expected_nm(b, road_torque_wheel, domega);
+    /* The source's law is the bench's (SPEC 3.1, bit for bit); the physical law refers the
+     * wheel torque by eta G while motoring and by G / eta while braking. */
+    float needed = v->drivetrain_law == DRIVETRAIN_LAW_SOURCE
+                       ? bench_dm_torque_expected_nm(b, road_torque_wheel, domega)
+                       : vehicle_dm_torque_from_wheel_nm(v, out->wheel_torque_nm);
     out->dm_torque_needed_nm = needed;
 
     out->brake = brake_split(&v->brake, needed, omega);
@@ -43,7 +47,7 @@ void backward_step(const vehicle_params_t *v, float t0_s, float v0_mps, float v1
         out->brake.friction_motor_nm;
     out->torque_limited = absf(dm) > v->motor_peak_torque_nm ||
                           absf(out->dm_power_w) > v->motor_peak_power_w;
-    float motor_elec_w = vehicle_motor_elec_power_w(v, out->dm_power_w);
+    float motor_elec_w = vehicle_motor_elec_power_at_w(v, omega, dm);
     float bus_w = motor_elec_w + v->aux_power_w;
     out->battery_power_w = vehicle_battery_from_bus_w(v, bus_w);
 
@@ -58,9 +62,16 @@ void backward_step(const vehicle_params_t *v, float t0_s, float v0_mps, float v1
     /* Losses stage by stage along the efficiency chain, each from its own law, so the ledger's
      * closure checks the chain against the road work and kinetic energy (not an identity):
      * battery (terminal vs bus), motor+inverter (bus vs shaft), driveline (shaft vs wheels:
-     * (1 - eta) P_m under the source's constant-eta law, negative while regenerating). */
+     * (1 - eta) P_m under the source's constant-eta law, negative while regenerating; under
+     * the physical law (1 - eta) P_m motoring and (1/eta - 1) |P_m| regenerating, never < 0). */
     float battery_loss_w = out->battery_power_w - bus_w;
     float motor_loss_w = motor_elec_w - out->dm_power_w;
-    float driveline_loss_w = (1.0f - v->drivetrain_eff) * out->dm_power_w;
+    float driveline_loss_w =
+        v->drivetrain_law == DRIVETRAIN_LAW_PHYSICAL && out->dm_power_w < 0.0f
+            ? (1.0f - 1.0f / v->drivetrain_eff) * out->dm_power_w
+            : (1.0f - v->drivetrain_eff) * out->dm_power_w;
     out->powers.loss_power_w = battery_loss_w + motor_loss_w + driveline_loss_w;
+    out->powers.battery_loss_w = battery_loss_w;
+    out->powers.motor_loss_w = motor_loss_w;
+    out->powers.driveline_loss_w = driveline_loss_w;
 }

@@ -10,10 +10,39 @@ typedef enum {
     BRAKE_POLICY_SPLIT = 0,    /* the brake controller: I curve, regen limit, fade */
     BRAKE_POLICY_ALL_REGEN = 1, /* the DM does all braking (the "without braking model" runs) */
     BRAKE_POLICY_NONE = 2,      /* no regeneration: all braking by friction */
+    BRAKE_POLICY_REGEN_SHARE = 3, /* FASTSim's model: no axle split, the share (and the regen
+                                   * limit and fade) of the whole demand regenerates */
 } brake_policy_t;
+
+/* How the drivetrain efficiency eta relates motor and wheel power (docs/physics.md). */
+typedef enum {
+    DRIVETRAIN_LAW_SOURCE = 0,   /* the source's: T_w = eta G T_DM both ways (regen creates energy) */
+    DRIVETRAIN_LAW_PHYSICAL = 1, /* motoring P_w = eta P_m, regenerating P_m = eta P_w */
+} drivetrain_law_t;
+
+/* Optional limit on the share of the braking demand that may be regenerated, by vehicle speed. */
+typedef enum {
+    REGEN_SHARE_NONE = 0,     /* no limit (share 1) */
+    REGEN_SHARE_TABLE = 1,    /* share against vehicle speed, linear, held beyond the ends */
+    REGEN_SHARE_LOGISTIC = 2, /* FASTSim: max_regen / (1 + a exp(-b (mph + 1))) */
+} regen_share_mode_t;
+
+#define BRAKE_SHARE_TABLE_MAX 8
+
+typedef struct {
+    regen_share_mode_t mode;
+    unsigned char count;                       /* table points */
+    float speed_mps[BRAKE_SHARE_TABLE_MAX];    /* increasing */
+    float share[BRAKE_SHARE_TABLE_MAX];        /* 0 .. 1 */
+    float max_regen;                           /* logistic: top share (0 .. 1) */
+    float regen_a;                             /* logistic: a (> 0; FASTSim 500) */
+    float regen_b_per_mph;                     /* logistic: b (1/mph; FASTSim 0.99) */
+} regen_share_t;
 
 typedef struct {
     brake_policy_t policy;
+    drivetrain_law_t law;        /* how eta refers braking torques between wheels and motor */
+    regen_share_t share;         /* limit on the regenerated share of the braking demand */
     float mass_kg;
     float gravity_mps2;
     float wheelbase_m;           /* L */
@@ -48,8 +77,15 @@ void brake_ideal_split(const brake_params_t *p, float decel_g, float *front_forc
 /* Regen availability factor in [0, 1] at motor speed |omega| (0 at or below the cutoff). */
 float brake_regen_fade(const brake_params_t *p, float omega_motor_radps);
 
-/* Splits the DM torque the speed trace needs (SPEC 3.1 T_DM_expected). When it is >= 0 nothing
- * is active and all outputs are zero except regen_torque_nm = 0. */
+/* Wheel torque per motor torque while braking: eta G (source law) or G / eta (physical). */
+float brake_wheel_per_motor(const brake_params_t *p);
+
+/* Share of the braking demand that may be regenerated at vehicle speed |v| (1 without a limit). */
+float brake_regen_share(const brake_params_t *p, float speed_mps);
+
+/* Splits the DM torque the speed trace needs (SPEC 3.1 T_DM_expected, or its physical-law form).
+ * When it is >= 0 nothing is active and all outputs are zero except regen_torque_nm = 0.
+ * Policies split and regen-share also cap regen at the speed-dependent share of the demand. */
 brake_split_t brake_split(const brake_params_t *p, float dm_torque_needed_nm,
                           float omega_motor_radps);
 

@@ -31,6 +31,9 @@ void ledger_step(energy_ledger_t *l, const ledger_powers_t *p, float kinetic_now
     ksum_add(&l->grade_j, p->grade_power_w * dt_s);
     ksum_add(&l->loss_j, p->loss_power_w * dt_s);
     ksum_add(&l->aux_j, p->aux_power_w * dt_s);
+    ksum_add(&l->battery_loss_j, p->battery_loss_w * dt_s);
+    ksum_add(&l->motor_loss_j, p->motor_loss_w * dt_s);
+    ksum_add(&l->driveline_loss_j, p->driveline_loss_w * dt_s);
     l->kinetic_j = kinetic_now_j;
     ksum_add(&l->elapsed_s, dt_s);
 }

@@ -21,6 +21,10 @@ typedef struct {
     float grade_power_w;
     float loss_power_w; /* drivetrain + motor + battery losses, positive */
     float aux_power_w;
+    /* the three stages of loss_power_w (a breakdown: the closure uses loss_power_w) */
+    float battery_loss_w;
+    float motor_loss_w;
+    float driveline_loss_w;
 } ledger_powers_t;
 
 typedef struct {
@@ -32,6 +36,9 @@ typedef struct {
     ksum_t grade_j;
     ksum_t loss_j;
     ksum_t aux_j;
+    ksum_t battery_loss_j;   /* the stages of loss_j */
+    ksum_t motor_loss_j;
+    ksum_t driveline_loss_j;
     float kinetic_start_j; /* kinetic energy of the equivalent flywheel at the start */
     float kinetic_j;       /* now */
     ksum_t elapsed_s;      /* time integrated (.sum): compensated too, a plain float sum of 1 ms

@@ -109,7 +109,10 @@ static void csv_row(const backward_step_t *s, void *user)
 
 static const char *policy_name(brake_policy_t p)
 {
-    return p == BRAKE_POLICY_SPLIT ? "split" : p == BRAKE_POLICY_ALL_REGEN ? "all-regen" : "none";
+    return p == BRAKE_POLICY_SPLIT       ? "split"
+           : p == BRAKE_POLICY_ALL_REGEN ? "all-regen"
+           : p == BRAKE_POLICY_REGEN_SHARE ? "regen-share"
+                                         : "none";
 }
 
 static void print_json(const road_opts_t *o, const vehicle_params_t *v, const backward_summary_t *s)
@@ -121,6 +124,7 @@ static void print_json(const road_opts_t *o, const vehicle_params_t *v, const ba
     json_str(&j, "vehicle", o->vehicle);
     json_str(&j, "cycle", o->cycle);
     json_str(&j, "brake_policy", policy_name(v->brake.policy));
+    json_str(&j, "drivetrain_law", v->drivetrain_law == DRIVETRAIN_LAW_SOURCE ? "source" : "physical");
     json_num(&j, "inertia_wheel_computed_kgm2", v->inertia_wheel_computed_kgm2);
     json_num(&j, "inertia_wheel_effective_kgm2", v->inertia_wheel_kgm2);
     json_num(&j, "rotor_inertia_kgm2", v->bench.rotor_inertia_kgm2);
@@ -146,6 +150,9 @@ static void print_json(const road_opts_t *o, const vehicle_params_t *v, const ba
     json_num(&j, "grade", l->grade_j.sum / 3600.0);
     json_num(&j, "kinetic_change", (l->kinetic_j - l->kinetic_start_j) / 3600.0);
     json_num(&j, "losses", l->loss_j.sum / 3600.0);
+    json_num(&j, "losses_battery", l->battery_loss_j.sum / 3600.0);
+    json_num(&j, "losses_motor", l->motor_loss_j.sum / 3600.0);
+    json_num(&j, "losses_driveline", l->driveline_loss_j.sum / 3600.0);
     json_num(&j, "aux", l->aux_j.sum / 3600.0);
     json_num(&j, "closure_residual", ledger_closure_residual_j(l) / 3600.0);
     json_close(&j);

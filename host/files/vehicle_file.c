@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "common/base/units.h"
+#include "host/files/motor_map_csv.h"
 #include "host/files/plant_file.h"
 #include "host/util/ini_file.h"
 
@@ -15,6 +16,7 @@
 typedef struct {
     vehicle_params_t v;
     float drag_coeff, frontal_area_m2;
+    float max_regen, regen_a, regen_b; /* FASTSim's logistic regen share (read, then checked) */
 } load_ctx_t;
 
 /* Keys whose presence vehicle_load checks after the file (ini_key_t.mark). */
@@ -26,11 +28,16 @@ enum {
     M_COAST_A = 1u << 4,
     M_COAST_B = 1u << 5,
     M_COAST_C = 1u << 6,
+    M_MAX_REGEN = 1u << 7,
+    M_REGEN_AB = 1u << 8,
+    M_SHARE_TABLE = 1u << 9,
 };
 #define M_COAST_ALL (M_COAST_A | M_COAST_B | M_COAST_C)
 
 _Static_assert(sizeof(road_load_model_t) == sizeof(int), "INI_ENUM stores an int");
 _Static_assert(sizeof(brake_policy_t) == sizeof(int), "INI_ENUM stores an int");
+_Static_assert(sizeof(drivetrain_law_t) == sizeof(int), "INI_ENUM stores an int");
+_Static_assert(sizeof(vehicle_eff_axis_t) == sizeof(int), "INI_ENUM stores an int");
 
 static void store_rpm(void *dst, double rpm)
 {
@@ -49,13 +56,20 @@ static void store_grade_deg(void *dst, double deg)
 
 static int parse_eff_table(ini_file_t *f, const ini_key_t *k, void *base, const char *value);
 static int parse_round_trip(ini_file_t *f, const ini_key_t *k, void *base, const char *value);
+static int parse_eff_map(ini_file_t *f, const ini_key_t *k, void *base, const char *value);
+static int parse_share_table(ini_file_t *f, const ini_key_t *k, void *base, const char *value);
 
 static const ini_name_t road_models[] = {
     {"physical", ROAD_LOAD_PHYSICAL}, {"coastdown", ROAD_LOAD_COASTDOWN}, {NULL, 0}};
 static const ini_name_t brake_policies[] = {{"split", BRAKE_POLICY_SPLIT},
                                             {"all-regen", BRAKE_POLICY_ALL_REGEN},
                                             {"none", BRAKE_POLICY_NONE},
+                                            {"regen-share", BRAKE_POLICY_REGEN_SHARE},
                                             {NULL, 0}};
+static const ini_name_t drivetrain_laws[] = {
+    {"physical", DRIVETRAIN_LAW_PHYSICAL}, {"source", DRIVETRAIN_LAW_SOURCE}, {NULL, 0}};
+static const ini_name_t eff_axes[] = {
+    {"shaft", VEHICLE_EFF_AXIS_SHAFT}, {"output", VEHICLE_EFF_AXIS_OUTPUT}, {NULL, 0}};
 
 #define VO(field) offsetof(load_ctx_t, v.field)
 /* a float key of vehicle_params_t */
@@ -74,6 +88,7 @@ static const ini_key_t vehicle_keys[] = {
     F("vehicle", "wheel_radius_m", wheel_radius_m, 0.01, 5.0),
     F("vehicle", "gear_ratio", gear_ratio, 0.01, 100.0),
     F("vehicle", "drivetrain_eff", drivetrain_eff, 0.01, 1.0),
+    {"vehicle", "drivetrain_law", INI_ENUM, VO(drivetrain_law), .names = drivetrain_laws},
     FM("inertia", "wheels_kgm2", wheels_inertia_kgm2, 0.0, 1e4, M_EXPLICIT_INERTIA),
     FM("inertia", "powerplant_kgm2", powerplant_inertia_kgm2, 0.0, 1e3, M_EXPLICIT_INERTIA),
     F("inertia", "mass_factor", mass_factor_override, 1.0, 3.0),
@@ -105,6 +120,8 @@ static const ini_key_t vehicle_keys[] = {
     F("motor", "rated_power_w", motor_rated_power_w, 1.0, 1e7),
     F("motor", "efficiency", motor_eff, 0.01, 1.0),
     {"motor", "efficiency_table", INI_CUSTOM, 0, .parse = parse_eff_table},
+    {"motor", "efficiency_table_axis", INI_ENUM, VO(eff_table_axis), .names = eff_axes},
+    {"motor", "efficiency_map", INI_CUSTOM, 0, .parse = parse_eff_map},
     F("battery", "discharge_eff", battery_discharge_eff, 0.01, 1.0),
     F("battery", "charge_eff", battery_charge_eff, 0.01, 1.0),
     {"battery", "round_trip_eff", INI_CUSTOM, 0, .parse = parse_round_trip},
@@ -116,6 +133,12 @@ static const ini_key_t vehicle_keys[] = {
     FS("brake", "regen_cutoff_rpm", brake.regen_cutoff_radps, 0.0, 1e5, store_rpm),
     FS("brake", "regen_fade_band_rpm", brake.regen_fade_band_radps, 0.0, 1e5, store_rpm),
     {"brake", "policy", INI_ENUM, VO(brake.policy), .names = brake_policies},
+    {"brake", "regen_share_table", INI_CUSTOM, 0, .parse = parse_share_table,
+     .mark = M_SHARE_TABLE},
+    {"brake", "max_regen", INI_FLOAT, offsetof(load_ctx_t, max_regen), 0.0, 1.0,
+     .mark = M_MAX_REGEN},
+    {"brake", "regen_a", INI_FLOAT, offsetof(load_ctx_t, regen_a), 0.0, 1e6, .mark = M_REGEN_AB},
+    {"brake", "regen_b", INI_FLOAT, offsetof(load_ctx_t, regen_b), 0.0, 100.0, .mark = M_REGEN_AB},
 };
 
 static bool parse_float(const char *s, float *out)
@@ -154,6 +177,56 @@ static int parse_eff_table(ini_file_t *f, const ini_key_t *k, void *base, const 
     return 1;
 }
 
+/* motor.efficiency_map = FILE.csv (relative to the vehicle file's folder): a speed x torque grid. */
+static int parse_eff_map(ini_file_t *f, const ini_key_t *k, void *base, const char *value)
+{
+    (void)k;
+    vehicle_params_t *v = &((load_ctx_t *)base)->v;
+    char path[PATH_MAX];
+    const char *slash = strrchr(f->path, '/');
+    if (value[0] == '/' || !slash)
+        snprintf(path, sizeof path, "%s", value);
+    else
+        snprintf(path, sizeof path, "%.*s/%s", (int)(slash - f->path), f->path, value);
+    char err[400];
+    if (motor_map_csv_load(path, &v->motor_map, err, sizeof err) != 0)
+        return ini_file_fail(f, "efficiency_map: %s", err);
+    return 1;
+}
+
+/* brake.regen_share_table = "speed_mps:share ..." (increasing speeds, shares in [0, 1]). */
+static int parse_share_table(ini_file_t *f, const ini_key_t *k, void *base, const char *value)
+{
+    (void)k;
+    regen_share_t *sh = &((load_ctx_t *)base)->v.brake.share;
+    char buf[512];
+    snprintf(buf, sizeof buf, "%s", value);
+    sh->count = 0;
+    for (char *tok = strtok(buf, " \t,"); tok; tok = strtok(NULL, " \t,")) {
+        char *colon = strchr(tok, ':');
+        float mps, share;
+        if (!colon)
+            return ini_file_fail(f, "regen_share_table entry '%s' is not speed_mps:share", tok);
+        *colon = '\0';
+        if (!parse_float(tok, &mps) || !parse_float(colon + 1, &share))
+            return ini_file_fail(f, "regen_share_table entry '%s' has a non-number", tok);
+        if (sh->count >= BRAKE_SHARE_TABLE_MAX)
+            return ini_file_fail(f, "regen_share_table has more than %d points", BRAKE_SHARE_TABLE_MAX);
+        if (!(share >= 0.0f) || !(share <= 1.0f) || !(mps >= 0.0f))
+            return ini_file_fail(f, "regen_share_table entry '%s:%s' needs speed >= 0 and share in [0, 1]",
+                                 tok, colon + 1);
+        if (sh->count > 0 && !(mps > sh->speed_mps[sh->count - 1]))
+            return ini_file_fail(f, "regen_share_table speeds must increase");
+        sh->speed_mps[sh->count] = mps;
+        sh->share[sh->count] = share;
+        sh->count++;
+    }
+    if (sh->count == 0)
+        return ini_file_fail(f, "regen_share_table is empty");
+    sh->mode = REGEN_SHARE_TABLE;
+    return 1;
+}
+
 /* battery.round_trip_eff in (0, 1]: both efficiencies its square root. */
 static int parse_round_trip(ini_file_t *f, const ini_key_t *k, void *base, const char *value)
 {
@@ -188,7 +261,8 @@ static const ini_table_t vehicle_table = {
 static const char *finalize_message(core_err_t e)
 {
     switch (e) {
-    case CORE_ERR_ORDER: return "motor efficiency_table fractions must increase";
+    case CORE_ERR_ORDER: return "motor efficiency_table fractions must increase (with "
+                                "efficiency_table_axis = output, fraction/efficiency too)";
     case CORE_ERR_PARAM: return "parameters are inconsistent (check ranges: efficiencies in (0,1], "
                                 "cg_to_front_m < wheelbase_m, positive mass, radius, ratio)";
     default: return "invalid parameters";
@@ -199,7 +273,7 @@ int vehicle_load(const char *path_or_name, vehicle_params_t *out, char *err, siz
 {
     char path[PATH_MAX];
     ini_file_resolve(path_or_name, "vehicles", path, sizeof path);
-    load_ctx_t c = {0};
+    load_ctx_t c = {.regen_a = 500.0f, .regen_b = 0.99f}; /* FASTSim's hard-coded a and b */
     vehicle_defaults(&c.v);
     unsigned given = 0;
     int rc = ini_table_read(path, &vehicle_table, &c, &given, err, err_len);
@@ -226,6 +300,21 @@ int vehicle_load(const char *path_or_name, vehicle_params_t *out, char *err, siz
                  path);
         return -1;
     }
+    if ((given & M_REGEN_AB) && !(given & M_MAX_REGEN)) {
+        snprintf(err, err_len, "%s: brake.regen_a and regen_b shape the logistic regen share: "
+                               "give brake.max_regen with them", path);
+        return -1;
+    }
+    if ((given & M_MAX_REGEN) && (given & M_SHARE_TABLE)) {
+        snprintf(err, err_len, "%s: give brake.regen_share_table or the logistic max_regen "
+                               "(regen_a, regen_b), not both", path);
+        return -1;
+    }
+    if (given & M_MAX_REGEN)
+        out->brake.share = (regen_share_t){.mode = REGEN_SHARE_LOGISTIC,
+                                           .max_regen = c.max_regen,
+                                           .regen_a = c.regen_a,
+                                           .regen_b_per_mph = c.regen_b};
     core_err_t e = vehicle_finalize(out);
     if (e != CORE_OK) {
         snprintf(err, err_len, "%s: %s", path, finalize_message(e));

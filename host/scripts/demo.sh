@@ -2,7 +2,7 @@
 # make demo: runs the demonstration into RESULTS (default results/) and writes RESULTS/report.md.
 #   host/scripts/demo.sh BUILD RESULTS
 # Sections: the backward calculation of benches A and B (this script), then the sections of the
-# simulated bench, the small hybrid car and firmware-in-the-loop when their scripts exist.
+# simulated bench, the small hybrid car, firmware-in-the-loop and fidelity (FASTSim) when their scripts exist.
 set -eu
 build="$1"
 out="$2"
@@ -74,7 +74,7 @@ for t in a_off a_on b_off b_on; do
     "$(json_get "$j" energy_wh friction)"
 done
 
-for part in bench hev fil; do
+for part in bench hev fil fidelity; do
   script="$here/demo_$part.sh"
   if [ -f "$script" ]; then
     echo

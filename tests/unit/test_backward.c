@@ -194,28 +194,101 @@ static void acceleration_and_regen_kinetic_energy(void **state)
     assert_float_equal(ledger_closure_residual_j(&m.ledger), 0.0, REL_TOL * ke);
 }
 
-/* The same manoeuvre through the efficiency chain (eta 0.95, eta_m 0.90, battery 0.97 / 0.96):
- * drawn KE / (eta eta_m eta_dis); returned KE eta_m eta_chg / eta (the source's T_w = eta G T_DM
- * in both directions, docs/physics.md); the ledger closes (REL_TOL of consumed). */
+/* The same manoeuvre through the efficiency chain (eta 0.95, eta_m 0.90, battery 0.97 / 0.96).
+ * Source law (T_w = eta G T_DM both ways): drawn KE / (eta eta_m eta_dis), returned
+ * KE eta_m eta_chg / eta, and the driveline "loss" is negative while regenerating. Physical law
+ * (the default): returned KE eta eta_m eta_chg, every stage's loss >= 0 in every step. The ledger
+ * closes in both (REL_TOL of consumed). */
 static void kinetic_energy_through_the_efficiency_chain(void **state)
 {
     (void)state;
-    vehicle_params_t v = ideal(BRAKE_POLICY_ALL_REGEN, 0.0f);
-    v.drivetrain_eff = 0.95f;
-    v.motor_eff = 0.90f;
-    v.battery_discharge_eff = 0.97f;
-    v.battery_charge_eff = 0.96f;
+    for (int physical = 0; physical <= 1; physical++) {
+        vehicle_params_t v = ideal(BRAKE_POLICY_ALL_REGEN, 0.0f);
+        v.drivetrain_law = physical ? DRIVETRAIN_LAW_PHYSICAL : DRIVETRAIN_LAW_SOURCE;
+        v.drivetrain_eff = 0.95f;
+        v.motor_eff = 0.90f;
+        v.battery_discharge_eff = 0.97f;
+        v.battery_charge_eff = 0.96f;
+        assert_int_equal(vehicle_finalize(&v), CORE_OK);
+        trace_t t;
+        accel_cruise_brake(&t);
+        watch_t w;
+        backward_summary_t s = run(&v, &t, &w);
+        double ke = 0.5 * 1.2 * 1500.0 * 20.0 * 20.0;
+        double in = ke / (0.95 * 0.90 * 0.97);
+        double out = physical ? -ke * 0.95 * 0.90 * 0.96 : -ke * 0.90 * 0.96 / 0.95;
+        assert_float_equal(s.ledger.consumed_j.sum, in, REL_TOL * in);
+        assert_float_equal(s.ledger.recovered_j.sum, out, REL_TOL * -out);
+        assert_float_equal(s.ledger.loss_j.sum, in + out, REL_TOL * in);
+        assert_float_equal(ledger_closure_residual_j(&s.ledger), 0.0, REL_TOL * in);
+        if (physical) {
+            assert_true(s.ledger.driveline_loss_j.sum > 0.0f);
+            /* (1 - eta) of what goes in, (1/eta - 1) of what comes back to the motor */
+            double dl = ke / 0.95 * 0.05 + ke * 0.95 * (1.0 / 0.95 - 1.0);
+            assert_float_equal(s.ledger.driveline_loss_j.sum, dl, 1e-3 * dl);
+        } else {
+            assert_true(s.ledger.driveline_loss_j.sum < 0.0f); /* the source's law creates energy */
+        }
+    }
+}
+
+/* Losses never negative under the physical law: every step of a braked, graded, windy run has
+ * battery, motor and driveline losses >= 0, with the constant and the table (output axis). */
+static void physical_law_losses_never_negative(void **state)
+{
+    (void)state;
+    for (int table = 0; table <= 1; table++) {
+        vehicle_params_t v = ev();
+        v.grade_rad = -0.02f;
+        v.battery_discharge_eff = 0.97f;
+        v.battery_charge_eff = 0.97f;
+        if (table) {
+            v.eff_table_axis = VEHICLE_EFF_AXIS_OUTPUT;
+            v.eff_table_count = 4;
+            const float fr[4] = {0.0f, 0.05f, 0.3f, 1.0f}, ef[4] = {0.6f, 0.85f, 0.94f, 0.9f};
+            for (int i = 0; i < 4; i++) {
+                v.eff_table_power_frac[i] = fr[i];
+                v.eff_table_eff[i] = ef[i];
+            }
+        }
+        assert_int_equal(vehicle_finalize(&v), CORE_OK);
+        trace_t t;
+        accel_cruise_brake(&t);
+        for (uint32_t i = 1; i < t.n; i++) {
+            backward_step_t st;
+            backward_step(&v, (float)(i - 1), t.speed_mps[i - 1], t.speed_mps[i], 1.0f, &st);
+            assert_true(st.powers.battery_loss_w >= 0.0f);
+            assert_true(st.powers.motor_loss_w >= 0.0f);
+            assert_true(st.powers.driveline_loss_w >= 0.0f);
+        }
+    }
+}
+
+/* Regen share: on an all-braking step the regenerated wheel power is the share of the demand
+ * (table 0.5 at every speed), the rest friction; the logistic form at 20 mph is
+ * 0.98 / (1 + 500 e^(-0.99 x 21)) to 1e-5. */
+static void regen_share_limits_regeneration(void **state)
+{
+    (void)state;
+    vehicle_params_t v = ideal(BRAKE_POLICY_REGEN_SHARE, 0.0f);
+    v.brake.regen_limit_nm = -1e5f;
+    v.brake.regen_cutoff_radps = 0.0f;
+    v.brake.regen_fade_band_radps = 0.0f;
+    v.brake.share = (regen_share_t){.mode = REGEN_SHARE_TABLE, .count = 2,
+                                    .speed_mps = {0.0f, 40.0f}, .share = {0.5f, 0.5f}};
     assert_int_equal(vehicle_finalize(&v), CORE_OK);
-    trace_t t;
-    accel_cruise_brake(&t);
-    watch_t w;
-    backward_summary_t s = run(&v, &t, &w);
-    double ke = 0.5 * 1.2 * 1500.0 * 20.0 * 20.0;
-    double in = ke / (0.95 * 0.90 * 0.97), out = -ke * 0.90 * 0.96 / 0.95;
-    assert_float_equal(s.ledger.consumed_j.sum, in, REL_TOL * in);
-    assert_float_equal(s.ledger.recovered_j.sum, out, REL_TOL * -out);
-    assert_float_equal(s.ledger.loss_j.sum, in + out, REL_TOL * in);
-    assert_float_equal(ledger_closure_residual_j(&s.ledger), 0.0, REL_TOL * in);
+    backward_step_t st;
+    backward_step(&v, 0.0f, 20.0f, 18.0f, 1.0f, &st);
+    double wheel_w = st.wheel_force_n * st.speed_mps; /* < 0 */
+    assert_true(wheel_w < 0.0);
+    assert_float_equal(st.dm_power_w, 0.5 * wheel_w, 1e-5 * -wheel_w);
+    assert_float_equal(st.powers.friction_power_w, -0.5 * wheel_w, 1e-5 * -wheel_w);
+    v.brake.share = (regen_share_t){.mode = REGEN_SHARE_LOGISTIC, .max_regen = 0.98f,
+                                    .regen_a = 500.0f, .regen_b_per_mph = 0.99f};
+    assert_int_equal(vehicle_finalize(&v), CORE_OK);
+    double expect = 0.98 / (1.0 + 500.0 * exp(-0.99 * 21.0));
+    assert_float_equal(brake_regen_share(&v.brake, 20.0f * 0.44704f), expect, 1e-5);
+    assert_float_equal(brake_regen_share(&v.brake, 0.0f), 0.98 / (1.0 + 500.0 * exp(-0.99)), 1e-6);
 }
 
 /* Grade at constant speed: climbing 600 m of road at alpha = 0.05 rad costs m g h, h = 600 sin(a)
@@ -437,6 +510,8 @@ int main(void)
         cmocka_unit_test(constant_speed_flat_road),
         cmocka_unit_test(acceleration_and_regen_kinetic_energy),
         cmocka_unit_test(kinetic_energy_through_the_efficiency_chain),
+        cmocka_unit_test(physical_law_losses_never_negative),
+        cmocka_unit_test(regen_share_limits_regeneration),
         cmocka_unit_test(grade_is_m_g_h),
         cmocka_unit_test(brake_on_versus_off),
         cmocka_unit_test(stationary_cycle),
