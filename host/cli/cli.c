@@ -1,13 +1,13 @@
 /* Shared helpers of the hevlab subcommands: usage errors, --help detection, strict numbers. */
 #include "host/cli/cli.h"
 
-#include <errno.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "host/util/decimal.h"
 #include "host/util/host_error.h"
 
 int cli_usage_error(const char *fmt, ...)
@@ -31,12 +31,11 @@ bool cli_wants_help(int argc, char **argv)
 
 bool cli_parse_double(const char *s, double *out)
 {
-    if (!s || !*s)
+    if (!s)
         return false;
-    char *end;
-    errno = 0;
-    double v = strtod(s, &end);
-    if (errno || *end != '\0' || end == s || !isfinite(v))
+    double v;
+    const char *end = decimal_parse(s, &v);
+    if (!end || *end != '\0' || !isfinite(v))
         return false;
     *out = v;
     return true;

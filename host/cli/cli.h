@@ -18,7 +18,8 @@ extern const cli_command_t cli_commands[];
 int cli_usage_error(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
 /* True if argv has -h or --help. */
 bool cli_wants_help(int argc, char **argv);
-/* Strict number parsing: the whole string must be a finite number. */
+/* Strict number parsing: the whole string must be a finite decimal number (host/util/decimal.h:
+ * no blanks, no hexadecimal, no inf/nan). */
 bool cli_parse_double(const char *s, double *out);
 
 #endif

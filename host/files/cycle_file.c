@@ -10,9 +10,12 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "common/base/units.h"
+#include "host/util/decimal.h"
+#include "host/util/input_file.h"
 
 const char *const cycle_builtin_names[] = {"udds", "hwfet", "us06", "sc03", "nycc",
                                            "la92", "ftp75", "wltc3b", "nedc", NULL};
@@ -24,6 +27,7 @@ typedef struct {
     char *err;
     size_t err_len;
     unsigned line;
+    double t_prev_s, v_prev_mps; /* the previous sample as written (the stored one is a float) */
 } parse_ctx_t;
 
 #define CYCLE_MAX_FIELDS 16
@@ -124,11 +128,16 @@ static int split_fields(char *line, char **fields, int max_fields)
 
 static bool parse_number(const char *s, double *out)
 {
-    char *end;
-    errno = 0;
-    double v = strtod(s, &end);
-    if (end == s || errno == ERANGE)
-        return false;
+    double v;
+    const char *end = decimal_parse(s, &v);
+    if (!end) { /* inf and nan get their own message ("not finite"); hexadecimal is refused */
+        char *e;
+        errno = 0;
+        v = strtod(s, &e);
+        if (e == s || errno == ERANGE || isfinite(v))
+            return false;
+        end = e;
+    }
     while (*end == ' ' || *end == '\t')
         end++;
     if (*end)
@@ -245,13 +254,21 @@ static int parse_data_line(parse_ctx_t *p, char *line, const layout_t *lay, cycl
     if (v > CYCLE_MAX_SPEED_MPS)
         return fail(p, "speed %s is beyond the %g m/s limit", fields[lay->speed_col],
                     CYCLE_MAX_SPEED_MPS);
+    if (out->count == 0 && t != 0.0)
+        /* drive_cycle reads times from the first sample: t = 100 s would silently become 0 */
+        return fail(p, "the first sample is at t = %s s: a cycle starts at t = 0 s (shift its times)",
+                    fields[lay->time_col]);
     if (out->count > 0) {
-        double t_prev = out->time_s[out->count - 1];
-        double v_prev = out->speed_mps[out->count - 1];
+        /* compared as written, then as the float samples the cycle keeps */
+        double t_prev = p->t_prev_s;
+        double v_prev = p->v_prev_mps;
         if (t == t_prev)
             return fail(p, "duplicate time %g s", t);
         if (t < t_prev)
-            return fail(p, "time goes backwards (%g s after %g s)", t, t_prev);
+            return fail(p, "time goes backwards (%.9g s after %.9g s)", t, t_prev);
+        if ((float)t <= out->time_s[out->count - 1])
+            return fail(p, "time %.9g s is too close to the previous %.9g s: as float samples they "
+                           "are the same instant", t, t_prev);
         double a = (v - v_prev) / (t - t_prev);
         if (fabs(a) > (double)CYCLE_FILE_MAX_ACCEL_MPS2)
             return fail(p,
@@ -259,13 +276,15 @@ static int parse_data_line(parse_ctx_t *p, char *line, const layout_t *lay, cycl
                                       : "acceleration %.3g m/s^2 beyond the %g m/s^2 limit (from t = %g s)",
                         a, (double)CYCLE_FILE_MAX_ACCEL_MPS2, t_prev);
     }
+    p->t_prev_s = t;
+    p->v_prev_mps = v;
     return push_sample(p, out, cap, t, v);
 }
 
 int cycle_parse(const char *label, const char *text, size_t len, cycle_data_t *out, char *err,
                 size_t err_len)
 {
-    parse_ctx_t p = {label, err, err_len, 0};
+    parse_ctx_t p = {.label = label, .err = err, .err_len = err_len};
     memset(out, 0, sizeof *out);
     snprintf(out->name, sizeof out->name, "%s", label);
     if (len > CYCLE_FILE_MAX_BYTES)
@@ -368,27 +387,39 @@ int cycle_load(const char *name_or_path, cycle_data_t *out, char *err, size_t er
         snprintf(path, sizeof path, "%s/cycles/%s.csv", hevlab_data_dir(), name_or_path);
     else
         snprintf(path, sizeof path, "%s", name_or_path);
-    FILE *f = fopen(path, "rb");
+    char why[128];
+    FILE *f = input_file_open(path, why, sizeof why);
     if (!f) {
         if (!strchr(name_or_path, '/') && !strchr(name_or_path, '.'))
             snprintf(err, err_len, "%s: unknown cycle (built-in: udds hwfet us06 sc03 nycc la92 "
                                    "ftp75 wltc3b nedc) and no such file", name_or_path);
         else
-            snprintf(err, err_len, "%s: cannot open: %s", path, strerror(errno));
+            snprintf(err, err_len, "%s: cannot open: %s", path, why);
         return -1;
     }
-    char *buf = malloc(CYCLE_FILE_MAX_BYTES + 1);
+    /* As much as the file holds (one byte more shows a file that grew past the limit), not
+     * the limit for every file */
+    struct stat st;
+    size_t want = CYCLE_FILE_MAX_BYTES + 1u;
+    if (fstat(fileno(f), &st) == 0 && S_ISREG(st.st_mode) && (uintmax_t)st.st_size < want)
+        want = (size_t)st.st_size + 1u;
+    char *buf = malloc(want);
     if (!buf) {
         fclose(f);
         snprintf(err, err_len, "%s: out of memory", path);
         return -1;
     }
-    size_t len = fread(buf, 1, CYCLE_FILE_MAX_BYTES + 1, f);
-    bool read_error = ferror(f);
+    size_t len = fread(buf, 1, want, f);
+    int read_errno = ferror(f) ? (errno ? errno : EIO) : 0;
     fclose(f);
-    if (read_error) {
+    if (read_errno) {
         free(buf);
-        snprintf(err, err_len, "%s: read error", path);
+        snprintf(err, err_len, "%s: cannot read: %s", path, strerror(read_errno));
+        return -1;
+    }
+    if (len == want && want <= CYCLE_FILE_MAX_BYTES) {
+        free(buf);
+        snprintf(err, err_len, "%s: the file grew while it was read", path);
         return -1;
     }
     if (len > CYCLE_FILE_MAX_BYTES) {

@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "host/cli/cli.h"
+#include "host/util/input_file.h"
 
 #define DIAL_MAX_POINTS 1000000u
 #define DIAL_MAX_TIME_S 1e6 /* as cycle files: float times stay meaningful, runs end */
@@ -63,9 +64,10 @@ static const char *dial_row(hev_dial_t *d, uint32_t *cap, char *line)
 int hev_dial_load(const char *path, hev_dial_t *d, char *err, size_t err_len)
 {
     memset(d, 0, sizeof *d);
-    FILE *f = fopen(path, "r");
+    char open_why[128];
+    FILE *f = input_file_open(path, open_why, sizeof open_why);
     if (!f) {
-        snprintf(err, err_len, "%s: cannot open: %s", path, strerror(errno));
+        snprintf(err, err_len, "%s: cannot open: %s", path, open_why);
         return -1;
     }
     char line[256];

@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "host/cli/cli.h"
+#include "host/util/input_file.h"
 
 #define LINE_MAX_CHARS 256
 
@@ -97,9 +98,10 @@ static int check_point(const hev_ocv_points_t *out, double soc, double v, const 
 
 int hev_ocv_csv_load(const char *path, const char *column, hev_ocv_points_t *out, char *err, size_t err_len)
 {
-    FILE *f = fopen(path, "r");
+    char open_why[128];
+    FILE *f = input_file_open(path, open_why, sizeof open_why);
     if (!f) {
-        snprintf(err, err_len, "%s: cannot open: %s", path, strerror(errno));
+        snprintf(err, err_len, "%s: cannot open: %s", path, open_why);
         return -1;
     }
     char line[LINE_MAX_CHARS];

@@ -12,6 +12,8 @@
 #include <unistd.h>
 
 #include "host/files/cycle_file.h"
+#include "host/util/decimal.h"
+#include "host/util/input_file.h"
 
 int ini_file_fail(ini_file_t *f, const char *fmt, ...)
 {
@@ -30,12 +32,13 @@ int ini_file_fail(ini_file_t *f, const char *fmt, ...)
 
 bool ini_parse_number(const char *s, double *out)
 {
-    char *end;
-    errno = 0;
-    double d = strtod(s, &end);
+    double d;
+    const char *end = decimal_parse(s, &d);
+    if (!end)
+        return false;
     while (*end == ' ' || *end == '\t')
         end++;
-    if (end == s || *end || errno == ERANGE || !isfinite(d))
+    if (*end || !isfinite(d))
         return false;
     *out = d;
     return true;
@@ -50,6 +53,7 @@ typedef struct {
     size_t seen_count, seen_cap;
     bool indented;   /* the current line starts with a blank (inih: a continuation line) */
     int read_errno;  /* fgets failed with this (e.g. EISDIR), 0 if not */
+    size_t keys;     /* key = value lines given */
 } ini_reader_t;
 
 static char *read_line(char *str, int num, void *stream)
@@ -57,6 +61,7 @@ static char *read_line(char *str, int num, void *stream)
     ini_reader_t *r = stream;
     ini_file_t *f = &r->f;
     errno = 0;
+    memset(str, 1, (size_t)num); /* no NUL: the last NUL after fgets is the one it wrote */
     char *s = fgets(str, num, f->file);
     if (!s) {
         if (ferror(f->file))
@@ -64,6 +69,15 @@ static char *read_line(char *str, int num, void *stream)
         return NULL;
     }
     f->line++;
+    /* A NUL byte inside the line would end it early for everything below (it read as an
+     * over-long line). */
+    int end = num - 1;
+    while (end > 0 && s[end] != '\0')
+        end--;
+    if ((size_t)end > strlen(s)) {
+        ini_file_fail(f, "binary data (NUL byte) in the line");
+        return NULL;
+    }
     /* inih would parse the rest of an over-long line as the next line: refuse it here. */
     if (!strchr(s, '\n') && !feof(f->file)) {
         ini_file_fail(f, "line longer than %d characters", num - 2);
@@ -117,6 +131,7 @@ static int dispatch(void *user, const char *section, const char *name, const cha
         return ini_file_fail(f, "indented line (continuation lines are not supported: start '%s' "
                                 "and every key in the first column)", name);
     int first = 0;
+    r->keys++;
     if (!remember_key(r, section, name, &first))
         return ini_file_fail(f, "duplicate key '%s' in [%s] (first given on line %d)", name,
                              section, first);
@@ -128,9 +143,10 @@ int ini_file_read(const char *path, ini_key_fn on_key, void *user, char *err, si
     ini_reader_t r = {.f = {.path = path, .user = user, .err = err, .err_len = err_len,
                             .on_key = on_key}};
     ini_file_t *f = &r.f;
-    f->file = fopen(path, "r");
+    char why[128];
+    f->file = input_file_open(path, why, sizeof why);
     if (!f->file) {
-        snprintf(err, err_len, "%s: cannot open: %s", path, strerror(errno));
+        snprintf(err, err_len, "%s: cannot open: %s", path, why);
         return -1;
     }
     int rc = ini_parse_stream(read_line, &r, dispatch, &r);
@@ -153,6 +169,11 @@ int ini_file_read(const char *path, ini_key_fn on_key, void *user, char *err, si
         return -1;
     if (rc != 0) {
         snprintf(err, err_len, "%s: cannot read the file", path);
+        return -1;
+    }
+    if (r.keys == 0) {
+        /* an empty file (or one of blanks and comments) is a mistake, not "all defaults" */
+        snprintf(err, err_len, "%s: no key = value line in the file (empty?)", path);
         return -1;
     }
     return 0;

@@ -7,6 +7,9 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "host/util/decimal.h"
+#include "host/util/input_file.h"
+
 #define CSV_MAX_COLS 64
 #define CSV_MAX_LINE 4096
 
@@ -36,12 +39,11 @@ static int parse_header(csv_table_t *t, char *line)
 static int parse_row(const csv_table_t *t, char *line, double *out)
 {
     size_t c = 0;
-    char *p = line;
+    const char *p = line;
     while (c < t->cols) {
-        char *end;
-        errno = 0;
-        double v = strtod(p, &end);
-        if (end == p || errno || !isfinite(v))
+        double v;
+        const char *end = decimal_parse(p, &v);
+        if (!end || !isfinite(v))
             return -1;
         out[c++] = v;
         while (*end == ' ')
@@ -60,9 +62,10 @@ static int parse_row(const csv_table_t *t, char *line, double *out)
 int csv_table_read(const char *path, csv_table_t *t, char *err, size_t err_len)
 {
     memset(t, 0, sizeof *t);
-    FILE *f = fopen(path, "r");
+    char why[128];
+    FILE *f = input_file_open(path, why, sizeof why);
     if (!f) {
-        snprintf(err, err_len, "%s: cannot open (%s)", path, strerror(errno));
+        snprintf(err, err_len, "%s: cannot open (%s)", path, why);
         return -1;
     }
     t->names = calloc(CSV_MAX_COLS, sizeof *t->names);
