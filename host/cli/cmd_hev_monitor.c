@@ -21,13 +21,26 @@ static const char monitor_help[] =
     "commands: --stop --start --mode drive-cycle|driver|io --config electric|series|parallel|split\n"
     "          --soc-window LO,HI --driver-speed MPS --cycle udds --telem-ms N (0 = off)\n"
     "          --get ID --set ID=VALUE --save --defaults   (IDs: docs/protocol-serial.md)\n"
-    "Exit status 1 when the board does not answer or a command is refused.\n";
+    "The port must be a terminal or pseudo-terminal; bytes it received before it was opened are\n"
+    "discarded. --baud: 9600, 19200, 38400, 57600, 115200 (default) or 230400. Each command waits\n"
+    "3 s for its answer. The statistics count the bytes the frame decoder dropped (noise).\n"
+    "Exit status: 0 ok, 1 the board does not answer, refuses a command or the port fails,\n"
+    "2 bad input (an option, a value out of range, a port that is not a serial port).\n";
+
+#define MONITOR_ANSWER_MS 3000 /* how long a command (or --get) waits for its answer */
 
 typedef struct {
     uint32_t telemetry, frames, other;
     int quiet, json;
     msg_telemetry_t last;
 } mon_t;
+
+static double monitor_now_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
 
 static void on_frame(void *ctx, const frame_t *f)
 {
@@ -50,7 +63,8 @@ static void on_frame(void *ctx, const frame_t *f)
                info.protocol_version, info.board_role, info.reset_cause,
                info.settings_status ? "defaults" : "from EEPROM", info.fw_version >> 8, info.fw_version & 0xFF);
     } else if (f->id == MSG_PARAM_VALUE && msg_unpack_param(f->payload, f->len, &p)) {
-        fprintf(m->json ? stderr : stdout, "param %u = %ld\n", p.param_id, (long)p.value);
+        /* not the answer to a --get of ours (that one is printed by param_get) */
+        fprintf(m->json ? stderr : stdout, "param %u = %ld (unasked)\n", p.param_id, (long)p.value);
     } else {
         m->other++;
     }
@@ -68,8 +82,83 @@ static int index_of(const char *const *names, int n, const char *v)
     return -1;
 }
 
+/* --get: sends PARAM_GET and waits MONITOR_ANSWER_MS for the PARAM_VALUE of that id (or the
+ * ACK that refuses it); other frames go on as usual. 0, or an exit status. */
+static int param_get(serial_link_t *l, mon_t *m, const char *port, uint8_t pid)
+{
+    uint8_t p[FRAME_MAX_PAYLOAD];
+    msg_param_t prm = {.param_id = pid, .value = 0};
+    uint8_t len = msg_pack_param(p, &prm);
+    if (serial_link_send(l, MSG_PARAM_GET, p, len) != 0)
+        return fprintf(stderr, "hevlab: hev monitor: --get %u: %s: I/O error (%s)\n", pid, port,
+                       serial_link_io_error(l)),
+               EXIT_FAILURE_RUN;
+    double end = monitor_now_s() + MONITOR_ANSWER_MS / 1000.0;
+    for (;;) {
+        int left_ms = (int)((end - monitor_now_s()) * 1000.0);
+        if (left_ms <= 0)
+            return fprintf(stderr, "hevlab: hev monitor: --get %u: no answer within %d ms\n", pid,
+                           MONITOR_ANSWER_MS),
+                   EXIT_FAILURE_RUN;
+        frame_t f;
+        int r = serial_link_recv(l, &f, left_ms);
+        if (r < 0)
+            return fprintf(stderr, "hevlab: hev monitor: --get %u: %s: I/O error (%s)\n", pid, port,
+                           serial_link_io_error(l)),
+                   EXIT_FAILURE_RUN;
+        if (r == 0)
+            continue;
+        msg_param_t got;
+        msg_ack_t a;
+        if (f.id == MSG_PARAM_VALUE && msg_unpack_param(f.payload, f.len, &got) && got.param_id == pid) {
+            m->frames++;
+            fprintf(m->json ? stderr : stdout, "param %u = %ld\n", got.param_id, (long)got.value);
+            return 0;
+        }
+        if (f.id == MSG_ACK && msg_unpack_ack(f.payload, f.len, &a) && a.acked_id == MSG_PARAM_GET) {
+            m->frames++;
+            return fprintf(stderr, "hevlab: hev monitor: --get %u refused (%d)\n", pid, a.status),
+                   EXIT_FAILURE_RUN;
+        }
+        on_frame(m, &f);
+    }
+}
+
+/* A whole decimal integer in [lo, hi] (no hex, no trailing text, no truncation). */
+static bool parse_int_in(const char *s, long lo, long hi, long *out)
+{
+    double d;
+    if (!cli_parse_double(s, &d) || d != floor(d) || d < (double)lo || d > (double)hi)
+        return false;
+    *out = (long)d;
+    return true;
+}
+
+/* "ID=VALUE" of --set, or "ID" of --get (value NULL): the id a wire uint8, the value an int32. */
+static int parse_param(const char *opt, const char *v, long *pid, long *val)
+{
+    char buf[64];
+    if (strlen(v) >= sizeof buf)
+        return cli_usage_error("hev monitor: %s '%.40s...' is too long", opt, v);
+    snprintf(buf, sizeof buf, "%s", v);
+    char *eq = strchr(buf, '=');
+    if (val ? !eq : eq != NULL)
+        return cli_usage_error("hev monitor: %s needs ID%s (got '%s')", opt, val ? "=VALUE" : "", v);
+    if (eq)
+        *eq = '\0';
+    if (!parse_int_in(buf, 0, 255, pid))
+        return cli_usage_error("hev monitor: %s '%s': the parameter id must be a whole number 0..255",
+                               opt, v);
+    if (val && !parse_int_in(eq + 1, INT32_MIN, INT32_MAX, val))
+        return cli_usage_error("hev monitor: %s '%s': the value must be a whole number in "
+                               "[-2147483648, 2147483647] (scaled as docs/protocol-serial.md says)",
+                               opt, v);
+    return 0;
+}
+
 /* Runs one command word (and its value); returns 0, or an exit status. */
-static int run_command(serial_link_t *l, mon_t *m, const char *a, const char *v, int *used)
+static int run_command(serial_link_t *l, mon_t *m, const char *port, const char *a, const char *v,
+                       int *used)
 {
     uint8_t p[FRAME_MAX_PAYLOAD];
     uint8_t id = 0, len = 0;
@@ -98,8 +187,14 @@ static int run_command(serial_link_t *l, mon_t *m, const char *a, const char *v,
         id = MSG_SET_CYCLE, p[0] = 0, len = 1;
     } else if (!strcmp(a, "--soc-window")) {
         double lo, hi;
-        if (sscanf(v, "%lf,%lf", &lo, &hi) != 2)
-            return cli_usage_error("hev monitor: --soc-window LO,HI (got '%s')", v);
+        char buf[64];
+        snprintf(buf, sizeof buf, "%s", v);
+        char *comma = strchr(buf, ',');
+        if (comma)
+            *comma = '\0';
+        if (!comma || !cli_parse_double(buf, &lo) || !cli_parse_double(comma + 1, &hi) ||
+            !(lo >= 0 && lo < hi && hi <= 1))
+            return cli_usage_error("hev monitor: --soc-window needs LO,HI with 0 <= LO < HI <= 1 (got '%s')", v);
         msg_soc_window_t w = {(uint16_t)lround(lo * 1000), (uint16_t)lround(hi * 1000)};
         id = MSG_SET_SOC_WINDOW, len = msg_pack_soc_window(p, &w);
     } else if (!strcmp(a, "--driver-speed")) {
@@ -108,52 +203,42 @@ static int run_command(serial_link_t *l, mon_t *m, const char *a, const char *v,
         msg_driver_speed_t s = {(uint16_t)lround(d * 1000)};
         id = MSG_DRIVER_SPEED, len = msg_pack_driver_speed(p, &s);
     } else if (!strcmp(a, "--telem-ms")) {
-        if (!cli_parse_double(v, &d) || d < 0 || d > 60000)
-            return cli_usage_error("hev monitor: --telem-ms needs 0..60000");
-        msg_telem_rate_t r = {(uint16_t)d};
+        long ms;
+        if (!parse_int_in(v, 0, 60000, &ms))
+            return cli_usage_error("hev monitor: --telem-ms needs a whole number 0..60000 (got '%s')", v);
+        msg_telem_rate_t r = {(uint16_t)ms};
         id = MSG_TELEM_RATE, len = msg_pack_telem_rate(p, &r);
-    } else if (!strcmp(a, "--get") || !strcmp(a, "--set")) {
-        long pid = 0, val = 0;
-        if (!strcmp(a, "--get") ? sscanf(v, "%ld", &pid) != 1 : sscanf(v, "%ld=%ld", &pid, &val) != 2)
-            return cli_usage_error("hev monitor: %s needs ID%s", a, !strcmp(a, "--get") ? "" : "=VALUE");
-        msg_param_t prm = {(uint8_t)pid, (int32_t)val};
-        id = !strcmp(a, "--get") ? MSG_PARAM_GET : MSG_PARAM_SET;
+    } else if (!strcmp(a, "--get")) {
+        long pid;
+        int rc = parse_param(a, v, &pid, NULL);
+        return rc ? rc : param_get(l, m, port, (uint8_t)pid);
+    } else if (!strcmp(a, "--set")) {
+        long pid, val;
+        int rc = parse_param(a, v, &pid, &val);
+        if (rc)
+            return rc;
+        msg_param_t prm = {.param_id = (uint8_t)pid, .value = (int32_t)val};
+        id = MSG_PARAM_SET;
         len = msg_pack_param(p, &prm);
-        if (id == MSG_PARAM_GET) { /* answered by PARAM_VALUE, or an ACK on error */
-            serial_link_send(l, id, p, len);
-            frame_t f;
-            for (int tries = 0; tries < 50; tries++) {
-                int r = serial_link_recv(l, &f, 100);
-                if (r < 0)
-                    return EXIT_FAILURE_RUN;
-                if (r == 0)
-                    continue;
-                on_frame(m, &f);
-                if (f.id == MSG_PARAM_VALUE)
-                    return 0;
-                if (f.id == MSG_ACK)
-                    return fprintf(stderr, "hevlab: hev monitor: --get %ld refused\n", pid), EXIT_FAILURE_RUN;
-            }
-            return fprintf(stderr, "hevlab: hev monitor: no answer to --get\n"), EXIT_FAILURE_RUN;
-        }
     } else {
         return cli_usage_error("hev monitor: unknown argument '%s' (hevlab hev monitor --help)", a);
     }
-    int st = serial_link_command(l, id, p, len, 3000, on_frame, m);
+    int st = serial_link_command(l, id, p, len, MONITOR_ANSWER_MS, on_frame, m);
+    if (st == SERIAL_LINK_IO_ERROR)
+        return fprintf(stderr, "hevlab: hev monitor: %s%s%s: %s: I/O error (%s)\n", a, *used ? " " : "",
+                       *used ? v : "", port, serial_link_io_error(l)),
+               EXIT_FAILURE_RUN;
     if (st != MSG_ACK_OK) {
-        fprintf(stderr, "hevlab: hev monitor: %s %s: %s (%d)\n", a, *used ? v : "",
-                st == 1 ? "no answer" : "refused", st);
+        fprintf(stderr, "hevlab: hev monitor: %s%s%s: %s", a, *used ? " " : "", *used ? v : "",
+                st == SERIAL_LINK_TIMEOUT ? "no answer" : "refused");
+        if (st == SERIAL_LINK_TIMEOUT)
+            fprintf(stderr, " within %d ms\n", MONITOR_ANSWER_MS);
+        else
+            fprintf(stderr, " (%d)\n", st);
         return EXIT_FAILURE_RUN;
     }
     fprintf(m->json ? stderr : stdout, "%s%s%s: ok\n", a, *used ? " " : "", *used ? v : "");
     return 0;
-}
-
-static double now_s(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
 int cmd_hev_monitor(int argc, char **argv)
@@ -161,7 +246,8 @@ int cmd_hev_monitor(int argc, char **argv)
     if (cli_wants_help(argc, argv))
         return fputs(monitor_help, stdout), EXIT_OK;
     const char *port = NULL;
-    double seconds = 5, baud = 115200;
+    double seconds = 5;
+    long baud = 115200;
     mon_t m;
     memset(&m, 0, sizeof m);
     int json = 0;
@@ -169,11 +255,13 @@ int cmd_hev_monitor(int argc, char **argv)
         if (!strcmp(argv[i], "--port") && i + 1 < argc)
             port = argv[++i];
         else if (!strcmp(argv[i], "--seconds") && i + 1 < argc) {
-            if (!cli_parse_double(argv[++i], &seconds) || seconds < 0)
-                return cli_usage_error("hev monitor: --seconds needs a number >= 0");
+            if (!cli_parse_double(argv[++i], &seconds) || seconds < 0 || seconds > 1e7)
+                return cli_usage_error("hev monitor: --seconds needs a number in [0, 1e7]");
         } else if (!strcmp(argv[i], "--baud") && i + 1 < argc) {
-            if (!cli_parse_double(argv[++i], &baud))
-                return cli_usage_error("hev monitor: --baud needs a number");
+            const char *b = argv[++i];
+            if (!parse_int_in(b, 1, 4000000, &baud) || !serial_link_baud_supported((uint32_t)baud))
+                return cli_usage_error("hev monitor: --baud '%s' is not a supported rate (9600, 19200, "
+                                       "38400, 57600, 115200 or 230400)", b);
         } else if (!strcmp(argv[i], "--quiet"))
             m.quiet = 1;
         else if (!strcmp(argv[i], "--json"))
@@ -195,19 +283,19 @@ int cmd_hev_monitor(int argc, char **argv)
         if (!strcmp(a, "--quiet") || !strcmp(a, "--json"))
             continue;
         int used = 0;
-        rc = run_command(&l, &m, a, i + 1 < argc ? argv[i + 1] : NULL, &used);
+        rc = run_command(&l, &m, port, a, i + 1 < argc ? argv[i + 1] : NULL, &used);
         i += used;
     }
-    double end = now_s() + seconds, next_hb = 0;
-    while (rc == 0 && now_s() < end) {
-        if (now_s() >= next_hb) {
+    double end = monitor_now_s() + seconds, next_hb = 0;
+    while (rc == 0 && monitor_now_s() < end) {
+        if (monitor_now_s() >= next_hb) {
             serial_link_send(&l, MSG_HEARTBEAT, NULL, 0);
-            next_hb = now_s() + 0.2;
+            next_hb = monitor_now_s() + 0.2;
         }
         frame_t f;
         int r = serial_link_recv(&l, &f, 50);
         if (r < 0) {
-            fprintf(stderr, "hevlab: hev monitor: %s: connection lost\n", port);
+            fprintf(stderr, "hevlab: hev monitor: %s: connection lost (%s)\n", port, serial_link_io_error(&l));
             rc = EXIT_FAILURE_RUN;
         } else if (r > 0) {
             on_frame(&m, &f);
@@ -220,6 +308,7 @@ int cmd_hev_monitor(int argc, char **argv)
         json_int(&j, "telemetry", m.telemetry);
         json_int(&j, "crc_errors", l.dec.stats.crc_errors);
         json_int(&j, "length_errors", l.dec.stats.length_errors);
+        json_int(&j, "bytes_dropped", l.dec.stats.bytes_dropped);
         json_int(&j, "seq_gaps", l.seq_gaps);
         json_int(&j, "run_state", m.last.run_state);
         json_int(&j, "fault_flags", m.last.fault_flags);
@@ -227,8 +316,9 @@ int cmd_hev_monitor(int argc, char **argv)
         json_num(&j, "soc", m.last.soc_ppm * 1e-6);
         json_end(&j);
     } else {
-        printf("monitor: %u frames, %u telemetry, %u CRC errors, %u length errors, %u sequence gaps\n", m.frames,
-               m.telemetry, l.dec.stats.crc_errors, l.dec.stats.length_errors, l.seq_gaps);
+        printf("monitor: %u frames, %u telemetry, %u CRC errors, %u length errors, %u bytes dropped, "
+               "%u sequence gaps\n", m.frames, m.telemetry, l.dec.stats.crc_errors,
+               l.dec.stats.length_errors, l.dec.stats.bytes_dropped, l.seq_gaps);
     }
     serial_link_close(&l);
     if (rc == 0 && seconds > 0 && m.telemetry == 0)

@@ -14,10 +14,18 @@ static speed_t baud_code(uint32_t baud)
 {
     switch (baud) {
     case 9600: return B9600;
+    case 19200: return B19200;
+    case 38400: return B38400;
     case 57600: return B57600;
+    case 115200: return B115200;
     case 230400: return B230400;
-    default: return B115200;
+    default: return B0;
     }
+}
+
+int serial_link_baud_supported(uint32_t baud)
+{
+    return baud_code(baud) != B0;
 }
 
 int serial_link_open(serial_link_t *l, const char *port, uint32_t baud, char *err, int err_len)
@@ -25,23 +33,44 @@ int serial_link_open(serial_link_t *l, const char *port, uint32_t baud, char *er
     memset(l, 0, sizeof *l);
     frame_decoder_init(&l->dec);
     l->rx_len = l->rx_pos = 0;
+    l->fd = -1;
+    if (!serial_link_baud_supported(baud)) {
+        snprintf(err, (size_t)err_len, "%s: unsupported baud rate %lu (9600, 19200, 38400, 57600, "
+                                       "115200 or 230400)", port, (unsigned long)baud);
+        return -1;
+    }
     l->fd = open(port, O_RDWR | O_NOCTTY | O_NONBLOCK);
     if (l->fd < 0) {
         snprintf(err, (size_t)err_len, "%s: %s", port, strerror(errno));
         return -1;
     }
+    /* A regular file or a pipe would take the frames and answer nothing (or old bytes). */
     struct termios t;
-    if (tcgetattr(l->fd, &t) == 0) {
-        cfmakeraw(&t);
-        cfsetispeed(&t, baud_code(baud));
-        cfsetospeed(&t, baud_code(baud));
-        t.c_cflag |= CLOCAL | CREAD;
-        t.c_cflag &= (tcflag_t)~CRTSCTS;
-        t.c_cc[VMIN] = 0;
-        t.c_cc[VTIME] = 0;
-        tcsetattr(l->fd, TCSANOW, &t);
+    if (!isatty(l->fd) || tcgetattr(l->fd, &t) != 0) {
+        snprintf(err, (size_t)err_len, "%s: not a serial port (a terminal or pseudo-terminal)", port);
+        serial_link_close(l);
+        return -1;
     }
+    cfmakeraw(&t);
+    cfsetispeed(&t, baud_code(baud));
+    cfsetospeed(&t, baud_code(baud));
+    t.c_cflag |= CLOCAL | CREAD;
+    t.c_cflag &= (tcflag_t)~CRTSCTS;
+    t.c_cc[VMIN] = 0;
+    t.c_cc[VTIME] = 0;
+    if (tcsetattr(l->fd, TCSANOW, &t) != 0) {
+        snprintf(err, (size_t)err_len, "%s: cannot set raw mode: %s", port, strerror(errno));
+        serial_link_close(l);
+        return -1;
+    }
+    /* What the board sent before we opened the port is old: a monitor prints only fresh frames. */
+    tcflush(l->fd, TCIFLUSH);
     return 0;
+}
+
+const char *serial_link_io_error(const serial_link_t *l)
+{
+    return l->io_errno ? strerror(l->io_errno) : "port closed";
 }
 
 void serial_link_close(serial_link_t *l)
@@ -58,8 +87,10 @@ int serial_link_send(serial_link_t *l, uint8_t id, const uint8_t *payload, uint8
     size_t off = 0;
     while (off < n) {
         ssize_t w = write(l->fd, buf + off, n - off);
-        if (w < 0 && errno != EAGAIN && errno != EINTR)
+        if (w < 0 && errno != EAGAIN && errno != EINTR) {
+            l->io_errno = errno;
             return -1;
+        }
         if (w < 0) {
             struct pollfd p = {l->fd, POLLOUT, 0};
             poll(&p, 1, 100);
@@ -100,13 +131,17 @@ int serial_link_recv(serial_link_t *l, frame_t *out, int timeout_ms)
             return 0;
         struct pollfd p = {l->fd, POLLIN, 0};
         int r = poll(&p, 1, (int)left);
-        if (r < 0 && errno != EINTR)
+        if (r < 0 && errno != EINTR) {
+            l->io_errno = errno;
             return -1;
+        }
         if (r <= 0)
             continue;
         ssize_t n = read(l->fd, l->rx, sizeof l->rx);
-        if (n == 0 || (n < 0 && errno != EAGAIN && errno != EINTR))
+        if (n == 0 || (n < 0 && errno != EAGAIN && errno != EINTR)) {
+            l->io_errno = n == 0 ? 0 : errno;
             return -1;
+        }
         l->rx_pos = 0;
         l->rx_len = n > 0 ? (size_t)n : 0u;
     }
@@ -116,18 +151,18 @@ int serial_link_command(serial_link_t *l, uint8_t id, const uint8_t *payload, ui
                         void (*on_other)(void *ctx, const frame_t *f), void *ctx)
 {
     if (serial_link_send(l, id, payload, len) != 0)
-        return -100;
+        return SERIAL_LINK_IO_ERROR;
     long end = now_ms() + timeout_ms;
     for (;;) {
         long left = end - now_ms();
         if (left <= 0)
-            return 1;
+            return SERIAL_LINK_TIMEOUT;
         frame_t f;
         int r = serial_link_recv(l, &f, (int)left);
         if (r < 0)
-            return -100;
+            return SERIAL_LINK_IO_ERROR;
         if (r == 0)
-            return 1;
+            return SERIAL_LINK_TIMEOUT;
         msg_ack_t a;
         if (f.id == MSG_ACK && msg_unpack_ack(f.payload, f.len, &a) && a.acked_id == id)
             return a.status;
