@@ -40,8 +40,8 @@ static void test_nmt(void **st)
     assert_int_equal(m.dlc, 2);
     assert_int_equal(m.data[0], 0x01);
     assert_int_equal(m.data[1], 0x00);
-    canopen_nmt_cmd_t cmd;
-    uint8_t node;
+    canopen_nmt_cmd_t cmd = CANOPEN_NMT_START;
+    uint8_t node = 0;
     m.data[0] = 0x02;
     m.data[1] = 3;
     assert_int_equal(canopen_nmt_decode(&m, &cmd, &node), 0);
@@ -63,8 +63,8 @@ static void test_heartbeat_and_sync(void **st)
     assert_int_equal(m.cob_id, 0x702);
     assert_int_equal(m.dlc, 1);
     assert_int_equal(m.data[0], 0x05);
-    uint8_t node;
-    canopen_nmt_state_t s;
+    uint8_t node = 0;
+    canopen_nmt_state_t s = CANOPEN_NMT_STATE_STOPPED;
     m.data[0] = 0x00; /* boot-up */
     assert_int_equal(canopen_heartbeat_decode(&m, &node, &s), 0);
     assert_int_equal(s, CANOPEN_NMT_STATE_BOOT_UP);
@@ -98,7 +98,7 @@ static void test_emcy(void **st)
     assert_int_equal(m.cob_id, 0x081);
     assert_int_equal(m.dlc, 8);
     assert_memory_equal(m.data, want, 8);
-    canopen_emcy_t d;
+    canopen_emcy_t d = {0};
     assert_int_equal(canopen_emcy_decode(&m, &d), 0);
     assert_int_equal(d.error_code, 0x8130);
     assert_int_equal(d.error_register, 0x11);
@@ -117,7 +117,7 @@ static void test_sdo_expedited(void **st)
     static const uint8_t w[8] = {0x2B, 0x40, 0x60, 0x00, 0x0F, 0x00, 0x00, 0x00};
     assert_int_equal(m.cob_id, 0x601);
     assert_memory_equal(m.data, w, 8);
-    canopen_sdo_t d;
+    canopen_sdo_t d = {0};
     assert_int_equal(canopen_sdo_decode(&m, false, &d), 0);
     assert_int_equal(d.kind, CANOPEN_SDO_INIT_DOWNLOAD);
     assert_true(d.expedited);
@@ -163,7 +163,7 @@ static void test_sdo_segmented_and_abort(void **st)
                          .last = true, .len = 4, .data = {'a', 'b', 'c', 'd'}};
     assert_int_equal(canopen_sdo_encode(&m, 2, &seg), 0);
     assert_int_equal(m.data[0], 0x17);
-    canopen_sdo_t d;
+    canopen_sdo_t d = {0};
     assert_int_equal(canopen_sdo_decode(&m, true, &d), 0);
     assert_int_equal(d.kind, CANOPEN_SDO_UPLOAD_SEGMENT);
     assert_true(d.toggle);
