@@ -95,6 +95,7 @@ static void status_locked(panel_run_t *r, FILE *f)
     json_str(&j, "source", r->src->uri);
     json_str(&j, "kind", r->src->kind == SAMPLE_HEV ? "hev" : "bench");
     json_str(&j, "state", state_names[r->state]);
+    json_int(&j, "version", (long long)r->version);
     settings_json(&j, "settings", &r->settings);
     json_num(&j, "dial", r->dial);
     if (r->nruns)
@@ -138,6 +139,7 @@ bool panel_run_log_path(panel_run_t *r, unsigned id, char *path, size_t len)
 
 static void publish_locked(panel_run_t *r)
 {
+    r->version++;
     char *buf = NULL;
     size_t len = 0;
     FILE *f = open_memstream(&buf, &len);

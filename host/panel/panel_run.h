@@ -40,6 +40,7 @@ typedef struct {
     char dir[PATH_MAX];        /* where the logs go */
     panel_settings_t settings;
     panel_state_t state;
+    uint64_t version;          /* +1 at every change of state or settings (the page keeps the newest) */
     double dial;
     volatile sig_atomic_t stop;
     pthread_t thread;

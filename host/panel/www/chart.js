@@ -50,10 +50,10 @@ class StripChart {
     this.dirty = false;
     this.frames++;
     const { g, w, h } = fitCanvas(this.canvas);
-    const L = 46, R = 8, T = 22, B = 20, pw = w - L - R, ph = h - T - B;
+    const L = 46, R = 8, T = 36, B = 20, pw = w - L - R, ph = h - T - B;
     g.font = "12px system-ui, sans-serif";
     g.fillStyle = "#111827";
-    g.textBaseline = "alphabetic";
+    g.textAlign = "left"; g.textBaseline = "alphabetic";
     g.fillText(this.title + (this.unit ? " (" + this.unit + ")" : ""), L, 15);
     const tEnd = this.latest === undefined ? this.windowS : Math.max(this.latest, this.windowS);
     const tStart = tEnd - this.windowS;
@@ -97,9 +97,9 @@ class StripChart {
       const s = this.series[i];
       const last = s.v.length ? s.v[s.v.length - 1] : NaN;
       const text = s.label + (isFinite(last) ? " " + last.toFixed(Math.abs(last) >= 100 ? 0 : 2) : "");
-      g.fillStyle = "#111827"; g.fillText(text, lx, 15);
+      g.fillStyle = "#111827"; g.fillText(text, lx, 31);
       const tw = g.measureText(text).width;
-      g.fillStyle = s.color; g.fillRect(lx - tw - 12, 8, 9, 7);
+      g.fillStyle = s.color; g.fillRect(lx - tw - 12, 24, 9, 7);
       lx -= tw + 20;
     }
   }

@@ -26,11 +26,11 @@ const FLOW_LAYOUTS = {
   bench: {
     title: "Power flow (W)",
     nodes: {
-      battery: { x: 0.12, y: 0.45, label: "DC source" },
-      dm: { x: 0.42, y: 0.45, label: "DM" },
-      shaft: { x: 0.66, y: 0.45, label: "Vehicle" },
-      dyno: { x: 0.90, y: 0.45, label: "Dyno" },
-      brakes: { x: 0.66, y: 0.85, label: "Friction" },
+      battery: { x: 0.15, y: 0.15, label: "DC source" },
+      dm: { x: 0.15, y: 0.70, label: "DM" },
+      shaft: { x: 0.55, y: 0.70, label: "Vehicle" },
+      dyno: { x: 0.88, y: 0.30, label: "Dyno" },
+      brakes: { x: 0.88, y: 0.95, label: "Friction" },
     },
     links: [
       { a: "battery", b: "dm", p: (s) => -s.battery_w },

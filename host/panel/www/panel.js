@@ -82,6 +82,7 @@ function message(text) { $("message").textContent = text || ""; }
 
 function setState(st) {
   const prev = panel.status;
+  if (prev && st.version < prev.version) return; // an answer older than an event already seen
   panel.status = st;
   panel.stats.states++;
   const el = $("state");
