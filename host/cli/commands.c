@@ -7,10 +7,8 @@ int cmd_bench(int argc, char **argv);
 int cmd_compare(int argc, char **argv);
 int cmd_ocv_fit(int argc, char **argv);
 int cmd_hev(int argc, char **argv);
-int cmd_sweep(int argc, char **argv); /* host/cli/cmd_sweep.c [sweep] */
 int cmd_panel(int argc, char **argv);
 int cmd_can(int argc, char **argv);
-int cmd_drives(int argc, char **argv);
 int cmd_vehicle(int argc, char **argv);
 
 const cli_command_t cli_commands[] = {
@@ -22,8 +20,6 @@ const cli_command_t cli_commands[] = {
     {"panel", "the front panel: a web page for both benches (live plots, run control, logs)", cmd_panel},
     {"vehicle", "vehicle files: import a FASTSim database row (vehicle import fastsim)", cmd_vehicle},
     {"can", "CAN bus: dump, send, stats on socketcan:, udp: (python-can) or mem: buses; bus budget", cmd_can},
-    {"drives", "simulated CiA 402 drives and DC source on a CAN bus (drives sim); their EDS files", cmd_drives},
     {"ocv-fit", "fit an OCV-vs-SOC polynomial to battery measurements (CSV)", cmd_ocv_fit},
-    {"sweep", "parameter studies over road, bench sim or hev sim, local or on Slurm", cmd_sweep},
     {0, 0, 0},
 };
