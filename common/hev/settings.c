@@ -30,6 +30,7 @@ const settings_range_t *settings_range(uint8_t id)
 
 void settings_defaults(settings_t *s)
 {
+    /* NOLINTNEXTLINE(bugprone-too-small-loop-variable): 16 ids, an 8-bit AVR counter */
     for (uint8_t i = 0; i < SETTINGS_COUNT; i++)
         s->value[i] = ranges[i].def;
 }
@@ -47,6 +48,7 @@ core_err_t settings_set(settings_t *s, uint8_t id, int32_t value)
 
 core_err_t settings_validate(const settings_t *s)
 {
+    /* NOLINTNEXTLINE(bugprone-too-small-loop-variable): 16 ids, an 8-bit AVR counter */
     for (uint8_t i = 0; i < SETTINGS_COUNT; i++)
         if (s->value[i] < ranges[i].min || s->value[i] > ranges[i].max)
             return CORE_ERR_PARAM;
@@ -65,6 +67,7 @@ size_t settings_encode(const settings_t *s, uint8_t *out, size_t out_size)
     out[1] = SETTINGS_MAGIC1;
     out[2] = SETTINGS_VERSION;
     out[3] = (uint8_t)(4u * SETTINGS_COUNT);
+    /* NOLINTNEXTLINE(bugprone-too-small-loop-variable): 16 ids, an 8-bit AVR counter */
     for (uint8_t i = 0; i < SETTINGS_COUNT; i++)
         wire_put_i32(out + 4 + 4 * i, s->value[i]);
     uint16_t crc = crc16(out, SETTINGS_IMAGE_BYTES - 2u);
@@ -83,6 +86,7 @@ core_err_t settings_decode(settings_t *s, const uint8_t *in, size_t len)
     if (crc16(in, SETTINGS_IMAGE_BYTES - 2u) != wire_get_u16(in + SETTINGS_IMAGE_BYTES - 2u))
         return CORE_ERR_PARAM;
     settings_t t;
+    /* NOLINTNEXTLINE(bugprone-too-small-loop-variable): 16 ids, an 8-bit AVR counter */
     for (uint8_t i = 0; i < SETTINGS_COUNT; i++)
         t.value[i] = wire_get_i32(in + 4 + 4 * i);
     if (settings_validate(&t) != CORE_OK)

@@ -61,7 +61,8 @@ static void on_frame(void *ctx, const frame_t *f)
     } else if (f->id == MSG_INFO && msg_unpack_info(f->payload, f->len, &info)) {
         fprintf(m->json ? stderr : stdout, "info: protocol %u, role %u, reset cause 0x%02x, settings %s, firmware %u.%u\n",
                info.protocol_version, info.board_role, info.reset_cause,
-               info.settings_status ? "defaults" : "from EEPROM", info.fw_version >> 8, info.fw_version & 0xFF);
+               info.settings_status ? "defaults" : "from EEPROM", (unsigned)(info.fw_version >> 8),
+               (unsigned)(info.fw_version & 0xFFu));
     } else if (f->id == MSG_PARAM_VALUE && msg_unpack_param(f->payload, f->len, &p)) {
         /* not the answer to a --get of ours (that one is printed by param_get) */
         fprintf(m->json ? stderr : stdout, "param %u = %ld (unasked)\n", p.param_id, (long)p.value);

@@ -318,6 +318,7 @@ int ini_table_read(const char *path, const ini_table_t *t, void *base, unsigned 
             ini_issue_t is = {INI_MISSING, k->section, k->key, NULL, k};
             char msg[320];
             (t->message ? t->message : ini_table_message)(&is, msg, sizeof msg);
+            /* cppcheck-suppress uninitvar ; the message function writes msg (through a pointer) */
             snprintf(err, err_len, "%s: %s", path, msg);
             rc = -1;
         }
