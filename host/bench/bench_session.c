@@ -42,6 +42,7 @@ typedef struct {
     driver_if_t driver;
     sim_bench_t sb;
     bool have_bench;
+    bool have_rig;          /* o->rig was opened: close it once */
     bench_trace_sink_t trace;
     bool have_trace;
     bench_plot_sink_t plots;
@@ -59,8 +60,10 @@ typedef struct {
     double safety_stop_t_s, duration_s;
 } bench_session_t;
 
-static void bench_session_free(bench_session_t *ss)
+static void bench_session_free(bench_session_t *ss, const bench_session_opts_t *o)
 {
+    if (ss->have_rig)
+        o->rig->close(o->rig->ctx);
     if (ss->have_thread)
         sink_thread_free(&ss->thread);
     if (ss->have_plots && ss->plots.pts)
@@ -205,6 +208,8 @@ static void write_summary(FILE *f, const bench_session_opts_t *o, const vehicle_
     json_close(&j);
     json_num(&j, "wall_s", ss->loop.wall_s);
     json_num(&j, "realtime_ratio", ss->loop.wall_s > 0.0 ? duration_s / ss->loop.wall_s : 0.0);
+    if (o->rig && o->rig->summary)
+        o->rig->summary(o->rig->ctx, &j);
     json_end(&j);
 }
 
@@ -334,17 +339,33 @@ int bench_session_run(const bench_session_opts_t *o)
              o->mode == SUP_MODE_DRIVE_CYCLE ? "drive-cycle" : "driver", ss->brake ? "on" : "off");
     if ((rc = open_sinks(o, ss, title, expected)))
         goto done;
-    if (sim_bench_create(&ss->sb, &ss->pp, period_us, err, sizeof err)) {
-        fprintf(stderr, "hevlab: bench sim: %s\n", err);
-        rc = EXIT_FAILURE_RUN;
-        goto done;
+    bench_rig_parts_t parts = {0};
+    if (o->rig) {
+        if (o->rig->open(o->rig->ctx, &ss->v, &ss->pp, period_us, duration_us / period_us + 1,
+                         &parts, err, sizeof err)) {
+            ss->have_rig = true; /* close() frees what open() made before it failed */
+            clear_outputs(o->out);
+            fprintf(stderr, "hevlab: %s: %s\n", o->rig->name, err);
+            rc = EXIT_FAILURE_RUN;
+            goto done;
+        }
+        ss->have_rig = true;
+    } else {
+        if (sim_bench_create(&ss->sb, &ss->pp, period_us, err, sizeof err)) {
+            fprintf(stderr, "hevlab: bench sim: %s\n", err);
+            rc = EXIT_FAILURE_RUN;
+            goto done;
+        }
+        ss->have_bench = true;
+        parts = (bench_rig_parts_t){.dm = &ss->sb.dm, .dyno = &ss->sb.dyno,
+                                    .clock = &ss->sb.clock, .meter = &ss->sb.meter,
+                                    .plant = &ss->sb.plant, .ring = o->realtime};
     }
-    ss->have_bench = true;
     const sample_sink_t *sink = &ss->fan_sink;
-    const bench_clock_t *clock = &ss->sb.clock;
+    const bench_clock_t *clock = parts.clock;
     sample_sink_t ring_sink;
     bench_clock_t rt;
-    if (o->realtime) {
+    if (o->realtime || parts.ring) {
         /* paced: the files are written by another thread, the tick only pushes into a ring */
         if (sink_thread_start(&ss->thread, 1u << 14, &ss->fan_sink, err, sizeof err)) {
             fprintf(stderr, "hevlab: bench sim: %s\n", err);
@@ -354,8 +375,10 @@ int bench_session_run(const bench_session_opts_t *o)
         ss->have_thread = true;
         ring_sink = sink_thread_bind(&ss->thread);
         sink = &ring_sink;
-        rt = rt_clock_bind(&ss->rt, period_us, &ss->sb.clock);
-        clock = &rt;
+        if (!o->rig) {
+            rt = rt_clock_bind(&ss->rt, period_us, &ss->sb.clock);
+            clock = &rt;
+        }
     }
     supervisor_params_t sp = {.mode = o->mode, .braking_model = ss->brake,
                               .period_us = period_us, .period_s = (float)period,
@@ -363,14 +386,15 @@ int bench_session_run(const bench_session_opts_t *o)
                               .dm_torque_max_nm = ss->v.motor_peak_torque_nm,
                               .torque_feedforward = o->feedforward != 0};
     progress_t prog = {.wall0_s = mono_s(), .tty = isatty(2) != 0 && !o->realtime};
-    bench_loop_config_t lc = {.sup = &sp, .dm = &ss->sb.dm, .dyno = &ss->sb.dyno,
-                              .clock = clock, .meter = &ss->sb.meter, .sink = sink,
+    bench_loop_config_t lc = {.sup = &sp, .dm = parts.dm, .dyno = parts.dyno,
+                              .clock = clock, .meter = parts.meter, .sink = sink,
                               .duration_us = duration_us, .record_every = every,
                               .progress = progress_cb, .progress_user = &prog, .stop = o->stop};
     int run_rc = bench_loop_run(&lc, &ss->loop, err, sizeof err);
     if (prog.shown)
         fputc('\n', stderr);
-    bench_plant_counts(&ss->sb.plant, &ss->counts);
+    if (parts.plant)
+        bench_plant_counts(parts.plant, &ss->counts);
     char close_err[512] = "";
     int close_rc = sink->close(sink->ctx, close_err, sizeof close_err);
     ss->have_trace = false; /* closed by the fan-out */
@@ -432,6 +456,8 @@ int bench_session_run(const bench_session_opts_t *o)
                             "both drives held at 0 N m (trace kept up to the stop)\n",
                     ss->safety_stop_t_s, sup_status_name(ss->loop.status),
                     drive_state_name(st->fault_drive_state), st->fault_code);
+        if (o->rig && o->rig->report)
+            o->rig->report(o->rig->ctx, stderr);
         rc = EXIT_FAILURE_RUN;
     } else if (o->json) {
         write_summary(stdout, o, v, ss->brake, ss, b, ss->duration_s);
@@ -448,12 +474,14 @@ int bench_session_run(const bench_session_opts_t *o)
         printf("  CVODE %ld steps, %ld RHS evals; %.0fx real time; outputs in %s/\n",
                ss->counts.steps, ss->counts.rhs_evals, wall > 0 ? ss->duration_s / wall : 0.0,
                o->out);
-        if (o->realtime)
+        if (o->realtime && !o->rig)
             printf("  paced: %llu ticks, %llu overruns, latest wake-up %.0f us late; %llu samples "
                    "dropped\n",
                    (unsigned long long)ss->rt.ticks, (unsigned long long)ss->rt.overruns,
                    (double)ss->rt.late_max_ns / 1e3,
                    (unsigned long long)sink_thread_dropped(&ss->thread));
+        if (o->rig && o->rig->report)
+            o->rig->report(o->rig->ctx, stdout);
     }
     if (ss->loop.end == BENCH_END_STOPPED) {
         fprintf(stderr, "hevlab: bench sim: interrupted at t = %.2f s (trace and summary kept up "
@@ -461,6 +489,6 @@ int bench_session_run(const bench_session_opts_t *o)
         rc = EXIT_FAILURE_RUN;
     }
 done:
-    bench_session_free(ss);
+    bench_session_free(ss, o);
     return rc;
 }

@@ -1,4 +1,5 @@
 /* hevlab bench sim: the supervisor against the simulated bench; trace, summary, plots. */
+#include <errno.h>
 #include <math.h>
 #include <signal.h>
 #include <stdio.h>
@@ -6,6 +7,7 @@
 
 #include "host/bench/bench_session.h"
 #include "host/cli/cli.h"
+#include "host/hil/hil_rig.h"
 #include "host/util/host_error.h"
 
 int cmd_bench(int argc, char **argv);
@@ -41,6 +43,26 @@ static void bench_help(FILE *f)
           f);
 }
 
+static void run_help(FILE *f)
+{
+    fputs("usage: hevlab bench run --bus URI --bench FILE --cycle NAME|FILE --out DIR [options]\n\n"
+          "Runs the supervisory controller against CANopen CiA 402 drives (docs/hil.md): boots and\n"
+          "configures the nodes by SDO, then per period sends SYNC, takes the drives' TPDOs, runs\n"
+          "the supervisor and sends the RPDOs. Writes the same trace.csv, summary.json and plots as\n"
+          "bench sim, plus the bus and timing figures (summary.json's \"hil\" object).\n\n"
+          "options (and every option of bench sim but --shaft):\n"
+          "  --bus URI             socketcan:IFACE, udp:GROUP[:PORT] or mem:NAME\n"
+          "  --drives sim          the simulated drives in this process (mem: only): lockstep,\n"
+          "                        faster than real time, unless --realtime\n"
+          "  --boot-timeout-ms MS  wait for the nodes' boot-up (default 3000)\n"
+          "  --drop-pct P          with --drives sim: the drives lose P %% of the frames (test)\n"
+          "  --fault-at S          with --drives sim: the DM drive faults at S seconds (test)\n\n"
+          "Any trip (heartbeat or TPDO timeout, EMCY, NMT state, bus-off, consecutive overruns)\n"
+          "brings both drives to quick stop at 0 N m and keeps the outputs up to the trip.\n"
+          "Exit status: 0 ok, 1 run failed or tripped, 2 bad input.\n",
+          f);
+}
+
 static int need_value(int i, int argc, char **argv)
 {
     if (i + 1 >= argc)
@@ -59,12 +81,62 @@ static int on_off(const char *opt, const char *v, int *out)
     return 0;
 }
 
-static int parse_opts(int argc, char **argv, bench_opts_t *o)
+/* The options only `bench run` has: 1 when a was one of them (i moved past its value), 0 when
+ * not, or the exit status of a bad value. */
+static int run_opt(int *i, int argc, char **argv, hil_opts_t *h, bool *realtime_given)
+{
+    const char *a = argv[*i];
+    if (!strcmp(a, "--realtime")) {
+        *realtime_given = true;
+        return 1;
+    }
+    static const char *const with_value[] = {"--bus", "--drives", "--boot-timeout-ms",
+                                             "--drop-pct", "--fault-at", NULL};
+    bool known = false;
+    for (const char *const *w = with_value; *w; w++)
+        known = known || !strcmp(a, *w);
+    if (!known)
+        return 0;
+    if (need_value(*i, argc, argv))
+        return -EXIT_BAD_INPUT;
+    const char *v = argv[++*i];
+    double x;
+    if (!strcmp(a, "--bus")) {
+        h->bus_uri = v;
+    } else if (!strcmp(a, "--drives")) {
+        if (strcmp(v, "sim"))
+            return -cli_usage_error("bench run: --drives must be sim, not '%s'", v);
+        h->sim_drives = true;
+    } else if (!strcmp(a, "--boot-timeout-ms")) {
+        if (!cli_parse_double(v, &x) || x < 1 || x > 60000)
+            return -cli_usage_error("bench run: --boot-timeout-ms must be 1 to 60000, not '%s'", v);
+        h->boot_timeout_ms = (uint32_t)x;
+    } else if (!strcmp(a, "--drop-pct")) {
+        if (!cli_parse_double(v, &x) || x < 0 || x > 100)
+            return -cli_usage_error("bench run: --drop-pct must be 0 to 100, not '%s'", v);
+        h->sim.drop_fraction = x / 100.0;
+    } else {
+        if (!cli_parse_double(v, &x) || !(x > 0) || x > 1e6)
+            return -cli_usage_error("bench run: --fault-at must be a positive time in s, not '%s'", v);
+        h->sim.fault_at_us = (uint64_t)(x * 1e6);
+    }
+    return 1;
+}
+
+static int parse_opts(int argc, char **argv, bench_opts_t *o, hil_opts_t *h)
 {
     *o = (bench_opts_t){.mode = SUP_MODE_DRIVE_CYCLE, .brake = -1, .feedforward = 1,
                         .period_ms = 10.0, .plots = true, .driver = "model"};
+    bool realtime_given = false;
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
+        if (h) {
+            int r = run_opt(&i, argc, argv, h, &realtime_given);
+            if (r < 0)
+                return -r;
+            if (r)
+                continue;
+        }
         if (!strcmp(a, "--json")) {
             o->json = true;
             continue;
@@ -142,6 +214,15 @@ static int parse_opts(int argc, char **argv, bench_opts_t *o)
                                o->driver);
     if (o->mode == SUP_MODE_DRIVE_CYCLE && strcmp(o->driver, "model"))
         return cli_usage_error("bench sim: --driver applies to --mode driver only");
+    if (h) {
+        if (!h->bus_uri)
+            return cli_usage_error("bench run: --bus is required (see --help)");
+        if (o->shaft)
+            return cli_usage_error("bench run: --shaft is the simulated drives' (hevlab drives sim)");
+        if (!h->sim_drives && (h->sim.drop_fraction > 0 || h->sim.fault_at_us))
+            return cli_usage_error("bench run: --drop-pct and --fault-at need --drives sim");
+        h->realtime = realtime_given || !h->sim_drives;
+    }
     return 0;
 }
 
@@ -158,21 +239,34 @@ int cmd_bench(int argc, char **argv)
     if (argc < 2)
         return cli_usage_error("bench: no subcommand given (hevlab bench --help lists them)");
     if (!strcmp(argv[1], "--help") || !strcmp(argv[1], "-h")) {
-        fputs("usage: hevlab bench sim [options]   (hevlab bench sim --help)\n"
-              "  sim   run the supervisory controller against the simulated bench\n",
+        fputs("usage: hevlab bench sim|run [options]   (hevlab bench sim --help)\n"
+              "  sim   run the supervisory controller against the simulated bench\n"
+              "  run   run it against CANopen CiA 402 drives on a bus (hevlab bench run --help)\n",
               stdout);
         return EXIT_OK;
     }
-    if (strcmp(argv[1], "sim"))
+    bool run = !strcmp(argv[1], "run");
+    if (strcmp(argv[1], "sim") && !run)
         return cli_usage_error("bench: unknown subcommand '%s' (try hevlab bench --help)", argv[1]);
     if (cli_wants_help(argc - 1, argv + 1)) {
-        bench_help(stdout);
+        if (run)
+            run_help(stdout);
+        else
+            bench_help(stdout);
         return EXIT_OK;
     }
     bench_opts_t o;
-    int rc = parse_opts(argc - 1, argv + 1, &o);
+    hil_opts_t h = hil_opts_default();
+    int rc = parse_opts(argc - 1, argv + 1, &o, run ? &h : NULL);
     if (rc)
         return rc;
+    static hil_rig_t rig; /* large; lives for the one run of the process */
+    bench_rig_t provider;
+    if (run) {
+        provider = hil_rig_bind(&rig, &h);
+        o.rig = &provider;
+        o.realtime = false; /* the rig paces itself (SYNC clock) */
+    }
     /* Ctrl-C ends the run at the next tick: the outputs are kept up to there. */
     o.stop = &interrupted;
     struct sigaction sa = {.sa_handler = on_sigint};

@@ -9,6 +9,7 @@ int cmd_ocv_fit(int argc, char **argv);
 int cmd_hev(int argc, char **argv);
 int cmd_panel(int argc, char **argv);
 int cmd_can(int argc, char **argv);
+int cmd_drives(int argc, char **argv);
 int cmd_vehicle(int argc, char **argv);
 
 const cli_command_t cli_commands[] = {
@@ -20,6 +21,7 @@ const cli_command_t cli_commands[] = {
     {"panel", "the front panel: a web page for both benches (live plots, run control, logs)", cmd_panel},
     {"vehicle", "vehicle files: import a FASTSim database row (vehicle import fastsim)", cmd_vehicle},
     {"can", "CAN bus: dump, send, stats on socketcan:, udp: (python-can) or mem: buses; bus budget", cmd_can},
+    {"drives", "simulated CiA 402 drives and DC source on a CAN bus (drives sim); their EDS files", cmd_drives},
     {"ocv-fit", "fit an OCV-vs-SOC polynomial to battery measurements (CSV)", cmd_ocv_fit},
     {0, 0, 0},
 };

@@ -1,0 +1,159 @@
+/* A CiA 402 drive on the CANopen bus behind the drive seam: RPDOs out, TPDOs of the last SYNC in. */
+#include "host/canopen/cia402_drive.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "common/link/canopen_pdo.h"
+#include "host/canopen/co_pdo_layout.h"
+
+void cia402_drive_init(cia402_drive_t *d, co_master_t *m, uint8_t node, const char *name,
+                       const cia402_scale_t *scale)
+{
+    memset(d, 0, sizeof *d);
+    d->m = m;
+    d->node = node;
+    snprintf(d->name, sizeof d->name, "%s", name);
+    d->scale = *scale;
+    d->statusword = cia402_statusword_of(CIA402_NOT_READY);
+}
+
+static void on_pdo(void *ctx, const canopen_msg_t *msg, uint64_t now_us)
+{
+    cia402_drive_t *d = ctx;
+    (void)now_us;
+    canopen_cob_t c = canopen_cob_classify(msg->cob_id);
+    uint32_t v[CANOPEN_PDO_ENTRIES_MAX];
+    if (c.pdo_number < 1 || c.pdo_number > CO_PDO_DRIVE_TPDOS ||
+        canopen_pdo_unpack(co_pdo_drive_tpdo(c.pdo_number), msg, v)) {
+        d->bad_pdos++;
+        d->m->malformed++;
+        return;
+    }
+    switch (c.pdo_number) {
+    case 1:
+        d->statusword = (uint16_t)v[0];
+        d->torque_permille = (int16_t)v[1];
+        d->velocity = (int32_t)v[2];
+        if (d->got_tpdo1 && d->tpdo1_sync == d->sync_no)
+            break; /* a duplicate */
+        d->tpdo1_sync = d->sync_no;
+        d->got_tpdo1 = true;
+        d->misses_in_row = 0;
+        break;
+    case 2:
+        d->position_inc = (int32_t)v[0];
+        if (d->position_init)
+            d->position_rad += (double)(int32_t)((uint32_t)d->position_inc - (uint32_t)d->position_prev) *
+                               (2.0 * M_PI) / (double)d->scale.increments_per_rev;
+        else
+            d->position_rad = (double)d->position_inc * (2.0 * M_PI) / (double)d->scale.increments_per_rev;
+        d->position_prev = d->position_inc;
+        d->position_init = true;
+        d->error_code = (uint16_t)v[1];
+        d->mode_display = (int8_t)v[2];
+        break;
+    case 3:
+        d->statusword = (uint16_t)v[0]; /* event-driven: a state change */
+        break;
+    }
+}
+
+void cia402_drive_on_sync(cia402_drive_t *d, uint64_t sync_no, uint64_t t_us)
+{
+    if (d->sync_no > 0 && d->tpdo1_sync != d->sync_no) {
+        d->tpdo_missed++;
+        if (++d->misses_in_row >= CIA402_DRIVE_TPDO_MISSES_MAX && !d->comm_fault && d->m->running) {
+            d->comm_fault = true;
+            d->comm_code = CIA402_DRIVE_FAULT_TPDO_TIMEOUT;
+            co_master_trip(d->m, t_us, CIA402_DRIVE_FAULT_TPDO_TIMEOUT,
+                           "TPDO timeout: no TPDO1 from %s (node %u) for %u SYNCs", d->name,
+                           d->node, d->misses_in_row);
+        }
+    }
+    d->sync_no = sync_no;
+    d->sample_us = t_us;
+}
+
+bool cia402_drive_fresh(const cia402_drive_t *d)
+{
+    return d->tpdo1_sync == d->sync_no && d->got_tpdo1;
+}
+
+static drive_err_t cd_read(void *ctx, uint64_t now_us, drive_feedback_t *out)
+{
+    cia402_drive_t *d = ctx;
+    (void)now_us;
+    out->speed_radps = cia402_radps_from_velocity(&d->scale, d->velocity);
+    out->torque_nm = cia402_nm_from_permille(&d->scale, d->torque_permille);
+    out->position_rad = d->position_rad;
+    cia402_state_t st = cia402_state_from_statusword(d->statusword);
+    out->state = st == CIA402_STATE_INVALID ? DRIVE_STATE_NOT_READY : (drive_state_t)st;
+    out->fault_code = d->error_code;
+    out->sample_us = d->sample_us;
+    if (d->m->tripped || d->comm_fault) {
+        /* the guard tripped (this drive, the other one, the bus): fault for the supervisor */
+        out->state = DRIVE_STATE_FAULT;
+        out->fault_code = d->comm_fault ? d->comm_code : d->m->trip_code;
+    }
+    return DRIVE_OK;
+}
+
+static void send_pdo(cia402_drive_t *d, uint8_t n, const uint32_t *v)
+{
+    canopen_msg_t msg = {.cob_id = canopen_cob_rpdo(n, d->node)};
+    canopen_pdo_pack(co_pdo_drive_rpdo(n), v, &msg);
+    if (co_master_send(d->m, &msg) == 0)
+        d->rpdos_sent++;
+}
+
+static drive_err_t cd_command(void *ctx, uint64_t now_us, const drive_command_t *c)
+{
+    cia402_drive_t *d = ctx;
+    (void)now_us;
+    if (!isfinite(c->reference) || !isfinite(c->reference_rate) || !isfinite(c->torque_ff_nm) ||
+        !(c->torque_min_nm <= c->torque_max_nm) || (unsigned)c->request > DRIVE_REQ_FAULT_RESET)
+        return DRIVE_ERR_INVALID;
+    drive_command_t cmd = *c;
+    if (d->m->tripped || d->comm_fault) {
+        /* safe state: quick stop at 0 N m whatever the supervisor asks */
+        cmd.request = DRIVE_REQ_QUICK_STOP;
+        cmd.mode = DRIVE_MODE_TORQUE;
+        cmd.reference = cmd.reference_rate = cmd.torque_ff_nm = 0.0f;
+    }
+    bool speed = cmd.mode == DRIVE_MODE_SPEED;
+    uint16_t cw = cia402_controlword_of((cia402_command_t)cmd.request);
+    if (cmd.request == DRIVE_REQ_FAULT_RESET && (d->last_cw & CIA402_CW_FAULT_RESET))
+        cw = CIA402_CW_DISABLE_VOLTAGE; /* bit 7 acts on its rising edge: drop it for a tick */
+    float rate_units = speed ? cmd.reference_rate / d->scale.velocity_unit_radps
+                             : cmd.reference_rate * 1000.0f / d->scale.rated_torque_nm;
+    rate_units = fmaxf(fminf(rate_units, 2.0e9f), -2.0e9f);
+    uint32_t v2[3] = {(uint16_t)cia402_permille_from_nm(&d->scale, cmd.torque_ff_nm),
+                      (uint32_t)(int32_t)lrintf(rate_units),
+                      (uint8_t)(int8_t)(speed ? CIA402_MODE_CSV : CIA402_MODE_CST)};
+    uint16_t lim[2] = {cia402_limit_permille_from_nm(&d->scale, cmd.torque_max_nm),
+                       cia402_limit_permille_from_nm(&d->scale, -cmd.torque_min_nm)};
+    if (lim[0] != d->last_lim[0] || lim[1] != d->last_lim[1] || d->ticks % 10u == 0u) {
+        uint32_t v3[2] = {lim[0], lim[1]};
+        send_pdo(d, 3, v3);
+        d->last_lim[0] = lim[0];
+        d->last_lim[1] = lim[1];
+    }
+    send_pdo(d, 2, v2);
+    uint32_t v1[3] = {cw,
+                      speed ? 0u : (uint16_t)cia402_permille_from_nm(&d->scale, cmd.reference),
+                      speed ? (uint32_t)cia402_velocity_from_radps(&d->scale, cmd.reference) : 0u};
+    send_pdo(d, 1, v1); /* last: RPDO1 commits the tick's command at the drive */
+    d->last_cw = cw;
+    d->ticks++;
+    return DRIVE_OK;
+}
+
+int cia402_drive_bind(cia402_drive_t *d, drive_if_t *out)
+{
+    if (!co_master_add_node(d->m, d->node, d->name, on_pdo, d))
+        return -1;
+    *out = (drive_if_t){.ctx = d, .name = d->name, .read = cd_read, .command = cd_command};
+    return 0;
+}

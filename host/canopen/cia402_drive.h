@@ -1,0 +1,58 @@
+/* A CiA 402 drive on the CANopen bus behind the drive seam (host/bench/drive_if.h): the command
+ * goes out as RPDOs, the feedback is the TPDOs of the last SYNC. The supervisor is unchanged. */
+#ifndef CIA402_DRIVE_H
+#define CIA402_DRIVE_H
+
+#include <stdbool.h>
+#include <stdint.h>
+
+#include "common/link/cia402.h"
+#include "host/bench/drive_if.h"
+#include "host/canopen/co_master.h"
+
+/* TPDO timeout: this many SYNCs in a row without the drive's TPDO1 and it is reported in fault
+ * (both drives then go to their safe state through the supervisor: within two periods). */
+#define CIA402_DRIVE_TPDO_MISSES_MAX 2u
+/* Error code the feedback carries for a master-side TPDO timeout (CiA 301: communication). */
+#define CIA402_DRIVE_FAULT_TPDO_TIMEOUT 0x8100u
+
+typedef struct {
+    co_master_t *m;
+    uint8_t node;
+    char name[24];
+    cia402_scale_t scale;
+    /* the TPDOs of the last SYNC */
+    uint16_t statusword, error_code;
+    int16_t torque_permille;
+    int32_t velocity;
+    int32_t position_inc, position_prev;
+    bool position_init;
+    double position_rad;       /* unwrapped (the i32 increments wrap) */
+    int8_t mode_display;
+    uint64_t sync_no;          /* SYNCs sent (co_sync sets it) */
+    uint64_t tpdo1_sync;       /* the SYNC of the last TPDO1 */
+    bool got_tpdo1;
+    uint64_t sample_us;        /* bench time of that SYNC */
+    /* lost or late frames: TPDO1s that did not arrive for their SYNC */
+    uint64_t tpdo_missed, tpdo_late, bad_pdos, rpdos_sent;
+    uint32_t misses_in_row;
+    bool comm_fault;
+    uint16_t comm_code;
+    /* what went out last (RPDO3 on change, the controlword for the fault-reset edge) */
+    uint16_t last_cw;
+    uint16_t last_lim[2];
+    uint32_t ticks;
+} cia402_drive_t;
+
+void cia402_drive_init(cia402_drive_t *d, co_master_t *m, uint8_t node, const char *name,
+                       const cia402_scale_t *scale);
+/* Registers the drive's TPDOs with the master and fills the seam (d must outlive out). */
+int cia402_drive_bind(cia402_drive_t *d, drive_if_t *out);
+
+/* A new SYNC went out (sync number, bench time): the TPDOs that follow belong to it. Counts a
+ * miss when the previous SYNC's TPDO1 never came. */
+void cia402_drive_on_sync(cia402_drive_t *d, uint64_t sync_no, uint64_t t_us);
+/* True when the TPDO1 of the last SYNC has arrived. */
+bool cia402_drive_fresh(const cia402_drive_t *d);
+
+#endif

@@ -1,0 +1,112 @@
+/* Start-up configuration of the bench's nodes by SDO: PDO maps, heartbeats, SYNC period. */
+#include "host/canopen/co_config.h"
+
+#include <stdio.h>
+
+#include "host/canopen/co_pdo_layout.h"
+#include "host/canopen/co_sim_cia402.h"
+
+int co_config_pdo_off(co_sdo_client_t *c, uint8_t node, bool tpdo, uint8_t n, char *err,
+                      size_t err_len)
+{
+    uint16_t comm = (uint16_t)((tpdo ? CANOPEN_OBJ_TPDO_COMM : CANOPEN_OBJ_RPDO_COMM) + n - 1u);
+    uint32_t cob;
+    if (co_sdo_read_u32(c, node, comm, 1, &cob, err, err_len))
+        return -1;
+    if (cob & CANOPEN_PDO_COB_INVALID)
+        return 0;
+    return co_sdo_write_u32(c, node, comm, 1, cob | CANOPEN_PDO_COB_INVALID, 4, err, err_len);
+}
+
+int co_config_pdo(co_sdo_client_t *c, uint8_t node, bool tpdo, uint8_t n,
+                  const canopen_pdo_map_t *map, uint8_t tt, char *err, size_t err_len)
+{
+    uint16_t comm = (uint16_t)((tpdo ? CANOPEN_OBJ_TPDO_COMM : CANOPEN_OBJ_RPDO_COMM) + n - 1u);
+    uint16_t mapi = (uint16_t)((tpdo ? CANOPEN_OBJ_TPDO_MAP : CANOPEN_OBJ_RPDO_MAP) + n - 1u);
+    uint32_t cob = tpdo ? canopen_cob_tpdo(n, node) : canopen_cob_rpdo(n, node);
+    if (co_config_pdo_off(c, node, tpdo, n, err, err_len) ||
+        co_sdo_write_u32(c, node, mapi, 0, 0, 1, err, err_len))
+        return -1;
+    for (uint8_t k = 0; k < map->count; k++)
+        if (co_sdo_write_u32(c, node, mapi, (uint8_t)(k + 1), canopen_pdo_entry_pack(&map->entry[k]),
+                             4, err, err_len))
+            return -1;
+    if (co_sdo_write_u32(c, node, mapi, 0, map->count, 1, err, err_len) ||
+        co_sdo_write_u32(c, node, comm, 2, tt, 1, err, err_len) ||
+        co_sdo_write_u32(c, node, comm, 1, cob | (tpdo ? CANOPEN_PDO_COB_NO_RTR : 0u), 4, err,
+                         err_len))
+        return -1;
+    return 0;
+}
+
+static int config_comm(co_sdo_client_t *c, uint8_t node, const co_config_comm_t *comm, char *err,
+                       size_t err_len)
+{
+    return co_sdo_write_u32(c, node, 0x1006, 0, comm->period_us, 4, err, err_len) ||
+                   co_sdo_write_u32(c, node, 0x1017, 0, comm->heartbeat_ms, 2, err, err_len) ||
+                   co_sdo_write_u32(c, node, 0x1016, 1,
+                                    ((uint32_t)comm->master_id << 16) | comm->master_timeout_ms, 4,
+                                    err, err_len)
+               ? -1
+               : 0;
+}
+
+int co_config_drive(co_sdo_client_t *c, uint8_t node, const co_config_comm_t *comm,
+                    cia402_scale_t *scale, char *name, size_t name_len, char *err,
+                    size_t err_len)
+{
+    uint32_t type, rated, unit, inc;
+    if (co_sdo_read_u32(c, node, 0x1000, 0, &type, err, err_len))
+        return -1;
+    if ((type & 0xFFFFu) != 402u) {
+        snprintf(err, err_len, "node %u: device type 0x1000 = 0x%08X is not a CiA 402 drive", node,
+                 type);
+        return -1;
+    }
+    size_t n = 0;
+    if (co_sdo_upload(c, node, 0x1008, 0, name, name_len - 1, &n, err, err_len))
+        return -1; /* a segmented upload: the name is longer than 4 bytes */
+    name[n] = '\0';
+    if (co_sdo_read_u32(c, node, 0x6076, 0, &rated, err, err_len) ||
+        co_sdo_read_u32(c, node, CO_SIM_OBJ_VELOCITY_UNIT, 0, &unit, err, err_len) ||
+        co_sdo_read_u32(c, node, CO_SIM_OBJ_INCREMENTS, 0, &inc, err, err_len))
+        return -1;
+    if (rated == 0 || unit == 0 || inc == 0) {
+        snprintf(err, err_len, "node %u: rated torque 0x6076, velocity unit 0x2101 or increments "
+                               "0x2102 is 0", node);
+        return -1;
+    }
+    scale->rated_torque_nm = (float)rated / 1000.0f;
+    scale->velocity_unit_radps = (float)unit / 1e6f;
+    scale->increments_per_rev = (float)inc;
+    if (config_comm(c, node, comm, err, err_len) ||
+        co_sdo_write_u32(c, node, 0x6007, 0, CIA402_ABORT_FAULT, 2, err, err_len) ||
+        co_sdo_write_u32(c, node, 0x605A, 0, CIA402_QUICK_STOP_RAMP_DISABLE, 2, err, err_len) ||
+        co_sdo_write_u32(c, node, 0x6060, 0, CIA402_MODE_CST, 1, err, err_len))
+        return -1;
+    for (uint8_t k = 1; k <= CO_PDO_DRIVE_RPDOS; k++)
+        if (co_config_pdo(c, node, false, k, co_pdo_drive_rpdo(k), CANOPEN_PDO_TT_EVENT, err,
+                          err_len))
+            return -1;
+    for (uint8_t k = 1; k <= CO_PDO_DRIVE_TPDOS; k++)
+        if (co_config_pdo(c, node, true, k, co_pdo_drive_tpdo(k),
+                          k == CO_PDO_EVENT_TPDO ? CANOPEN_PDO_TT_EVENT : CANOPEN_PDO_TT_SYNC, err,
+                          err_len))
+            return -1;
+    if (co_config_pdo_off(c, node, false, 4, err, err_len) ||
+        co_config_pdo_off(c, node, true, 4, err, err_len))
+        return -1;
+    return 0;
+}
+
+int co_config_source(co_sdo_client_t *c, uint8_t node, const co_config_comm_t *comm, char *err,
+                     size_t err_len)
+{
+    if (config_comm(c, node, comm, err, err_len))
+        return -1;
+    for (uint8_t k = 1; k <= CO_PDO_SOURCE_TPDOS; k++)
+        if (co_config_pdo(c, node, true, k, co_pdo_source_tpdo(k), CANOPEN_PDO_TT_SYNC, err,
+                          err_len))
+            return -1;
+    return 0;
+}

@@ -1,0 +1,25 @@
+/* The master's view of the DC source node: its TPDOs as the bench's meter (bench_meter_t), so
+ * the energy ledger comes from the DC source's own measurements, as the source measured it. */
+#ifndef CO_SOURCE_H
+#define CO_SOURCE_H
+
+#include <stdbool.h>
+#include <stdint.h>
+
+#include "host/bench/bench_sample.h"
+#include "host/canopen/co_master.h"
+
+typedef struct {
+    co_master_t *m;
+    uint8_t node;
+    double voltage_v, current_a, power_w, consumed_j, recovered_j;
+    uint64_t sync_no, tpdo1_sync, missed, bad_pdos;
+    bool got;
+} co_source_t;
+
+/* Registers the node with the master and fills the meter (src must outlive it). */
+int co_source_bind(co_source_t *src, co_master_t *m, uint8_t node, bench_meter_t *out);
+void co_source_on_sync(co_source_t *src, uint64_t sync_no);
+bool co_source_fresh(const co_source_t *src);
+
+#endif
