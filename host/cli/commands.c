@@ -7,6 +7,7 @@ int cmd_bench(int argc, char **argv);
 int cmd_compare(int argc, char **argv);
 int cmd_ocv_fit(int argc, char **argv);
 int cmd_hev(int argc, char **argv);
+int cmd_sweep(int argc, char **argv); /* host/cli/cmd_sweep.c [sweep] */
 int cmd_panel(int argc, char **argv);
 int cmd_can(int argc, char **argv);
 int cmd_drives(int argc, char **argv);
@@ -23,5 +24,6 @@ const cli_command_t cli_commands[] = {
     {"can", "CAN bus: dump, send, stats on socketcan:, udp: (python-can) or mem: buses; bus budget", cmd_can},
     {"drives", "simulated CiA 402 drives and DC source on a CAN bus (drives sim); their EDS files", cmd_drives},
     {"ocv-fit", "fit an OCV-vs-SOC polynomial to battery measurements (CSV)", cmd_ocv_fit},
+    {"sweep", "parameter studies over road, bench sim or hev sim, local or on Slurm", cmd_sweep},
     {0, 0, 0},
 };
