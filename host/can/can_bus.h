@@ -25,7 +25,9 @@ typedef struct {
     uint64_t frames_out; /* frames sent */
     uint64_t error_frames; /* error frames among frames_in */
     uint64_t drops;        /* frames lost before we read them: kernel receive-queue overflow
-                              (SO_RXQ_OVFL) on socketcan/udp, a full node queue on mem: */
+                              (SO_RXQ_OVFL) on socketcan/udp, a full node queue on mem:.
+                              The kernel reports a loss with the next frame it queues after it,
+                              so on socketcan/udp the count shows once that frame is read */
     uint64_t malformed;    /* udp: datagrams that were not one valid frame (counted, dropped) */
     uint64_t unsupported;  /* udp: valid CAN FD frames, which hevlab does not carry (dropped) */
     uint64_t own_filtered; /* udp: our own frames that multicast loopback returned (dropped) */

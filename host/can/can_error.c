@@ -56,12 +56,22 @@ typedef struct {
     int items;
 } text_t;
 
+/* Appends like snprintf: len counts every character, the buffer keeps what fits and a NUL. */
+static void put_char(text_t *t, char c)
+{
+    if (t->len + 1 < t->n) {
+        t->buf[t->len] = c;
+        t->buf[t->len + 1] = '\0';
+    }
+    t->len++;
+}
+
 static void put(text_t *t, const char *s)
 {
-    size_t off = t->len < t->n ? t->len : t->n - 1; /* once truncated, only the NUL is rewritten */
-    int k = snprintf(t->buf + off, t->n - off, "%s%s", t->items++ ? "; " : "", s);
-    if (k > 0)
-        t->len += (size_t)k;
+    if (t->items++)
+        put_char(t, ';'), put_char(t, ' ');
+    for (; *s; s++)
+        put_char(t, *s);
 }
 
 static const char *const prot_types[8] = {"single-bit",   "form",          "stuff",

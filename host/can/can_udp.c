@@ -200,10 +200,12 @@ static int udp_fail(udp_impl_t *u, int rx, const char *uri, const char *what, ch
                     size_t errlen)
 {
     int e = errno;
-    snprintf(err, errlen, "%s: %s: %s%s", uri, what, strerror(e),
-             e == ENODEV || e == ENETUNREACH || e == EADDRNOTAVAIL
-                 ? " (no multicast route: docs/can.md, e.g. ip route add 224.0.0.0/4 dev lo)"
-                 : "");
+    snprintf(
+        err, errlen, "%s: %s: %s%s", uri, what, strerror(e),
+        e == ENODEV || e == ENETUNREACH || e == EADDRNOTAVAIL
+            ? " (no multicast route: see docs/can.md, e.g. ip route add 224.0.0.0/4 dev lo; IPv6: "
+              "ip -6 route add ff00::/8 dev IFACE table local)"
+            : "");
     if (rx >= 0)
         close(rx);
     if (u) {

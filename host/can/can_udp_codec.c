@@ -222,27 +222,41 @@ static size_t scalar_len(const uint8_t *buf, size_t len, size_t i)
         head = 1, body = t & 0x1f;
     } else {
         switch (t) {
-        case 0xcc: case 0xd0: return left >= 2 ? 2 : PAST_END;
-        case 0xcd: case 0xd1: return left >= 3 ? 3 : PAST_END;
-        case 0xce: case 0xd2: case 0xca: return left >= 5 ? 5 : PAST_END;
-        case 0xcf: case 0xd3: case 0xcb: return left >= 9 ? 9 : PAST_END;
-        case 0xd9: case 0xc4: /* str8, bin8 */
+        case 0xcc:
+        case 0xd0:
+            return left >= 2 ? 2 : PAST_END;
+        case 0xcd:
+        case 0xd1:
+            return left >= 3 ? 3 : PAST_END;
+        case 0xce:
+        case 0xd2:
+        case 0xca:
+            return left >= 5 ? 5 : PAST_END;
+        case 0xcf:
+        case 0xd3:
+        case 0xcb:
+            return left >= 9 ? 9 : PAST_END;
+        case 0xd9:
+        case 0xc4: /* str8, bin8 */
             if (left < 2)
                 return PAST_END;
             head = 2, body = buf[i + 1];
             break;
-        case 0xda: case 0xc5: /* str16, bin16 */
+        case 0xda:
+        case 0xc5: /* str16, bin16 */
             if (left < 3)
                 return PAST_END;
             head = 3, body = (size_t)buf[i + 1] << 8 | buf[i + 2];
             break;
-        case 0xdb: case 0xc6: /* str32, bin32 */
+        case 0xdb:
+        case 0xc6: /* str32, bin32 */
             if (left < 5)
                 return PAST_END;
             head = 5, body = (size_t)buf[i + 1] << 24 | (size_t)buf[i + 2] << 16 |
                              (size_t)buf[i + 3] << 8 | buf[i + 4];
             break;
-        default: return 0; /* arrays, maps, ext, 0xc1 */
+        default:
+            return 0; /* arrays, maps, ext, 0xc1 */
         }
     }
     return body <= left - head ? head + body : PAST_END;
@@ -261,11 +275,12 @@ static int flat_map_scan(const uint8_t *buf, size_t len, char *err, size_t errle
     size_t i = 1, items = 2u * (buf[0] & 0x0f);
     for (size_t k = 0; k < items; k++) {
         if (i >= len)
-            return bad(err, errlen, "msgpack ends early (%zu bytes, %zu of %zu keys and values)", len,
-                       k, items);
+            return bad(err, errlen, "msgpack ends early (%zu bytes, %zu of %zu keys and values)",
+                       len, k, items);
         size_t n = scalar_len(buf, len, i);
         if (n == PAST_END)
-            return bad(err, errlen, "msgpack ends early (%zu bytes) inside the value at byte %zu", len, i);
+            return bad(err, errlen, "msgpack ends early (%zu bytes) inside the value at byte %zu",
+                       len, i);
         if (!n)
             return bad(err, errlen, "byte %zu (0x%02X): %s", i, (unsigned)buf[i],
                        (buf[i] >= 0x80 && buf[i] <= 0x9f) || (buf[i] >= 0xdc && buf[i] <= 0xdf)
