@@ -15,24 +15,7 @@ void bench_stats_init(bench_stats_t *b, const vehicle_params_t *v, double dm_pea
     b->r.max_dm = b->r.max_dyno = -1e30;
     b->r.min_dm = b->r.min_dyno = 1e30;
     b->r.min_speed_mps = 1e30;
-}
-
-static int grow(bench_stats_t *b)
-{
-    size_t cap = b->cap ? 2 * b->cap : 4096;
-    double *t = realloc(b->t_s, cap * sizeof *t);
-    if (t)
-        b->t_s = t;
-    double *r = realloc(b->ref_mps, cap * sizeof *r);
-    if (r)
-        b->ref_mps = r;
-    double *d = realloc(b->drv_mps, cap * sizeof *d);
-    if (d)
-        b->drv_mps = d;
-    if (!t || !r || !d)
-        return -1;
-    b->cap = cap;
-    return 0;
+    speed_stream_init(&b->speed, v);
 }
 
 static int stats_put(void *ctx, const sample_t *x)
@@ -42,7 +25,7 @@ static int stats_put(void *ctx, const sample_t *x)
         return b->oom ? -1 : 0;
     const bench_sample_t *row = &x->u.bench;
     const supervisor_sample_t *s = &row->sup;
-    if (b->n == b->cap && grow(b)) {
+    if (speed_stream_add(&b->speed, s->t_s, s->speed_ref_mps, row->speed_mps)) {
         b->oom = true;
         return -1;
     }
@@ -58,10 +41,6 @@ static int stats_put(void *ctx, const sample_t *x)
     b->prev_saturated = fabs(s->dm_torque_nm) >= b->dm_peak_nm - 0.01;
     b->prev_t_s = s->t_s;
     b->have_prev = true;
-    b->t_s[b->n] = s->t_s;
-    b->ref_mps[b->n] = s->speed_ref_mps;
-    b->drv_mps[b->n] = row->speed_mps;
-    b->n++;
     b->last = *row;
     return 0;
 }
@@ -81,7 +60,7 @@ int bench_stats_finish(bench_stats_t *b)
     r->recovered_wh = f->dc_negative_j / J_PER_WH;
     r->net_wh = r->consumed_wh + r->recovered_wh;
     r->friction_wh = -b->last.friction_j / J_PER_WH;
-    speed_metrics_compute(b->vehicle, b->t_s, b->ref_mps, b->drv_mps, b->n, &r->speed);
+    speed_stream_finish(&b->speed, &r->speed);
     r->dyno_wh = f->dyno_absorbed_j / J_PER_WH;
     r->pmsm_cu_wh = f->pmsm_copper_j / J_PER_WH;
     r->inverter_wh = f->inverter_j / J_PER_WH;
@@ -96,8 +75,5 @@ int bench_stats_finish(bench_stats_t *b)
 
 void bench_stats_free(bench_stats_t *b)
 {
-    free(b->t_s);
-    free(b->ref_mps);
-    free(b->drv_mps);
-    b->t_s = b->ref_mps = b->drv_mps = NULL;
+    speed_stream_free(&b->speed);
 }

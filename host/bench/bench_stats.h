@@ -18,13 +18,13 @@ typedef struct {
         residual_pct;
 } bench_results_t;
 
-/* The speed metrics need the whole run: three doubles per sample are kept (24 B). */
+/* The speed metrics run as a stream (trace_metrics.h): memory bounded by the samples of the
+ * EPA window, whatever the run's length. */
 typedef struct {
     const vehicle_params_t *vehicle;
     double dm_peak_nm;
     bench_results_t r;
-    double *t_s, *ref_mps, *drv_mps;
-    size_t n, cap;
+    speed_stream_t speed;
     bool have_prev, prev_saturated, oom;
     float prev_t_s;     /* float, as the samples carry it */
     bench_sample_t last;
