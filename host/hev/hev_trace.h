@@ -5,11 +5,15 @@
 #include <stdio.h>
 
 #include "host/hev/hev_run.h"
+#include "host/sink/row_writer.h"
 #include "host/sink/sample_sink.h"
 #include "host/util/json_out.h"
 
+/* Rows are written whole, at least once a second (row_writer): a killed run leaves a trace of
+ * whole rows (a 4 KiB stdio buffer cut the last one mid-number: -0.2 of -0.250). */
 typedef struct {
     FILE *f;
+    row_writer_t writer;
     long every; /* write every N-th 10 ms sample */
     long n;
 } hev_trace_t;

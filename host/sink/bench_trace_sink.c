@@ -16,15 +16,23 @@ int bench_trace_sink_open(bench_trace_sink_t *t, const char *path, const char *t
         snprintf(err, err_len, "%s: cannot write (%s)", path, strerror(errno));
         return -1;
     }
-    fprintf(t->f, "# hevlab bench sim trace: %s. Dyno torques: positive = resisting the DM. "
-                  "Friction torques at the wheels. Energies since the start.\n",
-            title);
-    fputs("time_s,speed_ref_mps,speed_mps,vehicle_speed_mps,omega_ref_radps,omega_dm_radps,"
-          "omega_dyno_radps,dm_torque_ref_nm,dm_torque_nm,dyno_torque_ref_nm,dyno_torque_nm,"
-          "regen_torque_nm,friction_front_wheel_nm,friction_rear_wheel_nm,friction_motor_nm,"
-          "shaft_torque_nm,iq_a,ia_a,dc_voltage_v,dc_current_a,dc_power_w,consumed_wh,"
-          "recovered_wh,net_wh,friction_wh,dc_power_mean_w\n",
-          t->f);
+    row_writer_init(&t->writer, t->f);
+    row_writer_printf(&t->writer, "# hevlab bench sim trace: %s. Dyno torques: positive = resisting the DM. "
+                                "Friction torques at the wheels. Energies since the start.\n",
+                      title);
+    row_writer_printf(&t->writer, "%s",
+                      "time_s,speed_ref_mps,speed_mps,vehicle_speed_mps,omega_ref_radps,omega_dm_radps,"
+                      "omega_dyno_radps,dm_torque_ref_nm,dm_torque_nm,dyno_torque_ref_nm,dyno_torque_nm,"
+                      "regen_torque_nm,friction_front_wheel_nm,friction_rear_wheel_nm,friction_motor_nm,"
+                      "shaft_torque_nm,iq_a,ia_a,dc_voltage_v,dc_current_a,dc_power_w,consumed_wh,"
+                      "recovered_wh,net_wh,friction_wh,dc_power_mean_w\n");
+    /* the header is on disk before the first row: a run killed early leaves a valid (empty) trace */
+    if (row_writer_flush(&t->writer)) {
+        snprintf(err, err_len, "%s: cannot write (%s)", path, strerror(t->writer.err_no));
+        fclose(t->f);
+        t->f = NULL;
+        return -1;
+    }
     return 0;
 }
 
@@ -46,7 +54,7 @@ static int trace_put(void *ctx, const sample_t *x)
         if (dt_s > 0.0)
             mean_w = ((p->dc_positive_j + p->dc_negative_j) - (q->dc_positive_j + q->dc_negative_j)) / dt_s;
     }
-    int n = fprintf(t->f,
+    int n = row_writer_printf(&t->writer,
                     "%.4f,%.5f,%.5f,%.5f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,"
                     "%.4f,%.3f,%.3f,%.2f,%.4f,%.2f,%.5f,%.5f,%.5f,%.5f,%.3f\n",
                     (double)s->t_s, (double)s->speed_ref_mps, r->speed_mps,
@@ -62,7 +70,7 @@ static int trace_put(void *ctx, const sample_t *x)
                     mean_w);
     if (n < 0) {
         t->failed = true;
-        t->err_no = errno;
+        t->err_no = t->writer.err_no;
         return -1;
     }
     t->prev = *r;
@@ -76,6 +84,10 @@ static int trace_close(void *ctx, char *err, size_t err_len)
     bench_trace_sink_t *t = ctx;
     if (!t->f)
         return 0;
+    if (!t->failed && row_writer_flush(&t->writer)) {
+        t->failed = true;
+        t->err_no = t->writer.err_no;
+    }
     int rc = fclose(t->f);
     t->f = NULL;
     if (t->failed || rc) {

@@ -6,10 +6,14 @@
 #include <stddef.h>
 #include <stdio.h>
 
+#include "host/sink/row_writer.h"
 #include "host/sink/sample_sink.h"
 
+/* Rows are written whole, at least once a second (row_writer): a killed run leaves a trace of
+ * whole rows. */
 typedef struct {
     FILE *f;
+    row_writer_t writer;
     char path[4096];
     bool have_prev, failed;
     int err_no;
