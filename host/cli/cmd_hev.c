@@ -1,5 +1,6 @@
 /* `hevlab hev`: the small-scale HEV (sub-table: sim; others add monitor, fil). */
 #include <math.h>
+#include <signal.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -36,7 +37,10 @@ static const char hev_sim_help[] =
     "  --no-plots         skip the PNG plots\n"
     "  --json             print the summary as one JSON object on stdout\n"
     "Currents: + consuming, - generating; battery + charging, - discharging.\n"
-    "Bad input: one line on stderr naming what and where, exit status 2.\n";
+    "Bad input: one line on stderr naming what and where, exit status 2. A run failure: exit 1.\n"
+    "Ctrl-C or SIGTERM ends the run after the current step: trace, summary.json (\"interrupted\":\n"
+    "true) and plots are kept up to there, exit status 1. The trace is written in whole rows at\n"
+    "least once a second, so even a killed run (kill -9) leaves whole rows.\n";
 
 typedef int (*opt_fn)(hev_sim_opts_t *o, const char *val);
 
@@ -160,6 +164,14 @@ static int config_from_name(const char *name, vcu_config_t *out)
     return cli_usage_error("hev sim: --config '%s' is not electric, series, parallel or split", name);
 }
 
+static volatile sig_atomic_t hev_interrupted;
+
+static void on_stop_signal(int sig)
+{
+    (void)sig;
+    hev_interrupted = 1;
+}
+
 static int hev_sim(int argc, char **argv)
 {
     if (cli_wants_help(argc, argv))
@@ -171,6 +183,12 @@ static int hev_sim(int argc, char **argv)
         rc = config_from_name(o.config_name, &config);
     if (rc)
         return rc;
+    /* Ctrl-C or SIGTERM ends the run after the current step: the outputs are kept up to there. */
+    o.stop = &hev_interrupted;
+    struct sigaction sa = {.sa_handler = on_stop_signal};
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, NULL);
+    sigaction(SIGTERM, &sa, NULL);
     return hev_sim_session_run(&o, config);
 }
 

@@ -79,10 +79,12 @@ static double run_length_s(const hev_run_config_t *cfg)
     return cfg->cycle ? drive_cycle_duration_s(cfg->cycle) : 0.0;
 }
 
+/* run_s: the whole run's length, or < 0 when it stopped early (the summed steps stay). */
 static void finish_summary(hev_run_summary_t *sum, hev_car_t *car, double run_s, double wall0)
 {
     const hev_car_outputs_t *o = hev_car_outputs(car);
-    sum->duration_s = run_s;
+    if (run_s >= 0.0)
+        sum->duration_s = run_s;
     hev_record_finish(sum);
     sum->fuel_g = o->fuel_g;
     sum->battery_j = o->battery_energy_j;
@@ -134,7 +136,7 @@ int hev_run(hev_run_config_t *cfg, hev_run_sample_fn on_sample, void *ctx, hev_r
     vcu_init(&vs, &coef, soc0_ppm, hev_car_outputs(car)->pack_voltage_sensor_mv);
     double run_s = run_length_s(cfg), wall0 = wall_now_s();
     long steps = lround((cfg->rest_s + run_s) / cfg->dt_s);
-    int rc = 0, first = 1;
+    int rc = 0, first = 1, stopped = 0;
     for (long k = 0; k < steps && rc == 0; k++) {
         double t = (double)k * cfg->dt_s;
         vcu_outputs_t vo;
@@ -151,11 +153,13 @@ int hev_run(hev_run_config_t *cfg, hev_run_sample_fn on_sample, void *ctx, hev_r
         if (t + 1e-9 >= cfg->rest_s) {
             hev_record_add(sum, &x, first, cfg->dt_s);
             first = 0;
-            if (on_sample && on_sample(ctx, &x) != 0)
+            if (on_sample && on_sample(ctx, &x) != 0) {
+                stopped = 1;
                 break;
+            }
         }
     }
-    finish_summary(sum, car, run_s, wall0);
+    finish_summary(sum, car, stopped ? -1.0 : run_s, wall0);
     hev_car_destroy(car);
     return rc ? -1 : 0;
 }

@@ -21,7 +21,8 @@ typedef struct {
     double rest_s;             /* standstill before the start: current-offset calibration */
 } hev_run_config_t;
 
-/* Called once per control step (after the plant advanced); nonzero return stops the run. */
+/* on_sample is called once per control step (after the plant advanced); a nonzero return stops
+ * the run there: the summary is then of the steps driven (duration_s, the RMS errors). */
 /* Loads defaults into cfg for config (car defaults, VCU defaults, 100 Hz, 1 s rest). */
 void hev_run_defaults(hev_run_config_t *cfg, vcu_config_t config);
 /* Copies the plant's geometry, engine and generator constants into the VCU's drivetrain calibration. */

@@ -108,11 +108,34 @@ static int sim_setup(const hev_sim_opts_t *o, vcu_config_t config, hev_run_confi
                                                                  "(check the SOC window and the strategy sections)");
 }
 
-static int write_summary(const hev_session_t *s, FILE *f, const hev_run_summary_t *sum)
+/* The trace sink with the session's stop flag in front: the run ends after the step in which
+ * the flag was seen. */
+typedef struct {
+    sample_sink_t *sink;
+    const volatile sig_atomic_t *stop;
+    bool interrupted;
+    double t_s; /* of the last step */
+} session_feed_t;
+
+static int feed_step(void *ctx, const hev_run_sample_t *x)
+{
+    session_feed_t *fd = ctx;
+    fd->t_s = x->t_s;
+    int rc = sink_put_hev(fd->sink, x);
+    if (rc == 0 && fd->stop && *fd->stop) {
+        fd->interrupted = true;
+        return 1;
+    }
+    return rc;
+}
+
+static int write_summary(const hev_session_t *s, FILE *f, const hev_run_summary_t *sum, bool interrupted)
 {
     json_out_t j;
     json_begin(&j, f);
     hev_summary_fields(&j, s->config_name, s->cycle_name, s->out, sum);
+    if (s->stop)
+        json_bool(&j, "interrupted", interrupted);
     if (s->summary_extra)
         s->summary_extra(s->ctx, &j);
     json_end(&j);
@@ -128,7 +151,8 @@ int hev_session_run(const hev_session_t *s)
         return fprintf(stderr, "hevlab: %s: cannot write: %s\n", path, strerror(errno)), EXIT_BAD_INPUT;
     hev_run_summary_t sum;
     sample_sink_t sink = hev_trace_sink_bind(&t);
-    int rc = s->run(s->run_ctx, sink_put_hev, &sink, &sum, err, sizeof err);
+    session_feed_t feed = {.sink = &sink, .stop = s->stop};
+    int rc = s->run(s->run_ctx, feed_step, &feed, &sum, err, sizeof err);
     char close_err[64];
     if (sink.close(sink.ctx, close_err, sizeof close_err) != 0 && rc == 0) {
         rc = -1;
@@ -142,7 +166,7 @@ int hev_session_run(const hev_session_t *s)
     FILE *f = fopen(path, "w");
     if (!f)
         return fprintf(stderr, "hevlab: %s: cannot write: %s\n", path, strerror(errno)), EXIT_FAILURE_RUN;
-    int wrc = write_summary(s, f, &sum);
+    int wrc = write_summary(s, f, &sum, feed.interrupted);
     if (fclose(f) != 0 || wrc != 0) {
         remove(path);
         return fprintf(stderr, "hevlab: %s: write failed: %s\n", path, strerror(errno)), EXIT_FAILURE_RUN;
@@ -150,11 +174,15 @@ int hev_session_run(const hev_session_t *s)
     if (s->plots && hev_plots_write(s->out, s->title, err, sizeof err) != 0)
         return fprintf(stderr, "hevlab: %s: plots: %s\n", s->tool, err), EXIT_FAILURE_RUN;
     if (s->json)
-        write_summary(s, stdout, &sum);
+        write_summary(s, stdout, &sum, feed.interrupted);
     else if (s->print_text)
         s->print_text(s->ctx, &sum, s->out);
     if (fflush(stdout) != 0 || ferror(stdout))
         return fprintf(stderr, "hevlab: %s: writing to stdout failed: %s\n", s->tool, strerror(errno)),
+               EXIT_FAILURE_RUN;
+    if (feed.interrupted)
+        return fprintf(stderr, "hevlab: %s: interrupted at t = %.2f s (trace and summary kept up to "
+                               "there)\n", s->tool, feed.t_s),
                EXIT_FAILURE_RUN;
     return EXIT_OK;
 }
@@ -194,7 +222,7 @@ int hev_sim_session_run(const hev_sim_opts_t *o, vcu_config_t config)
                            .cycle_name = cycle_name, .title = title, .trace_hz = o->trace_hz,
                            .plots = !o->no_plots, .json = o->json != 0, .run = run_host_loop,
                            .run_ctx = &runner, .print_text = sim_print_text,
-                           .ctx = (void *)o->config_name};
+                           .ctx = (void *)o->config_name, .stop = o->stop};
         rc = hev_session_run(&s);
     }
     if (have_cycle)

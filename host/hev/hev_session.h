@@ -2,8 +2,9 @@
 #ifndef HEV_SESSION_H
 #define HEV_SESSION_H
 
-#include <stddef.h>
+#include <signal.h>
 #include <stdbool.h>
+#include <stddef.h>
 
 #include "host/hev/hev_run.h"
 #include "host/util/json_out.h"
@@ -25,6 +26,10 @@ typedef struct {
     /* the one-paragraph report on stdout without --json */
     void (*print_text)(void *ctx, const hev_run_summary_t *s, const char *dir);
     void *ctx;                        /* of summary_extra and print_text */
+    /* set (by a SIGINT/SIGTERM handler) to end the run after the current step, with the trace,
+     * summary.json ("interrupted": true) and plots kept and exit status 1; NULL: no such stop
+     * (and no "interrupted" key) */
+    const volatile sig_atomic_t *stop;
 } hev_session_t;
 
 /* Creates DIR (and its parents) and removes an earlier run's outputs in it, so a failed run
@@ -40,6 +45,7 @@ typedef struct {
     double scale_mph, soc0, soc_lo, soc_hi, cs_level, trace_hz;
     long repeat;
     int mode, vcu_exact, no_plots, json, have_window, have_cs;
+    const volatile sig_atomic_t *stop; /* see hev_session_t */
 } hev_sim_opts_t;
 
 
