@@ -3,11 +3,12 @@
 #   make test         also builds $(BUILD)/host/fuzz/replay_<target> (gcc): tests/cli/fuzz_corpus.sh
 #                     replays tests/fuzz/corpus/<target>/ through each as a regression check
 #   make test-asan    the whole quick suite under ASan + UBSan (float-cast-overflow) + LeakSanitizer
+#   make fuzz-merge   adds the inputs that reached new coverage to tests/fuzz/corpus/
 #   make lint         cppcheck and clang-tidy on common/ host/ sim/ (checks: docs/reliability.md)
 # A target is tests/fuzz/fuzz_<name>.c (one LLVMFuzzerTestOneInput) with its seeds in
 # tests/fuzz/corpus/<name>/: adding both needs no edit here. docs/reliability.md has the figures.
 
-.PHONY: fuzz fuzz-build fuzz-seeds test-asan lint lint-cppcheck lint-clang-tidy
+.PHONY: fuzz fuzz-build fuzz-merge fuzz-seeds test-asan lint lint-cppcheck lint-clang-tidy
 
 FUZZ_SRC   := $(sort $(wildcard tests/fuzz/fuzz_*.c))
 FUZZ_NAMES := $(FUZZ_SRC:tests/fuzz/fuzz_%.c=%)
@@ -77,6 +78,14 @@ fuzz: deps
 	  if [ $$rc -ne 0 ]; then tail -n 40 $(FUZZB)/logs/$$t.log; echo "make fuzz: fuzz_$$t failed (log $(FUZZB)/logs/$$t.log)"; exit 1; fi; \
 	done
 
+# Adds to tests/fuzz/corpus/<name>/ the inputs of the working corpus that reach new coverage
+# (libFuzzer's -merge=1): the corpus replay of `make test` then covers what the fuzzing reached.
+fuzz-merge: fuzz-build
+	$(Q)for t in $(FUZZ_TARGETS); do [ -d $(FUZZB)/corpus/$$t ] || continue; \
+	  $(FUZZB)/fuzz_$$t -merge=1 tests/fuzz/corpus/$$t $(FUZZB)/corpus/$$t >$(FUZZB)/logs/$$t-merge.log 2>&1 || \
+	    { tail -n 20 $(FUZZB)/logs/$$t-merge.log; exit 1; }; \
+	  echo "$$t: $$(ls tests/fuzz/corpus/$$t | wc -l) inputs in tests/fuzz/corpus/$$t"; done
+
 # The binary seeds (frames, messages, bus events) are made by the encoders: tests/fuzz/seed_gen.c.
 fuzz-seeds: $(HOSTB)/fuzz/seed_gen
 	$(Q)$< tests/fuzz/corpus
@@ -119,11 +128,13 @@ LINT_DEFS     := -D_POSIX_C_SOURCE=200809L -D_DEFAULT_SOURCE
 CPPCHECK_OPTS := --std=c99 --enable=warning,performance,portability --inline-suppr --error-exitcode=1 \
                  --quiet --suppress=missingIncludeSystem -I. $(LINT_DEFS) -j 2
 # clang-analyzer-* (path-sensitive: null dereference, leaks, uninitialised reads, dead stores) but
-# its insecureAPI group (flags every memcpy/snprintf of C99); bugprone-* but style-only checks
+# its insecureAPI group (flags every memcpy/snprintf of C99) and optin.performance.Padding
+# (struct layout, not correctness); bugprone-* but style-only checks
 # (parameter order, widening of constant products, strcmp used as a truth value, float
 # narrowing, reserved names); from cert-*: err34-c (unchecked string-to-number), flp30-c
 # (float loop counters), msc30-c (rand), str34-c (char sign extension); misc-redundant-expression.
-TIDY_CHECKS   := -*,clang-analyzer-*,-clang-analyzer-security.insecureAPI.*,bugprone-*,$\
+TIDY_CHECKS   := -*,clang-analyzer-*,-clang-analyzer-security.insecureAPI.*,$\
+                 -clang-analyzer-optin.performance.Padding,bugprone-*,$\
                  -bugprone-easily-swappable-parameters,-bugprone-implicit-widening-of-multiplication-result,$\
                  -bugprone-suspicious-string-compare,-bugprone-narrowing-conversions,$\
                  -bugprone-reserved-identifier,cert-err34-c,cert-flp30-c,cert-msc30-c,cert-str34-c,$\
