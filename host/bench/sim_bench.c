@@ -10,6 +10,7 @@ static int sim_wait_until(void *ctx, uint64_t t_us, char *err, size_t err_len)
     /* tick k is at k x period (double), as the plant has always been stepped: t_us / 1e6 moves
      * CVODE's stop times by an ulp, which moves a UDDS run's energies by up to 3e-5 (relative)
      * and its step count by 0.8 % (docs/bench-sim.md) */
+    /* NOLINTNEXTLINE(bugprone-integer-division): exact, t_us is a multiple of the period there */
     sunrealtype t_s = t_us % sb->period_us == 0 ? (sunrealtype)(t_us / sb->period_us) * sb->period_s
                                                 : (sunrealtype)t_us / 1e6;
     if (t_s > sb->plant.t_s && bench_plant_advance(&sb->plant, t_s, err, err_len))

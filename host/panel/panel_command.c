@@ -7,6 +7,17 @@
 
 #include "host/panel/panel_json.h"
 
+/* A name from the body, quoted in an error: at most 40 characters, control characters as '?'
+ * (JSON escapes such as \n would otherwise break the one-line message). */
+static const char *printable(const char *s, char *out, size_t n)
+{
+    size_t i = 0;
+    for (; s[i] && i < 40 && i + 1 < n; i++)
+        out[i] = (unsigned char)s[i] < 0x20 || s[i] == 0x7f ? '?' : s[i];
+    out[i] = '\0';
+    return out;
+}
+
 typedef enum { ARG_NAME, ARG_WINDOW, ARG_FRAC, ARG_BOOL, ARG_SCALE, ARG_DIAL } arg_kind_t;
 
 typedef struct {
@@ -140,7 +151,9 @@ int panel_command_parse(const char *body, size_t len, panel_command_t *out, char
             members = commands[i].members;
         }
     if (!members) {
-        snprintf(err, err_len, "unknown command '%.40s' (configure, start, stop, dial)", cmd->str);
+        char name[41];
+        snprintf(err, err_len, "unknown command '%s' (configure, start, stop, dial)",
+                 printable(cmd->str, name, sizeof name));
         return -1;
     }
     for (unsigned c = root->first; c; c = d->nodes[c].next) {
@@ -151,7 +164,9 @@ int panel_command_parse(const char *body, size_t len, panel_command_t *out, char
         while (m->key && strcmp(m->key, v->key))
             m++;
         if (!m->key) {
-            snprintf(err, err_len, "unknown member '%.40s' for command '%s'", v->key, cmd->str);
+            char name[41];
+            snprintf(err, err_len, "unknown member '%s' for command '%s'",
+                     printable(v->key, name, sizeof name), cmd->str);
             return -1;
         }
         if (take_member(d, m, v, out, err, err_len))
