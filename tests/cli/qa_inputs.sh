@@ -28,11 +28,13 @@ expect_exit "road: a directory as --vehicle is a read error" 2 "cannot read: Is 
   "$H" road --vehicle "$T/adir/" --cycle udds
 expect_exit "hev sim: a directory as --car is a read error" 2 "cannot read: Is a directory" \
   "$H" hev sim --config electric --cycle udds --car "$T/adir/" --out "$T/h0" --no-plots
+# the appended section's first key is three lines past the file's last line (the loader names it)
+key_line=$(($(wc -l <"$A") + 3))
 { cat "$A"; printf '\n[dyno]\ntorque_max_nm = 1\n'; } >"$T/dyno.ini"
-expect_exit "bench: a section neither loader reads is unknown, not skipped" 2 "dyno.ini:54: unknown section \[dyno\]" \
+expect_exit "bench: a section neither loader reads is unknown, not skipped" 2 "dyno.ini:$key_line: unknown section \[dyno\]" \
   "$H" bench sim --bench "$T/dyno.ini" --cycle udds --duration 2 --out "$T/b0" --no-plots
 { cat "$A"; printf '\n[solver]\nmax_steps = 10.5\n'; } >"$T/steps.ini"
-expect_exit "plant: max_steps must be a whole number" 2 "steps.ini:54: max_steps must be an integer" \
+expect_exit "plant: max_steps must be a whole number" 2 "steps.ini:$key_line: max_steps must be an integer" \
   "$H" bench sim --bench "$T/steps.ini" --cycle udds --duration 2 --out "$T/b0" --no-plots
 printf '[battery]\ncells = 6.5\n' >"$T/cells.ini"
 expect_exit "car: cells must be a whole number" 2 "cells.ini:2: cells must be a whole number" \
