@@ -185,10 +185,12 @@ sweep_runner_t *sweep_sim_open(const sweep_plan_t *pl, const char *dir, char *er
     snprintf(sr->dir, sizeof sr->dir, "%s", dir);
     char cases[PATH_MAX + 8];
     snprintf(cases, sizeof cases, "%s/cases", dir);
-    if ((mkdir(cases, 0777) != 0 && errno != EEXIST) ||
-        sweep_base_open(&sr->base, pl->sf, err, err_len) != 0) {
-        if (errno != 0 && !err[0])
-            snprintf(err, err_len, "%s: cannot create: %s", cases, strerror(errno));
+    if (mkdir(cases, 0777) != 0 && errno != EEXIST) {
+        snprintf(err, err_len, "%s: cannot create: %s", cases, strerror(errno));
+        free(sr);
+        return NULL;
+    }
+    if (sweep_base_open(&sr->base, pl->sf, err, err_len) != 0) {
         free(sr);
         return NULL;
     }

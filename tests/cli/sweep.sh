@@ -21,6 +21,13 @@ rc=$?
   ok "local: road_small.ini gives 48 ok rows, exit 0" || no "local: road_small.ini gives 48 ok rows, exit 0 (rc=$rc: $(head -c 300 "$T/err"))"
 grep -q "48 cases: 48 ok, 0 failed, 0 missing" "$T/out" && ok "local: the run says 48 ok" || no "local: the run says 48 ok"
 ! grep -q "$(printf '\r')" "$T/err" && ok "local: no progress bar when stderr is not a terminal" || no "local: no progress bar when stderr is not a terminal"
+if command -v script >/dev/null 2>&1; then
+  script -qc "'$H' sweep run data/sweeps/road_small.ini --out '$T/tty'" /dev/null </dev/null >"$T/tty.out" 2>&1
+  grep -q "sweep \[##############################\] 100% 48/48 cases, 0 failed" "$T/tty.out" &&
+    ok "local: a progress bar on a terminal" || no "local: a progress bar on a terminal ($(tr '\r' '\n' <"$T/tty.out" | tail -2))"
+else
+  no "local: a progress bar on a terminal (script, util-linux, is missing)"
+fi
 head -1 "$T/small/results.csv" | grep -q '^case,id,status,cycle,brake.regen_limit_nm,brake.regen_cutoff_rpm,vehicle.mass_kg,duration_s,' &&
   head -1 "$T/small/results.csv" | grep -q ',energy_wh.recovered,.*,kwh_per_mi,.*error$' &&
   ok "local: table columns: case, id, status, cycle, parameters, figures, error" || no "local: table columns: case, id, status, cycle, parameters, figures, error"
