@@ -1,5 +1,6 @@
 /* hevlab drives: the simulated CiA 402 drives and DC source of the bench on a CAN bus; EDS files. */
 #include <math.h>
+#include <sched.h>
 #include <signal.h>
 #include <stdio.h>
 #include <string.h>
@@ -125,13 +126,25 @@ static int drives_sim(int argc, char **argv)
     sigemptyset(&sa.sa_mask);
     sigaction(SIGINT, &sa, NULL);
     sigaction(SIGTERM, &sa, NULL);
+    /* the simulated drives answer SYNC like hardware would: SCHED_FIFO below the master's 80
+     * when permitted (silently otherwise: they only model the drives' own timing) */
+    struct sched_param sp = {.sched_priority = 70};
+    (void)sched_setscheduler(0, SCHED_FIFO, &sp);
     int rc = co_sim_drives_serve(&h, &stop_requested, verbose, err, sizeof err);
+    drive_feedback_t dm = {0}, dyno = {0};
+    h.sb.dm.read(h.sb.dm.ctx, h.t_us, &dm);
+    h.sb.dyno.read(h.sb.dyno.ctx, h.t_us, &dyno);
+    /* a drive held in fault by its node (0x6007 = 1) reports fault on the bus */
+    if (h.dm.latched)
+        dm.state = DRIVE_STATE_FAULT;
+    if (h.dyno.latched)
+        dyno.state = DRIVE_STATE_FAULT;
     fprintf(stderr, "hevlab: drives sim: %s at t = %.2f s: %llu SYNCs, %llu frames in (%llu "
                     "dropped by --drop-pct, %llu not CANopen); DM %s, dyno %s; EMCYs sent %llu\n",
             rc ? "stopped (error)" : "stopped", (double)h.t_us / 1e6, (unsigned long long)h.syncs,
             (unsigned long long)h.frames_in, (unsigned long long)h.frames_dropped,
-            (unsigned long long)h.frames_ignored, drive_state_name(h.dm.last_state),
-            drive_state_name(h.dyno.last_state),
+            (unsigned long long)h.frames_ignored, drive_state_name(dm.state),
+            drive_state_name(dyno.state),
             (unsigned long long)(h.dm.emcys_sent + h.dyno.emcys_sent));
     if (rc)
         fprintf(stderr, "hevlab: drives sim: %s\n", err);

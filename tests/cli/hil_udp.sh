@@ -1,0 +1,143 @@
+#!/bin/sh
+# CLI suite of [hil] on the virtual bus: hevlab drives sim and hevlab bench run as two processes
+# on udp: (python-can's udp_multicast) inside a private network namespace (unshare -n, as root:
+# no datagram leaves the machine), a python-can observer (Debian's python3-can) checking the SYNC
+# period and the PDO counts, and fault injection: NMT stop and EMCY from the observer, a short
+# RPDO, garbage datagrams, the drives process killed, the master killed. Each ends in the safe
+# state of docs/hil.md. HIL_UDP_DURATION (default 60 s of UDDS) sets the long normal run.
+set -u
+if [ "${HIL_NETNS:-}" != 1 ]; then
+  if [ "$(id -u)" != 0 ] || ! command -v unshare >/dev/null 2>&1 || ! command -v ip >/dev/null 2>&1; then
+    echo "not ok - hil_udp: needs root, unshare and ip for its private network namespace (make deps)"
+    exit 0
+  fi
+  HIL_NETNS=1 exec unshare -n sh "$0" "$@"
+fi
+. "$(dirname "$0")/lib/common.sh"
+PY=/usr/bin/python3
+OBS="$PY $(dirname "$0")/../hil/pycan_observer.py"
+G=239.74.163.2
+BUS=udp:$G
+DUR=${HIL_UDP_DURATION:-60}
+
+if ip link set lo up && ip link set lo multicast on && ip route add 224.0.0.0/4 dev lo; then
+  ok "namespace: lo up with multicast and a 224.0.0.0/4 route"
+else
+  no "namespace set-up"; exit 0
+fi
+$PY -c "import can" 2>/dev/null && ok "python3-can importable" || { no "python3-can importable (make deps)"; exit 0; }
+
+DP=""
+start_drives() { # extra drives-sim options...
+  "$H" drives sim --bus $BUS --bench bench_a "$@" >"$T/drives.log" 2>&1 &
+  DP=$!
+  sleep 0.3
+}
+stop_drives() {
+  [ -n "$DP" ] && kill -INT "$DP" 2>/dev/null && wait "$DP" 2>/dev/null
+  DP=""
+}
+trap 'stop_drives; rm -rf "$T"' EXIT
+
+# observe NAME SECONDS IDLE [args]: the observer in the background (op), once its bus is open
+observe() {
+  name=$1; secs=$2; idle=$3; shift 3
+  : >"$T/$name.ready"
+  $OBS $G "$secs" --until-idle "$idle" "$@" >"$T/$name.obs" 2>"$T/$name.ready" &
+  op=$!
+  i=0
+  while ! grep -q ready "$T/$name.ready" && [ $i -lt 100 ]; do sleep 0.1; i=$((i + 1)); done
+}
+
+# run NAME DURATION [observer args] : bench run against the drives process, the observer beside
+run() {
+  name=$1; dur=$2; shift 2
+  observe "$name" $((dur + 20)) 1.5 "$@"
+  "$H" bench run --bus $BUS --bench bench_a --cycle udds --duration "$dur" --out "$T/$name" \
+    --no-plots >"$T/$name.out" 2>"$T/$name.err"
+  rc=$?
+  wait $op
+}
+
+# 1. the normal run: no frame lost, SYNC period and PDO counts as the observer sees them
+start_drives
+run normal "$DUR"
+stop_drives
+[ $rc -eq 0 ] && ok "bench run over udp: ${DUR} s of UDDS, drives in another process" ||
+  no "bench run over udp ($(head -c 300 "$T/normal.err"))"
+$PY - "$T/normal" "$T/normal.obs" "$DUR" <<'PY' && ok "no TPDO lost or late; observer: SYNC period 10 ms, one TPDO1/TPDO2 per node per SYNC" || no "no frame lost, SYNC period, PDO counts"
+import json, sys
+h = json.load(open(sys.argv[1] + "/summary.json"))["hil"]
+o = json.load(open(sys.argv[2])); dur = float(sys.argv[3])
+assert h["tpdo_missed_dm"] == 0 and h["tpdo_missed_dyno"] == 0 and h["tpdo_missed_source"] == 0, h
+n = o["syncs"]
+assert n == h["syncs"] == int(dur * 100) + 1, (n, h["syncs"])
+assert abs(o["period_ms_mean"] - 10.0) < 0.05, o
+for cob in ("181", "182", "183", "281", "282", "283"):
+    assert o["counts"][cob] == n, (cob, o["counts"].get(cob), n)
+for cob in ("201", "202", "301", "302"):  # RPDO1/2 once per tick, + the enable steps and the stop
+    assert n <= o["counts"][cob] <= n + 12, (cob, o["counts"].get(cob), n)
+PY
+
+# 2.-4. the observer injects: the master trips, both drives to quick stop, outputs kept, exit 1
+trip_case() { # name kind pattern
+  start_drives
+  run "$1" 8 --inject "$2" 3
+  stop_drives
+  if [ $rc -eq 1 ] && grep -q "$3" "$T/$1.err" && grep -q '"tripped": *true' "$T/$1/summary.json" &&
+      [ -s "$T/$1/trace.csv" ]; then
+    ok "$4"
+  else
+    no "$4 (rc=$rc: $(head -c 400 "$T/$1.err"))"
+  fi
+}
+trip_case nmt nmt-stop "NMT command 0x02 to node 1\|left operational" "observer's NMT stop of node 1 trips the master"
+trip_case emcy emcy "EMCY from dyno drive (node 2): 0x1000" "observer's EMCY (node 2, 0x1000) trips the master"
+trip_case short short-pdo "EMCY from DM drive (node 1): 0x8210" "a short RPDO: the drive's EMCY 0x8210 trips the master"
+grep -q "dyno drive: quick stop\|quick stop, 0 N m" "$T/emcy.err" && ok "trip report says both drives quick stop at 0 N m" || no "trip report says quick stop"
+
+# 5. garbage datagrams on the bus: counted and dropped by the CAN layer, the run goes on
+start_drives
+run garbage 6 --inject garbage 2
+stop_drives
+[ $rc -eq 0 ] && ok "garbage datagrams: dropped, the run completes" || no "garbage datagrams ($(head -c 300 "$T/garbage.err"))"
+
+# 6. the drives process killed: TPDO timeout within two periods, exit 1, trace up to the trip
+start_drives
+observe kill 30 1.5
+"$H" bench run --bus $BUS --bench bench_a --cycle udds --duration 20 --out "$T/kill" --no-plots \
+  >"$T/kill.out" 2>"$T/kill.err" &
+mp=$!
+sleep 6
+kill -KILL "$DP"; wait "$DP" 2>/dev/null; DP=""
+wait $mp; rc=$?
+wait $op
+$PY - "$T/kill" <<'PY' && [ $rc -eq 1 ] && grep -q "TPDO timeout" "$T/kill.err" && ok "drives process killed: TPDO timeout trips within two periods" || no "drives process killed (rc=$rc: $(head -c 300 "$T/kill.err"))"
+import json, sys
+s = json.load(open(sys.argv[1] + "/summary.json"))
+h = s["hil"]
+assert h["tripped"] and "TPDO timeout" in h["trip_cause"], h
+rows = open(sys.argv[1] + "/trace.csv").read().splitlines()
+t_end = float(rows[-1].split(",")[0])
+assert abs(t_end - h["trip_t_s"]) < 0.011, (t_end, h["trip_t_s"])
+PY
+
+# 7. the master killed: the simulated drives stop on their own (heartbeat consumer 100 ms / RPDO
+# dead-man 100 ms): quick stop, then fault, with their EMCYs on the bus
+start_drives
+observe master 40 2
+"$H" bench run --bus $BUS --bench bench_a --cycle udds --duration 40 --out "$T/master" --no-plots \
+  >/dev/null 2>&1 &
+mp=$!
+sleep 25   # UDDS moves from 20 s on
+kill -KILL $mp; wait $mp 2>/dev/null
+wait $op
+sleep 0.5
+stop_drives
+$PY - "$T/master.obs" <<'PY' && grep -q "DM fault, dyno fault" "$T/drives.log" && ok "master killed: both drives stop on their own (fault, EMCYs within 200 ms)" || no "master killed: drives stop on their own ($(tail -c 300 "$T/drives.log"))"
+import json, sys
+o = json.load(open(sys.argv[1]))
+last = o["last_sync_s"]
+nodes = {e["node"] for e in o["emcys"] if e["code"] in ("0x8130", "0x8250") and e["t_s"] - last < 0.2}
+assert nodes == {1, 2}, o["emcys"]
+PY
