@@ -41,6 +41,12 @@ static void on_pdo(void *ctx, const canopen_msg_t *msg, uint64_t now_us)
         d->tpdo1_sync = d->sync_no;
         d->got_tpdo1 = true;
         d->misses_in_row = 0;
+        if (d->speed_limit_radps > 0.0f && d->m->running &&
+            fabsf(cia402_radps_from_velocity(&d->scale, d->velocity)) > d->speed_limit_radps)
+            co_master_trip(d->m, d->sample_us, CIA402_DRIVE_FAULT_OVERSPEED,
+                           "overspeed: %s at %.0f rpm (limit %.0f rpm)", d->name,
+                           (double)cia402_radps_from_velocity(&d->scale, d->velocity) * 30.0 / M_PI,
+                           (double)d->speed_limit_radps * 30.0 / M_PI);
         break;
     case 2:
         d->position_inc = (int32_t)v[0];

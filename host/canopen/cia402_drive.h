@@ -42,7 +42,11 @@ typedef struct {
     uint16_t last_cw;
     uint16_t last_lim[2];
     uint32_t ticks;
+    float speed_limit_radps;   /* overspeed guard: |velocity actual| above it trips (0 = off) */
 } cia402_drive_t;
+
+/* Error code of an overspeed trip (CiA 402: 0x8400 velocity speed controller). */
+#define CIA402_DRIVE_FAULT_OVERSPEED 0x8400u
 
 void cia402_drive_init(cia402_drive_t *d, co_master_t *m, uint8_t node, const char *name,
                        const cia402_scale_t *scale);

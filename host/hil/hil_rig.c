@@ -102,6 +102,9 @@ static int rig_open(void *ctx, const vehicle_params_t *v, const bench_plant_para
         return -1;
     for (unsigned i = 0; i < r->m.nodes; i++)
         r->m.node[i].heartbeat_timeout_ms = 3u * r->o.node_heartbeat_ms;
+    /* overspeed guard: 10 % above the drives' speed limits of the bench file */
+    r->dm.speed_limit_radps = (float)(1.1 * pp->pmsm.loop.speed_max_radps);
+    r->dyno.speed_limit_radps = (float)(1.1 * pp->dcm.loop.speed_max_radps);
     if (co_sync_bind(&r->sync, &r->m, &r->dm, &r->dyno, &r->src, r->have_sim ? &r->sim : NULL,
                      period_us, r->o.realtime, (size_t)ticks + 1, &r->clock)) {
         snprintf(err, err_len, "out of memory for %llu ticks of measurements",
