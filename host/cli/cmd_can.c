@@ -71,7 +71,7 @@ static double now_s(void)
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
-/* Options shared by the subcommands that open a bus. */
+/* The options of every subcommand (each reads the ones its table names). */
 typedef struct {
     const char *bus;
     const char *capture;
@@ -102,7 +102,8 @@ typedef struct {
 
 #define OFF(f) offsetof(can_args_t, f)
 
-/* Parses argv[1..] against specs; up to max_words positional words: the bus, then frames. */
+/* Parses argv[1..] against specs; max_words: 0 = no positional words, 1 = the bus, more = the
+ * bus and then frames (up to the size of a->frames). */
 static int parse_args(const char *cmd, int argc, char **argv, const arg_spec_t *specs,
                       size_t nspecs, int max_words, can_args_t *a)
 {
@@ -135,8 +136,10 @@ static int parse_args(const char *cmd, int argc, char **argv, const arg_spec_t *
             *(double *)field = x;
         } else if (!a->bus && max_words > 0) {
             a->bus = w;
-        } else if (a->bus && a->nframes + 1 < max_words &&
-                   a->nframes < (int)(sizeof a->frames / sizeof a->frames[0])) {
+        } else if (a->bus && max_words > 1) {
+            if (a->nframes == (int)(sizeof a->frames / sizeof a->frames[0]))
+                return cli_usage_error("can %s: at most %d frames in one call ('%s' is one more)",
+                                       cmd, a->nframes, w);
             a->frames[a->nframes++] = w;
         } else {
             return cli_usage_error("can %s: unexpected argument '%s' (hevlab can --help)", cmd, w);

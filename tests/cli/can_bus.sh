@@ -73,6 +73,7 @@ expect_exit "can send: bad frame named with its column" 2 "frame 2 '12G#00': col
   "$H" can send mem:x 123#00 12G#00
 expect_exit "can send: nine data bytes" 2 "more than 8 data bytes" "$H" can send mem:x 123#001122334455667788
 expect_exit "can send: no frame" 2 "at least one frame" "$H" can send mem:x
+expect_exit "can send: at most 256 frames" 2 "at most 256 frames in one call" "$H" can send mem:x $(yes 123#00 | head -n 257)
 expect_exit "can dump: unknown bus kind" 2 "bus 'serial:x': unknown kind" "$H" can dump serial:x
 expect_exit "can dump: unicast group refused" 2 "10.0.0.1 is not a multicast group" "$H" can dump udp:10.0.0.1
 expect_exit "can dump: bad port" 2 "port '70000' is not a number 1..65535" "$H" can dump udp:239.74.163.2:70000
