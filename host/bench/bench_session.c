@@ -164,6 +164,10 @@ static void write_summary(FILE *f, const bench_session_opts_t *o, const vehicle_
     json_num(&j, "min_speed_mps", b->min_speed_mps);
     json_bool(&j, "safety_stop", ss->safety_stop);
     json_num(&j, "safety_stop_t_s", ss->safety_stop ? ss->safety_stop_t_s : 0.0);
+    /* SIGINT/SIGTERM: the figures are of the run up to there (duration_s stays the one asked) */
+    bool interrupted = ss->loop.end == BENCH_END_STOPPED;
+    json_bool(&j, "interrupted", interrupted);
+    json_num(&j, "interrupted_t_s", interrupted ? (double)ss->loop.end_t_us / 1e6 : 0.0);
     json_num(&j, "dm_torque_saturated_s", b->dm_saturated_s);
     json_num(&j, "speed_error_rms_mps", b->speed.speed_error_rms_mps);
     json_num(&j, "speed_error_max_mps", b->speed.speed_error_max_mps);
@@ -482,6 +486,11 @@ int bench_session_run(const bench_session_opts_t *o)
                    (unsigned long long)sink_thread_dropped(&ss->thread));
         if (o->rig && o->rig->report)
             o->rig->report(o->rig->ctx, stdout);
+    }
+    if (fflush(stdout) != 0 || ferror(stdout)) { /* --json or the report into a full disk or pipe */
+        fprintf(stderr, "hevlab: bench sim: writing to stdout failed: %s\n", strerror(errno));
+        rc = EXIT_FAILURE_RUN;
+        goto done;
     }
     if (ss->loop.end == BENCH_END_STOPPED) {
         fprintf(stderr, "hevlab: bench sim: interrupted at t = %.2f s (trace and summary kept up "

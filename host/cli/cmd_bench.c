@@ -39,7 +39,9 @@ static void bench_help(FILE *f)
           "  --out DIR             output directory (created)\n"
           "  --json                print the summary as one JSON object on stdout\n\n"
           "A progress bar is drawn on stderr when stderr is a terminal and the run takes\n"
-          "longer than a second. Exit status: 0 ok, 1 run failed (solver), 2 bad input.\n",
+          "longer than a second. Ctrl-C or SIGTERM ends the run at the next tick with trace,\n"
+          "summary (\"interrupted\": true) and plots kept. Exit status: 0 ok, 1 run failed\n"
+          "(solver, a write error, a full stdout), tripped or interrupted, 2 bad input.\n",
           f);
 }
 
