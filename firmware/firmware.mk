@@ -1,6 +1,6 @@
 # Firmware images for the two Uno boards (included by the top Makefile): make firmware, make flash.
 #   build/avr/<role>.elf/.hex/.map, avr-size after every link.
-#   make flash BOARD=vcu|speed PORT=/dev/ttyACM0
+#   make flash BOARD=vcu|speed PORT=/dev/ttyACM0, make flash-all PORT_VCU=... PORT_SPEED=...
 # The images are built with link-time optimisation and call prologues (-flto -mcall-prologues
 # -fno-inline-small-functions -fno-split-wide-types -fno-move-loop-invariants): 5.5 KB less flash
 # than plain -Os (docs/firmware.md). common/ is
@@ -107,8 +107,19 @@ $(AVRB)/%.hex: $(AVRB)/%.elf
 	$(MSG) HEX $@
 	$(Q)avr-objcopy -O ihex -R .eeprom $< $@
 
+# make flash BOARD=vcu|speed PORT=/dev/ttyACM0; make flash-all PORT_VCU=... PORT_SPEED=... (speed
+# board first, then the VCU). firmware/flash.sh checks avrdude, the image, the port (exists, a
+# character device, not busy) and says when the board does not answer. FLASH_ATTEMPTS: avrdude's
+# sync attempts (about 5 s each on a silent port).
+FLASH_ATTEMPTS ?= 3
 FW_FLASH_ROLE := $(filter $(FW_ROLES),$(BOARD))
+.PHONY: flash-all
 flash: $(if $(FW_FLASH_ROLE),$(AVRB)/$(FW_FLASH_ROLE).hex)
-	@test -n "$(FW_FLASH_ROLE)" || { echo "make flash: BOARD=vcu|speed PORT=/dev/ttyACM0"; exit 2; }
-	@test -n "$(PORT)" || { echo "make flash: PORT=/dev/ttyACM0 is required"; exit 2; }
-	avrdude -c arduino -p m328p -b 115200 -P $(PORT) -U flash:w:$(AVRB)/$(FW_FLASH_ROLE).hex:i
+	@test -n "$(FW_FLASH_ROLE)" || { echo "make flash: BOARD=vcu|speed PORT=/dev/ttyACM0 (or make flash-all PORT_VCU=... PORT_SPEED=...)" >&2; exit 2; }
+	@sh firmware/flash.sh $(FW_FLASH_ROLE) "$(PORT)" $(AVRB)/$(FW_FLASH_ROLE).hex $(FLASH_ATTEMPTS)
+
+flash-all: $(AVRB)/speed.hex $(AVRB)/vcu.hex
+	@test -n "$(PORT_VCU)" -a -n "$(PORT_SPEED)" || { echo "make flash-all: PORT_VCU=/dev/ttyACM0 PORT_SPEED=/dev/ttyACM1 are required (one port per board)" >&2; exit 2; }
+	@test "$(PORT_VCU)" != "$(PORT_SPEED)" || { echo "make flash-all: PORT_VCU and PORT_SPEED are the same port ($(PORT_VCU))" >&2; exit 2; }
+	@sh firmware/flash.sh speed "$(PORT_SPEED)" $(AVRB)/speed.hex $(FLASH_ATTEMPTS)
+	@sh firmware/flash.sh vcu "$(PORT_VCU)" $(AVRB)/vcu.hex $(FLASH_ATTEMPTS)
