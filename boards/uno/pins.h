@@ -5,13 +5,13 @@
 /* docs/wiring.md is this table; keep the two equal.
  *  Arduino  AVR   VCU board (I2C master, USB serial)      speed board (I2C slave)
  *  D0/D1    PD0/1 USB serial RX/TX (115200 8N1)           (serial, unused)
- *  D2       PD2   motor drive enable (high = enabled)     engine Hall (INT0, rising)
- *  D3       PD3   -                                       generator Hall (INT1, rising)
+ *  D2       PD2   motor drive enable (high = enabled)     engine Hall (INT0, both edges)
+ *  D3       PD3   -                                       generator Hall (INT1, both edges)
  *  D4       PD4   starter relay (high = crank)            -
  *  D5       PD5   jumper: ring coupling fitted (to GND)   -
  *  D6       PD6   jumper: ring gear locked (to GND)       -
  *  D7       PD7   jumper: sun gear locked (to GND)        -
- *  D8       PB0   ignition enable (low = engine kill)     motor Hall (ICP1, rising)
+ *  D8       PB0   ignition enable (low = engine kill)     motor Hall (ICP1, both edges)
  *  D9       PB1   throttle servo (OC1A, 1-2 ms @ 100 Hz)  -
  *  D10      PB2   motor drive command (OC1B, 1-2 ms)      -
  *  D11      PB3   generator DC/DC PWM (OC2A, 31.4 kHz)    -
