@@ -74,7 +74,7 @@ for t in a_off a_on b_off b_on; do
     "$(json_get "$j" energy_wh friction)"
 done
 
-for part in bench hev fil fidelity; do
+for part in bench hev fil fidelity sweep; do
   script="$here/demo_$part.sh"
   if [ -f "$script" ]; then
     echo
