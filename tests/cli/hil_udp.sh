@@ -65,7 +65,7 @@ run normal "$DUR"
 stop_drives
 [ $rc -eq 0 ] && ok "bench run over udp: ${DUR} s of UDDS, drives in another process" ||
   no "bench run over udp ($(head -c 300 "$T/normal.err"))"
-$PY - "$T/normal" "$T/normal.obs" "$DUR" <<'PY' && ok "no frame lost (observer: one TPDO1/TPDO2 per node per SYNC), SYNC period 10 ms; SYNC period 10 ms, master missed none unless it overran" || no "no frame lost, SYNC period, PDO counts"
+$PY - "$T/normal" "$T/normal.obs" "$DUR" <<'PY' && ok "no frame lost (observer: one TPDO1/TPDO2 per node per SYNC), SYNC period 10 ms, master missed none unless it overran" || no "no frame lost, SYNC period, PDO counts"
 import json, sys
 h = json.load(open(sys.argv[1] + "/summary.json"))["hil"]
 o = json.load(open(sys.argv[2])); dur = float(sys.argv[3])
