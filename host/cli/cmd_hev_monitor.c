@@ -14,20 +14,30 @@
 int cmd_hev_monitor(int argc, char **argv);
 
 static const char monitor_help[] =
-    "usage: hevlab hev monitor --port /dev/ttyACM0 [--seconds N] [--baud B] [commands...] [--quiet] [--json]\n\n"
-    "Opens the VCU's serial port (a real board, or the pseudo-terminal of `hevlab hev fil --pty`), sends\n"
-    "the commands in order (each waits for its ACK), then prints one line per telemetry frame for N\n"
-    "seconds (default 5) while sending heartbeats, and ends with the link statistics.\n"
+    "usage: hevlab hev monitor --port /dev/ttyACM0 [--seconds N] [--baud B] [--no-reset] [commands...]\n"
+    "                          [--quiet] [--json]\n\n"
+    "Opens the VCU's serial port (a real board, or the pseudo-terminal of `hevlab hev fil --pty`), waits\n"
+    "for the board (opening an Uno's port resets it: its INFO frame comes after the bootloader, about\n"
+    "1 s; nothing is sent before it), sends the commands in order (each waits for its ACK), then prints\n"
+    "one line per telemetry frame for N seconds (default 5) while sending heartbeats, and ends with the\n"
+    "link statistics. Nothing is sent that the command line did not ask for (heartbeats only while\n"
+    "printing telemetry).\n"
     "commands: --stop --start --mode drive-cycle|driver|io --config electric|series|parallel|split\n"
     "          --soc-window LO,HI --driver-speed MPS --cycle udds --telem-ms N (0 = off)\n"
     "          --get ID --set ID=VALUE --save --defaults   (IDs: docs/protocol-serial.md)\n"
     "The port must be a terminal or pseudo-terminal; bytes it received before it was opened are\n"
-    "discarded. --baud: 9600, 19200, 38400, 57600, 115200 (default) or 230400. Each command waits\n"
-    "3 s for its answer. The statistics count the bytes the frame decoder dropped (noise).\n"
+    "discarded. The board is up at its INFO frame, or when its telemetry has been arriving for\n"
+    "0.25 s (it did not reset); 3 s without either is an error. --no-reset: for an adapter without\n"
+    "auto-reset (no DTR): does not wait for INFO and clears HUPCL, so closing the port does not drop\n"
+    "DTR. --baud: 9600, 19200, 38400, 57600, 115200 (default) or 230400. A command (or --get) with\n"
+    "no answer within 1.5 s is sent again, 3 times in all. The statistics count the bytes the frame\n"
+    "decoder dropped (noise).\n"
     "Exit status: 0 ok, 1 the board does not answer, refuses a command or the port fails,\n"
     "2 bad input (an option, a value out of range, a port that is not a serial port).\n";
 
-#define MONITOR_ANSWER_MS 3000 /* how long a command (or --get) waits for its answer */
+#define MONITOR_TRY_MS 1500 /* how long one attempt of a command (or --get) waits for its answer */
+#define MONITOR_TRIES 3     /* attempts in all (the same frame again) */
+#define MONITOR_BOOT_MS 3000 /* how long the monitor waits for the board after opening the port */
 
 typedef struct {
     uint32_t telemetry, frames, other;
@@ -90,39 +100,42 @@ static int param_get(serial_link_t *l, mon_t *m, const char *port, uint8_t pid)
     uint8_t p[FRAME_MAX_PAYLOAD];
     msg_param_t prm = {.param_id = pid, .value = 0};
     uint8_t len = msg_pack_param(p, &prm);
-    if (serial_link_send(l, MSG_PARAM_GET, p, len) != 0)
-        return fprintf(stderr, "hevlab: hev monitor: --get %u: %s: I/O error (%s)\n", pid, port,
-                       serial_link_io_error(l)),
-               EXIT_FAILURE_RUN;
-    double end = monitor_now_s() + MONITOR_ANSWER_MS / 1000.0;
-    for (;;) {
-        int left_ms = (int)((end - monitor_now_s()) * 1000.0);
-        if (left_ms <= 0)
-            return fprintf(stderr, "hevlab: hev monitor: --get %u: no answer within %d ms\n", pid,
-                           MONITOR_ANSWER_MS),
-                   EXIT_FAILURE_RUN;
-        frame_t f;
-        int r = serial_link_recv(l, &f, left_ms);
-        if (r < 0)
+    for (int k = 0; k < MONITOR_TRIES; k++) {
+        if (serial_link_send(l, MSG_PARAM_GET, p, len) != 0)
             return fprintf(stderr, "hevlab: hev monitor: --get %u: %s: I/O error (%s)\n", pid, port,
                            serial_link_io_error(l)),
                    EXIT_FAILURE_RUN;
-        if (r == 0)
-            continue;
-        msg_param_t got;
-        msg_ack_t a;
-        if (f.id == MSG_PARAM_VALUE && msg_unpack_param(f.payload, f.len, &got) && got.param_id == pid) {
-            m->frames++;
-            fprintf(m->json ? stderr : stdout, "param %u = %ld\n", got.param_id, (long)got.value);
-            return 0;
+        double end = monitor_now_s() + MONITOR_TRY_MS / 1000.0;
+        for (;;) {
+            int left_ms = (int)((end - monitor_now_s()) * 1000.0);
+            if (left_ms <= 0)
+                break;
+            frame_t f;
+            int r = serial_link_recv(l, &f, left_ms);
+            if (r < 0)
+                return fprintf(stderr, "hevlab: hev monitor: --get %u: %s: I/O error (%s)\n", pid, port,
+                               serial_link_io_error(l)),
+                       EXIT_FAILURE_RUN;
+            if (r == 0)
+                continue;
+            msg_param_t got;
+            msg_ack_t a;
+            if (f.id == MSG_PARAM_VALUE && msg_unpack_param(f.payload, f.len, &got) && got.param_id == pid) {
+                m->frames++;
+                fprintf(m->json ? stderr : stdout, "param %u = %ld\n", got.param_id, (long)got.value);
+                return 0;
+            }
+            if (f.id == MSG_ACK && msg_unpack_ack(f.payload, f.len, &a) && a.acked_id == MSG_PARAM_GET) {
+                m->frames++;
+                return fprintf(stderr, "hevlab: hev monitor: --get %u refused (%d)\n", pid, a.status),
+                       EXIT_FAILURE_RUN;
+            }
+            on_frame(m, &f);
         }
-        if (f.id == MSG_ACK && msg_unpack_ack(f.payload, f.len, &a) && a.acked_id == MSG_PARAM_GET) {
-            m->frames++;
-            return fprintf(stderr, "hevlab: hev monitor: --get %u refused (%d)\n", pid, a.status),
-                   EXIT_FAILURE_RUN;
-        }
-        on_frame(m, &f);
     }
+    return fprintf(stderr, "hevlab: hev monitor: --get %u: no answer (sent %d times, %d ms each)\n", pid,
+                   MONITOR_TRIES, MONITOR_TRY_MS),
+           EXIT_FAILURE_RUN;
 }
 
 /* A whole decimal integer in [lo, hi] (no hex, no trailing text, no truncation). */
@@ -224,7 +237,8 @@ static int run_command(serial_link_t *l, mon_t *m, const char *port, const char 
     } else {
         return cli_usage_error("hev monitor: unknown argument '%s' (hevlab hev monitor --help)", a);
     }
-    int st = serial_link_command(l, id, p, len, MONITOR_ANSWER_MS, on_frame, m);
+    int sent = 0;
+    int st = serial_link_command_tries(l, id, p, len, MONITOR_TRY_MS, MONITOR_TRIES, &sent, on_frame, m);
     if (st == SERIAL_LINK_IO_ERROR)
         return fprintf(stderr, "hevlab: hev monitor: %s%s%s: %s: I/O error (%s)\n", a, *used ? " " : "",
                        *used ? v : "", port, serial_link_io_error(l)),
@@ -233,7 +247,7 @@ static int run_command(serial_link_t *l, mon_t *m, const char *port, const char 
         fprintf(stderr, "hevlab: hev monitor: %s%s%s: %s", a, *used ? " " : "", *used ? v : "",
                 st == SERIAL_LINK_TIMEOUT ? "no answer" : "refused");
         if (st == SERIAL_LINK_TIMEOUT)
-            fprintf(stderr, " within %d ms\n", MONITOR_ANSWER_MS);
+            fprintf(stderr, " (sent %d times, %d ms each)\n", sent, MONITOR_TRY_MS);
         else
             fprintf(stderr, " (%d)\n", st);
         return EXIT_FAILURE_RUN;
@@ -251,7 +265,7 @@ int cmd_hev_monitor(int argc, char **argv)
     long baud = 115200;
     mon_t m;
     memset(&m, 0, sizeof m);
-    int json = 0;
+    int json = 0, no_reset = 0;
     for (int i = 1; i < argc; i++) {
         if (!strcmp(argv[i], "--port") && i + 1 < argc)
             port = argv[++i];
@@ -267,6 +281,8 @@ int cmd_hev_monitor(int argc, char **argv)
             m.quiet = 1;
         else if (!strcmp(argv[i], "--json"))
             json = 1, m.quiet = 1, m.json = 1;
+        else if (!strcmp(argv[i], "--no-reset"))
+            no_reset = 1;
     }
     if (!port)
         return cli_usage_error("hev monitor: --port DEVICE is required");
@@ -275,13 +291,31 @@ int cmd_hev_monitor(int argc, char **argv)
     if (serial_link_open(&l, port, (uint32_t)baud, err, sizeof err) != 0)
         return fprintf(stderr, "hevlab: hev monitor: %s\n", err), EXIT_BAD_INPUT;
     int rc = 0;
+    if (no_reset) {
+        if (serial_link_keep_dtr(&l) != 0)
+            fprintf(stderr, "hevlab: hev monitor: %s: cannot clear HUPCL (DTR drops at close)\n", port);
+    } else {
+        int up = serial_link_wait_boot(&l, MONITOR_BOOT_MS, on_frame, &m);
+        if (up < 0) {
+            fprintf(stderr, "hevlab: hev monitor: %s: I/O error while waiting for the board (%s)\n", port,
+                    serial_link_io_error(&l));
+            rc = EXIT_FAILURE_RUN;
+        } else if (up == 0) {
+            fprintf(stderr, "hevlab: hev monitor: %s: the board did not come up within %d ms of opening the "
+                                 "port (no INFO frame, no telemetry; an Uno resets when its port opens and "
+                                 "answers after its bootloader): check the port and --baud; for a board that "
+                                 "does not reset and sends no telemetry, --no-reset\n",
+                    port, MONITOR_BOOT_MS);
+            rc = EXIT_FAILURE_RUN;
+        }
+    }
     for (int i = 1; i < argc && rc == 0; i++) {
         const char *a = argv[i];
         if (!strcmp(a, "--port") || !strcmp(a, "--seconds") || !strcmp(a, "--baud")) {
             i++;
             continue;
         }
-        if (!strcmp(a, "--quiet") || !strcmp(a, "--json"))
+        if (!strcmp(a, "--quiet") || !strcmp(a, "--json") || !strcmp(a, "--no-reset"))
             continue;
         int used = 0;
         rc = run_command(&l, &m, port, a, i + 1 < argc ? argv[i + 1] : NULL, &used);

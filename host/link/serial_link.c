@@ -80,25 +80,13 @@ void serial_link_close(serial_link_t *l)
     l->fd = -1;
 }
 
+static int send_bytes(serial_link_t *l, const uint8_t *buf, size_t n);
+
 int serial_link_send(serial_link_t *l, uint8_t id, const uint8_t *payload, uint8_t len)
 {
     uint8_t buf[FRAME_MAX_BYTES];
     size_t n = frame_encode(buf, sizeof buf, id, l->tx_seq++, payload, len);
-    size_t off = 0;
-    while (off < n) {
-        ssize_t w = write(l->fd, buf + off, n - off);
-        if (w < 0 && errno != EAGAIN && errno != EINTR) {
-            l->io_errno = errno;
-            return -1;
-        }
-        if (w < 0) {
-            struct pollfd p = {l->fd, POLLOUT, 0};
-            poll(&p, 1, 100);
-            continue;
-        }
-        off += (size_t)w;
-    }
-    return 0;
+    return send_bytes(l, buf, n);
 }
 
 static long now_ms(void)
@@ -147,26 +135,96 @@ int serial_link_recv(serial_link_t *l, frame_t *out, int timeout_ms)
     }
 }
 
+static int send_bytes(serial_link_t *l, const uint8_t *buf, size_t n)
+{
+    size_t off = 0;
+    while (off < n) {
+        ssize_t w = write(l->fd, buf + off, n - off);
+        if (w < 0 && errno != EAGAIN && errno != EINTR) {
+            l->io_errno = errno;
+            return -1;
+        }
+        if (w < 0) {
+            struct pollfd p = {l->fd, POLLOUT, 0};
+            poll(&p, 1, 100);
+            continue;
+        }
+        off += (size_t)w;
+    }
+    return 0;
+}
+
 int serial_link_command(serial_link_t *l, uint8_t id, const uint8_t *payload, uint8_t len, int timeout_ms,
                         void (*on_other)(void *ctx, const frame_t *f), void *ctx)
 {
-    if (serial_link_send(l, id, payload, len) != 0)
-        return SERIAL_LINK_IO_ERROR;
-    long end = now_ms() + timeout_ms;
+    return serial_link_command_tries(l, id, payload, len, timeout_ms, 1, NULL, on_other, ctx);
+}
+
+int serial_link_command_tries(serial_link_t *l, uint8_t id, const uint8_t *payload, uint8_t len, int attempt_ms,
+                              int tries, int *sent, void (*on_other)(void *ctx, const frame_t *f), void *ctx)
+{
+    uint8_t buf[FRAME_MAX_BYTES];
+    size_t n = frame_encode(buf, sizeof buf, id, l->tx_seq++, payload, len);
+    if (sent)
+        *sent = 0;
+    for (int k = 0; k < tries; k++) {
+        if (send_bytes(l, buf, n) != 0)
+            return SERIAL_LINK_IO_ERROR;
+        if (sent)
+            (*sent)++;
+        long end = now_ms() + attempt_ms;
+        for (;;) {
+            long left = end - now_ms();
+            if (left <= 0)
+                break;
+            frame_t f;
+            int r = serial_link_recv(l, &f, (int)left);
+            if (r < 0)
+                return SERIAL_LINK_IO_ERROR;
+            if (r == 0)
+                break;
+            msg_ack_t a;
+            if (f.id == MSG_ACK && msg_unpack_ack(f.payload, f.len, &a) && a.acked_id == id)
+                return a.status;
+            if (on_other)
+                on_other(ctx, &f);
+        }
+    }
+    return SERIAL_LINK_TIMEOUT;
+}
+
+int serial_link_wait_boot(serial_link_t *l, int timeout_ms, void (*on_other)(void *ctx, const frame_t *f), void *ctx)
+{
+    long end = now_ms() + timeout_ms, first_telemetry = -1;
     for (;;) {
         long left = end - now_ms();
         if (left <= 0)
-            return SERIAL_LINK_TIMEOUT;
+            return 0;
         frame_t f;
         int r = serial_link_recv(l, &f, (int)left);
         if (r < 0)
-            return SERIAL_LINK_IO_ERROR;
+            return -1;
         if (r == 0)
-            return SERIAL_LINK_TIMEOUT;
-        msg_ack_t a;
-        if (f.id == MSG_ACK && msg_unpack_ack(f.payload, f.len, &a) && a.acked_id == id)
-            return a.status;
+            return 0;
         if (on_other)
             on_other(ctx, &f);
+        if (f.id == MSG_INFO)
+            return SERIAL_LINK_BOOT_INFO;
+        if (f.id == MSG_TELEMETRY) { /* one frame could still be in the adapter from before the reset */
+            long t = now_ms();
+            if (first_telemetry < 0)
+                first_telemetry = t;
+            else if (t - first_telemetry >= SERIAL_LINK_RUNNING_MS)
+                return SERIAL_LINK_BOOT_RUNNING;
+        }
     }
+}
+
+int serial_link_keep_dtr(serial_link_t *l)
+{
+    struct termios t;
+    if (tcgetattr(l->fd, &t) != 0)
+        return -1;
+    t.c_cflag &= (tcflag_t)~HUPCL;
+    return tcsetattr(l->fd, TCSANOW, &t);
 }

@@ -1,4 +1,4 @@
-/* Tests of `hevlab hev monitor` against a scripted board on a pseudo-terminal: ports, values, answers, noise. */
+/* Tests of `hevlab hev monitor` against a scripted board on a pseudo-terminal: ports, values, answers, noise, boot. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -23,11 +23,17 @@
 
 int cmd_hev_monitor(int argc, char **argv); /* host/cli/cmd_hev_monitor.c */
 
-/* What the scripted board does. It answers every command with ACK OK and every PARAM_GET with
- * the PARAM_VALUE of the asked id (value 1000 + id), unless told otherwise. */
+/* What the scripted board does. Like an Uno, it boots when the monitor opens the port (seen as the
+ * port's termios set up): INFO info_delay_ms later (100 ms unless told; the bootloader runs
+ * before it), then telemetry. It answers every command with ACK OK and every PARAM_GET with the
+ * PARAM_VALUE of the asked id (value 1000 + id), unless told otherwise. */
 typedef struct {
     int stale_frames;        /* telemetry at t = 1.00 s queued before the monitor opens the port */
-    int telem_ms;            /* fresh telemetry (t = 99.00 s) every telem_ms once the monitor spoke */
+    int telem_ms;            /* fresh telemetry (t = 99.00 s) every telem_ms once booted */
+    int info_delay_ms;       /* INFO this long after the open (0 = 100 ms) */
+    int no_info;             /* boots without INFO (a board that did not reset) */
+    int silent;              /* never boots: no INFO, no telemetry */
+    int drop_commands;       /* ignores the first this many commands (not heartbeats) */
     int wrong_id_first;      /* a PARAM_GET is first answered with the value of another id */
     int flood_before_answer; /* telemetry frames sent before the answer to a PARAM_GET ... */
     int answer_delay_ms;     /* ... and the answer this late */
@@ -35,6 +41,10 @@ typedef struct {
     uint8_t hangup_on;       /* close the port when this command arrives (0 = never) */
     /* seen */
     int frames_in, gets, sets;
+    int frames_before_boot; /* frames the monitor sent before the board was up */
+    int commands_in;        /* frames other than heartbeats */
+    int stops_in;
+    int hupcl_after;        /* HUPCL of the port after the monitor ended */
     uint8_t set_id;
     int32_t set_value;
 } board_t;
@@ -102,6 +112,7 @@ static void run_monitor(board_t *b, const char *port, const char *const *args, r
         struct termios raw;
         memset(&raw, 0, sizeof raw);
         cfmakeraw(&raw);
+        raw.c_cflag |= HUPCL; /* as a real port: DTR drops at the last close */
         assert_int_equal(openpty(&master, &slave, name, &raw, NULL), 0);
         port = name;
         fcntl(master, F_SETFL, O_NONBLOCK);
@@ -134,8 +145,8 @@ static void run_monitor(board_t *b, const char *port, const char *const *args, r
     }
     frame_decoder_t dec;
     frame_decoder_init(&dec);
-    int status = 0, spoke = 0, answered_wrong = 0;
-    double t0 = now_s(), next_telem = 0, answer_at = -1;
+    int status = 0, spoke = 0, answered_wrong = 0, opened = 0, booted = 0, dropped = 0;
+    double t0 = now_s(), next_telem = 0, answer_at = -1, boot_at = -1;
     uint8_t answer_id = 0;
     for (;;) {
         pid_t w = waitpid(pid, &status, WNOHANG);
@@ -150,6 +161,21 @@ static void run_monitor(board_t *b, const char *port, const char *const *args, r
             usleep(5000);
             continue;
         }
+        struct termios now;
+        if (!opened && tcgetattr(slave, &now) == 0 && (now.c_cflag & CREAD)) {
+            opened = 1; /* the monitor opened and set up the port: the board resets */
+            boot_at = now_s() + (b->info_delay_ms ? b->info_delay_ms : 100) / 1000.0;
+        }
+        if (opened && !booted && !b->silent && now_s() >= boot_at) {
+            booted = 1;
+            if (!b->no_info) {
+                msg_info_t info = {MSG_PROTOCOL_VERSION, 1, 0x02, 0, 0x0100};
+                uint8_t p[FRAME_MAX_PAYLOAD];
+                uint8_t len = msg_pack_info(p, &info);
+                seq = 0;
+                send_frame(master, MSG_INFO, seq++, p, len);
+            }
+        }
         struct pollfd pf = {master, POLLIN, 0};
         poll(&pf, 1, 5);
         uint8_t buf[256];
@@ -159,6 +185,16 @@ static void run_monitor(board_t *b, const char *port, const char *const *args, r
             frame_t f;
             while (frame_decoder_poll(&dec, &f)) {
                 b->frames_in++;
+                if (!booted)
+                    b->frames_before_boot++;
+                if (f.id != MSG_HEARTBEAT)
+                    b->commands_in++;
+                if (f.id == MSG_STOP)
+                    b->stops_in++;
+                if (f.id != MSG_HEARTBEAT && dropped < b->drop_commands) {
+                    dropped++; /* lost (taken by the bootloader, or noise) */
+                    continue;
+                }
                 if (!spoke) {
                     spoke = 1;
                     for (int k = 0; k < b->noise_bytes; k++) {
@@ -206,15 +242,19 @@ static void run_monitor(board_t *b, const char *port, const char *const *args, r
             send_param(master, &seq, answer_id, 1000 + answer_id);
             answer_at = -1;
         }
-        if (spoke && b->telem_ms > 0 && now_s() >= next_telem) {
+        if (booted && b->telem_ms > 0 && now_s() >= next_telem) {
             send_telemetry(master, &seq, 99000);
             next_telem = now_s() + b->telem_ms / 1000.0;
         }
     }
+    if (slave >= 0) {
+        struct termios t;
+        if (b && tcgetattr(slave, &t) == 0)
+            b->hupcl_after = (t.c_cflag & HUPCL) != 0;
+        close(slave);
+    }
     if (master >= 0)
         close(master);
-    if (slave >= 0)
-        close(slave);
     r->rc = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
     slurp(out, r->out, sizeof r->out);
     slurp(err, r->err, sizeof r->err);
@@ -384,6 +424,87 @@ static void io_error_is_not_a_refusal(void **state)
         fail_msg("stderr: %s", r.err);
 }
 
+/* Issue 16: the port's open resets an Uno; the monitor sent its first command at once (lost in the
+ * bootloader) and never again. Now: nothing before INFO, and a command with no answer is sent
+ * again. The board boots 800 ms after the open and drops the first command. */
+static void waits_for_info_and_retries(void **state)
+{
+    (void)state;
+    board_t b = {.info_delay_ms = 800, .drop_commands = 1, .telem_ms = 50};
+    run_t r;
+    const char *args[] = {"--stop", "--seconds", "0.3", "--quiet", NULL};
+    double t0 = now_s();
+    run_monitor(&b, NULL, args, &r);
+    if (r.rc != 0 || !strstr(r.out, "--stop: ok") || !strstr(r.out, "info: protocol"))
+        fail_msg("rc %d, stdout: %.400s, stderr: %s", r.rc, r.out, r.err);
+    assert_int_equal(b.frames_before_boot, 0); /* nothing sent into the bootloader */
+    assert_int_equal(b.stops_in, 2);           /* dropped, then sent again */
+    assert_int_equal(b.commands_in, 2);        /* and nothing else but heartbeats */
+    assert_true(now_s() - t0 >= 0.8);
+}
+
+/* Nothing from the board within the wait: a clear message, exit 1, nothing sent. */
+static void board_that_never_comes_up(void **state)
+{
+    (void)state;
+    board_t b = {.silent = 1};
+    run_t r;
+    const char *args[] = {"--stop", "--seconds", "0", NULL};
+    run_monitor(&b, NULL, args, &r);
+    assert_int_equal(r.rc, 1);
+    assert_int_equal(lines(r.err), 1);
+    if (!strstr(r.err, "did not come up within 3000 ms") || !strstr(r.err, "--no-reset"))
+        fail_msg("stderr: %s", r.err);
+    assert_int_equal(b.frames_in, 0);
+}
+
+/* A board that did not reset (no INFO) but sends telemetry is up after 0.25 s of it. */
+static void running_board_without_info(void **state)
+{
+    (void)state;
+    board_t b = {.no_info = 1, .telem_ms = 50};
+    run_t r;
+    const char *args[] = {"--stop", "--seconds", "0", NULL};
+    run_monitor(&b, NULL, args, &r);
+    if (r.rc != 0 || !strstr(r.out, "--stop: ok"))
+        fail_msg("rc %d, stdout: %.400s, stderr: %s", r.rc, r.out, r.err);
+    assert_int_equal(b.stops_in, 1);
+}
+
+/* A command that never gets an answer: sent 3 times, then "no answer", exit 1. */
+static void command_without_answer_gives_up(void **state)
+{
+    (void)state;
+    board_t b = {.drop_commands = 10};
+    run_t r;
+    const char *args[] = {"--stop", "--seconds", "0", NULL};
+    run_monitor(&b, NULL, args, &r);
+    assert_int_equal(r.rc, 1);
+    if (!strstr(r.err, "--stop: no answer (sent 3 times"))
+        fail_msg("stderr: %s", r.err);
+    assert_int_equal(b.stops_in, 3);
+}
+
+/* --no-reset (adapters without DTR): no wait for INFO, commands at once, HUPCL cleared. */
+static void no_reset_does_not_wait_and_keeps_dtr(void **state)
+{
+    (void)state;
+    board_t b = {.silent = 1};
+    run_t r;
+    const char *args[] = {"--no-reset", "--stop", "--seconds", "0", NULL};
+    double t0 = now_s();
+    run_monitor(&b, NULL, args, &r);
+    assert_int_equal(r.rc, 0);
+    assert_int_equal(b.stops_in, 1);
+    assert_int_equal(b.hupcl_after, 0);
+    assert_true(now_s() - t0 < 2.5);
+    board_t d = {0}; /* without it, the port keeps HUPCL */
+    const char *plain[] = {"--seconds", "0", NULL};
+    run_monitor(&d, NULL, plain, &r);
+    assert_int_equal(r.rc, 0);
+    assert_int_equal(d.hupcl_after, 1);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -395,6 +516,11 @@ int main(void)
         cmocka_unit_test(get_waits_for_a_time_not_a_frame_count),
         cmocka_unit_test(dropped_bytes_are_reported),
         cmocka_unit_test(io_error_is_not_a_refusal),
+        cmocka_unit_test(waits_for_info_and_retries),
+        cmocka_unit_test(board_that_never_comes_up),
+        cmocka_unit_test(running_board_without_info),
+        cmocka_unit_test(command_without_answer_gives_up),
+        cmocka_unit_test(no_reset_does_not_wait_and_keeps_dtr),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
