@@ -51,7 +51,7 @@ ifneq ($(SIMAVR_SRC),)
 HOST_LIBS += $(shell pkg-config --libs simavr 2>/dev/null) -lelf
 endif
 
-.PHONY: all help host avr-check include-check test test-long bench demo deps clean firmware flash
+.PHONY: all help host avr-check include-check format format-check test test-long bench demo deps clean firmware flash
 all: host $(if $(HAVE_AVR),avr-check)
 
 help:
@@ -63,6 +63,7 @@ help:
 	@echo "  make bench      benchmarks; figures go to docs/performance.md by hand"
 	@echo "  make avr-check  compile every common/ source with avr-gcc for the ATmega328P"
 	@echo "  make include-check  check the include rule (which folder may include what)"
+	@echo "  make format     format every C source with .clang-format; make format-check checks it"
 	@echo "  make firmware   build the AVR firmware images (.elf/.hex, avr-size)"
 	@echo "  make flash BOARD=vcu|speed PORT=/dev/ttyACM0   flash a board with avrdude"
 	@echo "  make deps       install the system packages listed in docs/packages.txt"
@@ -116,6 +117,12 @@ $(AVRB)/common/%.o: common/%.c
 
 avr-check: $(AVR_COMMON_OBJ)
 	@echo "  avr-check: $(words $(AVR_COMMON_OBJ)) common/ sources compile for $(AVR_MCU)"
+
+# ---- formatting: .clang-format over every tracked C source --------------------------------------
+format:
+	$(Q)git ls-files '*.c' '*.h' | xargs clang-format -i
+format-check:
+	$(Q)git ls-files '*.c' '*.h' | xargs clang-format --dry-run --Werror
 
 # ---- the include rule of docs/architecture.md, checked -------------------------------------------
 include-check:

@@ -1,4 +1,5 @@
-/* HAL seam: global interrupt enable/disable around data shared with interrupt handlers (inline per board). */
+/* HAL seam: global interrupt enable/disable around data shared with interrupt handlers (inline per
+ * board). */
 #ifndef HAL_IRQ_H
 #define HAL_IRQ_H
 

@@ -1,4 +1,5 @@
-/* Arduino Uno (ATmega328P, 16 MHz): capability flags, clocks and the test point; the pin map is boards/uno/pins.h. docs/wiring.md. */
+/* Arduino Uno (ATmega328P, 16 MHz): capability flags, clocks and the test point; the pin map is
+ * boards/uno/pins.h. docs/wiring.md. */
 #ifndef BOARD_H
 #define BOARD_H
 
@@ -32,11 +33,14 @@
 /* The test point (D12 = PB4) as a single sbi/cbi instruction (2 cycles), so the timed window
  * around the control step holds nothing but the step. */
 #define BOARD_TEST_POINT_SET(on)                                                                   \
-    ((on) ? (*BOARD_PORT_REG(BOARD_PIN_TEST_POINT_PORT) |= (uint8_t)(1u << BOARD_PIN_TEST_POINT_BIT)) \
-          : (*BOARD_PORT_REG(BOARD_PIN_TEST_POINT_PORT) &= (uint8_t)~(1u << BOARD_PIN_TEST_POINT_BIT)))
+    ((on) ? (*BOARD_PORT_REG(BOARD_PIN_TEST_POINT_PORT) |=                                         \
+             (uint8_t)(1u << BOARD_PIN_TEST_POINT_BIT))                                            \
+          : (*BOARD_PORT_REG(BOARD_PIN_TEST_POINT_PORT) &=                                         \
+             (uint8_t) ~(1u << BOARD_PIN_TEST_POINT_BIT)))
 
-#define HAL_TIMER_HZ BOARD_TIMER1_HZ    /* Timer1 at clk/8: 2 MHz counts (0.5 us) */
-#define HAL_UART_BAUD 115200UL          /* U2X, UBRR 16: 117,647 baud (+2.1 %), what the Uno's 16U2 expects */
+#define HAL_TIMER_HZ BOARD_TIMER1_HZ /* Timer1 at clk/8: 2 MHz counts (0.5 us) */
+#define HAL_UART_BAUD                                                                              \
+    115200UL /* U2X, UBRR 16: 117,647 baud (+2.1 %), what the Uno's 16U2 expects */
 #define HAL_ADC_VREF_MV BOARD_ADC_VREF_MV /* AVcc */
 
 #endif

@@ -1,4 +1,5 @@
-/* Uno ADC: interrupt-driven round-robin scan, AVcc reference, 125 kHz ADC clock, per-channel sums. */
+/* Uno ADC: interrupt-driven round-robin scan, AVcc reference, 125 kHz ADC clock, per-channel sums.
+ */
 #include <avr/interrupt.h>
 #include <avr/io.h>
 
@@ -57,7 +58,7 @@ uint16_t hal_adc_take_mv(uint8_t channel)
     adc_count[channel] = 0;
     SREG = sreg;
     if (n > 0)
-        adc_last_mv[channel] =
-            (uint16_t)(((uint32_t)sum * HAL_ADC_VREF_MV + (uint32_t)n * 512u) / ((uint32_t)n * 1024u));
+        adc_last_mv[channel] = (uint16_t)(((uint32_t)sum * HAL_ADC_VREF_MV + (uint32_t)n * 512u) /
+                                          ((uint32_t)n * 1024u));
     return adc_last_mv[channel];
 }

@@ -1,4 +1,5 @@
-/* Uno flash constants (seam boards/hal_flash.h): avr-libc's PROGMEM and LPM reads (pgm_read_byte/word, memcpy_P). */
+/* Uno flash constants (seam boards/hal_flash.h): avr-libc's PROGMEM and LPM reads
+ * (pgm_read_byte/word, memcpy_P). */
 #ifndef BOARDS_UNO_HAL_FLASH_H
 #define BOARDS_UNO_HAL_FLASH_H
 
@@ -18,7 +19,8 @@ static inline __attribute__((always_inline)) uint16_t hal_flash_read_u16(const u
     return pgm_read_word(p);
 }
 
-static inline __attribute__((always_inline)) void hal_flash_copy(void *dst, const void *src, size_t n)
+static inline __attribute__((always_inline)) void hal_flash_copy(void *dst, const void *src,
+                                                                 size_t n)
 {
     memcpy_P(dst, src, n);
 }

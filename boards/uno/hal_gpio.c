@@ -1,4 +1,5 @@
-/* Uno digital outputs (LED D13, test point D12, starter D4, ignition D8, drive enable D2) and gear jumpers (D5-D7): pins of boards/uno/pins.h. */
+/* Uno digital outputs (LED D13, test point D12, starter D4, ignition D8, drive enable D2) and gear
+ * jumpers (D5-D7): pins of boards/uno/pins.h. */
 #include <avr/io.h>
 
 #include "boards/uno/board.h"
@@ -10,7 +11,11 @@ typedef struct {
     uint8_t bit;
 } pin_t;
 
-#define PIN(name) {BOARD_PORT_REG(BOARD_PIN_##name##_PORT), BOARD_DDR_REG(BOARD_PIN_##name##_PORT), BOARD_PIN_##name##_BIT}
+#define PIN(name)                                                                                  \
+    {                                                                                              \
+        BOARD_PORT_REG(BOARD_PIN_##name##_PORT), BOARD_DDR_REG(BOARD_PIN_##name##_PORT),           \
+            BOARD_PIN_##name##_BIT                                                                 \
+    }
 static const pin_t outs[HAL_OUT_COUNT] = {
     [HAL_OUT_LED] = PIN(LED),
     [HAL_OUT_TEST_POINT] = PIN(TEST_POINT),
@@ -18,9 +23,11 @@ static const pin_t outs[HAL_OUT_COUNT] = {
     [HAL_OUT_IGNITION] = PIN(IGNITION),
     [HAL_OUT_DRIVE_ENABLE] = PIN(DRIVE_ENABLE),
 };
-#define JUMPERS ((1u << BOARD_PIN_JUMPER_RING_COUPLED_BIT) | (1u << BOARD_PIN_JUMPER_RING_LOCKED_BIT) | \
-                 (1u << BOARD_PIN_JUMPER_SUN_LOCKED_BIT))
-static const uint8_t in_bits[HAL_IN_COUNT] = {BOARD_PIN_JUMPER_RING_COUPLED_BIT, BOARD_PIN_JUMPER_RING_LOCKED_BIT,
+#define JUMPERS                                                                                    \
+    ((1u << BOARD_PIN_JUMPER_RING_COUPLED_BIT) | (1u << BOARD_PIN_JUMPER_RING_LOCKED_BIT) |        \
+     (1u << BOARD_PIN_JUMPER_SUN_LOCKED_BIT))
+static const uint8_t in_bits[HAL_IN_COUNT] = {BOARD_PIN_JUMPER_RING_COUPLED_BIT,
+                                              BOARD_PIN_JUMPER_RING_LOCKED_BIT,
                                               BOARD_PIN_JUMPER_SUN_LOCKED_BIT};
 
 void hal_gpio_init(void)
@@ -31,7 +38,7 @@ void hal_gpio_init(void)
 #error "LED and test point are set up together on port B"
 #endif
     DDRB |= (1 << BOARD_PIN_LED_BIT) | (1 << BOARD_PIN_TEST_POINT_BIT);
-    PORTB &= (uint8_t)~((1 << BOARD_PIN_LED_BIT) | (1 << BOARD_PIN_TEST_POINT_BIT));
+    PORTB &= (uint8_t) ~((1 << BOARD_PIN_LED_BIT) | (1 << BOARD_PIN_TEST_POINT_BIT));
     *BOARD_DDR_REG(BOARD_PIN_JUMPER_PORT) &= (uint8_t)~JUMPERS;
     *BOARD_PORT_REG(BOARD_PIN_JUMPER_PORT) |= JUMPERS; /* pull-ups: fitted jumper reads low */
 }
@@ -42,7 +49,7 @@ void hal_out_set(hal_out_t o, bool on)
     if (on)
         *p->port |= (uint8_t)(1u << p->bit);
     else
-        *p->port &= (uint8_t)~(1u << p->bit);
+        *p->port &= (uint8_t) ~(1u << p->bit);
     *p->ddr |= (uint8_t)(1u << p->bit);
 }
 

@@ -1,4 +1,5 @@
-/* Uno Hall capture, both edges: motor on ICP1 (exact Timer1 capture), engine on INT0, generator on INT1 (TCNT1 read). */
+/* Uno Hall capture, both edges: motor on ICP1 (exact Timer1 capture), engine on INT0, generator on
+ * INT1 (TCNT1 read). */
 #include <avr/interrupt.h>
 #include <avr/io.h>
 
@@ -26,10 +27,12 @@ static uint32_t extend(uint16_t t16)
 void hal_hall_init(void)
 {
     /* inputs with pull-up (open-collector sensors); ICP1, INT0 and INT1 are these pins */
-    *BOARD_DDR_REG(BOARD_PIN_HALL_MOTOR_PORT) &= (uint8_t)~(1 << BOARD_PIN_HALL_MOTOR_BIT);
-    *BOARD_DDR_REG(BOARD_PIN_HALL_ENGINE_PORT) &= (uint8_t)~((1 << BOARD_PIN_HALL_ENGINE_BIT) | (1 << BOARD_PIN_HALL_GEN_BIT));
+    *BOARD_DDR_REG(BOARD_PIN_HALL_MOTOR_PORT) &= (uint8_t) ~(1 << BOARD_PIN_HALL_MOTOR_BIT);
+    *BOARD_DDR_REG(BOARD_PIN_HALL_ENGINE_PORT) &=
+        (uint8_t) ~((1 << BOARD_PIN_HALL_ENGINE_BIT) | (1 << BOARD_PIN_HALL_GEN_BIT));
     *BOARD_PORT_REG(BOARD_PIN_HALL_MOTOR_PORT) |= (1 << BOARD_PIN_HALL_MOTOR_BIT);
-    *BOARD_PORT_REG(BOARD_PIN_HALL_ENGINE_PORT) |= (1 << BOARD_PIN_HALL_ENGINE_BIT) | (1 << BOARD_PIN_HALL_GEN_BIT);
+    *BOARD_PORT_REG(BOARD_PIN_HALL_ENGINE_PORT) |=
+        (1 << BOARD_PIN_HALL_ENGINE_BIT) | (1 << BOARD_PIN_HALL_GEN_BIT);
     TCCR1B |= (1 << ICNC1) | (1 << ICES1); /* noise canceller, rising edge first */
     TIFR1 = (1 << ICF1);
     TIMSK1 |= (1 << ICIE1);
@@ -38,7 +41,8 @@ void hal_hall_init(void)
     EIMSK = (1 << INT0) | (1 << INT1);
 }
 
-#define HALL_MIN_EDGE_COUNTS 20u /* 10 us: closer edges are noise or the flag an ICES1 change may set */
+#define HALL_MIN_EDGE_COUNTS                                                                       \
+    20u /* 10 us: closer edges are noise or the flag an ICES1 change may set */
 
 /* Motor Hall edge (input capture), then the other edge is armed: both edges count (twice the
  * resolution at low speed). The datasheet's "clear ICF1 after changing ICES1" is replaced by the

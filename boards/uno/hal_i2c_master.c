@@ -1,4 +1,5 @@
-/* Uno TWI master, interrupt-driven (simavr 1.6 needs it: TWINT is sticky there, polling reads stale TWSR). */
+/* Uno TWI master, interrupt-driven (simavr 1.6 needs it: TWINT is sticky there, polling reads stale
+ * TWSR). */
 #include <avr/interrupt.h>
 #include <avr/io.h>
 

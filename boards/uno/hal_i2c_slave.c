@@ -38,21 +38,27 @@ uint8_t hal_i2c_slave_errors(void)
 ISR(TWI_vect)
 {
     switch (TWSR & 0xF8u) {
-    case 0x60: case 0x68: case 0x70: case 0x78: /* addressed for write (or general call) */
+    case 0x60:
+    case 0x68:
+    case 0x70:
+    case 0x78: /* addressed for write (or general call) */
         s_ops->on_start(s_ops->ctx);
         break;
-    case 0x80: case 0x90: /* data received, ACK returned */
+    case 0x80:
+    case 0x90: /* data received, ACK returned */
         s_ops->on_write(s_ops->ctx, TWDR);
         break;
     case 0xA0: /* STOP or repeated START */
         s_ops->on_stop(s_ops->ctx);
         s_transactions++;
         break;
-    case 0xA8: case 0xB0: /* addressed for read */
-    case 0xB8:            /* byte sent, ACK: next */
+    case 0xA8:
+    case 0xB0: /* addressed for read */
+    case 0xB8: /* byte sent, ACK: next */
         TWDR = s_ops->on_read(s_ops->ctx);
         break;
-    case 0xC0: case 0xC8: /* last byte sent (NACK) */
+    case 0xC0:
+    case 0xC8: /* last byte sent (NACK) */
         s_transactions++;
         break;
     case 0x00: /* bus error: release */

@@ -1,4 +1,5 @@
-/* Uno interrupt enable/disable (seam boards/hal_irq.h): avr-libc's sei/cli, one instruction each, with a memory barrier. */
+/* Uno interrupt enable/disable (seam boards/hal_irq.h): avr-libc's sei/cli, one instruction each,
+ * with a memory barrier. */
 #ifndef BOARDS_UNO_HAL_IRQ_H
 #define BOARDS_UNO_HAL_IRQ_H
 

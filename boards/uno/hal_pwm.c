@@ -1,4 +1,5 @@
-/* Uno PWM: servo pulses on OC1A/OC1B (Timer1 servo frame), converter PWM on OC2A (Timer2, 31.4 kHz). */
+/* Uno PWM: servo pulses on OC1A/OC1B (Timer1 servo frame), converter PWM on OC2A (Timer2, 31.4
+ * kHz). */
 #include <avr/io.h>
 
 #include "boards/uno/board.h"

@@ -1,4 +1,5 @@
-/* Uno time base on Timer1 (clk/8): 10 ms tick as servo frame (mode 14) or free-running with OCR1A. */
+/* Uno time base on Timer1 (clk/8): 10 ms tick as servo frame (mode 14) or free-running with OCR1A.
+ */
 #include <avr/interrupt.h>
 #include <avr/io.h>
 #include <avr/sleep.h>
@@ -36,7 +37,8 @@ void hal_time_init(uint8_t mode)
 }
 
 /* Timer1 overflow: the 10 ms tick in servo-frame mode, the 32-bit time extension in free-running
- * mode. Measured worst case in simavr (hev fil --isr-timing, entry to reti): 73 cycles (VCU), 52 (speed). */
+ * mode. Measured worst case in simavr (hev fil --isr-timing, entry to reti): 73 cycles (VCU), 52
+ * (speed). */
 ISR(TIMER1_OVF_vect)
 {
     if (time_mode == HAL_TIME_SERVO_FRAME) {
@@ -73,7 +75,10 @@ bool hal_tick_take(uint8_t *missed)
 uint32_t hal_time_ms(void)
 {
     uint32_t t;
-    ATOMIC_BLOCK(ATOMIC_RESTORESTATE) { t = hal_time_ticks; }
+    ATOMIC_BLOCK(ATOMIC_RESTORESTATE)
+    {
+        t = hal_time_ticks;
+    }
     return t * 10u;
 }
 

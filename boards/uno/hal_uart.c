@@ -5,7 +5,7 @@
 #include "boards/uno/board.h"
 #include "boards/hal_uart.h"
 
-#define RX_SIZE 32u  /* powers of two */
+#define RX_SIZE 32u /* powers of two */
 #define TX_SIZE 128u
 
 static volatile uint8_t rx_buf[RX_SIZE];
@@ -43,7 +43,7 @@ ISR(USART_RX_vect)
 ISR(USART_UDRE_vect)
 {
     if (tx_head == tx_tail) {
-        UCSR0B &= (uint8_t)~(1 << UDRIE0);
+        UCSR0B &= (uint8_t) ~(1 << UDRIE0);
         return;
     }
     UDR0 = tx_buf[tx_tail];

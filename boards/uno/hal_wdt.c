@@ -1,4 +1,5 @@
-/* Uno watchdog: interrupt-then-reset mode leaves a mark in .noinit, so a watchdog reset is seen behind optiboot; 120 ms. */
+/* Uno watchdog: interrupt-then-reset mode leaves a mark in .noinit, so a watchdog reset is seen
+ * behind optiboot; 120 ms. */
 #include <avr/interrupt.h>
 #include <avr/io.h>
 #include <avr/wdt.h>
@@ -33,8 +34,8 @@ void hal_wdt_boot(void)
 
 /* First watchdog time-out (the main loop stopped kicking): the mark, then a reset 16 ms later
  * (the watchdog alone, no interrupt: WDIE is cleared by wdt_enable; simavr 1.6 keeps the 120 ms
- * prescaler here and resets at the next time-out, 128 ms after the mark). Never returns, so it saves
- * nothing (naked); r1 is cleared in case the time-out came in the middle of a multiplication.
+ * prescaler here and resets at the next time-out, 128 ms after the mark). Never returns, so it
+ * saves nothing (naked); r1 is cleared in case the time-out came in the middle of a multiplication.
  * Runs only on a failure: it costs the control step nothing. A hang with interrupts disabled
  * never runs it: the hardware then resets at the second time-out (240 ms), unmarked. */
 ISR(WDT_vect, ISR_NAKED)

@@ -1,4 +1,5 @@
-/* Arduino Uno pin map and analog scaling, pure (no avr-libc): the board HAL, the firmware and the FIL harness (sim/avr) include it. */
+/* Arduino Uno pin map and analog scaling, pure (no avr-libc): the board HAL, the firmware and the
+ * FIL harness (sim/avr) include it. */
 #ifndef BOARDS_UNO_PINS_H
 #define BOARDS_UNO_PINS_H
 
@@ -57,27 +58,31 @@
 #define BOARD_PIN_HALL_GEN_PORT 'D' /* D3 = INT1 */
 #define BOARD_PIN_HALL_GEN_BIT 3
 
-/* ---- VCU board: analog inputs (ADC channel = An) ---------------------------------------------- */
+/* ---- VCU board: analog inputs (ADC channel = An) ----------------------------------------------
+ */
 #define BOARD_ADC_PACK_VOLTAGE 0
 #define BOARD_ADC_PACK_CURRENT 1
 #define BOARD_ADC_DIAL 2
-#define BOARD_ADC_VREF_MV 5000u /* AVcc: full scale of every channel (the dial's 5 V = full speed) */
+#define BOARD_ADC_VREF_MV                                                                          \
+    5000u /* AVcc: full scale of every channel (the dial's 5 V = full speed) */
 
 /* Analog front ends: pin_mv <-> what the sensor measures */
-#define BOARD_PACK_DIVIDER_NUM 2   /* pack_mv = pin_mv * NUM / DEN */
+#define BOARD_PACK_DIVIDER_NUM 2 /* pack_mv = pin_mv * NUM / DEN */
 #define BOARD_PACK_DIVIDER_DEN 1
 #define BOARD_CURRENT_ZERO_MV 2500 /* current sensor output at 0 A */
 #define BOARD_CURRENT_UV_PER_MA 66 /* 66 mV/A = 66 uV/mA; output rises with charging current */
 
-/* ---- VCU board: servo-pulse and PWM outputs ------------------------------------------------------ */
-#define BOARD_TIMER1_HZ 2000000UL  /* Timer1 at clk/8: servo pulse widths (OCR1A/B) and Hall timestamps */
-#define BOARD_SERVO_THROTTLE 0     /* servo channel 0 = OC1A (D9) */
-#define BOARD_SERVO_MOTOR 1        /* servo channel 1 = OC1B (D10) */
-#define BOARD_THROTTLE_IDLE_US 1000u       /* throttle servo pulse at idle (0 permille) ... */
-#define BOARD_THROTTLE_US_PER_PERMILLE 1u  /* ... plus this per permille (2,000 us = full) */
-#define BOARD_MOTOR_CMD_ZERO_US 1000u      /* motor drive command pulse for 0 rpm ... */
-#define BOARD_MOTOR_CMD_RPM_PER_US 18u     /* ... plus 1 us per this many rpm ... */
-#define BOARD_MOTOR_CMD_MAX_RPM 18000u     /* ... up to this (2,000 us) */
-#define BOARD_GEN_PWM_TOP 255u             /* converter PWM (OC2A, phase-correct): duty = OCR2A / TOP */
+/* ---- VCU board: servo-pulse and PWM outputs
+ * ------------------------------------------------------ */
+#define BOARD_TIMER1_HZ                                                                            \
+    2000000UL /* Timer1 at clk/8: servo pulse widths (OCR1A/B) and Hall timestamps */
+#define BOARD_SERVO_THROTTLE 0            /* servo channel 0 = OC1A (D9) */
+#define BOARD_SERVO_MOTOR 1               /* servo channel 1 = OC1B (D10) */
+#define BOARD_THROTTLE_IDLE_US 1000u      /* throttle servo pulse at idle (0 permille) ... */
+#define BOARD_THROTTLE_US_PER_PERMILLE 1u /* ... plus this per permille (2,000 us = full) */
+#define BOARD_MOTOR_CMD_ZERO_US 1000u     /* motor drive command pulse for 0 rpm ... */
+#define BOARD_MOTOR_CMD_RPM_PER_US 18u    /* ... plus 1 us per this many rpm ... */
+#define BOARD_MOTOR_CMD_MAX_RPM 18000u    /* ... up to this (2,000 us) */
+#define BOARD_GEN_PWM_TOP 255u /* converter PWM (OC2A, phase-correct): duty = OCR2A / TOP */
 
 #endif

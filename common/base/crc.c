@@ -1,4 +1,5 @@
-/* CRC-16/CCITT-FALSE and CRC-8/SMBus, bitwise (no table: 0 B of RAM, ~100 B of flash on the AVR). */
+/* CRC-16/CCITT-FALSE and CRC-8/SMBus, bitwise (no table: 0 B of RAM, ~100 B of flash on the AVR).
+ */
 #include "common/base/crc.h"
 
 uint16_t crc16_update(uint16_t crc, uint8_t byte)

@@ -5,8 +5,9 @@
 #include <stddef.h>
 #include <stdint.h>
 
-#define CRC16_INIT 0xFFFFu /* CRC-16/CCITT-FALSE: poly 0x1021, init 0xFFFF, no reflection, no xorout */
-#define CRC8_INIT 0x00u    /* CRC-8/SMBus: poly 0x07, init 0x00 */
+#define CRC16_INIT                                                                                 \
+    0xFFFFu             /* CRC-16/CCITT-FALSE: poly 0x1021, init 0xFFFF, no reflection, no xorout */
+#define CRC8_INIT 0x00u /* CRC-8/SMBus: poly 0x07, init 0x00 */
 
 /* Check values ("123456789"): crc16 = 0x29B1, crc8 = 0xF4 (tests/unit/test_crc.c). */
 uint16_t crc16_update(uint16_t crc, uint8_t byte);

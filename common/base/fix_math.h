@@ -20,7 +20,8 @@
  * coefficient of the step is one, derived from the float parameters outside it. */
 typedef uint32_t fix_q16_t;
 
-/* value in [0, 65535.99]: the nearest Q16 gain; CORE_ERR_PARAM when negative, too large or not finite. */
+/* value in [0, 65535.99]: the nearest Q16 gain; CORE_ERR_PARAM when negative, too large or not
+ * finite. */
 core_err_t fix_q16_from_float(fix_q16_t *g, float value);
 /* round(x g) (halves away from zero); |x| < 2^16 takes two 16 x 16 -> 32 products, larger |x| four.
  * |x g| must be below 2^31. */
@@ -31,50 +32,50 @@ int32_t fix_q16_apply(fix_q16_t g, int32_t x);
  * (about 45 / 27 cycles): byte 0 of x g_lo cannot carry into byte 1, so only its high byte is
  * kept (in the result's low byte until the rounding), and the rounding bit is bit 7 of byte 1. r1
  * is the zero register again after every product pair. */
-#define FIX_Q16_U16_ASM \
-    "mul  %A[x], %A[gl]\n\t" \
-    "mov  %A[r], r1\n\t" \
-    "mul  %B[x], %B[gl]\n\t" \
-    "movw %A[t], r0\n\t" \
-    "mul  %A[x], %B[gl]\n\t" \
-    "add  %A[r], r0\n\t" \
-    "adc  %A[t], r1\n\t" \
-    "clr  __zero_reg__\n\t" \
-    "adc  %B[t], __zero_reg__\n\t" \
-    "mul  %B[x], %A[gl]\n\t" \
-    "add  %A[r], r0\n\t" \
-    "adc  %A[t], r1\n\t" \
-    "clr  __zero_reg__\n\t" \
-    "adc  %B[t], __zero_reg__\n\t" \
-    "lsl  %A[r]\n\t" \
-    "adc  %A[t], __zero_reg__\n\t" \
-    "adc  %B[t], __zero_reg__\n\t" \
-    "cp   %A[gh], __zero_reg__\n\t" /* a gain below 1: the rounded x g_lo / 2^16 is all */ \
-    "cpc  %B[gh], __zero_reg__\n\t" \
-    "brne 1f\n\t" \
-    "movw %A[r], %A[t]\n\t" \
-    "clr  %C[r]\n\t" \
-    "clr  %D[r]\n\t" \
-    "rjmp 2f\n" \
-    "1:\n\t" \
-    "mul  %A[x], %A[gh]\n\t" \
-    "movw %A[r], r0\n\t" \
-    "mul  %B[x], %B[gh]\n\t" \
-    "movw %C[r], r0\n\t" \
-    "mul  %A[x], %B[gh]\n\t" \
-    "add  %B[r], r0\n\t" \
-    "adc  %C[r], r1\n\t" \
-    "clr  __zero_reg__\n\t" \
-    "adc  %D[r], __zero_reg__\n\t" \
-    "mul  %B[x], %A[gh]\n\t" \
-    "add  %B[r], r0\n\t" \
-    "adc  %C[r], r1\n\t" \
-    "clr  __zero_reg__\n\t" \
-    "adc  %D[r], __zero_reg__\n\t" \
-    "add  %A[r], %A[t]\n\t" \
-    "adc  %B[r], %B[t]\n\t" \
-    "adc  %C[r], __zero_reg__\n\t" \
-    "adc  %D[r], __zero_reg__\n" \
+#define FIX_Q16_U16_ASM                                                                            \
+    "mul  %A[x], %A[gl]\n\t"                                                                       \
+    "mov  %A[r], r1\n\t"                                                                           \
+    "mul  %B[x], %B[gl]\n\t"                                                                       \
+    "movw %A[t], r0\n\t"                                                                           \
+    "mul  %A[x], %B[gl]\n\t"                                                                       \
+    "add  %A[r], r0\n\t"                                                                           \
+    "adc  %A[t], r1\n\t"                                                                           \
+    "clr  __zero_reg__\n\t"                                                                        \
+    "adc  %B[t], __zero_reg__\n\t"                                                                 \
+    "mul  %B[x], %A[gl]\n\t"                                                                       \
+    "add  %A[r], r0\n\t"                                                                           \
+    "adc  %A[t], r1\n\t"                                                                           \
+    "clr  __zero_reg__\n\t"                                                                        \
+    "adc  %B[t], __zero_reg__\n\t"                                                                 \
+    "lsl  %A[r]\n\t"                                                                               \
+    "adc  %A[t], __zero_reg__\n\t"                                                                 \
+    "adc  %B[t], __zero_reg__\n\t"                                                                 \
+    "cp   %A[gh], __zero_reg__\n\t" /* a gain below 1: the rounded x g_lo / 2^16 is all */         \
+    "cpc  %B[gh], __zero_reg__\n\t"                                                                \
+    "brne 1f\n\t"                                                                                  \
+    "movw %A[r], %A[t]\n\t"                                                                        \
+    "clr  %C[r]\n\t"                                                                               \
+    "clr  %D[r]\n\t"                                                                               \
+    "rjmp 2f\n"                                                                                    \
+    "1:\n\t"                                                                                       \
+    "mul  %A[x], %A[gh]\n\t"                                                                       \
+    "movw %A[r], r0\n\t"                                                                           \
+    "mul  %B[x], %B[gh]\n\t"                                                                       \
+    "movw %C[r], r0\n\t"                                                                           \
+    "mul  %A[x], %B[gh]\n\t"                                                                       \
+    "add  %B[r], r0\n\t"                                                                           \
+    "adc  %C[r], r1\n\t"                                                                           \
+    "clr  __zero_reg__\n\t"                                                                        \
+    "adc  %D[r], __zero_reg__\n\t"                                                                 \
+    "mul  %B[x], %A[gh]\n\t"                                                                       \
+    "add  %B[r], r0\n\t"                                                                           \
+    "adc  %C[r], r1\n\t"                                                                           \
+    "clr  __zero_reg__\n\t"                                                                        \
+    "adc  %D[r], __zero_reg__\n\t"                                                                 \
+    "add  %A[r], %A[t]\n\t"                                                                        \
+    "adc  %B[r], %B[t]\n\t"                                                                        \
+    "adc  %C[r], __zero_reg__\n\t"                                                                 \
+    "adc  %D[r], __zero_reg__\n"                                                                   \
     "2:"
 
 static inline FIX_ALWAYS_INLINE uint32_t fix_q16_apply_u16(fix_q16_t g, uint16_t x)
@@ -113,7 +114,8 @@ uint16_t fix_div_sat16(uint32_t num, uint32_t den);
  * quotient bit enters n's low bit (r >= 2^16 after the shift means r > d: subtract); about 14
  * AVR cycles a pass. bits >= 1. (Host builds divide.) */
 #if defined(__AVR__)
-static inline FIX_ALWAYS_INLINE uint32_t fix_udiv_passes(uint32_t n, uint16_t r, uint16_t d, uint8_t bits)
+static inline FIX_ALWAYS_INLINE uint32_t fix_udiv_passes(uint32_t n, uint16_t r, uint16_t d,
+                                                         uint8_t bits)
 {
     __asm__("1:\n\t"
             "lsl  %A[n]\n\t"

@@ -14,9 +14,9 @@ typedef struct {
 } pi_params_t;
 
 typedef struct {
-    float integral;  /* integrator contribution to the output (output units) */
-    float output;    /* last output */
-    bool saturated;  /* last output was clipped */
+    float integral; /* integrator contribution to the output (output units) */
+    float output;   /* last output */
+    bool saturated; /* last output was clipped */
 } pi_state_t;
 
 core_err_t pi_validate(const pi_params_t *p);

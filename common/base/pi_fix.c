@@ -27,7 +27,8 @@ core_err_t pi_fix_from_float(pi_fix_params_t *f, const pi_params_t *p, float err
     return err;
 }
 
-void pi_fix_set_gains_x1000(pi_fix_params_t *f, int32_t kp_x1000, int32_t ki_x1000, uint32_t period_us)
+void pi_fix_set_gains_x1000(pi_fix_params_t *f, int32_t kp_x1000, int32_t ki_x1000,
+                            uint32_t period_us)
 {
     uint32_t kp = kp_x1000 > 0 ? (uint32_t)kp_x1000 : 0u;
     uint32_t ki = ki_x1000 > 0 ? (uint32_t)ki_x1000 : 0u;

@@ -15,7 +15,7 @@
 typedef struct {
     fix_q16_t kp_q8;    /* kp x 256, output units per error unit */
     fix_q16_t ki_dt_q8; /* ki x period x 256 */
-    int32_t out_min_q8;  /* limits x 256 */
+    int32_t out_min_q8; /* limits x 256 */
     int32_t out_max_q8;
 } pi_fix_params_t;
 
@@ -34,7 +34,8 @@ core_err_t pi_fix_from_float(pi_fix_params_t *f, const pi_params_t *p, float err
  * speed trim): integers only (the firmware's settings). kp_x1000 <= 100,000, ki_x1000 x period_us
  * < 2^32. kp within 0.5 LSB of Q16; ki x dt within 1 LSB plus 4e-6 relative (its 2^24 / 1e9 is
  * taken as 1 + 4833 / 2^16 after a shift by 6). */
-void pi_fix_set_gains_x1000(pi_fix_params_t *f, int32_t kp_x1000, int32_t ki_x1000, uint32_t period_us);
+void pi_fix_set_gains_x1000(pi_fix_params_t *f, int32_t kp_x1000, int32_t ki_x1000,
+                            uint32_t period_us);
 /* Bumpless reset (as pi_reset()); inline: the VCU calls it every step at rest. */
 static inline void pi_fix_reset(pi_fix_state_t *s, const pi_fix_params_t *p, int32_t output_now,
                                 int32_t feedforward)
@@ -45,8 +46,8 @@ static inline void pi_fix_reset(pi_fix_state_t *s, const pi_fix_params_t *p, int
 }
 /* One step; error and feed-forward in the fixed units; returns the output rounded to them. Inline:
  * in the VCU step it then needs no register saves of its own (about 100 AVR cycles a call). */
-static inline FIX_ALWAYS_INLINE int32_t pi_fix_step(pi_fix_state_t *s, const pi_fix_params_t *p, int32_t error,
-                                                   int32_t feedforward)
+static inline FIX_ALWAYS_INLINE int32_t pi_fix_step(pi_fix_state_t *s, const pi_fix_params_t *p,
+                                                    int32_t error, int32_t feedforward)
 {
     error = fix_clamp_i32(error, -PI_FIX_ERROR_MAX, PI_FIX_ERROR_MAX); /* x gain < 2^31 */
     /* the two products first (inline: |error| < 2^15), then the limits */
@@ -71,6 +72,5 @@ static inline FIX_ALWAYS_INLINE int32_t pi_fix_step(pi_fix_state_t *s, const pi_
     s->saturated = sat;
     return (u + 128) >> 8; /* arithmetic shift: rounds halves up */
 }
-
 
 #endif

@@ -1,4 +1,5 @@
-/* Speed from Hall edges: period measurement over the edges of a window, low-speed decay, timeout to zero. */
+/* Speed from Hall edges: period measurement over the edges of a window, low-speed decay, timeout to
+ * zero. */
 #ifndef HALL_SPEED_H
 #define HALL_SPEED_H
 
@@ -13,9 +14,9 @@
  *   estimate decays as 1/t (a stopping machine reads down smoothly), and drops to 0 when the last
  *   edge is older than timeout_ticks. */
 typedef struct {
-    uint32_t tick_hz;        /* timestamp clock, e.g. 2,000,000 (Timer1 at clk/8) */
-    uint8_t edges_per_rev;   /* 1..48 */
-    uint32_t timeout_ticks;  /* no edge for this long => 0 */
+    uint32_t tick_hz;       /* timestamp clock, e.g. 2,000,000 (Timer1 at clk/8) */
+    uint8_t edges_per_rev;  /* 1..48 */
+    uint32_t timeout_ticks; /* no edge for this long => 0 */
 } hall_speed_params_t;
 
 typedef struct {

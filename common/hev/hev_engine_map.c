@@ -1,4 +1,5 @@
-/* Nitro engine calibration: derives the curve from idle/top speeds, torque and inverse (throttle). */
+/* Nitro engine calibration: derives the curve from idle/top speeds, torque and inverse (throttle).
+ */
 #include "common/hev/hev_engine_map.h"
 
 #include "common/base/units.h"
@@ -23,8 +24,9 @@ core_err_t hev_engine_map_init(hev_engine_map_t *m)
 {
     if (!m)
         return CORE_ERR_NULL;
-    if (!(m->peak_torque_nm > 0.0f) || !(m->friction_nm >= 0.0f) || !(m->friction_nms_per_rad >= 0.0f) ||
-        !(m->idle_speed_rpm > 0.0f) || !(m->top_speed_rpm > m->idle_speed_rpm))
+    if (!(m->peak_torque_nm > 0.0f) || !(m->friction_nm >= 0.0f) ||
+        !(m->friction_nms_per_rad >= 0.0f) || !(m->idle_speed_rpm > 0.0f) ||
+        !(m->top_speed_rpm > m->idle_speed_rpm))
         return CORE_ERR_PARAM;
     float w_top = radps_from_rpm(m->top_speed_rpm);
     float w_idle = radps_from_rpm(m->idle_speed_rpm);
@@ -47,14 +49,17 @@ core_err_t hev_engine_map_fix(const hev_engine_map_t *m, hev_engine_map_fix_t *k
     if (!m || !k)
         return CORE_ERR_NULL;
     float unm = 1e6f;
-    float need_max_unm = (2.0f * m->peak_torque_nm + friction_nm(m, radps_from_rpm(65535.0f))) * unm;
+    float need_max_unm =
+        (2.0f * m->peak_torque_nm + friction_nm(m, radps_from_rpm(65535.0f))) * unm;
     if (!(m->top_omega_radps > 0.0f) || !(need_max_unm * 1000.0f * m->inv_throttle_span < 2e9f))
         return CORE_ERR_PARAM; /* the step's products stay in int32 */
     k->peak_unm = fix_round_i32(m->peak_torque_nm * unm);
     k->friction_unm = fix_round_i32(m->friction_nm * unm);
-    core_err_t err = fix_q16_from_float(&k->friction_unm_per_rpm, radps_from_rpm(m->friction_nms_per_rad) * unm);
+    core_err_t err =
+        fix_q16_from_float(&k->friction_unm_per_rpm, radps_from_rpm(m->friction_nms_per_rad) * unm);
     if (err == CORE_OK)
-        err = fix_q16_from_float(&k->top_q15_per_rpm, 32768.0f / rpm_from_radps(m->top_omega_radps));
+        err =
+            fix_q16_from_float(&k->top_q15_per_rpm, 32768.0f / rpm_from_radps(m->top_omega_radps));
     if (err == CORE_OK)
         err = fix_q16_from_float(&k->peak_unm_per_q15, (float)k->peak_unm / 32768.0f);
     if (err == CORE_OK)
@@ -85,7 +90,8 @@ static const fix_q16_t unm_rpm_per_mw = 625823342ul;
 int32_t hev_engine_torque_unm_from_power(int32_t power_mw, int32_t speed_rpm)
 {
     power_mw = fix_clamp_i32(power_mw, 0, HEV_ENGINE_POWER_MAX_MW); /* x 9549 < 2^31 */
-    return fix_div(fix_q16_apply(unm_rpm_per_mw, power_mw), speed_rpm > 0 ? (uint32_t)speed_rpm : 1u);
+    return fix_div(fix_q16_apply(unm_rpm_per_mw, power_mw),
+                   speed_rpm > 0 ? (uint32_t)speed_rpm : 1u);
 }
 
 hev_engine_curve_t hev_engine_map_curve(const hev_engine_map_fix_t *m, int32_t speed_rpm)
@@ -95,27 +101,32 @@ hev_engine_curve_t hev_engine_map_curve(const hev_engine_map_fix_t *m, int32_t s
         speed_rpm = 0;
     /* curve c(n) = peak (1 - (n / N_top)^2), r = n / N_top in Q15 */
     int32_t r_q15 = fix_clamp_i32(fix_q16_apply(m->top_q15_per_rpm, speed_rpm), 0, 32768);
-    uint32_t r2 = fix_umul16((uint16_t)r_q15, (uint16_t)r_q15); /* >> 15 as word move, double, bit 15 */
+    uint32_t r2 =
+        fix_umul16((uint16_t)r_q15, (uint16_t)r_q15); /* >> 15 as word move, double, bit 15 */
     int32_t r2_q15 = (int32_t)((r2 >> 16) * 2u + ((uint16_t)r2 >> 15));
     c.full_unm = m->peak_unm - fix_q16_apply(m->peak_unm_per_q15, r2_q15);
     c.loss_unm = m->friction_unm + fix_q16_apply(m->friction_unm_per_rpm, speed_rpm);
     return c;
 }
 
-uint16_t hev_engine_map_throttle_at(const hev_engine_map_fix_t *m, hev_engine_curve_t c, int32_t torque_unm)
+uint16_t hev_engine_map_throttle_at(const hev_engine_map_fix_t *m, hev_engine_curve_t c,
+                                    int32_t torque_unm)
 {
     if (c.full_unm < 1)
         return 0;
-    torque_unm = fix_clamp_i32(torque_unm, -m->peak_unm, 2 * m->peak_unm); /* throttle clips anyway */
+    torque_unm =
+        fix_clamp_i32(torque_unm, -m->peak_unm, 2 * m->peak_unm); /* throttle clips anyway */
     int32_t need_unm = torque_unm + c.loss_unm;
     if (need_unm <= 0)
         return 0;
     /* (span need) / c rounded; a quotient of 2^16 or more saturates (the throttle clips anyway) */
-    int32_t q = fix_div_sat16((uint32_t)fix_q16_apply(m->span_permille, need_unm), (uint32_t)c.full_unm);
+    int32_t q =
+        fix_div_sat16((uint32_t)fix_q16_apply(m->span_permille, need_unm), (uint32_t)c.full_unm);
     return (uint16_t)fix_clamp_i32(q - m->idle_span_permille, 0, 1000);
 }
 
-uint16_t hev_engine_map_throttle_permille(const hev_engine_map_fix_t *m, int32_t torque_unm, int32_t speed_rpm)
+uint16_t hev_engine_map_throttle_permille(const hev_engine_map_fix_t *m, int32_t torque_unm,
+                                          int32_t speed_rpm)
 {
     return hev_engine_map_throttle_at(m, hev_engine_map_curve(m, speed_rpm), torque_unm);
 }

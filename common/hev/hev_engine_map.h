@@ -1,4 +1,5 @@
-/* Nitro engine calibration the controller uses: full-throttle torque curve, friction, throttle for a torque. */
+/* Nitro engine calibration the controller uses: full-throttle torque curve, friction, throttle for
+ * a torque. */
 #ifndef HEV_ENGINE_MAP_H
 #define HEV_ENGINE_MAP_H
 
@@ -20,25 +21,28 @@ typedef struct {
     /* derived */
     float top_omega_radps;
     float idle_frac;
-    float inv_top_omega_s;      /* 1 / top_omega_radps */
-    float inv_throttle_span;    /* 1 / (1 - idle_frac) */
+    float inv_top_omega_s;   /* 1 / top_omega_radps */
+    float inv_throttle_span; /* 1 / (1 - idle_frac) */
 } hev_engine_map_t;
 
-/* The map in fixed point for the control step (torque in uN m, speed in rpm, throttle per mille). */
+/* The map in fixed point for the control step (torque in uN m, speed in rpm, throttle per mille).
+ */
 typedef struct {
     int32_t peak_unm;
     int32_t friction_unm;
     fix_q16_t friction_unm_per_rpm;
-    fix_q16_t top_q15_per_rpm;   /* 32768 / top speed in rpm: n / N_top in Q15 */
-    fix_q16_t peak_unm_per_q15;  /* peak_unm / 32768 */
-    fix_q16_t span_permille;     /* 1000 / (1 - idle_frac) */
-    int32_t idle_span_permille;  /* 1000 idle_frac / (1 - idle_frac) */
+    fix_q16_t top_q15_per_rpm;  /* 32768 / top speed in rpm: n / N_top in Q15 */
+    fix_q16_t peak_unm_per_q15; /* peak_unm / 32768 */
+    fix_q16_t span_permille;    /* 1000 / (1 - idle_frac) */
+    int32_t idle_span_permille; /* 1000 idle_frac / (1 - idle_frac) */
 } hev_engine_map_fix_t;
 
-#define HEV_ENGINE_POWER_MAX_MW 200000 /* hev_engine_torque_unm_from_power() clips the power here */
+/* hev_engine_torque_unm_from_power() clips the power here */
+#define HEV_ENGINE_POWER_MAX_MW 200000
 
 core_err_t hev_engine_map_init(hev_engine_map_t *m);
-/* The fixed-point form of an initialised map; CORE_ERR_PARAM when its products would leave int32. */
+/* The fixed-point form of an initialised map; CORE_ERR_PARAM when its products would leave int32.
+ */
 core_err_t hev_engine_map_fix(const hev_engine_map_t *m, hev_engine_map_fix_t *k);
 /* Throttle 0..1 that gives net shaft torque torque_nm at omega (clamped): the float reference of
  * the fixed-point map below (tests). */
@@ -46,7 +50,8 @@ float hev_engine_map_throttle(const hev_engine_map_t *m, float torque_nm, float 
 /* The same in fixed point for the control step: throttle 0..1000 per mille for a net torque
  * (uN m) at a speed (rpm); within 2 per mille of the float version (worst measured 1.04, near the
  * top speed where the curve is small; tests/unit/test_fix_math.c). */
-uint16_t hev_engine_map_throttle_permille(const hev_engine_map_fix_t *k, int32_t torque_unm, int32_t speed_rpm);
+uint16_t hev_engine_map_throttle_permille(const hev_engine_map_fix_t *k, int32_t torque_unm,
+                                          int32_t speed_rpm);
 
 /* The speed-dependent half of it (the control step solves the two halves in different steps):
  * the full-throttle curve and the friction at one speed. */
@@ -57,7 +62,8 @@ typedef struct {
 hev_engine_curve_t hev_engine_map_curve(const hev_engine_map_fix_t *k, int32_t speed_rpm);
 /* The throttle for a net torque on that curve: hev_engine_map_throttle_permille(k, t, n) =
  * hev_engine_map_throttle_at(k, hev_engine_map_curve(k, n), t). */
-uint16_t hev_engine_map_throttle_at(const hev_engine_map_fix_t *k, hev_engine_curve_t c, int32_t torque_unm);
+uint16_t hev_engine_map_throttle_at(const hev_engine_map_fix_t *k, hev_engine_curve_t c,
+                                    int32_t torque_unm);
 /* Torque (uN m) that delivers power_mw (0..HEV_ENGINE_POWER_MAX_MW) at speed_rpm (>= 1). */
 int32_t hev_engine_torque_unm_from_power(int32_t power_mw, int32_t speed_rpm);
 

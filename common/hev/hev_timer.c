@@ -5,7 +5,7 @@ uint32_t hev_ms_from_us(uint32_t us)
 {
     if (us < 65536UL) {
         uint32_t prod = (uint32_t)((uint16_t)us >> 3) * 8389u; /* < 2^27 */
-        return (uint16_t)(prod >> 16) >> 4;                     /* >> 20 as a word move and 4 shifts */
+        return (uint16_t)(prod >> 16) >> 4; /* >> 20 as a word move and 4 shifts */
     }
     return us / 1000u;
 }

@@ -1,11 +1,12 @@
-/* NiMH OCV polynomial (per cell, centred variable) and its bisection inverse; shipped fit coefficients. */
+/* NiMH OCV polynomial (per cell, centred variable) and its bisection inverse; shipped fit
+ * coefficients. */
 #include "common/hev/ocv.h"
 
 /* Degree-7 least-squares fit of data/battery/nimh_ocv.csv (ADVISOR ESS_NIMH6, per cell) in
  * x = 2 soc - 1, made by `hevlab ocv-fit data/battery/nimh_ocv.csv --cells 1 --degree 7`;
  * residuals in docs/hev-sim.md. */
 static const float nimh_coef_v[8] = {
-    1.281638910e+00f, 3.387065501e-02f,  -6.197275355e-03f, 2.655759411e-02f,
+    1.281638910e+00f,  3.387065501e-02f,  -6.197275355e-03f, 2.655759411e-02f,
     -5.070956668e-02f, -4.462060866e-02f, 7.538041258e-02f,  7.814779558e-02f,
 };
 
@@ -93,5 +94,6 @@ int32_t ocv_table_soc_ppm(const ocv_table_t *t, int32_t voltage_mv)
         i++;
     int32_t span_mv = t->pack_mv[i + 1] - t->pack_mv[i]; /* > 0, < 32767 */
     int32_t step_ppm = 1000000 / (OCV_TABLE_POINTS - 1);
-    return (int32_t)i * step_ppm + fix_div((voltage_mv - t->pack_mv[i]) * step_ppm, (uint32_t)span_mv);
+    return (int32_t)i * step_ppm +
+           fix_div((voltage_mv - t->pack_mv[i]) * step_ppm, (uint32_t)span_mv);
 }

@@ -1,4 +1,5 @@
-/* NiMH open-circuit voltage vs SOC polynomial (per cell) and its inverse (SOC_0 from a rested pack). */
+/* NiMH open-circuit voltage vs SOC polynomial (per cell) and its inverse (SOC_0 from a rested
+ * pack). */
 #ifndef OCV_H
 #define OCV_H
 
@@ -29,7 +30,8 @@ core_err_t ocv_validate(const ocv_params_t *p);
 /* Pack open-circuit voltage at soc_frac (clamped to [0,1]). */
 float ocv_pack_v(const ocv_params_t *p, float soc_frac);
 /* SOC (ppm) whose pack OCV equals voltage_mv, by bisection on the monotone polynomial (22 steps,
- * < 1 ppm of interval); out-of-range voltages return 0 or 1,000,000 with *flags set (flags may be NULL). */
+ * < 1 ppm of interval); out-of-range voltages return 0 or 1,000,000 with *flags set (flags may be
+ * NULL). */
 int32_t ocv_soc_ppm_from_mv(const ocv_params_t *p, int32_t voltage_mv, uint8_t *flags);
 
 /* The pack OCV every 5 % of SOC in whole mV, for the control step's SOC_0 in integers (the

@@ -1,4 +1,5 @@
-/* VCU settings: parameter table (id, range, default), EEPROM image with version, length and CRC-16. */
+/* VCU settings: parameter table (id, range, default), EEPROM image with version, length and CRC-16.
+ */
 #ifndef SETTINGS_H
 #define SETTINGS_H
 
@@ -16,15 +17,16 @@ typedef enum {
     SET_TELEM_PERIOD_MS = 4,   /* telemetry period, 0 = off */
     SET_DEADMAN_MS = 5,        /* no valid PC frame for this long while running => safe stop */
     SET_CYCLE_ID = 6,          /* 0 = UDDS scaled to 10 mph */
-    SET_MOTOR_EPR = 7,         /* Hall edges per revolution (speed board counts both edges: 2 x pulses) */
+    SET_MOTOR_EPR = 7, /* Hall edges per revolution (speed board counts both edges: 2 x pulses) */
     SET_ENGINE_EPR = 8,
     SET_GEN_EPR = 9,
-    SET_SPEED_KP_X1000 = 10,   /* vehicle speed PI kp x1000 (m/s trim per m/s error) */
-    SET_SPEED_KI_X1000 = 11,   /* vehicle speed PI ki x1000 (per s) */
-    SET_CS_SOC_PERMILLE = 12,  /* series-parallel charge-sustaining SOC level, 0.1 % */
-    SET_BASE_SPEED_RPM = 13,   /* parallel: base motor speed of the power follower */
-    SET_IO_DEADMAN_MS = 14,    /* I/O mode: set-point dead-man timeout */
-    SET_SOC_INIT_PERMILLE = 15, /* SOC_0 at boot / when set; -1 = from the rested pack voltage (OCV) */
+    SET_SPEED_KP_X1000 = 10,  /* vehicle speed PI kp x1000 (m/s trim per m/s error) */
+    SET_SPEED_KI_X1000 = 11,  /* vehicle speed PI ki x1000 (per s) */
+    SET_CS_SOC_PERMILLE = 12, /* series-parallel charge-sustaining SOC level, 0.1 % */
+    SET_BASE_SPEED_RPM = 13,  /* parallel: base motor speed of the power follower */
+    SET_IO_DEADMAN_MS = 14,   /* I/O mode: set-point dead-man timeout */
+    SET_SOC_INIT_PERMILLE =
+        15, /* SOC_0 at boot / when set; -1 = from the rested pack voltage (OCV) */
     SETTINGS_COUNT = 16
 } settings_id_t;
 

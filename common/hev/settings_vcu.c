@@ -20,7 +20,8 @@ core_err_t settings_apply_vcu_coef(const settings_t *s, vcu_coef_t *k)
     k->follower.soc_charge_stop_ppm = high_ppm;
     k->follower.base_motor_speed_rpm = s->value[SET_BASE_SPEED_RPM];
     k->split.cs_soc_ppm = s->value[SET_CS_SOC_PERMILLE] * 1000;
-    pi_fix_set_gains_x1000(&k->speed_pi, s->value[SET_SPEED_KP_X1000], s->value[SET_SPEED_KI_X1000], k->period_us);
+    pi_fix_set_gains_x1000(&k->speed_pi, s->value[SET_SPEED_KP_X1000], s->value[SET_SPEED_KI_X1000],
+                           k->period_us);
     return CORE_OK;
 }
 

@@ -1,4 +1,5 @@
-/* Integer coulomb counter: exact nano-coulomb accumulation, offset calibration, clamp to [0, Q_T]. */
+/* Integer coulomb counter: exact nano-coulomb accumulation, offset calibration, clamp to [0, Q_T].
+ */
 #include "common/hev/soc_counter.h"
 
 #include "common/base/fix_math.h"
@@ -7,8 +8,8 @@ core_err_t soc_counter_validate(const soc_counter_params_t *p)
 {
     if (!p)
         return CORE_ERR_NULL;
-    if (p->capacity_mah == 0 || p->capacity_mah > SOC_COUNTER_MAX_CAPACITY_MAH || p->charge_eff_q16 == 0 ||
-        p->calibration_samples == 0 || p->calibration_samples > 1000)
+    if (p->capacity_mah == 0 || p->capacity_mah > SOC_COUNTER_MAX_CAPACITY_MAH ||
+        p->charge_eff_q16 == 0 || p->calibration_samples == 0 || p->calibration_samples > 1000)
         return CORE_ERR_PARAM;
     return CORE_OK;
 }
@@ -43,7 +44,8 @@ core_err_t soc_counter_init(soc_counter_state_t *s, const soc_counter_params_t *
     return CORE_OK;
 }
 
-bool soc_counter_calibrate(soc_counter_state_t *s, const soc_counter_params_t *p, int32_t raw_current_ma)
+bool soc_counter_calibrate(soc_counter_state_t *s, const soc_counter_params_t *p,
+                           int32_t raw_current_ma)
 {
     if (s->flags & SOC_FLAG_CALIBRATED)
         return true;
@@ -66,8 +68,8 @@ bool soc_counter_calibrate(soc_counter_state_t *s, const soc_counter_params_t *p
 static int32_t mul_q16(int32_t x, uint16_t q16)
 {
     uint32_t ux = (uint32_t)x;
-    uint32_t hi = fix_umul16((uint16_t)(ux >> 16), q16);         /* <= 32767 x 65535 < 2^31 */
-    uint32_t lo = fix_umul16((uint16_t)ux, q16) >> 16;            /* <= 65535 x 65535 < 2^32 */
+    uint32_t hi = fix_umul16((uint16_t)(ux >> 16), q16); /* <= 32767 x 65535 < 2^31 */
+    uint32_t lo = fix_umul16((uint16_t)ux, q16) >> 16;   /* <= 65535 x 65535 < 2^32 */
     return (int32_t)(hi + lo);
 }
 
@@ -98,7 +100,8 @@ static FIX_NOINLINE int32_t carry_ppm(soc_counter_state_t *s, int32_t rem)
     if (rem >= 0 && rem < s->nc_per_ppm)
         return rem;
     /* the quotient truncated toward zero, as rem / nc_per_ppm */
-    int32_t whole = (int32_t)udiv_small(rem >= 0 ? (uint32_t)rem : 0u - (uint32_t)rem, (uint32_t)s->nc_per_ppm);
+    int32_t whole =
+        (int32_t)udiv_small(rem >= 0 ? (uint32_t)rem : 0u - (uint32_t)rem, (uint32_t)s->nc_per_ppm);
     if (rem < 0)
         whole = -whole;
     s->soc_ppm += whole;
@@ -124,10 +127,11 @@ void soc_counter_normalize(soc_counter_state_t *s)
     }
 }
 
-#define SOC_REM_LIMIT_NC 0x40000000L /* 2^30: a carried remainder and a sample below it cannot overflow */
+#define SOC_REM_LIMIT_NC                                                                           \
+    0x40000000L /* 2^30: a carried remainder and a sample below it cannot overflow */
 
-void soc_counter_accumulate(soc_counter_state_t *s, const soc_counter_params_t *p, int32_t raw_current_ma,
-                            uint32_t dt_us)
+void soc_counter_accumulate(soc_counter_state_t *s, const soc_counter_params_t *p,
+                            int32_t raw_current_ma, uint32_t dt_us)
 {
     int32_t current_ma = raw_current_ma - s->offset_ma;
     if (current_ma > SOC_COUNTER_MAX_CURRENT_MA) {
@@ -145,8 +149,9 @@ void soc_counter_accumulate(soc_counter_state_t *s, const soc_counter_params_t *
     uint32_t mag_ma = (uint32_t)(charging ? current_ma : -current_ma);
     /* |i| dt <= 1e5 x 2e4 = 2e9 < 2^31: one 16 x 16 product below 65.5 A */
     uint32_t dq = mag_ma < 65536u ? fix_umul16((uint16_t)mag_ma, (uint16_t)dt_us) : mag_ma * dt_us;
-    int32_t dq_nc = charging ? mul_q16((int32_t)dq, p->charge_eff_q16) /* coulombic efficiency on charge */
-                             : -(int32_t)dq;
+    int32_t dq_nc =
+        charging ? mul_q16((int32_t)dq, p->charge_eff_q16) /* coulombic efficiency on charge */
+                 : -(int32_t)dq;
     int32_t rem = s->rem_nc;
     if (dq_nc >= 0 ? rem > INT32_MAX - dq_nc : rem < INT32_MIN - dq_nc) {
         /* the sum would overflow (a long time between reads, or large currents): the remainder's
@@ -170,8 +175,10 @@ void soc_counter_step(soc_counter_state_t *s, const soc_counter_params_t *p, int
 
 int32_t soc_counter_soc_ppm(const soc_counter_state_t *s)
 {
-    /* nc_per_ppm - nc_per_ppm / 2 = ceil(nc_per_ppm / 2), by a shift (avr-gcc -Os calls __divmodsi4 for / 2) */
-    return s->soc_ppm + (s->rem_nc >= (s->nc_per_ppm + 1) >> 1 && s->soc_ppm < SOC_PPM_FULL ? 1 : 0);
+    /* nc_per_ppm - nc_per_ppm / 2 = ceil(nc_per_ppm / 2), by a shift (avr-gcc -Os calls __divmodsi4
+     * for / 2) */
+    return s->soc_ppm +
+           (s->rem_nc >= (s->nc_per_ppm + 1) >> 1 && s->soc_ppm < SOC_PPM_FULL ? 1 : 0);
 }
 
 void soc_counter_clear_flags(soc_counter_state_t *s)

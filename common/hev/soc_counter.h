@@ -1,4 +1,5 @@
-/* Battery state of charge by integer coulomb counting: offset calibration, charge efficiency, clamp. */
+/* Battery state of charge by integer coulomb counting: offset calibration, charge efficiency,
+ * clamp. */
 #ifndef SOC_COUNTER_H
 #define SOC_COUNTER_H
 
@@ -25,47 +26,49 @@
 #define SOC_COUNTER_MAX_CAPACITY_MAH 100000UL /* 100 Ah */
 
 enum {
-    SOC_FLAG_EMPTY = 1u << 0,        /* the SOC tried to go below 0 and was clamped */
-    SOC_FLAG_FULL = 1u << 1,         /* the SOC tried to go above 1 and was clamped */
-    SOC_FLAG_INPUT_CLAMPED = 1u << 2,/* a sample's current or dt was beyond the documented range */
-    SOC_FLAG_CALIBRATED = 1u << 3,   /* the current-sensor offset has been measured at rest */
+    SOC_FLAG_EMPTY = 1u << 0,         /* the SOC tried to go below 0 and was clamped */
+    SOC_FLAG_FULL = 1u << 1,          /* the SOC tried to go above 1 and was clamped */
+    SOC_FLAG_INPUT_CLAMPED = 1u << 2, /* a sample's current or dt was beyond the documented range */
+    SOC_FLAG_CALIBRATED = 1u << 3,    /* the current-sensor offset has been measured at rest */
 };
 
 typedef struct {
-    uint32_t capacity_mah;         /* Q_T, e.g. 1200 */
-    uint16_t charge_eff_q16;       /* coulombic efficiency on charge x 65536 (0.905 -> 59310) */
-    uint16_t calibration_samples;  /* samples averaged at rest to find the sensor offset (>= 1) */
+    uint32_t capacity_mah;        /* Q_T, e.g. 1200 */
+    uint16_t charge_eff_q16;      /* coulombic efficiency on charge x 65536 (0.905 -> 59310) */
+    uint16_t calibration_samples; /* samples averaged at rest to find the sensor offset (>= 1) */
 } soc_counter_params_t;
 
 typedef struct {
-    int32_t soc_ppm;         /* whole ppm of Q_T in the pack, 0..1,000,000 */
-    int32_t rem_nc;          /* charge beyond soc_ppm, 0..nc_per_ppm - 1 (nano-coulombs) after
-                              * soc_counter_normalize(); |.| < 2^31 between (accumulate) */
-    int32_t nc_per_ppm;      /* capacity_mah x 3600 */
-    int32_t offset_ma;       /* current-sensor offset subtracted from every sample */
-    int32_t cal_sum_ma;      /* calibration accumulator */
+    int32_t soc_ppm;    /* whole ppm of Q_T in the pack, 0..1,000,000 */
+    int32_t rem_nc;     /* charge beyond soc_ppm, 0..nc_per_ppm - 1 (nano-coulombs) after
+                         * soc_counter_normalize(); |.| < 2^31 between (accumulate) */
+    int32_t nc_per_ppm; /* capacity_mah x 3600 */
+    int32_t offset_ma;  /* current-sensor offset subtracted from every sample */
+    int32_t cal_sum_ma; /* calibration accumulator */
     uint16_t cal_count;
-    uint8_t flags;           /* SOC_FLAG_*, latched until soc_counter_clear_flags() */
+    uint8_t flags; /* SOC_FLAG_*, latched until soc_counter_clear_flags() */
 } soc_counter_state_t;
 
 core_err_t soc_counter_validate(const soc_counter_params_t *p);
 /* Sets SOC to soc0_ppm (clamped to 0..1e6 and flagged) and clears calibration. */
-core_err_t soc_counter_init(soc_counter_state_t *s, const soc_counter_params_t *p, int32_t soc0_ppm);
+core_err_t soc_counter_init(soc_counter_state_t *s, const soc_counter_params_t *p,
+                            int32_t soc0_ppm);
 /* Feeds one raw sensor sample taken at rest (true current 0). After calibration_samples samples the
  * mean becomes the offset and SOC_FLAG_CALIBRATED is set. Returns true when calibrated. */
-bool soc_counter_calibrate(soc_counter_state_t *s, const soc_counter_params_t *p, int32_t raw_current_ma);
+bool soc_counter_calibrate(soc_counter_state_t *s, const soc_counter_params_t *p,
+                           int32_t raw_current_ma);
 /* Integrates one sample: raw sensor current (offset is subtracted here) held over dt_us
  * (soc_counter_accumulate() then soc_counter_normalize()). */
 void soc_counter_step(soc_counter_state_t *s, const soc_counter_params_t *p, int32_t raw_current_ma,
                       uint32_t dt_us);
 /* Adds one sample's charge to the remainder only (rem_nc may then leave [0, nc_per_ppm); it is
- * carried into soc_ppm at once only when adding the sample would overflow int32). The charge is the same as with
- * soc_counter_step(): soc_ppm and rem_nc are exact after soc_counter_normalize() as long as the
- * charge stays inside [0, Q_T] between the two (the clamp then applies to the net of the samples,
- * soc_counter_step() clamps each one). For a control step that integrates every sample and reads
- * SOC less often. */
-void soc_counter_accumulate(soc_counter_state_t *s, const soc_counter_params_t *p, int32_t raw_current_ma,
-                            uint32_t dt_us);
+ * carried into soc_ppm at once only when adding the sample would overflow int32). The charge is the
+ * same as with soc_counter_step(): soc_ppm and rem_nc are exact after soc_counter_normalize() as
+ * long as the charge stays inside [0, Q_T] between the two (the clamp then applies to the net of
+ * the samples, soc_counter_step() clamps each one). For a control step that integrates every sample
+ * and reads SOC less often. */
+void soc_counter_accumulate(soc_counter_state_t *s, const soc_counter_params_t *p,
+                            int32_t raw_current_ma, uint32_t dt_us);
 /* Carries the remainder's whole ppm into soc_ppm and clamps the charge to [0, Q_T]. */
 void soc_counter_normalize(soc_counter_state_t *s);
 /* SOC in ppm (0..1,000,000), rounded to the nearest ppm. */

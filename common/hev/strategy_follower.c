@@ -1,6 +1,6 @@
-/* Parallel power follower: engine idles below the base speed, supplies speed-dependent power above. */
+/* Parallel power follower: engine idles below the base speed, supplies speed-dependent power above.
+ */
 #include "common/hev/strategy_follower.h"
-
 
 void strategy_follower_defaults(strategy_follower_params_t *p)
 {
@@ -38,7 +38,8 @@ core_err_t strategy_follower_fix(const strategy_follower_params_t *p, strategy_f
     k->soc_min_ppm = p->soc_min_ppm;
     k->soc_charge_stop_ppm = p->soc_charge_stop_ppm;
     k->charge_power_mw = fix_round_i32(p->charge_power_w * 1e3f);
-    return fix_q16_from_float(&k->power_mw_per_mmps, p->engine_power_w_per_mps); /* W per m/s = mW per mm/s */
+    return fix_q16_from_float(&k->power_mw_per_mmps,
+                              p->engine_power_w_per_mps); /* W per m/s = mW per mm/s */
 }
 
 void strategy_follower_init(strategy_follower_state_t *s)
@@ -56,7 +57,7 @@ void strategy_follower_step(strategy_follower_state_t *s, const strategy_followe
         s->charging = false;
     out->motor_speed_cmd_rpm = in->ref_motor_rpm;
     out->engine_on = true; /* baseline: the engine runs all the time, idling when not needed */
-    out->engine_speed_cmd_rpm = 0;   /* speed set by the vehicle through the locked sun */
+    out->engine_speed_cmd_rpm = 0; /* speed set by the vehicle through the locked sun */
     out->generator_reacts = false;
     /* engine speed is tied to the motor once the clutch is engaged (sun locked) */
     out->engine_op_speed_rpm = fix_q16_apply(d->engine_per_ring, in->motor_speed_rpm);

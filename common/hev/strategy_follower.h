@@ -1,4 +1,5 @@
-/* Parallel power follower: motor alone below a base speed (engine idles), engine power from speed above. */
+/* Parallel power follower: motor alone below a base speed (engine idles), engine power from speed
+ * above. */
 #ifndef STRATEGY_FOLLOWER_H
 #define STRATEGY_FOLLOWER_H
 
@@ -13,8 +14,8 @@ typedef struct {
     float base_motor_speed_rpm;   /* source: 5,000 rpm of the motor */
     float engine_power_w_per_mps; /* engine power above base speed: P = k * v_ref */
     float engine_power_max_w;
-    int32_t soc_min_ppm;          /* below: charging power added (motor generates) */
-    int32_t soc_charge_stop_ppm;  /* charging stops at or above (hysteresis) */
+    int32_t soc_min_ppm;         /* below: charging power added (motor generates) */
+    int32_t soc_charge_stop_ppm; /* charging stops at or above (hysteresis) */
     float charge_power_w;
 } strategy_follower_params_t;
 

@@ -1,4 +1,5 @@
-/* Series-parallel: charge depleting until the CS level, then charge sustaining with the engine speed decoupled. */
+/* Series-parallel: charge depleting until the CS level, then charge sustaining with the engine
+ * speed decoupled. */
 #include "common/hev/strategy_split.h"
 
 #include "common/hev/hev_timer.h"
@@ -25,12 +26,14 @@ core_err_t strategy_split_validate(const strategy_split_params_t *p)
         return CORE_ERR_NULL;
     float power_max_mw = (float)HEV_ENGINE_POWER_MAX_MW;
     if (p->cs_soc_ppm <= 0 || p->cs_soc_ppm >= 1000000 || !(p->engine_speed_min_rpm > 0.0f) ||
-        !(p->engine_speed_max_rpm > p->engine_speed_min_rpm && p->engine_speed_max_rpm < 65535.0f) ||
+        !(p->engine_speed_max_rpm > p->engine_speed_min_rpm &&
+          p->engine_speed_max_rpm < 65535.0f) ||
         !(p->generator_speed_rpm >= 0.0f && p->generator_speed_rpm < 65535.0f) ||
         !(p->engine_power_max_w > 0.0f && p->engine_power_max_w * 1e3f <= power_max_mw) ||
         !(p->engine_power_base_w >= 0.0f && p->engine_power_base_w * 1e3f <= power_max_mw) ||
         !(p->engine_power_per_soc_w >= 0.0f) || p->soc_force_on_ppm < 0 ||
-        !(p->engine_speed_per_soc_rpm >= 0.0f) || !(p->engine_on_speed_mps >= 0.0f && p->engine_on_speed_mps < 1000.0f))
+        !(p->engine_speed_per_soc_rpm >= 0.0f) ||
+        !(p->engine_on_speed_mps >= 0.0f && p->engine_on_speed_mps < 1000.0f))
         return CORE_ERR_PARAM;
     return CORE_OK;
 }
@@ -67,7 +70,8 @@ void strategy_split_init(strategy_split_state_t *s)
 
 static bool split_engine_wanted(const strategy_split_fix_t *p, const hev_strategy_in_t *in)
 {
-    return in->ref_speed_mmps > p->engine_on_speed_mmps || in->soc_ppm < p->cs_soc_ppm - p->soc_force_on_ppm;
+    return in->ref_speed_mmps > p->engine_on_speed_mmps ||
+           in->soc_ppm < p->cs_soc_ppm - p->soc_force_on_ppm;
 }
 
 static void split_update_engine(strategy_split_state_t *s, const strategy_split_fix_t *p,
@@ -106,13 +110,15 @@ void strategy_split_step(strategy_split_state_t *s, const strategy_split_fix_t *
      * with a floor that rises as SOC falls below the level (more power at the same torque) */
     int32_t soc_deficit_ppm = p->cs_soc_ppm - in->soc_ppm; /* |.| <= 1,000,000 */
     int32_t deficit_ppm = soc_deficit_ppm > 0 ? soc_deficit_ppm : 0;
-    int32_t floor_rpm = p->engine_speed_min_rpm + fix_q16_apply(p->engine_rpm_per_soc_16ppm, deficit_ppm >> 4);
+    int32_t floor_rpm =
+        p->engine_speed_min_rpm + fix_q16_apply(p->engine_rpm_per_soc_16ppm, deficit_ppm >> 4);
     int32_t ring_rpm = fix_clamp_i32(out->motor_speed_cmd_rpm, 0, 65535);
     int32_t engine_rpm = hev_engine_rpm_for_generator(d, ring_rpm, p->generator_speed_rpm);
-    engine_rpm = fix_clamp_i32(engine_rpm > floor_rpm ? engine_rpm : floor_rpm, p->engine_speed_min_rpm,
-                               p->engine_speed_max_rpm);
-    int32_t power_mw = fix_clamp_i32(p->engine_power_base_mw + fix_q16_apply(p->engine_mw_per_soc_16ppm, soc_deficit_ppm >> 4),
-                                     0, p->engine_power_max_mw);
+    engine_rpm = fix_clamp_i32(engine_rpm > floor_rpm ? engine_rpm : floor_rpm,
+                               p->engine_speed_min_rpm, p->engine_speed_max_rpm);
+    int32_t power_mw = fix_clamp_i32(
+        p->engine_power_base_mw + fix_q16_apply(p->engine_mw_per_soc_16ppm, soc_deficit_ppm >> 4),
+        0, p->engine_power_max_mw);
     out->engine_speed_cmd_rpm = engine_rpm;
     out->engine_op_speed_rpm = engine_rpm;
     out->engine_power_mw = power_mw;

@@ -10,16 +10,16 @@
 #include "common/hev/hev_strategy.h"
 
 typedef struct {
-    int32_t cs_soc_ppm;           /* charge-sustaining level (default 500,000) */
-    float engine_speed_min_rpm;   /* optimal engine speed at rest / low speed */
-    float generator_speed_rpm;    /* generator speed kept while driving (sets the engine speed) */
+    int32_t cs_soc_ppm;         /* charge-sustaining level (default 500,000) */
+    float engine_speed_min_rpm; /* optimal engine speed at rest / low speed */
+    float generator_speed_rpm;  /* generator speed kept while driving (sets the engine speed) */
     float engine_speed_max_rpm;
     float engine_speed_per_soc_rpm; /* the speed floor rises by this per unit SOC below the level */
-    float engine_power_base_w;    /* engine power at the CS level */
-    float engine_power_per_soc_w; /* extra power per unit SOC below the level (W per 1.0 SOC) */
+    float engine_power_base_w;      /* engine power at the CS level */
+    float engine_power_per_soc_w;   /* extra power per unit SOC below the level (W per 1.0 SOC) */
     float engine_power_max_w;
-    float engine_on_speed_mps;    /* in CS the engine runs while the reference is above this ... */
-    int32_t soc_force_on_ppm;     /* ... or while SOC is this far below the level */
+    float engine_on_speed_mps; /* in CS the engine runs while the reference is above this ... */
+    int32_t soc_force_on_ppm;  /* ... or while SOC is this far below the level */
     uint32_t min_on_ms;
     uint32_t min_off_ms;
 } strategy_split_params_t;
@@ -30,7 +30,8 @@ typedef struct {
     int32_t engine_speed_min_rpm;
     int32_t engine_speed_max_rpm;
     int32_t generator_speed_rpm;
-    fix_q16_t engine_rpm_per_soc_16ppm; /* SOC in units of 16 ppm keeps the product in 16 x 32 bits */
+    fix_q16_t
+        engine_rpm_per_soc_16ppm; /* SOC in units of 16 ppm keeps the product in 16 x 32 bits */
     int32_t engine_power_base_mw;
     fix_q16_t engine_mw_per_soc_16ppm;
     int32_t engine_power_max_mw;
@@ -43,7 +44,7 @@ typedef struct {
 enum { SPLIT_PHASE_CD = 0, SPLIT_PHASE_CS_ELECTRIC = 1, SPLIT_PHASE_CS_ENGINE = 2 };
 
 typedef struct {
-    bool sustaining;           /* latched once SOC has reached the CS level */
+    bool sustaining; /* latched once SOC has reached the CS level */
     bool engine_on;
     uint32_t time_in_state_ms;
 } strategy_split_state_t;

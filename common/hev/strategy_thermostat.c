@@ -1,4 +1,5 @@
-/* Series thermostat: SOC window with minimum on/off times; engine-generator at its optimal point. */
+/* Series thermostat: SOC window with minimum on/off times; engine-generator at its optimal point.
+ */
 #include "common/hev/strategy_thermostat.h"
 
 #include "common/hev/hev_generator_ff.h"

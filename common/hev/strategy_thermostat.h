@@ -1,4 +1,5 @@
-/* Series thermostat: engine-generator set on below the SOC window, off above it, with minimum times. */
+/* Series thermostat: engine-generator set on below the SOC window, off above it, with minimum
+ * times. */
 #ifndef STRATEGY_THERMOSTAT_H
 #define STRATEGY_THERMOSTAT_H
 
@@ -10,12 +11,12 @@
 #include "common/hev/hev_strategy.h"
 
 typedef struct {
-    int32_t soc_low_ppm;          /* engine starts at or below (default 400,000 = 40 %) */
-    int32_t soc_high_ppm;         /* engine stops at or above (default 600,000 = 60 %) */
-    uint32_t min_on_ms;           /* once started, runs at least this long */
-    uint32_t min_off_ms;          /* once stopped, stays off at least this long */
-    float engine_speed_rpm;       /* optimal operating point: speed held by the generator */
-    float charge_current_a;       /* generator current at the operating point */
+    int32_t soc_low_ppm;    /* engine starts at or below (default 400,000 = 40 %) */
+    int32_t soc_high_ppm;   /* engine stops at or above (default 600,000 = 60 %) */
+    uint32_t min_on_ms;     /* once started, runs at least this long */
+    uint32_t min_off_ms;    /* once stopped, stays off at least this long */
+    float engine_speed_rpm; /* optimal operating point: speed held by the generator */
+    float charge_current_a; /* generator current at the operating point */
 } strategy_thermostat_params_t;
 
 /* Fixed point for the control step (strategy_thermostat_fix()). */
@@ -26,7 +27,8 @@ typedef struct {
     uint32_t min_off_ms;
     int32_t engine_speed_rpm;
     int32_t charge_current_ma;
-    int32_t charge_power_mw;      /* the operating point: the engine power that reacts charge_current_ma */
+    int32_t
+        charge_power_mw; /* the operating point: the engine power that reacts charge_current_ma */
 } strategy_thermostat_fix_t;
 
 enum { THERMOSTAT_PHASE_OFF = 0, THERMOSTAT_PHASE_CHARGING = 1 };

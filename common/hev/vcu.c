@@ -1,4 +1,5 @@
-/* Vehicle control unit: reference, SOC, strategy, engine sequencer, speed PI and generator converter. */
+/* Vehicle control unit: reference, SOC, strategy, engine sequencer, speed PI and generator
+ * converter. */
 #include "common/hev/vcu.h"
 
 #include "common/hev/hev_generator_ff.h"
@@ -9,7 +10,8 @@
 #define VCU_EMPTY_RELEASE_PPM 20000 /* battery-empty flag releases 2 % above the empty level */
 #define VCU_FAULT_RETRY_MS 2000u
 #define VCU_SUN_BRAKE_RPM 300 /* split, engine off: the generator brakes the sun above this */
-#define VCU_AT_REST_MPS 0.05f /* reference 0 and slower than this: hold zero, bleed the speed trim */
+#define VCU_AT_REST_MPS                                                                            \
+    0.05f /* reference 0 and slower than this: hold zero, bleed the speed trim */
 #define VCU_REF_MAX_MMPS 100000 /* references are clipped here (100 m/s) */
 /* The firmware build sets this to 1: its drive-cycle reference is always the integer table, so the
  * float interpolation of coef.cycle is not linked in (flash). */
@@ -69,11 +71,14 @@ core_err_t vcu_validate(vcu_params_t *p)
 {
     if (!p)
         return CORE_ERR_NULL;
-    if ((unsigned)p->config >= (unsigned)VCU_CONFIG_COUNT || (unsigned)p->mode > (unsigned)VCU_MODE_DRIVER ||
+    if ((unsigned)p->config >= (unsigned)VCU_CONFIG_COUNT ||
+        (unsigned)p->mode > (unsigned)VCU_MODE_DRIVER ||
         !(p->dial_max_speed_mps > 0.0f && p->dial_max_speed_mps < 60.0f) ||
         !(p->engine_running_rpm > p->engine_stall_rpm && p->engine_running_rpm < 65535.0f) ||
-        !(p->engine_stall_rpm >= 0.0f) || !(p->crank_throttle_frac >= 0.0f && p->crank_throttle_frac <= 1.0f) ||
-        !(p->generator_duty_max > 0.0f && p->generator_duty_max < 1.0f) || p->crank_timeout_ms == 0 ||
+        !(p->engine_stall_rpm >= 0.0f) ||
+        !(p->crank_throttle_frac >= 0.0f && p->crank_throttle_frac <= 1.0f) ||
+        !(p->generator_duty_max > 0.0f && p->generator_duty_max < 1.0f) ||
+        p->crank_timeout_ms == 0 ||
         !(p->throttle_rate_per_s > 0.0f && p->throttle_rate_per_s < 1e5f) || p->period_us == 0 ||
         p->period_us > SOC_COUNTER_MAX_DT_US)
         return CORE_ERR_PARAM;
@@ -122,7 +127,8 @@ core_err_t vcu_compile(vcu_params_t *p, vcu_coef_t *k)
     if (err == CORE_OK)
         err = pi_fix_from_float(&k->speed_pi, &p->speed_pi, rpm_per_mps, rpm_per_mps, p->period_us);
     if (err == CORE_OK)
-        err = pi_fix_from_float(&k->gen_pi, &p->gen_pi, 1.0f, 1e3f, p->period_us * 2u); /* 50 Hz loop */
+        err = pi_fix_from_float(&k->gen_pi, &p->gen_pi, 1.0f, 1e3f,
+                                p->period_us * 2u); /* 50 Hz loop */
     if (err == CORE_OK)
         err = hev_drivetrain_fix(d, &k->drivetrain);
     if (err == CORE_OK)
@@ -135,7 +141,8 @@ core_err_t vcu_compile(vcu_params_t *p, vcu_coef_t *k)
     k->engine_running_rpm = fix_round_i32(p->engine_running_rpm);
     k->engine_stall_rpm = fix_round_i32(p->engine_stall_rpm);
     k->crank_throttle_q8 = fix_round_i32(p->crank_throttle_frac * 256000.0f);
-    k->throttle_step_q8 = fix_round_i32(p->throttle_rate_per_s * (float)p->period_us * 1e-6f * 256000.0f);
+    k->throttle_step_q8 =
+        fix_round_i32(p->throttle_rate_per_s * (float)p->period_us * 1e-6f * 256000.0f);
     if (k->throttle_step_q8 < 1)
         k->throttle_step_q8 = 1;
     k->generator_duty_max_permille = (uint16_t)fix_round_i32(p->generator_duty_max * 1000.0f);
@@ -158,8 +165,9 @@ static void vcu_idle_strategy(vcu_state_t *s)
     s->gen_duty_permille = 0;
     s->gen_saturated = false;
     s->tick = 0;
-    s->soc_turn = true; /* the first VCU_TICK_SOC step prefetches (then the 1 s segment starts, every
-                         * 100th step at 10 ms, fall on prefetch turns: 10 frames, an even count) */
+    s->soc_turn =
+        true; /* the first VCU_TICK_SOC step prefetches (then the 1 s segment starts, every
+               * 100th step at 10 ms, fall on prefetch turns: 10 frames, an even count) */
     s->strategy_at_ms = s->time_ms;
 }
 
@@ -222,7 +230,8 @@ static int32_t vcu_mmps_from_mps(float speed_mps)
 /* mm/s per s -> mm/s per ms x 2^16: x 65.536, as a Q16 gain */
 static const fix_q16_t vcu_q16_per_ms_per_s = 4294967ul;
 
-core_err_t vcu_ref_table_init(vcu_ref_table_t *t, uint16_t (*read_raw)(const void *ctx, uint32_t index),
+core_err_t vcu_ref_table_init(vcu_ref_table_t *t,
+                              uint16_t (*read_raw)(const void *ctx, uint32_t index),
                               const void *ctx, uint32_t count, uint16_t max_mmps)
 {
     if (!t || !read_raw)
@@ -239,7 +248,8 @@ core_err_t vcu_ref_table_init(vcu_ref_table_t *t, uint16_t (*read_raw)(const voi
     t->read_raw = read_raw;
     t->ctx = ctx;
     t->count = count;
-    t->mmps_per_raw = (fix_q16_t)fix_div((int32_t)((uint32_t)max_mmps << 15), max_raw) * 2u; /* Q16 */
+    t->mmps_per_raw =
+        (fix_q16_t)fix_div((int32_t)((uint32_t)max_mmps << 15), max_raw) * 2u; /* Q16 */
     return CORE_OK;
 }
 
@@ -254,7 +264,8 @@ static FIX_NOINLINE int32_t vcu_sample_mmps(const vcu_coef_t *p, uint32_t i)
 {
     const vcu_ref_table_t *t = p->ref_table;
     if (VCU_TABLE_REFERENCE_ONLY || t)
-        return fix_clamp_i32(fix_q16_apply(t->mmps_per_raw, t->read_raw(t->ctx, i)), 0, VCU_REF_MAX_MMPS);
+        return fix_clamp_i32(fix_q16_apply(t->mmps_per_raw, t->read_raw(t->ctx, i)), 0,
+                             VCU_REF_MAX_MMPS);
     const drive_cycle_t *c = p->cycle;
     return vcu_mmps_from_mps(c->speed_scale * c->read_speed(c->ctx, i));
 }
@@ -265,7 +276,8 @@ static bool vcu_segmented(const vcu_coef_t *p, uint32_t seg)
     if (VCU_TABLE_REFERENCE_ONLY || p->ref_table)
         return seg < p->ref_table->count - 1u;
     const drive_cycle_t *c = p->cycle;
-    return !c->time_s && c->repeat_count == 1 && c->sample_period_s == 1.0f && seg < c->sample_count - 1;
+    return !c->time_s && c->repeat_count == 1 && c->sample_period_s == 1.0f &&
+           seg < c->sample_count - 1;
 }
 
 /* mm/s per s -> slope in mm/s per ms x 2^16; |dv| <= 30 m/s in 1 s (cycle files are refused above
@@ -332,14 +344,16 @@ static int32_t vcu_cycle_reference(vcu_state_t *s, const vcu_coef_t *p)
     }
     /* slope x time as a Q16 gain on the 16-bit time: no 32 x 32 product */
     int32_t q16 = s->ref_seg_q16;
-    int32_t dv_mmps = (int32_t)fix_q16_apply_u16((fix_q16_t)(q16 < 0 ? -q16 : q16), (uint16_t)into_ms); /* < 1000 */
+    int32_t dv_mmps = (int32_t)fix_q16_apply_u16((fix_q16_t)(q16 < 0 ? -q16 : q16),
+                                                 (uint16_t)into_ms); /* < 1000 */
     return s->ref_seg_v0_mmps + (q16 < 0 ? -dv_mmps : dv_mmps);
 }
 
 static int32_t vcu_reference_mmps(vcu_state_t *s, const vcu_coef_t *p, const vcu_inputs_t *in)
 {
     if (p->mode == VCU_MODE_DRIVER)
-        return fix_q16_apply(p->dial_mmps_per_permille, in->dial_permille > 1000u ? 1000 : in->dial_permille);
+        return fix_q16_apply(p->dial_mmps_per_permille,
+                             in->dial_permille > 1000u ? 1000 : in->dial_permille);
     if (vcu_has_cycle(p))
         return vcu_cycle_reference(s, p);
     return fix_clamp_i32(in->ref_speed_mmps, 0, VCU_REF_MAX_MMPS);
@@ -371,7 +385,8 @@ static void vcu_engine_goto(vcu_state_t *s, vcu_engine_state_t next)
 }
 
 /* Engine start/stop sequencer: OFF -> CRANKING -> RUNNING, FAULT on a failed start or a stall. */
-static void vcu_engine_sequence(vcu_state_t *s, const vcu_coef_t *p, bool request, int32_t engine_rpm)
+static void vcu_engine_sequence(vcu_state_t *s, const vcu_coef_t *p, bool request,
+                                int32_t engine_rpm)
 {
     uint32_t in_state_ms = s->time_ms - s->engine_since_ms; /* the clock only restarts in OFF */
     switch (s->engine_state) {
@@ -400,8 +415,8 @@ static void vcu_engine_sequence(vcu_state_t *s, const vcu_coef_t *p, bool reques
     }
 }
 
-/* Buck-boost averaged converter: generator terminal voltage V_t = V_b (1 - D) / D, so the duty for a
- * generator current i is D = V_b / (V_b + E_g - i R). Returns the duty in per mille; *saturated
+/* Buck-boost averaged converter: generator terminal voltage V_t = V_b (1 - D) / D, so the duty for
+ * a generator current i is D = V_b / (V_b + E_g - i R). Returns the duty in per mille; *saturated
  * when clipped. */
 static uint16_t vcu_generator_duty(const vcu_coef_t *p, int32_t current_ma, uint16_t generator_rpm,
                                    int32_t pack_mv, bool *saturated)
@@ -410,14 +425,16 @@ static uint16_t vcu_generator_duty(const vcu_coef_t *p, int32_t current_ma, uint
     if (current_ma <= 0 || pack_mv <= 500)
         return 0;
     const hev_drivetrain_fix_t *d = &p->drivetrain;
-    uint16_t pack16 = (uint16_t)(pack_mv < 32767 ? pack_mv : 32767); /* x 1000 < 2^25 (the pack: 7.2 V) */
+    uint16_t pack16 =
+        (uint16_t)(pack_mv < 32767 ? pack_mv : 32767); /* x 1000 < 2^25 (the pack: 7.2 V) */
     uint16_t i16 = (uint16_t)(current_ma < 65535 ? current_ma : 65535);
     int32_t terminal_mv = (int32_t)fix_q16_apply_u16(d->generator_mv_per_rpm, generator_rpm) -
                           (int32_t)fix_q16_apply_u16(d->generator_mv_per_ma, i16);
     uint16_t duty = p->generator_duty_max_permille;
     if (terminal_mv > 0) { /* D = V_b / (V_b + V_t), rounded; the sum clipped to 16 bits */
         uint16_t den = (uint16_t)(terminal_mv < 65535 - pack16 ? pack16 + terminal_mv : 65535);
-        duty = fix_udiv_short(fix_umul16(pack16, 1000u) + (den >> 1), den); /* den >= pack: <= 1000 */
+        duty =
+            fix_udiv_short(fix_umul16(pack16, 1000u) + (den >> 1), den); /* den >= pack: <= 1000 */
     }
     if (duty > p->generator_duty_max_permille) {
         *saturated = true;
@@ -428,7 +445,8 @@ static uint16_t vcu_generator_duty(const vcu_coef_t *p, int32_t current_ma, uint
 
 /* While stopped and not calibrated: one current-offset calibration sample (and the rested
  * voltage for SOC_0); afterwards while stopped the charge is integrated and read at once. */
-static void vcu_soc_stopped(vcu_state_t *s, const vcu_coef_t *p, const vcu_inputs_t *in, uint32_t dt_us)
+static void vcu_soc_stopped(vcu_state_t *s, const vcu_coef_t *p, const vcu_inputs_t *in,
+                            uint32_t dt_us)
 {
     if (!(s->soc.flags & SOC_FLAG_CALIBRATED)) {
         s->cal_voltage_sum_mv += in->pack_voltage_mv; /* <= 1000 samples x < 2,000 V: fits int32 */
@@ -481,8 +499,8 @@ static void vcu_outputs_off(vcu_outputs_t *out)
 /* Motor speed set-point: reference plus the vehicle speed PI trim, saturated at the motor's top
  * speed. The PI runs on motor rpm (its gains are dimensionless; limits and the rest band converted
  * in vcu_validate()), so the measured speed needs no conversion. */
-static uint16_t vcu_motor_command(vcu_state_t *s, const vcu_coef_t *p, int32_t ref_rpm, int32_t meas_rpm,
-                                  uint16_t *flags)
+static uint16_t vcu_motor_command(vcu_state_t *s, const vcu_coef_t *p, int32_t ref_rpm,
+                                  int32_t meas_rpm, uint16_t *flags)
 {
     if (ref_rpm <= 0 && meas_rpm < p->at_rest_motor_rpm) {
         /* at rest: hold zero and bleed the trim (no creep); the PI's output would be discarded */
@@ -509,14 +527,16 @@ static void vcu_generator_loop(vcu_state_t *s, const vcu_coef_t *p, const vcu_in
     int32_t current_ma = 0;
     if (s->engine_state == VCU_ENGINE_RUNNING && s->so.engine_speed_cmd_rpm > 0) {
         /* generator torque holds the engine speed: too fast -> more current */
-        int32_t trim = pi_fix_step(&s->gen_pi, &p->gen_pi, (int32_t)in->engine_speed_rpm - s->so.engine_speed_cmd_rpm, 0);
-        current_ma = fix_clamp_i32(s->op_current_ma + trim, 0, p->drivetrain.generator_max_current_ma);
+        int32_t trim = pi_fix_step(&s->gen_pi, &p->gen_pi,
+                                   (int32_t)in->engine_speed_rpm - s->so.engine_speed_cmd_rpm, 0);
+        current_ma =
+            fix_clamp_i32(s->op_current_ma + trim, 0, p->drivetrain.generator_max_current_ma);
     } else if (s->gen_pi.integral_q8 != 0 || s->gen_pi.saturated) { /* a reset once it is idle */
         pi_fix_reset(&s->gen_pi, &p->gen_pi, 0, 0);
     }
     s->gen_current_ma = current_ma;
-    s->gen_duty_permille = vcu_generator_duty(p, current_ma, in->generator_speed_rpm, in->pack_voltage_mv,
-                                              &s->gen_saturated);
+    s->gen_duty_permille = vcu_generator_duty(p, current_ma, in->generator_speed_rpm,
+                                              in->pack_voltage_mv, &s->gen_saturated);
 }
 
 /* The engine operating point, one stage per even slot after the strategy (4, 6, 8): power at a
@@ -528,30 +548,38 @@ static void vcu_op_point_stage(vcu_state_t *s, const vcu_coef_t *p, uint8_t tick
     const hev_strategy_out_t *so = &s->so;
     bool idle = so->engine_power_mw < 0;
     if (tick == VCU_TICK_OP_TORQUE) {
-        s->op_torque_unm = idle ? 0 : hev_engine_torque_unm_from_power(so->engine_power_mw, so->engine_op_speed_rpm);
+        s->op_torque_unm =
+            idle ? 0
+                 : hev_engine_torque_unm_from_power(so->engine_power_mw, so->engine_op_speed_rpm);
     } else if (tick == VCU_TICK_OP_CURRENT) {
         if (!idle)
             s->op_curve = hev_engine_map_curve(&p->drivetrain.engine, so->engine_op_speed_rpm);
-        s->op_current_ma = idle || !so->generator_reacts
-                               ? 0
-                               : hev_generator_current_ma_for_engine_torque(&p->drivetrain, s->op_torque_unm);
+        s->op_current_ma =
+            idle || !so->generator_reacts
+                ? 0
+                : hev_generator_current_ma_for_engine_torque(&p->drivetrain, s->op_torque_unm);
     } else if (tick == VCU_TICK_OP_THROTTLE) {
-        s->op_throttle_permille = idle ? 0 : hev_engine_map_throttle_at(&p->drivetrain.engine, s->op_curve, s->op_torque_unm);
+        s->op_throttle_permille =
+            idle ? 0
+                 : hev_engine_map_throttle_at(&p->drivetrain.engine, s->op_curve, s->op_torque_unm);
     }
 }
 
-static void vcu_engine_outputs(vcu_state_t *s, const vcu_coef_t *p, const vcu_inputs_t *in, bool generator_step,
-                               vcu_outputs_t *out)
+static void vcu_engine_outputs(vcu_state_t *s, const vcu_coef_t *p, const vcu_inputs_t *in,
+                               bool generator_step, vcu_outputs_t *out)
 {
-    out->engine_ignition = s->engine_state == VCU_ENGINE_CRANKING || s->engine_state == VCU_ENGINE_RUNNING;
+    out->engine_ignition =
+        s->engine_state == VCU_ENGINE_CRANKING || s->engine_state == VCU_ENGINE_RUNNING;
     out->starter_on = s->engine_state == VCU_ENGINE_CRANKING;
-    int32_t want_q8 = s->engine_state == VCU_ENGINE_CRANKING  ? p->crank_throttle_q8
-                      : s->engine_state == VCU_ENGINE_RUNNING ? (int32_t)s->op_throttle_permille * 256
-                                                              : 0;
+    int32_t want_q8 = s->engine_state == VCU_ENGINE_CRANKING ? p->crank_throttle_q8
+                      : s->engine_state == VCU_ENGINE_RUNNING
+                          ? (int32_t)s->op_throttle_permille * 256
+                          : 0;
     if (want_q8 > 256000)
         want_q8 = 256000;
     if (s->engine_state == VCU_ENGINE_RUNNING) /* slew-limited; closing at once when stopping */
-        want_q8 = fix_clamp_i32(want_q8, s->throttle_q8 - p->throttle_step_q8, s->throttle_q8 + p->throttle_step_q8);
+        want_q8 = fix_clamp_i32(want_q8, s->throttle_q8 - p->throttle_step_q8,
+                                s->throttle_q8 + p->throttle_step_q8);
     s->throttle_q8 = want_q8;
     out->throttle_permille = (uint16_t)((want_q8 + 128) >> 8);
     if (s->engine_state == VCU_ENGINE_FAULT)
@@ -576,7 +604,6 @@ static void vcu_engine_outputs(vcu_state_t *s, const vcu_coef_t *p, const vcu_in
     if (sat)
         out->flags |= VCU_FLAG_GEN_SATURATED;
 }
-
 
 /* The SOC as last read, and the counter's flags. */
 static void vcu_soc_flags(const vcu_state_t *s, vcu_outputs_t *out)
@@ -645,7 +672,8 @@ void vcu_step(vcu_state_t *s, const vcu_coef_t *p, const vcu_inputs_t *in, uint3
     uint8_t tick = s->tick;
     s->tick = (uint8_t)(tick + 1u < VCU_TICKS ? tick + 1u : 0u);
     if (tick == VCU_TICK_STRATEGY) { /* told the time since its previous decision (or the start) */
-        hev_strategy_in_t si = {ref_mmps, ref_rpm, in->motor_speed_rpm, s->soc_ppm, s->time_ms - s->strategy_at_ms};
+        hev_strategy_in_t si = {ref_mmps, ref_rpm, in->motor_speed_rpm, s->soc_ppm,
+                                s->time_ms - s->strategy_at_ms};
         s->strategy_at_ms = s->time_ms;
         vcu_run_strategy(s, p, &si, &s->so);
     } else if (tick == VCU_TICK_SOC) { /* the prefetch and the SOC read take turns (5 Hz each) */

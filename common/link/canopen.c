@@ -62,11 +62,17 @@ canopen_cob_t canopen_cob_classify(uint16_t cob_id)
     case 0x080u:
         c.fn = CANOPEN_FN_EMCY;
         break;
-    case 0x180u: case 0x280u: case 0x380u: case 0x480u:
+    case 0x180u:
+    case 0x280u:
+    case 0x380u:
+    case 0x480u:
         c.fn = CANOPEN_FN_TPDO;
         c.pdo_number = (uint8_t)((base - 0x180u) / 0x100u + 1u);
         break;
-    case 0x200u: case 0x300u: case 0x400u: case 0x500u:
+    case 0x200u:
+    case 0x300u:
+    case 0x400u:
+    case 0x500u:
         c.fn = CANOPEN_FN_RPDO;
         c.pdo_number = (uint8_t)((base - 0x200u) / 0x100u + 1u);
         break;

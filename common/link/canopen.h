@@ -16,10 +16,10 @@ typedef struct {
 /* Codec results: 0 = OK, negative = what is wrong with the message (the caller names where). */
 typedef enum {
     CANOPEN_OK = 0,
-    CANOPEN_ERR_LENGTH = -1,   /* the data length is not the one the service defines */
-    CANOPEN_ERR_COB_ID = -2,   /* the COB-id is not of this service */
-    CANOPEN_ERR_VALUE = -3,    /* a field holds a value the standard does not define */
-    CANOPEN_ERR_ARG = -4,      /* bad argument (node id outside 1..127, NULL) */
+    CANOPEN_ERR_LENGTH = -1, /* the data length is not the one the service defines */
+    CANOPEN_ERR_COB_ID = -2, /* the COB-id is not of this service */
+    CANOPEN_ERR_VALUE = -3,  /* a field holds a value the standard does not define */
+    CANOPEN_ERR_ARG = -4,    /* bad argument (node id outside 1..127, NULL) */
 } canopen_err_t;
 
 /* Node ids: 1..127 (CiA 301 7.2.1); 0 addresses all nodes in an NMT command. */
@@ -28,12 +28,12 @@ typedef enum {
 /* Function codes of the pre-defined connection set (CiA 301 7.3.3): COB-id = base + node id. */
 #define CANOPEN_COB_NMT 0x000u
 #define CANOPEN_COB_SYNC 0x080u
-#define CANOPEN_COB_EMCY 0x080u       /* + node id (1..127) */
-#define CANOPEN_COB_TPDO1 0x180u      /* + node id; TPDO2..4 at 0x280, 0x380, 0x480 */
-#define CANOPEN_COB_RPDO1 0x200u      /* + node id; RPDO2..4 at 0x300, 0x400, 0x500 */
-#define CANOPEN_COB_SDO_TX 0x580u     /* + node id: server -> client */
-#define CANOPEN_COB_SDO_RX 0x600u     /* + node id: client -> server */
-#define CANOPEN_COB_HEARTBEAT 0x700u  /* + node id: heartbeat, node guarding, boot-up */
+#define CANOPEN_COB_EMCY 0x080u      /* + node id (1..127) */
+#define CANOPEN_COB_TPDO1 0x180u     /* + node id; TPDO2..4 at 0x280, 0x380, 0x480 */
+#define CANOPEN_COB_RPDO1 0x200u     /* + node id; RPDO2..4 at 0x300, 0x400, 0x500 */
+#define CANOPEN_COB_SDO_TX 0x580u    /* + node id: server -> client */
+#define CANOPEN_COB_SDO_RX 0x600u    /* + node id: client -> server */
+#define CANOPEN_COB_HEARTBEAT 0x700u /* + node id: heartbeat, node guarding, boot-up */
 
 /* TPDO n (1..4) / RPDO n (1..4) default COB-id of a node. */
 uint16_t canopen_cob_tpdo(uint8_t n, uint8_t node_id);
@@ -62,8 +62,8 @@ canopen_cob_t canopen_cob_classify(uint16_t cob_id);
 
 /* NMT (CiA 301 7.2.8.3.1): COB-id 0, 2 bytes: command specifier, node id (0 = all). */
 typedef enum {
-    CANOPEN_NMT_START = 0x01,            /* to operational */
-    CANOPEN_NMT_STOP = 0x02,             /* to stopped */
+    CANOPEN_NMT_START = 0x01, /* to operational */
+    CANOPEN_NMT_STOP = 0x02,  /* to stopped */
     CANOPEN_NMT_PRE_OPERATIONAL = 0x80,
     CANOPEN_NMT_RESET_NODE = 0x81,
     CANOPEN_NMT_RESET_COMMUNICATION = 0x82,
@@ -87,7 +87,7 @@ int canopen_heartbeat_decode(const canopen_msg_t *m, uint8_t *node_id, canopen_n
 
 /* SYNC: COB-id 0x080, no data, or 1 byte: the counter 1..240 (CiA 301 7.2.5; 0x1019 overflow). */
 #define CANOPEN_SYNC_COUNTER_MAX 240u
-int canopen_sync_encode(canopen_msg_t *m, uint8_t counter); /* counter 0 = no counter byte */
+int canopen_sync_encode(canopen_msg_t *m, uint8_t counter);        /* counter 0 = no counter byte */
 int canopen_sync_decode(const canopen_msg_t *m, uint8_t *counter); /* 0 when absent */
 
 /* EMCY (CiA 301 7.2.7.3.1): COB-id 0x080 + node, 8 bytes: error code (u16, little-endian),
@@ -112,11 +112,11 @@ typedef struct {
 #define CANOPEN_EMCY_NO_ERROR 0x0000u
 #define CANOPEN_EMCY_GENERIC 0x1000u
 #define CANOPEN_EMCY_COMMUNICATION 0x8100u
-#define CANOPEN_EMCY_HEARTBEAT 0x8130u     /* life guard or heartbeat error */
-#define CANOPEN_EMCY_BUS_OFF 0x8140u       /* recovered from bus off */
-#define CANOPEN_EMCY_PDO_LENGTH 0x8210u    /* PDO not processed due to length error */
+#define CANOPEN_EMCY_HEARTBEAT 0x8130u  /* life guard or heartbeat error */
+#define CANOPEN_EMCY_BUS_OFF 0x8140u    /* recovered from bus off */
+#define CANOPEN_EMCY_PDO_LENGTH 0x8210u /* PDO not processed due to length error */
 #define CANOPEN_EMCY_RPDO_TIMEOUT 0x8250u
-#define CANOPEN_EMCY_OVERSPEED 0x8400u     /* velocity speed controller (CiA 402: 0x8400) */
+#define CANOPEN_EMCY_OVERSPEED 0x8400u /* velocity speed controller (CiA 402: 0x8400) */
 
 int canopen_emcy_encode(canopen_msg_t *m, const canopen_emcy_t *e);
 int canopen_emcy_decode(const canopen_msg_t *m, canopen_emcy_t *e);

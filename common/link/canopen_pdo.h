@@ -25,8 +25,8 @@ typedef struct {
  * set = the PDO is not valid (disabled), bit 30 = no RTR. Sub-index 2: transmission type. */
 #define CANOPEN_PDO_COB_INVALID 0x80000000u
 #define CANOPEN_PDO_COB_NO_RTR 0x40000000u
-#define CANOPEN_PDO_TT_SYNC 1u       /* synchronous, every SYNC (1..240: every n-th SYNC) */
-#define CANOPEN_PDO_TT_EVENT 255u    /* event-driven (device profile): RPDO acted on at once */
+#define CANOPEN_PDO_TT_SYNC 1u    /* synchronous, every SYNC (1..240: every n-th SYNC) */
+#define CANOPEN_PDO_TT_EVENT 255u /* event-driven (device profile): RPDO acted on at once */
 #define CANOPEN_OBJ_RPDO_COMM 0x1400u
 #define CANOPEN_OBJ_RPDO_MAP 0x1600u
 #define CANOPEN_OBJ_TPDO_COMM 0x1800u

@@ -48,13 +48,13 @@ int canopen_sdo_encode(canopen_msg_t *m, uint8_t node_id, const canopen_sdo_t *s
             d[0] = (uint8_t)(0x20u | t); /* scs 1: download segment response */
             return CANOPEN_OK;
         }
-        return put_segment(d, s);    /* ccs 0 */
+        return put_segment(d, s); /* ccs 0 */
     case CANOPEN_SDO_UPLOAD_SEGMENT:
         if (!s->from_server) {
             d[0] = (uint8_t)(0x60u | t); /* ccs 3: upload segment request */
             return CANOPEN_OK;
         }
-        return put_segment(d, s);    /* scs 0 */
+        return put_segment(d, s); /* scs 0 */
     case CANOPEN_SDO_ABORT:
         d[0] = 0x80u;
         put_mux(d, s);

@@ -21,7 +21,7 @@ typedef enum {
 typedef struct {
     canopen_sdo_kind_t kind;
     bool from_server;
-    uint16_t index;      /* initiate and abort */
+    uint16_t index; /* initiate and abort */
     uint8_t sub;
     bool expedited;      /* initiate with data: e = 1 */
     bool size_indicated; /* s = 1: size (segmented) or len (expedited) is meaningful */

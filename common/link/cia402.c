@@ -55,12 +55,12 @@ cia402_command_t cia402_command_from_controlword(uint16_t cw, uint16_t prev)
     if ((cw & 0x02u) == 0u)
         return CIA402_CMD_DISABLE_VOLTAGE; /* x x x x x x 0 x */
     if ((cw & 0x06u) == 0x02u)
-        return CIA402_CMD_QUICK_STOP;      /* x x x x x 0 1 x */
+        return CIA402_CMD_QUICK_STOP; /* x x x x x 0 1 x */
     if ((cw & 0x07u) == 0x06u)
-        return CIA402_CMD_SHUTDOWN;        /* x x x x x 1 1 0 */
+        return CIA402_CMD_SHUTDOWN; /* x x x x x 1 1 0 */
     if ((cw & 0x0Fu) == 0x07u)
-        return CIA402_CMD_SWITCH_ON;       /* x x x x 0 1 1 1 (or disable operation) */
-    return CIA402_CMD_ENABLE_OPERATION;    /* x x x x 1 1 1 1 */
+        return CIA402_CMD_SWITCH_ON;    /* x x x x 0 1 1 1 (or disable operation) */
+    return CIA402_CMD_ENABLE_OPERATION; /* x x x x 1 1 1 1 */
 }
 
 uint16_t cia402_controlword_of(cia402_command_t c)
@@ -121,10 +121,9 @@ float cia402_radps_from_velocity(const cia402_scale_t *s, int32_t v)
 
 const char *cia402_state_name(cia402_state_t s)
 {
-    static const char *const names[] = {"not ready to switch on", "switch on disabled",
-                                        "ready to switch on",     "switched on",
-                                        "operation enabled",      "quick stop active",
-                                        "fault reaction active",  "fault",
-                                        "invalid statusword"};
+    static const char *const names[] = {
+        "not ready to switch on", "switch on disabled", "ready to switch on",    "switched on",
+        "operation enabled",      "quick stop active",  "fault reaction active", "fault",
+        "invalid statusword"};
     return (unsigned)s <= CIA402_STATE_INVALID ? names[s] : "invalid statusword";
 }

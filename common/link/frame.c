@@ -53,8 +53,8 @@ bool frame_decoder_poll(frame_decoder_t *d, frame_t *out)
     for (;;) {
         /* hunt for "A5 5A" at the front */
         uint8_t skip = 0;
-        while (skip < d->count &&
-               !(d->buf[skip] == FRAME_SYNC0 && (skip + 1 >= d->count || d->buf[skip + 1] == FRAME_SYNC1)))
+        while (skip < d->count && !(d->buf[skip] == FRAME_SYNC0 &&
+                                    (skip + 1 >= d->count || d->buf[skip + 1] == FRAME_SYNC1)))
             skip++;
         if (skip > 0) {
             d->stats.bytes_dropped += skip;

@@ -1,4 +1,5 @@
-/* Serial frame codec (PC <-> VCU): sync, length, id, sequence, payload, CRC-16; docs/protocol-serial.md. */
+/* Serial frame codec (PC <-> VCU): sync, length, id, sequence, payload, CRC-16;
+ * docs/protocol-serial.md. */
 #ifndef FRAME_H
 #define FRAME_H
 
@@ -37,7 +38,8 @@ typedef struct {
 } frame_decoder_t;
 
 /* Writes one frame into out (out_size >= len + FRAME_OVERHEAD). Returns the byte count, 0 if
- * len > FRAME_MAX_PAYLOAD, out is too small or a pointer is NULL (payload may be NULL if len = 0). */
+ * len > FRAME_MAX_PAYLOAD, out is too small or a pointer is NULL (payload may be NULL if len = 0).
+ */
 size_t frame_encode(uint8_t *out, size_t out_size, uint8_t id, uint8_t seq, const uint8_t *payload,
                     uint8_t len);
 

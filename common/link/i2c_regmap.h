@@ -22,16 +22,16 @@
 #define I2C_REG_ERRORS 0x0Bu     /* r: uint8 bus errors seen by the slave (wraps) */
 #define I2C_REG_RESETS 0x0Cu     /* r: uint8 reset cause (MCUSR bits at boot) */
 #define I2C_REG_RESERVED 0x0Du
-#define I2C_REG_CRC8 0x0Fu       /* r: CRC-8/SMBus over 0x00..0x0E of the snapshot */
-#define I2C_BLOCK_LEN 16         /* the VCU reads 0x00..0x0F in one transaction */
-#define I2C_REG_CFG_MOTOR_EPR 0x10u  /* rw: Hall edges per revolution, motor (1..48) */
-#define I2C_REG_CFG_ENGINE_EPR 0x11u /* rw: edges per revolution, engine */
-#define I2C_REG_CFG_GEN_EPR 0x12u    /* rw: edges per revolution, generator */
+#define I2C_REG_CRC8 0x0Fu             /* r: CRC-8/SMBus over 0x00..0x0E of the snapshot */
+#define I2C_BLOCK_LEN 16               /* the VCU reads 0x00..0x0F in one transaction */
+#define I2C_REG_CFG_MOTOR_EPR 0x10u    /* rw: Hall edges per revolution, motor (1..48) */
+#define I2C_REG_CFG_ENGINE_EPR 0x11u   /* rw: edges per revolution, engine */
+#define I2C_REG_CFG_GEN_EPR 0x12u      /* rw: edges per revolution, generator */
 #define I2C_REG_CFG_TIMEOUT_10MS 0x13u /* rw: speed-to-zero timeout, 10 ms units (1..250) */
 #define I2C_REG_COUNT 0x14u
 
-#define I2C_STATUS_RUNNING 0x01u   /* speeds are being measured */
-#define I2C_STATUS_WDT_RESET 0x02u /* the last reset was a watchdog reset */
+#define I2C_STATUS_RUNNING 0x01u     /* speeds are being measured */
+#define I2C_STATUS_WDT_RESET 0x02u   /* the last reset was a watchdog reset */
 #define I2C_STATUS_MASTER_LOST 0x04u /* no master read for > 500 ms (LED fault pattern) */
 #define I2C_STATUS_CFG_DEFAULT 0x08u /* edge-per-revolution configuration at defaults */
 
@@ -60,9 +60,9 @@ void i2c_regmap_init(i2c_regmap_t *r);
  * block reads as a valid one with speeds 0 and status 0 (not running). */
 void i2c_regmap_set_report(i2c_regmap_t *r, const i2c_speed_report_t *rep);
 /* Bus events (called from the TWI ISR: integer work only). */
-void i2c_regmap_on_start(i2c_regmap_t *r);     /* addressed for write */
+void i2c_regmap_on_start(i2c_regmap_t *r); /* addressed for write */
 void i2c_regmap_on_write(i2c_regmap_t *r, uint8_t byte);
-uint8_t i2c_regmap_on_read(i2c_regmap_t *r);   /* next byte for the master */
+uint8_t i2c_regmap_on_read(i2c_regmap_t *r); /* next byte for the master */
 
 /* Master side: decodes a 16-byte block. Returns false on a bad CRC, WHO_AM_I or version. */
 bool i2c_speed_decode_block(const uint8_t *block, i2c_speed_report_t *rep);

@@ -1,4 +1,5 @@
-/* PC <-> VCU serial messages v1: explicit little-endian pack/unpack with length and range checks. */
+/* PC <-> VCU serial messages v1: explicit little-endian pack/unpack with length and range checks.
+ */
 #include "common/link/msg_serial.h"
 
 #include "common/link/msg_wire.h"
@@ -56,8 +57,8 @@ bool msg_unpack_telemetry(const uint8_t *p, uint8_t len, msg_telemetry_t *m)
     m->step_cycles_max = wire_get_u16(p + 40);
     m->rx_bad_frames = wire_get_u16(p + 42);
     m->i2c_errors = wire_get_u16(p + 44);
-    return m->mode < MSG_MODE_COUNT && m->config < MSG_CONFIG_COUNT && m->run_state <= MSG_RUN_DONE &&
-           m->soc_ppm <= 1000000u;
+    return m->mode < MSG_MODE_COUNT && m->config < MSG_CONFIG_COUNT &&
+           m->run_state <= MSG_RUN_DONE && m->soc_ppm <= 1000000u;
 }
 
 uint8_t msg_pack_soc_window(uint8_t *p, const msg_soc_window_t *m)
@@ -101,7 +102,8 @@ bool msg_unpack_telem_rate(const uint8_t *p, uint8_t len, msg_telem_rate_t *m)
     if (len != MSG_TELEM_RATE_LEN)
         return false;
     m->period_ms = wire_get_u16(p);
-    return m->period_ms == 0 || (m->period_ms >= 10u && m->period_ms % 10u == 0 && m->period_ms <= 60000u);
+    return m->period_ms == 0 ||
+           (m->period_ms >= 10u && m->period_ms % 10u == 0 && m->period_ms <= 60000u);
 }
 
 uint8_t msg_pack_param(uint8_t *p, const msg_param_t *m)
@@ -137,9 +139,9 @@ bool msg_unpack_io_setpoint(const uint8_t *p, uint8_t len, msg_io_setpoint_t *m)
     m->throttle_permille = wire_get_u16(p + 2);
     m->gen_duty_permille = wire_get_u16(p + 4);
     m->flags = p[6];
-    return m->motor_speed_cmd_rpm <= 18000u &&
-           m->throttle_permille <= 1000u && m->gen_duty_permille <= 1000u &&
-           (m->flags & (uint8_t)~(MSG_IO_STARTER | MSG_IO_RUN | MSG_IO_DRIVE)) == 0;
+    return m->motor_speed_cmd_rpm <= 18000u && m->throttle_permille <= 1000u &&
+           m->gen_duty_permille <= 1000u &&
+           (m->flags & (uint8_t) ~(MSG_IO_STARTER | MSG_IO_RUN | MSG_IO_DRIVE)) == 0;
 }
 
 uint8_t msg_pack_ack(uint8_t *p, const msg_ack_t *m)

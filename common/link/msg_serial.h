@@ -1,4 +1,5 @@
-/* PC <-> VCU serial messages v1: ids, payload layouts with their scales, pack/unpack; docs/protocol-serial.md. */
+/* PC <-> VCU serial messages v1: ids, payload layouts with their scales, pack/unpack;
+ * docs/protocol-serial.md. */
 #ifndef MSG_SERIAL_H
 #define MSG_SERIAL_H
 
@@ -14,30 +15,35 @@
 #define MSG_ID_VERSION(id) ((uint8_t)(((id) >> 5) & 3u))
 
 /* PC -> VCU */
-#define MSG_HEARTBEAT MSG_ID(0, 1)     /* empty: keeps the dead-man timer alive */
-#define MSG_START MSG_ID(0, 2)         /* empty: start the run in the current mode */
-#define MSG_STOP MSG_ID(0, 3)          /* empty: stop (motor to zero, engine killed) */
-#define MSG_SET_MODE MSG_ID(0, 4)      /* msg_u8_t: msg_mode_t */
-#define MSG_SET_CONFIG MSG_ID(0, 5)    /* msg_u8_t: msg_config_t */
+#define MSG_HEARTBEAT MSG_ID(0, 1)      /* empty: keeps the dead-man timer alive */
+#define MSG_START MSG_ID(0, 2)          /* empty: start the run in the current mode */
+#define MSG_STOP MSG_ID(0, 3)           /* empty: stop (motor to zero, engine killed) */
+#define MSG_SET_MODE MSG_ID(0, 4)       /* msg_u8_t: msg_mode_t */
+#define MSG_SET_CONFIG MSG_ID(0, 5)     /* msg_u8_t: msg_config_t */
 #define MSG_SET_SOC_WINDOW MSG_ID(0, 6) /* msg_soc_window_t */
-#define MSG_DRIVER_SPEED MSG_ID(0, 7)  /* msg_driver_speed_t (driver mode with the PC as driver) */
-#define MSG_SET_CYCLE MSG_ID(0, 8)     /* msg_u8_t: cycle id (0 = UDDS scaled to 10 mph) */
-#define MSG_TELEM_RATE MSG_ID(0, 9)    /* msg_telem_rate_t */
-#define MSG_PARAM_GET MSG_ID(0, 10)    /* msg_param_t (value ignored) */
-#define MSG_PARAM_SET MSG_ID(0, 11)    /* msg_param_t: sets the RAM copy */
-#define MSG_PARAM_SAVE MSG_ID(0, 12)   /* empty: writes the settings to EEPROM */
+#define MSG_DRIVER_SPEED MSG_ID(0, 7)   /* msg_driver_speed_t (driver mode with the PC as driver) */
+#define MSG_SET_CYCLE MSG_ID(0, 8)      /* msg_u8_t: cycle id (0 = UDDS scaled to 10 mph) */
+#define MSG_TELEM_RATE MSG_ID(0, 9)     /* msg_telem_rate_t */
+#define MSG_PARAM_GET MSG_ID(0, 10)     /* msg_param_t (value ignored) */
+#define MSG_PARAM_SET MSG_ID(0, 11)     /* msg_param_t: sets the RAM copy */
+#define MSG_PARAM_SAVE MSG_ID(0, 12)    /* empty: writes the settings to EEPROM */
 #define MSG_PARAM_DEFAULTS MSG_ID(0, 13) /* empty: restores defaults (RAM) */
-#define MSG_IO_SETPOINT MSG_ID(0, 14)  /* msg_io_setpoint_t (I/O mode only) */
-#define MSG_HELLO MSG_ID(0, 15)        /* empty: asks for MSG_INFO */
-#define MSG_TEST_HANG MSG_ID(0, 30)    /* msg_u8_t key 0xA5: the main loop stops (watchdog test) */
+#define MSG_IO_SETPOINT MSG_ID(0, 14)    /* msg_io_setpoint_t (I/O mode only) */
+#define MSG_HELLO MSG_ID(0, 15)          /* empty: asks for MSG_INFO */
+#define MSG_TEST_HANG MSG_ID(0, 30) /* msg_u8_t key 0xA5: the main loop stops (watchdog test) */
 
 /* VCU -> PC */
-#define MSG_TELEMETRY MSG_ID(1, 1) /* msg_telemetry_t */
-#define MSG_ACK MSG_ID(1, 2)       /* msg_ack_t: one per command */
+#define MSG_TELEMETRY MSG_ID(1, 1)   /* msg_telemetry_t */
+#define MSG_ACK MSG_ID(1, 2)         /* msg_ack_t: one per command */
 #define MSG_PARAM_VALUE MSG_ID(1, 3) /* msg_param_t */
-#define MSG_INFO MSG_ID(1, 4)      /* msg_info_t */
+#define MSG_INFO MSG_ID(1, 4)        /* msg_info_t */
 
-typedef enum { MSG_MODE_CYCLE = 0, MSG_MODE_DRIVER = 1, MSG_MODE_IO = 2, MSG_MODE_COUNT } msg_mode_t;
+typedef enum {
+    MSG_MODE_CYCLE = 0,
+    MSG_MODE_DRIVER = 1,
+    MSG_MODE_IO = 2,
+    MSG_MODE_COUNT
+} msg_mode_t;
 typedef enum {
     MSG_CONFIG_EV = 0,
     MSG_CONFIG_SERIES = 1,
@@ -45,7 +51,12 @@ typedef enum {
     MSG_CONFIG_SPLIT = 3,
     MSG_CONFIG_COUNT
 } msg_config_t;
-typedef enum { MSG_RUN_IDLE = 0, MSG_RUN_RUNNING = 1, MSG_RUN_FAULT = 2, MSG_RUN_DONE = 3 } msg_run_t;
+typedef enum {
+    MSG_RUN_IDLE = 0,
+    MSG_RUN_RUNNING = 1,
+    MSG_RUN_FAULT = 2,
+    MSG_RUN_DONE = 3
+} msg_run_t;
 
 /* ACK status codes (text on the host, docs/protocol-serial.md) */
 typedef enum {
@@ -59,8 +70,8 @@ typedef enum {
 } msg_ack_status_t;
 
 /* Fault flags (telemetry fault_flags, latched until STOP clears the clearable ones). */
-#define MSG_FAULT_DEADMAN 0x0001u      /* no valid frame from the PC within deadman_ms while running */
-#define MSG_FAULT_WATCHDOG 0x0002u     /* the last reset was a watchdog reset */
+#define MSG_FAULT_DEADMAN 0x0001u  /* no valid frame from the PC within deadman_ms while running */
+#define MSG_FAULT_WATCHDOG 0x0002u /* the last reset was a watchdog reset */
 #define MSG_FAULT_SPEED_LINK 0x0004u   /* speed board not answering / bad block CRC */
 #define MSG_FAULT_CONFIG 0x0008u       /* gear-lock jumpers do not match the configuration */
 #define MSG_FAULT_OVERSPEED 0x0010u    /* a machine above its limit */
@@ -100,9 +111,9 @@ typedef struct {
 #define MSG_IO_DRIVE 0x04u   /* motor drive enabled */
 typedef struct {
     uint16_t motor_speed_cmd_rpm; /* motor drive speed set-point, 0..18,000 rpm */
-    uint16_t throttle_permille;  /* throttle servo 0 (idle) .. 1000 (full) */
-    uint16_t gen_duty_permille;  /* generator DC/DC duty 0..1000 */
-    uint8_t flags;               /* MSG_IO_* */
+    uint16_t throttle_permille;   /* throttle servo 0 (idle) .. 1000 (full) */
+    uint16_t gen_duty_permille;   /* generator DC/DC duty 0..1000 */
+    uint8_t flags;                /* MSG_IO_* */
 } msg_io_setpoint_t;
 #define MSG_IO_SETPOINT_LEN 7u
 
@@ -114,7 +125,7 @@ typedef struct {
 
 typedef struct {
     uint8_t protocol_version;
-    uint8_t board_role; /* 1 = VCU */
+    uint8_t board_role;  /* 1 = VCU */
     uint8_t reset_cause; /* MCUSR bits at boot: 1 power-on, 2 external, 4 brown-out, 8 watchdog */
     uint8_t settings_status; /* 0 = loaded from EEPROM, 1 = defaults (EEPROM invalid) */
     uint16_t fw_version;
@@ -123,31 +134,31 @@ typedef struct {
 
 #define MSG_OUT_STARTER 0x01u
 #define MSG_OUT_IGNITION 0x02u
-#define MSG_OUT_ENGINE_ON 0x04u /* the controller believes the engine is running */
+#define MSG_OUT_ENGINE_ON 0x04u    /* the controller believes the engine is running */
 #define MSG_OUT_DRIVE_ENABLE 0x08u /* motor drive enabled */
 typedef struct {
-    uint32_t time_ms;           /* since boot */
-    uint32_t run_time_ms;       /* since START (cycle time) */
-    uint8_t mode;               /* msg_mode_t */
-    uint8_t run_state;          /* msg_run_t */
-    uint8_t config;             /* msg_config_t */
-    uint8_t outputs;            /* MSG_OUT_* */
-    uint16_t fault_flags;       /* MSG_FAULT_* */
-    uint16_t ref_speed_mmps;    /* speed reference, mm/s */
-    uint16_t speed_mmps;        /* vehicle speed from the motor speed, mm/s */
+    uint32_t time_ms;        /* since boot */
+    uint32_t run_time_ms;    /* since START (cycle time) */
+    uint8_t mode;            /* msg_mode_t */
+    uint8_t run_state;       /* msg_run_t */
+    uint8_t config;          /* msg_config_t */
+    uint8_t outputs;         /* MSG_OUT_* */
+    uint16_t fault_flags;    /* MSG_FAULT_* */
+    uint16_t ref_speed_mmps; /* speed reference, mm/s */
+    uint16_t speed_mmps;     /* vehicle speed from the motor speed, mm/s */
     uint16_t motor_rpm;
     uint16_t engine_rpm;
     uint16_t generator_rpm;
-    uint16_t pack_mv;           /* pack voltage, mV */
-    int16_t pack_current_ma;    /* pack current sensor, mA, > 0 charging (vcu_inputs_t sign) */
-    uint32_t soc_ppm;           /* state of charge, 1e-6 */
+    uint16_t pack_mv;             /* pack voltage, mV */
+    int16_t pack_current_ma;      /* pack current sensor, mA, > 0 charging (vcu_inputs_t sign) */
+    uint32_t soc_ppm;             /* state of charge, 1e-6 */
     uint16_t motor_speed_cmd_rpm; /* applied set-points */
     uint16_t throttle_permille;
     uint16_t gen_duty_permille;
-    uint16_t step_cycles;       /* CPU cycles of the last control step */
-    uint16_t step_cycles_max;   /* worst since boot */
-    uint16_t rx_bad_frames;     /* CRC + length errors + unknown ids seen by the VCU */
-    uint16_t i2c_errors;        /* failed speed-board transactions */
+    uint16_t step_cycles;     /* CPU cycles of the last control step */
+    uint16_t step_cycles_max; /* worst since boot */
+    uint16_t rx_bad_frames;   /* CRC + length errors + unknown ids seen by the VCU */
+    uint16_t i2c_errors;      /* failed speed-board transactions */
 } msg_telemetry_t;
 #define MSG_TELEMETRY_LEN 46u
 

@@ -1,4 +1,5 @@
-/* Byte record of one VCU step (inputs, dt, outputs): published by the firmware, read by the FIL harness. */
+/* Byte record of one VCU step (inputs, dt, outputs): published by the firmware, read by the FIL
+ * harness. */
 #ifndef MSG_TRACE_H
 #define MSG_TRACE_H
 

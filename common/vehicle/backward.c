@@ -23,7 +23,8 @@ void backward_step(const vehicle_params_t *v, float t0_s, float v0_mps, float v1
     float domega = b->gear_ratio * accel / b->wheel_radius_m;
     out->omega_motor_radps = omega;
 
-    road_load_forces_t f = road_load_forces_sc(&v->road, speed, v->grade_sin, v->grade_cos, v->headwind_mps);
+    road_load_forces_t f =
+        road_load_forces_sc(&v->road, speed, v->grade_sin, v->grade_cos, v->headwind_mps);
     /* Zero-speed rule: standing still (mean speed 0, no acceleration) needs no torque at all. */
     if (speed <= 0.0f && accel == 0.0f)
         f = (road_load_forces_t){0};
@@ -45,14 +46,15 @@ void backward_step(const vehicle_params_t *v, float t0_s, float v0_mps, float v1
     out->dyno_torque_nm =
         bench_dyno_torque_drive_cycle_nm(b, road_torque_wheel, omega, domega, speed) +
         out->brake.friction_motor_nm;
-    out->torque_limited = absf(dm) > v->motor_peak_torque_nm ||
-                          absf(out->dm_power_w) > v->motor_peak_power_w;
+    out->torque_limited =
+        absf(dm) > v->motor_peak_torque_nm || absf(out->dm_power_w) > v->motor_peak_power_w;
     float motor_elec_w = vehicle_motor_elec_power_at_w(v, omega, dm);
     float bus_w = motor_elec_w + v->aux_power_w;
     out->battery_power_w = vehicle_battery_from_bus_w(v, bus_w);
 
     float w_wheel = speed / v->wheel_radius_m;
-    float friction_w = (out->brake.friction_front_wheel_nm + out->brake.friction_rear_wheel_nm) * w_wheel;
+    float friction_w =
+        (out->brake.friction_front_wheel_nm + out->brake.friction_rear_wheel_nm) * w_wheel;
     out->powers.battery_power_w = out->battery_power_w;
     out->powers.friction_power_w = friction_w;
     out->powers.rolling_power_w = f.rolling_n * speed;
@@ -66,10 +68,9 @@ void backward_step(const vehicle_params_t *v, float t0_s, float v0_mps, float v1
      * the physical law (1 - eta) P_m motoring and (1/eta - 1) |P_m| regenerating, never < 0). */
     float battery_loss_w = out->battery_power_w - bus_w;
     float motor_loss_w = motor_elec_w - out->dm_power_w;
-    float driveline_loss_w =
-        v->drivetrain_law == DRIVETRAIN_LAW_PHYSICAL && out->dm_power_w < 0.0f
-            ? (1.0f - 1.0f / v->drivetrain_eff) * out->dm_power_w
-            : (1.0f - v->drivetrain_eff) * out->dm_power_w;
+    float driveline_loss_w = v->drivetrain_law == DRIVETRAIN_LAW_PHYSICAL && out->dm_power_w < 0.0f
+                                 ? (1.0f - 1.0f / v->drivetrain_eff) * out->dm_power_w
+                                 : (1.0f - v->drivetrain_eff) * out->dm_power_w;
     out->powers.loss_power_w = battery_loss_w + motor_loss_w + driveline_loss_w;
     out->powers.battery_loss_w = battery_loss_w;
     out->powers.motor_loss_w = motor_loss_w;

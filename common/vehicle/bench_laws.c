@@ -30,7 +30,8 @@ float bench_dyno_torque_drive_cycle_nm(const bench_params_t *p, float road_torqu
     if (speed_ref_mps <= 0.0f && domega_ref_radps2 <= 0.0f)
         return 0.0f;
     float eta_g = p->drivetrain_eff * p->gear_ratio;
-    float inertia_term = p->vehicle_inertia_wheel_kgm2 / (eta_g * p->gear_ratio) - p->rotor_inertia_kgm2;
+    float inertia_term =
+        p->vehicle_inertia_wheel_kgm2 / (eta_g * p->gear_ratio) - p->rotor_inertia_kgm2;
     return road_torque_wheel_nm / eta_g -
            (p->viscous_dm_nmsprad + p->viscous_dyno_nmsprad) * omega_motor_radps +
            inertia_term * domega_ref_radps2;

@@ -22,7 +22,8 @@ static core_err_t regen_share_validate(const regen_share_t *s)
         return CORE_OK;
     case REGEN_SHARE_LOGISTIC:
         if (!(s->max_regen >= 0.0f) || !(s->max_regen <= 1.0f) || !(s->regen_a >= 0.0f) ||
-            !(s->regen_b_per_mph >= 0.0f) || !(s->regen_a <= 1e6f) || !(s->regen_b_per_mph <= 100.0f))
+            !(s->regen_b_per_mph >= 0.0f) || !(s->regen_a <= 1e6f) ||
+            !(s->regen_b_per_mph <= 100.0f))
             return CORE_ERR_PARAM;
         return CORE_OK;
     }
@@ -33,7 +34,8 @@ core_err_t brake_validate(const brake_params_t *p)
 {
     if (!p)
         return CORE_ERR_NULL;
-    if ((unsigned)p->policy > BRAKE_POLICY_REGEN_SHARE || (unsigned)p->law > DRIVETRAIN_LAW_PHYSICAL)
+    if ((unsigned)p->policy > BRAKE_POLICY_REGEN_SHARE ||
+        (unsigned)p->law > DRIVETRAIN_LAW_PHYSICAL)
         return CORE_ERR_PARAM;
     if (!(p->mass_kg > 0.0f) || !(p->gravity_mps2 > 0.0f) || !(p->wheel_radius_m > 0.0f) ||
         !(p->gear_ratio > 0.0f) || !(p->drivetrain_eff > 0.0f) || !(p->drivetrain_eff <= 1.0f))
@@ -87,7 +89,8 @@ float brake_regen_share(const brake_params_t *p, float speed_mps)
     float v = absf(speed_mps);
     if (s->mode == REGEN_SHARE_LOGISTIC) {
         float mph = v / UNITS_MPS_PER_MPH;
-        float decay = (float)expf(-s->regen_b_per_mph * (mph + 1.0f)); /* avr-libc: double = float */
+        float decay =
+            (float)expf(-s->regen_b_per_mph * (mph + 1.0f)); /* avr-libc: double = float */
         return s->max_regen / (1.0f + s->regen_a * decay);
     }
     if (s->mode != REGEN_SHARE_TABLE || s->count == 0)

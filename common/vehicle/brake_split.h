@@ -7,16 +7,16 @@
 #include "common/base/core_error.h"
 
 typedef enum {
-    BRAKE_POLICY_SPLIT = 0,    /* the brake controller: I curve, regen limit, fade */
-    BRAKE_POLICY_ALL_REGEN = 1, /* the DM does all braking (the "without braking model" runs) */
-    BRAKE_POLICY_NONE = 2,      /* no regeneration: all braking by friction */
+    BRAKE_POLICY_SPLIT = 0,       /* the brake controller: I curve, regen limit, fade */
+    BRAKE_POLICY_ALL_REGEN = 1,   /* the DM does all braking (the "without braking model" runs) */
+    BRAKE_POLICY_NONE = 2,        /* no regeneration: all braking by friction */
     BRAKE_POLICY_REGEN_SHARE = 3, /* FASTSim's model: no axle split, the share (and the regen
                                    * limit and fade) of the whole demand regenerates */
 } brake_policy_t;
 
 /* How the drivetrain efficiency eta relates motor and wheel power (docs/physics.md). */
 typedef enum {
-    DRIVETRAIN_LAW_SOURCE = 0,   /* the source's: T_w = eta G T_DM both ways (regen creates energy) */
+    DRIVETRAIN_LAW_SOURCE = 0, /* the source's: T_w = eta G T_DM both ways (regen creates energy) */
     DRIVETRAIN_LAW_PHYSICAL = 1, /* motoring P_w = eta P_m, regenerating P_m = eta P_w */
 } drivetrain_law_t;
 
@@ -31,23 +31,23 @@ typedef enum {
 
 typedef struct {
     regen_share_mode_t mode;
-    unsigned char count;                       /* table points */
-    float speed_mps[BRAKE_SHARE_TABLE_MAX];    /* increasing */
-    float share[BRAKE_SHARE_TABLE_MAX];        /* 0 .. 1 */
-    float max_regen;                           /* logistic: top share (0 .. 1) */
-    float regen_a;                             /* logistic: a (> 0; FASTSim 500) */
-    float regen_b_per_mph;                     /* logistic: b (1/mph; FASTSim 0.99) */
+    unsigned char count;                    /* table points */
+    float speed_mps[BRAKE_SHARE_TABLE_MAX]; /* increasing */
+    float share[BRAKE_SHARE_TABLE_MAX];     /* 0 .. 1 */
+    float max_regen;                        /* logistic: top share (0 .. 1) */
+    float regen_a;                          /* logistic: a (> 0; FASTSim 500) */
+    float regen_b_per_mph;                  /* logistic: b (1/mph; FASTSim 0.99) */
 } regen_share_t;
 
 typedef struct {
     brake_policy_t policy;
-    drivetrain_law_t law;        /* how eta refers braking torques between wheels and motor */
-    regen_share_t share;         /* limit on the regenerated share of the braking demand */
+    drivetrain_law_t law; /* how eta refers braking torques between wheels and motor */
+    regen_share_t share;  /* limit on the regenerated share of the braking demand */
     float mass_kg;
     float gravity_mps2;
-    float wheelbase_m;           /* L */
-    float cg_height_m;           /* h_g */
-    float cg_to_front_m;         /* L_a (L_b = L - L_a) */
+    float wheelbase_m;   /* L */
+    float cg_height_m;   /* h_g */
+    float cg_to_front_m; /* L_a (L_b = L - L_a) */
     float wheel_radius_m;
     float gear_ratio;
     float drivetrain_eff;
@@ -57,14 +57,14 @@ typedef struct {
 } brake_params_t;
 
 typedef struct {
-    bool active;                 /* the needed DM torque is negative: the controller acts */
-    float decel_g;               /* j: braking deceleration in g from the needed torque */
-    float front_force_n;         /* I-curve front share F_bf */
-    float rear_force_n;          /* I-curve rear share F_br */
-    float regen_torque_nm;       /* DM (motor-shaft) torque the regen share asks for (<= 0) */
+    bool active;                   /* the needed DM torque is negative: the controller acts */
+    float decel_g;                 /* j: braking deceleration in g from the needed torque */
+    float front_force_n;           /* I-curve front share F_bf */
+    float rear_force_n;            /* I-curve rear share F_br */
+    float regen_torque_nm;         /* DM (motor-shaft) torque the regen share asks for (<= 0) */
     float friction_front_wheel_nm; /* front friction torque at the wheels (>= 0, resisting) */
     float friction_rear_wheel_nm;  /* rear friction torque at the wheels (>= 0) */
-    float friction_motor_nm;     /* total friction referred to the motor shaft: /(eta G) */
+    float friction_motor_nm;       /* total friction referred to the motor shaft: /(eta G) */
 } brake_split_t;
 
 core_err_t brake_validate(const brake_params_t *p);

@@ -36,7 +36,8 @@ core_err_t drive_cycle_init_array(drive_cycle_t *c, const float *time_s, const f
                 return CORE_ERR_ORDER;
         period_s = 1.0f; /* unused */
     }
-    core_err_t err = drive_cycle_init_reader(c, read_float_array, speed_mps, sample_count, period_s);
+    core_err_t err =
+        drive_cycle_init_reader(c, read_float_array, speed_mps, sample_count, period_s);
     if (err == CORE_OK)
         c->time_s = time_s;
     return err;

@@ -13,11 +13,11 @@ typedef float (*drive_cycle_read_fn)(const void *ctx, uint32_t index);
 typedef struct {
     drive_cycle_read_fn read_speed;
     const void *ctx;
-    const float *time_s;      /* sample times, strictly increasing from time_s[0]; NULL = uniform */
-    uint32_t sample_count;    /* >= 2 */
-    float sample_period_s;    /* uniform spacing when time_s is NULL */
-    float speed_scale;        /* multiplies every raw sample (1 = as published) */
-    uint16_t repeat_count;    /* the trace is driven this many times back to back (>= 1) */
+    const float *time_s;   /* sample times, strictly increasing from time_s[0]; NULL = uniform */
+    uint32_t sample_count; /* >= 2 */
+    float sample_period_s; /* uniform spacing when time_s is NULL */
+    float speed_scale;     /* multiplies every raw sample (1 = as published) */
+    uint16_t repeat_count; /* the trace is driven this many times back to back (>= 1) */
 } drive_cycle_t;
 
 /* Host form: times and speeds in arrays (time_s may be NULL with period_s > 0). */

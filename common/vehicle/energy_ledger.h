@@ -36,7 +36,7 @@ typedef struct {
     ksum_t grade_j;
     ksum_t loss_j;
     ksum_t aux_j;
-    ksum_t battery_loss_j;   /* the stages of loss_j */
+    ksum_t battery_loss_j; /* the stages of loss_j */
     ksum_t motor_loss_j;
     ksum_t driveline_loss_j;
     float kinetic_start_j; /* kinetic energy of the equivalent flywheel at the start */

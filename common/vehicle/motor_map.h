@@ -11,7 +11,7 @@
  * A torque axis that starts at >= 0 holds one quadrant: it is looked up with |T| for both
  * motoring and generating; an axis with negative torques is looked up with the signed torque. */
 typedef struct {
-    unsigned char speed_count;  /* 0 = no map */
+    unsigned char speed_count; /* 0 = no map */
     unsigned char torque_count;
     float speed_radps[MOTOR_MAP_MAX_SPEEDS];
     float torque_nm[MOTOR_MAP_MAX_TORQUES];

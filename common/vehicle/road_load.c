@@ -1,4 +1,5 @@
-/* Road load (SPEC 2.1): rolling, aerodynamic and grade forces with a well-defined zero-speed band. */
+/* Road load (SPEC 2.1): rolling, aerodynamic and grade forces with a well-defined zero-speed band.
+ */
 #include "common/vehicle/road_load.h"
 
 #include <math.h>

@@ -14,13 +14,13 @@ typedef struct {
     float mass_kg;
     float gravity_mps2;
     /* physical model */
-    float rolling_coeff;      /* f_r, dimensionless */
-    float air_density_kgpm3;  /* rho_a */
-    float drag_area_m2;       /* C_D * A_f */
+    float rolling_coeff;     /* f_r, dimensionless */
+    float air_density_kgpm3; /* rho_a */
+    float drag_area_m2;      /* C_D * A_f */
     /* coast-down model: F = A + B v + C v^2 for forward motion (A, B sign follow the motion) */
     float coast_a_n;
-    float coast_b_nspm;       /* N / (m/s) */
-    float coast_c_ns2pm2;     /* N / (m/s)^2 */
+    float coast_b_nspm;   /* N / (m/s) */
+    float coast_c_ns2pm2; /* N / (m/s)^2 */
     /* Zero-speed band: rolling force (and coast-down A, B terms) ramp linearly from 0 at v = 0 to
      * full value at |v| = band, so the force is continuous through zero and exactly 0 at rest. */
     float zero_speed_band_mps;

@@ -46,14 +46,14 @@ core_err_t vehicle_finalize(vehicle_params_t *v)
     if (!(v->mass_kg > 0.0f) || !(v->wheel_radius_m > 0.0f) || !(v->gear_ratio > 0.0f) ||
         !(v->drivetrain_eff > 0.0f) || !(v->drivetrain_eff <= 1.0f) ||
         (unsigned)v->drivetrain_law > DRIVETRAIN_LAW_PHYSICAL ||
-        (unsigned)v->eff_table_axis > VEHICLE_EFF_AXIS_OUTPUT ||
-        !(v->motor_eff > 0.0f) || !(v->motor_eff <= 1.0f) ||
-        !(v->battery_discharge_eff > 0.0f) || !(v->battery_discharge_eff <= 1.0f) ||
-        !(v->battery_charge_eff > 0.0f) || !(v->battery_charge_eff <= 1.0f) ||
-        !(v->aux_power_w >= 0.0f) || !(v->motor_peak_power_w > 0.0f) ||
-        !(v->motor_peak_torque_nm > 0.0f) || !(v->motor_rated_power_w > 0.0f) ||
-        !(v->wheels_inertia_kgm2 >= 0.0f) || !(v->powerplant_inertia_kgm2 >= 0.0f) ||
-        !(v->inertia_wheel_override_kgm2 >= 0.0f) || !(v->mass_factor_override >= 0.0f) || !(v->rotor_inertia_override_kgm2 >= 0.0f) ||
+        (unsigned)v->eff_table_axis > VEHICLE_EFF_AXIS_OUTPUT || !(v->motor_eff > 0.0f) ||
+        !(v->motor_eff <= 1.0f) || !(v->battery_discharge_eff > 0.0f) ||
+        !(v->battery_discharge_eff <= 1.0f) || !(v->battery_charge_eff > 0.0f) ||
+        !(v->battery_charge_eff <= 1.0f) || !(v->aux_power_w >= 0.0f) ||
+        !(v->motor_peak_power_w > 0.0f) || !(v->motor_peak_torque_nm > 0.0f) ||
+        !(v->motor_rated_power_w > 0.0f) || !(v->wheels_inertia_kgm2 >= 0.0f) ||
+        !(v->powerplant_inertia_kgm2 >= 0.0f) || !(v->inertia_wheel_override_kgm2 >= 0.0f) ||
+        !(v->mass_factor_override >= 0.0f) || !(v->rotor_inertia_override_kgm2 >= 0.0f) ||
         !(v->inertia_dm_kgm2 >= 0.0f) || !(v->inertia_dyno_kgm2 >= 0.0f) ||
         !(v->inertia_coupling_kgm2 >= 0.0f) || v->eff_table_count > VEHICLE_EFF_TABLE_MAX)
         return CORE_ERR_PARAM;
@@ -74,12 +74,12 @@ core_err_t vehicle_finalize(vehicle_params_t *v)
         if (me != CORE_OK)
             return me;
     }
-    v->mass_factor = v->mass_factor_override > 0.0f ? v->mass_factor_override
-                     : v->explicit_inertia
-                         ? inertia_mass_factor_explicit(v->mass_kg, v->wheel_radius_m,
-                                                        v->wheels_inertia_kgm2,
-                                                        v->powerplant_inertia_kgm2, v->gear_ratio)
-                         : inertia_mass_factor_empirical(v->gear_ratio);
+    v->mass_factor =
+        v->mass_factor_override > 0.0f ? v->mass_factor_override
+        : v->explicit_inertia
+            ? inertia_mass_factor_explicit(v->mass_kg, v->wheel_radius_m, v->wheels_inertia_kgm2,
+                                           v->powerplant_inertia_kgm2, v->gear_ratio)
+            : inertia_mass_factor_empirical(v->gear_ratio);
     v->inertia_wheel_computed_kgm2 =
         inertia_wheel_side_kgm2(v->mass_kg, v->mass_factor, v->wheel_radius_m);
     v->inertia_wheel_kgm2 = v->inertia_wheel_override_kgm2 > 0.0f ? v->inertia_wheel_override_kgm2
@@ -176,5 +176,6 @@ float vehicle_battery_from_bus_w(const vehicle_params_t *v, float bus_power_w)
 
 float vehicle_battery_power_w(const vehicle_params_t *v, float mech_power_w)
 {
-    return vehicle_battery_from_bus_w(v, vehicle_motor_elec_power_w(v, mech_power_w) + v->aux_power_w);
+    return vehicle_battery_from_bus_w(v,
+                                      vehicle_motor_elec_power_w(v, mech_power_w) + v->aux_power_w);
 }

@@ -25,7 +25,7 @@ typedef struct {
     float wheel_radius_m;
     float gear_ratio;
     float drivetrain_eff;
-    drivetrain_law_t drivetrain_law;   /* physical (default) or the source's symmetric law */
+    drivetrain_law_t drivetrain_law; /* physical (default) or the source's symmetric law */
     /* mass factor: empirical (SPEC 2.2) unless wheel/power-plant inertias are given */
     bool explicit_inertia;
     float wheels_inertia_kgm2;
@@ -39,14 +39,14 @@ typedef struct {
     /* traction motor */
     float motor_peak_power_w;
     float motor_peak_torque_nm;
-    float motor_rated_power_w;   /* x axis of the efficiency table is |P| / rated */
-    float motor_eff;             /* used when eff_table_count == 0 */
+    float motor_rated_power_w; /* x axis of the efficiency table is |P| / rated */
+    float motor_eff;           /* used when eff_table_count == 0 */
     uint8_t eff_table_count;
     float eff_table_power_frac[VEHICLE_EFF_TABLE_MAX];
     float eff_table_eff[VEHICLE_EFF_TABLE_MAX];
     vehicle_eff_axis_t eff_table_axis;
     float eff_table_input_frac[VEHICLE_EFF_TABLE_MAX]; /* output axis: frac / eff (finalize) */
-    motor_map_t motor_map;       /* speed_count > 0: the map is used instead of the table */
+    motor_map_t motor_map; /* speed_count > 0: the map is used instead of the table */
     /* battery and auxiliaries */
     float battery_discharge_eff;
     float battery_charge_eff;

@@ -1,4 +1,5 @@
-/* Speed-board firmware: motor, engine and generator speeds from Hall edges, served as I2C slave 0x10. */
+/* Speed-board firmware: motor, engine and generator speeds from Hall edges, served as I2C slave
+ * 0x10. */
 #include <stdbool.h>
 #include <stdint.h>
 
@@ -52,7 +53,8 @@ static uint16_t rpm_u16(float rpm)
 }
 
 /* One 10 ms update: Hall snapshots -> speeds -> register map. Measured in simavr (test point
- * D12, `hevlab hev fil`): at most 7,188 cycles (0.45 ms) with three channels turning (docs/firmware.md). */
+ * D12, `hevlab hev fil`): at most 7,188 cycles (0.45 ms) with three channels turning
+ * (docs/firmware.md). */
 static void speed_update(speed_app_t *a)
 {
     uint8_t cfg[4];

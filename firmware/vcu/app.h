@@ -23,33 +23,33 @@ typedef struct {
     uint8_t tx[5];
     i2c_speed_report_t report;
     bool have_report;
-    bool config_pending;   /* next transaction writes the edges-per-revolution configuration */
+    bool config_pending; /* next transaction writes the edges-per-revolution configuration */
     bool config_in_flight;
-    uint8_t fails;         /* consecutive failed transactions */
-    uint8_t stale;         /* consecutive reads with an unchanged sequence number */
-    uint16_t errors;       /* failed transactions since boot (wraps) */
+    uint8_t fails;   /* consecutive failed transactions */
+    uint8_t stale;   /* consecutive reads with an unchanged sequence number */
+    uint16_t errors; /* failed transactions since boot (wraps) */
 } speed_link_t;
 
 typedef struct {
     settings_t settings;
     uint8_t settings_status; /* 0 loaded, 1 defaults */
-    vcu_coef_t coef;     /* compiled VCU: flash image + settings */
+    vcu_coef_t coef;         /* compiled VCU: flash image + settings */
     vcu_state_t vcu;
     vcu_inputs_t in;
     vcu_outputs_t out;
-    vcu_ref_table_t ref_table; /* the UDDS in flash: the step's reference */
+    vcu_ref_table_t ref_table;  /* the UDDS in flash: the step's reference */
     uint32_t cycle_duration_ms; /* the stored cycle's length: the run ends there */
     frame_decoder_t rx;
     speed_link_t link;
     uint8_t tx_seq;
-    uint8_t mode;       /* msg_mode_t */
-    uint8_t run_state;  /* msg_run_t */
-    uint16_t faults;    /* MSG_FAULT_* latched */
+    uint8_t mode;      /* msg_mode_t */
+    uint8_t run_state; /* msg_run_t */
+    uint16_t faults;   /* MSG_FAULT_* latched */
     uint32_t now_ms;
     uint32_t last_rx_ms; /* last valid frame from the PC */
     uint32_t last_io_ms; /* last I/O set-point */
     msg_io_setpoint_t io;
-    bool pc_driver;      /* driver mode: speed from MSG_DRIVER_SPEED instead of the dial */
+    bool pc_driver; /* driver mode: speed from MSG_DRIVER_SPEED instead of the dial */
     uint16_t driver_speed_mmps;
     uint16_t telem_div;
     uint16_t unknown_ids;
@@ -57,10 +57,10 @@ typedef struct {
     uint16_t step_cycles, step_cycles_max;
     /* applied set-points (what the actuators get) */
     uint16_t motor_cmd_rpm, throttle_permille, gen_duty_permille;
-    uint8_t outputs;     /* MSG_OUT_* */
-    bool hang;           /* MSG_TEST_HANG received: stop kicking the watchdog */
+    uint8_t outputs;           /* MSG_OUT_* */
+    bool hang;                 /* MSG_TEST_HANG received: stop kicking the watchdog */
     int32_t soc_init_permille; /* SOC_0 the VCU state was initialised with */
-    bool soc_ocv_pending;      /* SOC_0 from the rested voltage: taken at the first tick (measured) */
+    bool soc_ocv_pending; /* SOC_0 from the rested voltage: taken at the first tick (measured) */
 } vcu_app_t;
 
 /* build/avr/fw/gen/vcu_coef_image.c: vcu_defaults() compiled on the host at build time */

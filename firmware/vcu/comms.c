@@ -21,7 +21,8 @@ void comms_send_info(vcu_app_t *a)
 {
     uint8_t p[MSG_INFO_LEN];
     extern uint8_t fw_reset_cause;
-    msg_info_t m = {MSG_PROTOCOL_VERSION, FW_ROLE_VCU, fw_reset_cause, a->settings_status, FW_VERSION};
+    msg_info_t m = {MSG_PROTOCOL_VERSION, FW_ROLE_VCU, fw_reset_cause, a->settings_status,
+                    FW_VERSION};
     send(a, MSG_INFO, p, msg_pack_info(p, &m));
 }
 
@@ -75,7 +76,8 @@ static int8_t set_params(vcu_app_t *a, uint8_t id0, int32_t v0, uint8_t id1, int
         return MSG_ACK_BAD_VALUE;
     int32_t old0 = a->settings.value[id0], old1 = a->settings.value[id1];
     int8_t st = MSG_ACK_OK;
-    if (settings_set(&a->settings, id0, v0) != CORE_OK || settings_set(&a->settings, id1, v1) != CORE_OK ||
+    if (settings_set(&a->settings, id0, v0) != CORE_OK ||
+        settings_set(&a->settings, id1, v1) != CORE_OK ||
         settings_validate(&a->settings) != CORE_OK || app_apply_settings(a) != CORE_OK) {
         a->settings.value[id1] = old1;
         a->settings.value[id0] = old0;

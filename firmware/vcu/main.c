@@ -1,4 +1,5 @@
-/* VCU firmware: 100 Hz vehicle control unit (stand-alone) or I/O board (PC strategy), I2C master, USB serial. */
+/* VCU firmware: 100 Hz vehicle control unit (stand-alone) or I/O board (PC strategy), I2C master,
+ * USB serial. */
 #include <stddef.h>
 #include <string.h>
 
@@ -49,7 +50,8 @@ void app_save_settings(vcu_app_t *a)
     uint8_t img[SETTINGS_IMAGE_BYTES];
     settings_encode(&a->settings, img, sizeof img);
     hal_wdt_kick();
-    hal_nv_write(FW_NV_SETTINGS_ADDR, img, sizeof img); /* idle only: may take ~250 ms if all change */
+    hal_nv_write(FW_NV_SETTINGS_ADDR, img,
+                 sizeof img); /* idle only: may take ~250 ms if all change */
     hal_wdt_kick();
 }
 
@@ -57,7 +59,8 @@ void app_save_settings(vcu_app_t *a)
 static bool jumpers_match(uint8_t config)
 {
 #if BOARD_HAS_GEAR_JUMPERS
-    static const uint8_t expect[MSG_CONFIG_COUNT] = {0x0, 0x2, 0x5, 0x1}; /* bit0 coupled, 1 ring, 2 sun */
+    static const uint8_t expect[MSG_CONFIG_COUNT] = {0x0, 0x2, 0x5,
+                                                     0x1}; /* bit0 coupled, 1 ring, 2 sun */
     uint8_t got = (uint8_t)((hal_in_get(HAL_IN_RING_COUPLED) ? 1u : 0u) |
                             (hal_in_get(HAL_IN_RING_LOCKED) ? 2u : 0u) |
                             (hal_in_get(HAL_IN_SUN_LOCKED) ? 4u : 0u));
@@ -126,7 +129,8 @@ static void read_sensors(vcu_app_t *a)
 }
 
 /* Actuators: motor drive speed command and throttle as servo pulses (1-2 ms), converter PWM,
- * starter and ignition. Safe state: 0 rpm, throttle idle, converter off, starter off, ignition off. */
+ * starter and ignition. Safe state: 0 rpm, throttle idle, converter off, starter off, ignition off.
+ */
 static void apply_outputs(vcu_app_t *a, bool safe)
 {
     uint8_t flags = 0;
@@ -145,8 +149,9 @@ static void apply_outputs(vcu_app_t *a, bool safe)
         if (a->io.flags & MSG_IO_DRIVE)
             flags |= MSG_OUT_DRIVE_ENABLE;
     } else {
-        a->motor_cmd_rpm =
-            a->out.motor_speed_cmd_rpm > BOARD_MOTOR_CMD_MAX_RPM ? BOARD_MOTOR_CMD_MAX_RPM : a->out.motor_speed_cmd_rpm;
+        a->motor_cmd_rpm = a->out.motor_speed_cmd_rpm > BOARD_MOTOR_CMD_MAX_RPM
+                               ? BOARD_MOTOR_CMD_MAX_RPM
+                               : a->out.motor_speed_cmd_rpm;
         a->throttle_permille = a->out.throttle_permille;
         a->gen_duty_permille = a->out.generator_duty_permille;
         if (a->out.starter_on)
@@ -160,10 +165,13 @@ static void apply_outputs(vcu_app_t *a, bool safe)
     }
     a->outputs = flags;
     /* 0..18,000 rpm -> 1000..2000 us: 18 rpm per us (rounded); throttle 1 us per permille */
-    hal_servo_set_us(BOARD_SERVO_MOTOR, (uint16_t)(BOARD_MOTOR_CMD_ZERO_US + (a->motor_cmd_rpm + BOARD_MOTOR_CMD_RPM_PER_US / 2u) /
-                                                                                 BOARD_MOTOR_CMD_RPM_PER_US));
-    hal_servo_set_us(BOARD_SERVO_THROTTLE,
-                     (uint16_t)(BOARD_THROTTLE_IDLE_US + a->throttle_permille * BOARD_THROTTLE_US_PER_PERMILLE));
+    hal_servo_set_us(
+        BOARD_SERVO_MOTOR,
+        (uint16_t)(BOARD_MOTOR_CMD_ZERO_US + (a->motor_cmd_rpm + BOARD_MOTOR_CMD_RPM_PER_US / 2u) /
+                                                 BOARD_MOTOR_CMD_RPM_PER_US));
+    hal_servo_set_us(
+        BOARD_SERVO_THROTTLE,
+        (uint16_t)(BOARD_THROTTLE_IDLE_US + a->throttle_permille * BOARD_THROTTLE_US_PER_PERMILLE));
     hal_fast_pwm_set_permille(a->gen_duty_permille);
     hal_out_set(HAL_OUT_STARTER, (flags & MSG_OUT_STARTER) != 0);
     hal_out_set(HAL_OUT_IGNITION, (flags & MSG_OUT_IGNITION) != 0);
@@ -203,7 +211,8 @@ static void soc_keep_save(const soc_counter_state_t *s)
     soc_keep.magic = FW_SOC_KEEP_MAGIC;
     soc_keep.soc_ppm = s->soc_ppm;
     soc_keep.rem_nc = s->rem_nc;
-    soc_keep.offset_ma = (int16_t)(s->offset_ma > 32767 ? 32767 : (s->offset_ma < -32768 ? -32768 : s->offset_ma));
+    soc_keep.offset_ma =
+        (int16_t)(s->offset_ma > 32767 ? 32767 : (s->offset_ma < -32768 ? -32768 : s->offset_ma));
     soc_keep.flags = s->flags;
     soc_keep.crc = crc16((const uint8_t *)&soc_keep, offsetof(fw_soc_keep_t, crc));
 }
@@ -214,7 +223,8 @@ static bool soc_keep_restore(soc_counter_state_t *s)
     if (soc_keep.magic != FW_SOC_KEEP_MAGIC ||
         soc_keep.crc != crc16((const uint8_t *)&soc_keep, offsetof(fw_soc_keep_t, crc)) ||
         soc_keep.soc_ppm < 0 || soc_keep.soc_ppm > SOC_PPM_FULL || soc_keep.rem_nc < -0x40000000L ||
-        soc_keep.rem_nc > 0x40000000L) /* the remainder is carried into ppm at the SOC read (10 Hz) */
+        soc_keep.rem_nc >
+            0x40000000L) /* the remainder is carried into ppm at the SOC read (10 Hz) */
         return false;
     s->soc_ppm = soc_keep.soc_ppm;
     s->rem_nc = soc_keep.rem_nc;
@@ -239,14 +249,16 @@ static void control_tick(vcu_app_t *a, uint8_t missed)
     if (missed && a->run_state == MSG_RUN_RUNNING)
         a->faults |= MSG_FAULT_OVERRUN;
     bool running = a->run_state == MSG_RUN_RUNNING;
-    if (running && (uint32_t)(a->now_ms - a->last_rx_ms) > (uint32_t)a->settings.value[SET_DEADMAN_MS])
+    if (running &&
+        (uint32_t)(a->now_ms - a->last_rx_ms) > (uint32_t)a->settings.value[SET_DEADMAN_MS])
         fault_stop(a, MSG_FAULT_DEADMAN);
     if (a->faults & MSG_FAULT_SPEED_LINK)
         fault_stop(a, MSG_FAULT_SPEED_LINK);
     running = a->run_state == MSG_RUN_RUNNING;
     bool safe = !running;
     if (a->mode == MSG_MODE_IO) {
-        if (running && (uint32_t)(a->now_ms - a->last_io_ms) > (uint32_t)a->settings.value[SET_IO_DEADMAN_MS]) {
+        if (running && (uint32_t)(a->now_ms - a->last_io_ms) >
+                           (uint32_t)a->settings.value[SET_IO_DEADMAN_MS]) {
             fault_stop(a, MSG_FAULT_DEADMAN);
             safe = true;
         }
@@ -290,7 +302,8 @@ int main(void)
     hal_servo_set_us(BOARD_SERVO_THROTTLE, BOARD_THROTTLE_IDLE_US);
     hal_servo_set_us(BOARD_SERVO_MOTOR, BOARD_MOTOR_CMD_ZERO_US);
     hal_fast_pwm_init();
-    hal_adc_init((1u << BOARD_ADC_PACK_VOLTAGE) | (1u << BOARD_ADC_PACK_CURRENT) | (1u << BOARD_ADC_DIAL));
+    hal_adc_init((1u << BOARD_ADC_PACK_VOLTAGE) | (1u << BOARD_ADC_PACK_CURRENT) |
+                 (1u << BOARD_ADC_DIAL));
     hal_uart_init(HAL_UART_BAUD);
     frame_decoder_init(&a->rx);
     speed_link_init(&a->link);

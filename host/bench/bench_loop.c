@@ -32,7 +32,8 @@ static int enable_drives(const bench_loop_config_t *c, bench_loop_result_t *r, c
     drive_feedback_t a = {0}, b = {0};
     c->dm->read(c->dm->ctx, 0, &a);
     c->dyno->read(c->dyno->ctx, 0, &b);
-    snprintf(err, err_len, "the drives did not reach operation enabled in %u periods (%s: %s, %s: %s)",
+    snprintf(err, err_len,
+             "the drives did not reach operation enabled in %u periods (%s: %s, %s: %s)",
              BENCH_ENABLE_TIMEOUT_TICKS, c->dm->name, drive_state_name(a.state), c->dyno->name,
              drive_state_name(b.state));
     return -1;
@@ -55,8 +56,8 @@ static void emit(const bench_loop_config_t *c, bench_loop_result_t *r, bench_sam
     }
 }
 
-static void fail_message(const bench_loop_config_t *c, const bench_loop_result_t *r,
-                         uint64_t t_us, char *err, size_t err_len)
+static void fail_message(const bench_loop_config_t *c, const bench_loop_result_t *r, uint64_t t_us,
+                         char *err, size_t err_len)
 {
     const char *who = r->status == SUP_ERR_DM_READ || r->status == SUP_ERR_DM_COMMAND
                           ? c->dm->name
@@ -76,8 +77,9 @@ int bench_loop_run(const bench_loop_config_t *c, bench_loop_result_t *r, char *e
     }
     r->status = supervisor_init(&r->state, sp);
     if (r->status != SUP_OK) {
-        snprintf(err, err_len, "supervisor parameters invalid (period, vehicle, brake geometry or "
-                               "driver)");
+        snprintf(err, err_len,
+                 "supervisor parameters invalid (period, vehicle, brake geometry or "
+                 "driver)");
         r->end = BENCH_END_ERROR;
         return -1;
     }
@@ -118,7 +120,8 @@ int bench_loop_run(const bench_loop_config_t *c, bench_loop_result_t *r, char *e
         r->ticks = k;
         if (r->status <= SUP_FAULT_REVERSE) {
             emit(c, r, &s);
-            snprintf(err, err_len, "t = %.3f s: %s", (double)t_us / 1e6, sup_status_name(r->status));
+            snprintf(err, err_len, "t = %.3f s: %s", (double)t_us / 1e6,
+                     sup_status_name(r->status));
             r->end = BENCH_END_FAULT;
             rc = -1;
             break;

@@ -10,10 +10,10 @@
 
 typedef struct {
     uint64_t tick;
-    supervisor_sample_t sup; /* what the tick saw (both drives' feedback) and commanded */
-    double friction_j;       /* friction-brake energy so far (<= 0 into the brakes: -W) */
-    double speed_mps;        /* the bench's actual speed as vehicle speed: DM speed x r / G */
-    bool has_meter;          /* meter below filled by the bench's instruments */
+    supervisor_sample_t sup;     /* what the tick saw (both drives' feedback) and commanded */
+    double friction_j;           /* friction-brake energy so far (<= 0 into the brakes: -W) */
+    double speed_mps;            /* the bench's actual speed as vehicle speed: DM speed x r / G */
+    bool has_meter;              /* meter below filled by the bench's instruments */
     bench_plant_outputs_t meter; /* DC source meter, currents, energy integrals (sim: the plant) */
 } bench_sample_t;
 

@@ -42,7 +42,7 @@ typedef struct {
     driver_if_t driver;
     sim_bench_t sb;
     bool have_bench;
-    bool have_rig;          /* o->rig was opened: close it once */
+    bool have_rig; /* o->rig was opened: close it once */
     bench_trace_sink_t trace;
     bool have_trace;
     bench_plot_sink_t plots;
@@ -100,8 +100,8 @@ static int make_dir(const char *dir)
  * or trace that looks like its own result. 0, or -1 with errno. */
 static int clear_outputs(const char *dir)
 {
-    static const char *const outputs[] = {"trace.csv", "summary.json", "speed.png", "torque.png",
-                                          "braking.png", "energy.png", NULL};
+    static const char *const outputs[] = {"trace.csv",   "summary.json", "speed.png", "torque.png",
+                                          "braking.png", "energy.png",   NULL};
     for (const char *const *o = outputs; *o; o++) {
         char path[PATH_MAX];
         snprintf(path, sizeof path, "%s/%s", dir, *o);
@@ -138,8 +138,9 @@ static void progress_cb(void *user, uint64_t t_us, uint64_t duration_us)
     p->shown = true;
 }
 
-static void write_summary(FILE *f, const bench_session_opts_t *o, const vehicle_params_t *v, bool brake,
-                          const bench_session_t *ss, const bench_results_t *b, double duration_s)
+static void write_summary(FILE *f, const bench_session_opts_t *o, const vehicle_params_t *v,
+                          bool brake, const bench_session_t *ss, const bench_results_t *b,
+                          double duration_s)
 {
     json_out_t j;
     json_begin(&j, f);
@@ -217,8 +218,9 @@ static void write_summary(FILE *f, const bench_session_opts_t *o, const vehicle_
     json_end(&j);
 }
 
-static int setup_driver(const bench_session_opts_t *o, const vehicle_params_t *v, const cycle_data_t *c,
-                        driver_model_t *model, driver_replay_t *replay, driver_if_t *out)
+static int setup_driver(const bench_session_opts_t *o, const vehicle_params_t *v,
+                        const cycle_data_t *c, driver_model_t *model, driver_replay_t *replay,
+                        driver_if_t *out)
 {
     char err[512];
     if (!strncmp(o->driver, "replay:", 7)) {
@@ -254,7 +256,8 @@ static int prepare(const bench_session_opts_t *o, bench_session_t *ss)
         /* The supervisor has the braking model (split) or the DM braking alone (all-regen);
          * friction-only braking would silently become all-regen, the opposite. */
         return cli_usage_error("%s: [brake] policy = none (friction only) is not emulated by the "
-                               "bench: give --brake on or --brake off", o->bench);
+                               "bench: give --brake on or --brake off",
+                               o->bench);
     ss->brake = o->brake < 0 ? ss->v.brake.policy == BRAKE_POLICY_SPLIT : o->brake == 1;
     double period = o->period_ms / 1000.0;
     double cycle_s = drive_cycle_duration_s(&ss->cyc.cycle);
@@ -273,11 +276,12 @@ static int prepare(const bench_session_opts_t *o, bench_session_t *ss)
     const bench_plant_params_t *pp = &ss->pp;
     double w_lim = fmin(pp->pmsm.loop.speed_max_radps, pp->dcm.loop.speed_max_radps);
     if (w_need > w_lim)
-        return cli_usage_error("bench sim: %s at %.1f m/s needs %.0f rpm at the motor; the simulated "
-                               "drives reach %.0f rpm (DM) and %.0f rpm (dyno)",
-                               o->cycle, v_max, w_need * 60.0 / (2.0 * M_PI),
-                               pp->pmsm.loop.speed_max_radps * 60.0 / (2.0 * M_PI),
-                               pp->dcm.loop.speed_max_radps * 60.0 / (2.0 * M_PI));
+        return cli_usage_error(
+            "bench sim: %s at %.1f m/s needs %.0f rpm at the motor; the simulated "
+            "drives reach %.0f rpm (DM) and %.0f rpm (dyno)",
+            o->cycle, v_max, w_need * 60.0 / (2.0 * M_PI),
+            pp->pmsm.loop.speed_max_radps * 60.0 / (2.0 * M_PI),
+            pp->dcm.loop.speed_max_radps * 60.0 / (2.0 * M_PI));
     if (ss->replay.table.rows) {
         /* Past its end the replay would hold its last torque for the rest of the run. */
         double t_end = csv_table_at(&ss->replay.table, ss->replay.table.rows - 1, ss->replay.col_t);
@@ -361,9 +365,12 @@ int bench_session_run(const bench_session_opts_t *o)
             goto done;
         }
         ss->have_bench = true;
-        parts = (bench_rig_parts_t){.dm = &ss->sb.dm, .dyno = &ss->sb.dyno,
-                                    .clock = &ss->sb.clock, .meter = &ss->sb.meter,
-                                    .plant = &ss->sb.plant, .ring = o->realtime};
+        parts = (bench_rig_parts_t){.dm = &ss->sb.dm,
+                                    .dyno = &ss->sb.dyno,
+                                    .clock = &ss->sb.clock,
+                                    .meter = &ss->sb.meter,
+                                    .plant = &ss->sb.plant,
+                                    .ring = o->realtime};
     }
     const sample_sink_t *sink = &ss->fan_sink;
     const bench_clock_t *clock = parts.clock;
@@ -384,16 +391,27 @@ int bench_session_run(const bench_session_opts_t *o)
             clock = &rt;
         }
     }
-    supervisor_params_t sp = {.mode = o->mode, .braking_model = ss->brake,
-                              .period_us = period_us, .period_s = (float)period,
-                              .vehicle = &ss->v, .cycle = &ss->cyc.cycle, .driver = ss->driver,
+    supervisor_params_t sp = {.mode = o->mode,
+                              .braking_model = ss->brake,
+                              .period_us = period_us,
+                              .period_s = (float)period,
+                              .vehicle = &ss->v,
+                              .cycle = &ss->cyc.cycle,
+                              .driver = ss->driver,
                               .dm_torque_max_nm = ss->v.motor_peak_torque_nm,
                               .torque_feedforward = o->feedforward != 0};
     progress_t prog = {.wall0_s = mono_s(), .tty = isatty(2) != 0 && !o->realtime};
-    bench_loop_config_t lc = {.sup = &sp, .dm = parts.dm, .dyno = parts.dyno,
-                              .clock = clock, .meter = parts.meter, .sink = sink,
-                              .duration_us = duration_us, .record_every = every,
-                              .progress = progress_cb, .progress_user = &prog, .stop = o->stop};
+    bench_loop_config_t lc = {.sup = &sp,
+                              .dm = parts.dm,
+                              .dyno = parts.dyno,
+                              .clock = clock,
+                              .meter = parts.meter,
+                              .sink = sink,
+                              .duration_us = duration_us,
+                              .record_every = every,
+                              .progress = progress_cb,
+                              .progress_user = &prog,
+                              .stop = o->stop};
     int run_rc = bench_loop_run(&lc, &ss->loop, err, sizeof err);
     if (prog.shown)
         fputc('\n', stderr);
@@ -430,9 +448,10 @@ int bench_session_run(const bench_session_opts_t *o)
     if (!fault && b->dm_saturated_s > 0.0 && b->min_speed_mps < -mps_from_mph(2.0f))
         /* The dyno's law assumes the trace is met; beyond the DM's peak torque its inertia term
          * drives the shaft backwards. Not an error of the program, but never a valid emulation. */
-        fprintf(stderr, "hevlab: bench sim: warning: the DM sat at its %.0f N m peak for %.1f s and "
-                        "the bench ran backwards (%.1f m/s): the cycle needs more torque than the DM "
-                        "has (hevlab road: torque_limited_steps)\n",
+        fprintf(stderr,
+                "hevlab: bench sim: warning: the DM sat at its %.0f N m peak for %.1f s and "
+                "the bench ran backwards (%.1f m/s): the cycle needs more torque than the DM "
+                "has (hevlab road: torque_limited_steps)\n",
                 (double)v->motor_peak_torque_nm, b->dm_saturated_s, b->min_speed_mps);
     char path[PATH_MAX];
     snprintf(path, sizeof path, "%s/summary.json", o->out);
@@ -451,13 +470,15 @@ int bench_session_run(const bench_session_opts_t *o)
     if (fault) {
         const supervisor_state_t *st = &ss->loop.state;
         if (ss->loop.status == SUP_FAULT_REVERSE)
-            fprintf(stderr, "hevlab: bench sim: safety stop at t = %.2f s: the bench ran backwards "
-                            "(%.2f m/s): the cycle needs more torque than the DM has; both drives "
-                            "set to 0 N m (trace kept up to the stop)\n",
+            fprintf(stderr,
+                    "hevlab: bench sim: safety stop at t = %.2f s: the bench ran backwards "
+                    "(%.2f m/s): the cycle needs more torque than the DM has; both drives "
+                    "set to 0 N m (trace kept up to the stop)\n",
                     ss->safety_stop_t_s, (double)st->fault_speed_mps);
         else
-            fprintf(stderr, "hevlab: bench sim: stopped at t = %.2f s: %s (%s, error code 0x%04x); "
-                            "both drives held at 0 N m (trace kept up to the stop)\n",
+            fprintf(stderr,
+                    "hevlab: bench sim: stopped at t = %.2f s: %s (%s, error code 0x%04x); "
+                    "both drives held at 0 N m (trace kept up to the stop)\n",
                     ss->safety_stop_t_s, sup_status_name(ss->loop.status),
                     drive_state_name(st->fault_drive_state), st->fault_code);
         if (o->rig && o->rig->report)
@@ -472,8 +493,8 @@ int bench_session_run(const bench_session_opts_t *o)
         printf("  DM torque %.1f .. %.1f N m; dyno torque %.1f .. %.1f N m\n", b->min_dm, b->max_dm,
                b->min_dyno, b->max_dyno);
         printf("  speed error rms %.4f m/s, max %.4f m/s; EPA excursions %u (%.2f s)\n",
-               b->speed.speed_error_rms_mps, b->speed.speed_error_max_mps,
-               b->speed.epa_excursions, b->speed.epa_excursion_s);
+               b->speed.speed_error_rms_mps, b->speed.speed_error_max_mps, b->speed.epa_excursions,
+               b->speed.epa_excursion_s);
         double wall = ss->loop.wall_s;
         printf("  CVODE %ld steps, %ld RHS evals; %.0fx real time; outputs in %s/\n",
                ss->counts.steps, ss->counts.rhs_evals, wall > 0 ? ss->duration_s / wall : 0.0,
@@ -493,8 +514,10 @@ int bench_session_run(const bench_session_opts_t *o)
         goto done;
     }
     if (ss->loop.end == BENCH_END_STOPPED) {
-        fprintf(stderr, "hevlab: bench sim: interrupted at t = %.2f s (trace and summary kept up "
-                        "to there)\n", (double)ss->loop.end_t_us / 1e6);
+        fprintf(stderr,
+                "hevlab: bench sim: interrupted at t = %.2f s (trace and summary kept up "
+                "to there)\n",
+                (double)ss->loop.end_t_us / 1e6);
         rc = EXIT_FAILURE_RUN;
     }
 done:

@@ -20,9 +20,9 @@
 typedef struct {
     const drive_if_t *dm, *dyno;
     const bench_clock_t *clock;
-    const bench_meter_t *meter;  /* may be NULL */
-    const bench_plant_t *plant;  /* the plant behind it, for CVODE's counters; may be NULL */
-    bool ring;                   /* samples leave the tick through a ring and a thread */
+    const bench_meter_t *meter; /* may be NULL */
+    const bench_plant_t *plant; /* the plant behind it, for CVODE's counters; may be NULL */
+    bool ring;                  /* samples leave the tick through a ring and a thread */
 } bench_rig_parts_t;
 
 /* A bench provider: open() builds the parts for a run of `ticks` ticks of period_us (0, or -1
@@ -46,14 +46,14 @@ typedef struct {
     int feedforward; /* 1 default */
     double period_ms, duration_s;
     bool json, plots;
-    bool realtime;   /* pace the simulated bench to the wall clock; samples leave through a ring */
+    bool realtime; /* pace the simulated bench to the wall clock; samples leave through a ring */
     volatile sig_atomic_t *stop; /* may be NULL: set to end the run early (SIGINT) */
     const bench_rig_t *rig;      /* NULL: the simulated bench (bench sim); else this bench */
 } bench_session_opts_t;
 
-/* Runs `hevlab bench sim` (or, with o->rig, `bench run` on that bench) with these options: DIR/trace.csv, summary.json, plots, the report
- * on stdout. Returns the process exit status (0 ok, 1 run failed, 2 bad input); one line on
- * stderr says what failed. */
+/* Runs `hevlab bench sim` (or, with o->rig, `bench run` on that bench) with these options:
+ * DIR/trace.csv, summary.json, plots, the report on stdout. Returns the process exit status (0 ok,
+ * 1 run failed, 2 bad input); one line on stderr says what failed. */
 int bench_session_run(const bench_session_opts_t *o);
 
 #endif

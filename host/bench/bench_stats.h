@@ -26,7 +26,7 @@ typedef struct {
     bench_results_t r;
     speed_stream_t speed;
     bool have_prev, prev_saturated, oom;
-    float prev_t_s;     /* float, as the samples carry it */
+    float prev_t_s; /* float, as the samples carry it */
     bench_sample_t last;
 } bench_stats_t;
 

@@ -26,10 +26,10 @@ typedef enum {
     DRIVE_STATE_SWITCH_ON_DISABLED = 1, /* the state after boot and after a fault reset */
     DRIVE_STATE_READY = 2,              /* ready to switch on */
     DRIVE_STATE_SWITCHED_ON = 3,
-    DRIVE_STATE_ENABLED = 4,            /* operation enabled */
-    DRIVE_STATE_QUICK_STOP = 5,         /* quick stop active */
-    DRIVE_STATE_FAULT_REACTION = 6,     /* fault reaction active */
-    DRIVE_STATE_FAULT = 7,              /* latched; leaves only on DRIVE_REQ_FAULT_RESET */
+    DRIVE_STATE_ENABLED = 4,        /* operation enabled */
+    DRIVE_STATE_QUICK_STOP = 5,     /* quick stop active */
+    DRIVE_STATE_FAULT_REACTION = 6, /* fault reaction active */
+    DRIVE_STATE_FAULT = 7,          /* latched; leaves only on DRIVE_REQ_FAULT_RESET */
 } drive_state_t;
 
 /* One tick's command (the RPDOs of one SYNC). Speed positive in the bench's forward direction

@@ -10,7 +10,7 @@
 typedef struct {
     const vehicle_params_t *vehicle;
     const drive_cycle_t *cycle;
-    pi_params_t pi;  /* on the speed error (m/s) -> motor-shaft torque (N m) */
+    pi_params_t pi; /* on the speed error (m/s) -> motor-shaft torque (N m) */
     pi_state_t state;
 } driver_model_t;
 

@@ -15,7 +15,8 @@ static int64_t mono_ns(void)
 
 static int sleep_until_ns(int64_t t_ns, char *err, size_t err_len)
 {
-    struct timespec ts = {.tv_sec = (time_t)(t_ns / 1000000000), .tv_nsec = (long)(t_ns % 1000000000)};
+    struct timespec ts = {.tv_sec = (time_t)(t_ns / 1000000000),
+                          .tv_nsec = (long)(t_ns % 1000000000)};
     int rc;
     while ((rc = clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, NULL)) == EINTR)
         ;
@@ -60,5 +61,6 @@ static int rt_idle(void *ctx, char *err, size_t err_len)
 bench_clock_t rt_clock_bind(rt_clock_t *c, uint32_t period_us, const bench_clock_t *inner)
 {
     *c = (rt_clock_t){.inner = inner, .period_us = period_us};
-    return (bench_clock_t){.ctx = c, .name = "real-time", .wait_until = rt_wait_until, .idle = rt_idle};
+    return (bench_clock_t){
+        .ctx = c, .name = "real-time", .wait_until = rt_wait_until, .idle = rt_idle};
 }

@@ -35,8 +35,8 @@ static void sim_meter_read(void *ctx, bench_sample_t *s)
     s->has_meter = true;
 }
 
-int sim_bench_create(sim_bench_t *sb, const bench_plant_params_t *p, uint32_t period_us,
-                     char *err, size_t err_len)
+int sim_bench_create(sim_bench_t *sb, const bench_plant_params_t *p, uint32_t period_us, char *err,
+                     size_t err_len)
 {
     memset(sb, 0, sizeof *sb);
     if (period_us == 0) {
@@ -49,8 +49,8 @@ int sim_bench_create(sim_bench_t *sb, const bench_plant_params_t *p, uint32_t pe
         return -1;
     sim_drive_bind(&sb->dm_sim, &sb->plant, PLANT_DRIVE_DM, &sb->dm);
     sim_drive_bind(&sb->dyno_sim, &sb->plant, PLANT_DRIVE_DYNO, &sb->dyno);
-    sb->clock = (bench_clock_t){.ctx = sb, .name = "simulated", .wait_until = sim_wait_until,
-                                .idle = sim_idle};
+    sb->clock = (bench_clock_t){
+        .ctx = sb, .name = "simulated", .wait_until = sim_wait_until, .idle = sim_idle};
     sb->meter = (bench_meter_t){.ctx = sb, .read = sim_meter_read};
     return 0;
 }

@@ -19,14 +19,14 @@ typedef struct {
     drive_if_t dm, dyno;
     bench_clock_t clock;
     bench_meter_t meter;
-    uint32_t period_us;  /* the loop's period: tick k is at k x period_s */
+    uint32_t period_us; /* the loop's period: tick k is at k x period_s */
     sunrealtype period_s;
 } sim_bench_t;
 
-/* Builds the plant at rest (t = 0) for a loop of the given period and binds the drives, clock and meter over it; sb must not
- * move afterwards. 0, or -1 with a message. */
-int sim_bench_create(sim_bench_t *sb, const bench_plant_params_t *p, uint32_t period_us,
-                     char *err, size_t err_len);
+/* Builds the plant at rest (t = 0) for a loop of the given period and binds the drives, clock and
+ * meter over it; sb must not move afterwards. 0, or -1 with a message. */
+int sim_bench_create(sim_bench_t *sb, const bench_plant_params_t *p, uint32_t period_us, char *err,
+                     size_t err_len);
 void sim_bench_destroy(sim_bench_t *sb);
 
 #endif

@@ -20,7 +20,7 @@
 typedef struct {
     bench_plant_t *plant;
     plant_drive_id_t id;
-    drive_state_t state;      /* starts in switch on disabled */
+    drive_state_t state; /* starts in switch on disabled */
     uint16_t fault_code;
     drive_command_t cmd;      /* the last command received */
     uint64_t last_command_us; /* when it arrived (plant time) */

@@ -179,8 +179,8 @@ static void tick_drive_cycle(supervisor_state_t *s, const supervisor_params_t *p
     s->last_dyno_cmd_nm = cmd;
 }
 
-static void tick_driver(supervisor_state_t *s, const supervisor_params_t *p,
-                        supervisor_sample_t *o, drive_command_t *cdm, drive_command_t *cdyno)
+static void tick_driver(supervisor_state_t *s, const supervisor_params_t *p, supervisor_sample_t *o,
+                        drive_command_t *cdm, drive_command_t *cdyno)
 {
     const vehicle_params_t *v = p->vehicle;
     const bench_params_t *b = &v->bench;
@@ -234,8 +234,10 @@ static void tick_driver(supervisor_state_t *s, const supervisor_params_t *p,
 static sup_status_t hold_safe(supervisor_state_t *s, const drive_if_t *dm, const drive_if_t *dyno,
                               uint64_t t_us, drive_request_t dm_req, drive_request_t dyno_req)
 {
-    drive_command_t cdm = {.request = dm_req, .mode = DRIVE_MODE_TORQUE,
-                           .torque_min_nm = -FLT_MAX, .torque_max_nm = FLT_MAX};
+    drive_command_t cdm = {.request = dm_req,
+                           .mode = DRIVE_MODE_TORQUE,
+                           .torque_min_nm = -FLT_MAX,
+                           .torque_max_nm = FLT_MAX};
     drive_command_t cdyno = cdm;
     cdyno.request = dyno_req;
     return command_both(s, dm, dyno, t_us, &cdm, &cdyno);

@@ -18,10 +18,10 @@ typedef enum {
 
 typedef struct {
     sup_mode_t mode;
-    bool braking_model;        /* true: the vehicle's brake policy (I curve, regen limit, fade);
-                                  false: the DM does all braking (BRAKE_POLICY_ALL_REGEN) */
-    uint32_t period_us;        /* control period (10 ms default; 1 ms works) */
-    float period_s;            /* the same in seconds, for the laws (period_us / 1e6) */
+    bool braking_model; /* true: the vehicle's brake policy (I curve, regen limit, fade);
+                           false: the DM does all braking (BRAKE_POLICY_ALL_REGEN) */
+    uint32_t period_us; /* control period (10 ms default; 1 ms works) */
+    float period_s;     /* the same in seconds, for the laws (period_us / 1e6) */
     const vehicle_params_t *vehicle;
     const drive_cycle_t *cycle; /* drive-cycle mode: the reference; driver mode: for the record */
     driver_if_t driver;         /* driver mode only */
@@ -37,11 +37,11 @@ typedef struct {
     float t_s;                 /* the same in seconds, as the laws and the cycle take it */
     drive_feedback_t dm, dyno; /* what the drives reported for this tick */
     float speed_ref_mps, omega_ref_radps;
-    float vehicle_speed_mps;   /* drive-cycle: the DM speed as vehicle speed; driver: integrator */
+    float vehicle_speed_mps; /* drive-cycle: the DM speed as vehicle speed; driver: integrator */
     float omega_dm_radps, omega_dyno_radps;
-    float demand_nm;           /* T_DM_expected (drive-cycle) or the pedal demand (driver) */
-    float dm_torque_ref_nm;    /* what the DM should produce: expected/regen share or command */
-    float dm_torque_nm;        /* measured */
+    float demand_nm;        /* T_DM_expected (drive-cycle) or the pedal demand (driver) */
+    float dm_torque_ref_nm; /* what the DM should produce: expected/regen share or command */
+    float dm_torque_nm;     /* measured */
     float dyno_torque_ref_nm, dyno_torque_nm;
     float road_torque_wheel_nm;
     float regen_torque_nm;
@@ -59,29 +59,29 @@ typedef struct {
 /* Status of the supervisor's calls: which drive and which step failed, or which fault latched. */
 typedef enum {
     SUP_OK = 0,
-    SUP_ENABLING = 1,          /* supervisor_enable: not both drives enabled yet (not an error) */
-    SUP_ERR_PARAMS = -1,       /* invalid parameters (period, vehicle, brake geometry, driver) */
-    SUP_ERR_DM_READ = -2,      /* reading the DM's feedback failed (drive_err in the state) */
+    SUP_ENABLING = 1,     /* supervisor_enable: not both drives enabled yet (not an error) */
+    SUP_ERR_PARAMS = -1,  /* invalid parameters (period, vehicle, brake geometry, driver) */
+    SUP_ERR_DM_READ = -2, /* reading the DM's feedback failed (drive_err in the state) */
     SUP_ERR_DYNO_READ = -3,
-    SUP_ERR_DM_COMMAND = -4,   /* the DM refused or could not take the command */
+    SUP_ERR_DM_COMMAND = -4, /* the DM refused or could not take the command */
     SUP_ERR_DYNO_COMMAND = -5,
-    SUP_FAULT_REVERSE = -6,    /* latched: the bench ran backwards */
-    SUP_FAULT_DM = -7,         /* latched: the DM left operation enabled (state, fault code kept) */
+    SUP_FAULT_REVERSE = -6, /* latched: the bench ran backwards */
+    SUP_FAULT_DM = -7,      /* latched: the DM left operation enabled (state, fault code kept) */
     SUP_FAULT_DYNO = -8,
 } sup_status_t;
 
 const char *sup_status_name(sup_status_t s);
 
 typedef struct {
-    brake_params_t brake;           /* policy in effect */
-    sup_status_t fault;             /* SUP_OK, or the latched fault */
-    uint64_t fault_t_us;            /* when it latched */
-    float fault_speed_mps;          /* the speed that tripped the reverse monitor */
-    drive_state_t fault_drive_state;/* the faulted drive's state and error code when it latched */
+    brake_params_t brake;            /* policy in effect */
+    sup_status_t fault;              /* SUP_OK, or the latched fault */
+    uint64_t fault_t_us;             /* when it latched */
+    float fault_speed_mps;           /* the speed that tripped the reverse monitor */
+    drive_state_t fault_drive_state; /* the faulted drive's state and error code when it latched */
     uint16_t fault_code;
-    drive_err_t drive_err;          /* the last drive call error (with an SUP_ERR_* status) */
-    bench_vehicle_state_t vehicle;  /* driver-mode integrator */
-    float last_dyno_cmd_nm;         /* for the torque rate (first-order hold) */
+    drive_err_t drive_err;         /* the last drive call error (with an SUP_ERR_* status) */
+    bench_vehicle_state_t vehicle; /* driver-mode integrator */
+    float last_dyno_cmd_nm;        /* for the torque rate (first-order hold) */
     float last_dm_cmd_nm;
     uint32_t ticks;
     bool first;

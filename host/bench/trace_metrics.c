@@ -24,8 +24,8 @@ uint32_t epa_excursions(const double *t_s, const double *target_mps, const doubl
             mn = target_mps[k] < mn ? target_mps[k] : mn;
             mx = target_mps[k] > mx ? target_mps[k] : mx;
         }
-        bool outside = driven_mps[i] < mn - TRACE_EPA_BAND_MPS ||
-                       driven_mps[i] > mx + TRACE_EPA_BAND_MPS;
+        bool outside =
+            driven_mps[i] < mn - TRACE_EPA_BAND_MPS || driven_mps[i] > mx + TRACE_EPA_BAND_MPS;
         if (outside && !outside_prev)
             runs++;
         if (outside && i + 1 < n)
@@ -195,8 +195,10 @@ int speed_stream_add(speed_stream_t *s, double t_s, double target_mps, double dr
     s->emax = fabs(e) > s->emax ? fabs(e) : s->emax;
     if (s->n > 0) {
         double me = j2951_me_kg(s->vehicle);
-        j2951_interval(s->vehicle, me, s->prev.t_s, t_s, s->prev.target_mps, target_mps, &s->target);
-        j2951_interval(s->vehicle, me, s->prev.t_s, t_s, s->prev.driven_mps, driven_mps, &s->driven);
+        j2951_interval(s->vehicle, me, s->prev.t_s, t_s, s->prev.target_mps, target_mps,
+                       &s->target);
+        j2951_interval(s->vehicle, me, s->prev.t_s, t_s, s->prev.driven_mps, driven_mps,
+                       &s->driven);
     }
     s->prev = p;
     s->n++;

@@ -1,4 +1,5 @@
-/* Run metrics from a trace: torque extremes, speed error, EPA tolerance, SAE J2951 drive quality. */
+/* Run metrics from a trace: torque extremes, speed error, EPA tolerance, SAE J2951 drive quality.
+ */
 #ifndef TRACE_METRICS_H
 #define TRACE_METRICS_H
 
@@ -25,8 +26,8 @@ typedef struct {
 
 typedef struct {
     double speed_error_rms_mps, speed_error_max_mps;
-    uint32_t epa_excursions;  /* runs of samples outside the +-2 mph / +-1 s envelope */
-    double epa_excursion_s;   /* their total duration */
+    uint32_t epa_excursions; /* runs of samples outside the +-2 mph / +-1 s envelope */
+    double epa_excursion_s;  /* their total duration */
     j2951_t j2951;
 } speed_metrics_t;
 
@@ -48,14 +49,14 @@ typedef struct {
 
 typedef struct {
     const vehicle_params_t *vehicle;
-    size_t n;                /* samples added */
-    double e2, emax;         /* sum of squared speed errors, largest |error| */
+    size_t n;        /* samples added */
+    double e2, emax; /* sum of squared speed errors, largest |error| */
     j2951_sums_t target, driven;
     speed_point_t prev;
     /* EPA window: samples base .. base + len - 1 (absolute indices) in buf */
     speed_point_t *buf;
     size_t cap, base, len;
-    size_t next, lo, hi;     /* the next sample to judge; its window's first and last sample */
+    size_t next, lo, hi; /* the next sample to judge; its window's first and last sample */
     uint32_t runs;
     bool outside_prev, oom;
     double excursion_s;

@@ -1,4 +1,5 @@
-/* A CiA 402 drive on the CANopen bus behind the drive seam: RPDOs out, TPDOs of the last SYNC in. */
+/* A CiA 402 drive on the CANopen bus behind the drive seam: RPDOs out, TPDOs of the last SYNC in.
+ */
 #include "host/canopen/cia402_drive.h"
 
 #include <math.h>
@@ -51,10 +52,12 @@ static void on_pdo(void *ctx, const canopen_msg_t *msg, uint64_t now_us)
     case 2:
         d->position_inc = (int32_t)v[0];
         if (d->position_init)
-            d->position_rad += (double)(int32_t)((uint32_t)d->position_inc - (uint32_t)d->position_prev) *
-                               (2.0 * M_PI) / (double)d->scale.increments_per_rev;
+            d->position_rad +=
+                (double)(int32_t)((uint32_t)d->position_inc - (uint32_t)d->position_prev) *
+                (2.0 * M_PI) / (double)d->scale.increments_per_rev;
         else
-            d->position_rad = (double)d->position_inc * (2.0 * M_PI) / (double)d->scale.increments_per_rev;
+            d->position_rad =
+                (double)d->position_inc * (2.0 * M_PI) / (double)d->scale.increments_per_rev;
         d->position_prev = d->position_inc;
         d->position_init = true;
         d->error_code = (uint16_t)v[1];
@@ -147,8 +150,7 @@ static drive_err_t cd_command(void *ctx, uint64_t now_us, const drive_command_t 
         d->last_lim[1] = lim[1];
     }
     send_pdo(d, 2, v2);
-    uint32_t v1[3] = {cw,
-                      speed ? 0u : (uint16_t)cia402_permille_from_nm(&d->scale, cmd.reference),
+    uint32_t v1[3] = {cw, speed ? 0u : (uint16_t)cia402_permille_from_nm(&d->scale, cmd.reference),
                       speed ? (uint32_t)cia402_velocity_from_radps(&d->scale, cmd.reference) : 0u};
     send_pdo(d, 1, v1); /* last: RPDO1 commits the tick's command at the drive */
     d->last_cw = cw;

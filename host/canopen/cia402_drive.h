@@ -27,12 +27,12 @@ typedef struct {
     int32_t velocity;
     int32_t position_inc, position_prev;
     bool position_init;
-    double position_rad;       /* unwrapped (the i32 increments wrap) */
+    double position_rad; /* unwrapped (the i32 increments wrap) */
     int8_t mode_display;
-    uint64_t sync_no;          /* SYNCs sent (co_sync sets it) */
-    uint64_t tpdo1_sync;       /* the SYNC of the last TPDO1 */
+    uint64_t sync_no;    /* SYNCs sent (co_sync sets it) */
+    uint64_t tpdo1_sync; /* the SYNC of the last TPDO1 */
     bool got_tpdo1;
-    uint64_t sample_us;        /* bench time of that SYNC */
+    uint64_t sample_us; /* bench time of that SYNC */
     /* lost or late frames: TPDO1s that did not arrive for their SYNC */
     uint64_t tpdo_missed, tpdo_late, bad_pdos, rpdos_sent;
     uint32_t misses_in_row;
@@ -42,7 +42,7 @@ typedef struct {
     uint16_t last_cw;
     uint16_t last_lim[2];
     uint32_t ticks;
-    float speed_limit_radps;   /* overspeed guard: |velocity actual| above it trips (0 = off) */
+    float speed_limit_radps; /* overspeed guard: |velocity actual| above it trips (0 = off) */
 } cia402_drive_t;
 
 /* Error code of an overspeed trip (CiA 402: 0x8400 velocity speed controller). */

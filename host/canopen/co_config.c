@@ -28,8 +28,8 @@ int co_config_pdo(co_sdo_client_t *c, uint8_t node, bool tpdo, uint8_t n,
         co_sdo_write_u32(c, node, mapi, 0, 0, 1, err, err_len))
         return -1;
     for (uint8_t k = 0; k < map->count; k++)
-        if (co_sdo_write_u32(c, node, mapi, (uint8_t)(k + 1), canopen_pdo_entry_pack(&map->entry[k]),
-                             4, err, err_len))
+        if (co_sdo_write_u32(c, node, mapi, (uint8_t)(k + 1),
+                             canopen_pdo_entry_pack(&map->entry[k]), 4, err, err_len))
             return -1;
     if (co_sdo_write_u32(c, node, mapi, 0, map->count, 1, err, err_len) ||
         co_sdo_write_u32(c, node, comm, 2, tt, 1, err, err_len) ||
@@ -52,8 +52,7 @@ static int config_comm(co_sdo_client_t *c, uint8_t node, const co_config_comm_t 
 }
 
 int co_config_drive(co_sdo_client_t *c, uint8_t node, const co_config_comm_t *comm,
-                    cia402_scale_t *scale, char *name, size_t name_len, char *err,
-                    size_t err_len)
+                    cia402_scale_t *scale, char *name, size_t name_len, char *err, size_t err_len)
 {
     uint32_t type, rated, unit, inc;
     if (co_sdo_read_u32(c, node, 0x1000, 0, &type, err, err_len))
@@ -72,8 +71,10 @@ int co_config_drive(co_sdo_client_t *c, uint8_t node, const co_config_comm_t *co
         co_sdo_read_u32(c, node, CO_SIM_OBJ_INCREMENTS, 0, &inc, err, err_len))
         return -1;
     if (rated == 0 || unit == 0 || inc == 0) {
-        snprintf(err, err_len, "node %u: rated torque 0x6076, velocity unit 0x2101 or increments "
-                               "0x2102 is 0", node);
+        snprintf(err, err_len,
+                 "node %u: rated torque 0x6076, velocity unit 0x2101 or increments "
+                 "0x2102 is 0",
+                 node);
         return -1;
     }
     scale->rated_torque_nm = (float)rated / 1000.0f;

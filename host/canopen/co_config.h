@@ -13,10 +13,10 @@
 #include "host/canopen/co_sdo_client.h"
 
 typedef struct {
-    uint32_t period_us;          /* 0x1006 */
-    uint16_t heartbeat_ms;       /* the node's producer time 0x1017 */
-    uint8_t master_id;           /* consumed by the node (0x1016:01) */
-    uint16_t master_timeout_ms;  /* its consumer time */
+    uint32_t period_us;         /* 0x1006 */
+    uint16_t heartbeat_ms;      /* the node's producer time 0x1017 */
+    uint8_t master_id;          /* consumed by the node (0x1016:01) */
+    uint16_t master_timeout_ms; /* its consumer time */
 } co_config_comm_t;
 
 /* Maps one PDO (tpdo or rpdo n = 1..4 of node) and enables it with transmission type tt. */
@@ -30,8 +30,7 @@ int co_config_pdo_off(co_sdo_client_t *c, uint8_t node, bool tpdo, uint8_t n, ch
  * option 0x6007 = 1 (fault), quick-stop option 0x605A = 2, hevlab's PDO layout; the rated torque
  * 0x6076 and the velocity unit read back into *scale (name from 0x1008 into name). */
 int co_config_drive(co_sdo_client_t *c, uint8_t node, const co_config_comm_t *comm,
-                    cia402_scale_t *scale, char *name, size_t name_len, char *err,
-                    size_t err_len);
+                    cia402_scale_t *scale, char *name, size_t name_len, char *err, size_t err_len);
 /* The DC source: communication objects and its two TPDOs. */
 int co_config_source(co_sdo_client_t *c, uint8_t node, const co_config_comm_t *comm, char *err,
                      size_t err_len);

@@ -50,9 +50,9 @@ const char *co_emcy_text(uint16_t code, char *buf, size_t n)
 
 const char *co_error_register_text(uint8_t reg, char *buf, size_t n)
 {
-    static const char *const bits[8] = {"generic", "current", "voltage", "temperature",
-                                        "communication", "device profile", "reserved",
-                                        "manufacturer"};
+    static const char *const bits[8] = {"generic",     "current",       "voltage",
+                                        "temperature", "communication", "device profile",
+                                        "reserved",    "manufacturer"};
     buf[0] = '\0';
     for (unsigned b = 0; b < 8; b++)
         if (reg & (1u << b)) {

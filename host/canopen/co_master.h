@@ -20,9 +20,9 @@ typedef struct {
     const char *name;
     void (*on_pdo)(void *ctx, const canopen_msg_t *m, uint64_t now_us); /* its TPDOs */
     void *ctx;
-    canopen_nmt_state_t nmt;   /* from its heartbeat */
-    bool seen, booted;         /* a heartbeat / a boot-up was received */
-    uint64_t heartbeat_us;     /* last heartbeat (master time) */
+    canopen_nmt_state_t nmt;       /* from its heartbeat */
+    bool seen, booted;             /* a heartbeat / a boot-up was received */
+    uint64_t heartbeat_us;         /* last heartbeat (master time) */
     uint32_t heartbeat_timeout_ms; /* 0 = not consumed */
     uint64_t emcys;
     canopen_emcy_t last_emcy;
@@ -30,23 +30,23 @@ typedef struct {
 
 typedef struct {
     can_bus_t *bus;
-    uint8_t master_id;             /* its own heartbeat id */
-    uint32_t heartbeat_period_ms;  /* its own heartbeat (the drives consume it) */
+    uint8_t master_id;            /* its own heartbeat id */
+    uint32_t heartbeat_period_ms; /* its own heartbeat (the drives consume it) */
     uint64_t last_heartbeat_us;
     co_sdo_client_t sdo;
     co_master_node_t node[CO_MASTER_NODES];
     unsigned nodes;
-    bool running;                  /* NMT start sent: the guard is armed */
+    bool running; /* NMT start sent: the guard is armed */
     /* the health guard: the first trip latches (cause in words, an error code for 0x603F) */
     bool tripped;
     uint16_t trip_code;
     uint64_t trip_us;
     char trip_cause[160];
     uint64_t frames_in, frames_out, malformed, error_frames, unknown, send_failures;
-    uint64_t bits;                 /* nominal bits of every frame seen or sent (bus load) */
-    uint64_t now_us;               /* the latest time given to poll (SDO waits use it) */
-    int64_t stamp_ns;              /* on sent frames (mem: lockstep: bench time) */
-    void (*pump)(void *ctx);       /* in-process simulated nodes (lockstep), or NULL */
+    uint64_t bits;           /* nominal bits of every frame seen or sent (bus load) */
+    uint64_t now_us;         /* the latest time given to poll (SDO waits use it) */
+    int64_t stamp_ns;        /* on sent frames (mem: lockstep: bench time) */
+    void (*pump)(void *ctx); /* in-process simulated nodes (lockstep), or NULL */
     void *pump_ctx;
 } co_master_t;
 

@@ -27,8 +27,8 @@ typedef struct {
     co_type_t type;
     co_access_t access;
     bool mappable;
-    const char *name;  /* the EDS ParameterName */
-    uint32_t value;    /* numbers: the raw little-endian value (sign in the type) */
+    const char *name; /* the EDS ParameterName */
+    uint32_t value;   /* numbers: the raw little-endian value (sign in the type) */
     char str[CO_OD_STRING_MAX + 1];
 } co_od_entry_t;
 

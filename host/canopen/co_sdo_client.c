@@ -46,8 +46,8 @@ static int fail(co_sdo_client_t *c, const xfer_t *x, char *err, size_t err_len, 
 
 static int send_abort(co_sdo_client_t *c, const xfer_t *x, uint32_t code)
 {
-    canopen_sdo_t a = {.kind = CANOPEN_SDO_ABORT, .index = x->index, .sub = x->sub,
-                       .abort_code = code};
+    canopen_sdo_t a = {
+        .kind = CANOPEN_SDO_ABORT, .index = x->index, .sub = x->sub, .abort_code = code};
     canopen_msg_t m;
     canopen_sdo_encode(&m, x->node, &a);
     return co_send(c->bus, &m, 0);
@@ -60,8 +60,8 @@ static int exchange(co_sdo_client_t *c, const xfer_t *x, const canopen_sdo_t *q,
     canopen_msg_t m;
     canopen_sdo_encode(&m, x->node, q);
     if (co_send(c->bus, &m, 0)) {
-        snprintf(err, err_len, "SDO %s 0x%04X:%02X of node %u: cannot send (%s)", x->what,
-                 x->index, x->sub, x->node, "bus refused the frame");
+        snprintf(err, err_len, "SDO %s 0x%04X:%02X of node %u: cannot send (%s)", x->what, x->index,
+                 x->sub, x->node, "bus refused the frame");
         return -1;
     }
     int64_t deadline = mono_ms() + c->timeout_ms;
@@ -82,8 +82,8 @@ static int exchange(co_sdo_client_t *c, const xfer_t *x, const canopen_sdo_t *q,
             int d = canopen_sdo_decode(&in, true, r);
             if (d) {
                 send_abort(c, x, CANOPEN_SDO_ABORT_COMMAND);
-                return fail(c, x, err, err_len,
-                            "malformed answer (abort 0x%08lX sent: %s)", CANOPEN_SDO_ABORT_COMMAND);
+                return fail(c, x, err, err_len, "malformed answer (abort 0x%08lX sent: %s)",
+                            CANOPEN_SDO_ABORT_COMMAND);
             }
             if (r->kind == CANOPEN_SDO_ABORT) {
                 c->aborts++;
@@ -108,8 +108,9 @@ static int exchange(co_sdo_client_t *c, const xfer_t *x, const canopen_sdo_t *q,
         if (left <= 0) {
             c->timeouts++;
             send_abort(c, x, CANOPEN_SDO_ABORT_TIMEOUT);
-            snprintf(err, err_len, "SDO %s 0x%04X:%02X of node %u: no answer in %u ms (abort "
-                                   "0x%08X sent: %s)",
+            snprintf(err, err_len,
+                     "SDO %s 0x%04X:%02X of node %u: no answer in %u ms (abort "
+                     "0x%08X sent: %s)",
                      x->what, x->index, x->sub, x->node, c->timeout_ms, CANOPEN_SDO_ABORT_TIMEOUT,
                      co_sdo_abort_text(CANOPEN_SDO_ABORT_TIMEOUT));
             return -1;
@@ -131,14 +132,17 @@ static int expect(co_sdo_client_t *c, const xfer_t *x, const canopen_sdo_t *r,
                 CANOPEN_SDO_ABORT_COMMAND);
 }
 
-int co_sdo_download(co_sdo_client_t *c, uint8_t node, uint16_t index, uint8_t sub,
-                    const void *data, size_t len, char *err, size_t err_len)
+int co_sdo_download(co_sdo_client_t *c, uint8_t node, uint16_t index, uint8_t sub, const void *data,
+                    size_t len, char *err, size_t err_len)
 {
     xfer_t x = {"write", node, index, sub};
     const uint8_t *d = data;
     c->transfers++;
-    canopen_sdo_t q = {.kind = CANOPEN_SDO_INIT_DOWNLOAD, .index = index, .sub = sub,
-                       .size_indicated = true}, r;
+    canopen_sdo_t q = {.kind = CANOPEN_SDO_INIT_DOWNLOAD,
+                       .index = index,
+                       .sub = sub,
+                       .size_indicated = true},
+                  r;
     if (len >= 1u && len <= 4u) {
         q.expedited = true;
         q.len = (uint8_t)len;
@@ -155,8 +159,10 @@ int co_sdo_download(co_sdo_client_t *c, uint8_t node, uint16_t index, uint8_t su
     size_t pos = 0;
     do {
         size_t n = len - pos > 7u ? 7u : len - pos;
-        canopen_sdo_t s = {.kind = CANOPEN_SDO_DOWNLOAD_SEGMENT, .toggle = toggle,
-                           .len = (uint8_t)n, .last = pos + n >= len};
+        canopen_sdo_t s = {.kind = CANOPEN_SDO_DOWNLOAD_SEGMENT,
+                           .toggle = toggle,
+                           .len = (uint8_t)n,
+                           .last = pos + n >= len};
         memcpy(s.data, d + pos, n);
         if (exchange(c, &x, &s, &r, err, err_len) ||
             expect(c, &x, &r, CANOPEN_SDO_DOWNLOAD_SEGMENT, err, err_len))
@@ -184,7 +190,8 @@ int co_sdo_upload(co_sdo_client_t *c, uint8_t node, uint16_t index, uint8_t sub,
     if (r.expedited) {
         if (r.len > cap) {
             send_abort(c, &x, CANOPEN_SDO_ABORT_OUT_OF_MEMORY);
-            return fail(c, &x, err, err_len, "answer too long for the buffer (abort 0x%08lX sent: %s)",
+            return fail(c, &x, err, err_len,
+                        "answer too long for the buffer (abort 0x%08lX sent: %s)",
                         CANOPEN_SDO_ABORT_OUT_OF_MEMORY);
         }
         memcpy(d, r.data, r.len);

@@ -15,7 +15,10 @@ void co_sdo_server_init(co_sdo_server_t *s, const co_od_t *od, uint8_t node_id)
 static bool reply_abort(co_sdo_server_t *s, uint16_t index, uint8_t sub, uint32_t code,
                         canopen_msg_t *reply)
 {
-    canopen_sdo_t a = {.kind = CANOPEN_SDO_ABORT, .from_server = true, .index = index, .sub = sub,
+    canopen_sdo_t a = {.kind = CANOPEN_SDO_ABORT,
+                       .from_server = true,
+                       .index = index,
+                       .sub = sub,
                        .abort_code = code};
     s->phase = CO_SDO_SRV_IDLE;
     s->aborts_sent++;
@@ -44,8 +47,8 @@ static bool initiate_download(co_sdo_server_t *s, const canopen_sdo_t *q, canope
         s->len = 0;
         s->size = q->size_indicated ? q->size : 0u;
     }
-    canopen_sdo_t r = {.kind = CANOPEN_SDO_INIT_DOWNLOAD, .from_server = true, .index = q->index,
-                       .sub = q->sub};
+    canopen_sdo_t r = {
+        .kind = CANOPEN_SDO_INIT_DOWNLOAD, .from_server = true, .index = q->index, .sub = q->sub};
     canopen_sdo_encode(reply, s->node_id, &r);
     return true;
 }
@@ -60,8 +63,8 @@ static bool download_segment(co_sdo_server_t *s, const canopen_sdo_t *q, canopen
         return reply_abort(s, s->index, s->sub, CANOPEN_SDO_ABORT_TYPE_TOO_HIGH, reply);
     memcpy(s->buf + s->len, q->data, q->len);
     s->len += q->len;
-    canopen_sdo_t r = {.kind = CANOPEN_SDO_DOWNLOAD_SEGMENT, .from_server = true,
-                       .toggle = s->toggle};
+    canopen_sdo_t r = {
+        .kind = CANOPEN_SDO_DOWNLOAD_SEGMENT, .from_server = true, .toggle = s->toggle};
     s->toggle = !s->toggle;
     if (q->last) {
         if (s->size && s->size != s->len)
@@ -81,8 +84,11 @@ static bool initiate_upload(co_sdo_server_t *s, const canopen_sdo_t *q, canopen_
     uint32_t code = co_od_read(s->od, q->index, q->sub, s->buf, sizeof s->buf, &len);
     if (code)
         return reply_abort(s, q->index, q->sub, code, reply);
-    canopen_sdo_t r = {.kind = CANOPEN_SDO_INIT_UPLOAD, .from_server = true, .index = q->index,
-                       .sub = q->sub, .size_indicated = true};
+    canopen_sdo_t r = {.kind = CANOPEN_SDO_INIT_UPLOAD,
+                       .from_server = true,
+                       .index = q->index,
+                       .sub = q->sub,
+                       .size_indicated = true};
     if (len >= 1u && len <= 4u) {
         r.expedited = true;
         r.len = (uint8_t)len;
@@ -108,8 +114,11 @@ static bool upload_segment(co_sdo_server_t *s, const canopen_sdo_t *q, canopen_m
     if (q->toggle != s->toggle)
         return reply_abort(s, s->index, s->sub, CANOPEN_SDO_ABORT_TOGGLE, reply);
     uint32_t n = s->len - s->pos > 7u ? 7u : s->len - s->pos;
-    canopen_sdo_t r = {.kind = CANOPEN_SDO_UPLOAD_SEGMENT, .from_server = true,
-                       .toggle = s->toggle, .len = (uint8_t)n, .last = s->pos + n >= s->len};
+    canopen_sdo_t r = {.kind = CANOPEN_SDO_UPLOAD_SEGMENT,
+                       .from_server = true,
+                       .toggle = s->toggle,
+                       .len = (uint8_t)n,
+                       .last = s->pos + n >= s->len};
     memcpy(r.data, s->buf + s->pos, n);
     s->pos += n;
     s->toggle = !s->toggle;

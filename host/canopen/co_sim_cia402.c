@@ -9,35 +9,87 @@
 static const co_od_entry_t drive_entries[] = {
     {.index = 0x603F, .type = CO_T_U16, .access = CO_RO, .mappable = true, .name = "Error code"},
     {.index = 0x6040, .type = CO_T_U16, .access = CO_RW, .mappable = true, .name = "Controlword"},
-    {.index = 0x6041, .type = CO_T_U16, .access = CO_RO, .mappable = true, .name = "Statusword",
+    {.index = 0x6041,
+     .type = CO_T_U16,
+     .access = CO_RO,
+     .mappable = true,
+     .name = "Statusword",
      .value = 0x0240},
-    {.index = 0x6007, .type = CO_T_I16, .access = CO_RW, .name = "Abort connection option code",
+    {.index = 0x6007,
+     .type = CO_T_I16,
+     .access = CO_RW,
+     .name = "Abort connection option code",
      .value = CIA402_ABORT_FAULT},
-    {.index = 0x605A, .type = CO_T_I16, .access = CO_RW, .name = "Quick stop option code",
+    {.index = 0x605A,
+     .type = CO_T_I16,
+     .access = CO_RW,
+     .name = "Quick stop option code",
      .value = CIA402_QUICK_STOP_RAMP_DISABLE},
-    {.index = 0x6060, .type = CO_T_I8, .access = CO_RW, .mappable = true, .name = "Modes of operation",
+    {.index = 0x6060,
+     .type = CO_T_I8,
+     .access = CO_RW,
+     .mappable = true,
+     .name = "Modes of operation",
      .value = CIA402_MODE_CST},
-    {.index = 0x6061, .type = CO_T_I8, .access = CO_RO, .mappable = true,
-     .name = "Modes of operation display", .value = CIA402_MODE_CST},
-    {.index = 0x6064, .type = CO_T_I32, .access = CO_RO, .mappable = true, .name = "Position actual value"},
-    {.index = 0x606C, .type = CO_T_I32, .access = CO_RO, .mappable = true, .name = "Velocity actual value"},
+    {.index = 0x6061,
+     .type = CO_T_I8,
+     .access = CO_RO,
+     .mappable = true,
+     .name = "Modes of operation display",
+     .value = CIA402_MODE_CST},
+    {.index = 0x6064,
+     .type = CO_T_I32,
+     .access = CO_RO,
+     .mappable = true,
+     .name = "Position actual value"},
+    {.index = 0x606C,
+     .type = CO_T_I32,
+     .access = CO_RO,
+     .mappable = true,
+     .name = "Velocity actual value"},
     {.index = 0x6071, .type = CO_T_I16, .access = CO_RW, .mappable = true, .name = "Target torque"},
     {.index = 0x6076, .type = CO_T_U32, .access = CO_RO, .name = "Motor rated torque"},
-    {.index = 0x6077, .type = CO_T_I16, .access = CO_RO, .mappable = true, .name = "Torque actual value"},
+    {.index = 0x6077,
+     .type = CO_T_I16,
+     .access = CO_RO,
+     .mappable = true,
+     .name = "Torque actual value"},
     {.index = 0x60B2, .type = CO_T_I16, .access = CO_RW, .mappable = true, .name = "Torque offset"},
-    {.index = 0x60E0, .type = CO_T_U16, .access = CO_RW, .mappable = true, .name = "Positive torque limit value",
+    {.index = 0x60E0,
+     .type = CO_T_U16,
+     .access = CO_RW,
+     .mappable = true,
+     .name = "Positive torque limit value",
      .value = 3000},
-    {.index = 0x60E1, .type = CO_T_U16, .access = CO_RW, .mappable = true, .name = "Negative torque limit value",
+    {.index = 0x60E1,
+     .type = CO_T_U16,
+     .access = CO_RW,
+     .mappable = true,
+     .name = "Negative torque limit value",
      .value = 3000},
-    {.index = 0x60FF, .type = CO_T_I32, .access = CO_RW, .mappable = true, .name = "Target velocity"},
+    {.index = 0x60FF,
+     .type = CO_T_I32,
+     .access = CO_RW,
+     .mappable = true,
+     .name = "Target velocity"},
     /* CiA 402 0x6502: bit 2 profile velocity, 3 profile torque, 8 csv, 9 cst */
-    {.index = 0x6502, .type = CO_T_U32, .access = CO_RO, .name = "Supported drive modes",
+    {.index = 0x6502,
+     .type = CO_T_U32,
+     .access = CO_RO,
+     .name = "Supported drive modes",
      .value = (1u << 2) | (1u << 3) | (1u << 8) | (1u << 9)},
-    {.index = CO_SIM_OBJ_REFERENCE_RATE, .type = CO_T_I32, .access = CO_RW, .mappable = true,
+    {.index = CO_SIM_OBJ_REFERENCE_RATE,
+     .type = CO_T_I32,
+     .access = CO_RW,
+     .mappable = true,
      .name = "Reference rate (hevlab)"},
-    {.index = CO_SIM_OBJ_VELOCITY_UNIT, .type = CO_T_U32, .access = CO_RO,
+    {.index = CO_SIM_OBJ_VELOCITY_UNIT,
+     .type = CO_T_U32,
+     .access = CO_RO,
      .name = "Velocity unit in micro-rad/s (hevlab)"},
-    {.index = CO_SIM_OBJ_INCREMENTS, .type = CO_T_U32, .access = CO_RO,
+    {.index = CO_SIM_OBJ_INCREMENTS,
+     .type = CO_T_U32,
+     .access = CO_RO,
      .name = "Position increments per revolution (hevlab)"},
 };
 
@@ -88,7 +140,8 @@ static void on_sync(void *ctx, co_slave_t *s, uint64_t now_us)
     co_sim_cia402_t *d = ctx;
     (void)s;
     if (d->inject_fault_us && now_us >= d->inject_fault_us && !d->latched) {
-        drive_command_t qs = {.request = DRIVE_REQ_QUICK_STOP, .mode = DRIVE_MODE_TORQUE,
+        drive_command_t qs = {.request = DRIVE_REQ_QUICK_STOP,
+                              .mode = DRIVE_MODE_TORQUE,
                               .torque_min_nm = -d->scale.rated_torque_nm,
                               .torque_max_nm = d->scale.rated_torque_nm};
         d->drive->command(d->drive->ctx, now_us, &qs);
@@ -119,13 +172,16 @@ static void on_rpdo(void *ctx, co_slave_t *s, uint8_t n, uint64_t now_us)
     drive_command_t cmd = {
         .request = (drive_request_t)c,
         .mode = speed ? DRIVE_MODE_SPEED : DRIVE_MODE_TORQUE,
-        .reference = speed ? cia402_radps_from_velocity(&d->scale, (int32_t)co_slave_get(s, 0x60FF, 0))
-                           : nm(d, 0x6071),
+        .reference =
+            speed ? cia402_radps_from_velocity(&d->scale, (int32_t)co_slave_get(s, 0x60FF, 0))
+                  : nm(d, 0x6071),
         .reference_rate = speed ? (float)rate * d->scale.velocity_unit_radps
                                 : (float)rate * d->scale.rated_torque_nm / 1000.0f,
         .torque_ff_nm = nm(d, 0x60B2),
-        .torque_min_nm = -(float)(uint16_t)co_slave_get(s, 0x60E1, 0) * d->scale.rated_torque_nm / 1000.0f,
-        .torque_max_nm = (float)(uint16_t)co_slave_get(s, 0x60E0, 0) * d->scale.rated_torque_nm / 1000.0f,
+        .torque_min_nm =
+            -(float)(uint16_t)co_slave_get(s, 0x60E1, 0) * d->scale.rated_torque_nm / 1000.0f,
+        .torque_max_nm =
+            (float)(uint16_t)co_slave_get(s, 0x60E0, 0) * d->scale.rated_torque_nm / 1000.0f,
     };
     d->drive->command(d->drive->ctx, now_us, &cmd);
     refresh(d, now_us, true);
@@ -163,8 +219,8 @@ int co_sim_cia402_init(co_sim_cia402_t *d, can_bus_t *bus, uint8_t node_id, cons
                        size_t err_len)
 {
     *d = (co_sim_cia402_t){.drive = drive, .scale = *scale};
-    co_slave_app_t app = {.ctx = d, .on_sync = on_sync, .on_rpdo = on_rpdo,
-                          .on_comm_lost = on_comm_lost};
+    co_slave_app_t app = {
+        .ctx = d, .on_sync = on_sync, .on_rpdo = on_rpdo, .on_comm_lost = on_comm_lost};
     unsigned n;
     const co_od_entry_t *e = co_sim_cia402_entries(&n);
     /* device type 0x1000: CiA 402 (0x0192) servo drive */
@@ -174,12 +230,14 @@ int co_sim_cia402_init(co_sim_cia402_t *d, can_bus_t *bus, uint8_t node_id, cons
     }
     co_slave_t *s = &d->node;
     co_slave_set(s, 0x6076, 0, (uint32_t)lroundf(scale->rated_torque_nm * 1000.0f));
-    co_slave_set(s, CO_SIM_OBJ_VELOCITY_UNIT, 0, (uint32_t)lroundf(scale->velocity_unit_radps * 1e6f));
+    co_slave_set(s, CO_SIM_OBJ_VELOCITY_UNIT, 0,
+                 (uint32_t)lroundf(scale->velocity_unit_radps * 1e6f));
     co_slave_set(s, CO_SIM_OBJ_INCREMENTS, 0, (uint32_t)lroundf(scale->increments_per_rev));
     for (uint8_t k = 1; k <= CO_PDO_DRIVE_RPDOS; k++)
         co_slave_default_pdo(s, false, k, CANOPEN_PDO_TT_EVENT, co_pdo_drive_rpdo(k));
     for (uint8_t k = 1; k <= CO_PDO_DRIVE_TPDOS; k++)
-        co_slave_default_pdo(s, true, k, k == CO_PDO_EVENT_TPDO ? CANOPEN_PDO_TT_EVENT : CANOPEN_PDO_TT_SYNC,
+        co_slave_default_pdo(s, true, k,
+                             k == CO_PDO_EVENT_TPDO ? CANOPEN_PDO_TT_EVENT : CANOPEN_PDO_TT_SYNC,
                              co_pdo_drive_tpdo(k));
     d->last_sw = (uint16_t)co_slave_get(s, 0x6041, 0);
     return 0;

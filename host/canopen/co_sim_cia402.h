@@ -27,7 +27,7 @@ typedef struct {
     const drive_if_t *drive;
     cia402_scale_t scale;
     uint16_t prev_cw;
-    bool latched;          /* a comm loss (0x6007 = 1) or an injected fault: reported as fault */
+    bool latched; /* a comm loss (0x6007 = 1) or an injected fault: reported as fault */
     uint16_t latched_code;
     drive_state_t last_state;
     uint16_t last_code, last_sw;

@@ -9,8 +9,7 @@
 #include "host/canopen/co_frame.h"
 
 int co_sim_drives_create(co_sim_drives_t *h, const bench_plant_params_t *pp, uint32_t period_us,
-                         can_bus_t *bus, const co_sim_drives_opts_t *opt, char *err,
-                         size_t err_len)
+                         can_bus_t *bus, const co_sim_drives_opts_t *opt, char *err, size_t err_len)
 {
     memset(h, 0, sizeof *h);
     h->bus = bus;
@@ -126,8 +125,8 @@ static int64_t mono_us(void)
     return (int64_t)ts.tv_sec * 1000000 + ts.tv_nsec / 1000;
 }
 
-int co_sim_drives_serve(co_sim_drives_t *h, volatile sig_atomic_t *stop, bool verbose,
-                        char *err, size_t err_len)
+int co_sim_drives_serve(co_sim_drives_t *h, volatile sig_atomic_t *stop, bool verbose, char *err,
+                        size_t err_len)
 {
     co_sim_drives_boot(h);
     int64_t last_step = mono_us();

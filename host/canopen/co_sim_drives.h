@@ -23,8 +23,8 @@
 #define CO_SIM_INCREMENTS_PER_REV 4096.0f
 
 typedef struct {
-    double drop_fraction;     /* fault injection: frames lost on their way in (0..1) */
-    uint64_t fault_at_us;     /* fault injection: the DM faults at this plant time (0 = never) */
+    double drop_fraction; /* fault injection: frames lost on their way in (0..1) */
+    uint64_t fault_at_us; /* fault injection: the DM faults at this plant time (0 = never) */
 } co_sim_drives_opts_t;
 
 typedef struct {
@@ -33,11 +33,11 @@ typedef struct {
     co_sim_cia402_t dm, dyno;
     co_sim_source_t src;
     uint32_t period_us;
-    uint64_t t_us;           /* plant time */
+    uint64_t t_us; /* plant time */
     co_sim_drives_opts_t opt;
     uint32_t rng;
-    bool stamped;            /* mem: frames carry the sender's bench time (lockstep) */
-    bool failed;             /* the plant failed: err holds why */
+    bool stamped; /* mem: frames carry the sender's bench time (lockstep) */
+    bool failed;  /* the plant failed: err holds why */
     char err[256];
     uint64_t frames_in, frames_dropped, frames_ignored, syncs;
 } co_sim_drives_t;
@@ -59,7 +59,7 @@ void co_sim_drives_pump(co_sim_drives_t *h);
 /* Runs as a process of its own, paced by the bus: frames as they come; when the SYNCs stop for
  * two periods the plant keeps running on the wall clock (the drives' own timeouts then bring
  * them to quick stop). Until *stop. 0, or -1 with a message (the plant failed). */
-int co_sim_drives_serve(co_sim_drives_t *h, volatile sig_atomic_t *stop, bool verbose,
-                        char *err, size_t err_len);
+int co_sim_drives_serve(co_sim_drives_t *h, volatile sig_atomic_t *stop, bool verbose, char *err,
+                        size_t err_len);
 
 #endif

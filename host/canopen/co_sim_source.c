@@ -7,11 +7,25 @@
 #include "host/canopen/co_pdo_layout.h"
 
 static const co_od_entry_t source_entries[] = {
-    {.index = 0x2000, .type = CO_T_U16, .access = CO_RO, .mappable = true, .name = "DC voltage (10 mV)"},
-    {.index = 0x2001, .type = CO_T_I16, .access = CO_RO, .mappable = true, .name = "DC current (10 mA)"},
-    {.index = 0x2002, .type = CO_T_U32, .access = CO_RO, .mappable = true,
+    {.index = 0x2000,
+     .type = CO_T_U16,
+     .access = CO_RO,
+     .mappable = true,
+     .name = "DC voltage (10 mV)"},
+    {.index = 0x2001,
+     .type = CO_T_I16,
+     .access = CO_RO,
+     .mappable = true,
+     .name = "DC current (10 mA)"},
+    {.index = 0x2002,
+     .type = CO_T_U32,
+     .access = CO_RO,
+     .mappable = true,
      .name = "Energy consumed (0.1 J)"},
-    {.index = 0x2003, .type = CO_T_I32, .access = CO_RO, .mappable = true,
+    {.index = 0x2003,
+     .type = CO_T_I32,
+     .access = CO_RO,
+     .mappable = true,
      .name = "Energy recovered (0.1 J)"},
     {.index = 0x2004, .type = CO_T_I32, .access = CO_RO, .mappable = true, .name = "DC power (W)"},
 };
@@ -36,8 +50,10 @@ static void on_sync(void *ctx, co_slave_t *s, uint64_t now_us)
     src->meter->read(src->meter->ctx, &b);
     const bench_plant_outputs_t *o = &b.meter;
     co_slave_set(s, 0x2000, 0, counts(o->dc_voltage_v, CO_SOURCE_VOLTAGE_V_PER_COUNT, 0, 65535));
-    co_slave_set(s, 0x2001, 0, counts(o->dc_current_a, CO_SOURCE_CURRENT_A_PER_COUNT, -32768, 32767) & 0xFFFFu);
-    co_slave_set(s, 0x2002, 0, counts(o->dc_positive_j, CO_SOURCE_ENERGY_J_PER_COUNT, 0, 4294967295.0));
+    co_slave_set(s, 0x2001, 0,
+                 counts(o->dc_current_a, CO_SOURCE_CURRENT_A_PER_COUNT, -32768, 32767) & 0xFFFFu);
+    co_slave_set(s, 0x2002, 0,
+                 counts(o->dc_positive_j, CO_SOURCE_ENERGY_J_PER_COUNT, 0, 4294967295.0));
     co_slave_set(s, 0x2003, 0,
                  counts(o->dc_negative_j, CO_SOURCE_ENERGY_J_PER_COUNT, -2147483648.0, 0));
     co_slave_set(s, 0x2004, 0,

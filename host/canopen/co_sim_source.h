@@ -7,10 +7,10 @@
 #include "host/canopen/co_slave.h"
 
 /* Scales of the source's objects (defined once, here and in the EDS). */
-#define CO_SOURCE_VOLTAGE_V_PER_COUNT 0.01  /* 0x2000 u16 */
-#define CO_SOURCE_CURRENT_A_PER_COUNT 0.01  /* 0x2001 i16 */
-#define CO_SOURCE_ENERGY_J_PER_COUNT 0.1    /* 0x2002 u32, 0x2003 i32 */
-#define CO_SOURCE_POWER_W_PER_COUNT 1.0     /* 0x2004 i32 */
+#define CO_SOURCE_VOLTAGE_V_PER_COUNT 0.01 /* 0x2000 u16 */
+#define CO_SOURCE_CURRENT_A_PER_COUNT 0.01 /* 0x2001 i16 */
+#define CO_SOURCE_ENERGY_J_PER_COUNT 0.1   /* 0x2002 u32, 0x2003 i32 */
+#define CO_SOURCE_POWER_W_PER_COUNT 1.0    /* 0x2004 i32 */
 
 typedef struct {
     co_slave_t node;

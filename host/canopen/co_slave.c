@@ -13,8 +13,8 @@ static int add(co_slave_t *s, uint16_t index, uint8_t sub, co_type_t type, co_ac
     if (s->od.count >= CO_SLAVE_OD_MAX)
         return -1;
     co_od_entry_t *e = &s->entries[s->od.count++];
-    *e = (co_od_entry_t){.index = index, .sub = sub, .type = type, .access = access,
-                         .name = name, .value = value};
+    *e = (co_od_entry_t){
+        .index = index, .sub = sub, .type = type, .access = access, .name = name, .value = value};
     return 0;
 }
 
@@ -100,8 +100,10 @@ int co_slave_init(co_slave_t *s, can_bus_t *bus, uint8_t node_id, uint32_t devic
     rc |= add(s, 0x1018, 3, CO_T_U32, CO_RO, "Revision number", 0x00010000u);
     rc |= add(s, 0x1018, 4, CO_T_U32, CO_RO, "Serial number", node_id);
     for (uint8_t n = 0; n < CO_SLAVE_PDOS; n++) {
-        uint16_t rc_i = (uint16_t)(CANOPEN_OBJ_RPDO_COMM + n), rm_i = (uint16_t)(CANOPEN_OBJ_RPDO_MAP + n);
-        uint16_t tc_i = (uint16_t)(CANOPEN_OBJ_TPDO_COMM + n), tm_i = (uint16_t)(CANOPEN_OBJ_TPDO_MAP + n);
+        uint16_t rc_i = (uint16_t)(CANOPEN_OBJ_RPDO_COMM + n),
+                 rm_i = (uint16_t)(CANOPEN_OBJ_RPDO_MAP + n);
+        uint16_t tc_i = (uint16_t)(CANOPEN_OBJ_TPDO_COMM + n),
+                 tm_i = (uint16_t)(CANOPEN_OBJ_TPDO_MAP + n);
         rc |= add(s, rc_i, 0, CO_T_U8, CO_RO, "RPDO communication: entries", 2);
         rc |= add(s, rc_i, 1, CO_T_U32, CO_RW, "RPDO COB-ID",
                   CANOPEN_PDO_COB_INVALID | canopen_cob_rpdo((uint8_t)(n + 1), node_id));
@@ -180,7 +182,8 @@ static bool pdo_map(const co_slave_t *s, uint16_t map_index, canopen_pdo_map_t *
     if (map->count > CANOPEN_PDO_ENTRIES_MAX)
         return false;
     for (uint8_t k = 0; k < map->count; k++)
-        if (canopen_pdo_entry_unpack(co_od_get(&s->od, map_index, (uint8_t)(k + 1)), &map->entry[k]))
+        if (canopen_pdo_entry_unpack(co_od_get(&s->od, map_index, (uint8_t)(k + 1)),
+                                     &map->entry[k]))
             return false;
     return canopen_pdo_map_bytes(map) >= 0;
 }

@@ -20,7 +20,7 @@ typedef struct co_slave co_slave_t;
 
 typedef struct {
     void *ctx;
-    void (*on_sync)(void *ctx, co_slave_t *s, uint64_t now_us);   /* fill the TPDO objects */
+    void (*on_sync)(void *ctx, co_slave_t *s, uint64_t now_us); /* fill the TPDO objects */
     void (*on_rpdo)(void *ctx, co_slave_t *s, uint8_t n, uint64_t now_us); /* RPDO n written */
     /* the master is gone (heartbeat consumer timeout, NMT out of operational): the application
      * applies its abort connection option (CiA 402 0x6007) and sends the EMCY if it reacted */
@@ -36,11 +36,11 @@ struct co_slave {
     canopen_nmt_state_t nmt;
     co_slave_app_t app;
     uint64_t last_heartbeat_tx_us;
-    uint64_t master_seen_us;   /* last heartbeat of the consumed node */
+    uint64_t master_seen_us; /* last heartbeat of the consumed node */
     bool master_seen;
-    bool comm_lost;            /* latched until NMT start after a reset */
+    bool comm_lost; /* latched until NMT start after a reset */
     uint64_t frames_in, pdos_in, pdos_out, bad_pdos, sdo_requests, syncs;
-    int64_t stamp_ns;          /* timestamp put on sent frames (mem: lockstep: the plant time) */
+    int64_t stamp_ns; /* timestamp put on sent frames (mem: lockstep: the plant time) */
 };
 
 /* Builds the node's dictionary: the communication objects of CiA 301 (0x1000 device type,

@@ -143,8 +143,10 @@ int co_sync_bind(co_sync_t *s, co_master_t *m, cia402_drive_t *dm, cia402_drive_
         co_sync_free(s);
         return -1;
     }
-    *out = (bench_clock_t){.ctx = s, .name = realtime ? "SYNC (real time)" : "SYNC (lockstep)",
-                           .wait_until = sync_wait_until, .idle = sync_idle};
+    *out = (bench_clock_t){.ctx = s,
+                           .name = realtime ? "SYNC (real time)" : "SYNC (lockstep)",
+                           .wait_until = sync_wait_until,
+                           .idle = sync_idle};
     return 0;
 }
 

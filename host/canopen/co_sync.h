@@ -23,7 +23,7 @@ typedef struct {
     co_master_t *m;
     cia402_drive_t *dm, *dyno;
     co_source_t *src;
-    co_sim_drives_t *sim;   /* lockstep: the in-process simulated drives, else NULL */
+    co_sim_drives_t *sim; /* lockstep: the in-process simulated drives, else NULL */
     uint32_t period_us;
     bool realtime;
     int64_t start_ns;

@@ -12,57 +12,58 @@
 
 int cmd_bench(int argc, char **argv);
 
-
 typedef bench_session_opts_t bench_opts_t;
 
 static void bench_help(FILE *f)
 {
-    fputs("usage: hevlab bench sim --bench FILE --cycle NAME|FILE --out DIR [options]\n\n"
-          "Runs the supervisory controller against the simulated bench (PMSM drive + DC-machine\n"
-          "dynamometer + shaft + DC source, SUNDIALS CVODE) and writes DIR/trace.csv,\n"
-          "DIR/summary.json and PNG plots (gnuplot).\n\n"
-          "options:\n"
-          "  --bench FILE          bench/vehicle INI file or name (bench_a, bench_b)\n"
-          "  --cycle NAME|FILE     drive cycle (udds, hwfet, ... or a CSV)\n"
-          "  --mode drive-cycle|driver   emulation mode (default drive-cycle)\n"
-          "  --driver model|replay:TRACE.csv   driver-mode pedal source (default model); replay\n"
-          "                        feeds TRACE.csv's dm_torque_nm column\n"
-          "  --brake on|off        braking model (default: the file's [brake] policy)\n"
-          "  --period-ms MS        control period, 0.1 to 50 (default 10; at most half the\n"
-          "                        drives' 100 ms dead-man)\n"
-          "  --duration S          simulate only the first S seconds (default: whole cycle)\n"
-          "  --feedforward on|off  torque feed-forward to the speed-controlled drive (default on)\n"
-          "  --shaft torsional|rigid   override the file's [shaft] model\n"
-          "  --no-plots            skip the PNG plots\n"
-          "  --realtime            pace the simulated bench to the wall clock (absolute deadlines,\n"
-          "                        CLOCK_MONOTONIC); outputs are written by another thread\n"
-          "  --out DIR             output directory (created)\n"
-          "  --json                print the summary as one JSON object on stdout\n\n"
-          "A progress bar is drawn on stderr when stderr is a terminal and the run takes\n"
-          "longer than a second. Ctrl-C or SIGTERM ends the run at the next tick with trace,\n"
-          "summary (\"interrupted\": true) and plots kept. Exit status: 0 ok, 1 run failed\n"
-          "(solver, a write error, a full stdout), tripped or interrupted, 2 bad input.\n",
-          f);
+    fputs(
+        "usage: hevlab bench sim --bench FILE --cycle NAME|FILE --out DIR [options]\n\n"
+        "Runs the supervisory controller against the simulated bench (PMSM drive + DC-machine\n"
+        "dynamometer + shaft + DC source, SUNDIALS CVODE) and writes DIR/trace.csv,\n"
+        "DIR/summary.json and PNG plots (gnuplot).\n\n"
+        "options:\n"
+        "  --bench FILE          bench/vehicle INI file or name (bench_a, bench_b)\n"
+        "  --cycle NAME|FILE     drive cycle (udds, hwfet, ... or a CSV)\n"
+        "  --mode drive-cycle|driver   emulation mode (default drive-cycle)\n"
+        "  --driver model|replay:TRACE.csv   driver-mode pedal source (default model); replay\n"
+        "                        feeds TRACE.csv's dm_torque_nm column\n"
+        "  --brake on|off        braking model (default: the file's [brake] policy)\n"
+        "  --period-ms MS        control period, 0.1 to 50 (default 10; at most half the\n"
+        "                        drives' 100 ms dead-man)\n"
+        "  --duration S          simulate only the first S seconds (default: whole cycle)\n"
+        "  --feedforward on|off  torque feed-forward to the speed-controlled drive (default on)\n"
+        "  --shaft torsional|rigid   override the file's [shaft] model\n"
+        "  --no-plots            skip the PNG plots\n"
+        "  --realtime            pace the simulated bench to the wall clock (absolute deadlines,\n"
+        "                        CLOCK_MONOTONIC); outputs are written by another thread\n"
+        "  --out DIR             output directory (created)\n"
+        "  --json                print the summary as one JSON object on stdout\n\n"
+        "A progress bar is drawn on stderr when stderr is a terminal and the run takes\n"
+        "longer than a second. Ctrl-C or SIGTERM ends the run at the next tick with trace,\n"
+        "summary (\"interrupted\": true) and plots kept. Exit status: 0 ok, 1 run failed\n"
+        "(solver, a write error, a full stdout), tripped or interrupted, 2 bad input.\n",
+        f);
 }
 
 static void run_help(FILE *f)
 {
-    fputs("usage: hevlab bench run --bus URI --bench FILE --cycle NAME|FILE --out DIR [options]\n\n"
-          "Runs the supervisory controller against CANopen CiA 402 drives (docs/hil.md): boots and\n"
-          "configures the nodes by SDO, then per period sends SYNC, takes the drives' TPDOs, runs\n"
-          "the supervisor and sends the RPDOs. Writes the same trace.csv, summary.json and plots as\n"
-          "bench sim, plus the bus and timing figures (summary.json's \"hil\" object).\n\n"
-          "options (and every option of bench sim but --shaft):\n"
-          "  --bus URI             socketcan:IFACE, udp:GROUP[:PORT] or mem:NAME\n"
-          "  --drives sim          the simulated drives in this process (mem: only): lockstep,\n"
-          "                        faster than real time, unless --realtime\n"
-          "  --boot-timeout-ms MS  wait for the nodes' boot-up (default 3000)\n"
-          "  --drop-pct P          with --drives sim: the drives lose P %% of the frames (test)\n"
-          "  --fault-at S          with --drives sim: the DM drive faults at S seconds (test)\n\n"
-          "Any trip (heartbeat or TPDO timeout, EMCY, NMT state, bus-off, consecutive overruns)\n"
-          "brings both drives to quick stop at 0 N m and keeps the outputs up to the trip.\n"
-          "Exit status: 0 ok, 1 run failed or tripped, 2 bad input.\n",
-          f);
+    fputs(
+        "usage: hevlab bench run --bus URI --bench FILE --cycle NAME|FILE --out DIR [options]\n\n"
+        "Runs the supervisory controller against CANopen CiA 402 drives (docs/hil.md): boots and\n"
+        "configures the nodes by SDO, then per period sends SYNC, takes the drives' TPDOs, runs\n"
+        "the supervisor and sends the RPDOs. Writes the same trace.csv, summary.json and plots as\n"
+        "bench sim, plus the bus and timing figures (summary.json's \"hil\" object).\n\n"
+        "options (and every option of bench sim but --shaft):\n"
+        "  --bus URI             socketcan:IFACE, udp:GROUP[:PORT] or mem:NAME\n"
+        "  --drives sim          the simulated drives in this process (mem: only): lockstep,\n"
+        "                        faster than real time, unless --realtime\n"
+        "  --boot-timeout-ms MS  wait for the nodes' boot-up (default 3000)\n"
+        "  --drop-pct P          with --drives sim: the drives lose P %% of the frames (test)\n"
+        "  --fault-at S          with --drives sim: the DM drive faults at S seconds (test)\n\n"
+        "Any trip (heartbeat or TPDO timeout, EMCY, NMT state, bus-off, consecutive overruns)\n"
+        "brings both drives to quick stop at 0 N m and keeps the outputs up to the trip.\n"
+        "Exit status: 0 ok, 1 run failed or tripped, 2 bad input.\n",
+        f);
 }
 
 static int need_value(int i, int argc, char **argv)
@@ -92,7 +93,7 @@ static int run_opt(int *i, int argc, char **argv, hil_opts_t *h, bool *realtime_
         *realtime_given = true;
         return 1;
     }
-    static const char *const with_value[] = {"--bus", "--drives", "--boot-timeout-ms",
+    static const char *const with_value[] = {"--bus",      "--drives",   "--boot-timeout-ms",
                                              "--drop-pct", "--fault-at", NULL};
     bool known = false;
     for (const char *const *w = with_value; *w; w++)
@@ -119,7 +120,8 @@ static int run_opt(int *i, int argc, char **argv, hil_opts_t *h, bool *realtime_
         h->sim.drop_fraction = x / 100.0;
     } else {
         if (!cli_parse_double(v, &x) || !(x > 0) || x > 1e6)
-            return -cli_usage_error("bench run: --fault-at must be a positive time in s, not '%s'", v);
+            return -cli_usage_error("bench run: --fault-at must be a positive time in s, not '%s'",
+                                    v);
         h->sim.fault_at_us = (uint64_t)(x * 1e6);
     }
     return 1;
@@ -127,8 +129,12 @@ static int run_opt(int *i, int argc, char **argv, hil_opts_t *h, bool *realtime_
 
 static int parse_opts(int argc, char **argv, bench_opts_t *o, hil_opts_t *h)
 {
-    *o = (bench_opts_t){.mode = SUP_MODE_DRIVE_CYCLE, .brake = -1, .feedforward = 1,
-                        .period_ms = 10.0, .plots = true, .driver = "model"};
+    *o = (bench_opts_t){.mode = SUP_MODE_DRIVE_CYCLE,
+                        .brake = -1,
+                        .feedforward = 1,
+                        .period_ms = 10.0,
+                        .plots = true,
+                        .driver = "model"};
     bool realtime_given = false;
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
@@ -153,9 +159,9 @@ static int parse_opts(int argc, char **argv, bench_opts_t *o, hil_opts_t *h)
         }
         if (strncmp(a, "--", 2))
             return cli_usage_error("bench sim: unexpected argument '%s' (see --help)", a);
-        static const char *const with_value[] = {"--bench", "--cycle", "--out", "--driver",
-                                                 "--shaft", "--mode", "--brake", "--feedforward",
-                                                 "--period-ms", "--duration", NULL};
+        static const char *const with_value[] = {
+            "--bench", "--cycle",       "--out",       "--driver",   "--shaft", "--mode",
+            "--brake", "--feedforward", "--period-ms", "--duration", NULL};
         bool known = false;
         for (const char *const *w = with_value; *w; w++)
             known = known || !strcmp(a, *w);
@@ -193,16 +199,19 @@ static int parse_opts(int argc, char **argv, bench_opts_t *o, hil_opts_t *h)
              * a 100 ms period tripped it at the first tick. */
             if (!cli_parse_double(v, &o->period_ms) || o->period_ms < 0.1 || o->period_ms > 50.0)
                 return cli_usage_error("bench sim: --period-ms must be a number in [0.1, 50] "
-                                       "(the drives' dead-man is 100 ms), not '%s'", v);
+                                       "(the drives' dead-man is 100 ms), not '%s'",
+                                       v);
             double us = o->period_ms * 1000.0;
             if (fabs(us - round(us)) > 1e-6)
                 return cli_usage_error("bench sim: --period-ms must be a whole number of "
-                                       "microseconds, not '%s'", v);
+                                       "microseconds, not '%s'",
+                                       v);
         } else if (!strcmp(a, "--duration")) {
             if (!cli_parse_double(v, &o->duration_s) || !(o->duration_s > 0.0) ||
                 o->duration_s > 1e6)
                 return cli_usage_error("bench sim: --duration must be a positive number of "
-                                       "seconds, not '%s'", v);
+                                       "seconds, not '%s'",
+                                       v);
         } else {
             return cli_usage_error("bench sim: unknown option '%s' (see --help)", a);
         }
@@ -220,7 +229,8 @@ static int parse_opts(int argc, char **argv, bench_opts_t *o, hil_opts_t *h)
         if (!h->bus_uri)
             return cli_usage_error("bench run: --bus is required (see --help)");
         if (o->shaft)
-            return cli_usage_error("bench run: --shaft is the simulated drives' (hevlab drives sim)");
+            return cli_usage_error(
+                "bench run: --shaft is the simulated drives' (hevlab drives sim)");
         if (!h->sim_drives && (h->sim.drop_fraction > 0 || h->sim.fault_at_us))
             return cli_usage_error("bench run: --drop-pct and --fault-at need --drives sim");
         h->realtime = realtime_given || !h->sim_drives;

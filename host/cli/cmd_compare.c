@@ -29,8 +29,8 @@ static void compare_help(FILE *f)
           f);
 }
 
-static compare_fit_t compare_fit(const csv_table_t *a, const csv_table_t *b, int ta, int sa,
-                                 int tb, int sb)
+static compare_fit_t compare_fit(const csv_table_t *a, const csv_table_t *b, int ta, int sa, int tb,
+                                 int sb)
 {
     compare_fit_t r = {0};
     double sx = 0, sy = 0, sxx = 0, sxy = 0, syy = 0;

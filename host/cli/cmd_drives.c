@@ -1,4 +1,5 @@
-/* hevlab drives: the simulated CiA 402 drives and DC source of the bench on a CAN bus; EDS files. */
+/* hevlab drives: the simulated CiA 402 drives and DC source of the bench on a CAN bus; EDS files.
+ */
 #include <math.h>
 #include <sched.h>
 #include <signal.h>
@@ -25,23 +26,24 @@ static void on_signal(int sig)
 
 static void drives_help(FILE *f)
 {
-    fputs("usage: hevlab drives sim --bus URI --bench FILE [options]\n"
-          "       hevlab drives eds --out DIR\n\n"
-          "sim: puts the simulated bench on the bus as three CANopen nodes (docs/hil.md): the PMSM\n"
-          "drive (node 1) and the DC dynamometer drive (node 2), CiA 402, over one shaft plant, and\n"
-          "the DC source (node 3) with its energy meter. Each SYNC advances the plant by one\n"
-          "period; when the SYNCs stop the plant runs on the wall clock and the drives' own\n"
-          "timeouts (RPDO 100 ms, master heartbeat) bring them to quick stop. Runs until SIGINT.\n"
-          "eds: writes the three nodes' EDS files (CiA 306) into DIR.\n\n"
-          "options:\n"
-          "  --bus URI          socketcan:IFACE, udp:GROUP[:PORT] or mem:NAME\n"
-          "  --bench FILE       bench file (the plant sections)\n"
-          "  --period-ms MS     the master's SYNC period (default 10)\n"
-          "  --shaft torsional|rigid   override the file's [shaft] model\n"
-          "  --drop-pct P       lose P % of the received frames (fault injection)\n"
-          "  --fault-at S       the DM drive faults (0x2310) at S seconds of plant time\n"
-          "  --verbose          progress on stderr\n",
-          f);
+    fputs(
+        "usage: hevlab drives sim --bus URI --bench FILE [options]\n"
+        "       hevlab drives eds --out DIR\n\n"
+        "sim: puts the simulated bench on the bus as three CANopen nodes (docs/hil.md): the PMSM\n"
+        "drive (node 1) and the DC dynamometer drive (node 2), CiA 402, over one shaft plant, and\n"
+        "the DC source (node 3) with its energy meter. Each SYNC advances the plant by one\n"
+        "period; when the SYNCs stop the plant runs on the wall clock and the drives' own\n"
+        "timeouts (RPDO 100 ms, master heartbeat) bring them to quick stop. Runs until SIGINT.\n"
+        "eds: writes the three nodes' EDS files (CiA 306) into DIR.\n\n"
+        "options:\n"
+        "  --bus URI          socketcan:IFACE, udp:GROUP[:PORT] or mem:NAME\n"
+        "  --bench FILE       bench file (the plant sections)\n"
+        "  --period-ms MS     the master's SYNC period (default 10)\n"
+        "  --shaft torsional|rigid   override the file's [shaft] model\n"
+        "  --drop-pct P       lose P % of the received frames (fault injection)\n"
+        "  --fault-at S       the DM drive faults (0x2310) at S seconds of plant time\n"
+        "  --verbose          progress on stderr\n",
+        f);
 }
 
 static int drives_eds(int argc, char **argv)
@@ -75,7 +77,8 @@ static int drives_sim(int argc, char **argv)
             continue;
         }
         if (i + 1 >= argc)
-            return cli_usage_error("drives sim: unknown option or missing value '%s' (see --help)", a);
+            return cli_usage_error("drives sim: unknown option or missing value '%s' (see --help)",
+                                   a);
         const char *v = argv[++i];
         if (!strcmp(a, "--bus"))
             bus_uri = v;
@@ -86,13 +89,15 @@ static int drives_sim(int argc, char **argv)
         else if (!strcmp(a, "--period-ms")) {
             if (!cli_parse_double(v, &period_ms) || period_ms < 1.0 || period_ms > 50.0 ||
                 fabs(period_ms * 1000.0 - round(period_ms * 1000.0)) > 1e-6)
-                return cli_usage_error("drives sim: --period-ms must be 1 to 50 (whole us), not '%s'", v);
+                return cli_usage_error(
+                    "drives sim: --period-ms must be 1 to 50 (whole us), not '%s'", v);
         } else if (!strcmp(a, "--drop-pct")) {
             if (!cli_parse_double(v, &drop_pct) || drop_pct < 0.0 || drop_pct > 100.0)
                 return cli_usage_error("drives sim: --drop-pct must be 0 to 100, not '%s'", v);
         } else if (!strcmp(a, "--fault-at")) {
             if (!cli_parse_double(v, &fault_at_s) || !(fault_at_s > 0.0) || fault_at_s > 1e6)
-                return cli_usage_error("drives sim: --fault-at must be a positive time, not '%s'", v);
+                return cli_usage_error("drives sim: --fault-at must be a positive time, not '%s'",
+                                       v);
         } else {
             return cli_usage_error("drives sim: unknown option '%s' (see --help)", a);
         }
@@ -104,7 +109,8 @@ static int drives_sim(int argc, char **argv)
     char err[512];
     vehicle_params_t v;
     bench_plant_params_t pp;
-    if (vehicle_load(bench, &v, err, sizeof err) || plant_file_load(bench, &v, &pp, err, sizeof err))
+    if (vehicle_load(bench, &v, err, sizeof err) ||
+        plant_file_load(bench, &v, &pp, err, sizeof err))
         return cli_usage_error("%s", err);
     if (shaft)
         pp.shaft.rigid = !strcmp(shaft, "rigid");
@@ -139,8 +145,9 @@ static int drives_sim(int argc, char **argv)
         dm.state = DRIVE_STATE_FAULT;
     if (h.dyno.latched)
         dyno.state = DRIVE_STATE_FAULT;
-    fprintf(stderr, "hevlab: drives sim: %s at t = %.2f s: %llu SYNCs, %llu frames in (%llu "
-                    "dropped by --drop-pct, %llu not CANopen); DM %s, dyno %s; EMCYs sent %llu\n",
+    fprintf(stderr,
+            "hevlab: drives sim: %s at t = %.2f s: %llu SYNCs, %llu frames in (%llu "
+            "dropped by --drop-pct, %llu not CANopen); DM %s, dyno %s; EMCYs sent %llu\n",
             rc ? "stopped (error)" : "stopped", (double)h.t_us / 1e6, (unsigned long long)h.syncs,
             (unsigned long long)h.frames_in, (unsigned long long)h.frames_dropped,
             (unsigned long long)h.frames_ignored, drive_state_name(dm.state),

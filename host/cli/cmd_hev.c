@@ -13,15 +13,18 @@ int cmd_hev(int argc, char **argv);
 
 static const char hev_sim_help[] =
     "usage: hevlab hev sim --config electric|series|parallel|split --cycle NAME|FILE --out DIR\n"
-    "                      [--scale-max-mph F] [--repeat N] [--mode drive-cycle|driver --dial TRACE.csv]\n"
+    "                      [--scale-max-mph F] [--repeat N] [--mode drive-cycle|driver --dial "
+    "TRACE.csv]\n"
     "                      [--soc0 F] [--vcu-soc0-exact] [--soc-window LO,HI] [--cs-level F]\n"
     "                      [--car FILE.ini] [--trace-hz F] [--no-plots] [--json]\n\n"
     "Runs the common/ vehicle control unit in closed loop with the simulated small-scale HEV\n"
-    "(SUNDIALS CVODE plant, sim/hev/hev_car) at 100 Hz and writes DIR/trace.csv, DIR/summary.json and\n"
+    "(SUNDIALS CVODE plant, sim/hev/hev_car) at 100 Hz and writes DIR/trace.csv, DIR/summary.json "
+    "and\n"
     "four PNG plots (a speed, b component speeds, c currents, d SOC).\n"
     "  --config C         powertrain: electric, series (thermostat), parallel (power follower),\n"
     "                     split (charge depleting then sustaining)\n"
-    "  --cycle NAME|FILE  built-in cycle (udds ...) or a cycle file; in driver mode it is optional\n"
+    "  --cycle NAME|FILE  built-in cycle (udds ...) or a cycle file; in driver mode it is "
+    "optional\n"
     "  --scale-max-mph F  scale the cycle so its maximum is F mph (default 10; 0 = as published)\n"
     "  --repeat N         drive the cycle N times back to back (default 1)\n"
     "  --mode M           drive-cycle (default) or driver (reference = dial x 10 mph)\n"
@@ -54,14 +57,43 @@ static int num_opt(const char *name, const char *val, double lo, double hi, doub
     return 0;
 }
 
-static int opt_config(hev_sim_opts_t *o, const char *v) { o->config_name = v; return 0; }
-static int opt_cycle(hev_sim_opts_t *o, const char *v) { o->cycle = v; return 0; }
-static int opt_out(hev_sim_opts_t *o, const char *v) { o->out = v; return 0; }
-static int opt_dial(hev_sim_opts_t *o, const char *v) { o->dial = v; return 0; }
-static int opt_car(hev_sim_opts_t *o, const char *v) { o->car = v; return 0; }
-static int opt_scale(hev_sim_opts_t *o, const char *v) { return num_opt("--scale-max-mph", v, 0, 200, &o->scale_mph); }
-static int opt_soc0(hev_sim_opts_t *o, const char *v) { return num_opt("--soc0", v, 0, 1, &o->soc0); }
-static int opt_trace_hz(hev_sim_opts_t *o, const char *v) { return num_opt("--trace-hz", v, 0.01, 100, &o->trace_hz); }
+static int opt_config(hev_sim_opts_t *o, const char *v)
+{
+    o->config_name = v;
+    return 0;
+}
+static int opt_cycle(hev_sim_opts_t *o, const char *v)
+{
+    o->cycle = v;
+    return 0;
+}
+static int opt_out(hev_sim_opts_t *o, const char *v)
+{
+    o->out = v;
+    return 0;
+}
+static int opt_dial(hev_sim_opts_t *o, const char *v)
+{
+    o->dial = v;
+    return 0;
+}
+static int opt_car(hev_sim_opts_t *o, const char *v)
+{
+    o->car = v;
+    return 0;
+}
+static int opt_scale(hev_sim_opts_t *o, const char *v)
+{
+    return num_opt("--scale-max-mph", v, 0, 200, &o->scale_mph);
+}
+static int opt_soc0(hev_sim_opts_t *o, const char *v)
+{
+    return num_opt("--soc0", v, 0, 1, &o->soc0);
+}
+static int opt_trace_hz(hev_sim_opts_t *o, const char *v)
+{
+    return num_opt("--trace-hz", v, 0.01, 100, &o->trace_hz);
+}
 static int opt_cs(hev_sim_opts_t *o, const char *v)
 {
     o->have_cs = 1;
@@ -95,7 +127,8 @@ static int opt_window(hev_sim_opts_t *o, const char *v)
         *comma = '\0';
     if (!comma || !cli_parse_double(buf, &o->soc_lo) || !cli_parse_double(comma + 1, &o->soc_hi) ||
         !(o->soc_lo >= 0 && o->soc_lo < o->soc_hi && o->soc_hi <= 1))
-        return cli_usage_error("hev sim: --soc-window needs LO,HI with 0 <= LO < HI <= 1 (got '%s')", v);
+        return cli_usage_error(
+            "hev sim: --soc-window needs LO,HI with 0 <= LO < HI <= 1 (got '%s')", v);
     o->have_window = 1;
     return 0;
 }
@@ -108,11 +141,21 @@ typedef struct {
 
 #define FLAG(f) NULL, offsetof(hev_sim_opts_t, f)
 static const hev_opt_t hev_sim_opts[] = {
-    {"--config", opt_config, 0},     {"--cycle", opt_cycle, 0},       {"--out", opt_out, 0},
-    {"--dial", opt_dial, 0},         {"--car", opt_car, 0},           {"--scale-max-mph", opt_scale, 0},
-    {"--soc0", opt_soc0, 0},         {"--trace-hz", opt_trace_hz, 0}, {"--cs-level", opt_cs, 0},
-    {"--repeat", opt_repeat, 0},     {"--mode", opt_mode, 0},         {"--soc-window", opt_window, 0},
-    {"--vcu-soc0-exact", FLAG(vcu_exact)}, {"--no-plots", FLAG(no_plots)}, {"--json", FLAG(json)},
+    {"--config", opt_config, 0},
+    {"--cycle", opt_cycle, 0},
+    {"--out", opt_out, 0},
+    {"--dial", opt_dial, 0},
+    {"--car", opt_car, 0},
+    {"--scale-max-mph", opt_scale, 0},
+    {"--soc0", opt_soc0, 0},
+    {"--trace-hz", opt_trace_hz, 0},
+    {"--cs-level", opt_cs, 0},
+    {"--repeat", opt_repeat, 0},
+    {"--mode", opt_mode, 0},
+    {"--soc-window", opt_window, 0},
+    {"--vcu-soc0-exact", FLAG(vcu_exact)},
+    {"--no-plots", FLAG(no_plots)},
+    {"--json", FLAG(json)},
 };
 
 static int parse_sim_opts(int argc, char **argv, hev_sim_opts_t *o)
@@ -129,7 +172,8 @@ static int parse_sim_opts(int argc, char **argv, hev_sim_opts_t *o)
             if (!strcmp(argv[i], hev_sim_opts[k].name))
                 opt = &hev_sim_opts[k];
         if (!opt)
-            return cli_usage_error("hev sim: unknown argument '%s' (hevlab hev sim --help)", argv[i]);
+            return cli_usage_error("hev sim: unknown argument '%s' (hevlab hev sim --help)",
+                                   argv[i]);
         if (!opt->fn) {
             *(int *)((char *)o + opt->flag_offset) = 1;
             continue;
@@ -147,12 +191,14 @@ static int parse_sim_opts(int argc, char **argv, hev_sim_opts_t *o)
     if (o->mode != VCU_MODE_DRIVER && o->dial)
         return cli_usage_error("hev sim: --dial applies to --mode driver only");
     if (o->mode == VCU_MODE_DRIVER ? !o->dial : !o->cycle)
-        return cli_usage_error(o->mode == VCU_MODE_DRIVER ? "hev sim: driver mode needs --dial TRACE.csv"
-                                                          : "hev sim: --cycle NAME|FILE is required");
+        return cli_usage_error(o->mode == VCU_MODE_DRIVER
+                                   ? "hev sim: driver mode needs --dial TRACE.csv"
+                                   : "hev sim: --cycle NAME|FILE is required");
     return 0;
 }
 
-static const char *const hev_config_names[VCU_CONFIG_COUNT] = {"electric", "series", "parallel", "split"};
+static const char *const hev_config_names[VCU_CONFIG_COUNT] = {"electric", "series", "parallel",
+                                                               "split"};
 
 static int config_from_name(const char *name, vcu_config_t *out)
 {
@@ -161,7 +207,8 @@ static int config_from_name(const char *name, vcu_config_t *out)
             *out = (vcu_config_t)i;
             return 0;
         }
-    return cli_usage_error("hev sim: --config '%s' is not electric, series, parallel or split", name);
+    return cli_usage_error("hev sim: --config '%s' is not electric, series, parallel or split",
+                           name);
 }
 
 static volatile sig_atomic_t hev_interrupted;

@@ -1,4 +1,5 @@
-/* `hevlab hev fil`: both unmodified AVR images in simavr with the simulated car; same trace/summary as `hev sim`. */
+/* `hevlab hev fil`: both unmodified AVR images in simavr with the simulated car; same trace/summary
+ * as `hev sim`. */
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
@@ -26,34 +27,45 @@ static const char fil_help[] =
     "                      [--garbage-at S] [--garbage-bytes N]\n"
     "                      [--steps FILE] [--isr-timing] [--profile FILE [--profile-min N]]\n\n"
     "Firmware in the loop: runs build/avr/vcu.elf and build/avr/speed.elf unmodified in simavr\n"
-    "(two ATmega328P cores, their I2C link bridged), with the simulated small-scale HEV (sim/hev/hev_car)\n"
-    "attached as parts: Hall pulses into the speed board, pack voltage/current and dial on the VCU's\n"
-    "ADC, servo pulses, converter PWM, starter/ignition/drive-enable pins out. Writes DIR/trace.csv\n"
-    "and DIR/summary.json like `hevlab hev sim` (summary adds a \"fil\" object: link, timing, memory,\n"
+    "(two ATmega328P cores, their I2C link bridged), with the simulated small-scale HEV "
+    "(sim/hev/hev_car)\n"
+    "attached as parts: Hall pulses into the speed board, pack voltage/current and dial on the "
+    "VCU's\n"
+    "ADC, servo pulses, converter PWM, starter/ignition/drive-enable pins out. Writes "
+    "DIR/trace.csv\n"
+    "and DIR/summary.json like `hevlab hev sim` (summary adds a \"fil\" object: link, timing, "
+    "memory,\n"
     "conformance) and the four plots.\n"
     "  --config C         powertrain (the gear-lock jumpers are set to match)\n"
     "  --cycle udds       the cycle in the VCU's flash: UDDS scaled to 10 mph (the only one)\n"
     "  --seconds N        simulated seconds after START (default: the whole cycle, 1369 s)\n"
-    "  --mode M           drive-cycle (default), driver (dial on ADC2 turned along the cycle) or io\n"
+    "  --mode M           drive-cycle (default), driver (dial on ADC2 turned along the cycle) or "
+    "io\n"
     "                     (the host runs the strategy on telemetry; the board reads and applies)\n"
-    "  --pty              expose the VCU serial port as a pseudo-terminal (name printed), run at real\n"
+    "  --pty              expose the VCU serial port as a pseudo-terminal (name printed), run at "
+    "real\n"
     "                     time; the program on it (hevlab hev monitor --port ...) is the PC\n"
     "  --soc0 F           initial SOC of the pack and of the VCU (default 0.6)\n"
     "  --vcu-soc0-ocv     the VCU finds SOC_0 from the rested pack voltage instead (setting -1)\n"
     "  --soc-window LO,HI SOC window (thermostat, follower) (default 0.40,0.60)\n"
     "  --cs-level F       series-parallel charge-sustaining level (default 0.50)\n"
-    "  --build DIR        where avr/vcu.elf and avr/speed.elf are (default $HEVLAB_BUILD or build)\n"
+    "  --build DIR        where avr/vcu.elf and avr/speed.elf are (default $HEVLAB_BUILD or "
+    "build)\n"
     "  --no-conformance   skip the host replay of every AVR control step\n"
     "  --param ID=VALUE   any VCU setting (docs/protocol-serial.md, parameter table)\n"
     "  scenarios (seconds after START): --deadman-at (PC stops talking), --io-stop-at (set-points\n"
-    "  stop), --hang-at (firmware hang: watchdog), --restart-at (STOP+START), --garbage-at (hostile\n"
+    "  stop), --hang-at (firmware hang: watchdog), --restart-at (STOP+START), --garbage-at "
+    "(hostile\n"
     "  serial input, --garbage-bytes N, default 2000), --speed-reset-at (the speed board resets;\n"
     "  with --speed-off S it is first without power for S seconds)\n"
     "  timing (cycle-exact; the control step's window is the test point D12 around vcu_step()):\n"
-    "  --steps FILE       one line per control step: step, AVR cycles (interrupts excluded), interrupt\n"
+    "  --steps FILE       one line per control step: step, AVR cycles (interrupts excluded), "
+    "interrupt\n"
     "                     cycles inside the window, engine state, strategy phase\n"
-    "  --isr-timing       print the worst-case cycles of every interrupt vector of both cores (stderr)\n"
-    "  --profile FILE     AVR cycles spent at each flash address inside the step window: \"ADDR CYCLES\"\n"
+    "  --isr-timing       print the worst-case cycles of every interrupt vector of both cores "
+    "(stderr)\n"
+    "  --profile FILE     AVR cycles spent at each flash address inside the step window: \"ADDR "
+    "CYCLES\"\n"
     "  --profile-min N    with --profile: only the steps of N cycles or more (the costly ones)\n"
     "The VCU settings are pre-programmed in its EEPROM image (as a configured board would be).\n";
 
@@ -67,12 +79,14 @@ static int num(const char *name, const char *v, double lo, double hi, double *ou
 {
     double d;
     if (!v || !cli_parse_double(v, &d) || d < lo || d > hi)
-        return cli_usage_error("hev fil: %s needs a number in [%g, %g] (got '%s')", name, lo, hi, v ? v : "nothing");
+        return cli_usage_error("hev fil: %s needs a number in [%g, %g] (got '%s')", name, lo, hi,
+                               v ? v : "nothing");
     *out = d;
     return 0;
 }
 
-static const char *const config_names[VCU_CONFIG_COUNT] = {"electric", "series", "parallel", "split"};
+static const char *const config_names[VCU_CONFIG_COUNT] = {"electric", "series", "parallel",
+                                                           "split"};
 
 static int parse(int argc, char **argv, fil_opts_t *o, fil_config_t *c)
 {
@@ -103,7 +117,8 @@ static int parse(int argc, char **argv, fil_opts_t *o, fil_config_t *c)
         else if (!strcmp(a, "--json"))
             o->json = 1, used = 0;
         else if (!v)
-            return cli_usage_error("hev fil: %s needs a value (or is unknown: hevlab hev fil --help)", a);
+            return cli_usage_error(
+                "hev fil: %s needs a value (or is unknown: hevlab hev fil --help)", a);
         else if (!strcmp(a, "--config"))
             o->config = v;
         else if (!strcmp(a, "--cycle"))
@@ -120,7 +135,8 @@ static int parse(int argc, char **argv, fil_opts_t *o, fil_config_t *c)
             rc = num(a, v, 0.01, 100, &o->trace_hz);
         else if (!strcmp(a, "--cs-level")) {
             rc = num(a, v, 0.05, 0.95, &d);
-            if (!rc && settings_set(&c->settings, SET_CS_SOC_PERMILLE, (int32_t)lround(d * 1000)) != CORE_OK)
+            if (!rc && settings_set(&c->settings, SET_CS_SOC_PERMILLE, (int32_t)lround(d * 1000)) !=
+                           CORE_OK)
                 rc = cli_usage_error("hev fil: --cs-level out of range");
         } else if (!strcmp(a, "--soc-window")) {
             double lo, hi;
@@ -129,15 +145,20 @@ static int parse(int argc, char **argv, fil_opts_t *o, fil_config_t *c)
             char *comma = strchr(buf, ',');
             if (comma)
                 *comma = 0;
-            if (!comma || !cli_parse_double(buf, &lo) || !cli_parse_double(comma + 1, &hi) || !(lo < hi) ||
-                settings_set(&c->settings, SET_SOC_LOW_PERMILLE, (int32_t)lround(lo * 1000)) != CORE_OK ||
-                settings_set(&c->settings, SET_SOC_HIGH_PERMILLE, (int32_t)lround(hi * 1000)) != CORE_OK)
-                rc = cli_usage_error("hev fil: --soc-window needs LO,HI with 0.05 <= LO < HI <= 1 (got '%s')", v);
+            if (!comma || !cli_parse_double(buf, &lo) || !cli_parse_double(comma + 1, &hi) ||
+                !(lo < hi) ||
+                settings_set(&c->settings, SET_SOC_LOW_PERMILLE, (int32_t)lround(lo * 1000)) !=
+                    CORE_OK ||
+                settings_set(&c->settings, SET_SOC_HIGH_PERMILLE, (int32_t)lround(hi * 1000)) !=
+                    CORE_OK)
+                rc = cli_usage_error(
+                    "hev fil: --soc-window needs LO,HI with 0.05 <= LO < HI <= 1 (got '%s')", v);
         } else if (!strcmp(a, "--param")) {
             long id, val;
             if (sscanf(v, "%ld=%ld", &id, &val) != 2 || id < 0 || id > 255 ||
                 settings_set(&c->settings, (uint8_t)id, (int32_t)val) != CORE_OK)
-                rc = cli_usage_error("hev fil: --param ID=VALUE: unknown id or value out of range (got '%s')", v);
+                rc = cli_usage_error(
+                    "hev fil: --param ID=VALUE: unknown id or value out of range (got '%s')", v);
         } else if (!strcmp(a, "--mode")) {
             if (!strcmp(v, "drive-cycle"))
                 c->mode = FIL_MODE_CYCLE;
@@ -185,10 +206,12 @@ static int parse(int argc, char **argv, fil_opts_t *o, fil_config_t *c)
     while (k < VCU_CONFIG_COUNT && strcmp(o->config, config_names[k]))
         k++;
     if (k == VCU_CONFIG_COUNT)
-        return cli_usage_error("hev fil: --config '%s' is not electric, series, parallel or split", o->config);
+        return cli_usage_error("hev fil: --config '%s' is not electric, series, parallel or split",
+                               o->config);
     c->config = (vcu_config_t)k;
     if (!o->cycle || strcmp(o->cycle, "udds"))
-        return cli_usage_error("hev fil: --cycle udds is required (the VCU's flash holds the scaled UDDS only)");
+        return cli_usage_error(
+            "hev fil: --cycle udds is required (the VCU's flash holds the scaled UDDS only)");
     if (!o->out)
         return cli_usage_error("hev fil: --out DIR is required");
     if (settings_validate(&c->settings) != CORE_OK)
@@ -280,15 +303,15 @@ static void print_fil(void *ctx, const hev_run_summary_t *run, const char *dir)
 {
     const fil_runner_t *r = ctx;
     const fil_summary_t *s = &r->s;
-    printf("hev fil %s: %.0f s simulated in %.1f s wall (%.1fx real time), SOC %.3f -> %.3f, speed error rms "
-           "%.4f m/s, %u telemetry frames, %u CRC errors, %u sequence gaps, step %u-%u cycles, conformance "
+    printf("hev fil %s: %.0f s simulated in %.1f s wall (%.1fx real time), SOC %.3f -> %.3f, speed "
+           "error rms "
+           "%.4f m/s, %u telemetry frames, %u CRC errors, %u sequence gaps, step %u-%u cycles, "
+           "conformance "
            "%u/%u steps bit-exact\nwrote %s/trace.csv, %s/summary.json\n",
            r->o->config, s->sim_s, s->wall_s, s->realtime_ratio, run->soc_start, run->soc_end,
            run->speed_error_rms_mps, s->telemetry, s->crc_errors, s->seq_gaps, s->step_cycles_min,
            s->step_cycles_max, s->conf_bitexact, s->conf_steps, dir, dir);
 }
-
-
 
 int cmd_hev_fil(int argc, char **argv)
 {
@@ -304,10 +327,18 @@ int cmd_hev_fil(int argc, char **argv)
     char title[200];
     snprintf(title, sizeof title, "%s, udds (firmware in the loop)", o.config);
     fil_runner_t runner = {.o = &o, .c = &c};
-    hev_session_t session = {.tool = "hev fil", .out = o.out, .config_name = o.config,
-                             .cycle_name = "udds", .title = title, .trace_hz = o.trace_hz,
-                             .plots = !o.no_plots, .json = o.json != 0, .run = run_fil,
-                             .run_ctx = &runner, .summary_extra = summary_fil,
-                             .print_text = print_fil, .ctx = &runner};
+    hev_session_t session = {.tool = "hev fil",
+                             .out = o.out,
+                             .config_name = o.config,
+                             .cycle_name = "udds",
+                             .title = title,
+                             .trace_hz = o.trace_hz,
+                             .plots = !o.no_plots,
+                             .json = o.json != 0,
+                             .run = run_fil,
+                             .run_ctx = &runner,
+                             .summary_extra = summary_fil,
+                             .print_text = print_fil,
+                             .ctx = &runner};
     return hev_session_run(&session);
 }

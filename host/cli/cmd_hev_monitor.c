@@ -1,4 +1,5 @@
-/* `hevlab hev monitor`: read telemetry from and send commands to a VCU board (or the FIL pseudo-terminal). */
+/* `hevlab hev monitor`: read telemetry from and send commands to a VCU board (or the FIL
+ * pseudo-terminal). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -14,29 +15,41 @@
 int cmd_hev_monitor(int argc, char **argv);
 
 static const char monitor_help[] =
-    "usage: hevlab hev monitor --port /dev/ttyACM0 [--seconds N] [--baud B] [--no-reset] [commands...]\n"
+    "usage: hevlab hev monitor --port /dev/ttyACM0 [--seconds N] [--baud B] [--no-reset] "
+    "[commands...]\n"
     "                          [--quiet] [--json]\n\n"
-    "Opens the VCU's serial port (a real board, or the pseudo-terminal of `hevlab hev fil --pty`), waits\n"
-    "for the board (opening an Uno's port resets it: its INFO frame comes after the bootloader, about\n"
-    "1 s; nothing is sent before it), sends the commands in order (each waits for its ACK), then prints\n"
-    "one line per telemetry frame for N seconds (default 5) while sending heartbeats, and ends with the\n"
-    "link statistics. Nothing is sent that the command line did not ask for (heartbeats only while\n"
+    "Opens the VCU's serial port (a real board, or the pseudo-terminal of `hevlab hev fil --pty`), "
+    "waits\n"
+    "for the board (opening an Uno's port resets it: its INFO frame comes after the bootloader, "
+    "about\n"
+    "1 s; nothing is sent before it), sends the commands in order (each waits for its ACK), then "
+    "prints\n"
+    "one line per telemetry frame for N seconds (default 5) while sending heartbeats, and ends "
+    "with the\n"
+    "link statistics. Nothing is sent that the command line did not ask for (heartbeats only "
+    "while\n"
     "printing telemetry).\n"
-    "commands: --stop --start --mode drive-cycle|driver|io --config electric|series|parallel|split\n"
+    "commands: --stop --start --mode drive-cycle|driver|io --config "
+    "electric|series|parallel|split\n"
     "          --soc-window LO,HI --driver-speed MPS --cycle udds --telem-ms N (0 = off)\n"
     "          --get ID --set ID=VALUE --save --defaults   (IDs: docs/protocol-serial.md)\n"
     "The port must be a terminal or pseudo-terminal; bytes it received before it was opened are\n"
     "discarded. The board is up at its INFO frame, or when its telemetry has been arriving for\n"
-    "0.25 s (it did not reset); 3 s without either is an error. --no-reset: for an adapter without\n"
-    "auto-reset (no DTR): does not wait for INFO and clears HUPCL, so closing the port does not drop\n"
-    "DTR. --baud: 9600, 19200, 38400, 57600, 115200 (default) or 230400. A command (or --get) with\n"
-    "no answer within 1.5 s is sent again, 3 times in all. The statistics count the bytes the frame\n"
+    "0.25 s (it did not reset); 3 s without either is an error. --no-reset: for an adapter "
+    "without\n"
+    "auto-reset (no DTR): does not wait for INFO and clears HUPCL, so closing the port does not "
+    "drop\n"
+    "DTR. --baud: 9600, 19200, 38400, 57600, 115200 (default) or 230400. A command (or --get) "
+    "with\n"
+    "no answer within 1.5 s is sent again, 3 times in all. The statistics count the bytes the "
+    "frame\n"
     "decoder dropped (noise).\n"
     "Exit status: 0 ok, 1 the board does not answer, refuses a command or the port fails,\n"
     "2 bad input (an option, a value out of range, a port that is not a serial port).\n";
 
-#define MONITOR_TRY_MS 1500 /* how long one attempt of a command (or --get) waits for its answer */
-#define MONITOR_TRIES 3     /* attempts in all (the same frame again) */
+/* how long one attempt of a command (or --get) waits for its answer */
+#define MONITOR_TRY_MS 1500
+#define MONITOR_TRIES 3      /* attempts in all (the same frame again) */
 #define MONITOR_BOOT_MS 3000 /* how long the monitor waits for the board after opening the port */
 
 typedef struct {
@@ -63,16 +76,20 @@ static void on_frame(void *ctx, const frame_t *f)
         m->telemetry++;
         m->last = t;
         if (!m->quiet)
-            printf("t=%8.2f run=%u mode=%u cfg=%u ref=%5.3f v=%5.3f m/s motor=%5u eng=%5u gen=%5u rpm "
-                   "pack=%5u mV %6d mA soc=%6.3f%% cmd=%5u thr=%4u duty=%4u faults=0x%04x step=%u cyc\n",
-                   t.time_ms * 1e-3, t.run_state, t.mode, t.config, t.ref_speed_mmps * 1e-3, t.speed_mmps * 1e-3,
-                   t.motor_rpm, t.engine_rpm, t.generator_rpm, t.pack_mv, t.pack_current_ma, t.soc_ppm * 1e-4,
-                   t.motor_speed_cmd_rpm, t.throttle_permille, t.gen_duty_permille, t.fault_flags, t.step_cycles);
+            printf(
+                "t=%8.2f run=%u mode=%u cfg=%u ref=%5.3f v=%5.3f m/s motor=%5u eng=%5u gen=%5u rpm "
+                "pack=%5u mV %6d mA soc=%6.3f%% cmd=%5u thr=%4u duty=%4u faults=0x%04x step=%u "
+                "cyc\n",
+                t.time_ms * 1e-3, t.run_state, t.mode, t.config, t.ref_speed_mmps * 1e-3,
+                t.speed_mmps * 1e-3, t.motor_rpm, t.engine_rpm, t.generator_rpm, t.pack_mv,
+                t.pack_current_ma, t.soc_ppm * 1e-4, t.motor_speed_cmd_rpm, t.throttle_permille,
+                t.gen_duty_permille, t.fault_flags, t.step_cycles);
     } else if (f->id == MSG_INFO && msg_unpack_info(f->payload, f->len, &info)) {
-        fprintf(m->json ? stderr : stdout, "info: protocol %u, role %u, reset cause 0x%02x, settings %s, firmware %u.%u\n",
-               info.protocol_version, info.board_role, info.reset_cause,
-               info.settings_status ? "defaults" : "from EEPROM", (unsigned)(info.fw_version >> 8),
-               (unsigned)(info.fw_version & 0xFFu));
+        fprintf(m->json ? stderr : stdout,
+                "info: protocol %u, role %u, reset cause 0x%02x, settings %s, firmware %u.%u\n",
+                info.protocol_version, info.board_role, info.reset_cause,
+                info.settings_status ? "defaults" : "from EEPROM", (unsigned)(info.fw_version >> 8),
+                (unsigned)(info.fw_version & 0xFFu));
     } else if (f->id == MSG_PARAM_VALUE && msg_unpack_param(f->payload, f->len, &p)) {
         /* not the answer to a --get of ours (that one is printed by param_get) */
         fprintf(m->json ? stderr : stdout, "param %u = %ld (unasked)\n", p.param_id, (long)p.value);
@@ -113,28 +130,32 @@ static int param_get(serial_link_t *l, mon_t *m, const char *port, uint8_t pid)
             frame_t f;
             int r = serial_link_recv(l, &f, left_ms);
             if (r < 0)
-                return fprintf(stderr, "hevlab: hev monitor: --get %u: %s: I/O error (%s)\n", pid, port,
-                               serial_link_io_error(l)),
+                return fprintf(stderr, "hevlab: hev monitor: --get %u: %s: I/O error (%s)\n", pid,
+                               port, serial_link_io_error(l)),
                        EXIT_FAILURE_RUN;
             if (r == 0)
                 continue;
             msg_param_t got;
             msg_ack_t a;
-            if (f.id == MSG_PARAM_VALUE && msg_unpack_param(f.payload, f.len, &got) && got.param_id == pid) {
+            if (f.id == MSG_PARAM_VALUE && msg_unpack_param(f.payload, f.len, &got) &&
+                got.param_id == pid) {
                 m->frames++;
-                fprintf(m->json ? stderr : stdout, "param %u = %ld\n", got.param_id, (long)got.value);
+                fprintf(m->json ? stderr : stdout, "param %u = %ld\n", got.param_id,
+                        (long)got.value);
                 return 0;
             }
-            if (f.id == MSG_ACK && msg_unpack_ack(f.payload, f.len, &a) && a.acked_id == MSG_PARAM_GET) {
+            if (f.id == MSG_ACK && msg_unpack_ack(f.payload, f.len, &a) &&
+                a.acked_id == MSG_PARAM_GET) {
                 m->frames++;
-                return fprintf(stderr, "hevlab: hev monitor: --get %u refused (%d)\n", pid, a.status),
+                return fprintf(stderr, "hevlab: hev monitor: --get %u refused (%d)\n", pid,
+                               a.status),
                        EXIT_FAILURE_RUN;
             }
             on_frame(m, &f);
         }
     }
-    return fprintf(stderr, "hevlab: hev monitor: --get %u: no answer (sent %d times, %d ms each)\n", pid,
-                   MONITOR_TRIES, MONITOR_TRY_MS),
+    return fprintf(stderr, "hevlab: hev monitor: --get %u: no answer (sent %d times, %d ms each)\n",
+                   pid, MONITOR_TRIES, MONITOR_TRY_MS),
            EXIT_FAILURE_RUN;
 }
 
@@ -157,12 +178,13 @@ static int parse_param(const char *opt, const char *v, long *pid, long *val)
     snprintf(buf, sizeof buf, "%s", v);
     char *eq = strchr(buf, '=');
     if (val ? !eq : eq != NULL)
-        return cli_usage_error("hev monitor: %s needs ID%s (got '%s')", opt, val ? "=VALUE" : "", v);
+        return cli_usage_error("hev monitor: %s needs ID%s (got '%s')", opt, val ? "=VALUE" : "",
+                               v);
     if (eq)
         *eq = '\0';
     if (!parse_int_in(buf, 0, 255, pid))
-        return cli_usage_error("hev monitor: %s '%s': the parameter id must be a whole number 0..255",
-                               opt, v);
+        return cli_usage_error(
+            "hev monitor: %s '%s': the parameter id must be a whole number 0..255", opt, v);
     if (val && !parse_int_in(eq + 1, INT32_MIN, INT32_MAX, val))
         return cli_usage_error("hev monitor: %s '%s': the value must be a whole number in "
                                "[-2147483648, 2147483647] (scaled as docs/protocol-serial.md says)",
@@ -208,7 +230,8 @@ static int run_command(serial_link_t *l, mon_t *m, const char *port, const char 
             *comma = '\0';
         if (!comma || !cli_parse_double(buf, &lo) || !cli_parse_double(comma + 1, &hi) ||
             !(lo >= 0 && lo < hi && hi <= 1))
-            return cli_usage_error("hev monitor: --soc-window needs LO,HI with 0 <= LO < HI <= 1 (got '%s')", v);
+            return cli_usage_error(
+                "hev monitor: --soc-window needs LO,HI with 0 <= LO < HI <= 1 (got '%s')", v);
         msg_soc_window_t w = {(uint16_t)lround(lo * 1000), (uint16_t)lround(hi * 1000)};
         id = MSG_SET_SOC_WINDOW, len = msg_pack_soc_window(p, &w);
     } else if (!strcmp(a, "--driver-speed")) {
@@ -219,7 +242,8 @@ static int run_command(serial_link_t *l, mon_t *m, const char *port, const char 
     } else if (!strcmp(a, "--telem-ms")) {
         long ms;
         if (!parse_int_in(v, 0, 60000, &ms))
-            return cli_usage_error("hev monitor: --telem-ms needs a whole number 0..60000 (got '%s')", v);
+            return cli_usage_error(
+                "hev monitor: --telem-ms needs a whole number 0..60000 (got '%s')", v);
         msg_telem_rate_t r = {(uint16_t)ms};
         id = MSG_TELEM_RATE, len = msg_pack_telem_rate(p, &r);
     } else if (!strcmp(a, "--get")) {
@@ -238,10 +262,11 @@ static int run_command(serial_link_t *l, mon_t *m, const char *port, const char 
         return cli_usage_error("hev monitor: unknown argument '%s' (hevlab hev monitor --help)", a);
     }
     int sent = 0;
-    int st = serial_link_command_tries(l, id, p, len, MONITOR_TRY_MS, MONITOR_TRIES, &sent, on_frame, m);
+    int st =
+        serial_link_command_tries(l, id, p, len, MONITOR_TRY_MS, MONITOR_TRIES, &sent, on_frame, m);
     if (st == SERIAL_LINK_IO_ERROR)
-        return fprintf(stderr, "hevlab: hev monitor: %s%s%s: %s: I/O error (%s)\n", a, *used ? " " : "",
-                       *used ? v : "", port, serial_link_io_error(l)),
+        return fprintf(stderr, "hevlab: hev monitor: %s%s%s: %s: I/O error (%s)\n", a,
+                       *used ? " " : "", *used ? v : "", port, serial_link_io_error(l)),
                EXIT_FAILURE_RUN;
     if (st != MSG_ACK_OK) {
         fprintf(stderr, "hevlab: hev monitor: %s%s%s: %s", a, *used ? " " : "", *used ? v : "",
@@ -275,8 +300,10 @@ int cmd_hev_monitor(int argc, char **argv)
         } else if (!strcmp(argv[i], "--baud") && i + 1 < argc) {
             const char *b = argv[++i];
             if (!parse_int_in(b, 1, 4000000, &baud) || !serial_link_baud_supported((uint32_t)baud))
-                return cli_usage_error("hev monitor: --baud '%s' is not a supported rate (9600, 19200, "
-                                       "38400, 57600, 115200 or 230400)", b);
+                return cli_usage_error(
+                    "hev monitor: --baud '%s' is not a supported rate (9600, 19200, "
+                    "38400, 57600, 115200 or 230400)",
+                    b);
         } else if (!strcmp(argv[i], "--quiet"))
             m.quiet = 1;
         else if (!strcmp(argv[i], "--json"))
@@ -293,19 +320,22 @@ int cmd_hev_monitor(int argc, char **argv)
     int rc = 0;
     if (no_reset) {
         if (serial_link_keep_dtr(&l) != 0)
-            fprintf(stderr, "hevlab: hev monitor: %s: cannot clear HUPCL (DTR drops at close)\n", port);
+            fprintf(stderr, "hevlab: hev monitor: %s: cannot clear HUPCL (DTR drops at close)\n",
+                    port);
     } else {
         int up = serial_link_wait_boot(&l, MONITOR_BOOT_MS, on_frame, &m);
         if (up < 0) {
-            fprintf(stderr, "hevlab: hev monitor: %s: I/O error while waiting for the board (%s)\n", port,
-                    serial_link_io_error(&l));
+            fprintf(stderr, "hevlab: hev monitor: %s: I/O error while waiting for the board (%s)\n",
+                    port, serial_link_io_error(&l));
             rc = EXIT_FAILURE_RUN;
         } else if (up == 0) {
-            fprintf(stderr, "hevlab: hev monitor: %s: the board did not come up within %d ms of opening the "
-                                 "port (no INFO frame, no telemetry; an Uno resets when its port opens and "
-                                 "answers after its bootloader): check the port and --baud; for a board that "
-                                 "does not reset and sends no telemetry, --no-reset\n",
-                    port, MONITOR_BOOT_MS);
+            fprintf(
+                stderr,
+                "hevlab: hev monitor: %s: the board did not come up within %d ms of opening the "
+                "port (no INFO frame, no telemetry; an Uno resets when its port opens and "
+                "answers after its bootloader): check the port and --baud; for a board that "
+                "does not reset and sends no telemetry, --no-reset\n",
+                port, MONITOR_BOOT_MS);
             rc = EXIT_FAILURE_RUN;
         }
     }
@@ -330,7 +360,8 @@ int cmd_hev_monitor(int argc, char **argv)
         frame_t f;
         int r = serial_link_recv(&l, &f, 50);
         if (r < 0) {
-            fprintf(stderr, "hevlab: hev monitor: %s: connection lost (%s)\n", port, serial_link_io_error(&l));
+            fprintf(stderr, "hevlab: hev monitor: %s: connection lost (%s)\n", port,
+                    serial_link_io_error(&l));
             rc = EXIT_FAILURE_RUN;
         } else if (r > 0) {
             on_frame(&m, &f);
@@ -351,12 +382,15 @@ int cmd_hev_monitor(int argc, char **argv)
         json_num(&j, "soc", m.last.soc_ppm * 1e-6);
         json_end(&j);
     } else {
-        printf("monitor: %u frames, %u telemetry, %u CRC errors, %u length errors, %u bytes dropped, "
-               "%u sequence gaps\n", m.frames, m.telemetry, l.dec.stats.crc_errors,
-               l.dec.stats.length_errors, l.dec.stats.bytes_dropped, l.seq_gaps);
+        printf(
+            "monitor: %u frames, %u telemetry, %u CRC errors, %u length errors, %u bytes dropped, "
+            "%u sequence gaps\n",
+            m.frames, m.telemetry, l.dec.stats.crc_errors, l.dec.stats.length_errors,
+            l.dec.stats.bytes_dropped, l.seq_gaps);
     }
     serial_link_close(&l);
     if (rc == 0 && seconds > 0 && m.telemetry == 0)
-        return fprintf(stderr, "hevlab: hev monitor: no telemetry from %s\n", port), EXIT_FAILURE_RUN;
+        return fprintf(stderr, "hevlab: hev monitor: no telemetry from %s\n", port),
+               EXIT_FAILURE_RUN;
     return rc;
 }

@@ -1,4 +1,5 @@
-/* `hevlab ocv-fit`: least-squares OCV-vs-SOC polynomial from a user's measurements, with residuals. */
+/* `hevlab ocv-fit`: least-squares OCV-vs-SOC polynomial from a user's measurements, with residuals.
+ */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -15,7 +16,8 @@ int cmd_ocv_fit(int argc, char **argv);
 static const char ocv_fit_help[] =
     "usage: hevlab ocv-fit FILE.csv [--column NAME] [--cells N] [--degree K] [--json]\n\n"
     "Fits the per-cell open-circuit voltage v(soc) = sum_k c_k x^k, x = 2 soc - 1 (the form of\n"
-    "common/hev/ocv.h) by least squares and prints the coefficients and the residual of every point.\n"
+    "common/hev/ocv.h) by least squares and prints the coefficients and the residual of every "
+    "point.\n"
     "FILE: header 'soc_frac,<voltage column>[,...]' then one row of numbers per point (SOC 0..1,\n"
     "strictly increasing). A voltage column whose name ends in '_per_cell' holds cell voltages;\n"
     "any other holds the voltage of N cells in series and is divided by N.\n"
@@ -61,8 +63,8 @@ static int parse_opts(int argc, char **argv, ocv_fit_opts_t *o)
         } else if (!strcmp(argv[i], "--cells"))
             rc = parse_int_opt("--cells", i + 1 < argc ? argv[++i] : NULL, 1, 200, &o->cells);
         else if (!strcmp(argv[i], "--degree"))
-            rc = parse_int_opt("--degree", i + 1 < argc ? argv[++i] : NULL, 1, HEV_POLYFIT_MAX_DEGREE,
-                               &o->degree);
+            rc = parse_int_opt("--degree", i + 1 < argc ? argv[++i] : NULL, 1,
+                               HEV_POLYFIT_MAX_DEGREE, &o->degree);
         else if (argv[i][0] == '-')
             return cli_usage_error("ocv-fit: unknown option '%s'", argv[i]);
         else if (!o->path)
@@ -77,13 +79,15 @@ static int parse_opts(int argc, char **argv, ocv_fit_opts_t *o)
     return 0;
 }
 
-/* Smallest slope dv/dsoc over [0,1] on a fine grid (a fit that is not monotone cannot be inverted). */
+/* Smallest slope dv/dsoc over [0,1] on a fine grid (a fit that is not monotone cannot be inverted).
+ */
 static double min_slope_v(const double *c, int degree)
 {
     double m = INFINITY;
     for (int i = 0; i < 1000; i++) {
         double s0 = i / 1000.0, s1 = (i + 1) / 1000.0;
-        double d = (hev_polyval(c, degree, 2 * s1 - 1) - hev_polyval(c, degree, 2 * s0 - 1)) / (s1 - s0);
+        double d =
+            (hev_polyval(c, degree, 2 * s1 - 1) - hev_polyval(c, degree, 2 * s0 - 1)) / (s1 - s0);
         m = d < m ? d : m;
     }
     return m;
@@ -102,10 +106,11 @@ static void print_text(const ocv_fit_opts_t *o, const hev_ocv_points_t *pts, con
     printf("}\n%-10s %-12s %-12s %s\n", "soc_frac", "cell_v", "fit_v", "residual_mv");
     for (size_t i = 0; i < pts->count; i++) {
         double fit = hev_polyval(c, o->degree, 2 * pts->soc_frac[i] - 1);
-        printf("%-10.4f %-12.6f %-12.6f %+.4f\n", pts->soc_frac[i], cell_v[i], fit, (fit - cell_v[i]) * 1e3);
+        printf("%-10.4f %-12.6f %-12.6f %+.4f\n", pts->soc_frac[i], cell_v[i], fit,
+               (fit - cell_v[i]) * 1e3);
     }
-    printf("rms residual %.4f mV per cell, max %.4f mV per cell (%.4f mV per pack of %d)\n", rms_mv, max_mv,
-           max_mv * o->cells, o->cells);
+    printf("rms residual %.4f mV per cell, max %.4f mV per cell (%.4f mV per pack of %d)\n", rms_mv,
+           max_mv, max_mv * o->cells, o->cells);
     double ms = min_slope_v(c, o->degree);
     printf("monotone on [0,1]: %s (min slope %.4f V per unit SOC)\n", ms > 0 ? "yes" : "NO", ms);
 }
@@ -143,8 +148,8 @@ static int fit_and_print(const ocv_fit_opts_t *op, hev_ocv_points_t *pts)
         return EXIT_BAD_INPUT;
     }
     if (pts->count <= (size_t)o.degree)
-        return cli_usage_error("%s: %zu points cannot determine a degree-%d polynomial (need %d)", o.path,
-                               pts->count, o.degree, o.degree + 1);
+        return cli_usage_error("%s: %zu points cannot determine a degree-%d polynomial (need %d)",
+                               o.path, pts->count, o.degree, o.degree + 1);
     double x[HEV_OCV_CSV_MAX_POINTS], cell_v[HEV_OCV_CSV_MAX_POINTS], c[HEV_POLYFIT_MAX_DEGREE + 1];
     for (size_t i = 0; i < pts->count; i++) {
         x[i] = 2.0 * pts->soc_frac[i] - 1.0;

@@ -23,14 +23,18 @@ static const char panel_help[] =
     "                    [--allow-remote] [--time-scale X] [--www DIR] [--seconds N]\n\n"
     "Serves the front panel (live plots, power flow, run control, logs) at http://ADDRESS/.\n"
     "SOURCE: sim:hev (the small car simulated), sim:bench (the full-scale bench simulated),\n"
-    "        serial:/dev/ttyACM0 (a VCU board), pty:PATH (the pseudo-terminal of hevlab hev fil --pty),\n"
+    "        serial:/dev/ttyACM0 (a VCU board), pty:PATH (the pseudo-terminal of hevlab hev fil "
+    "--pty),\n"
     "        bus:URI (the HIL loop: not available yet).\n"
-    "  --listen HOST:PORT  numeric address ([::1]:8080 for IPv6); port 0 picks a free one (printed).\n"
-    "                      Only loopback unless --allow-remote; then every control request needs the\n"
+    "  --listen HOST:PORT  numeric address ([::1]:8080 for IPv6); port 0 picks a free one "
+    "(printed).\n"
+    "                      Only loopback unless --allow-remote; then every control request needs "
+    "the\n"
     "                      token (printed, or --token T), in the X-Hevlab-Token header.\n"
     "  --token T           require this token on control requests (also on loopback)\n"
     "  --runs DIR          where the run logs go (default panel-runs): run-N.csv, run-N.xlsx\n"
-    "  --time-scale X      simulated seconds per wall second at start (0.1 .. 100; the page can change it)\n"
+    "  --time-scale X      simulated seconds per wall second at start (0.1 .. 100; the page can "
+    "change it)\n"
     "  --seconds N         stop serving after N seconds (default: until Ctrl-C)\n"
     "API and events: docs/panel.md. Lab guide: docs/lab-guide.md.\n";
 
@@ -57,10 +61,15 @@ static int parse_opts(int argc, char **argv, panel_opts_t *o)
             o->allow_remote = true;
             continue;
         }
-        const char **str = !strcmp(a, "--source") ? &o->source : !strcmp(a, "--listen") ? &o->listen
-                         : !strcmp(a, "--runs") ? &o->runs : !strcmp(a, "--token") ? &o->token
-                         : !strcmp(a, "--www") ? &o->www : NULL;
-        double *num = !strcmp(a, "--time-scale") ? &o->time_scale : !strcmp(a, "--seconds") ? &o->seconds : NULL;
+        const char **str = !strcmp(a, "--source")   ? &o->source
+                           : !strcmp(a, "--listen") ? &o->listen
+                           : !strcmp(a, "--runs")   ? &o->runs
+                           : !strcmp(a, "--token")  ? &o->token
+                           : !strcmp(a, "--www")    ? &o->www
+                                                    : NULL;
+        double *num = !strcmp(a, "--time-scale") ? &o->time_scale
+                      : !strcmp(a, "--seconds")  ? &o->seconds
+                                                 : NULL;
         if (!str && !num)
             return cli_usage_error("panel: unknown argument '%s' (hevlab panel --help)", a);
         if (!v)
@@ -72,7 +81,8 @@ static int parse_opts(int argc, char **argv, panel_opts_t *o)
             return cli_usage_error("panel: %s needs a number >= 0 (got '%s')", a, v);
     }
     if (!o->source)
-        return cli_usage_error("panel: --source is required (sim:hev, sim:bench, serial:DEV, pty:PATH)");
+        return cli_usage_error(
+            "panel: --source is required (sim:hev, sim:bench, serial:DEV, pty:PATH)");
     if (o->time_scale != 0.0 && (o->time_scale < 0.1 || o->time_scale > 100.0))
         return cli_usage_error("panel: --time-scale must be from 0.1 to 100");
     o->have_scale = o->time_scale != 0.0;
@@ -119,11 +129,14 @@ int cmd_panel(int argc, char **argv)
     char host[64], err[512], www[PATH_MAX];
     unsigned port;
     if (split_listen(o.listen, host, sizeof host, &port))
-        return cli_usage_error("panel: --listen needs HOST:PORT with a numeric address (got '%s')", o.listen);
+        return cli_usage_error("panel: --listen needs HOST:PORT with a numeric address (got '%s')",
+                               o.listen);
     bool loopback = panel_addr_is_loopback(host);
     if (!loopback && !o.allow_remote)
-        return cli_usage_error("panel: --listen %s is not a loopback address: add --allow-remote (control "
-                               "requests then need a token)", o.listen);
+        return cli_usage_error(
+            "panel: --listen %s is not a loopback address: add --allow-remote (control "
+            "requests then need a token)",
+            o.listen);
     panel_token_t token = {0};
     if (o.token && panel_token_set(&token, o.token, err, sizeof err))
         return cli_usage_error("panel: %s", err);
@@ -149,8 +162,13 @@ int cmd_panel(int argc, char **argv)
         goto out_hub;
     }
     panel_api_t api = {.run = run, .src = &src, .token_required = token.required};
-    panel_http_config_t hc = {.host = host, .port = port, .www = o.www ? o.www : www, .hub = hub,
-                              .token = &token, .api = panel_api_handle, .api_ctx = &api};
+    panel_http_config_t hc = {.host = host,
+                              .port = port,
+                              .www = o.www ? o.www : www,
+                              .hub = hub,
+                              .token = &token,
+                              .api = panel_api_handle,
+                              .api_ctx = &api};
     panel_http_t *http = panel_http_start(&hc, err, sizeof err);
     if (!http) {
         fprintf(stderr, "hevlab: panel: %s\n", err);
@@ -165,22 +183,25 @@ int cmd_panel(int argc, char **argv)
     sigaction(SIGTERM, &sa, NULL);
     signal(SIGPIPE, SIG_IGN);
     bool v6 = strchr(host, ':') != NULL;
-    printf("panel: http://%s%s%s:%u/%s%s (source %s, page %zu bytes, logs in %s/)\n", v6 ? "[" : "", host,
-           v6 ? "]" : "", panel_http_port(http), token.required ? "?token=" : "", token.required ? token.token : "",
-           o.source, panel_http_page_bytes(http), o.runs);
+    printf("panel: http://%s%s%s:%u/%s%s (source %s, page %zu bytes, logs in %s/)\n", v6 ? "[" : "",
+           host, v6 ? "]" : "", panel_http_port(http), token.required ? "?token=" : "",
+           token.required ? token.token : "", o.source, panel_http_page_bytes(http), o.runs);
     fflush(stdout);
     struct timespec t0, now, nap = {0, 50000000L};
     clock_gettime(CLOCK_MONOTONIC, &t0);
     while (!quit) {
         nanosleep(&nap, NULL);
         clock_gettime(CLOCK_MONOTONIC, &now);
-        if (o.seconds >= 0 && (double)(now.tv_sec - t0.tv_sec) + 1e-9 * (double)(now.tv_nsec - t0.tv_nsec) >= o.seconds)
+        if (o.seconds >= 0 &&
+            (double)(now.tv_sec - t0.tv_sec) + 1e-9 * (double)(now.tv_nsec - t0.tv_nsec) >=
+                o.seconds)
             break;
     }
     panel_run_shutdown(run); /* a run in progress stops; its log is closed whole */
     panel_sse_close(hub);
     panel_http_stop(http);
-    printf("panel: stopped; %u run%s logged in %s/\n", run->nruns, run->nruns == 1 ? "" : "s", o.runs);
+    printf("panel: stopped; %u run%s logged in %s/\n", run->nruns, run->nruns == 1 ? "" : "s",
+           o.runs);
     goto out_hub;
 out_run:
     panel_run_shutdown(run);

@@ -64,7 +64,8 @@ static int parse_opts(int argc, char **argv, road_opts_t *o)
         } else if (!strcmp(a, "--repeat") && has_val) {
             double r;
             if (!cli_parse_double(argv[++i], &r) || r < 1 || r > 1000 || r != (long)r)
-                return cli_usage_error("road: --repeat takes a whole number 1..1000, not '%s'", argv[i]);
+                return cli_usage_error("road: --repeat takes a whole number 1..1000, not '%s'",
+                                       argv[i]);
             o->repeat = (long)r;
         } else if (!strcmp(a, "--scale-max-mph") && has_val) {
             if (!cli_parse_double(argv[++i], &o->scale_max_mph) || o->scale_max_mph <= 0 ||
@@ -97,22 +98,23 @@ static void csv_header(FILE *f)
 static void csv_row(const backward_step_t *s, void *user)
 {
     FILE *f = user;
-    fprintf(f, "%.3f,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%d,%.6g,%.6g,%.6g,%.6g,%.6g,%d\n",
-            (double)s->t_s, (double)s->speed_mps, (double)s->accel_mps2,
-            (double)s->omega_motor_radps, (double)s->road_force_n, (double)s->wheel_force_n,
-            (double)s->wheel_torque_nm, (double)s->dm_torque_needed_nm, (double)s->dm_torque_nm,
-            (double)s->dm_power_w, (double)s->dyno_torque_nm, s->brake.active,
-            (double)s->brake.regen_torque_nm, (double)s->brake.friction_front_wheel_nm,
-            (double)s->brake.friction_rear_wheel_nm, (double)s->brake.friction_motor_nm,
-            (double)s->battery_power_w, s->torque_limited);
+    fprintf(
+        f,
+        "%.3f,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%d,%.6g,%.6g,%.6g,%.6g,%.6g,%d\n",
+        (double)s->t_s, (double)s->speed_mps, (double)s->accel_mps2, (double)s->omega_motor_radps,
+        (double)s->road_force_n, (double)s->wheel_force_n, (double)s->wheel_torque_nm,
+        (double)s->dm_torque_needed_nm, (double)s->dm_torque_nm, (double)s->dm_power_w,
+        (double)s->dyno_torque_nm, s->brake.active, (double)s->brake.regen_torque_nm,
+        (double)s->brake.friction_front_wheel_nm, (double)s->brake.friction_rear_wheel_nm,
+        (double)s->brake.friction_motor_nm, (double)s->battery_power_w, s->torque_limited);
 }
 
 static const char *policy_name(brake_policy_t p)
 {
-    return p == BRAKE_POLICY_SPLIT       ? "split"
-           : p == BRAKE_POLICY_ALL_REGEN ? "all-regen"
+    return p == BRAKE_POLICY_SPLIT         ? "split"
+           : p == BRAKE_POLICY_ALL_REGEN   ? "all-regen"
            : p == BRAKE_POLICY_REGEN_SHARE ? "regen-share"
-                                         : "none";
+                                           : "none";
 }
 
 static void print_json(const road_opts_t *o, const vehicle_params_t *v, const backward_summary_t *s)
@@ -124,7 +126,8 @@ static void print_json(const road_opts_t *o, const vehicle_params_t *v, const ba
     json_str(&j, "vehicle", o->vehicle);
     json_str(&j, "cycle", o->cycle);
     json_str(&j, "brake_policy", policy_name(v->brake.policy));
-    json_str(&j, "drivetrain_law", v->drivetrain_law == DRIVETRAIN_LAW_SOURCE ? "source" : "physical");
+    json_str(&j, "drivetrain_law",
+             v->drivetrain_law == DRIVETRAIN_LAW_SOURCE ? "source" : "physical");
     json_num(&j, "inertia_wheel_computed_kgm2", v->inertia_wheel_computed_kgm2);
     json_num(&j, "inertia_wheel_effective_kgm2", v->inertia_wheel_kgm2);
     json_num(&j, "rotor_inertia_kgm2", v->bench.rotor_inertia_kgm2);
@@ -165,15 +168,19 @@ static void print_text(const road_opts_t *o, const vehicle_params_t *v, const ba
 {
     const energy_ledger_t *l = &s->ledger;
     double km = s->distance_m / 1000.0;
-    printf("vehicle %s on %s, brake policy %s\n", o->vehicle, o->cycle, policy_name(v->brake.policy));
+    printf("vehicle %s on %s, brake policy %s\n", o->vehicle, o->cycle,
+           policy_name(v->brake.policy));
     printf("  J_ew computed %.3f kg m^2, in effect %.3f kg m^2; J_rot %.4f kg m^2\n",
            (double)v->inertia_wheel_computed_kgm2, (double)v->inertia_wheel_kgm2,
            (double)v->bench.rotor_inertia_kgm2);
     printf("  distance %.3f km in %.0f s\n", km, (double)s->duration_s);
-    printf("  DM torque   %8.2f .. %8.2f N m\n", (double)s->min_dm_torque_nm, (double)s->max_dm_torque_nm);
-    printf("  dyno torque %8.2f .. %8.2f N m\n", (double)s->min_dyno_torque_nm, (double)s->max_dyno_torque_nm);
+    printf("  DM torque   %8.2f .. %8.2f N m\n", (double)s->min_dm_torque_nm,
+           (double)s->max_dm_torque_nm);
+    printf("  dyno torque %8.2f .. %8.2f N m\n", (double)s->min_dyno_torque_nm,
+           (double)s->max_dyno_torque_nm);
     if (s->torque_limited_steps)
-        printf("  WARNING: %u steps exceed the motor's peak torque or power\n", s->torque_limited_steps);
+        printf("  WARNING: %u steps exceed the motor's peak torque or power\n",
+               s->torque_limited_steps);
     printf("  energy at the battery (Wh): consumed %.2f  recovered %.2f  net %.2f  friction %.2f\n",
            (double)ledger_consumed_wh(l), (double)ledger_recovered_wh(l), (double)ledger_net_wh(l),
            (double)ledger_friction_wh(l));
@@ -211,14 +218,16 @@ int cmd_road(int argc, char **argv)
     }
     if (o.repeat > 1 && d.speed_mps[0] != d.speed_mps[d.count - 1]) {
         /* Back to back, the pass's last sample would be replaced by the next pass's first. */
-        fprintf(stderr, "hevlab: %s: --repeat needs a cycle that ends at its starting speed "
-                        "(%g m/s at the end, %g m/s at the start)\n",
+        fprintf(stderr,
+                "hevlab: %s: --repeat needs a cycle that ends at its starting speed "
+                "(%g m/s at the end, %g m/s at the start)\n",
                 o.cycle, (double)d.speed_mps[d.count - 1], (double)d.speed_mps[0]);
         cycle_free(&d);
         return EXIT_BAD_INPUT;
     }
     d.cycle.repeat_count = (uint16_t)o.repeat;
-    if (o.scale_max_mph > 0 && drive_cycle_scale_to_max(&d.cycle, mps_from_mph((float)o.scale_max_mph)) != CORE_OK) {
+    if (o.scale_max_mph > 0 &&
+        drive_cycle_scale_to_max(&d.cycle, mps_from_mph((float)o.scale_max_mph)) != CORE_OK) {
         fprintf(stderr, "hevlab: %s: cannot scale a cycle that never moves\n", o.cycle);
         cycle_free(&d);
         return EXIT_BAD_INPUT;

@@ -30,7 +30,8 @@ static const char sweep_help[] =
     "             has one row per case, DIR/summary.json the counts and each figure's extremes\n"
     "  --jobs N   local worker processes (default: the cores)\n"
     "  --engine   local (default) or slurm: a job array (sbatch --array), each task a chunk of\n"
-    "             cases (--chunk N, default sized to ~120 s of work: Slurm costs ~1.4 s per task);\n"
+    "             cases (--chunk N, default sized to ~120 s of work: Slurm costs ~1.4 s per "
+    "task);\n"
     "             --partition, --time, --cpus-per-task go to sbatch; --wait waits for the job\n"
     "  --retry-failed  runs the failed cases again too\n"
     "  status     done / running / failed / missing from DIR's outputs (refreshes the table)\n"
@@ -74,8 +75,9 @@ static int parse_run(int argc, char **argv, run_opts_t *o)
         } else if (!strcmp(a, "--wait")) {
             o->wait = true;
         } else if (a[0] == '-' && a[1] == '-') {
-            static const char *const valued[] = {"--out", "--jobs", "--engine", "--partition",
-                                                 "--time", "--cpus-per-task", "--chunk", NULL};
+            static const char *const valued[] = {"--out",       "--jobs", "--engine",
+                                                 "--partition", "--time", "--cpus-per-task",
+                                                 "--chunk",     NULL};
             bool known = false;
             for (const char *const *k = valued; *k; k++)
                 known = known || !strcmp(a, *k);
@@ -116,8 +118,9 @@ static int parse_run(int argc, char **argv, run_opts_t *o)
         return cli_usage_error("sweep run: --engine takes local or slurm, not '%s'", o->engine);
     bool slurm = !strcmp(o->engine, "slurm");
     if (!slurm && (o->partition || o->time || o->cpus || o->chunk || o->wait))
-        return cli_usage_error("sweep run: --partition, --time, --cpus-per-task, --chunk and --wait "
-                               "are for --engine slurm");
+        return cli_usage_error(
+            "sweep run: --partition, --time, --cpus-per-task, --chunk and --wait "
+            "are for --engine slurm");
     if (slurm && o->jobs)
         return cli_usage_error("sweep run: --jobs is for --engine local (Slurm: --cpus-per-task)");
     return 0;
@@ -137,7 +140,8 @@ static int prepare(const run_opts_t *o, sweep_file_t *sf, sweep_plan_t *pl, swee
     char err[1000];
     memset(rs, 0, sizeof *rs);
     memset(pl, 0, sizeof *pl);
-    if (sweep_file_load(o->file, sf, err, sizeof err) != 0 || sweep_plan_make(pl, sf, err, sizeof err) != 0)
+    if (sweep_file_load(o->file, sf, err, sizeof err) != 0 ||
+        sweep_plan_make(pl, sf, err, sizeof err) != 0)
         return fprintf(stderr, "hevlab: %s\n", err), EXIT_BAD_INPUT;
     sweep_base_t b;
     if (sweep_base_open(&b, sf, err, sizeof err) != 0)
@@ -173,9 +177,14 @@ static int run_local(const run_opts_t *o, const sweep_plan_t *pl, const size_t *
     struct sigaction sa = {.sa_handler = on_signal};
     sigaction(SIGINT, &sa, NULL);
     sigaction(SIGTERM, &sa, NULL);
-    sweep_local_opts_t lo = {.pl = pl, .dir = o->out, .todo = todo, .todo_count = n,
-                             .jobs = o->jobs ? (int)o->jobs : (int)cores(), .writer = writer,
-                             .progress = true, .stop = &stop_flag};
+    sweep_local_opts_t lo = {.pl = pl,
+                             .dir = o->out,
+                             .todo = todo,
+                             .todo_count = n,
+                             .jobs = o->jobs ? (int)o->jobs : (int)cores(),
+                             .writer = writer,
+                             .progress = true,
+                             .stop = &stop_flag};
     sweep_local_result_t res;
     int rc = sweep_local_run(&lo, &res, err, sizeof err);
     unlink(pidfile);
@@ -192,8 +201,8 @@ static int run_local(const run_opts_t *o, const sweep_plan_t *pl, const size_t *
 static int run_slurm(const run_opts_t *o, const sweep_plan_t *pl, const size_t *todo, size_t n)
 {
     char err[800];
-    sweep_slurm_opts_t so = {.partition = o->partition, .time = o->time, .cpus_per_task = o->cpus,
-                             .chunk = o->chunk};
+    sweep_slurm_opts_t so = {
+        .partition = o->partition, .time = o->time, .cpus_per_task = o->cpus, .chunk = o->chunk};
     sweep_slurm_job_t job;
     if (sweep_slurm_submit(pl, o->out, todo, n, &so, &job, err, sizeof err) != 0) {
         fprintf(stderr, "hevlab: %s\n", err);
@@ -234,10 +243,12 @@ static int sweep_run(int argc, char **argv)
             fprintf(stderr, "hevlab: %s\n", err);
             rc = EXIT_FAILURE_RUN;
         } else {
-            printf("sweep %s: %zu cases: %zu ok, %zu failed, %zu missing (ran %zu now) -> %s/results.csv\n",
+            printf("sweep %s: %zu cases: %zu ok, %zu failed, %zu missing (ran %zu now) -> "
+                   "%s/results.csv\n",
                    o.file, c.cases, c.ok, c.failed, c.missing, n, o.out);
             if (c.failed)
-                fprintf(stderr, "hevlab: sweep: %zu cases failed (hevlab sweep status %s)\n", c.failed, o.out);
+                fprintf(stderr, "hevlab: sweep: %zu cases failed (hevlab sweep status %s)\n",
+                        c.failed, o.out);
             rc = c.ok == c.cases ? EXIT_OK : EXIT_FAILURE_RUN;
         }
         sweep_records_free(&rs);
@@ -300,8 +311,10 @@ static int sweep_report_cmd(int argc, char **argv)
 static int sweep_task_cmd(int argc, char **argv)
 {
     double k, t;
-    if (argc != 4 || !cli_parse_double(argv[2], &k) || !cli_parse_double(argv[3], &t) || k < 0 || t < 0)
-        return cli_usage_error("sweep task: usage: hevlab sweep task DIR SUBMISSION TASK (job scripts run it)");
+    if (argc != 4 || !cli_parse_double(argv[2], &k) || !cli_parse_double(argv[3], &t) || k < 0 ||
+        t < 0)
+        return cli_usage_error(
+            "sweep task: usage: hevlab sweep task DIR SUBMISSION TASK (job scripts run it)");
     return sweep_slurm_task(argv[1], (int)k, (long)t);
 }
 
@@ -315,7 +328,8 @@ static const cli_command_t sweep_subcommands[] = {
 
 int cmd_sweep(int argc, char **argv)
 {
-    if (cli_wants_help(argc, argv) && (argc < 3 || !strcmp(argv[1], "--help") || !strcmp(argv[1], "-h"))) {
+    if (cli_wants_help(argc, argv) &&
+        (argc < 3 || !strcmp(argv[1], "--help") || !strcmp(argv[1], "-h"))) {
         fputs(sweep_help, stdout);
         return EXIT_OK;
     }

@@ -1,4 +1,5 @@
-/* `hevlab vehicle import fastsim`: a hevlab vehicle file from a row of FASTSim's vehicle database. */
+/* `hevlab vehicle import fastsim`: a hevlab vehicle file from a row of FASTSim's vehicle database.
+ */
 #include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -55,14 +56,15 @@ int cmd_vehicle(int argc, char **argv)
             } else {
                 double n;
                 if (!cli_parse_double(argv[++i], &n) || n < 0 || n > 1e9 || n != (long)n)
-                    return cli_usage_error("vehicle import: --select takes a whole number, not '%s'",
-                                           argv[i]);
+                    return cli_usage_error(
+                        "vehicle import: --select takes a whole number, not '%s'", argv[i]);
                 pick.selection = (long)n;
             }
         } else if (!strcmp(a, "--out")) {
             out_path = argv[++i];
         } else if (a[0] == '-' || csv) {
-            return cli_usage_error("vehicle import: unknown argument '%s' (hevlab vehicle --help)", a);
+            return cli_usage_error("vehicle import: unknown argument '%s' (hevlab vehicle --help)",
+                                   a);
         } else {
             csv = a;
         }

@@ -175,7 +175,8 @@ int csv_read(const char *path, csv_table_t *out, char *err, size_t err_len)
                         }
                     }
                     if (o - start > CSV_MAX_FIELD_BYTES) {
-                        fail(&c, fd->line, fd->column, "field longer than 8192 bytes (a CSV reader limit)");
+                        fail(&c, fd->line, fd->column,
+                             "field longer than 8192 bytes (a CSV reader limit)");
                         goto done;
                     }
                 }
@@ -188,13 +189,15 @@ int csv_read(const char *path, csv_table_t *out, char *err, size_t err_len)
                 while (i < len && in[i] != ',' && in[i] != '\n' &&
                        !(in[i] == '\r' && i + 1 < len && in[i + 1] == '\n')) {
                     if (in[i] == '"') {
-                        fail(&c, line, col, "quote inside an unquoted field (quote the whole field)");
+                        fail(&c, line, col,
+                             "quote inside an unquoted field (quote the whole field)");
                         goto done;
                     }
                     text[o++] = in[i++];
                     col++;
                     if (o - start > CSV_MAX_FIELD_BYTES) {
-                        fail(&c, fd->line, fd->column, "field longer than 8192 bytes (a CSV reader limit)");
+                        fail(&c, fd->line, fd->column,
+                             "field longer than 8192 bytes (a CSV reader limit)");
                         goto done;
                     }
                 }
@@ -223,9 +226,8 @@ int csv_read(const char *path, csv_table_t *out, char *err, size_t err_len)
         fields[f].text = text + (size_t)(uintptr_t)fields[f].text;
     for (size_t r = 0; r < nrec; r++) {
         size_t end = r + 1 < nrec ? rec_first[r + 1] : nfields;
-        out->records[r] = (csv_record_t){.count = end - rec_first[r],
-                                         .fields = fields + rec_first[r],
-                                         .line = rec_line[r]};
+        out->records[r] = (csv_record_t){
+            .count = end - rec_first[r], .fields = fields + rec_first[r], .line = rec_line[r]};
     }
     out->count = nrec;
     out->text = text;

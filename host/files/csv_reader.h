@@ -1,4 +1,5 @@
-/* Strict CSV reader (RFC 4180: commas, double-quoted fields, "" escapes): whole file, size limits, file:line:column errors. */
+/* Strict CSV reader (RFC 4180: commas, double-quoted fields, "" escapes): whole file, size limits,
+ * file:line:column errors. */
 #ifndef CSV_READER_H
 #define CSV_READER_H
 
@@ -6,7 +7,7 @@
 
 #define CSV_MAX_FILE_BYTES (8u << 20) /* 8 MiB: FASTSim's 68-vehicle database is ~60 kB */
 #define CSV_MAX_RECORDS 20000
-#define CSV_MAX_FIELDS 512            /* per record */
+#define CSV_MAX_FIELDS 512 /* per record */
 #define CSV_MAX_FIELD_BYTES 8192
 
 typedef struct {
@@ -22,9 +23,9 @@ typedef struct {
 
 typedef struct {
     const char *path;
-    size_t count;          /* records, the header included */
+    size_t count; /* records, the header included */
     csv_record_t *records;
-    char *text;            /* owned storage of every field */
+    char *text; /* owned storage of every field */
     csv_field_t *field_store;
 } csv_table_t;
 

@@ -17,7 +17,7 @@
 #include "host/util/decimal.h"
 #include "host/util/input_file.h"
 
-const char *const cycle_builtin_names[] = {"udds", "hwfet", "us06", "sc03", "nycc",
+const char *const cycle_builtin_names[] = {"udds", "hwfet", "us06",   "sc03", "nycc",
                                            "la92", "ftp75", "wltc3b", "nedc", NULL};
 
 typedef enum { UNIT_MPS, UNIT_MPH, UNIT_KMH } speed_unit_t;
@@ -179,7 +179,8 @@ static int parse_header(parse_ctx_t *p, char *header, layout_t *lay)
         const char *f = fields[i];
         if (lay->time_col < 0 && (!strncmp(f, "time", 4) || strstr(f, "test time")))
             lay->time_col = i;
-        else if (lay->speed_col < 0 && (strstr(f, "speed") || strstr(f, "mph") || strstr(f, "km/h"))) {
+        else if (lay->speed_col < 0 &&
+                 (strstr(f, "speed") || strstr(f, "mph") || strstr(f, "km/h"))) {
             lay->speed_col = i;
             if (strstr(f, "mph"))
                 lay->unit = UNIT_MPH;
@@ -188,7 +189,10 @@ static int parse_header(parse_ctx_t *p, char *header, layout_t *lay)
             else if (strstr(f, "mps") || strstr(f, "m/s"))
                 lay->unit = UNIT_MPS;
             else
-                return fail(p, "speed column '%s' does not name its unit (speed_mps, speed_mph or speed_kmh)", f);
+                return fail(
+                    p,
+                    "speed column '%s' does not name its unit (speed_mps, speed_mph or speed_kmh)",
+                    f);
         }
     }
     if (lay->time_col < 0)
@@ -256,7 +260,8 @@ static int parse_data_line(parse_ctx_t *p, char *line, const layout_t *lay, cycl
                     CYCLE_MAX_SPEED_MPS);
     if (out->count == 0 && t != 0.0)
         /* drive_cycle reads times from the first sample: t = 100 s would silently become 0 */
-        return fail(p, "the first sample is at t = %s s: a cycle starts at t = 0 s (shift its times)",
+        return fail(p,
+                    "the first sample is at t = %s s: a cycle starts at t = 0 s (shift its times)",
                     fields[lay->time_col]);
     if (out->count > 0) {
         /* compared as written, then as the float samples the cycle keeps */
@@ -267,13 +272,16 @@ static int parse_data_line(parse_ctx_t *p, char *line, const layout_t *lay, cycl
         if (t < t_prev)
             return fail(p, "time goes backwards (%.9g s after %.9g s)", t, t_prev);
         if ((float)t <= out->time_s[out->count - 1])
-            return fail(p, "time %.9g s is too close to the previous %.9g s: as float samples they "
-                           "are the same instant", t, t_prev);
+            return fail(p,
+                        "time %.9g s is too close to the previous %.9g s: as float samples they "
+                        "are the same instant",
+                        t, t_prev);
         double a = (v - v_prev) / (t - t_prev);
         if (fabs(a) > (double)CYCLE_FILE_MAX_ACCEL_MPS2)
             return fail(p,
-                        fabs(a) < 1e6 ? "acceleration %.2f m/s^2 beyond the %g m/s^2 limit (from t = %g s)"
-                                      : "acceleration %.3g m/s^2 beyond the %g m/s^2 limit (from t = %g s)",
+                        fabs(a) < 1e6
+                            ? "acceleration %.2f m/s^2 beyond the %g m/s^2 limit (from t = %g s)"
+                            : "acceleration %.3g m/s^2 beyond the %g m/s^2 limit (from t = %g s)",
                         a, (double)CYCLE_FILE_MAX_ACCEL_MPS2, t_prev);
     }
     p->t_prev_s = t;
@@ -364,7 +372,8 @@ int cycle_parse(const char *label, const char *text, size_t len, cycle_data_t *o
         cycle_free(out);
         return fail(&p, "fewer than 2 samples");
     }
-    if (drive_cycle_init_array(&out->cycle, out->time_s, out->speed_mps, out->count, 1.0f) != CORE_OK) {
+    if (drive_cycle_init_array(&out->cycle, out->time_s, out->speed_mps, out->count, 1.0f) !=
+        CORE_OK) {
         cycle_free(out);
         return fail(&p, "times are not strictly increasing");
     }
@@ -391,8 +400,10 @@ int cycle_load(const char *name_or_path, cycle_data_t *out, char *err, size_t er
     FILE *f = input_file_open(path, why, sizeof why);
     if (!f) {
         if (!strchr(name_or_path, '/') && !strchr(name_or_path, '.'))
-            snprintf(err, err_len, "%s: unknown cycle (built-in: udds hwfet us06 sc03 nycc la92 "
-                                   "ftp75 wltc3b nedc) and no such file", name_or_path);
+            snprintf(err, err_len,
+                     "%s: unknown cycle (built-in: udds hwfet us06 sc03 nycc la92 "
+                     "ftp75 wltc3b nedc) and no such file",
+                     name_or_path);
         else
             snprintf(err, err_len, "%s: cannot open: %s", path, why);
         return -1;

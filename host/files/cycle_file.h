@@ -8,14 +8,14 @@
 #include "common/vehicle/drive_cycle.h"
 
 #define CYCLE_FILE_MAX_BYTES (8u * 1024u * 1024u) /* larger files are refused */
-#define CYCLE_FILE_MAX_LINE 256                    /* longer lines are refused */
-#define CYCLE_FILE_MAX_ACCEL_MPS2 10.0f            /* |dv/dt| beyond this is refused */
+#define CYCLE_FILE_MAX_LINE 256                   /* longer lines are refused */
+#define CYCLE_FILE_MAX_ACCEL_MPS2 10.0f           /* |dv/dt| beyond this is refused */
 
 typedef struct {
-    char name[64];      /* built-in name or file base name */
-    char path[512];     /* file read */
+    char name[64];  /* built-in name or file base name */
+    char path[512]; /* file read */
     uint32_t count;
-    float *time_s;      /* heap arrays owned by this struct */
+    float *time_s; /* heap arrays owned by this struct */
     float *speed_mps;
     drive_cycle_t cycle; /* ready to use; points into the arrays above */
 } cycle_data_t;
@@ -29,7 +29,8 @@ int cycle_parse(const char *label, const char *text, size_t len, cycle_data_t *o
                 size_t err_len);
 void cycle_free(cycle_data_t *c);
 
-/* Built-in cycle names, NULL-terminated; and the data directory (HEVLAB_DATA or the source tree). */
+/* Built-in cycle names, NULL-terminated; and the data directory (HEVLAB_DATA or the source tree).
+ */
 extern const char *const cycle_builtin_names[];
 const char *hevlab_data_dir(void);
 

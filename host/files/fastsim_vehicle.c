@@ -23,25 +23,79 @@ static const double fs_small[11] = {.12, .16, .21, .29, .35, .42, .75, .92, .93,
 
 /* The numeric columns the mapping reads. */
 enum {
-    C_DRAG, C_AREA, C_GLIDER, C_CG, C_AXLE_FRAC, C_WHEELBASE, C_CARGO, C_OVERRIDE, C_FS_KW,
-    C_FS_KWH, C_FS_KWH_PER_KG, C_FC_KW, C_FC_BASE, C_FC_KW_PER_KG, C_MC_KW, C_MC_KG_PER_KW,
-    C_MC_BASE, C_ESS_KW, C_ESS_KWH, C_ESS_KG_PER_KWH, C_ESS_BASE, C_ESS_RT, C_WHEEL_J,
-    C_NUM_WHEELS, C_RR, C_RADIUS, C_AUX, C_TRANS_KG, C_TRANS_EFF, C_MULT, C_MAX_REGEN,
-    C_VAL_UDDS, C_VAL_HWY, C_COUNT
+    C_DRAG,
+    C_AREA,
+    C_GLIDER,
+    C_CG,
+    C_AXLE_FRAC,
+    C_WHEELBASE,
+    C_CARGO,
+    C_OVERRIDE,
+    C_FS_KW,
+    C_FS_KWH,
+    C_FS_KWH_PER_KG,
+    C_FC_KW,
+    C_FC_BASE,
+    C_FC_KW_PER_KG,
+    C_MC_KW,
+    C_MC_KG_PER_KW,
+    C_MC_BASE,
+    C_ESS_KW,
+    C_ESS_KWH,
+    C_ESS_KG_PER_KWH,
+    C_ESS_BASE,
+    C_ESS_RT,
+    C_WHEEL_J,
+    C_NUM_WHEELS,
+    C_RR,
+    C_RADIUS,
+    C_AUX,
+    C_TRANS_KG,
+    C_TRANS_EFF,
+    C_MULT,
+    C_MAX_REGEN,
+    C_VAL_UDDS,
+    C_VAL_HWY,
+    C_COUNT
 };
-static const char *const col_names[C_COUNT] = {
-    "drag_coef", "frontal_area_m2", "glider_kg", "veh_cg_m", "drive_axle_weight_frac",
-    "wheel_base_m", "cargo_kg", "veh_override_kg", "fs_max_kw", "fs_kwh", "fs_kwh_per_kg",
-    "fc_max_kw", "fc_base_kg", "fc_kw_per_kg", "mc_max_kw", "mc_pe_kg_per_kw", "mc_pe_base_kg",
-    "ess_max_kw", "ess_max_kwh", "ess_kg_per_kwh", "ess_base_kg", "ess_round_trip_eff",
-    "wheel_inertia_kg_m2", "num_wheels", "wheel_rr_coef", "wheel_radius_m", "aux_kw", "trans_kg",
-    "trans_eff", "comp_mass_multiplier", "max_regen", "val_udds_kwh_per_mile",
-    "val_hwy_kwh_per_mile"};
+static const char *const col_names[C_COUNT] = {"drag_coef",
+                                               "frontal_area_m2",
+                                               "glider_kg",
+                                               "veh_cg_m",
+                                               "drive_axle_weight_frac",
+                                               "wheel_base_m",
+                                               "cargo_kg",
+                                               "veh_override_kg",
+                                               "fs_max_kw",
+                                               "fs_kwh",
+                                               "fs_kwh_per_kg",
+                                               "fc_max_kw",
+                                               "fc_base_kg",
+                                               "fc_kw_per_kg",
+                                               "mc_max_kw",
+                                               "mc_pe_kg_per_kw",
+                                               "mc_pe_base_kg",
+                                               "ess_max_kw",
+                                               "ess_max_kwh",
+                                               "ess_kg_per_kwh",
+                                               "ess_base_kg",
+                                               "ess_round_trip_eff",
+                                               "wheel_inertia_kg_m2",
+                                               "num_wheels",
+                                               "wheel_rr_coef",
+                                               "wheel_radius_m",
+                                               "aux_kw",
+                                               "trans_kg",
+                                               "trans_eff",
+                                               "comp_mass_multiplier",
+                                               "max_regen",
+                                               "val_udds_kwh_per_mile",
+                                               "val_hwy_kwh_per_mile"};
 /* Columns that may be empty (0 or "not given"). */
 static bool may_be_empty(int c)
 {
-    return c == C_OVERRIDE || c == C_VAL_UDDS || c == C_VAL_HWY || c == C_CG ||
-           c == C_AXLE_FRAC || c == C_WHEELBASE;
+    return c == C_OVERRIDE || c == C_VAL_UDDS || c == C_VAL_HWY || c == C_CG || c == C_AXLE_FRAC ||
+           c == C_WHEELBASE;
 }
 
 typedef struct {
@@ -136,8 +190,11 @@ int fastsim_vehicle_import(const char *csv_path, const fastsim_pick_t *pick, FIL
     int c_map = find_col(h, "mc_eff_map"), c_year = find_col(h, "veh_year");
     if (c_sel < 0 || c_name < 0 || c_type < 0 || c_perc < 0 || c_map < 0) {
         at_fail(&c, &h->fields[0], "header lacks %s (not FASTSim_py_veh_db.csv's columns?)%s",
-                c_sel < 0 ? "'selection'" : c_name < 0 ? "'Scenario name'"
-                : c_type < 0 ? "'veh_pt_type'" : c_perc < 0 ? "'mc_pwr_out_perc'" : "'mc_eff_map'",
+                c_sel < 0    ? "'selection'"
+                : c_name < 0 ? "'Scenario name'"
+                : c_type < 0 ? "'veh_pt_type'"
+                : c_perc < 0 ? "'mc_pwr_out_perc'"
+                             : "'mc_eff_map'",
                 "");
         goto done;
     }
@@ -167,8 +224,10 @@ int fastsim_vehicle_import(const char *csv_path, const fastsim_pick_t *pick, FIL
             hit = ini_parse_number(x->fields[c_sel].text, &s) && s == (double)pick->selection;
         }
         if (hit && row) {
-            at_fail(&c, &x->fields[c_name], "a second row named '%s' (use --select with its "
-                    "selection number %s)", pick->name, x->fields[c_sel].text);
+            at_fail(&c, &x->fields[c_name],
+                    "a second row named '%s' (use --select with its "
+                    "selection number %s)",
+                    pick->name, x->fields[c_sel].text);
             goto done;
         }
         if (hit)
@@ -202,36 +261,44 @@ int fastsim_vehicle_import(const char *csv_path, const fastsim_pick_t *pick, FIL
     /* what hevlab can represent: a battery-electric car */
     const csv_field_t *tf = &row->fields[c_type];
     if (strcasecmp(type, "BEV") != 0 && strcmp(type, "4") != 0) {
-        const char *what = !strcasecmp(type, "Conv") || !strcmp(type, "1")
-                               ? "a conventional car: an engine and fuel (fc_*, fs_*)"
-                           : !strcasecmp(type, "HEV") || !strcmp(type, "2")
-                               ? "a hybrid: an engine and fuel storage beside the motor (fc_*, fs_*) and the hybrid's control (mph_fc_on, kw_demand_fc_on, ess_*_to_fc_*)"
-                           : !strcasecmp(type, "PHEV") || !strcmp(type, "3")
-                               ? "a plug-in hybrid: an engine and fuel storage (fc_*, fs_*) and charge-depleting/sustaining control"
-                           : "an unknown powertrain type";
-        at_fail(&c, tf, "veh_pt_type '%s' is %s; hevlab vehicle files model battery-electric "
-                "cars only (no engine, fuel converter or fuel storage model)", type, what);
+        const char *what =
+            !strcasecmp(type, "Conv") || !strcmp(type, "1")
+                ? "a conventional car: an engine and fuel (fc_*, fs_*)"
+            : !strcasecmp(type, "HEV") || !strcmp(type, "2")
+                ? "a hybrid: an engine and fuel storage beside the motor (fc_*, fs_*) and the "
+                  "hybrid's control (mph_fc_on, kw_demand_fc_on, ess_*_to_fc_*)"
+            : !strcasecmp(type, "PHEV") || !strcmp(type, "3")
+                ? "a plug-in hybrid: an engine and fuel storage (fc_*, fs_*) and "
+                  "charge-depleting/sustaining control"
+                : "an unknown powertrain type";
+        at_fail(&c, tf,
+                "veh_pt_type '%s' is %s; hevlab vehicle files model battery-electric "
+                "cars only (no engine, fuel converter or fuel storage model)",
+                type, what);
         goto done;
     }
     if (x[C_FC_KW] > 0 || x[C_FS_KWH] > 0 || x[C_FS_KW] > 0) {
         at_fail(&c, &row->fields[col[x[C_FC_KW] > 0 ? C_FC_KW : C_FS_KWH]],
                 "a BEV row with a fuel converter or fuel store (%s); hevlab has no engine or "
-                "fuel-cell model%s", x[C_FC_KW] > 0 ? "fc_max_kw > 0" : "fs_kwh or fs_max_kw > 0", "");
+                "fuel-cell model%s",
+                x[C_FC_KW] > 0 ? "fc_max_kw > 0" : "fs_kwh or fs_max_kw > 0", "");
         goto done;
     }
     if (!(x[C_MC_KW] > 0) || !(x[C_ESS_KWH] > 0) || !(x[C_RADIUS] > 0) || !(x[C_TRANS_EFF] > 0) ||
         x[C_TRANS_EFF] > 1 || !(x[C_ESS_RT] > 0) || x[C_ESS_RT] > 1 || x[C_MAX_REGEN] < 0 ||
         x[C_MAX_REGEN] > 1 || !(x[C_NUM_WHEELS] >= 0)) {
-        at_fail(&c, &row->fields[c_name], "row '%s' lacks a motor, a battery, a wheel radius, "
-                "or has an efficiency/max_regen outside [0, 1]%s", name, "");
+        at_fail(&c, &row->fields[c_name],
+                "row '%s' lacks a motor, a battery, a wheel radius, "
+                "or has an efficiency/max_regen outside [0, 1]%s",
+                name, "");
         goto done;
     }
     /* mass: FASTSim's rule (vehicle.py set_veh_mass) */
     double ess_kg = (x[C_ESS_KWH] * x[C_ESS_KG_PER_KWH] + x[C_ESS_BASE]) * x[C_MULT];
     double mc_kg = (x[C_MC_BASE] + x[C_MC_KG_PER_KW] * x[C_MC_KW]) * x[C_MULT];
     double trans_kg = x[C_TRANS_KG] * x[C_MULT];
-    double mass = x[C_OVERRIDE] > 0 ? x[C_OVERRIDE]
-                                    : x[C_GLIDER] + x[C_CARGO] + trans_kg + ess_kg + mc_kg;
+    double mass =
+        x[C_OVERRIDE] > 0 ? x[C_OVERRIDE] : x[C_GLIDER] + x[C_CARGO] + trans_kg + ess_kg + mc_kg;
     info->mass_kg = mass;
     /* motor curve */
     double perc[FS_MAX_CURVE_POINTS + 1], eff[FS_MAX_CURVE_POINTS + 1];
@@ -255,53 +322,73 @@ int fastsim_vehicle_import(const char *csv_path, const fastsim_pick_t *pick, FIL
 
     fprintf(out, "; %s (FASTSim vehicle database, selection %ld%s%s), imported by\n", name,
             info->selection, year[0] ? ", model year " : "", year);
-    fprintf(out, "; `hevlab vehicle import fastsim %.100s` from line %d. Mirrors FASTSim's battery-\n",
+    fprintf(out,
+            "; `hevlab vehicle import fastsim %.100s` from line %d. Mirrors FASTSim's battery-\n",
             csv_path, row->line);
     fprintf(out, "; electric model (NREL FASTSim, Apache-2.0; docs/validation.md):\n");
-    fprintf(out, ";   mass = glider %g + cargo %g + %g x (trans %g + ESS %g kWh x %g + %g + motor %g + %g x %g kW)\n",
+    fprintf(out,
+            ";   mass = glider %g + cargo %g + %g x (trans %g + ESS %g kWh x %g + %g + motor %g + "
+            "%g x %g kW)\n",
             x[C_GLIDER], x[C_CARGO], x[C_MULT], x[C_TRANS_KG], x[C_ESS_KWH], x[C_ESS_KG_PER_KWH],
             x[C_ESS_BASE], x[C_MC_BASE], x[C_MC_KG_PER_KW], x[C_MC_KW]);
     if (x[C_OVERRIDE] > 0)
         fprintf(out, ";   (veh_override_kg = %g is given and used instead)\n", x[C_OVERRIDE]);
-    fprintf(out, ";   air density 1.2 kg/m^3 as FASTSim; no gear ratio in FASTSim: the motor turns with the\n"
-                 ";   wheels here (gear_ratio 1) and nothing depends on its speed (no regen cut-off, no map);\n"
-                 ";   trans_eff as the physical drivetrain law; regen share max_regen / (1 + 500 e^(-0.99 (mph+1)));\n"
-                 ";   battery round trip split as its square root each way; aux_kw drawn all the time.\n");
-    fprintf(out, ";   Not represented: FASTSim's motor/battery power caps (ess_max_kw %g, mc_max_kw %g: the\n"
-                 ";   backward run only counts steps beyond peak power), SOC limits, traction limit.\n",
+    fprintf(
+        out,
+        ";   air density 1.2 kg/m^3 as FASTSim; no gear ratio in FASTSim: the motor turns with "
+        "the\n"
+        ";   wheels here (gear_ratio 1) and nothing depends on its speed (no regen cut-off, no "
+        "map);\n"
+        ";   trans_eff as the physical drivetrain law; regen share max_regen / (1 + 500 e^(-0.99 "
+        "(mph+1)));\n"
+        ";   battery round trip split as its square root each way; aux_kw drawn all the time.\n");
+    fprintf(out,
+            ";   Not represented: FASTSim's motor/battery power caps (ess_max_kw %g, mc_max_kw %g: "
+            "the\n"
+            ";   backward run only counts steps beyond peak power), SOC limits, traction limit.\n",
             x[C_ESS_KW], x[C_MC_KW]);
     if (x[C_VAL_UDDS] > 0 || x[C_VAL_HWY] > 0)
         fprintf(out, ";   The row's label values (val_*, adjusted): UDDS %g, HWY %g kWh/mi.\n",
                 x[C_VAL_UDDS], x[C_VAL_HWY]);
-    fprintf(out, "\n[vehicle]\nmass_kg = %.8g\nwheel_radius_m = %.6g\ngear_ratio = 1\n"
-                 "drivetrain_eff = %.6g\ndrivetrain_law = physical\n",
+    fprintf(out,
+            "\n[vehicle]\nmass_kg = %.8g\nwheel_radius_m = %.6g\ngear_ratio = 1\n"
+            "drivetrain_eff = %.6g\ndrivetrain_law = physical\n",
             mass, x[C_RADIUS], x[C_TRANS_EFF]);
-    fprintf(out, "\n[road]\nmodel = physical\nrolling_coeff = %.6g\nair_density_kgpm3 = %.6g\n"
-                 "drag_coeff = %.6g\nfrontal_area_m2 = %.6g\n",
+    fprintf(out,
+            "\n[road]\nmodel = physical\nrolling_coeff = %.6g\nair_density_kgpm3 = %.6g\n"
+            "drag_coeff = %.6g\nfrontal_area_m2 = %.6g\n",
             x[C_RR], FS_AIR_DENSITY_KGPM3, x[C_DRAG], x[C_AREA]);
-    fprintf(out, "\n[inertia]\n; wheel_inertia_kg_m2 %g x num_wheels %g; FASTSim has no other rotating inertia\n"
-                 "wheels_kgm2 = %.6g\npowerplant_kgm2 = 0\n",
+    fprintf(out,
+            "\n[inertia]\n; wheel_inertia_kg_m2 %g x num_wheels %g; FASTSim has no other rotating "
+            "inertia\n"
+            "wheels_kgm2 = %.6g\npowerplant_kgm2 = 0\n",
             x[C_WHEEL_J], x[C_NUM_WHEELS], x[C_WHEEL_J] * x[C_NUM_WHEELS]);
-    fprintf(out, "\n[motor]\npeak_power_w = %.6g\n; FASTSim limits power, not torque\npeak_torque_nm = 100000\n"
-                 "rated_power_w = %.6g\n",
+    fprintf(out,
+            "\n[motor]\npeak_power_w = %.6g\n; FASTSim limits power, not torque\npeak_torque_nm = "
+            "100000\n"
+            "rated_power_w = %.6g\n",
             x[C_MC_KW] * 1000.0, x[C_MC_KW] * 1000.0);
-    fprintf(out, "; %s, against output power (FASTSim looks it up on output power motoring and\n"
-                 "; on input power = output / efficiency generating)\nefficiency_table_axis = output\n"
-                 "efficiency_table =",
-            default_map ? "FASTSim's default curve for this motor size (large curve raised to a 0.95 peak, blended by kW)"
+    fprintf(out,
+            "; %s, against output power (FASTSim looks it up on output power motoring and\n"
+            "; on input power = output / efficiency generating)\nefficiency_table_axis = output\n"
+            "efficiency_table =",
+            default_map ? "FASTSim's default curve for this motor size (large curve raised to a "
+                          "0.95 peak, blended by kW)"
                         : "the row's mc_eff_map on mc_pwr_out_perc");
     for (int i = 0; i < ne; i++)
         fprintf(out, " %.4g:%.4g", perc[i], eff[i]);
-    fprintf(out, "\n\n[battery]\nround_trip_eff = %.6g\n\n[aux]\npower_w = %.6g\n",
-            x[C_ESS_RT], x[C_AUX] * 1000.0);
+    fprintf(out, "\n\n[battery]\nround_trip_eff = %.6g\n\n[aux]\npower_w = %.6g\n", x[C_ESS_RT],
+            x[C_AUX] * 1000.0);
     double wb = x[C_WHEELBASE] > 0 ? x[C_WHEELBASE] : 2.6;
     double frac = x[C_AXLE_FRAC] > 0 && x[C_AXLE_FRAC] < 1 ? x[C_AXLE_FRAC] : 0.6;
     double cg = x[C_CG] > 0 ? x[C_CG] : 0.53;
-    fprintf(out, "\n[brake]\n; FASTSim's model: no axle split, the logistic share of the braking demand regenerates\n"
-                 "policy = regen-share\nmax_regen = %.6g\nregen_a = %g\nregen_b = %g\n"
-                 "regen_limit_nm = -100000\nregen_cutoff_rpm = 0\nregen_fade_band_rpm = 0\n"
-                 "; for --brake on (I curve): wheel_base_m, veh_cg_m, drive_axle_weight_frac %g\n"
-                 "wheelbase_m = %.6g\ncg_height_m = %.6g\ncg_to_front_m = %.6g\n",
+    fprintf(out,
+            "\n[brake]\n; FASTSim's model: no axle split, the logistic share of the braking demand "
+            "regenerates\n"
+            "policy = regen-share\nmax_regen = %.6g\nregen_a = %g\nregen_b = %g\n"
+            "regen_limit_nm = -100000\nregen_cutoff_rpm = 0\nregen_fade_band_rpm = 0\n"
+            "; for --brake on (I curve): wheel_base_m, veh_cg_m, drive_axle_weight_frac %g\n"
+            "wheelbase_m = %.6g\ncg_height_m = %.6g\ncg_to_front_m = %.6g\n",
             x[C_MAX_REGEN], FS_REGEN_A, FS_REGEN_B_PER_MPH, frac, wb, cg, wb * (1.0 - frac));
     rc = ferror(out) ? -1 : 0;
     if (rc)

@@ -1,4 +1,5 @@
-/* FASTSim vehicle database rows (FASTSim_py_veh_db.csv) to hevlab vehicle files mirroring FASTSim's battery-electric model. */
+/* FASTSim vehicle database rows (FASTSim_py_veh_db.csv) to hevlab vehicle files mirroring FASTSim's
+ * battery-electric model. */
 #ifndef FASTSIM_VEHICLE_H
 #define FASTSIM_VEHICLE_H
 

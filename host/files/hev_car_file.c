@@ -1,4 +1,5 @@
-/* Small-scale HEV parameter file: a typed key table (host/util/ini_file) over the plant and VCU structs. */
+/* Small-scale HEV parameter file: a typed key table (host/util/ini_file) over the plant and VCU
+ * structs. */
 #include "host/files/hev_car_file.h"
 
 #include <limits.h>
@@ -26,15 +27,18 @@ static void store_ms(void *dst, double ms)
     *(uint32_t *)dst = (uint32_t)lround(ms);
 }
 
-/* K(section, key, type and destination, min, max); destinations: a plant double, a VCU float, a VCU fraction
- * stored in ppm, VCU milliseconds, whole numbers of the plant */
+/* K(section, key, type and destination, min, max); destinations: a plant double, a VCU float, a VCU
+ * fraction stored in ppm, VCU milliseconds, whole numbers of the plant */
 #define C(f) .type = INI_DOUBLE, .offset = offsetof(hev_load_ctx_t, car.f)
 #define V_F(f) .type = INI_FLOAT, .offset = offsetof(hev_load_ctx_t, vcu.f)
 #define V_PPM(f) .type = INI_DOUBLE, .store = store_ppm, .offset = offsetof(hev_load_ctx_t, vcu.f)
 #define V_MS(f) .type = INI_DOUBLE, .store = store_ms, .offset = offsetof(hev_load_ctx_t, vcu.f)
 #define C_INT(f) .type = INI_INT, .offset = offsetof(hev_load_ctx_t, car.f)
 #define C_U32(f) .type = INI_U32, .offset = offsetof(hev_load_ctx_t, car.f)
-#define K(sec, k, dest, lo, hi) {.section = sec, .key = k, dest, .min = lo, .max = hi}
+#define K(sec, k, dest, lo, hi)                                                                    \
+    {                                                                                              \
+        .section = sec, .key = k, dest, .min = lo, .max = hi                                       \
+    }
 
 static const ini_key_t hev_keys[] = {
     K("vehicle", "wheel_radius_m", C(wheel_radius_m), 0.005, 1.0),

@@ -107,7 +107,8 @@ int hev_dial_load(const char *path, hev_dial_t *d, char *err, size_t err_len)
     }
     if (rc == 0 && d->count < 2)
         rc = dial_fail(err, err_len, path, lineno, "need at least two samples");
-    if (rc == 0 && drive_cycle_init_array(&d->trace, d->time_s, d->dial_frac, d->count, 1.0f) != CORE_OK)
+    if (rc == 0 &&
+        drive_cycle_init_array(&d->trace, d->time_s, d->dial_frac, d->count, 1.0f) != CORE_OK)
         rc = dial_fail(err, err_len, path, lineno, "invalid trace");
     if (rc != 0)
         hev_dial_free(d);

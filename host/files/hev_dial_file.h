@@ -9,7 +9,7 @@
 
 typedef struct {
     uint32_t count;
-    float *time_s;   /* heap, owned */
+    float *time_s; /* heap, owned */
     float *dial_frac;
     drive_cycle_t trace; /* "speed" samples are dial fractions 0..1 */
 } hev_dial_t;

@@ -46,14 +46,16 @@ static int parse_header(char *line, const char *column, hev_ocv_points_t *out, i
     char *field[HEV_OCV_CSV_MAX_COLUMNS];
     int n = split_fields(line, field, HEV_OCV_CSV_MAX_COLUMNS);
     if (n < 2 || strcmp(field[0], "soc_frac") != 0) {
-        snprintf(why, why_len, "expected header 'soc_frac,<voltage column>[,...]' (at most %d columns)",
+        snprintf(why, why_len,
+                 "expected header 'soc_frac,<voltage column>[,...]' (at most %d columns)",
                  HEV_OCV_CSV_MAX_COLUMNS);
         return -1;
     }
     *ncols = n;
     *col = -1;
     if (!column && n > 2) {
-        snprintf(why, why_len, "%d voltage columns: name one with --column (first: '%s')", n - 1, field[1]);
+        snprintf(why, why_len, "%d voltage columns: name one with --column (first: '%s')", n - 1,
+                 field[1]);
         return -1;
     }
     for (int k = 1; k < n; k++)
@@ -96,7 +98,8 @@ static int check_point(const hev_ocv_points_t *out, double soc, double v, const 
     return -1;
 }
 
-int hev_ocv_csv_load(const char *path, const char *column, hev_ocv_points_t *out, char *err, size_t err_len)
+int hev_ocv_csv_load(const char *path, const char *column, hev_ocv_points_t *out, char *err,
+                     size_t err_len)
 {
     char open_why[128];
     FILE *f = input_file_open(path, open_why, sizeof open_why);

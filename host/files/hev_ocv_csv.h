@@ -20,6 +20,7 @@ typedef struct {
  * many numbers; '#' comments and blank lines skipped. column: the voltage column to read, or NULL
  * when the file has exactly one. SOC in [0,1] strictly increasing, voltage in (0, 1000) V. On
  * error returns -1 with "FILE:LINE: problem" in err. */
-int hev_ocv_csv_load(const char *path, const char *column, hev_ocv_points_t *out, char *err, size_t err_len);
+int hev_ocv_csv_load(const char *path, const char *column, hev_ocv_points_t *out, char *err,
+                     size_t err_len);
 
 #endif

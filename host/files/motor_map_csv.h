@@ -1,4 +1,5 @@
-/* Reader of motor efficiency maps (CSV grid over speed and torque) into common/vehicle/motor_map. */
+/* Reader of motor efficiency maps (CSV grid over speed and torque) into common/vehicle/motor_map.
+ */
 #ifndef MOTOR_MAP_CSV_H
 #define MOTOR_MAP_CSV_H
 

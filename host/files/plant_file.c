@@ -1,4 +1,5 @@
-/* Loader of the simulated-plant sections of a bench INI file: a typed key table (host/util/ini_file). */
+/* Loader of the simulated-plant sections of a bench INI file: a typed key table
+ * (host/util/ini_file). */
 #include "host/files/plant_file.h"
 
 #include <limits.h>
@@ -22,14 +23,21 @@ static void store_rpm(void *dst, double rpm)
 static const ini_name_t shaft_models[] = {{"torsional", 0}, {"rigid", 1}, {NULL, 0}};
 
 #define PO(field) offsetof(pf_ctx_t, field)
-/* {section, key, field of pf_ctx_t, min, max}: a double / an rpm stored in rad/s / a whole number */
-#define R(sec, k, field, lo, hi) \
-    {.section = sec, .key = k, .type = INI_DOUBLE, .offset = PO(field), .min = lo, .max = hi}
-#define RPM(sec, k, field, lo, hi)                                                             \
-    {.section = sec, .key = k, .type = INI_DOUBLE, .offset = PO(field), .min = lo, .max = hi, \
-     .store = store_rpm}
-#define W(sec, k, type_, field, lo, hi) \
-    {.section = sec, .key = k, .type = type_, .offset = PO(field), .min = lo, .max = hi}
+/* {section, key, field of pf_ctx_t, min, max}: a double / an rpm stored in rad/s / a whole number
+ */
+#define R(sec, k, field, lo, hi)                                                                   \
+    {                                                                                              \
+        .section = sec, .key = k, .type = INI_DOUBLE, .offset = PO(field), .min = lo, .max = hi    \
+    }
+#define RPM(sec, k, field, lo, hi)                                                                 \
+    {                                                                                              \
+        .section = sec, .key = k, .type = INI_DOUBLE, .offset = PO(field), .min = lo, .max = hi,   \
+        .store = store_rpm                                                                         \
+    }
+#define W(sec, k, type_, field, lo, hi)                                                            \
+    {                                                                                              \
+        .section = sec, .key = k, .type = type_, .offset = PO(field), .min = lo, .max = hi         \
+    }
 
 static const ini_key_t plant_keys[] = {
     W("pmsm", "pole_pairs", INI_INT, p.pmsm.pole_pairs, 1, 50),
@@ -73,8 +81,8 @@ static const ini_key_t plant_keys[] = {
 };
 
 /* Exactly the sections of plant_keys (the vehicle loader skips them). */
-const char *const plant_file_sections[] = {"pmsm", "dcm", "shaft", "inverter", "dc_source",
-                                           "solver", NULL};
+const char *const plant_file_sections[] = {"pmsm",      "dcm",    "shaft", "inverter",
+                                           "dc_source", "solver", NULL};
 
 /* This loader's wording (the shell suites check parts of it); the rest is the default. */
 static void plant_message(const ini_issue_t *is, char *msg, size_t len)
@@ -125,8 +133,9 @@ int plant_params_from_vehicle(bench_plant_params_t *p, const vehicle_params_t *v
     p->shaft.viscous_dm_nmspr = v->viscous_dm_nmsprad;
     p->shaft.viscous_dyno_nmspr = v->viscous_dyno_nmsprad;
     if (!(p->shaft.inertia_dm_kgm2 > 0.0) || !(p->shaft.inertia_dyno_kgm2 > 0.0)) {
-        snprintf(err, err_len, "bench: rotor inertias must be positive (inertia_dm_kgm2, "
-                               "inertia_dyno_kgm2 or rotor_inertia_kgm2)");
+        snprintf(err, err_len,
+                 "bench: rotor inertias must be positive (inertia_dm_kgm2, "
+                 "inertia_dyno_kgm2 or rotor_inertia_kgm2)");
         return -1;
     }
     return 0;

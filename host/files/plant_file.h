@@ -1,4 +1,5 @@
-/* Simulated-plant sections of a bench file ([pmsm] [dcm] [shaft] [inverter] [dc_source] [solver]). */
+/* Simulated-plant sections of a bench file ([pmsm] [dcm] [shaft] [inverter] [dc_source] [solver]).
+ */
 #ifndef PLANT_FILE_H
 #define PLANT_FILE_H
 

@@ -1,4 +1,5 @@
-/* Vehicle/bench parameter files: INI through inih, declared as a typed key table (host/util/ini_file). */
+/* Vehicle/bench parameter files: INI through inih, declared as a typed key table
+ * (host/util/ini_file). */
 #include "host/files/vehicle_file.h"
 
 #include <limits.h>
@@ -73,15 +74,21 @@ static const ini_name_t eff_axes[] = {
 
 #define VO(field) offsetof(load_ctx_t, v.field)
 /* a float key of vehicle_params_t */
-#define F(sec, k, field, lo, hi) \
-    {.section = sec, .key = k, .type = INI_FLOAT, .offset = VO(field), .min = lo, .max = hi}
+#define F(sec, k, field, lo, hi)                                                                   \
+    {                                                                                              \
+        .section = sec, .key = k, .type = INI_FLOAT, .offset = VO(field), .min = lo, .max = hi     \
+    }
 /* the same with a loader mark / a unit conversion */
-#define FM(sec, k, field, lo, hi, m)                                                           \
-    {.section = sec, .key = k, .type = INI_FLOAT, .offset = VO(field), .min = lo, .max = hi, \
-     .mark = m}
-#define FS(sec, k, field, lo, hi, fn)                                                          \
-    {.section = sec, .key = k, .type = INI_FLOAT, .offset = VO(field), .min = lo, .max = hi, \
-     .store = fn}
+#define FM(sec, k, field, lo, hi, m)                                                               \
+    {                                                                                              \
+        .section = sec, .key = k, .type = INI_FLOAT, .offset = VO(field), .min = lo, .max = hi,    \
+        .mark = m                                                                                  \
+    }
+#define FS(sec, k, field, lo, hi, fn)                                                              \
+    {                                                                                              \
+        .section = sec, .key = k, .type = INI_FLOAT, .offset = VO(field), .min = lo, .max = hi,    \
+        .store = fn                                                                                \
+    }
 
 static const ini_key_t vehicle_keys[] = {
     F("vehicle", "mass_kg", mass_kg, 1.0, 1e5),
@@ -177,7 +184,8 @@ static int parse_eff_table(ini_file_t *f, const ini_key_t *k, void *base, const 
     return 1;
 }
 
-/* motor.efficiency_map = FILE.csv (relative to the vehicle file's folder): a speed x torque grid. */
+/* motor.efficiency_map = FILE.csv (relative to the vehicle file's folder): a speed x torque grid.
+ */
 static int parse_eff_map(ini_file_t *f, const ini_key_t *k, void *base, const char *value)
 {
     (void)k;
@@ -211,10 +219,12 @@ static int parse_share_table(ini_file_t *f, const ini_key_t *k, void *base, cons
         if (!parse_float(tok, &mps) || !parse_float(colon + 1, &share))
             return ini_file_fail(f, "regen_share_table entry '%s' has a non-number", tok);
         if (sh->count >= BRAKE_SHARE_TABLE_MAX)
-            return ini_file_fail(f, "regen_share_table has more than %d points", BRAKE_SHARE_TABLE_MAX);
+            return ini_file_fail(f, "regen_share_table has more than %d points",
+                                 BRAKE_SHARE_TABLE_MAX);
         if (!(share >= 0.0f) || !(share <= 1.0f) || !(mps >= 0.0f))
-            return ini_file_fail(f, "regen_share_table entry '%s:%s' needs speed >= 0 and share in [0, 1]",
-                                 tok, colon + 1);
+            return ini_file_fail(
+                f, "regen_share_table entry '%s:%s' needs speed >= 0 and share in [0, 1]", tok,
+                colon + 1);
         if (sh->count > 0 && !(mps > sh->speed_mps[sh->count - 1]))
             return ini_file_fail(f, "regen_share_table speeds must increase");
         sh->speed_mps[sh->count] = mps;
@@ -261,11 +271,14 @@ static const ini_table_t vehicle_table = {
 static const char *finalize_message(core_err_t e)
 {
     switch (e) {
-    case CORE_ERR_ORDER: return "motor efficiency_table fractions must increase (with "
-                                "efficiency_table_axis = output, fraction/efficiency too)";
-    case CORE_ERR_PARAM: return "parameters are inconsistent (check ranges: efficiencies in (0,1], "
-                                "cg_to_front_m < wheelbase_m, positive mass, radius, ratio)";
-    default: return "invalid parameters";
+    case CORE_ERR_ORDER:
+        return "motor efficiency_table fractions must increase (with "
+               "efficiency_table_axis = output, fraction/efficiency too)";
+    case CORE_ERR_PARAM:
+        return "parameters are inconsistent (check ranges: efficiencies in (0,1], "
+               "cg_to_front_m < wheelbase_m, positive mass, radius, ratio)";
+    default:
+        return "invalid parameters";
     }
 }
 
@@ -289,25 +302,31 @@ int vehicle_load(const char *path_or_name, vehicle_params_t *out, char *err, siz
     }
     if (have_drag_coeff) {
         if (given & M_DRAG_AREA) {
-            snprintf(err, err_len, "%s: give road.drag_area_m2 or drag_coeff with frontal_area_m2, "
-                                   "not both", path);
+            snprintf(err, err_len,
+                     "%s: give road.drag_area_m2 or drag_coeff with frontal_area_m2, "
+                     "not both",
+                     path);
             return -1;
         }
         out->road.drag_area_m2 = c.drag_coeff * c.frontal_area_m2;
     }
     if (out->road.model == ROAD_LOAD_COASTDOWN && (given & M_COAST_ALL) != M_COAST_ALL) {
-        snprintf(err, err_len, "%s: road.model = coastdown needs coast_a_n, coast_b_nspm, coast_c_ns2pm2",
-                 path);
+        snprintf(err, err_len,
+                 "%s: road.model = coastdown needs coast_a_n, coast_b_nspm, coast_c_ns2pm2", path);
         return -1;
     }
     if ((given & M_REGEN_AB) && !(given & M_MAX_REGEN)) {
-        snprintf(err, err_len, "%s: brake.regen_a and regen_b shape the logistic regen share: "
-                               "give brake.max_regen with them", path);
+        snprintf(err, err_len,
+                 "%s: brake.regen_a and regen_b shape the logistic regen share: "
+                 "give brake.max_regen with them",
+                 path);
         return -1;
     }
     if ((given & M_MAX_REGEN) && (given & M_SHARE_TABLE)) {
-        snprintf(err, err_len, "%s: give brake.regen_share_table or the logistic max_regen "
-                               "(regen_a, regen_b), not both", path);
+        snprintf(err, err_len,
+                 "%s: give brake.regen_share_table or the logistic max_regen "
+                 "(regen_a, regen_b), not both",
+                 path);
         return -1;
     }
     if (given & M_MAX_REGEN)

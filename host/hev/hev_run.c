@@ -1,4 +1,5 @@
-/* Closed loop VCU + plant: sensors -> vcu_step -> actuators -> hev_car_advance, with a run summary. */
+/* Closed loop VCU + plant: sensors -> vcu_step -> actuators -> hev_car_advance, with a run summary.
+ */
 #include "host/hev/hev_run.h"
 
 #include <math.h>
@@ -34,8 +35,8 @@ void hev_run_sync_drivetrain(hev_run_config_t *cfg)
     d->engine.idle_speed_rpm = (float)c->engine_idle_rpm;
     d->engine.top_speed_rpm = (float)c->engine_top_rpm;
     cfg->vcu.soc.capacity_mah = (uint32_t)lround(c->battery.capacity_mah);
-    cfg->vcu.soc.charge_eff_q16 = (uint16_t)lround(c->battery.charge_eff * 65536.0 > 65535.0 ? 65535.0
-                                                                                            : c->battery.charge_eff * 65536.0);
+    cfg->vcu.soc.charge_eff_q16 = (uint16_t)lround(
+        c->battery.charge_eff * 65536.0 > 65535.0 ? 65535.0 : c->battery.charge_eff * 65536.0);
     cfg->vcu.ocv.cells = (uint8_t)c->battery.cells;
 }
 
@@ -52,7 +53,8 @@ static uint16_t hev_run_u16(double x)
     return (uint16_t)(x > 65535.0 ? 65535.0 : (x > 0.0 ? floor(x + 0.5) : 0.0));
 }
 
-static void sensors_to_vcu(const hev_run_config_t *cfg, const hev_car_outputs_t *o, vcu_inputs_t *in)
+static void sensors_to_vcu(const hev_run_config_t *cfg, const hev_car_outputs_t *o,
+                           vcu_inputs_t *in)
 {
     in->motor_speed_rpm = hev_run_u16(o->motor_hall_hz * 60.0 / cfg->car.motor_hall_ppr);
     in->engine_speed_rpm = hev_run_u16(o->engine_hall_hz * 60.0 / cfg->car.engine_hall_ppr);
@@ -108,7 +110,9 @@ static int run_step(hev_run_config_t *cfg, const vcu_coef_t *k, hev_car_t *car, 
     sensors_to_vcu(cfg, hev_car_outputs(car), &in);
     in.run = t >= cfg->rest_s - 1e-9;
     if (cfg->vcu.mode == VCU_MODE_DRIVER && cfg->dial)
-        in.dial_permille = (uint16_t)lround(fmin(fmax(drive_cycle_speed_mps(cfg->dial, (float)(t - cfg->rest_s)), 0.0f), 1.0f) * 1000.0);
+        in.dial_permille = (uint16_t)lround(
+            fmin(fmax(drive_cycle_speed_mps(cfg->dial, (float)(t - cfg->rest_s)), 0.0f), 1.0f) *
+            1000.0);
     uint32_t dt_us = (uint32_t)lround(cfg->dt_s * 1e6);
     vcu_step(vs, k, &in, dt_us, vo);
     hev_car_inputs_t u;
@@ -116,8 +120,8 @@ static int run_step(hev_run_config_t *cfg, const vcu_coef_t *k, hev_car_t *car, 
     return hev_car_advance(car, &u, cfg->dt_s, err, err_len);
 }
 
-int hev_run(hev_run_config_t *cfg, hev_run_sample_fn on_sample, void *ctx, hev_run_summary_t *sum, char *err,
-            size_t err_len)
+int hev_run(hev_run_config_t *cfg, hev_run_sample_fn on_sample, void *ctx, hev_run_summary_t *sum,
+            char *err, size_t err_len)
 {
     memset(sum, 0, sizeof *sum);
     cfg->vcu.cycle = cfg->cycle;

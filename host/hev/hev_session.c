@@ -20,18 +20,24 @@
 
 static void print_text(const char *config, const hev_run_summary_t *s, const char *dir)
 {
-    printf("hev sim %s: %.0f s, %.0f m, SOC %.3f -> %.3f (min %.3f, max %.3f), engine on %.0f s "
-           "(%ld starts), fuel %.2f g, speed error rms %.4f m/s, %.0fx real time\nwrote %s/trace.csv, "
-           "%s/summary.json\n",
-           config, s->duration_s, s->distance_m, s->soc_start, s->soc_end, s->soc_min, s->soc_max, s->engine_on_s,
-           s->engine_starts, s->fuel_g, s->speed_error_rms_mps, s->realtime_ratio, dir, dir);
+    printf(
+        "hev sim %s: %.0f s, %.0f m, SOC %.3f -> %.3f (min %.3f, max %.3f), engine on %.0f s "
+        "(%ld starts), fuel %.2f g, speed error rms %.4f m/s, %.0fx real time\nwrote %s/trace.csv, "
+        "%s/summary.json\n",
+        config, s->duration_s, s->distance_m, s->soc_start, s->soc_end, s->soc_min, s->soc_max,
+        s->engine_on_s, s->engine_starts, s->fuel_g, s->speed_error_rms_mps, s->realtime_ratio, dir,
+        dir);
 }
 
 int hev_session_prepare_out(const char *tool, const char *dir)
 {
-    static const char *const outputs[] = {"trace.csv", "summary.json", "plot_a_speed.png",
-                                          "plot_b_component_speeds.png", "plot_c_currents.png",
-                                          "plot_d_soc.png", NULL};
+    static const char *const outputs[] = {"trace.csv",
+                                          "summary.json",
+                                          "plot_a_speed.png",
+                                          "plot_b_component_speeds.png",
+                                          "plot_c_currents.png",
+                                          "plot_d_soc.png",
+                                          NULL};
     char buf[1024];
     snprintf(buf, sizeof buf, "%s", dir);
     for (char *p = buf + 1; *p; p++) { /* parents too, as bench sim does */
@@ -65,8 +71,8 @@ int hev_session_prepare_out(const char *tool, const char *dir)
 }
 
 /* Loads the parameters, the cycle and the dial into cfg; exit status on failure. */
-static int sim_setup(const hev_sim_opts_t *o, vcu_config_t config, hev_run_config_t *cfg, cycle_data_t *cyc,
-                     hev_dial_t *dial, int *have_cycle, int *have_dial)
+static int sim_setup(const hev_sim_opts_t *o, vcu_config_t config, hev_run_config_t *cfg,
+                     cycle_data_t *cyc, hev_dial_t *dial, int *have_cycle, int *have_dial)
 {
     char err[700];
     hev_run_defaults(cfg, config);
@@ -92,8 +98,10 @@ static int sim_setup(const hev_sim_opts_t *o, vcu_config_t config, hev_run_confi
                                    "speed (%g m/s at the end, %g m/s at the start)",
                                    o->cycle, (double)cyc->speed_mps[cyc->count - 1],
                                    (double)cyc->speed_mps[0]);
-        if (o->scale_mph > 0 && drive_cycle_scale_to_max(&cyc->cycle, mps_from_mph((float)o->scale_mph)) != CORE_OK)
-            return cli_usage_error("hev sim: cycle '%s' cannot be scaled (all speeds zero?)", o->cycle);
+        if (o->scale_mph > 0 &&
+            drive_cycle_scale_to_max(&cyc->cycle, mps_from_mph((float)o->scale_mph)) != CORE_OK)
+            return cli_usage_error("hev sim: cycle '%s' cannot be scaled (all speeds zero?)",
+                                   o->cycle);
         cyc->cycle.repeat_count = (uint16_t)o->repeat;
         cfg->cycle = &cyc->cycle;
     }
@@ -103,9 +111,10 @@ static int sim_setup(const hev_sim_opts_t *o, vcu_config_t config, hev_run_confi
         *have_dial = 1;
         cfg->dial = &dial->trace;
     }
-    return vcu_validate(&cfg->vcu) == CORE_OK ? 0
-                                               : cli_usage_error("hev sim: the VCU parameters are inconsistent "
-                                                                 "(check the SOC window and the strategy sections)");
+    return vcu_validate(&cfg->vcu) == CORE_OK
+               ? 0
+               : cli_usage_error("hev sim: the VCU parameters are inconsistent "
+                                 "(check the SOC window and the strategy sections)");
 }
 
 /* The trace sink with the session's stop flag in front: the run ends after the step in which
@@ -129,7 +138,8 @@ static int feed_step(void *ctx, const hev_run_sample_t *x)
     return rc;
 }
 
-static int write_summary(const hev_session_t *s, FILE *f, const hev_run_summary_t *sum, bool interrupted)
+static int write_summary(const hev_session_t *s, FILE *f, const hev_run_summary_t *sum,
+                         bool interrupted)
 {
     json_out_t j;
     json_begin(&j, f);
@@ -148,7 +158,8 @@ int hev_session_run(const hev_session_t *s)
     snprintf(path, sizeof path, "%s/trace.csv", s->out);
     hev_trace_t t;
     if (hev_trace_open(&t, path, s->trace_hz) != 0)
-        return fprintf(stderr, "hevlab: %s: cannot write: %s\n", path, strerror(errno)), EXIT_BAD_INPUT;
+        return fprintf(stderr, "hevlab: %s: cannot write: %s\n", path, strerror(errno)),
+               EXIT_BAD_INPUT;
     hev_run_summary_t sum;
     sample_sink_t sink = hev_trace_sink_bind(&t);
     session_feed_t feed = {.sink = &sink, .stop = s->stop};
@@ -165,11 +176,13 @@ int hev_session_run(const hev_session_t *s)
     snprintf(path, sizeof path, "%s/summary.json", s->out);
     FILE *f = fopen(path, "w");
     if (!f)
-        return fprintf(stderr, "hevlab: %s: cannot write: %s\n", path, strerror(errno)), EXIT_FAILURE_RUN;
+        return fprintf(stderr, "hevlab: %s: cannot write: %s\n", path, strerror(errno)),
+               EXIT_FAILURE_RUN;
     int wrc = write_summary(s, f, &sum, feed.interrupted);
     if (fclose(f) != 0 || wrc != 0) {
         remove(path);
-        return fprintf(stderr, "hevlab: %s: write failed: %s\n", path, strerror(errno)), EXIT_FAILURE_RUN;
+        return fprintf(stderr, "hevlab: %s: write failed: %s\n", path, strerror(errno)),
+               EXIT_FAILURE_RUN;
     }
     if (s->plots && hev_plots_write(s->out, s->title, err, sizeof err) != 0)
         return fprintf(stderr, "hevlab: %s: plots: %s\n", s->tool, err), EXIT_FAILURE_RUN;
@@ -178,11 +191,14 @@ int hev_session_run(const hev_session_t *s)
     else if (s->print_text)
         s->print_text(s->ctx, &sum, s->out);
     if (fflush(stdout) != 0 || ferror(stdout))
-        return fprintf(stderr, "hevlab: %s: writing to stdout failed: %s\n", s->tool, strerror(errno)),
+        return fprintf(stderr, "hevlab: %s: writing to stdout failed: %s\n", s->tool,
+                       strerror(errno)),
                EXIT_FAILURE_RUN;
     if (feed.interrupted)
-        return fprintf(stderr, "hevlab: %s: interrupted at t = %.2f s (trace and summary kept up to "
-                               "there)\n", s->tool, feed.t_s),
+        return fprintf(stderr,
+                       "hevlab: %s: interrupted at t = %.2f s (trace and summary kept up to "
+                       "there)\n",
+                       s->tool, feed.t_s),
                EXIT_FAILURE_RUN;
     return EXIT_OK;
 }
@@ -218,11 +234,19 @@ int hev_sim_session_run(const hev_sim_opts_t *o, vcu_config_t config)
         char title[200];
         snprintf(title, sizeof title, "%s, %s", o->config_name, cycle_name);
         hev_sim_runner_t runner = {.cfg = &cfg};
-        hev_session_t s = {.tool = "hev sim", .out = o->out, .config_name = o->config_name,
-                           .cycle_name = cycle_name, .title = title, .trace_hz = o->trace_hz,
-                           .plots = !o->no_plots, .json = o->json != 0, .run = run_host_loop,
-                           .run_ctx = &runner, .print_text = sim_print_text,
-                           .ctx = (void *)o->config_name, .stop = o->stop};
+        hev_session_t s = {.tool = "hev sim",
+                           .out = o->out,
+                           .config_name = o->config_name,
+                           .cycle_name = cycle_name,
+                           .title = title,
+                           .trace_hz = o->trace_hz,
+                           .plots = !o->no_plots,
+                           .json = o->json != 0,
+                           .run = run_host_loop,
+                           .run_ctx = &runner,
+                           .print_text = sim_print_text,
+                           .ctx = (void *)o->config_name,
+                           .stop = o->stop};
         rc = hev_session_run(&s);
     }
     if (have_cycle)

@@ -15,9 +15,9 @@ typedef int (*hev_runner_fn)(void *ctx, hev_run_sample_fn on_sample, void *sampl
                              hev_run_summary_t *sum, char *err, size_t err_len);
 
 typedef struct {
-    const char *tool;                 /* "hev sim" or "hev fil", for messages */
+    const char *tool; /* "hev sim" or "hev fil", for messages */
     const char *out, *config_name, *cycle_name, *title;
-    double trace_hz;                  /* rows per second in trace.csv */
+    double trace_hz; /* rows per second in trace.csv */
     bool plots, json;
     hev_runner_fn run;
     void *run_ctx;
@@ -25,7 +25,7 @@ typedef struct {
     void (*summary_extra)(void *ctx, json_out_t *j);
     /* the one-paragraph report on stdout without --json */
     void (*print_text)(void *ctx, const hev_run_summary_t *s, const char *dir);
-    void *ctx;                        /* of summary_extra and print_text */
+    void *ctx; /* of summary_extra and print_text */
     /* set (by a SIGINT/SIGTERM handler) to end the run after the current step, with the trace,
      * summary.json ("interrupted": true) and plots kept and exit status 1; NULL: no such stop
      * (and no "interrupted" key) */
@@ -47,7 +47,6 @@ typedef struct {
     int mode, vcu_exact, no_plots, json, have_window, have_cs;
     const volatile sig_atomic_t *stop; /* see hev_session_t */
 } hev_sim_opts_t;
-
 
 /* `hevlab hev sim`: loads the car file, cycle and dial, runs hev_run through hev_session_run,
  * frees what it loaded. Exit status. */

@@ -14,10 +14,11 @@ int hev_trace_open(hev_trace_t *t, const char *path, double rows_per_s)
     if (!t->f)
         return -1;
     row_writer_init(&t->writer, t->f);
-    row_writer_printf(&t->writer, "%s",
-                      "t_s,ref_speed_mps,speed_mps,motor_rpm,engine_rpm,generator_rpm,motor_current_a,"
-                      "generator_current_a,battery_current_a,soc,soc_true,pack_voltage_v,engine_state,"
-                      "engine_firing,throttle,generator_duty,phase,flags\n");
+    row_writer_printf(
+        &t->writer, "%s",
+        "t_s,ref_speed_mps,speed_mps,motor_rpm,engine_rpm,generator_rpm,motor_current_a,"
+        "generator_current_a,battery_current_a,soc,soc_true,pack_voltage_v,engine_state,"
+        "engine_firing,throttle,generator_duty,phase,flags\n");
     if (row_writer_flush(&t->writer)) {
         errno = t->writer.err_no;
         fclose(t->f);
@@ -32,10 +33,12 @@ int hev_trace_row(void *ctx, const hev_run_sample_t *s)
     hev_trace_t *t = ctx;
     if (t->n++ % t->every)
         return 0;
-    return row_writer_printf(&t->writer, "%.2f,%.4f,%.4f,%.0f,%.0f,%.0f,%.3f,%.3f,%.3f,%.5f,%.5f,%.3f,%d,%d,%.3f,%.3f,%d,%u\n",
-            s->t_s, s->ref_mps, s->speed_mps, s->motor_rpm, s->engine_rpm, s->generator_rpm, s->motor_a,
-            s->generator_a, s->battery_a, s->soc_vcu, s->soc_true, s->pack_v, s->engine_state,
-            s->engine_firing, s->throttle, s->generator_duty, s->phase, s->flags);
+    return row_writer_printf(
+        &t->writer,
+        "%.2f,%.4f,%.4f,%.0f,%.0f,%.0f,%.3f,%.3f,%.3f,%.5f,%.5f,%.3f,%d,%d,%.3f,%.3f,%d,%u\n",
+        s->t_s, s->ref_mps, s->speed_mps, s->motor_rpm, s->engine_rpm, s->generator_rpm, s->motor_a,
+        s->generator_a, s->battery_a, s->soc_vcu, s->soc_true, s->pack_v, s->engine_state,
+        s->engine_firing, s->throttle, s->generator_duty, s->phase, s->flags);
 }
 
 int hev_trace_close(hev_trace_t *t)

@@ -13,8 +13,11 @@
 
 hil_opts_t hil_opts_default(void)
 {
-    return (hil_opts_t){.boot_timeout_ms = 3000, .master_heartbeat_ms = 20,
-                        .master_timeout_ms = 100, .node_heartbeat_ms = 50, .realtime = true};
+    return (hil_opts_t){.boot_timeout_ms = 3000,
+                        .master_heartbeat_ms = 20,
+                        .master_timeout_ms = 100,
+                        .node_heartbeat_ms = 50,
+                        .realtime = true};
 }
 
 static void pump(void *ctx)
@@ -31,9 +34,10 @@ static void realtime_setup(hil_rig_t *r)
     r->mlocked = mlockall(MCL_CURRENT | MCL_FUTURE) == 0;
     int e2 = errno;
     if (!r->sched_fifo || !r->mlocked)
-        fprintf(stderr, "hevlab: bench run: warning: running without %s%s%s (%s): expect "
-                        "millisecond wake-up outliers; give the process CAP_SYS_NICE and "
-                        "CAP_IPC_LOCK (or run as root) for a real bench\n",
+        fprintf(stderr,
+                "hevlab: bench run: warning: running without %s%s%s (%s): expect "
+                "millisecond wake-up outliers; give the process CAP_SYS_NICE and "
+                "CAP_IPC_LOCK (or run as root) for a real bench\n",
                 r->sched_fifo ? "" : "SCHED_FIFO", !r->sched_fifo && !r->mlocked ? " and " : "",
                 r->mlocked ? "" : "mlockall", strerror(r->sched_fifo ? e2 : e1));
 }
@@ -46,20 +50,23 @@ static int rig_open(void *ctx, const vehicle_params_t *v, const bench_plant_para
     (void)v;
     r->period_us = period_us;
     if (!r->o.realtime && !r->o.sim_drives) {
-        snprintf(err, err_len, "lockstep needs the simulated drives in this process (--drives sim)");
+        snprintf(err, err_len,
+                 "lockstep needs the simulated drives in this process (--drives sim)");
         return -1;
     }
     if (r->o.sim_drives && strncmp(r->o.bus_uri, "mem:", 4)) {
-        snprintf(err, err_len, "--drives sim runs the drives in this process: it needs a mem: bus, "
-                               "not %s (run `hevlab drives sim` beside it for other buses)",
+        snprintf(err, err_len,
+                 "--drives sim runs the drives in this process: it needs a mem: bus, "
+                 "not %s (run `hevlab drives sim` beside it for other buses)",
                  r->o.bus_uri);
         return -1;
     }
     /* bus budget: SYNC + up to 7 RPDOs + 6 TPDOs, worst-case stuffing (docs/hil.md) */
     double bus_us = (55.0 + 13.0 * 135.0) * 2.0; /* bits at 500 kbit/s = 2 us per bit */
     if (bus_us > 0.9 * period_us) {
-        snprintf(err, err_len, "a %.1f ms period is shorter than the bus needs per cycle at "
-                               "500 kbit/s (%.2f ms worst case, 90 %% load at most)",
+        snprintf(err, err_len,
+                 "a %.1f ms period is shorter than the bus needs per cycle at "
+                 "500 kbit/s (%.2f ms worst case, 90 %% load at most)",
                  period_us / 1000.0, bus_us / 1000.0);
         return -1;
     }
@@ -80,8 +87,8 @@ static int rig_open(void *ctx, const vehicle_params_t *v, const bench_plant_para
         r->m.sdo.pump_ctx = &r->sim;
         co_sim_drives_boot(&r->sim);
     }
-    cia402_scale_t unset = {.rated_torque_nm = 1.0f, .velocity_unit_radps = 1.0f,
-                            .increments_per_rev = 1.0f};
+    cia402_scale_t unset = {
+        .rated_torque_nm = 1.0f, .velocity_unit_radps = 1.0f, .increments_per_rev = 1.0f};
     cia402_drive_init(&r->dm, &r->m, CO_NODE_DM, "DM drive", &unset);
     cia402_drive_init(&r->dyno, &r->m, CO_NODE_DYNO, "dyno drive", &unset);
     if (cia402_drive_bind(&r->dm, &r->dm_if) || cia402_drive_bind(&r->dyno, &r->dyno_if) ||
@@ -91,11 +98,12 @@ static int rig_open(void *ctx, const vehicle_params_t *v, const bench_plant_para
     }
     if (co_master_boot(&r->m, r->o.boot_timeout_ms, err, err_len))
         return -1;
-    co_config_comm_t comm = {.period_us = period_us, .heartbeat_ms = r->o.node_heartbeat_ms,
+    co_config_comm_t comm = {.period_us = period_us,
+                             .heartbeat_ms = r->o.node_heartbeat_ms,
                              .master_id = CO_NODE_MASTER,
                              .master_timeout_ms = r->o.master_timeout_ms};
-    if (co_config_drive(&r->m.sdo, CO_NODE_DM, &comm, &r->dm.scale, r->names[0],
-                        sizeof r->names[0], err, err_len) ||
+    if (co_config_drive(&r->m.sdo, CO_NODE_DM, &comm, &r->dm.scale, r->names[0], sizeof r->names[0],
+                        err, err_len) ||
         co_config_drive(&r->m.sdo, CO_NODE_DYNO, &comm, &r->dyno.scale, r->names[1],
                         sizeof r->names[1], err, err_len) ||
         co_config_source(&r->m.sdo, CO_NODE_SOURCE, &comm, err, err_len))
@@ -117,7 +125,9 @@ static int rig_open(void *ctx, const vehicle_params_t *v, const bench_plant_para
         co_sim_drives_pump(&r->sim);
     if (r->o.realtime)
         realtime_setup(r);
-    *out = (bench_rig_parts_t){.dm = &r->dm_if, .dyno = &r->dyno_if, .clock = &r->clock,
+    *out = (bench_rig_parts_t){.dm = &r->dm_if,
+                               .dyno = &r->dyno_if,
+                               .clock = &r->clock,
                                .meter = &r->meter,
                                .plant = r->have_sim ? &r->sim.sb.plant : NULL,
                                .ring = r->o.realtime};
@@ -180,19 +190,22 @@ static void rig_report(void *ctx, FILE *f)
                 (double)r->m.trip_us / 1e6, r->m.trip_cause, r->m.trip_code);
     if (f == stderr)
         return;
-    fprintf(f, "  CANopen %s (%s): %llu SYNCs, %llu frames in, %llu out; TPDOs missed DM %llu, "
-               "dyno %llu, source %llu; bus load %.1f %% of 500 kbit/s\n",
+    fprintf(f,
+            "  CANopen %s (%s): %llu SYNCs, %llu frames in, %llu out; TPDOs missed DM %llu, "
+            "dyno %llu, source %llu; bus load %.1f %% of 500 kbit/s\n",
             can_bus_uri(r->bus), r->o.realtime ? "real time" : "lockstep",
             (unsigned long long)s->syncs, (unsigned long long)r->m.frames_in,
             (unsigned long long)r->m.frames_out, (unsigned long long)r->dm.tpdo_missed,
             (unsigned long long)r->dyno.tpdo_missed, (unsigned long long)r->src.missed,
             100.0 * bus_load(r));
-    fprintf(f, "  compute per tick p50 %.1f us, p99 %.1f us, max %.1f us", 
-            co_sync_compute_percentile_ns(s, 50.0) / 1e3, co_sync_compute_percentile_ns(s, 99.0) / 1e3,
+    fprintf(f, "  compute per tick p50 %.1f us, p99 %.1f us, max %.1f us",
+            co_sync_compute_percentile_ns(s, 50.0) / 1e3,
+            co_sync_compute_percentile_ns(s, 99.0) / 1e3,
             co_sync_compute_percentile_ns(s, 100.0) / 1e3);
     if (r->o.realtime)
-        fprintf(f, "; wake-up late p50 %.0f us, p99 %.0f us, p99.9 %.0f us, max %.0f us; "
-                   "%llu overruns",
+        fprintf(f,
+                "; wake-up late p50 %.0f us, p99 %.0f us, p99.9 %.0f us, max %.0f us; "
+                "%llu overruns",
                 co_sync_late_percentile_us(s, 50.0), co_sync_late_percentile_us(s, 99.0),
                 co_sync_late_percentile_us(s, 99.9), co_sync_late_percentile_us(s, 100.0),
                 (unsigned long long)s->overruns);
@@ -222,6 +235,10 @@ bench_rig_t hil_rig_bind(hil_rig_t *r, const hil_opts_t *o)
 {
     memset(r, 0, sizeof *r);
     r->o = *o;
-    return (bench_rig_t){.ctx = r, .name = "bench run", .open = rig_open,
-                         .summary = rig_summary, .report = rig_report, .close = rig_close};
+    return (bench_rig_t){.ctx = r,
+                         .name = "bench run",
+                         .open = rig_open,
+                         .summary = rig_summary,
+                         .report = rig_report,
+                         .close = rig_close};
 }

@@ -17,13 +17,13 @@
 
 typedef struct {
     const char *bus_uri;
-    bool sim_drives;            /* --drives sim: the simulated drives in this process (mem:) */
-    bool realtime;              /* absolute deadlines; false: lockstep (needs --drives sim) */
-    co_sim_drives_opts_t sim;   /* fault injection of the in-process simulated drives */
-    uint32_t boot_timeout_ms;   /* how long to wait for the nodes' boot-up (default 3000) */
-    uint16_t master_heartbeat_ms;      /* the master's heartbeat (default 20) */
-    uint16_t master_timeout_ms;        /* the drives' consumer time for it (default 100) */
-    uint16_t node_heartbeat_ms;        /* the nodes' heartbeats (default 50) */
+    bool sim_drives;              /* --drives sim: the simulated drives in this process (mem:) */
+    bool realtime;                /* absolute deadlines; false: lockstep (needs --drives sim) */
+    co_sim_drives_opts_t sim;     /* fault injection of the in-process simulated drives */
+    uint32_t boot_timeout_ms;     /* how long to wait for the nodes' boot-up (default 3000) */
+    uint16_t master_heartbeat_ms; /* the master's heartbeat (default 20) */
+    uint16_t master_timeout_ms;   /* the drives' consumer time for it (default 100) */
+    uint16_t node_heartbeat_ms;   /* the nodes' heartbeats (default 50) */
 } hil_opts_t;
 
 typedef struct {

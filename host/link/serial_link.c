@@ -13,13 +13,20 @@
 static speed_t baud_code(uint32_t baud)
 {
     switch (baud) {
-    case 9600: return B9600;
-    case 19200: return B19200;
-    case 38400: return B38400;
-    case 57600: return B57600;
-    case 115200: return B115200;
-    case 230400: return B230400;
-    default: return B0;
+    case 9600:
+        return B9600;
+    case 19200:
+        return B19200;
+    case 38400:
+        return B38400;
+    case 57600:
+        return B57600;
+    case 115200:
+        return B115200;
+    case 230400:
+        return B230400;
+    default:
+        return B0;
     }
 }
 
@@ -35,8 +42,10 @@ int serial_link_open(serial_link_t *l, const char *port, uint32_t baud, char *er
     l->rx_len = l->rx_pos = 0;
     l->fd = -1;
     if (!serial_link_baud_supported(baud)) {
-        snprintf(err, (size_t)err_len, "%s: unsupported baud rate %lu (9600, 19200, 38400, 57600, "
-                                       "115200 or 230400)", port, (unsigned long)baud);
+        snprintf(err, (size_t)err_len,
+                 "%s: unsupported baud rate %lu (9600, 19200, 38400, 57600, "
+                 "115200 or 230400)",
+                 port, (unsigned long)baud);
         return -1;
     }
     l->fd = open(port, O_RDWR | O_NOCTTY | O_NONBLOCK);
@@ -47,7 +56,8 @@ int serial_link_open(serial_link_t *l, const char *port, uint32_t baud, char *er
     /* A regular file or a pipe would take the frames and answer nothing (or old bytes). */
     struct termios t;
     if (!isatty(l->fd) || tcgetattr(l->fd, &t) != 0) {
-        snprintf(err, (size_t)err_len, "%s: not a serial port (a terminal or pseudo-terminal)", port);
+        snprintf(err, (size_t)err_len, "%s: not a serial port (a terminal or pseudo-terminal)",
+                 port);
         serial_link_close(l);
         return -1;
     }
@@ -154,14 +164,15 @@ static int send_bytes(serial_link_t *l, const uint8_t *buf, size_t n)
     return 0;
 }
 
-int serial_link_command(serial_link_t *l, uint8_t id, const uint8_t *payload, uint8_t len, int timeout_ms,
-                        void (*on_other)(void *ctx, const frame_t *f), void *ctx)
+int serial_link_command(serial_link_t *l, uint8_t id, const uint8_t *payload, uint8_t len,
+                        int timeout_ms, void (*on_other)(void *ctx, const frame_t *f), void *ctx)
 {
     return serial_link_command_tries(l, id, payload, len, timeout_ms, 1, NULL, on_other, ctx);
 }
 
-int serial_link_command_tries(serial_link_t *l, uint8_t id, const uint8_t *payload, uint8_t len, int attempt_ms,
-                              int tries, int *sent, void (*on_other)(void *ctx, const frame_t *f), void *ctx)
+int serial_link_command_tries(serial_link_t *l, uint8_t id, const uint8_t *payload, uint8_t len,
+                              int attempt_ms, int tries, int *sent,
+                              void (*on_other)(void *ctx, const frame_t *f), void *ctx)
 {
     uint8_t buf[FRAME_MAX_BYTES];
     size_t n = frame_encode(buf, sizeof buf, id, l->tx_seq++, payload, len);
@@ -193,7 +204,8 @@ int serial_link_command_tries(serial_link_t *l, uint8_t id, const uint8_t *paylo
     return SERIAL_LINK_TIMEOUT;
 }
 
-int serial_link_wait_boot(serial_link_t *l, int timeout_ms, void (*on_other)(void *ctx, const frame_t *f), void *ctx)
+int serial_link_wait_boot(serial_link_t *l, int timeout_ms,
+                          void (*on_other)(void *ctx, const frame_t *f), void *ctx)
 {
     long end = now_ms() + timeout_ms, first_telemetry = -1;
     for (;;) {
@@ -210,7 +222,8 @@ int serial_link_wait_boot(serial_link_t *l, int timeout_ms, void (*on_other)(voi
             on_other(ctx, &f);
         if (f.id == MSG_INFO)
             return SERIAL_LINK_BOOT_INFO;
-        if (f.id == MSG_TELEMETRY) { /* one frame could still be in the adapter from before the reset */
+        if (f.id ==
+            MSG_TELEMETRY) { /* one frame could still be in the adapter from before the reset */
             long t = now_ms();
             if (first_telemetry < 0)
                 first_telemetry = t;

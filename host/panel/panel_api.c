@@ -110,8 +110,10 @@ static void get_run_file(panel_api_t *a, const panel_request_t *req, panel_reply
     unsigned id;
     char ext[8], tail;
     const char *name = req->path + strlen("/api/runs/");
-    if (sscanf(name, "%u.%7[a-z]%c", &id, ext, &tail) != 2 || (strcmp(ext, "csv") && strcmp(ext, "xlsx")))
-        return panel_reply_error(out, 404, "no such log: %.80s (runs/N.csv or runs/N.xlsx)", req->path);
+    if (sscanf(name, "%u.%7[a-z]%c", &id, ext, &tail) != 2 ||
+        (strcmp(ext, "csv") && strcmp(ext, "xlsx")))
+        return panel_reply_error(out, 404, "no such log: %.80s (runs/N.csv or runs/N.xlsx)",
+                                 req->path);
     char csv[PATH_MAX], path[PATH_MAX + 8], err[300];
     if (!panel_run_log_path(a->run, id, csv, sizeof csv))
         return panel_reply_error(out, 404, "no run %u in this session (GET /api/runs)", id);
@@ -149,10 +151,8 @@ static const struct {
     bool prefix;
     route_fn fn;
 } routes[] = {
-    {"GET", "/api/status", false, get_status},
-    {"GET", "/api/source", false, get_source},
-    {"GET", "/api/runs", false, get_runs},
-    {"GET", "/api/runs/", true, get_run_file},
+    {"GET", "/api/status", false, get_status},     {"GET", "/api/source", false, get_source},
+    {"GET", "/api/runs", false, get_runs},         {"GET", "/api/runs/", true, get_run_file},
     {"POST", "/api/command", false, post_command},
 };
 
@@ -166,11 +166,15 @@ void panel_api_handle(void *ctx, const panel_request_t *req, panel_reply_t *out)
         if (!match)
             continue;
         path_known = true;
-        if (!strcmp(req->method, routes[i].method) || (!strcmp(req->method, "HEAD") && !strcmp(routes[i].method, "GET")))
+        if (!strcmp(req->method, routes[i].method) ||
+            (!strcmp(req->method, "HEAD") && !strcmp(routes[i].method, "GET")))
             return routes[i].fn(a, req, out);
     }
     if (path_known || !strcmp(req->path, "/api/events"))
         return panel_reply_error(out, 405, "%s is not allowed on %.100s", req->method, req->path);
-    panel_reply_error(out, 404, "no such endpoint: %.100s (GET /api/status, /api/source, /api/runs, /api/events; "
-                                "POST /api/command)", req->path);
+    panel_reply_error(
+        out, 404,
+        "no such endpoint: %.100s (GET /api/status, /api/source, /api/runs, /api/events; "
+        "POST /api/command)",
+        req->path);
 }

@@ -1,4 +1,5 @@
-/* The panel's /api/ endpoints: one route table over run control, the source's choices and the logs. */
+/* The panel's /api/ endpoints: one route table over run control, the source's choices and the logs.
+ */
 #ifndef PANEL_API_H
 #define PANEL_API_H
 

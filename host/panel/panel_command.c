@@ -23,8 +23,8 @@ typedef enum { ARG_NAME, ARG_WINDOW, ARG_FRAC, ARG_BOOL, ARG_SCALE, ARG_DIAL } a
 typedef struct {
     const char *key;
     arg_kind_t kind;
-    unsigned flag;   /* PANEL_SET_*, 0 for the dial value */
-    size_t offset;   /* into panel_settings_t (names, numbers, bool) */
+    unsigned flag; /* PANEL_SET_*, 0 for the dial value */
+    size_t offset; /* into panel_settings_t (names, numbers, bool) */
 } member_t;
 
 #define S_OFF(f) offsetof(panel_settings_t, f)
@@ -124,7 +124,8 @@ static int take_member(const panel_json_doc_t *d, const member_t *m, const panel
     return 0;
 }
 
-int panel_command_parse(const char *body, size_t len, panel_command_t *out, char *err, size_t err_len)
+int panel_command_parse(const char *body, size_t len, panel_command_t *out, char *err,
+                        size_t err_len)
 {
     panel_json_doc_t local; /* about 19 KB: on the HTTP thread's stack */
     panel_json_doc_t *d = &local;
@@ -136,7 +137,8 @@ int panel_command_parse(const char *body, size_t len, panel_command_t *out, char
     }
     const panel_json_node_t *root = &d->nodes[0];
     if (root->type != PANEL_JSON_OBJECT) {
-        snprintf(err, err_len, "a command is a JSON object, not %s", panel_json_type_name(root->type));
+        snprintf(err, err_len, "a command is a JSON object, not %s",
+                 panel_json_type_name(root->type));
         return -1;
     }
     const panel_json_node_t *cmd = panel_json_member(d, root, "command");

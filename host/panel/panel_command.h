@@ -17,13 +17,14 @@ typedef enum {
 /* The run's settings as the page chooses them; which names are valid is the source's business
  * (GET /api/source lists them). */
 typedef struct {
-    char config[PANEL_NAME_MAX]; /* small car: electric|series|parallel|split; bench: a bench file */
-    char mode[PANEL_NAME_MAX];   /* drive-cycle | driver */
-    char cycle[PANEL_NAME_MAX];  /* a built-in cycle name */
+    char
+        config[PANEL_NAME_MAX]; /* small car: electric|series|parallel|split; bench: a bench file */
+    char mode[PANEL_NAME_MAX];  /* drive-cycle | driver */
+    char cycle[PANEL_NAME_MAX]; /* a built-in cycle name */
     double soc_low_frac, soc_high_frac; /* small car: the SOC window (series thermostat) */
-    double cs_soc_frac;          /* small car: the charge-sustaining level (series-parallel) */
-    bool braking_model;          /* bench: the braking model (else the DM brakes alone) */
-    double time_scale;           /* simulated seconds per wall second (simulations: 0.1 .. 100) */
+    double cs_soc_frac; /* small car: the charge-sustaining level (series-parallel) */
+    bool braking_model; /* bench: the braking model (else the DM brakes alone) */
+    double time_scale;  /* simulated seconds per wall second (simulations: 0.1 .. 100) */
 } panel_settings_t;
 
 /* Which settings a command carried (a configure or start changes only those). */
@@ -39,9 +40,9 @@ enum {
 
 typedef struct {
     panel_cmd_kind_t kind;
-    unsigned set;        /* PANEL_SET_* present in the command */
-    panel_settings_t s;  /* the values of those */
-    double dial;         /* PANEL_CMD_DIAL: -1 .. 1 (the source says which part it uses) */
+    unsigned set;       /* PANEL_SET_* present in the command */
+    panel_settings_t s; /* the values of those */
+    double dial;        /* PANEL_CMD_DIAL: -1 .. 1 (the source says which part it uses) */
 } panel_command_t;
 
 /* Parses one command:
@@ -51,7 +52,8 @@ typedef struct {
  *   {"command":"dial", "value":0.5}
  * Unknown commands and members, wrong types and values out of range are refused. 0, or -1 with a
  * one-line message in err. */
-int panel_command_parse(const char *body, size_t len, panel_command_t *out, char *err, size_t err_len);
+int panel_command_parse(const char *body, size_t len, panel_command_t *out, char *err,
+                        size_t err_len);
 
 /* Applies the settings a command carried onto s. */
 void panel_settings_apply(panel_settings_t *s, const panel_command_t *c);

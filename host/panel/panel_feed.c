@@ -1,4 +1,5 @@
-/* The live feed: one sample in, one CSV row out, one SSE "sample" event every 40 ms of wall time. */
+/* The live feed: one sample in, one CSV row out, one SSE "sample" event every 40 ms of wall time.
+ */
 #include "host/panel/panel_feed.h"
 
 #include <math.h>
@@ -46,9 +47,11 @@ static void publish(panel_feed_t *f, int64_t now)
     if (!panel_signals_json(&f->last, signals, sizeof signals))
         return;
     unsigned long long dropped = f->dropped ? __atomic_load_n(f->dropped, __ATOMIC_RELAXED) : 0;
-    snprintf(data, sizeof data, "{\"run\":%u,\"n\":%llu,\"dropped\":%llu,\"wall_ms\":%lld,"
-             "\"energy_out_wh\":%.4f,\"energy_in_wh\":%.4f,\"s\":%s}", f->run_id,
-             (unsigned long long)f->samples, dropped, (long long)(now / 1000000), f->out_wh, f->in_wh, signals);
+    snprintf(data, sizeof data,
+             "{\"run\":%u,\"n\":%llu,\"dropped\":%llu,\"wall_ms\":%lld,"
+             "\"energy_out_wh\":%.4f,\"energy_in_wh\":%.4f,\"s\":%s}",
+             f->run_id, (unsigned long long)f->samples, dropped, (long long)(now / 1000000),
+             f->out_wh, f->in_wh, signals);
     panel_sse_publish(f->hub, "sample", data);
     f->last_pub_ns = now;
 }

@@ -1,4 +1,5 @@
-/* The live feed of a run: the consumer-side sink that writes the log, keeps the latest sample and publishes SSE samples. */
+/* The live feed of a run: the consumer-side sink that writes the log, keeps the latest sample and
+ * publishes SSE samples. */
 #ifndef PANEL_FEED_H
 #define PANEL_FEED_H
 
@@ -10,17 +11,18 @@
 #include "host/panel/panel_sse.h"
 #include "host/sink/sample_sink.h"
 
-#define PANEL_FEED_PERIOD_NS 40000000LL /* SSE samples at 25 Hz (wall clock), the log gets every sample */
+#define PANEL_FEED_PERIOD_NS                                                                       \
+    40000000LL /* SSE samples at 25 Hz (wall clock), the log gets every sample */
 
 typedef struct {
     panel_sse_t *hub;
-    sample_sink_t log;        /* downstream: the run's CSV */
+    sample_sink_t log; /* downstream: the run's CSV */
     unsigned run_id;
-    const uint64_t *dropped;  /* the ring's drop counter (read for the events), or NULL */
+    const uint64_t *dropped; /* the ring's drop counter (read for the events), or NULL */
     int64_t last_pub_ns;
     /* consumer-thread state */
     uint64_t samples;
-    double out_wh, in_wh;     /* battery energy out of / into the pack (or DC source), from battery_w */
+    double out_wh, in_wh; /* battery energy out of / into the pack (or DC source), from battery_w */
     double last_t_s;
     bool have_t;
     sample_t last;

@@ -1,4 +1,5 @@
-/* HTTP server over libmicrohttpd 0.9.7x (thread per connection): routes /, /api/events, /api/ to the application. */
+/* HTTP server over libmicrohttpd 0.9.7x (thread per connection): routes /, /api/events, /api/ to
+ * the application. */
 #include "host/panel/panel_http.h"
 
 #include <arpa/inet.h>
@@ -48,9 +49,12 @@ typedef struct {
 static const struct {
     const char *ext, *type;
 } mime[] = {
-    {".html", "text/html; charset=utf-8"}, {".js", "text/javascript; charset=utf-8"},
-    {".css", "text/css; charset=utf-8"},   {".png", "image/png"},
-    {".svg", "image/svg+xml"},             {".txt", "text/plain; charset=utf-8"},
+    {".html", "text/html; charset=utf-8"},
+    {".js", "text/javascript; charset=utf-8"},
+    {".css", "text/css; charset=utf-8"},
+    {".png", "image/png"},
+    {".svg", "image/svg+xml"},
+    {".txt", "text/plain; charset=utf-8"},
     {".ico", "image/x-icon"},
 };
 
@@ -91,13 +95,18 @@ static int load_page(panel_http_t *h, char *err, size_t err_len)
 {
     DIR *d = opendir(h->cfg.www);
     if (!d)
-        return snprintf(err, err_len, "%s: cannot open the page directory: %s", h->cfg.www, strerror(errno)), -1;
+        return snprintf(err, err_len, "%s: cannot open the page directory: %s", h->cfg.www,
+                        strerror(errno)),
+               -1;
     int rc = 0;
     for (struct dirent *e; rc == 0 && (e = readdir(d));) {
-        if (e->d_name[0] == '.' || !type_of(e->d_name) || strlen(e->d_name) >= sizeof h->files[0].name)
+        if (e->d_name[0] == '.' || !type_of(e->d_name) ||
+            strlen(e->d_name) >= sizeof h->files[0].name)
             continue;
         if (h->nfiles == PANEL_HTTP_FILES_MAX) {
-            rc = (snprintf(err, err_len, "%s: more than %u files", h->cfg.www, PANEL_HTTP_FILES_MAX), -1);
+            rc =
+                (snprintf(err, err_len, "%s: more than %u files", h->cfg.www, PANEL_HTTP_FILES_MAX),
+                 -1);
             break;
         }
         rc = load_file(&h->files[h->nfiles], h->cfg.www, e->d_name, err, err_len);
@@ -150,7 +159,8 @@ static enum MHD_Result send_reply(struct MHD_Connection *c, panel_reply_t *r)
         resp = MHD_create_response_from_fd((size_t)st.st_size, r->fd);
     } else {
         resp = MHD_create_response_from_buffer(r->body_len, r->body ? r->body : (char *)"",
-                                               r->body ? MHD_RESPMEM_MUST_FREE : MHD_RESPMEM_PERSISTENT);
+                                               r->body ? MHD_RESPMEM_MUST_FREE
+                                                       : MHD_RESPMEM_PERSISTENT);
     }
     if (!resp) {
         if (r->fd < 0)
@@ -176,7 +186,8 @@ static ssize_t sse_read(void *cls, uint64_t pos, char *buf, size_t max)
     (void)pos;
     sse_conn_t *s = cls;
     if (s->off == s->len) {
-        long n = panel_sse_next(s->hub, &s->cur, s->pending, sizeof s->pending, PANEL_SSE_KEEPALIVE_MS);
+        long n =
+            panel_sse_next(s->hub, &s->cur, s->pending, sizeof s->pending, PANEL_SSE_KEEPALIVE_MS);
         if (n < 0)
             return MHD_CONTENT_READER_END_OF_STREAM;
         if (n == 0) {
@@ -210,7 +221,8 @@ static enum MHD_Result serve_events(panel_http_t *h, struct MHD_Connection *c)
     static const char hello[] = "retry: 1000\n\n"; /* the browser reconnects after a second */
     memcpy(s->pending, hello, sizeof hello - 1);
     s->len = sizeof hello - 1;
-    struct MHD_Response *resp = MHD_create_response_from_callback(MHD_SIZE_UNKNOWN, 4096, sse_read, s, sse_free);
+    struct MHD_Response *resp =
+        MHD_create_response_from_callback(MHD_SIZE_UNKNOWN, 4096, sse_read, s, sse_free);
     if (!resp) {
         sse_free(s);
         return MHD_NO;
@@ -244,11 +256,13 @@ static bool is_json(const char *type)
     if (!type)
         return false;
     size_t n = strlen("application/json");
-    return !strncasecmp(type, "application/json", n) && (type[n] == '\0' || type[n] == ';' || type[n] == ' ');
+    return !strncasecmp(type, "application/json", n) &&
+           (type[n] == '\0' || type[n] == ';' || type[n] == ' ');
 }
 
-static enum MHD_Result on_request(void *cls, struct MHD_Connection *c, const char *url, const char *method,
-                                  const char *version, const char *upload, size_t *upload_size, void **req_cls)
+static enum MHD_Result on_request(void *cls, struct MHD_Connection *c, const char *url,
+                                  const char *method, const char *version, const char *upload,
+                                  size_t *upload_size, void **req_cls)
 {
     (void)version;
     panel_http_t *h = cls;
@@ -258,7 +272,8 @@ static enum MHD_Result on_request(void *cls, struct MHD_Connection *c, const cha
         if (!rq)
             return MHD_NO;
         *req_cls = rq;
-        const char *cl = MHD_lookup_connection_value(c, MHD_HEADER_KIND, MHD_HTTP_HEADER_CONTENT_LENGTH);
+        const char *cl =
+            MHD_lookup_connection_value(c, MHD_HEADER_KIND, MHD_HTTP_HEADER_CONTENT_LENGTH);
         if (cl && strtoull(cl, NULL, 10) > PANEL_HTTP_BODY_MAX)
             rq->too_large = true;
         return MHD_YES;
@@ -284,26 +299,32 @@ static enum MHD_Result on_request(void *cls, struct MHD_Connection *c, const cha
             panel_reply_error(&r, 405, "%s is not allowed on the page", method);
         else
             serve_file(h, url, &r);
-    } else if (post && !is_json(MHD_lookup_connection_value(c, MHD_HEADER_KIND, MHD_HTTP_HEADER_CONTENT_TYPE))) {
+    } else if (post && !is_json(MHD_lookup_connection_value(c, MHD_HEADER_KIND,
+                                                            MHD_HTTP_HEADER_CONTENT_TYPE))) {
         panel_reply_error(&r, 415, "control requests are JSON: Content-Type: application/json");
     } else {
         panel_token_result_t tr = PANEL_TOKEN_OK;
         if (post)
-            tr = panel_token_check(h->cfg.token, MHD_lookup_connection_value(c, MHD_HEADER_KIND, PANEL_TOKEN_HEADER),
-                                   MHD_lookup_connection_value(c, MHD_HEADER_KIND, MHD_HTTP_HEADER_AUTHORIZATION));
+            tr = panel_token_check(
+                h->cfg.token, MHD_lookup_connection_value(c, MHD_HEADER_KIND, PANEL_TOKEN_HEADER),
+                MHD_lookup_connection_value(c, MHD_HEADER_KIND, MHD_HTTP_HEADER_AUTHORIZATION));
         if (tr == PANEL_TOKEN_MISSING)
-            panel_reply_error(&r, 401, "this panel needs a token on control requests (header " PANEL_TOKEN_HEADER ")");
+            panel_reply_error(
+                &r, 401,
+                "this panel needs a token on control requests (header " PANEL_TOKEN_HEADER ")");
         else if (tr == PANEL_TOKEN_WRONG)
             panel_reply_error(&r, 403, "wrong token");
         else {
-            panel_request_t req = {.method = method, .path = url, .body = rq->body, .body_len = rq->len};
+            panel_request_t req = {
+                .method = method, .path = url, .body = rq->body, .body_len = rq->len};
             h->cfg.api(h->cfg.api_ctx, &req, &r);
         }
     }
     return send_reply(c, &r);
 }
 
-static void on_done(void *cls, struct MHD_Connection *c, void **req_cls, enum MHD_RequestTerminationCode t)
+static void on_done(void *cls, struct MHD_Connection *c, void **req_cls,
+                    enum MHD_RequestTerminationCode t)
 {
     (void)cls, (void)c, (void)t;
     free(*req_cls);
@@ -337,14 +358,14 @@ panel_http_t *panel_http_start(const panel_http_config_t *cfg, char *err, size_t
         panel_http_stop(h);
         return NULL;
     }
-    h->d = MHD_start_daemon(flags, (uint16_t)cfg->port, NULL, NULL, on_request, h,
-                            MHD_OPTION_SOCK_ADDR, (struct sockaddr *)&ss,
-                            MHD_OPTION_CONNECTION_LIMIT, (unsigned)PANEL_HTTP_CONNECTIONS,
-                            MHD_OPTION_CONNECTION_TIMEOUT, 60u,
-                            MHD_OPTION_NOTIFY_COMPLETED, on_done, NULL, MHD_OPTION_END);
+    h->d =
+        MHD_start_daemon(flags, (uint16_t)cfg->port, NULL, NULL, on_request, h,
+                         MHD_OPTION_SOCK_ADDR, (struct sockaddr *)&ss, MHD_OPTION_CONNECTION_LIMIT,
+                         (unsigned)PANEL_HTTP_CONNECTIONS, MHD_OPTION_CONNECTION_TIMEOUT, 60u,
+                         MHD_OPTION_NOTIFY_COMPLETED, on_done, NULL, MHD_OPTION_END);
     if (!h->d) {
-        snprintf(err, err_len, "cannot listen on %s:%u (address in use, or not this machine's?)", cfg->host,
-                 cfg->port);
+        snprintf(err, err_len, "cannot listen on %s:%u (address in use, or not this machine's?)",
+                 cfg->host, cfg->port);
         panel_http_stop(h);
         return NULL;
     }

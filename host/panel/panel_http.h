@@ -1,4 +1,5 @@
-/* The panel's HTTP server over libmicrohttpd: static page, SSE stream, bounded bodies, token check, /api/ dispatch. */
+/* The panel's HTTP server over libmicrohttpd: static page, SSE stream, bounded bodies, token check,
+ * /api/ dispatch. */
 #ifndef PANEL_HTTP_H
 #define PANEL_HTTP_H
 
@@ -9,9 +10,9 @@
 #include "host/panel/panel_sse.h"
 #include "host/panel/panel_token.h"
 
-#define PANEL_HTTP_BODY_MAX 4096u   /* larger request bodies: 413 */
-#define PANEL_HTTP_CONNECTIONS 64u  /* at once (one thread each) */
-#define PANEL_HTTP_FILES_MAX 32u    /* files served from the page directory */
+#define PANEL_HTTP_BODY_MAX 4096u  /* larger request bodies: 413 */
+#define PANEL_HTTP_CONNECTIONS 64u /* at once (one thread each) */
+#define PANEL_HTTP_FILES_MAX 32u   /* files served from the page directory */
 #define PANEL_HTTP_FILE_MAX (1u << 20)
 
 /* One request as the application sees it (body complete, within the limit, token checked for
@@ -57,6 +58,7 @@ size_t panel_http_page_bytes(const panel_http_t *h);
 void panel_http_stop(panel_http_t *h);
 
 /* A JSON reply {"ok":false,"error":"..."} with this status (for the application's errors too). */
-void panel_reply_error(panel_reply_t *out, int status, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
+void panel_reply_error(panel_reply_t *out, int status, const char *fmt, ...)
+    __attribute__((format(printf, 3, 4)));
 
 #endif

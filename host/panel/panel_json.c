@@ -44,11 +44,14 @@ static int put_utf8(char *out, size_t *n, uint32_t cp)
     } else if (cp < 0x800) {
         b[0] = (unsigned char)(0xC0 | (cp >> 6)), b[1] = (unsigned char)(0x80 | (cp & 0x3F)), k = 2;
     } else if (cp < 0x10000) {
-        b[0] = (unsigned char)(0xE0 | (cp >> 12)), b[1] = (unsigned char)(0x80 | ((cp >> 6) & 0x3F));
+        b[0] = (unsigned char)(0xE0 | (cp >> 12)),
+        b[1] = (unsigned char)(0x80 | ((cp >> 6) & 0x3F));
         b[2] = (unsigned char)(0x80 | (cp & 0x3F)), k = 3;
     } else {
-        b[0] = (unsigned char)(0xF0 | (cp >> 18)), b[1] = (unsigned char)(0x80 | ((cp >> 12) & 0x3F));
-        b[2] = (unsigned char)(0x80 | ((cp >> 6) & 0x3F)), b[3] = (unsigned char)(0x80 | (cp & 0x3F)), k = 4;
+        b[0] = (unsigned char)(0xF0 | (cp >> 18)),
+        b[1] = (unsigned char)(0x80 | ((cp >> 12) & 0x3F));
+        b[2] = (unsigned char)(0x80 | ((cp >> 6) & 0x3F)),
+        b[3] = (unsigned char)(0x80 | (cp & 0x3F)), k = 4;
     }
     if (*n + k > PANEL_JSON_MAX_STRING)
         return -1;
@@ -64,8 +67,10 @@ static int hex4(parser_t *p, uint32_t *out)
     uint32_t v = 0;
     for (int i = 0; i < 4; i++) {
         char c = p->s[p->pos + (size_t)i];
-        int h = c >= '0' && c <= '9' ? c - '0' : c >= 'a' && c <= 'f' ? c - 'a' + 10
-                                                  : c >= 'A' && c <= 'F' ? c - 'A' + 10 : -1;
+        int h = c >= '0' && c <= '9'   ? c - '0'
+                : c >= 'a' && c <= 'f' ? c - 'a' + 10
+                : c >= 'A' && c <= 'F' ? c - 'A' + 10
+                                       : -1;
         if (h < 0)
             return fail(p, "\\u needs four hex digits");
         v = v * 16u + (uint32_t)h;
@@ -92,7 +97,8 @@ static size_t utf8_len(const unsigned char *s, size_t avail)
             return 0;
         cp = (cp << 6) | (s[i] & 0x3Fu);
     }
-    if ((k == 3 && (cp < 0x800 || (cp >= 0xD800 && cp <= 0xDFFF))) || (k == 4 && (cp < 0x10000 || cp > 0x10FFFF)))
+    if ((k == 3 && (cp < 0x800 || (cp >= 0xD800 && cp <= 0xDFFF))) ||
+        (k == 4 && (cp < 0x10000 || cp > 0x10FFFF)))
         return 0;
     return k;
 }
@@ -318,7 +324,8 @@ int panel_json_parse(panel_json_doc_t *d, const char *text, size_t len, char *er
     parser_t p = {.d = d, .s = text, .len = len, .err = err, .err_len = err_len};
     d->count = 0;
     if (len > PANEL_JSON_MAX_BYTES) {
-        snprintf(err, err_len, "document too large (%zu bytes, limit %u)", len, PANEL_JSON_MAX_BYTES);
+        snprintf(err, err_len, "document too large (%zu bytes, limit %u)", len,
+                 PANEL_JSON_MAX_BYTES);
         return -1;
     }
     unsigned root;
@@ -354,6 +361,7 @@ const panel_json_node_t *panel_json_child(const panel_json_doc_t *d, const panel
 
 const char *panel_json_type_name(panel_json_type_t t)
 {
-    static const char *const names[] = {"null", "false", "true", "number", "string", "array", "object"};
+    static const char *const names[] = {"null",   "false", "true",  "number",
+                                        "string", "array", "object"};
     return (unsigned)t < sizeof names / sizeof names[0] ? names[t] : "?";
 }

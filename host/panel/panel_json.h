@@ -1,14 +1,15 @@
-/* A small strict JSON parser for the panel's commands: bounded (bytes, nodes, depth), one-line errors. */
+/* A small strict JSON parser for the panel's commands: bounded (bytes, nodes, depth), one-line
+ * errors. */
 #ifndef PANEL_JSON_H
 #define PANEL_JSON_H
 
 #include <stdbool.h>
 #include <stddef.h>
 
-#define PANEL_JSON_MAX_BYTES 4096u  /* larger documents are refused (the HTTP body limit too) */
-#define PANEL_JSON_MAX_NODES 64u    /* values + object keys */
-#define PANEL_JSON_MAX_DEPTH 8u     /* nested objects/arrays */
-#define PANEL_JSON_MAX_STRING 128u  /* decoded bytes of one string (keys included) */
+#define PANEL_JSON_MAX_BYTES 4096u /* larger documents are refused (the HTTP body limit too) */
+#define PANEL_JSON_MAX_NODES 64u   /* values + object keys */
+#define PANEL_JSON_MAX_DEPTH 8u    /* nested objects/arrays */
+#define PANEL_JSON_MAX_STRING 128u /* decoded bytes of one string (keys included) */
 
 typedef enum {
     PANEL_JSON_NULL = 0,
@@ -38,8 +39,8 @@ typedef struct {
     unsigned count; /* nodes[0] is the root */
 } panel_json_doc_t;
 
-/* Parses exactly one JSON value (RFC 8259; UTF-8 checked; duplicate keys refused) from text[0..len).
- * 0, or -1 with "at byte N: problem" in err. */
+/* Parses exactly one JSON value (RFC 8259; UTF-8 checked; duplicate keys refused) from
+ * text[0..len). 0, or -1 with "at byte N: problem" in err. */
 int panel_json_parse(panel_json_doc_t *d, const char *text, size_t len, char *err, size_t err_len);
 
 /* The member `key` of object node `obj`, or NULL. */

@@ -1,4 +1,5 @@
-/* CSV run log: rows collected in a buffer and written whole with write(2), so a killed run leaves whole rows. */
+/* CSV run log: rows collected in a buffer and written whole with write(2), so a killed run leaves
+ * whole rows. */
 #include "host/panel/panel_log.h"
 
 #include <errno.h>
@@ -59,8 +60,8 @@ void panel_log_note(panel_log_t *l, const char *key, const char *value)
         append(l, line, (size_t)n < sizeof line ? (size_t)n : sizeof line - 1);
 }
 
-int panel_log_open(panel_log_t *l, const char *path, sample_kind_t kind, const panel_log_meta_t *meta,
-                   size_t meta_count, char *err, size_t err_len)
+int panel_log_open(panel_log_t *l, const char *path, sample_kind_t kind,
+                   const panel_log_meta_t *meta, size_t meta_count, char *err, size_t err_len)
 {
     memset(l, 0, sizeof *l);
     l->kind = kind;

@@ -1,4 +1,5 @@
-/* Absolute-deadline pacing with a time scale (the small car's loop has no clock seam; the bench's has). */
+/* Absolute-deadline pacing with a time scale (the small car's loop has no clock seam; the bench's
+ * has). */
 #include "host/panel/panel_pace.h"
 
 #include <errno.h>
@@ -25,7 +26,8 @@ void panel_pace_wait(panel_pace_t *p, double t_s)
         return;
     }
     int64_t due = p->start_ns + (int64_t)((t_s - p->t0_s) / p->time_scale * 1e9);
-    struct timespec ts = {.tv_sec = (time_t)(due / 1000000000LL), .tv_nsec = (long)(due % 1000000000LL)};
+    struct timespec ts = {.tv_sec = (time_t)(due / 1000000000LL),
+                          .tv_nsec = (long)(due % 1000000000LL)};
     while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, NULL) == EINTR) {
     }
     int64_t late = mono_ns() - due;
@@ -54,5 +56,6 @@ static int pace_idle(void *ctx, char *err, size_t err_len)
 bench_clock_t panel_pace_bench_clock(panel_pace_t *p, const bench_clock_t *inner)
 {
     p->inner = inner;
-    return (bench_clock_t){.ctx = p, .name = "panel pace", .wait_until = pace_wait_until, .idle = pace_idle};
+    return (bench_clock_t){
+        .ctx = p, .name = "panel pace", .wait_until = pace_wait_until, .idle = pace_idle};
 }

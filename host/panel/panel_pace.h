@@ -1,4 +1,5 @@
-/* Pacing a simulation to the wall clock for the panel: absolute deadlines, a time scale, lateness kept. */
+/* Pacing a simulation to the wall clock for the panel: absolute deadlines, a time scale, lateness
+ * kept. */
 #ifndef PANEL_PACE_H
 #define PANEL_PACE_H
 
@@ -8,13 +9,13 @@
 #include "host/bench/bench_clock.h"
 
 typedef struct {
-    double time_scale;        /* simulated seconds per wall second (> 0) */
-    int64_t start_ns;         /* CLOCK_MONOTONIC at simulated t0 (set by the first wait) */
+    double time_scale; /* simulated seconds per wall second (> 0) */
+    int64_t start_ns;  /* CLOCK_MONOTONIC at simulated t0 (set by the first wait) */
     double t0_s;
     bool started;
     const bench_clock_t *inner; /* bench: the simulated clock run before each wait (or NULL) */
     /* measured, never hidden */
-    uint64_t waits, late;     /* deadlines, and those woken a whole 10 ms or more late */
+    uint64_t waits, late; /* deadlines, and those woken a whole 10 ms or more late */
     int64_t late_max_ns;
 } panel_pace_t;
 

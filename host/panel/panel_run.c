@@ -27,8 +27,8 @@ static int make_dirs(const char *dir)
     return mkdir(buf, 0777) && errno != EEXIST ? -1 : 0;
 }
 
-int panel_run_init(panel_run_t *r, panel_source_t *src, panel_sse_t *hub, const char *dir, char *err,
-                   size_t err_len)
+int panel_run_init(panel_run_t *r, panel_source_t *src, panel_sse_t *hub, const char *dir,
+                   char *err, size_t err_len)
 {
     memset(r, 0, sizeof *r);
     r->src = src;
@@ -36,7 +36,9 @@ int panel_run_init(panel_run_t *r, panel_source_t *src, panel_sse_t *hub, const 
     r->settings = src->defaults;
     snprintf(r->dir, sizeof r->dir, "%s", dir);
     if (make_dirs(dir))
-        return snprintf(err, err_len, "%s: cannot create the log directory: %s", dir, strerror(errno)), -1;
+        return snprintf(err, err_len, "%s: cannot create the log directory: %s", dir,
+                        strerror(errno)),
+               -1;
     DIR *d = opendir(dir);
     if (!d)
         return snprintf(err, err_len, "%s: cannot read: %s", dir, strerror(errno)), -1;
@@ -168,12 +170,13 @@ static void *run_main(void *arg)
     int rc = r->src->run(r->src->ctx, &x->settings, &ring, &r->stop, &x->end, err, sizeof err);
     if (rc)
         snprintf(x->end.end, sizeof x->end.end, "error");
-    if (ring.close(ring.ctx, close_err, sizeof close_err) && !rc) /* drains the ring, closes the log */
+    if (ring.close(ring.ctx, close_err, sizeof close_err) &&
+        !rc) /* drains the ring, closes the log */
         snprintf(err, sizeof err, "%s", close_err), rc = -1;
     FILE *f = fopen(x->csv, "a"); /* how the run ended, after the last row */
     if (f) {
-        fprintf(f, "# end: %s\n# detail: %s\n# firmware: %s\n", x->end.end, rc ? err : x->end.detail,
-                x->end.firmware);
+        fprintf(f, "# end: %s\n# detail: %s\n# firmware: %s\n", x->end.end,
+                rc ? err : x->end.detail, x->end.firmware);
         fclose(f);
     }
     pthread_mutex_lock(&r->mu);
@@ -205,7 +208,9 @@ static int start_locked(panel_run_t *r, char *err, size_t err_len)
         r->thread_joinable = false;
     }
     if (r->nruns == PANEL_RUNS_MAX)
-        return snprintf(err, err_len, "this session has had %u runs: restart the panel", PANEL_RUNS_MAX), 409;
+        return snprintf(err, err_len, "this session has had %u runs: restart the panel",
+                        PANEL_RUNS_MAX),
+               409;
     panel_run_rec_t *x = &r->runs[r->nruns];
     memset(x, 0, sizeof *x);
     x->id = r->next_id;
@@ -215,16 +220,21 @@ static int start_locked(panel_run_t *r, char *err, size_t err_len)
     const panel_settings_t *s = &r->settings;
     char window[64], params[160];
     snprintf(window, sizeof window, "%.3f .. %.3f", s->soc_low_frac, s->soc_high_frac);
-    snprintf(params, sizeof params, "soc_window=%s cs_level=%.3f braking_model=%s time_scale=%g", window,
-             s->cs_soc_frac, s->braking_model ? "on" : "off", s->time_scale);
+    snprintf(params, sizeof params, "soc_window=%s cs_level=%.3f braking_model=%s time_scale=%g",
+             window, s->cs_soc_frac, s->braking_model ? "on" : "off", s->time_scale);
     panel_log_meta_t meta[] = {
-        {"source", r->src->uri},  {"configuration", s->config}, {"mode", s->mode},
+        {"source", r->src->uri},
+        {"configuration", s->config},
+        {"mode", s->mode},
         {"cycle", !strcmp(s->mode, "driver") ? "none (driver dial)" : s->cycle},
-        {"parameters", params},   {"started", x->started},
-        {"firmware", r->src->kind == SAMPLE_HEV && strncmp(r->src->uri, "sim:", 4) ? "the board's (see the end lines)"
-                                                                                    : "host simulation"},
+        {"parameters", params},
+        {"started", x->started},
+        {"firmware", r->src->kind == SAMPLE_HEV && strncmp(r->src->uri, "sim:", 4)
+                         ? "the board's (see the end lines)"
+                         : "host simulation"},
     };
-    if (panel_log_open(&r->log, x->csv, r->src->kind, meta, sizeof meta / sizeof meta[0], err, err_len))
+    if (panel_log_open(&r->log, x->csv, r->src->kind, meta, sizeof meta / sizeof meta[0], err,
+                       err_len))
         return 500;
     panel_feed_init(&r->feed, r->hub, panel_log_bind(&r->log), x->id, &r->ring.ring.dropped);
     r->feed_sink = panel_feed_bind(&r->feed);
@@ -276,8 +286,9 @@ static int command_locked(panel_run_t *r, const panel_command_t *c, char *err, s
         if (r->state != PANEL_RUNNING || strcmp(r->settings.mode, "driver"))
             return snprintf(err, err_len, "the dial works in a driver-mode run only"), 409;
         if (c->dial < r->src->caps.dial_min || c->dial > r->src->caps.dial_max)
-            return snprintf(err, err_len, "'value' must be from %g to %g for this source", r->src->caps.dial_min,
-                            r->src->caps.dial_max), 400;
+            return snprintf(err, err_len, "'value' must be from %g to %g for this source",
+                            r->src->caps.dial_min, r->src->caps.dial_max),
+                   400;
         r->dial = c->dial;
         r->src->dial(r->src->ctx, c->dial);
         return 200;

@@ -1,4 +1,5 @@
-/* The panel's run control: settings, start/stop/dial, one run thread at a time, the logs of the session. */
+/* The panel's run control: settings, start/stop/dial, one run thread at a time, the logs of the
+ * session. */
 #ifndef PANEL_RUN_H
 #define PANEL_RUN_H
 
@@ -17,7 +18,8 @@
 #include "host/sink/sink_thread.h"
 
 #define PANEL_RUNS_MAX 256u
-#define PANEL_RING_SAMPLES (1u << 14) /* samples between the simulation and the feed (about 160 s at 100 Hz) */
+#define PANEL_RING_SAMPLES                                                                         \
+    (1u << 14) /* samples between the simulation and the feed (about 160 s at 100 Hz) */
 
 typedef enum { PANEL_IDLE = 0, PANEL_RUNNING = 1, PANEL_STOPPING = 2 } panel_state_t;
 
@@ -25,11 +27,11 @@ typedef enum { PANEL_IDLE = 0, PANEL_RUNNING = 1, PANEL_STOPPING = 2 } panel_sta
 typedef struct {
     unsigned id;
     char csv[PATH_MAX];
-    char started[32];          /* ISO 8601, UTC */
+    char started[32]; /* ISO 8601, UTC */
     panel_settings_t settings;
     bool finished;
     panel_run_end_t end;
-    char error[256];           /* a failed run: why */
+    char error[256]; /* a failed run: why */
     uint64_t rows, dropped;
 } panel_run_rec_t;
 
@@ -37,10 +39,10 @@ typedef struct {
     pthread_mutex_t mu;
     panel_source_t *src;
     panel_sse_t *hub;
-    char dir[PATH_MAX];        /* where the logs go */
+    char dir[PATH_MAX]; /* where the logs go */
     panel_settings_t settings;
     panel_state_t state;
-    uint64_t version;          /* +1 at every change of state or settings (the page keeps the newest) */
+    uint64_t version; /* +1 at every change of state or settings (the page keeps the newest) */
     double dial;
     volatile sig_atomic_t stop;
     pthread_t thread;
@@ -55,9 +57,10 @@ typedef struct {
     panel_log_t log;
 } panel_run_t;
 
-/* dir: the log directory (created; ids continue after the logs already there). 0, or -1 with err. */
-int panel_run_init(panel_run_t *r, panel_source_t *src, panel_sse_t *hub, const char *dir, char *err,
-                   size_t err_len);
+/* dir: the log directory (created; ids continue after the logs already there). 0, or -1 with err.
+ */
+int panel_run_init(panel_run_t *r, panel_source_t *src, panel_sse_t *hub, const char *dir,
+                   char *err, size_t err_len);
 /* Stops a run in progress, waits for it, frees. */
 void panel_run_shutdown(panel_run_t *r);
 

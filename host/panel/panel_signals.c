@@ -1,13 +1,14 @@
-/* Signal tables of the two kinds of sample (small car, full-scale bench) and their CSV/JSON rows. */
+/* Signal tables of the two kinds of sample (small car, full-scale bench) and their CSV/JSON rows.
+ */
 #include "host/panel/panel_signals.h"
 
 #include <math.h>
 #include <stdio.h>
 
-#define HEV_GET(field)                                   \
-    static double hev_##field(const sample_t *s)         \
-    {                                                    \
-        return (double)s->u.hev.field;                   \
+#define HEV_GET(field)                                                                             \
+    static double hev_##field(const sample_t *s)                                                   \
+    {                                                                                              \
+        return (double)s->u.hev.field;                                                             \
     }
 HEV_GET(t_s)
 HEV_GET(cycle_mps)
@@ -69,12 +70,12 @@ static const panel_signal_t hev_signals[] = {
     {"wheels_w", hev_wheels_w, 2},
 };
 
-#define SUP_GET(name, expr)                              \
-    static double bench_##name(const sample_t *s)        \
-    {                                                    \
-        const bench_sample_t *b = &s->u.bench;           \
-        (void)b;                                         \
-        return (double)(expr);                           \
+#define SUP_GET(name, expr)                                                                        \
+    static double bench_##name(const sample_t *s)                                                  \
+    {                                                                                              \
+        const bench_sample_t *b = &s->u.bench;                                                     \
+        (void)b;                                                                                   \
+        return (double)(expr);                                                                     \
     }
 SUP_GET(t_s, b->sup.t_s)
 SUP_GET(speed_ref_mps, b->sup.speed_ref_mps)
@@ -147,11 +148,13 @@ const panel_signal_t *panel_signals(sample_kind_t kind, size_t *count)
 }
 
 /* Appends with snprintf semantics; false once buf is full. */
-static bool add(char *buf, size_t len, size_t *n, const char *fmt, int prec, const char *str, double v)
+static bool add(char *buf, size_t len, size_t *n, const char *fmt, int prec, const char *str,
+                double v)
 {
     /* fmt is a %s format when str is given, else a %.*f one (cppcheck pairs it with both): */
     /* cppcheck-suppress [invalidPrintfArgType_s,wrongPrintfScanfArgNum] */
-    int k = str ? snprintf(buf + *n, len - *n, fmt, str) : snprintf(buf + *n, len - *n, fmt, prec, v);
+    int k =
+        str ? snprintf(buf + *n, len - *n, fmt, str) : snprintf(buf + *n, len - *n, fmt, prec, v);
     if (k < 0 || (size_t)k >= len - *n)
         return false;
     *n += (size_t)k;

@@ -1,4 +1,5 @@
-/* The signals of a panel sample, once: names with units (CSV header, SSE keys, workbook columns), getters. */
+/* The signals of a panel sample, once: names with units (CSV header, SSE keys, workbook columns),
+ * getters. */
 #ifndef PANEL_SIGNALS_H
 #define PANEL_SIGNALS_H
 
@@ -9,10 +10,11 @@
 typedef struct {
     const char *name; /* unit in the name: speed_mps, motor_a, dm_torque_nm */
     double (*get)(const sample_t *s);
-    int decimals;     /* printed digits after the point */
+    int decimals; /* printed digits after the point */
 } panel_signal_t;
 
-/* The table for a kind of sample (SAMPLE_HEV, SAMPLE_BENCH); *count set. NULL for an unknown kind. */
+/* The table for a kind of sample (SAMPLE_HEV, SAMPLE_BENCH); *count set. NULL for an unknown kind.
+ */
 const panel_signal_t *panel_signals(sample_kind_t kind, size_t *count);
 
 /* Writes "name,name,...\n" (CSV header) into buf; the length, or 0 if buf is too small. */

@@ -29,8 +29,10 @@ static int open_pty(const char *rest, panel_source_t *out, char *err, size_t err
 static int open_bus(const char *rest, panel_source_t *out, char *err, size_t err_len)
 {
     (void)out;
-    snprintf(err, err_len, "--source bus:%.200s: not available yet (the HIL loop [hil] has not landed; "
-                           "use sim:bench)", rest);
+    snprintf(err, err_len,
+             "--source bus:%.200s: not available yet (the HIL loop [hil] has not landed; "
+             "use sim:bench)",
+             rest);
     return -1;
 }
 
@@ -39,11 +41,8 @@ static const struct {
     bool exact;         /* the whole URI (no argument) */
     int (*open)(const char *rest, panel_source_t *out, char *err, size_t err_len);
 } schemes[] = {
-    {"sim:hev", true, open_hev},
-    {"sim:bench", true, open_bench},
-    {"serial:", false, open_serial},
-    {"pty:", false, open_pty},
-    {"bus:", false, open_bus},
+    {"sim:hev", true, open_hev}, {"sim:bench", true, open_bench}, {"serial:", false, open_serial},
+    {"pty:", false, open_pty},   {"bus:", false, open_bus},
 };
 
 int panel_source_open(const char *uri, panel_source_t *out, char *err, size_t err_len)
@@ -63,7 +62,8 @@ int panel_source_open(const char *uri, panel_source_t *out, char *err, size_t er
         out->uri = uri;
         return 0;
     }
-    snprintf(err, err_len, "--source '%.200s' is unknown (sim:hev, sim:bench, serial:DEV, pty:PATH, bus:URI)",
+    snprintf(err, err_len,
+             "--source '%.200s' is unknown (sim:hev, sim:bench, serial:DEV, pty:PATH, bus:URI)",
              uri);
     return -1;
 }

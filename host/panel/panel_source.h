@@ -1,4 +1,5 @@
-/* The panel's source seam: what produces samples (a simulation, a board on a serial port) and takes controls. */
+/* The panel's source seam: what produces samples (a simulation, a board on a serial port) and takes
+ * controls. */
 #ifndef PANEL_SOURCE_H
 #define PANEL_SOURCE_H
 
@@ -15,17 +16,17 @@ typedef struct {
     const char *const *modes;
     const char *const *cycles;
     bool soc_window, cs_level, braking_model, time_scale; /* which settings apply */
-    const char *dial_label;   /* "dial (speed)" or "pedal (torque)" */
-    double dial_min, dial_max;/* the part of -1..1 the dial uses */
-    double dial_full_scale;   /* the dial at 1 means this much (dial_unit) */
+    const char *dial_label;                               /* "dial (speed)" or "pedal (torque)" */
+    double dial_min, dial_max;                            /* the part of -1..1 the dial uses */
+    double dial_full_scale; /* the dial at 1 means this much (dial_unit) */
     const char *dial_unit;
 } panel_source_caps_t;
 
 /* How a run ended (filled by run()). */
 typedef struct {
-    char end[16];        /* "done", "stopped", "fault", "error" */
-    char detail[256];    /* one line: what faulted or failed */
-    char firmware[64];   /* "host simulation" or the board's firmware version */
+    char end[16];      /* "done", "stopped", "fault", "error" */
+    char detail[256];  /* one line: what faulted or failed */
+    char firmware[64]; /* "host simulation" or the board's firmware version */
 } panel_run_end_t;
 
 typedef struct {
@@ -52,7 +53,8 @@ int panel_source_open(const char *uri, panel_source_t *out, char *err, size_t er
 /* The sources (host/panel/panel_src_*.c). */
 int panel_src_hev_open(panel_source_t *out, char *err, size_t err_len);
 int panel_src_bench_open(panel_source_t *out, char *err, size_t err_len);
-int panel_src_serial_open(const char *port, bool pty, panel_source_t *out, char *err, size_t err_len);
+int panel_src_serial_open(const char *port, bool pty, panel_source_t *out, char *err,
+                          size_t err_len);
 
 /* The index of name in a NULL-terminated list, or -1. */
 int panel_name_index(const char *const *names, const char *name);

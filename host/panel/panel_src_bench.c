@@ -1,4 +1,5 @@
-/* Panel source sim:bench: the bench loop against the simulated full-scale bench, paced, the pedal live. */
+/* Panel source sim:bench: the bench loop against the simulated full-scale bench, paced, the pedal
+ * live. */
 #include <limits.h>
 #include <math.h>
 #include <stdio.h>
@@ -19,8 +20,8 @@ static const char *const bench_files[] = {"bench_a", "bench_b", NULL};
 static const char *const bench_modes[] = {"drive-cycle", "driver", NULL};
 
 typedef struct {
-    int pedal_ppm;        /* the live pedal, -1e6 .. 1e6 (atomic: written by the HTTP thread) */
-    float torque_max_nm;  /* the pedal at 1 (the DM's peak torque of the run's bench) */
+    int pedal_ppm;       /* the live pedal, -1e6 .. 1e6 (atomic: written by the HTTP thread) */
+    float torque_max_nm; /* the pedal at 1 (the DM's peak torque of the run's bench) */
 } bench_src_t;
 
 /* Driver seam of driver mode: the pedal from the page, as a torque at the motor shaft. */
@@ -55,7 +56,8 @@ static int load(const panel_settings_t *s, bench_run_t *r, char *err, size_t err
 {
     char path[PATH_MAX];
     snprintf(path, sizeof path, "%s/vehicles/%s.ini", hevlab_data_dir(), s->config);
-    if (vehicle_load(path, &r->v, err, err_len) || plant_file_load(path, &r->v, &r->pp, err, err_len))
+    if (vehicle_load(path, &r->v, err, err_len) ||
+        plant_file_load(path, &r->v, &r->pp, err, err_len))
         return -1;
     if (cycle_load(s->cycle, &r->cyc, err, err_len))
         return -1;
@@ -67,7 +69,8 @@ static int load(const panel_settings_t *s, bench_run_t *r, char *err, size_t err
 }
 
 static int bench_src_run(void *ctx, const panel_settings_t *s, const sample_sink_t *sink,
-                         volatile sig_atomic_t *stop, panel_run_end_t *end, char *err, size_t err_len)
+                         volatile sig_atomic_t *stop, panel_run_end_t *end, char *err,
+                         size_t err_len)
 {
     bench_src_t *b = ctx;
     snprintf(end->firmware, sizeof end->firmware, "host simulation (simulated CiA 402 drives)");
@@ -81,29 +84,44 @@ static int bench_src_run(void *ctx, const panel_settings_t *s, const sample_sink
         driver_if_t pedal = {.ctx = b, .name = "panel pedal", .demand_nm = pedal_demand_nm};
         bool driver = !strcmp(s->mode, "driver");
         supervisor_params_t sp = {.mode = driver ? SUP_MODE_DRIVER : SUP_MODE_DRIVE_CYCLE,
-                                  .braking_model = s->braking_model, .period_us = BENCH_PERIOD_US,
-                                  .period_s = BENCH_PERIOD_US * 1e-6f, .vehicle = &r->v,
-                                  .cycle = &r->cyc.cycle, .driver = pedal,
-                                  .dm_torque_max_nm = r->v.motor_peak_torque_nm, .torque_feedforward = true};
+                                  .braking_model = s->braking_model,
+                                  .period_us = BENCH_PERIOD_US,
+                                  .period_s = BENCH_PERIOD_US * 1e-6f,
+                                  .vehicle = &r->v,
+                                  .cycle = &r->cyc.cycle,
+                                  .driver = pedal,
+                                  .dm_torque_max_nm = r->v.motor_peak_torque_nm,
+                                  .torque_feedforward = true};
         panel_pace_t pace;
         panel_pace_init(&pace, s->time_scale);
         bench_clock_t clock = panel_pace_bench_clock(&pace, &r->sb.clock);
-        bench_loop_config_t lc = {.sup = &sp, .dm = &r->sb.dm, .dyno = &r->sb.dyno, .clock = &clock,
-                                  .meter = &r->sb.meter, .sink = sink,
-                                  .duration_us = (uint64_t)llround(drive_cycle_duration_s(&r->cyc.cycle) * 1e6),
-                                  .record_every = 1, .stop = stop};
+        bench_loop_config_t lc = {
+            .sup = &sp,
+            .dm = &r->sb.dm,
+            .dyno = &r->sb.dyno,
+            .clock = &clock,
+            .meter = &r->sb.meter,
+            .sink = sink,
+            .duration_us = (uint64_t)llround(drive_cycle_duration_s(&r->cyc.cycle) * 1e6),
+            .record_every = 1,
+            .stop = stop};
         bench_loop_result_t res;
         memset(&res, 0, sizeof res);
         rc = bench_loop_run(&lc, &res, err, err_len);
         const char *names[] = {"done", "fault", "error", "stopped"};
-        snprintf(end->end, sizeof end->end, "%s", rc && res.end != BENCH_END_FAULT ? "error" : names[res.end]);
+        snprintf(end->end, sizeof end->end, "%s",
+                 rc && res.end != BENCH_END_FAULT ? "error" : names[res.end]);
         if (res.end == BENCH_END_FAULT)
-            snprintf(end->detail, sizeof end->detail, "%s at t = %.2f s (%s, error code 0x%04x); both drives "
-                     "held at 0 N m", sup_status_name(res.status), (double)res.last.sup.t_s,
+            snprintf(end->detail, sizeof end->detail,
+                     "%s at t = %.2f s (%s, error code 0x%04x); both drives "
+                     "held at 0 N m",
+                     sup_status_name(res.status), (double)res.last.sup.t_s,
                      drive_state_name(res.state.fault_drive_state), res.state.fault_code);
         else if (rc == 0)
-            snprintf(end->detail, sizeof end->detail, "%.1f s, %llu ticks; %llu woke 10 ms late or more "
-                     "(latest %.1f ms)", (double)res.end_t_us * 1e-6, (unsigned long long)res.ticks,
+            snprintf(end->detail, sizeof end->detail,
+                     "%.1f s, %llu ticks; %llu woke 10 ms late or more "
+                     "(latest %.1f ms)",
+                     (double)res.end_t_us * 1e-6, (unsigned long long)res.ticks,
                      (unsigned long long)pace.late, (double)pace.late_max_ns * 1e-6);
         if (res.end == BENCH_END_FAULT)
             rc = 0; /* a fault is a result: its log is kept and the page shows the trip */
@@ -133,12 +151,22 @@ int panel_src_bench_open(panel_source_t *out, char *err, size_t err_len)
     bench_src_t *b = calloc(1, sizeof *b);
     if (!b)
         return snprintf(err, err_len, "sim:bench: out of memory"), -1;
-    *out = (panel_source_t){
-        .ctx = b, .kind = SAMPLE_BENCH,
-        .caps = {.configs = bench_files, .modes = bench_modes, .cycles = cycle_builtin_names,
-                 .braking_model = true, .time_scale = true, .dial_label = "pedal (DM torque)",
-                 .dial_min = -1.0, .dial_max = 1.0, .dial_full_scale = 1.0, .dial_unit = "of peak torque"},
-        .check = bench_check, .run = bench_src_run, .dial = bench_pedal, .destroy = bench_destroy};
+    *out = (panel_source_t){.ctx = b,
+                            .kind = SAMPLE_BENCH,
+                            .caps = {.configs = bench_files,
+                                     .modes = bench_modes,
+                                     .cycles = cycle_builtin_names,
+                                     .braking_model = true,
+                                     .time_scale = true,
+                                     .dial_label = "pedal (DM torque)",
+                                     .dial_min = -1.0,
+                                     .dial_max = 1.0,
+                                     .dial_full_scale = 1.0,
+                                     .dial_unit = "of peak torque"},
+                            .check = bench_check,
+                            .run = bench_src_run,
+                            .dial = bench_pedal,
+                            .destroy = bench_destroy};
     panel_settings_t *d = &out->defaults;
     snprintf(d->config, sizeof d->config, "bench_a");
     snprintf(d->mode, sizeof d->mode, "drive-cycle");

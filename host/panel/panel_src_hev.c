@@ -1,4 +1,5 @@
-/* Panel source sim:hev: the small car's closed loop (host/hev/hev_run) paced to the wall clock, the dial live. */
+/* Panel source sim:hev: the small car's closed loop (host/hev/hev_run) paced to the wall clock, the
+ * dial live. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -52,8 +53,10 @@ static int hev_check(void *ctx, const panel_settings_t *s, char *err, size_t err
 {
     (void)ctx;
     if (panel_name_index(hev_configs, s->config) < 0)
-        return snprintf(err, err_len, "configuration '%s' is unknown (electric, series, parallel, split)",
-                        s->config), -1;
+        return snprintf(err, err_len,
+                        "configuration '%s' is unknown (electric, series, parallel, split)",
+                        s->config),
+               -1;
     if (panel_name_index(hev_modes, s->mode) < 0)
         return snprintf(err, err_len, "mode '%s' is unknown (drive-cycle, driver)", s->mode), -1;
     if (panel_name_index(cycle_builtin_names, s->cycle) < 0)
@@ -89,7 +92,8 @@ static int hev_src_run(void *ctx, const panel_settings_t *s, const sample_sink_t
     }
     int rc = 0;
     if (vcu_validate(&cfg.vcu) != CORE_OK) {
-        snprintf(err, err_len, "the VCU parameters are inconsistent (check the SOC window and CS level)");
+        snprintf(err, err_len,
+                 "the VCU parameters are inconsistent (check the SOC window and CS level)");
         rc = -1;
     } else {
         hev_step_ctx_t c = {.sink = sink, .stop = stop};
@@ -98,8 +102,10 @@ static int hev_src_run(void *ctx, const panel_settings_t *s, const sample_sink_t
         rc = hev_run(&cfg, on_step, &c, &sum, err, err_len);
         snprintf(end->end, sizeof end->end, "%s", rc ? "error" : *stop ? "stopped" : "done");
         if (rc == 0)
-            snprintf(end->detail, sizeof end->detail, "t = %.2f s, SOC %.3f -> %.3f, fuel %.2f g; %llu of %llu "
-                     "steps woke 10 ms late or more", c.last_t_s, sum.soc_start, sum.soc_end, sum.fuel_g,
+            snprintf(end->detail, sizeof end->detail,
+                     "t = %.2f s, SOC %.3f -> %.3f, fuel %.2f g; %llu of %llu "
+                     "steps woke 10 ms late or more",
+                     c.last_t_s, sum.soc_start, sum.soc_end, sum.fuel_g,
                      (unsigned long long)c.pace.late, (unsigned long long)c.pace.waits);
     }
     if (have_cycle)
@@ -126,12 +132,23 @@ int panel_src_hev_open(panel_source_t *out, char *err, size_t err_len)
         return snprintf(err, err_len, "sim:hev: out of memory"), -1;
     vcu_params_t v;
     vcu_defaults(&v, VCU_CONFIG_SERIES);
-    *out = (panel_source_t){
-        .ctx = h, .kind = SAMPLE_HEV,
-        .caps = {.configs = hev_configs, .modes = hev_modes, .cycles = cycle_builtin_names,
-                 .soc_window = true, .cs_level = true, .time_scale = true, .dial_label = "dial (speed)",
-                 .dial_min = 0.0, .dial_max = 1.0, .dial_full_scale = v.dial_max_speed_mps, .dial_unit = "m/s"},
-        .check = hev_check, .run = hev_src_run, .dial = hev_dial, .destroy = hev_destroy};
+    *out = (panel_source_t){.ctx = h,
+                            .kind = SAMPLE_HEV,
+                            .caps = {.configs = hev_configs,
+                                     .modes = hev_modes,
+                                     .cycles = cycle_builtin_names,
+                                     .soc_window = true,
+                                     .cs_level = true,
+                                     .time_scale = true,
+                                     .dial_label = "dial (speed)",
+                                     .dial_min = 0.0,
+                                     .dial_max = 1.0,
+                                     .dial_full_scale = v.dial_max_speed_mps,
+                                     .dial_unit = "m/s"},
+                            .check = hev_check,
+                            .run = hev_src_run,
+                            .dial = hev_dial,
+                            .destroy = hev_destroy};
     panel_settings_t *d = &out->defaults;
     snprintf(d->config, sizeof d->config, "series");
     snprintf(d->mode, sizeof d->mode, "drive-cycle");

@@ -1,4 +1,5 @@
-/* Panel sources serial:DEV and pty:PATH: a VCU board (or hev fil's pseudo-terminal) over the serial protocol. */
+/* Panel sources serial:DEV and pty:PATH: a VCU board (or hev fil's pseudo-terminal) over the serial
+ * protocol. */
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
@@ -13,10 +14,10 @@
 
 #define SERIAL_BAUD 115200u
 #define SERIAL_HEARTBEAT_NS 200000000LL /* well inside the board's dead-man time */
-#define SERIAL_TELEM_MS 20u              /* 50 Hz telemetry from the board */
+#define SERIAL_TELEM_MS 20u             /* 50 Hz telemetry from the board */
 #define SERIAL_ACK_MS 3000
-#define SERIAL_SILENCE_NS 3000000000LL   /* no telemetry this long while running: link lost */
-#define DIAL_FULL_MMPS 4470.0            /* the dial at 1: 10 mph, as the VCU's own dial */
+#define SERIAL_SILENCE_NS 3000000000LL /* no telemetry this long while running: link lost */
+#define DIAL_FULL_MMPS 4470.0          /* the dial at 1: 10 mph, as the VCU's own dial */
 
 static const char *const serial_configs[] = {"electric", "series", "parallel", "split", NULL};
 static const char *const serial_modes[] = {"drive-cycle", "driver", NULL};
@@ -38,8 +39,10 @@ static int serial_check(void *ctx, const panel_settings_t *s, char *err, size_t 
 {
     (void)ctx;
     if (panel_name_index(serial_configs, s->config) < 0)
-        return snprintf(err, err_len, "configuration '%s' is unknown (electric, series, parallel, split)",
-                        s->config), -1;
+        return snprintf(err, err_len,
+                        "configuration '%s' is unknown (electric, series, parallel, split)",
+                        s->config),
+               -1;
     if (panel_name_index(serial_modes, s->mode) < 0)
         return snprintf(err, err_len, "mode '%s' is unknown (drive-cycle, driver)", s->mode), -1;
     if (panel_name_index(serial_cycles, s->cycle) < 0)
@@ -47,7 +50,8 @@ static int serial_check(void *ctx, const panel_settings_t *s, char *err, size_t 
     return 0;
 }
 
-/* The board's telemetry as a small-car sample (what it does not measure is NaN: empty in the log). */
+/* The board's telemetry as a small-car sample (what it does not measure is NaN: empty in the log).
+ */
 static void telemetry_sample(const msg_telemetry_t *t, sample_t *s)
 {
     hev_run_sample_t *x = &s->u.hev;
@@ -93,8 +97,8 @@ static void on_frame(void *ctx, const frame_t *f)
             fd->sink->put(fd->sink->ctx, &s);
         }
     } else if (f->id == MSG_INFO && msg_unpack_info(f->payload, f->len, &info)) {
-        snprintf(fd->firmware, sizeof fd->firmware, "VCU firmware %u.%u, protocol %u", info.fw_version >> 8,
-                 info.fw_version & 0xFFu, info.protocol_version);
+        snprintf(fd->firmware, sizeof fd->firmware, "VCU firmware %u.%u, protocol %u",
+                 info.fw_version >> 8, info.fw_version & 0xFFu, info.protocol_version);
     }
 }
 
@@ -104,12 +108,14 @@ static int command(serial_link_t *l, serial_feed_t *fd, uint8_t id, const uint8_
     int st = serial_link_command(l, id, p, len, SERIAL_ACK_MS, on_frame, fd);
     if (st == MSG_ACK_OK)
         return 0;
-    snprintf(err, err_len, "the board %s %s (%s)", st == SERIAL_LINK_TIMEOUT ? "did not answer" : "refused",
-             what, st == SERIAL_LINK_IO_ERROR ? serial_link_io_error(l) : "see docs/protocol-serial.md");
+    snprintf(err, err_len, "the board %s %s (%s)",
+             st == SERIAL_LINK_TIMEOUT ? "did not answer" : "refused", what,
+             st == SERIAL_LINK_IO_ERROR ? serial_link_io_error(l) : "see docs/protocol-serial.md");
     return -1;
 }
 
-static int set_up(serial_link_t *l, serial_feed_t *fd, const panel_settings_t *s, char *err, size_t err_len)
+static int set_up(serial_link_t *l, serial_feed_t *fd, const panel_settings_t *s, char *err,
+                  size_t err_len)
 {
     uint8_t p[FRAME_MAX_PAYLOAD];
     serial_link_send(l, MSG_HELLO, NULL, 0);
@@ -122,11 +128,14 @@ static int set_up(serial_link_t *l, serial_feed_t *fd, const panel_settings_t *s
     p[0] = 0;
     if (command(l, fd, MSG_SET_CYCLE, p, 1, "the cycle", err, err_len))
         return -1;
-    msg_soc_window_t w = {(uint16_t)lround(s->soc_low_frac * 1000), (uint16_t)lround(s->soc_high_frac * 1000)};
-    if (command(l, fd, MSG_SET_SOC_WINDOW, p, msg_pack_soc_window(p, &w), "the SOC window", err, err_len))
+    msg_soc_window_t w = {(uint16_t)lround(s->soc_low_frac * 1000),
+                          (uint16_t)lround(s->soc_high_frac * 1000)};
+    if (command(l, fd, MSG_SET_SOC_WINDOW, p, msg_pack_soc_window(p, &w), "the SOC window", err,
+                err_len))
         return -1;
     msg_telem_rate_t r = {SERIAL_TELEM_MS};
-    if (command(l, fd, MSG_TELEM_RATE, p, msg_pack_telem_rate(p, &r), "the telemetry rate", err, err_len))
+    if (command(l, fd, MSG_TELEM_RATE, p, msg_pack_telem_rate(p, &r), "the telemetry rate", err,
+                err_len))
         return -1;
     return command(l, fd, MSG_START, NULL, 0, "START", err, err_len);
 }
@@ -176,7 +185,8 @@ static int serial_run(void *ctx, const panel_settings_t *s, const sample_sink_t 
             break;
         } else if (fd.have_last && fd.last.run_state == MSG_RUN_FAULT) {
             snprintf(end->end, sizeof end->end, "fault");
-            snprintf(end->detail, sizeof end->detail, "the board latched faults 0x%04x (docs/protocol-serial.md)",
+            snprintf(end->detail, sizeof end->detail,
+                     "the board latched faults 0x%04x (docs/protocol-serial.md)",
                      fd.last.fault_flags);
             break;
         }
@@ -199,22 +209,33 @@ static void serial_destroy(void *ctx)
     free(ctx);
 }
 
-int panel_src_serial_open(const char *port, bool pty, panel_source_t *out, char *err, size_t err_len)
+int panel_src_serial_open(const char *port, bool pty, panel_source_t *out, char *err,
+                          size_t err_len)
 {
     (void)pty; /* a pseudo-terminal is opened like a tty; the baud rate is ignored there */
     if (access(port, R_OK | W_OK))
-        return snprintf(err, err_len, "%s: %s (is the board plugged in, or hev fil --pty running?)", port,
-                        strerror(errno)), -1;
+        return snprintf(err, err_len, "%s: %s (is the board plugged in, or hev fil --pty running?)",
+                        port, strerror(errno)),
+               -1;
     serial_src_t *s = calloc(1, sizeof *s);
     if (!s)
         return snprintf(err, err_len, "serial: out of memory"), -1;
     snprintf(s->port, sizeof s->port, "%s", port);
-    *out = (panel_source_t){
-        .ctx = s, .kind = SAMPLE_HEV,
-        .caps = {.configs = serial_configs, .modes = serial_modes, .cycles = serial_cycles,
-                 .soc_window = true, .dial_label = "dial (speed)", .dial_min = 0.0, .dial_max = 1.0,
-                 .dial_full_scale = DIAL_FULL_MMPS * 1e-3, .dial_unit = "m/s"},
-        .check = serial_check, .run = serial_run, .dial = serial_dial, .destroy = serial_destroy};
+    *out = (panel_source_t){.ctx = s,
+                            .kind = SAMPLE_HEV,
+                            .caps = {.configs = serial_configs,
+                                     .modes = serial_modes,
+                                     .cycles = serial_cycles,
+                                     .soc_window = true,
+                                     .dial_label = "dial (speed)",
+                                     .dial_min = 0.0,
+                                     .dial_max = 1.0,
+                                     .dial_full_scale = DIAL_FULL_MMPS * 1e-3,
+                                     .dial_unit = "m/s"},
+                            .check = serial_check,
+                            .run = serial_run,
+                            .dial = serial_dial,
+                            .destroy = serial_destroy};
     panel_settings_t *d = &out->defaults;
     snprintf(d->config, sizeof d->config, "series");
     snprintf(d->mode, sizeof d->mode, "drive-cycle");

@@ -93,7 +93,8 @@ long panel_sse_next(panel_sse_t *h, panel_sse_cursor_t *c, char *out, size_t cap
             n = (long)(h->state_len < cap ? h->state_len : cap);
             break;
         }
-        if (h->next_seq - c->seq > PANEL_SSE_SLOTS - 1u) { /* fell behind: skip to the oldest kept */
+        if (h->next_seq - c->seq >
+            PANEL_SSE_SLOTS - 1u) { /* fell behind: skip to the oldest kept */
             h->skipped += h->next_seq - c->seq - (PANEL_SSE_SLOTS - 1u);
             c->seq = h->next_seq - (PANEL_SSE_SLOTS - 1u);
         }

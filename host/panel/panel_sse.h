@@ -1,4 +1,5 @@
-/* Server-Sent Events hub: one publisher, many readers, a bounded backlog; slow readers skip ahead. */
+/* Server-Sent Events hub: one publisher, many readers, a bounded backlog; slow readers skip ahead.
+ */
 #ifndef PANEL_SSE_H
 #define PANEL_SSE_H
 
@@ -7,9 +8,9 @@
 #include <stddef.h>
 #include <stdint.h>
 
-#define PANEL_SSE_SLOTS 64u          /* events kept for readers (a power of two) */
-#define PANEL_SSE_EVENT_MAX 2048u    /* bytes of one formatted event */
-#define PANEL_SSE_KEEPALIVE_MS 1000  /* a comment line when nothing happened for this long */
+#define PANEL_SSE_SLOTS 64u         /* events kept for readers (a power of two) */
+#define PANEL_SSE_EVENT_MAX 2048u   /* bytes of one formatted event */
+#define PANEL_SSE_KEEPALIVE_MS 1000 /* a comment line when nothing happened for this long */
 
 /* Wire format of one event (text/event-stream):
  *   event: NAME\n id: SEQ\n data: JSON\n \n
@@ -24,12 +25,12 @@ typedef struct {
     size_t state_len;
     bool closing;
     unsigned readers;
-    uint64_t published, skipped;     /* events published; events readers missed by falling behind */
+    uint64_t published, skipped; /* events published; events readers missed by falling behind */
 } panel_sse_t;
 
 /* A reader's position (one per connection). */
 typedef struct {
-    uint64_t seq;     /* next event it wants */
+    uint64_t seq; /* next event it wants */
     bool got_state;
 } panel_sse_cursor_t;
 

@@ -17,7 +17,8 @@ int panel_token_generate(panel_token_t *t, char *err, size_t err_len)
         if (n < 0 && errno == EINTR)
             continue;
         if (n <= 0)
-            return snprintf(err, err_len, "cannot make a token: getrandom: %s", strerror(errno)), -1;
+            return snprintf(err, err_len, "cannot make a token: getrandom: %s", strerror(errno)),
+                   -1;
         got += (size_t)n;
     }
     for (size_t i = 0; i < sizeof raw; i++)
@@ -35,7 +36,8 @@ int panel_token_set(panel_token_t *t, const char *token, char *err, size_t err_l
              strchr("._~-", *p) != NULL;
     if (!ok)
         return snprintf(err, err_len, "--token needs %u to %u characters of A-Z a-z 0-9 . _ ~ -",
-                        PANEL_TOKEN_MIN, PANEL_TOKEN_MAX), -1;
+                        PANEL_TOKEN_MIN, PANEL_TOKEN_MAX),
+               -1;
     memcpy(t->token, token, n + 1);
     t->required = true;
     return 0;
@@ -51,7 +53,8 @@ static bool same(const char *a, const char *b)
     return diff == 0 && nb > 0;
 }
 
-panel_token_result_t panel_token_check(const panel_token_t *t, const char *x_token, const char *authorization)
+panel_token_result_t panel_token_check(const panel_token_t *t, const char *x_token,
+                                       const char *authorization)
 {
     if (!t->required)
         return PANEL_TOKEN_OK;

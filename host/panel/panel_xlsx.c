@@ -65,7 +65,9 @@ int panel_xlsx_from_csv(const char *csv_path, const char *xlsx_path, char *err, 
     while (fgets(line, sizeof line, in)) {
         size_t n = strlen(line);
         if (n && line[n - 1] != '\n' && !feof(in)) {
-            rc = (snprintf(err, err_len, "%s: a line longer than %d bytes", csv_path, XLSX_LINE_MAX), -1);
+            rc =
+                (snprintf(err, err_len, "%s: a line longer than %d bytes", csv_path, XLSX_LINE_MAX),
+                 -1);
             break;
         }
         while (n && (line[n - 1] == '\n' || line[n - 1] == '\r'))

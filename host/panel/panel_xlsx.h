@@ -1,4 +1,5 @@
-/* A run's CSV log as an Excel workbook (libxlsxwriter): a "log" sheet with the rows, a "run" sheet with the metadata. */
+/* A run's CSV log as an Excel workbook (libxlsxwriter): a "log" sheet with the rows, a "run" sheet
+ * with the metadata. */
 #ifndef PANEL_XLSX_H
 #define PANEL_XLSX_H
 

@@ -16,11 +16,11 @@ typedef struct {
 
 typedef struct {
     char dir[4096], title[256];
-    unsigned long every;  /* keep every N-th sample */
+    unsigned long every; /* keep every N-th sample */
     unsigned long seen;
     bench_plot_point_t *pts;
     size_t n, cap;
-    bench_sample_t last;  /* the energy bars come from the last sample */
+    bench_sample_t last; /* the energy bars come from the last sample */
     bool have_last;
 } bench_plot_sink_t;
 

@@ -1,4 +1,5 @@
-/* Rows of a text file written whole: gathered in a buffer, written in one piece when it is full and at least once a second. */
+/* Rows of a text file written whole: gathered in a buffer, written in one piece when it is full and
+ * at least once a second. */
 #ifndef ROW_WRITER_H
 #define ROW_WRITER_H
 

@@ -48,5 +48,6 @@ bool sample_ring_pop(sample_ring_t *r, sample_t *out)
 
 uint32_t sample_ring_count(const sample_ring_t *r)
 {
-    return __atomic_load_n(&r->head, __ATOMIC_ACQUIRE) - __atomic_load_n(&r->tail, __ATOMIC_ACQUIRE);
+    return __atomic_load_n(&r->head, __ATOMIC_ACQUIRE) -
+           __atomic_load_n(&r->tail, __ATOMIC_ACQUIRE);
 }

@@ -12,10 +12,10 @@
  * release ordering, so a popped sample is always whole. */
 typedef struct {
     sample_t *slots;
-    uint32_t mask;     /* capacity - 1 (capacity a power of two) */
-    uint32_t head;     /* next slot to write (producer) */
-    uint32_t tail;     /* next slot to read (consumer) */
-    uint64_t dropped;  /* pushes refused because the ring was full (producer-owned) */
+    uint32_t mask;    /* capacity - 1 (capacity a power of two) */
+    uint32_t head;    /* next slot to write (producer) */
+    uint32_t tail;    /* next slot to read (consumer) */
+    uint64_t dropped; /* pushes refused because the ring was full (producer-owned) */
 } sample_ring_t;
 
 /* capacity: a power of two >= 2. 0, or -1 (bad capacity, out of memory). */

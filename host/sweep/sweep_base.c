@@ -35,7 +35,8 @@ int sweep_base_open(sweep_base_t *b, const sweep_file_t *sf, char *err, size_t e
         return 0;
     }
     const char *tmpdir = getenv("TMPDIR");
-    snprintf(b->scratch, sizeof b->scratch, "%s/hevlab-sweep-XXXXXX", tmpdir && *tmpdir ? tmpdir : "/tmp");
+    snprintf(b->scratch, sizeof b->scratch, "%s/hevlab-sweep-XXXXXX",
+             tmpdir && *tmpdir ? tmpdir : "/tmp");
     int fd = mkstemp(b->scratch);
     if (fd < 0) {
         snprintf(err, err_len, "%s: cannot make a scratch file", b->scratch);
@@ -158,8 +159,9 @@ static int check_one(sweep_base_t *b, const sweep_plan_t *pl, const sweep_param_
     if (rc != 0 && !of_a_line)
         return 0; /* a set that does not fit together: the cases with it fail, recorded */
     if (rc != 0)
-        snprintf(err, err_len, "%s:%d: %s = %s: refused by the %s file %s: %s", b->sf->path, p->line,
-                 p->name, value, b->sf->command == SWEEP_CMD_HEV ? "car" : "vehicle", b->sf->base, msg);
+        snprintf(err, err_len, "%s:%d: %s = %s: refused by the %s file %s: %s", b->sf->path,
+                 p->line, p->name, value, b->sf->command == SWEEP_CMD_HEV ? "car" : "vehicle",
+                 b->sf->base, msg);
     return rc;
 }
 

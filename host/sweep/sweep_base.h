@@ -1,4 +1,5 @@
-/* The base file of a sweep: read once, a case's keys applied, checked by the command's own loader. */
+/* The base file of a sweep: read once, a case's keys applied, checked by the command's own loader.
+ */
 #ifndef SWEEP_BASE_H
 #define SWEEP_BASE_H
 

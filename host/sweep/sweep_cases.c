@@ -36,7 +36,8 @@ int sweep_plan_make(sweep_plan_t *pl, const sweep_file_t *sf, char *err, size_t 
         if (sampled(&sf->param[i]) && first_sampled < 0)
             first_sampled = (int)i;
     if (sf->samples > 0 && first_sampled < 0)
-        return fail(err, err_len, sf, 0, "[sweep] samples is given but no parameter is random or lhs");
+        return fail(err, err_len, sf, 0,
+                    "[sweep] samples is given but no parameter is random or lhs");
 
     if (sf->combine == SWEEP_ZIP) {
         sweep_axis_t *a = &pl->axis[pl->axis_count++];
@@ -62,8 +63,9 @@ int sweep_plan_make(sweep_plan_t *pl, const sweep_file_t *sf, char *err, size_t 
                 return fail(err, err_len, sf, sf->param[first_sampled].line,
                             "random and lhs need [sweep] samples = N");
             if (first >= 0 && sf->samples > 0 && (size_t)sf->samples != a->size) {
-                snprintf(msg, sizeof msg, "combine = zip: samples = %ld but the lists have %zu values",
-                         sf->samples, a->size);
+                snprintf(msg, sizeof msg,
+                         "combine = zip: samples = %ld but the lists have %zu values", sf->samples,
+                         a->size);
                 return fail(err, err_len, sf, 0, msg);
             }
             if (first < 0)
@@ -187,14 +189,15 @@ size_t sweep_case_canonical(const sweep_plan_t *pl, const sweep_case_t *c, char 
     for (size_t i = 0; i < c->count; i++)
         order[i] = i;
     for (size_t i = 1; i < c->count; i++) /* insertion sort by name */
-        for (size_t j = i; j > 0 && strcmp(c->param[order[j - 1]]->name, c->param[order[j]]->name) > 0; j--) {
+        for (size_t j = i;
+             j > 0 && strcmp(c->param[order[j - 1]]->name, c->param[order[j]]->name) > 0; j--) {
             size_t t = order[j];
             order[j] = order[j - 1];
             order[j - 1] = t;
         }
     size_t used = 0;
-    int w = snprintf(out, len, "command=%s\nbase=%s\ncycle=%s\n", sweep_command_name(pl->sf->command),
-                     pl->sf->base, c->cycle);
+    int w = snprintf(out, len, "command=%s\nbase=%s\ncycle=%s\n",
+                     sweep_command_name(pl->sf->command), pl->sf->base, c->cycle);
     used = w > 0 ? (size_t)w : 0;
     for (size_t i = 0; i < c->count; i++) {
         w = snprintf(out + (used < len ? used : len), used < len ? len - used : 0, "%s=%s\n",

@@ -1,4 +1,5 @@
-/* The cases of a sweep: grid or zip of lists, ranges and sampled rows, times the cycles; stable ids. */
+/* The cases of a sweep: grid or zip of lists, ranges and sampled rows, times the cycles; stable
+ * ids. */
 #ifndef SWEEP_CASES_H
 #define SWEEP_CASES_H
 
@@ -9,28 +10,28 @@
 #include "host/sweep/sweep_file.h"
 
 typedef struct {
-    size_t size;                  /* values along this axis */
+    size_t size; /* values along this axis */
     size_t nparams;
-    int param[SWEEP_MAX_PARAMS];  /* indices into sf->param that move with this axis */
-    bool cycle;                   /* the cycles axis (always the last, fastest) */
+    int param[SWEEP_MAX_PARAMS]; /* indices into sf->param that move with this axis */
+    bool cycle;                  /* the cycles axis (always the last, fastest) */
 } sweep_axis_t;
 
 typedef struct {
     const sweep_file_t *sf;
-    size_t count;                 /* cases */
-    size_t rows;                  /* rows of the random/lhs design (0: none) */
+    size_t count; /* cases */
+    size_t rows;  /* rows of the random/lhs design (0: none) */
     size_t axis_count;
     sweep_axis_t axis[SWEEP_MAX_PARAMS + 2];
     uint32_t *perm[SWEEP_MAX_PARAMS]; /* the lhs permutation of each lhs parameter */
 } sweep_plan_t;
 
 typedef struct {
-    size_t index;                 /* 0 .. count-1 in plan order */
-    size_t count;                 /* assignments: every [fixed] and [vary] entry, in file order */
+    size_t index; /* 0 .. count-1 in plan order */
+    size_t count; /* assignments: every [fixed] and [vary] entry, in file order */
     const sweep_param_t *param[SWEEP_MAX_PARAMS];
     char value[SWEEP_MAX_PARAMS][SWEEP_VALUE_MAX];
     const char *cycle;
-    char id[17];                  /* 16 hex digits: FNV-1a 64 of the canonical text */
+    char id[17]; /* 16 hex digits: FNV-1a 64 of the canonical text */
 } sweep_case_t;
 
 /* Lays out the cases. Grid: one axis per list/range parameter of the base file (file order),

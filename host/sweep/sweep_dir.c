@@ -56,7 +56,8 @@ int sweep_dir_open(const char *dir, sweep_file_t *sf, sweep_plan_t *pl, char *er
         snprintf(err, err_len, "%s: not a sweep directory (no sweep.ini)", dir);
         return -1;
     }
-    if (sweep_file_load(path, sf, err, err_len) != 0 || sweep_plan_make(pl, sf, err, err_len) != 0) {
+    if (sweep_file_load(path, sf, err, err_len) != 0 ||
+        sweep_plan_make(pl, sf, err, err_len) != 0) {
         sweep_dir_close(sf, pl);
         return -1;
     }
@@ -69,8 +70,8 @@ void sweep_dir_close(sweep_file_t *sf, sweep_plan_t *pl)
     sweep_file_free(sf);
 }
 
-int sweep_dir_todo(const sweep_plan_t *pl, const sweep_records_t *rs, bool retry_failed, size_t **todo,
-                   size_t *n)
+int sweep_dir_todo(const sweep_plan_t *pl, const sweep_records_t *rs, bool retry_failed,
+                   size_t **todo, size_t *n)
 {
     *todo = NULL;
     *n = 0;

@@ -1,4 +1,5 @@
-/* The output directory of a sweep: its copy of the sweep file, its records, the cases still to do. */
+/* The output directory of a sweep: its copy of the sweep file, its records, the cases still to do.
+ */
 #ifndef SWEEP_DIR_H
 #define SWEEP_DIR_H
 
@@ -20,8 +21,8 @@ void sweep_dir_close(sweep_file_t *sf, sweep_plan_t *pl);
 
 /* The indices of the cases without a result (with retry_failed also the failed ones), malloc'd
  * into *todo (NULL when none). 0, or -1 (out of memory). */
-int sweep_dir_todo(const sweep_plan_t *pl, const sweep_records_t *rs, bool retry_failed, size_t **todo,
-                   size_t *n);
+int sweep_dir_todo(const sweep_plan_t *pl, const sweep_records_t *rs, bool retry_failed,
+                   size_t **todo, size_t *n);
 
 /* FNV-1a 64 of a file's bytes as 16 hex digits ("" when unreadable). */
 void sweep_dir_fingerprint(const char *path, char out[17]);

@@ -14,8 +14,10 @@ _Static_assert(sizeof(sweep_combine_t) == sizeof(int), "INI_ENUM stores an int")
 
 enum { M_SAMPLES = 1u << 0 };
 
-static const ini_name_t command_names[] = {
-    {"road", SWEEP_CMD_ROAD}, {"bench sim", SWEEP_CMD_BENCH}, {"hev sim", SWEEP_CMD_HEV}, {NULL, 0}};
+static const ini_name_t command_names[] = {{"road", SWEEP_CMD_ROAD},
+                                           {"bench sim", SWEEP_CMD_BENCH},
+                                           {"hev sim", SWEEP_CMD_HEV},
+                                           {NULL, 0}};
 static const ini_name_t combine_names[] = {{"grid", SWEEP_GRID}, {"zip", SWEEP_ZIP}, {NULL, 0}};
 
 /* Splits s into words at blanks and commas; "..." keeps blanks and commas in a word. Returns the
@@ -193,7 +195,8 @@ static int parse_vary(ini_file_t *f, sweep_param_t *p, const char *value)
         if (n != 3 || !number(w[1], &p->lo) || !number(w[2], &p->hi))
             return ini_file_fail(f, "%s: expected %s LO HI (numbers)", p->name, w[0]);
         if (!(p->lo < p->hi))
-            return ini_file_fail(f, "%s: %s needs LO < HI (got %g, %g)", p->name, w[0], p->lo, p->hi);
+            return ini_file_fail(f, "%s: %s needs LO < HI (got %g, %g)", p->name, w[0], p->lo,
+                                 p->hi);
         p->kind = w[0][0] == 'r' ? SWEEP_RANDOM : SWEEP_LHS;
         return 1;
     }
@@ -209,11 +212,14 @@ static int on_entry(ini_file_t *f, const char *section, const char *name, const 
     if (sf->count == SWEEP_MAX_PARAMS)
         return ini_file_fail(f, "more than %d parameters", SWEEP_MAX_PARAMS);
     if (strlen(name) >= SWEEP_NAME_MAX || !valid_name(name))
-        return ini_file_fail(f, "'%s' is not a parameter name (section.key of the base file, or "
-                                "an option of %s)", name, sweep_command_name(sf->command));
+        return ini_file_fail(f,
+                             "'%s' is not a parameter name (section.key of the base file, or "
+                             "an option of %s)",
+                             name, sweep_command_name(sf->command));
     for (size_t i = 0; i < sf->count; i++)
         if (!strcmp(sf->param[i].name, name))
-            return ini_file_fail(f, "%s is given twice (first on line %d)", name, sf->param[i].line);
+            return ini_file_fail(f, "%s is given twice (first on line %d)", name,
+                                 sf->param[i].line);
     sweep_param_t *p = &sf->param[sf->count++];
     if (fixed)
         sf->fixed_count++;
@@ -239,8 +245,10 @@ static int on_entry(ini_file_t *f, const char *section, const char *name, const 
         if (!o) {
             char names[240];
             sweep_option_names(sf->command, names, sizeof names);
-            return ini_file_fail(f, "'%s' is not an option of %s (%s; or section.key of the base "
-                                    "file)", name, sweep_command_name(sf->command), names);
+            return ini_file_fail(f,
+                                 "'%s' is not an option of %s (%s; or section.key of the base "
+                                 "file)",
+                                 name, sweep_command_name(sf->command), names);
         }
         return check_option(f, o, p);
     }
@@ -261,8 +269,10 @@ int sweep_file_load(const char *path, sweep_file_t *sf, char *err, size_t err_le
         for (size_t i = 0; i < sf->count; i++)
             have = have || !strcmp(sf->param[i].name, "config");
         if (!have) {
-            snprintf(err, err_len, "%s: hev sim needs config (electric, series, parallel or split) "
-                                   "in [fixed] or [vary]", path);
+            snprintf(err, err_len,
+                     "%s: hev sim needs config (electric, series, parallel or split) "
+                     "in [fixed] or [vary]",
+                     path);
             return -1;
         }
     }

@@ -1,4 +1,5 @@
-/* Sweep files (INI): the command, its base file, the cycles, fixed settings and the parameters to vary. */
+/* Sweep files (INI): the command, its base file, the cycles, fixed settings and the parameters to
+ * vary. */
 #ifndef SWEEP_FILE_H
 #define SWEEP_FILE_H
 
@@ -7,14 +8,14 @@
 #include <stddef.h>
 #include <stdint.h>
 
-#define SWEEP_MAX_PARAMS 32      /* [fixed] + [vary] entries */
-#define SWEEP_MAX_LIST 64        /* values of one list */
+#define SWEEP_MAX_PARAMS 32 /* [fixed] + [vary] entries */
+#define SWEEP_MAX_LIST 64   /* values of one list */
 #define SWEEP_MAX_CYCLES 32
-#define SWEEP_MAX_RANGE 1000000  /* values of one range */
+#define SWEEP_MAX_RANGE 1000000 /* values of one range */
 #define SWEEP_MAX_SAMPLES 10000000
 #define SWEEP_MAX_CASES 100000000
-#define SWEEP_NAME_MAX 64        /* "section.key" or an option name, with the NUL */
-#define SWEEP_VALUE_MAX 64       /* one value as text, with the NUL */
+#define SWEEP_NAME_MAX 64  /* "section.key" or an option name, with the NUL */
+#define SWEEP_VALUE_MAX 64 /* one value as text, with the NUL */
 
 typedef enum { SWEEP_CMD_ROAD, SWEEP_CMD_BENCH, SWEEP_CMD_HEV } sweep_command_t;
 typedef enum { SWEEP_GRID, SWEEP_ZIP } sweep_combine_t;
@@ -31,21 +32,21 @@ typedef struct {
     bool fixed;                /* from [fixed]: one value in every case */
     int line;                  /* in the sweep file */
     sweep_kind_t kind;
-    size_t count;              /* values of a list or range (1 for a [fixed] entry) */
+    size_t count;                    /* values of a list or range (1 for a [fixed] entry) */
     char (*values)[SWEEP_VALUE_MAX]; /* list values (malloc'd) */
-    double lo, hi, step;       /* range, random, lhs */
+    double lo, hi, step;             /* range, random, lhs */
 } sweep_param_t;
 
 typedef struct {
     char path[PATH_MAX];
     sweep_command_t command;
-    char base[512];            /* the base file as written: vehicle/bench file or car file */
+    char base[512]; /* the base file as written: vehicle/bench file or car file */
     char cycles[SWEEP_MAX_CYCLES][128];
     size_t cycle_count;
     sweep_combine_t combine;
-    long samples;              /* rows of the random/lhs design; 0 = not given */
+    long samples; /* rows of the random/lhs design; 0 = not given */
     uint32_t seed;
-    bool keep_traces;          /* bench/hev cases keep trace.csv (default: removed) */
+    bool keep_traces;                      /* bench/hev cases keep trace.csv (default: removed) */
     sweep_param_t param[SWEEP_MAX_PARAMS]; /* [fixed] and [vary] entries in file order */
     size_t fixed_count, count;
 } sweep_file_t;

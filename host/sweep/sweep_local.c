@@ -1,4 +1,5 @@
-/* Local engine: forked workers, a shared counter hands out chunks, each case recorded as it ends. */
+/* Local engine: forked workers, a shared counter hands out chunks, each case recorded as it ends.
+ */
 #include "host/sweep/sweep_local.h"
 
 #include <errno.h>
@@ -19,8 +20,8 @@
 #define MAX_WORKERS 256
 
 typedef struct {
-    size_t next;   /* the next todo position to hand out */
-    size_t done;   /* recorded */
+    size_t next; /* the next todo position to hand out */
+    size_t done; /* recorded */
     size_t failed;
 } shared_t;
 
@@ -83,7 +84,8 @@ static pid_t spawn(const sweep_local_opts_t *o, shared_t *sh, int k)
     return pid;
 }
 
-int sweep_local_run(const sweep_local_opts_t *o, sweep_local_result_t *out, char *err, size_t err_len)
+int sweep_local_run(const sweep_local_opts_t *o, sweep_local_result_t *out, char *err,
+                    size_t err_len)
 {
     memset(out, 0, sizeof *out);
     if (o->todo_count == 0)
@@ -91,7 +93,8 @@ int sweep_local_run(const sweep_local_opts_t *o, sweep_local_result_t *out, char
     int jobs = o->jobs < 1 ? 1 : o->jobs > MAX_WORKERS ? MAX_WORKERS : o->jobs;
     if ((size_t)jobs > o->todo_count)
         jobs = (int)o->todo_count;
-    shared_t *sh = mmap(NULL, sizeof *sh, PROT_READ | PROT_WRITE, MAP_SHARED | MAP_ANONYMOUS, -1, 0);
+    shared_t *sh =
+        mmap(NULL, sizeof *sh, PROT_READ | PROT_WRITE, MAP_SHARED | MAP_ANONYMOUS, -1, 0);
     if (sh == MAP_FAILED) {
         snprintf(err, err_len, "sweep: cannot map shared memory: %s", strerror(errno));
         return -1;
@@ -137,7 +140,8 @@ int sweep_local_run(const sweep_local_opts_t *o, sweep_local_result_t *out, char
             if (WIFEXITED(st) && WEXITSTATUS(st) != 0)
                 start_failed = true;
             bool died = WIFSIGNALED(st) && !stopping;
-            if (died && respawns < 2 * jobs && __atomic_load_n(&sh->next, __ATOMIC_RELAXED) < o->todo_count) {
+            if (died && respawns < 2 * jobs &&
+                __atomic_load_n(&sh->next, __ATOMIC_RELAXED) < o->todo_count) {
                 respawns++;
                 pid[k] = spawn(o, sh, next_k++);
                 running += pid[k] > 0;

@@ -67,7 +67,11 @@ bool sweep_option_check(const sweep_option_t *o, const char *value, char *msg, s
         char names[160] = "";
         for (const char *const *w = o->words; *w; w++) {
             size_t u = strlen(names);
-            snprintf(names + u, sizeof names - u, "%s%s", w == o->words ? "" : w[1] ? ", " : " or ", *w);
+            snprintf(names + u, sizeof names - u, "%s%s",
+                     w == o->words ? ""
+                     : w[1]        ? ", "
+                                   : " or ",
+                     *w);
         }
         snprintf(msg, len, "%s '%s' is not %s", o->name, value, names);
         return false;

@@ -1,4 +1,5 @@
-/* The settings of each command a sweep may fix or vary (the options of hevlab road, bench sim, hev sim). */
+/* The settings of each command a sweep may fix or vary (the options of hevlab road, bench sim, hev
+ * sim). */
 #ifndef SWEEP_OPTIONS_H
 #define SWEEP_OPTIONS_H
 

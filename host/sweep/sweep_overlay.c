@@ -23,8 +23,10 @@ int sweep_overlay_read(const char *path, char **text, char *err, size_t err_len)
     bool bad = !buf || ferror(f);
     fclose(f);
     if (bad || n > SWEEP_OVERLAY_MAX_BYTES) {
-        snprintf(err, err_len, "%s: %s", path, !buf ? "out of memory" : bad ? "cannot read"
-                                                     : "larger than 1 MiB");
+        snprintf(err, err_len, "%s: %s", path,
+                 !buf  ? "out of memory"
+                 : bad ? "cannot read"
+                       : "larger than 1 MiB");
         free(buf);
         return -1;
     }
@@ -121,7 +123,8 @@ char *sweep_overlay_apply(const char *base, const sweep_kv_t *kv, size_t n)
             for (size_t i = 0; i < n && !replaced; i++) {
                 const char *key = strchr(kv[i].name, '.');
                 if (!key || !in_section(kv[i].name, sec, sec_len) ||
-                    strlen(key + 1) != (size_t)(kend - p) || strncasecmp(key + 1, p, (size_t)(kend - p)))
+                    strlen(key + 1) != (size_t)(kend - p) ||
+                    strncasecmp(key + 1, p, (size_t)(kend - p)))
                     continue;
                 if (!used[i]) {
                     puts_t(&t, key + 1);

@@ -8,7 +8,7 @@
 #define SWEEP_OVERLAY_MAX_BYTES (1u << 20) /* larger base files are refused */
 
 typedef struct {
-    const char *name;  /* "section.key" */
+    const char *name; /* "section.key" */
     const char *value;
 } sweep_kv_t;
 

@@ -13,8 +13,8 @@ double sweep_progress_now_s(void)
 
 void sweep_progress_init(sweep_progress_t *p, FILE *f, size_t total)
 {
-    *p = (sweep_progress_t){.f = f, .on = isatty(fileno(f)) == 1, .t0_s = sweep_progress_now_s(),
-                            .total = total};
+    *p = (sweep_progress_t){
+        .f = f, .on = isatty(fileno(f)) == 1, .t0_s = sweep_progress_now_s(), .total = total};
 }
 
 void sweep_progress_show(sweep_progress_t *p, size_t done, size_t failed)
@@ -28,8 +28,8 @@ void sweep_progress_show(sweep_progress_t *p, size_t done, size_t failed)
         bar[i] = i < pct * 30 / 100 ? '#' : '.';
     bar[30] = '\0';
     double eta = done > 0 ? t * (double)(p->total - done) / (double)done : 0.0;
-    fprintf(p->f, "\rsweep [%s] %3d%% %zu/%zu cases, %zu failed, %.0f s, ETA %.0f s ", bar, pct, done,
-            p->total, failed, t, eta);
+    fprintf(p->f, "\rsweep [%s] %3d%% %zu/%zu cases, %zu failed, %.0f s, ETA %.0f s ", bar, pct,
+            done, p->total, failed, t, eta);
     fflush(p->f);
     p->shown = true;
 }

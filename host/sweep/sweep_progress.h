@@ -8,7 +8,7 @@
 
 typedef struct {
     FILE *f;
-    bool on;         /* f is a terminal */
+    bool on; /* f is a terminal */
     bool shown;
     double t0_s;
     size_t total;

@@ -1,4 +1,5 @@
-/* Case records: whole lines appended with one write() each; read back into a hash on the case id. */
+/* Case records: whole lines appended with one write() each; read back into a hash on the case id.
+ */
 #include "host/sweep/sweep_record.h"
 
 #include <dirent.h>
@@ -171,7 +172,9 @@ int sweep_records_read(sweep_records_t *rs, const char *dir, char *err, size_t e
     snprintf(path, sizeof path, "%s/parts", dir);
     DIR *d = opendir(path);
     if (!d)
-        return errno == ENOENT ? 0 : (snprintf(err, err_len, "%s: cannot read: %s", path, strerror(errno)), -1);
+        return errno == ENOENT
+                   ? 0
+                   : (snprintf(err, err_len, "%s: cannot read: %s", path, strerror(errno)), -1);
     struct dirent *e;
     int rc = 0;
     while (rc == 0 && (e = readdir(d))) {

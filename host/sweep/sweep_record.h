@@ -1,4 +1,5 @@
-/* Case records of a sweep's outputs: DIR/parts/WRITER.tsv, one whole line per case, and reading them back. */
+/* Case records of a sweep's outputs: DIR/parts/WRITER.tsv, one whole line per case, and reading
+ * them back. */
 #ifndef SWEEP_RECORD_H
 #define SWEEP_RECORD_H
 

@@ -1,4 +1,5 @@
-/* Sweep report: ok cases ranked by one figure; that figure against one parameter through gnuplot. */
+/* Sweep report: ok cases ranked by one figure; that figure against one parameter through gnuplot.
+ */
 #include "host/sweep/sweep_report.h"
 
 #include <limits.h>
@@ -62,7 +63,8 @@ static int plot(const sweep_report_opts_t *o, const sweep_plan_t *pl, const rank
         return EXIT_FAILURE_RUN;
     snprintf(script, len,
              "%s\nset output '%s'\nset grid\nset xlabel '%s'\nset ylabel '%s'\nset key off\n"
-             "set title 'sweep %s: %s against %s (%zu cases)'\nplot '%s' using 1:2 with points pt 7 ps 0.6\n",
+             "set title 'sweep %s: %s against %s (%zu cases)'\nplot '%s' using 1:2 with points pt "
+             "7 ps 0.6\n",
              plot_png_terminal(), png, o->x, y, o->dir, y, o->x, n, dat);
     int rc = plot_run(script, err, sizeof err);
     free(script);
@@ -84,9 +86,10 @@ int sweep_report_run(const sweep_report_opts_t *o)
         free(sf);
         return EXIT_BAD_INPUT;
     }
-    const char *y = o->y ? o->y
-                   : sf->command == SWEEP_CMD_ROAD ? "kwh_per_mi"
-                   : sf->command == SWEEP_CMD_BENCH ? "energy_wh.net" : "fuel_g";
+    const char *y = o->y                             ? o->y
+                    : sf->command == SWEEP_CMD_ROAD  ? "kwh_per_mi"
+                    : sf->command == SWEEP_CMD_BENCH ? "energy_wh.net"
+                                                     : "fuel_g";
     int rc = EXIT_OK;
     const sweep_param_t *xp = NULL;
     for (size_t i = 0; o->x && i < sf->count; i++)
@@ -97,7 +100,8 @@ int sweep_report_run(const sweep_report_opts_t *o)
     sweep_result_t *res = malloc(sizeof *res);
     size_t n = 0;
     if (o->x && !xp) {
-        fprintf(stderr, "hevlab: sweep report: --x %s is not a varied parameter of %s\n", o->x, sf->path);
+        fprintf(stderr, "hevlab: sweep report: --x %s is not a varied parameter of %s\n", o->x,
+                sf->path);
         rc = EXIT_BAD_INPUT;
     } else if (!rk || !res || sweep_records_read(&rs, o->dir, err, sizeof err) != 0) {
         fprintf(stderr, "hevlab: sweep report: %s\n", rk && res ? err : "out of memory");
@@ -122,14 +126,15 @@ int sweep_report_run(const sweep_report_opts_t *o)
     }
     if (rc == EXIT_OK) {
         qsort(rk, n, sizeof *rk, by_y);
-        printf("%s sweep %s: %zu ok cases, best by %s (%s first)\n", sweep_command_name(sf->command),
-               o->dir, n, y, o->maximise ? "largest" : "smallest");
+        printf("%s sweep %s: %zu ok cases, best by %s (%s first)\n",
+               sweep_command_name(sf->command), o->dir, n, y, o->maximise ? "largest" : "smallest");
         size_t best = o->best ? o->best : 5;
         for (size_t k = 0; k < best && k < n; k++) {
             size_t i = o->maximise ? n - 1 - k : k;
             sweep_case_t c;
             sweep_case_get(&pl, rk[i].index, &c);
-            printf("  %zu. case %zu (%s) %s = %.6g: cycle %s", k + 1, rk[i].index, c.id, y, rk[i].y, c.cycle);
+            printf("  %zu. case %zu (%s) %s = %.6g: cycle %s", k + 1, rk[i].index, c.id, y, rk[i].y,
+                   c.cycle);
             for (size_t p = 0; p < c.count; p++)
                 if (!c.param[p]->fixed)
                     printf(", %s = %s", c.param[p]->name, c.value[p]);

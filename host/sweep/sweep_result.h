@@ -11,11 +11,12 @@
 
 typedef struct {
     bool ok;
-    char error[400];  /* one line when !ok */
-    double seconds;   /* wall time of the case (not in the table: it differs run to run) */
+    char error[400]; /* one line when !ok */
+    double seconds;  /* wall time of the case (not in the table: it differs run to run) */
     size_t count;
-    char name[SWEEP_MAX_FIGURES][SWEEP_FIGURE_NAME];   /* "energy_wh.net" */
-    char value[SWEEP_MAX_FIGURES][SWEEP_FIGURE_VALUE]; /* as text, "%.9g" or as the summary wrote it */
+    char name[SWEEP_MAX_FIGURES][SWEEP_FIGURE_NAME]; /* "energy_wh.net" */
+    char value[SWEEP_MAX_FIGURES]
+              [SWEEP_FIGURE_VALUE]; /* as text, "%.9g" or as the summary wrote it */
 } sweep_result_t;
 
 void sweep_result_clear(sweep_result_t *r);
@@ -23,6 +24,7 @@ void sweep_result_clear(sweep_result_t *r);
 void sweep_result_num(sweep_result_t *r, const char *name, double value);
 void sweep_result_text(sweep_result_t *r, const char *name, const char *value);
 /* Marks the case failed with a message (printf-style); blanks replace tabs and newlines. */
-void sweep_result_fail(sweep_result_t *r, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+void sweep_result_fail(sweep_result_t *r, const char *fmt, ...)
+    __attribute__((format(printf, 2, 3)));
 
 #endif

@@ -1,4 +1,5 @@
-/* Road cases in-process: the base vehicle with the case's keys (loaded once per variant), the backward run. */
+/* Road cases in-process: the base vehicle with the case's keys (loaded once per variant), the
+ * backward run. */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -64,7 +65,8 @@ static void figures(sweep_result_t *res, const vehicle_params_t *v, const backwa
     sweep_result_num(res, "mechanical_wh.rolling", l->rolling_j.sum / 3600.0);
     sweep_result_num(res, "mechanical_wh.aero", l->aero_j.sum / 3600.0);
     sweep_result_num(res, "mechanical_wh.grade", l->grade_j.sum / 3600.0);
-    sweep_result_num(res, "mechanical_wh.kinetic_change", (l->kinetic_j - l->kinetic_start_j) / 3600.0);
+    sweep_result_num(res, "mechanical_wh.kinetic_change",
+                     (l->kinetic_j - l->kinetic_start_j) / 3600.0);
     sweep_result_num(res, "mechanical_wh.losses", l->loss_j.sum / 3600.0);
     sweep_result_num(res, "mechanical_wh.aux", l->aux_j.sum / 3600.0);
     sweep_result_num(res, "wh_per_km", km > 0 ? net_wh / km : 0.0);
@@ -80,7 +82,8 @@ static void road_run(sweep_runner_t *r, const sweep_case_t *c, sweep_result_t *r
     size_t used = 0;
     for (size_t i = 0; i < c->count && used < sizeof key; i++)
         if (!c->param[i]->option) {
-            int w = snprintf(key + used, sizeof key - used, "%s=%s\n", c->param[i]->name, c->value[i]);
+            int w =
+                snprintf(key + used, sizeof key - used, "%s=%s\n", c->param[i]->name, c->value[i]);
             used += w > 0 ? (size_t)w : 0;
         }
     key[used < sizeof key ? used : sizeof key - 1] = '\0';
@@ -114,11 +117,13 @@ static void road_run(sweep_runner_t *r, const sweep_case_t *c, sweep_result_t *r
     if (!d)
         return;
     drive_cycle_t cyc = d->cycle;
-    const char *repeat = sweep_case_value(c, "repeat"), *scale = sweep_case_value(c, "scale_max_mph");
+    const char *repeat = sweep_case_value(c, "repeat"),
+               *scale = sweep_case_value(c, "scale_max_mph");
     if (repeat) {
         cyc.repeat_count = (uint16_t)atoi(repeat);
         if (cyc.repeat_count > 1 && d->speed_mps[0] != d->speed_mps[d->count - 1]) {
-            sweep_result_fail(res, "%s: repeat needs a cycle that ends at its starting speed", c->cycle);
+            sweep_result_fail(res, "%s: repeat needs a cycle that ends at its starting speed",
+                              c->cycle);
             return;
         }
     }

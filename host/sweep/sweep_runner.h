@@ -1,4 +1,5 @@
-/* The case-runner seam of a sweep: one case in, one result out (road in-process, sims in a child). */
+/* The case-runner seam of a sweep: one case in, one result out (road in-process, sims in a child).
+ */
 #ifndef SWEEP_RUNNER_H
 #define SWEEP_RUNNER_H
 
@@ -18,7 +19,8 @@ struct sweep_runner {
 
 /* The runner of the plan's command; dir is the sweep's output directory (sim cases write
  * DIR/cases/ID/). NULL with err. */
-sweep_runner_t *sweep_runner_open(const sweep_plan_t *pl, const char *dir, char *err, size_t err_len);
+sweep_runner_t *sweep_runner_open(const sweep_plan_t *pl, const char *dir, char *err,
+                                  size_t err_len);
 
 /* The two kinds (host/sweep/sweep_road.c, host/sweep/sweep_sim.c). */
 sweep_runner_t *sweep_road_open(const sweep_plan_t *pl, char *err, size_t err_len);

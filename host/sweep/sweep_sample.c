@@ -1,4 +1,5 @@
-/* Seeded sampling: splitmix64 over (seed, name, row, stream), Fisher-Yates strata for the hypercube. */
+/* Seeded sampling: splitmix64 over (seed, name, row, stream), Fisher-Yates strata for the
+ * hypercube. */
 #include "host/sweep/sweep_sample.h"
 
 #include <stdlib.h>

@@ -1,4 +1,5 @@
-/* bench sim and hev sim cases: each in a child process through its session, figures from summary.json. */
+/* bench sim and hev sim cases: each in a child process through its session, figures from
+ * summary.json. */
 #include <errno.h>
 #include <fcntl.h>
 #include <limits.h>
@@ -49,7 +50,8 @@ static int on_off_or(const sweep_case_t *c, const char *name, int dflt)
 }
 
 /* In the child: the session, its report and messages into log.txt. Returns the exit status. */
-static int child_case(const sim_runner_t *sr, const sweep_case_t *c, const char *cdir, const char *ini)
+static int child_case(const sim_runner_t *sr, const sweep_case_t *c, const char *cdir,
+                      const char *ini)
 {
     const sweep_file_t *sf = sr->pl->sf;
     char log[PATH_MAX + 16];
@@ -63,11 +65,16 @@ static int child_case(const sim_runner_t *sr, const sweep_case_t *c, const char 
     if (sf->command == SWEEP_CMD_BENCH) {
         const char *mode = sweep_case_value(c, "mode");
         bench_session_opts_t o = {
-            .bench = ini, .cycle = c->cycle, .out = cdir, .driver = "model",
+            .bench = ini,
+            .cycle = c->cycle,
+            .out = cdir,
+            .driver = "model",
             .shaft = sweep_case_value(c, "shaft"),
             .mode = mode && !strcmp(mode, "driver") ? SUP_MODE_DRIVER : SUP_MODE_DRIVE_CYCLE,
-            .brake = on_off_or(c, "brake", -1), .feedforward = on_off_or(c, "feedforward", 1),
-            .period_ms = num_or(c, "period_ms", 10.0), .duration_s = num_or(c, "duration_s", 0.0),
+            .brake = on_off_or(c, "brake", -1),
+            .feedforward = on_off_or(c, "feedforward", 1),
+            .period_ms = num_or(c, "period_ms", 10.0),
+            .duration_s = num_or(c, "duration_s", 0.0),
         };
         return bench_session_run(&o);
     }
@@ -78,11 +85,18 @@ static int child_case(const sim_runner_t *sr, const sweep_case_t *c, const char 
         if (config && !strcmp(config, configs[i]))
             vc = (vcu_config_t)i;
     hev_sim_opts_t o = {
-        .config_name = config, .cycle = c->cycle, .out = cdir, .car = ini,
-        .scale_mph = num_or(c, "scale_mph", 10.0), .soc0 = num_or(c, "soc0", 0.7),
-        .cs_level = num_or(c, "cs_level", 0.5), .have_cs = sweep_case_value(c, "cs_level") != NULL,
-        .trace_hz = sf->keep_traces ? 10.0 : 0.01, .repeat = (long)num_or(c, "repeat", 1),
-        .mode = VCU_MODE_DRIVE_CYCLE, .no_plots = 1,
+        .config_name = config,
+        .cycle = c->cycle,
+        .out = cdir,
+        .car = ini,
+        .scale_mph = num_or(c, "scale_mph", 10.0),
+        .soc0 = num_or(c, "soc0", 0.7),
+        .cs_level = num_or(c, "cs_level", 0.5),
+        .have_cs = sweep_case_value(c, "cs_level") != NULL,
+        .trace_hz = sf->keep_traces ? 10.0 : 0.01,
+        .repeat = (long)num_or(c, "repeat", 1),
+        .mode = VCU_MODE_DRIVE_CYCLE,
+        .no_plots = 1,
     };
     return hev_sim_session_run(&o, vc);
 }
@@ -117,7 +131,8 @@ static void sim_run(sweep_runner_t *r, const sweep_case_t *c, sweep_result_t *re
         sweep_result_fail(res, "%s: cannot create: %s", cdir, strerror(errno));
         return;
     }
-    snprintf(ini, sizeof ini, "%s/%s", cdir, sf->command == SWEEP_CMD_BENCH ? "bench.ini" : "car.ini");
+    snprintf(ini, sizeof ini, "%s/%s", cdir,
+             sf->command == SWEEP_CMD_BENCH ? "bench.ini" : "car.ini");
     char *text = sweep_base_apply(&sr->base, c);
     if (!text || sweep_overlay_write(ini, text, msg, sizeof msg) != 0) {
         sweep_result_fail(res, "%s", text ? msg : "out of memory");
@@ -147,7 +162,8 @@ static void sim_run(sweep_runner_t *r, const sweep_case_t *c, sweep_result_t *re
         unlink(trace);
     }
     if (WIFSIGNALED(st)) {
-        sweep_result_fail(res, "%s stopped by signal %d", sweep_command_name(sf->command), WTERMSIG(st));
+        sweep_result_fail(res, "%s stopped by signal %d", sweep_command_name(sf->command),
+                          WTERMSIG(st));
         return;
     }
     if (WEXITSTATUS(st) != EXIT_OK) {

@@ -1,4 +1,5 @@
-/* Slurm engine: job script and task list, sbatch --array, waiting on squeue and end markers, the task side. */
+/* Slurm engine: job script and task list, sbatch --array, waiting on squeue and end markers, the
+ * task side. */
 #include "host/sweep/sweep_slurm.h"
 
 #include <errno.h>
@@ -22,9 +23,12 @@ double sweep_slurm_case_s(const sweep_plan_t *pl)
     /* docs/performance.md: a backward UDDS ~20-40 us with its vehicle load; a bench sim UDDS
      * ~0.5-1 s; an hev sim UDDS ~0.3-0.5 s. */
     switch (pl->sf->command) {
-    case SWEEP_CMD_ROAD: return 1e-4;
-    case SWEEP_CMD_BENCH: return 1.0;
-    default: return 0.5;
+    case SWEEP_CMD_ROAD:
+        return 1e-4;
+    case SWEEP_CMD_BENCH:
+        return 1.0;
+    default:
+        return 0.5;
     }
 }
 
@@ -60,7 +64,8 @@ static int run_capture(char *const argv[], char *out, size_t len)
     size_t n = 0;
     ssize_t r;
     char sink[256];
-    while ((r = read(fds[0], n + 1 < len ? out + n : sink, n + 1 < len ? len - 1 - n : sizeof sink)) > 0 ||
+    while ((r = read(fds[0], n + 1 < len ? out + n : sink,
+                     n + 1 < len ? len - 1 - n : sizeof sink)) > 0 ||
            (r < 0 && errno == EINTR))
         if (r > 0 && n + 1 < len)
             n += (size_t)r;
@@ -124,7 +129,8 @@ static void shell_quote(FILE *f, const char *s)
 }
 
 int sweep_slurm_submit(const sweep_plan_t *pl, const char *dir, const size_t *todo, size_t n,
-                       const sweep_slurm_opts_t *o, sweep_slurm_job_t *job, char *err, size_t err_len)
+                       const sweep_slurm_opts_t *o, sweep_slurm_job_t *job, char *err,
+                       size_t err_len)
 {
     memset(job, 0, sizeof *job);
     char adir[PATH_MAX], sdir[PATH_MAX + 8], exe[PATH_MAX], cwd[PATH_MAX];
@@ -144,7 +150,8 @@ int sweep_slurm_submit(const sweep_plan_t *pl, const char *dir, const size_t *to
         return -1;
     }
     job->submission = next_submission(sdir);
-    job->chunk = o->chunk ? o->chunk : sweep_slurm_chunk(sweep_slurm_case_s(pl), n, SWEEP_SLURM_TASK_S);
+    job->chunk =
+        o->chunk ? o->chunk : sweep_slurm_chunk(sweep_slurm_case_s(pl), n, SWEEP_SLURM_TASK_S);
     job->tasks = (n + job->chunk - 1) / job->chunk;
     if (job->tasks > SWEEP_SLURM_MAX_TASKS) {
         snprintf(err, err_len, "sweep: %zu tasks of %zu cases: more than %d (a larger --chunk)",
@@ -163,7 +170,8 @@ int sweep_slurm_submit(const sweep_plan_t *pl, const char *dir, const size_t *to
         snprintf(err, err_len, "%s: cannot write: %s", path, strerror(errno));
         return -1;
     }
-    fprintf(f, "#!/bin/sh\n# hevlab sweep: one array task = one line of tasks-%d.txt\n", job->submission);
+    fprintf(f, "#!/bin/sh\n# hevlab sweep: one array task = one line of tasks-%d.txt\n",
+            job->submission);
     fprintf(f, "#SBATCH --job-name=hevlab-sweep\n#SBATCH --output=%s/task-%%A_%%a.out\n", sdir);
     fprintf(f, "cd ");
     shell_quote(f, cwd);
@@ -205,7 +213,8 @@ int sweep_slurm_submit(const sweep_plan_t *pl, const char *dir, const size_t *to
     snprintf(job->job_id, sizeof job->job_id, "%s", out);
     snprintf(path, sizeof path, "%s/jobs.txt", sdir);
     f = fopen(path, "a");
-    if (!f || fprintf(f, "%d %s %zu %zu\n", job->submission, job->job_id, job->tasks, job->chunk) < 0 ||
+    if (!f ||
+        fprintf(f, "%d %s %zu %zu\n", job->submission, job->job_id, job->tasks, job->chunk) < 0 ||
         fclose(f) != 0) {
         snprintf(err, err_len, "%s: cannot write", path);
         return -1;
@@ -318,15 +327,20 @@ int sweep_slurm_task(const char *dir, int submission, long task)
     }
     for (size_t i = 0; rc == EXIT_OK && i < n; i++)
         if (todo[i] >= pl.count) {
-            fprintf(stderr, "hevlab: sweep task: case %zu is beyond the sweep's %zu\n", todo[i], pl.count);
+            fprintf(stderr, "hevlab: sweep task: case %zu is beyond the sweep's %zu\n", todo[i],
+                    pl.count);
             rc = EXIT_BAD_INPUT;
         }
     if (rc == EXIT_OK) {
         const char *cpus = getenv("SLURM_CPUS_PER_TASK"), *job = getenv("SLURM_ARRAY_JOB_ID");
         char writer[128];
         snprintf(writer, sizeof writer, "slurm-%s-%d-%ld", job ? job : "x", submission, task);
-        sweep_local_opts_t o = {.pl = &pl, .dir = dir, .todo = todo, .todo_count = n,
-                                .jobs = cpus ? atoi(cpus) : 1, .writer = writer};
+        sweep_local_opts_t o = {.pl = &pl,
+                                .dir = dir,
+                                .todo = todo,
+                                .todo_count = n,
+                                .jobs = cpus ? atoi(cpus) : 1,
+                                .writer = writer};
         sweep_local_result_t res;
         if (sweep_local_run(&o, &res, err, sizeof err) != 0) {
             fprintf(stderr, "hevlab: %s\n", err);

@@ -7,8 +7,8 @@
 
 #include "host/sweep/sweep_cases.h"
 
-#define SWEEP_SLURM_TASK_S 120.0     /* work per task the chunks aim at */
-#define SWEEP_SLURM_MAX_TASKS 1000   /* Slurm's default MaxArraySize is 1001 */
+#define SWEEP_SLURM_TASK_S 120.0   /* work per task the chunks aim at */
+#define SWEEP_SLURM_MAX_TASKS 1000 /* Slurm's default MaxArraySize is 1001 */
 
 typedef struct {
     const char *partition, *time, *cpus_per_task; /* passed to sbatch as given (may be NULL) */
@@ -16,7 +16,7 @@ typedef struct {
 } sweep_slurm_opts_t;
 
 typedef struct {
-    int submission;   /* K of DIR/slurm/job-K.sh, tasks-K.txt */
+    int submission; /* K of DIR/slurm/job-K.sh, tasks-K.txt */
     char job_id[64];
     size_t tasks, chunk;
 } sweep_slurm_job_t;
@@ -31,7 +31,8 @@ size_t sweep_slurm_chunk(double case_s, size_t n, double task_s);
  * tasks-K.txt (the case indices of each task), submits them with sbatch --array and appends
  * the job to DIR/slurm/jobs.txt. DIR must hold sweep.ini. 0, or -1 with err. */
 int sweep_slurm_submit(const sweep_plan_t *pl, const char *dir, const size_t *todo, size_t n,
-                       const sweep_slurm_opts_t *o, sweep_slurm_job_t *job, char *err, size_t err_len);
+                       const sweep_slurm_opts_t *o, sweep_slurm_job_t *job, char *err,
+                       size_t err_len);
 
 /* Waits until every task of the job has written its end marker, or squeue has not listed the
  * job for 3 s in a row (a task that died). 0, or -1 with err (squeue cannot run). */

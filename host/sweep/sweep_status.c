@@ -1,4 +1,5 @@
-/* Sweep status from the outputs: records against the cases of DIR/sweep.ini, and the engines' traces. */
+/* Sweep status from the outputs: records against the cases of DIR/sweep.ini, and the engines'
+ * traces. */
 #include "host/sweep/sweep_status.h"
 
 #include <errno.h>
@@ -64,9 +65,11 @@ int sweep_status_run(const char *dir, bool json)
         } else {
             printf("%s: %s sweep of %zu cases (base %s)\n", dir, sweep_command_name(sf->command),
                    n.cases, sf->base);
-            printf("  done %zu (ok %zu, failed %zu), running %zu, missing %zu; %s\n", n.ok + n.failed,
-                   n.ok, n.failed, running, n.missing - running,
-                   local ? "a local run is active" : slurm ? "a Slurm job is active" : "no run is active");
+            printf("  done %zu (ok %zu, failed %zu), running %zu, missing %zu; %s\n",
+                   n.ok + n.failed, n.ok, n.failed, running, n.missing - running,
+                   local   ? "a local run is active"
+                   : slurm ? "a Slurm job is active"
+                           : "no run is active");
             sweep_case_t c;
             sweep_result_t *res = malloc(sizeof *res);
             size_t shown = 0;

@@ -69,8 +69,8 @@ static int find_column(column_t *cols, size_t *ncols, const char *name)
     return (int)(*ncols - 1);
 }
 
-static void write_summary(FILE *f, const sweep_plan_t *pl, const sweep_counts_t *n, const column_t *cols,
-                          size_t ncols)
+static void write_summary(FILE *f, const sweep_plan_t *pl, const sweep_counts_t *n,
+                          const column_t *cols, size_t ncols)
 {
     json_out_t j;
     json_begin(&j, f);

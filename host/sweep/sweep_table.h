@@ -9,7 +9,7 @@
 #include "host/sweep/sweep_record.h"
 
 typedef struct {
-    size_t cases;   /* in the sweep file */
+    size_t cases; /* in the sweep file */
     size_t ok, failed;
     size_t started; /* started, no result yet (running, or stopped mid-case) */
     size_t missing; /* no result (started ones included) */

@@ -1,4 +1,5 @@
-/* Strict decimal numbers: the one number syntax of hevlab's input files and command-line options. */
+/* Strict decimal numbers: the one number syntax of hevlab's input files and command-line options.
+ */
 #ifndef DECIMAL_H
 #define DECIMAL_H
 

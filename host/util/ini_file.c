@@ -1,4 +1,5 @@
-/* Strict INI reading shared by the parameter-file loaders (inih with counted lines) and their typed key tables. */
+/* Strict INI reading shared by the parameter-file loaders (inih with counted lines) and their typed
+ * key tables. */
 #include "host/util/ini_file.h"
 
 #include <errno.h>
@@ -48,12 +49,12 @@ bool ini_parse_number(const char *s, double *out)
  * converts back): the keys seen so far, the indentation of the current line, the read error. */
 typedef struct {
     ini_file_t f;
-    char **seen;     /* "section\nname" of every key so far, malloc'd */
+    char **seen; /* "section\nname" of every key so far, malloc'd */
     int *seen_line;
     size_t seen_count, seen_cap;
-    bool indented;   /* the current line starts with a blank (inih: a continuation line) */
-    int read_errno;  /* fgets failed with this (e.g. EISDIR), 0 if not */
-    size_t keys;     /* key = value lines given */
+    bool indented;  /* the current line starts with a blank (inih: a continuation line) */
+    int read_errno; /* fgets failed with this (e.g. EISDIR), 0 if not */
+    size_t keys;    /* key = value lines given */
 } ini_reader_t;
 
 static char *read_line(char *str, int num, void *stream)
@@ -128,8 +129,10 @@ static int dispatch(void *user, const char *section, const char *name, const cha
     if (f->failed)
         return 0;
     if (r->indented)
-        return ini_file_fail(f, "indented line (continuation lines are not supported: start '%s' "
-                                "and every key in the first column)", name);
+        return ini_file_fail(f,
+                             "indented line (continuation lines are not supported: start '%s' "
+                             "and every key in the first column)",
+                             name);
     int first = 0;
     r->keys++;
     if (!remember_key(r, section, name, &first))
@@ -140,8 +143,8 @@ static int dispatch(void *user, const char *section, const char *name, const cha
 
 int ini_file_read(const char *path, ini_key_fn on_key, void *user, char *err, size_t err_len)
 {
-    ini_reader_t r = {.f = {.path = path, .user = user, .err = err, .err_len = err_len,
-                            .on_key = on_key}};
+    ini_reader_t r = {
+        .f = {.path = path, .user = user, .err = err, .err_len = err_len, .on_key = on_key}};
     ini_file_t *f = &r.f;
     char why[128];
     f->file = input_file_open(path, why, sizeof why);
@@ -234,11 +237,21 @@ static int store_number(ini_file_t *f, const ini_key_t *k, void *dst, const char
         return 1;
     }
     switch (k->type) {
-    case INI_FLOAT: *(float *)dst = (float)x; break;
-    case INI_INT: *(int *)dst = (int)x; break;
-    case INI_LONG: *(long *)dst = (long)x; break;
-    case INI_U32: *(uint32_t *)dst = (uint32_t)x; break;
-    default: *(double *)dst = x; break;
+    case INI_FLOAT:
+        *(float *)dst = (float)x;
+        break;
+    case INI_INT:
+        *(int *)dst = (int)x;
+        break;
+    case INI_LONG:
+        *(long *)dst = (long)x;
+        break;
+    case INI_U32:
+        *(uint32_t *)dst = (uint32_t)x;
+        break;
+    default:
+        *(double *)dst = x;
+        break;
     }
     return 1;
 }

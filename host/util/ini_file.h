@@ -1,4 +1,5 @@
-/* Strict INI reading shared by the parameter-file loaders: inih, line numbers, one error, typed key tables. */
+/* Strict INI reading shared by the parameter-file loaders: inih, line numbers, one error, typed key
+ * tables. */
 #ifndef INI_FILE_H
 #define INI_FILE_H
 
@@ -13,8 +14,8 @@ typedef int (*ini_key_fn)(ini_file_t *f, const char *section, const char *name, 
 
 struct ini_file {
     const char *path;
-    void *user;      /* the loader's own context */
-    int line;        /* line being parsed (inih reads one line per reader call) */
+    void *user; /* the loader's own context */
+    int line;   /* line being parsed (inih reads one line per reader call) */
     bool failed;
     int fail_line;
     char *err;

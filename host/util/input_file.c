@@ -1,4 +1,5 @@
-/* Opening an input file (see input_file.h): open without blocking, check the type, then a stream. */
+/* Opening an input file (see input_file.h): open without blocking, check the type, then a stream.
+ */
 #include "host/util/input_file.h"
 
 #include <errno.h>

@@ -1,4 +1,5 @@
-/* Opening an input file: never blocks on a FIFO or a device, refuses anything but a regular file. */
+/* Opening an input file: never blocks on a FIFO or a device, refuses anything but a regular file.
+ */
 #ifndef INPUT_FILE_H
 #define INPUT_FILE_H
 

@@ -12,8 +12,8 @@ typedef struct {
     char closer[16]; /* '}' or ']' for each open level */
 } json_out_t;
 
-void json_begin(json_out_t *j, FILE *f); /* writes "{" */
-void json_end(json_out_t *j);            /* closes the top object, writes "\n" */
+void json_begin(json_out_t *j, FILE *f);              /* writes "{" */
+void json_end(json_out_t *j);                         /* closes the top object, writes "\n" */
 void json_key_object(json_out_t *j, const char *key); /* "key": { */
 void json_key_array(json_out_t *j, const char *key);  /* "key": [ */
 void json_close(json_out_t *j);                       /* } or ] of the innermost */

@@ -1,4 +1,5 @@
-/* Numeric CSV tables with a header row: reader with file:line errors, column lookup, interpolation. */
+/* Numeric CSV tables with a header row: reader with file:line errors, column lookup, interpolation.
+ */
 #include "host/util/trace_csv.h"
 
 #include <errno.h>

@@ -6,8 +6,8 @@
 
 typedef struct {
     size_t rows, cols;
-    char **names;  /* cols column names */
-    double *data;  /* rows x cols, row-major */
+    char **names; /* cols column names */
+    double *data; /* rows x cols, row-major */
 } csv_table_t;
 
 /* Reads FILE: lines starting with '#' are comments, the first other line is the header, every

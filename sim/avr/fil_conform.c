@@ -1,4 +1,5 @@
-/* Conformance replay (see fil_conform.h): the cycle table from the ELF, the host vcu_step() against each AVR step record. */
+/* Conformance replay (see fil_conform.h): the cycle table from the ELF, the host vcu_step() against
+ * each AVR step record. */
 #include "sim/avr/fil_conform.h"
 
 #include <math.h>
@@ -30,7 +31,8 @@ static int load_cycle(fil_conform_t *c, const char *elf, char *err, size_t err_l
     uint32_t addr, size, n_addr;
     uint8_t nb[2];
     if (fil_elf_symbol(elf, "fw_udds_packed", &addr, &size) != 0 ||
-        fil_elf_symbol(elf, "fw_udds_samples", &n_addr, NULL) != 0 || fil_elf_read_flash(elf, n_addr, nb, 2) != 0) {
+        fil_elf_symbol(elf, "fw_udds_samples", &n_addr, NULL) != 0 ||
+        fil_elf_read_flash(elf, n_addr, nb, 2) != 0) {
         snprintf(err, (size_t)err_len, "vcu.elf: no fw_udds_packed/fw_udds_samples");
         return -1;
     }
@@ -46,7 +48,8 @@ static int load_cycle(fil_conform_t *c, const char *elf, char *err, size_t err_l
         return -1;
     }
     /* the integer table the firmware's step reads, derived by the same integer operations */
-    if (vcu_ref_table_init(&c->ref_table, read_packed_raw, c->cycle_packed, n, VCU_SCALED_UDDS_MAX_MMPS) != CORE_OK) {
+    if (vcu_ref_table_init(&c->ref_table, read_packed_raw, c->cycle_packed, n,
+                           VCU_SCALED_UDDS_MAX_MMPS) != CORE_OK) {
         snprintf(err, (size_t)err_len, "vcu.elf: bad cycle table");
         return -1;
     }
@@ -62,7 +65,8 @@ static core_err_t compile(fil_conform_t *c, const settings_t *settings)
     return e;
 }
 
-int fil_conform_load(fil_conform_t *c, const char *vcu_elf, const settings_t *settings, char *err, size_t err_len)
+int fil_conform_load(fil_conform_t *c, const char *vcu_elf, const settings_t *settings, char *err,
+                     size_t err_len)
 {
     if (load_cycle(c, vcu_elf, err, err_len) != 0)
         return -1;
@@ -71,7 +75,8 @@ int fil_conform_load(fil_conform_t *c, const char *vcu_elf, const settings_t *se
         return -1;
     }
     uint32_t size;
-    if (fil_elf_symbol(vcu_elf, "fw_trace", &c->trace_addr, &size) != 0 || size != MSG_TRACE_BYTES) {
+    if (fil_elf_symbol(vcu_elf, "fw_trace", &c->trace_addr, &size) != 0 ||
+        size != MSG_TRACE_BYTES) {
         snprintf(err, (size_t)err_len, "vcu.elf: no fw_trace[%u]", MSG_TRACE_BYTES);
         return -1;
     }
@@ -84,7 +89,8 @@ void fil_conform_step(fil_conform_t *c, const settings_t *settings, uint32_t ste
     if (step == 1 || !c->host_init) {
         compile(c, settings);
         /* SOC_0 from the rested voltage: the firmware takes its first tick's measurement too */
-        vcu_init(&c->host, &c->coef, settings->value[SET_SOC_INIT_PERMILLE] * 1000, in->pack_voltage_mv);
+        vcu_init(&c->host, &c->coef, settings->value[SET_SOC_INIT_PERMILLE] * 1000,
+                 in->pack_voltage_mv);
         c->host_init = true;
         if (step != 1)
             s->conf_gaps++;
@@ -93,10 +99,11 @@ void fil_conform_step(fil_conform_t *c, const settings_t *settings, uint32_t ste
     memset(&h, 0, sizeof h);
     vcu_step(&c->host, &c->coef, in, dt_us, &h);
     s->conf_steps++;
-    bool discrete = h.motor_enable == avr_out->motor_enable && h.engine_ignition == avr_out->engine_ignition &&
-                    h.starter_on == avr_out->starter_on && h.engine_state == avr_out->engine_state &&
-                    h.strategy_phase == avr_out->strategy_phase && h.flags == avr_out->flags &&
-                    h.soc_ppm == avr_out->soc_ppm;
+    bool discrete =
+        h.motor_enable == avr_out->motor_enable && h.engine_ignition == avr_out->engine_ignition &&
+        h.starter_on == avr_out->starter_on && h.engine_state == avr_out->engine_state &&
+        h.strategy_phase == avr_out->strategy_phase && h.flags == avr_out->flags &&
+        h.soc_ppm == avr_out->soc_ppm;
     bool exact = discrete && h.motor_speed_cmd_rpm == avr_out->motor_speed_cmd_rpm &&
                  h.throttle_permille == avr_out->throttle_permille &&
                  h.generator_duty_permille == avr_out->generator_duty_permille &&
@@ -106,10 +113,16 @@ void fil_conform_step(fil_conform_t *c, const settings_t *settings, uint32_t ste
         s->conf_discrete_mismatch++;
     if (exact)
         s->conf_bitexact++;
-    s->conf_max_motor_rpm = fmax(s->conf_max_motor_rpm, fabs((double)h.motor_speed_cmd_rpm - avr_out->motor_speed_cmd_rpm));
-    s->conf_max_throttle = fmax(s->conf_max_throttle, fabs(((double)h.throttle_permille - avr_out->throttle_permille) * 1e-3));
-    s->conf_max_duty = fmax(s->conf_max_duty, fabs(((double)h.generator_duty_permille - avr_out->generator_duty_permille) * 1e-3));
-    s->conf_max_ref_mps = fmax(s->conf_max_ref_mps, fabs(((double)h.ref_speed_mmps - avr_out->ref_speed_mmps) * 1e-3));
+    s->conf_max_motor_rpm = fmax(
+        s->conf_max_motor_rpm, fabs((double)h.motor_speed_cmd_rpm - avr_out->motor_speed_cmd_rpm));
+    s->conf_max_throttle =
+        fmax(s->conf_max_throttle,
+             fabs(((double)h.throttle_permille - avr_out->throttle_permille) * 1e-3));
+    s->conf_max_duty =
+        fmax(s->conf_max_duty,
+             fabs(((double)h.generator_duty_permille - avr_out->generator_duty_permille) * 1e-3));
+    s->conf_max_ref_mps = fmax(s->conf_max_ref_mps,
+                               fabs(((double)h.ref_speed_mmps - avr_out->ref_speed_mmps) * 1e-3));
     int32_t ds = h.soc_ppm - avr_out->soc_ppm;
     if (ds < 0)
         ds = -ds;

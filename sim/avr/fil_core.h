@@ -1,4 +1,5 @@
-/* simavr core set-up for firmware-in-the-loop: load an unmodified ELF, quiet, unpaced, symbol lookup. */
+/* simavr core set-up for firmware-in-the-loop: load an unmodified ELF, quiet, unpaced, symbol
+ * lookup. */
 #ifndef FIL_CORE_H
 #define FIL_CORE_H
 

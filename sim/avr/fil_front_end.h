@@ -1,4 +1,5 @@
-/* VCU board front end of the FIL run: actuator registers and pins -> plant inputs, plant sensors -> ADC pins, gear-lock jumpers. */
+/* VCU board front end of the FIL run: actuator registers and pins -> plant inputs, plant sensors ->
+ * ADC pins, gear-lock jumpers. */
 #ifndef FIL_FRONT_END_H
 #define FIL_FRONT_END_H
 
@@ -10,9 +11,9 @@
 #include "sim/hev/hev_car.h"
 
 typedef struct {
-    avr_t *avr;          /* the VCU core */
-    avr_irq_t *adc[3];   /* pack voltage, pack current, dial (channels of boards/uno/pins.h) */
-    avr_irq_t *jumper[3];/* ring coupled, ring locked, sun locked */
+    avr_t *avr;           /* the VCU core */
+    avr_irq_t *adc[3];    /* pack voltage, pack current, dial (channels of boards/uno/pins.h) */
+    avr_irq_t *jumper[3]; /* ring coupled, ring locked, sun locked */
 } fil_front_end_t;
 
 /* Finds the ADC and jumper IRQs on the VCU core. Returns 0, or -1 with a reason in err. */
@@ -26,7 +27,8 @@ void fil_front_end_sensors(const fil_front_end_t *fe, const hev_car_outputs_t *o
 void fil_front_end_rest(const fil_front_end_t *fe, const hev_car_outputs_t *o);
 /* The driver dial at a share of its travel (clamped to 0..1). */
 void fil_front_end_dial(const fil_front_end_t *fe, double frac);
-/* Gear-lock jumpers fitted as the locks are (also after a reset: simavr forgets external levels). */
+/* Gear-lock jumpers fitted as the locks are (also after a reset: simavr forgets external levels).
+ */
 void fil_front_end_jumpers(const fil_front_end_t *fe, const hev_car_locks_t *locks);
 
 #endif

@@ -1,4 +1,5 @@
-/* Hall signal source (see fil_hall.h): a phase accumulator per channel whose cycle timer lands on each edge. */
+/* Hall signal source (see fil_hall.h): a phase accumulator per channel whose cycle timer lands on
+ * each edge. */
 #include "sim/avr/fil_hall.h"
 
 #include <math.h>
@@ -8,7 +9,8 @@
 
 #include "boards/uno/pins.h"
 
-#define HALL_RECHECK_CYCLES 16000u /* 1 ms: how often a channel with no edge due looks at its frequency */
+#define HALL_RECHECK_CYCLES                                                                        \
+    16000u /* 1 ms: how often a channel with no edge due looks at its frequency */
 
 /* The pin's external level (the port's declared external bits) and its IRQ at h->level. */
 static void hall_drive(fil_hall_ch_t *h)
@@ -52,7 +54,7 @@ static avr_cycle_count_t hall_toggle(avr_t *avr, avr_cycle_count_t when, void *p
     if (h->level)
         *h->ext |= (uint8_t)(1u << h->bit);
     else
-        *h->ext &= (uint8_t)~(1u << h->bit);
+        *h->ext &= (uint8_t) ~(1u << h->bit);
     hall_drive(h);
     return when + hall_wait(h);
 }
@@ -69,13 +71,14 @@ static void hall_arm(fil_hall_ch_t *h)
 
 int fil_hall_init(fil_hall_t *h, fil_core_t *spd, char *err, size_t err_len)
 {
-    static const char ports[FIL_HALL_CHANNELS] = {BOARD_PIN_HALL_MOTOR_PORT, BOARD_PIN_HALL_ENGINE_PORT,
-                                                  BOARD_PIN_HALL_GEN_PORT};
-    static const uint8_t bits[FIL_HALL_CHANNELS] = {BOARD_PIN_HALL_MOTOR_BIT, BOARD_PIN_HALL_ENGINE_BIT,
-                                                    BOARD_PIN_HALL_GEN_BIT};
+    static const char ports[FIL_HALL_CHANNELS] = {
+        BOARD_PIN_HALL_MOTOR_PORT, BOARD_PIN_HALL_ENGINE_PORT, BOARD_PIN_HALL_GEN_PORT};
+    static const uint8_t bits[FIL_HALL_CHANNELS] = {
+        BOARD_PIN_HALL_MOTOR_BIT, BOARD_PIN_HALL_ENGINE_BIT, BOARD_PIN_HALL_GEN_BIT};
     h->ext_b = h->ext_d = 0;
     for (int i = 0; i < FIL_HALL_CHANNELS; i++) {
-        h->ch[i].pin = fil_core_irq(spd, AVR_IOCTL_IOPORT_GETIRQ(ports[i]), IOPORT_IRQ_PIN0 + bits[i], err, err_len);
+        h->ch[i].pin = fil_core_irq(spd, AVR_IOCTL_IOPORT_GETIRQ(ports[i]),
+                                    IOPORT_IRQ_PIN0 + bits[i], err, err_len);
         if (!h->ch[i].pin)
             return -1;
     }

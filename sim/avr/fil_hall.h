@@ -1,4 +1,5 @@
-/* Hall signal source of the FIL run: three pulse trains into the speed core's capture pins, edges exactly timed. */
+/* Hall signal source of the FIL run: three pulse trains into the speed core's capture pins, edges
+ * exactly timed. */
 #ifndef FIL_HALL_H
 #define FIL_HALL_H
 
@@ -14,14 +15,14 @@
 #define FIL_HALL_CHANNELS 3 /* motor (ICP1), engine (INT0), generator (INT1): boards/uno/pins.h */
 
 typedef struct {
-    avr_t *avr;             /* the speed core */
-    avr_irq_t *pin;         /* the Hall input pin's IRQ */
-    char port;              /* 'B' or 'D' */
+    avr_t *avr;     /* the speed core */
+    avr_irq_t *pin; /* the Hall input pin's IRQ */
+    char port;      /* 'B' or 'D' */
     uint8_t bit;
-    uint8_t *ext;           /* the port's declared external levels (shared by the channels of a port) */
-    uint8_t ext_mask;       /* the Hall pins of that port */
-    double hz;              /* pulse frequency now */
-    double phase;           /* progress to the next edge, 0..1 (half periods) */
+    uint8_t *ext;     /* the port's declared external levels (shared by the channels of a port) */
+    uint8_t ext_mask; /* the Hall pins of that port */
+    double hz;        /* pulse frequency now */
+    double phase;     /* progress to the next edge, 0..1 (half periods) */
     avr_cycle_count_t last; /* speed-core cycle of the last update */
     bool level;
 } fil_hall_ch_t;

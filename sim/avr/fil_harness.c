@@ -1,4 +1,5 @@
-/* Firmware-in-the-loop run (see fil_harness.h): wires the parts (scheduler, Hall source, front end, PC side, scenarios, replay, profiler) to the two cores and the car. */
+/* Firmware-in-the-loop run (see fil_harness.h): wires the parts (scheduler, Hall source, front end,
+ * PC side, scenarios, replay, profiler) to the two cores and the car. */
 #include "sim/avr/fil_harness.h"
 
 #include <math.h>
@@ -43,13 +44,14 @@ typedef struct {
     fil_profiler_t prof;
     hev_car_t *car;
     hev_car_locks_t locks;
-    uint32_t last_step;           /* the last step record read */
+    uint32_t last_step; /* the last step record read */
     int prev_engine_state;
     bool first_sample;
-    avr_cycle_count_t plant_last; /* VCU cycle of the last plant step (simavr's reset cancels timers) */
+    avr_cycle_count_t
+        plant_last; /* VCU cycle of the last plant step (simavr's reset cancels timers) */
     char *err;
     size_t err_len;
-    int fail;                     /* 1: the sample callback stopped the run, 2: the plant failed */
+    int fail; /* 1: the sample callback stopped the run, 2: the plant failed */
 } fil_t;
 
 static double wall_now(void)
@@ -79,14 +81,17 @@ static void emit_sample(fil_t *f, const vcu_outputs_t *vo, bool run)
     hev_run_sample_t x;
     hev_record_fill(&x, fil_sched_run_s(&f->sched, 0.0), vo, o);
     if (f->cfg->mode == FIL_MODE_CYCLE) /* the step's instant: its sample is read 10 ms after it */
-        x.cycle_mps = drive_cycle_speed_mps(&f->conf.cycle, (float)(x.t_s - 0.01 > 0.0 ? x.t_s - 0.01 : 0.0));
+        x.cycle_mps =
+            drive_cycle_speed_mps(&f->conf.cycle, (float)(x.t_s - 0.01 > 0.0 ? x.t_s - 0.01 : 0.0));
     summary_add(f, &x, 0.01);
     if (f->on_sample && f->on_sample(f->ctx, &x) != 0)
         f->fail = 1;
 }
 
-/* ---- test points ------------------------------------------------------------------------------- */
-/* The VCU's test point rises at the start of a step: the record of the previous step is complete. */
+/* ---- test points -------------------------------------------------------------------------------
+ */
+/* The VCU's test point rises at the start of a step: the record of the previous step is complete.
+ */
 static void on_vcu_tp(avr_irq_t *irq, uint32_t value, void *param)
 {
     (void)irq;
@@ -119,7 +124,8 @@ static void on_spd_tp(avr_irq_t *irq, uint32_t value, void *param)
     fil_profiler_speed_tp(&f->prof, value != 0, f->spd.avr->cycle);
 }
 
-/* ---- resets: what simavr's reset of a core forgets ----------------------------------------------- */
+/* ---- resets: what simavr's reset of a core forgets
+ * ----------------------------------------------- */
 /* The VCU: external pin levels and the extint polling mode. */
 static void vcu_pins_after_reset(fil_t *f)
 {
@@ -139,7 +145,8 @@ static void spd_reset(void *param)
     fil_hall_after_reset(&f->hall);
 }
 
-/* ---- PC-side hooks ------------------------------------------------------------------------------- */
+/* ---- PC-side hooks
+ * ------------------------------------------------------------------------------- */
 static void pc_on_boot(void *param)
 {
     vcu_pins_after_reset(param); /* simavr's reset forgot the external pin levels */
@@ -160,7 +167,8 @@ static void pc_on_io_step(void *param, const vcu_outputs_t *out, bool run)
     emit_sample(param, out, run);
 }
 
-/* ---- plant: every 1 ms of VCU time --------------------------------------------------------------- */
+/* ---- plant: every 1 ms of VCU time
+ * --------------------------------------------------------------- */
 static avr_cycle_count_t plant_step(avr_t *avr, avr_cycle_count_t when, void *param)
 {
     fil_t *f = param;
@@ -187,7 +195,8 @@ static avr_cycle_count_t plant_step(avr_t *avr, avr_cycle_count_t when, void *pa
     return when + PLANT_STEP_CYCLES;
 }
 
-/* ---- set-up -------------------------------------------------------------------------------------- */
+/* ---- set-up
+ * -------------------------------------------------------------------------------------- */
 static void program_eeprom(fil_t *f)
 {
     uint8_t img[SETTINGS_IMAGE_BYTES];
@@ -225,7 +234,8 @@ static int setup(fil_t *f, fil_config_t *cfg_rw)
     settings_t *s = &cfg_rw->settings;
     settings_set(s, SET_CONFIG, (int32_t)c->config);
     settings_set(s, SET_MODE, c->mode == FIL_MODE_IO ? 2 : (int32_t)c->mode);
-    settings_set(s, SET_SOC_INIT_PERMILLE, c->vcu_soc0_ocv ? -1 : (int32_t)lround(c->soc0_frac * 1000.0));
+    settings_set(s, SET_SOC_INIT_PERMILLE,
+                 c->vcu_soc0_ocv ? -1 : (int32_t)lround(c->soc0_frac * 1000.0));
     settings_set(s, SET_MOTOR_EPR, (int32_t)lround(2.0 * c->car.motor_hall_ppr)); /* both edges */
     settings_set(s, SET_ENGINE_EPR, (int32_t)lround(2.0 * c->car.engine_hall_ppr));
     settings_set(s, SET_GEN_EPR, (int32_t)lround(2.0 * c->car.gen_hall_ppr));
@@ -243,7 +253,8 @@ static int setup(fil_t *f, fil_config_t *cfg_rw)
         return -1;
     fil_pc_io_init(&f->pc, &f->conf.coef, s->value[SET_SOC_INIT_PERMILLE] * 1000);
     if (fil_profiler_init(&f->prof, c, f->sum, f->err, f->err_len) != 0 ||
-        fil_profiler_paint(&f->prof, &f->vcu, &f->spd, c->vcu_elf, c->speed_elf, f->err, f->err_len) != 0)
+        fil_profiler_paint(&f->prof, &f->vcu, &f->spd, c->vcu_elf, c->speed_elf, f->err,
+                           f->err_len) != 0)
         return -1;
     program_eeprom(f);
     if (fil_twi_bridge_init(&f->bridge, f->vcu.avr, f->spd.avr, f->err, f->err_len) != 0)
@@ -254,7 +265,8 @@ static int setup(fil_t *f, fil_config_t *cfg_rw)
     if (!f->car)
         return -1;
     /* VCU core: front end, PC side on its UART, test points of both cores */
-    static const fil_pc_hooks_t hooks_proto = {NULL, pc_on_boot, pc_on_info, pc_on_telemetry, pc_on_io_step};
+    static const fil_pc_hooks_t hooks_proto = {NULL, pc_on_boot, pc_on_info, pc_on_telemetry,
+                                               pc_on_io_step};
     fil_pc_hooks_t hooks = hooks_proto;
     hooks.ctx = f;
     avr_irq_t *tp_vcu, *tp_spd;
@@ -277,7 +289,8 @@ static int setup(fil_t *f, fil_config_t *cfg_rw)
     return fil_pc_start(&f->pc, f->err, f->err_len);
 }
 
-/* ---- the run ------------------------------------------------------------------------------------- */
+/* ---- the run
+ * ------------------------------------------------------------------------------------- */
 static void finish(fil_t *f, double wall0)
 {
     fil_summary_t *sum = f->sum;
@@ -316,8 +329,8 @@ static void finish(fil_t *f, double wall0)
     fil_conform_free(&f->conf);
 }
 
-int fil_run(const fil_config_t *cfg_in, hev_run_sample_fn on_sample, void *ctx, fil_summary_t *sum, char *err,
-            size_t err_len)
+int fil_run(const fil_config_t *cfg_in, hev_run_sample_fn on_sample, void *ctx, fil_summary_t *sum,
+            char *err, size_t err_len)
 {
     fil_config_t cfg = *cfg_in;
     fil_t *f = calloc(1, sizeof *f);
@@ -326,7 +339,8 @@ int fil_run(const fil_config_t *cfg_in, hev_run_sample_fn on_sample, void *ctx, 
         return -1;
     }
     memset(sum, 0, sizeof *sum);
-    sum->deadman_fault_s = sum->motor_zero_s = sum->watchdog_info_s = sum->speed_link_fault_s = -1.0;
+    sum->deadman_fault_s = sum->motor_zero_s = sum->watchdog_info_s = sum->speed_link_fault_s =
+        -1.0;
     sum->soc_before_reset_ppm = sum->soc_after_reset_ppm = -1;
     f->cfg = &cfg;
     f->sum = sum;
@@ -360,18 +374,20 @@ int fil_run(const fil_config_t *cfg_in, hev_run_sample_fn on_sample, void *ctx, 
         int st = avr_run(next);
         fil_profiler_after(&f->prof, next, &insn);
         if (st == cpu_Crashed || st == cpu_Done) {
-            snprintf(err, (size_t)err_len, "%s core stopped (state %d) at %.3f s", next == a ? "vcu" : "speed", st,
-                     (double)next->cycle / FIL_F_CPU_HZ);
+            snprintf(err, (size_t)err_len, "%s core stopped (state %d) at %.3f s",
+                     next == a ? "vcu" : "speed", st, (double)next->cycle / FIL_F_CPU_HZ);
             rc = -1;
         }
         if (f->sched.running_seen && fil_sched_run_s(&f->sched, 0.0) >= cfg.seconds)
             break;
         if (a->cycle >= end && !f->sched.running_seen) {
-            snprintf(err, (size_t)err_len, "the VCU never started running (faults 0x%04x, run state %u)",
+            snprintf(err, (size_t)err_len,
+                     "the VCU never started running (faults 0x%04x, run state %u)",
                      sum->faults_seen, sum->last_run_state);
             rc = -1;
         }
-        if (cfg.pty && ((a->cycle & 0x3FFFu) < 8u)) { /* pace to real time for a human at the other end */
+        if (cfg.pty &&
+            ((a->cycle & 0x3FFFu) < 8u)) { /* pace to real time for a human at the other end */
             double ahead = fil_sched_s(&f->sched) - (wall_now() - wall0);
             if (ahead > 0.002)
                 usleep((useconds_t)(ahead * 1e6));

@@ -1,4 +1,5 @@
-/* Firmware-in-the-loop run: both unmodified AVR images in simavr, TWI bridged, the hev-sim car attached as parts. */
+/* Firmware-in-the-loop run: both unmodified AVR images in simavr, TWI bridged, the hev-sim car
+ * attached as parts. */
 #ifndef FIL_HARNESS_H
 #define FIL_HARNESS_H
 

@@ -1,4 +1,5 @@
-/* PC side of the FIL run (see fil_pc.h): frames out through a paced byte queue, frames in with sequence checks. */
+/* PC side of the FIL run (see fil_pc.h): frames out through a paced byte queue, frames in with
+ * sequence checks. */
 #include "sim/avr/fil_pc.h"
 
 #include <errno.h>
@@ -16,7 +17,8 @@
 
 #define UART_BYTE_CYCLES 1500u /* simavr 1.6 models 11 bits per byte at 115200: 1496 cycles */
 #define HEARTBEAT_MS 100u
-#define BOOT_STOP_S 0.3  /* STOP + HELLO after boot: acknowledges boot faults (settings defaults, watchdog) */
+#define BOOT_STOP_S                                                                                \
+    0.3 /* STOP + HELLO after boot: acknowledges boot faults (settings defaults, watchdog) */
 
 void fil_pc_queue(fil_pc_t *pc, const uint8_t *b, size_t n)
 {
@@ -61,14 +63,16 @@ static void io_strategy(fil_pc_t *pc, const msg_telemetry_t *t)
     vcu_step(&pc->io_vcu, pc->coef, &in, 10000u, &pc->io_out);
     pc->hooks.on_io_step(pc->hooks.ctx, &pc->io_out, in.run);
     double io_stop_s = pc->cfg->io_stop_s;
-    if (!in.run || (io_stop_s >= 0 && pc->clock->running_seen && fil_sched_run_s(pc->clock, 0.0) > io_stop_s))
+    if (!in.run ||
+        (io_stop_s >= 0 && pc->clock->running_seen && fil_sched_run_s(pc->clock, 0.0) > io_stop_s))
         return;
     msg_io_setpoint_t sp;
     uint16_t rpm = pc->io_out.motor_speed_cmd_rpm;
     sp.motor_speed_cmd_rpm = rpm > BOARD_MOTOR_CMD_MAX_RPM ? BOARD_MOTOR_CMD_MAX_RPM : rpm;
     sp.throttle_permille = pc->io_out.throttle_permille;
     sp.gen_duty_permille = pc->io_out.generator_duty_permille;
-    sp.flags = (uint8_t)((pc->io_out.starter_on ? MSG_IO_STARTER : 0) | (pc->io_out.engine_ignition ? MSG_IO_RUN : 0) |
+    sp.flags = (uint8_t)((pc->io_out.starter_on ? MSG_IO_STARTER : 0) |
+                         (pc->io_out.engine_ignition ? MSG_IO_RUN : 0) |
                          (pc->io_out.motor_enable ? MSG_IO_DRIVE : 0));
     uint8_t p[MSG_IO_SETPOINT_LEN];
     fil_pc_send(pc, MSG_IO_SETPOINT, p, msg_pack_io_setpoint(p, &sp));
@@ -157,7 +161,8 @@ int fil_pc_init(fil_pc_t *pc, const fil_config_t *cfg, fil_summary_t *sum, const
     pc->pty_master = pc->pty_slave = -1;
     pc->next_hb_s = 0.5;
     avr_irq_t *out, *xon, *xoff;
-    if (!(pc->uart_in = fil_core_irq(vcu, AVR_IOCTL_UART_GETIRQ('0'), UART_IRQ_INPUT, err, err_len)) ||
+    if (!(pc->uart_in =
+              fil_core_irq(vcu, AVR_IOCTL_UART_GETIRQ('0'), UART_IRQ_INPUT, err, err_len)) ||
         !(out = fil_core_irq(vcu, AVR_IOCTL_UART_GETIRQ('0'), UART_IRQ_OUTPUT, err, err_len)) ||
         !(xon = fil_core_irq(vcu, AVR_IOCTL_UART_GETIRQ('0'), UART_IRQ_OUT_XON, err, err_len)) ||
         !(xoff = fil_core_irq(vcu, AVR_IOCTL_UART_GETIRQ('0'), UART_IRQ_OUT_XOFF, err, err_len)))

@@ -1,4 +1,5 @@
-/* PC side of the FIL run: the serial frames to and from the VCU's UART (boot, START, heartbeats, telemetry, I/O-mode strategy), or a pty. */
+/* PC side of the FIL run: the serial frames to and from the VCU's UART (boot, START, heartbeats,
+ * telemetry, I/O-mode strategy), or a pty. */
 #ifndef FIL_PC_H
 #define FIL_PC_H
 
@@ -52,7 +53,8 @@ typedef struct {
     msg_telemetry_t last_tm; /* the last telemetry frame */
 } fil_pc_t;
 
-/* Attaches to the VCU core's UART (IRQs and flow control). Returns 0, or -1 with a reason in err. */
+/* Attaches to the VCU core's UART (IRQs and flow control). Returns 0, or -1 with a reason in err.
+ */
 int fil_pc_init(fil_pc_t *pc, const fil_config_t *cfg, fil_summary_t *sum, const fil_sched_t *clock,
                 fil_core_t *vcu, const fil_pc_hooks_t *hooks, char *err, size_t err_len);
 /* The I/O-mode strategy's coefficients (kept by the caller) and initial SOC. */

@@ -1,4 +1,5 @@
-/* Profiler of the FIL run (see fil_profiler.h): everything here is cycle-exact, so deterministic. */
+/* Profiler of the FIL run (see fil_profiler.h): everything here is cycle-exact, so deterministic.
+ */
 #include "sim/avr/fil_profiler.h"
 
 #include <stdlib.h>
@@ -7,9 +8,10 @@
 #define RAM_END 0x8FFu
 #define STACK_PAINT 0xA5u
 #define PROFILE_ADDRS 32768u /* profile table: one entry per flash byte address (32 KB) */
-#define PROF_WIN 20000u     /* instructions kept per step window (profile_min_cycles) */
+#define PROF_WIN 20000u      /* instructions kept per step window (profile_min_cycles) */
 
-int fil_profiler_init(fil_profiler_t *p, const fil_config_t *cfg, fil_summary_t *sum, char *err, size_t err_len)
+int fil_profiler_init(fil_profiler_t *p, const fil_config_t *cfg, fil_summary_t *sum, char *err,
+                      size_t err_len)
 {
     memset(p, 0, sizeof *p);
     p->sum = sum;
@@ -69,7 +71,8 @@ void fil_profiler_before(fil_profiler_t *p, int core, const avr_t *avr, fil_insn
 {
     x->core = core;
     x->prof_pc = core == 0 && p->tp_high && avr->pc < PROFILE_ADDRS ? avr->pc : UINT32_MAX;
-    if (p->isr_vec[core] < 0 && avr->pc > 0 && avr->pc < FIL_PROF_VECTORS * 4u && (avr->pc & 3u) == 0) {
+    if (p->isr_vec[core] < 0 && avr->pc > 0 && avr->pc < FIL_PROF_VECTORS * 4u &&
+        (avr->pc & 3u) == 0) {
         p->isr_vec[core] = (int)(avr->pc / 4u);
         p->isr_t0[core] = avr->cycle;
     }
@@ -117,7 +120,8 @@ void fil_profiler_vcu_fall(fil_profiler_t *p, avr_cycle_count_t cycle)
     if (!p->tp_rise_vcu)
         return;
     p->pending_cycles = (uint32_t)(cycle - p->tp_rise_vcu); /* counted with its record */
-    p->pending_isr_cycles = p->tp_isr_cycles < p->pending_cycles ? p->tp_isr_cycles : p->pending_cycles;
+    p->pending_isr_cycles =
+        p->tp_isr_cycles < p->pending_cycles ? p->tp_isr_cycles : p->pending_cycles;
     if (p->prof_win) {
         bool keep = p->pending_cycles - p->pending_isr_cycles >= p->prof_min_cycles;
         for (uint32_t i = 0; keep && i < p->prof_win_n; i++)
@@ -172,8 +176,10 @@ void fil_profiler_finish(fil_profiler_t *p, fil_core_t *vcu, fil_core_t *spd)
     for (int core = 0; p->isr_timing && core < 2; core++)
         for (int v = 1; v < FIL_PROF_VECTORS; v++)
             if (p->isr_max[core][v])
-                fprintf(stderr, "isr %s vector %d: worst %u cycles (entry to reti, incl. the 4-cycle jump)\n",
-                        core ? "speed" : "vcu", v, p->isr_max[core][v]);
+                fprintf(
+                    stderr,
+                    "isr %s vector %d: worst %u cycles (entry to reti, incl. the 4-cycle jump)\n",
+                    core ? "speed" : "vcu", v, p->isr_max[core][v]);
     if (p->pc_hist) {
         FILE *pf = fopen(p->profile_path, "w");
         if (pf && p->prof_win)

@@ -1,10 +1,11 @@
-/* Scenarios of the FIL run (see fil_scenario.h): injected through the PC side and the speed board's reset line and power. */
+/* Scenarios of the FIL run (see fil_scenario.h): injected through the PC side and the speed board's
+ * reset line and power. */
 #include "sim/avr/fil_scenario.h"
 
 #include "common/link/frame.h"
 
-void fil_scenario_init(fil_scenario_t *sc, const fil_config_t *cfg, fil_summary_t *sum, fil_sched_t *sched,
-                       fil_pc_t *pc, void (*speed_reset)(void *ctx), void *ctx)
+void fil_scenario_init(fil_scenario_t *sc, const fil_config_t *cfg, fil_summary_t *sum,
+                       fil_sched_t *sched, fil_pc_t *pc, void (*speed_reset)(void *ctx), void *ctx)
 {
     sc->cfg = cfg;
     sc->sum = sum;
@@ -13,7 +14,8 @@ void fil_scenario_init(fil_scenario_t *sc, const fil_config_t *cfg, fil_summary_
     sc->speed_reset = speed_reset;
     sc->ctx = ctx;
     sc->rng = 0x1234567u;
-    sc->hang_sent = sc->restart_sent = sc->restart_seen = sc->garbage_done = sc->speed_reset_done = false;
+    sc->hang_sent = sc->restart_sent = sc->restart_seen = sc->garbage_done = sc->speed_reset_done =
+        false;
     sc->spd_on_at_s = -1.0;
     sc->vcu_reset_seen = false;
 }
@@ -116,8 +118,9 @@ void fil_scenario_on_telemetry(fil_scenario_t *sc, const msg_telemetry_t *t)
         s->i2c_errors_at_restart = t->i2c_errors;
         sc->restart_seen = true;
     }
-    double scen = c->heartbeat_stop_s >= 0 ? c->heartbeat_stop_s : c->speed_reset_at_s >= 0 ? c->speed_reset_at_s
-                                                                                            : c->io_stop_s;
+    double scen = c->heartbeat_stop_s >= 0   ? c->heartbeat_stop_s
+                  : c->speed_reset_at_s >= 0 ? c->speed_reset_at_s
+                                             : c->io_stop_s;
     if (scen >= 0 && ta > scen && t->motor_speed_cmd_rpm == 0 && s->motor_zero_s < 0)
         s->motor_zero_s = ta;
 }

@@ -1,4 +1,5 @@
-/* Two-core lock-step scheduler (see fil_sched.h): the lower cycle count runs, TWI stalls and power-off honoured. */
+/* Two-core lock-step scheduler (see fil_sched.h): the lower cycle count runs, TWI stalls and
+ * power-off honoured. */
 #include "sim/avr/fil_sched.h"
 
 #include <stddef.h>

@@ -1,4 +1,5 @@
-/* Two-core lock-step scheduler of the FIL run: which core runs next, the speed board's power, the run clock. */
+/* Two-core lock-step scheduler of the FIL run: which core runs next, the speed board's power, the
+ * run clock. */
 #ifndef FIL_SCHED_H
 #define FIL_SCHED_H
 
@@ -10,11 +11,11 @@
 #include "sim/avr/fil_twi_bridge.h"
 
 typedef struct {
-    avr_t *vcu, *spd;                /* the I2C master (VCU) and slave (speed board) cores */
-    fil_twi_bridge_t *bridge;        /* a master stalled on a TWI read waits for the slave */
-    bool spd_off;                    /* the speed board is without power: its time passes, nothing runs */
-    bool running_seen;               /* the VCU ran its first step after START ... */
-    double run0_s;                   /* ... at this VCU time */
+    avr_t *vcu, *spd;         /* the I2C master (VCU) and slave (speed board) cores */
+    fil_twi_bridge_t *bridge; /* a master stalled on a TWI read waits for the slave */
+    bool spd_off;             /* the speed board is without power: its time passes, nothing runs */
+    bool running_seen;        /* the VCU ran its first step after START ... */
+    double run0_s;            /* ... at this VCU time */
 } fil_sched_t;
 
 void fil_sched_init(fil_sched_t *s, avr_t *vcu, avr_t *spd, fil_twi_bridge_t *bridge);

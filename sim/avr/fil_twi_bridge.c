@@ -64,12 +64,31 @@ static avr_cycle_count_t deliver(avr_t *avr, avr_cycle_count_t when, void *param
     uint8_t status = 0;
     b->expect_byte = false;
     switch (type) {
-    case EV_SLA_W: status = 0x60; b->slave_open = true; break;
-    case EV_DATA: avr->data[b->stwi->r_twdr] = data; status = 0x80; break;
-    case EV_SLA_R: status = 0xA8; b->slave_open = true; b->expect_byte = true; break;
-    case EV_RD_ACK: status = 0xB8; b->expect_byte = true; break;
-    case EV_RD_NACK: status = 0xC0; break;
-    default: status = 0xA0; b->slave_open = false; b->transactions++; break;
+    case EV_SLA_W:
+        status = 0x60;
+        b->slave_open = true;
+        break;
+    case EV_DATA:
+        avr->data[b->stwi->r_twdr] = data;
+        status = 0x80;
+        break;
+    case EV_SLA_R:
+        status = 0xA8;
+        b->slave_open = true;
+        b->expect_byte = true;
+        break;
+    case EV_RD_ACK:
+        status = 0xB8;
+        b->expect_byte = true;
+        break;
+    case EV_RD_NACK:
+        status = 0xC0;
+        break;
+    default:
+        status = 0xA0;
+        b->slave_open = false;
+        b->transactions++;
+        break;
     }
     avr_regbit_setto_raw(avr, b->stwi->twsr, status);
     b->slave_busy = true;
@@ -188,7 +207,8 @@ void fil_twi_bridge_slave_reset(fil_twi_bridge_t *b)
 
 bool fil_twi_bridge_master_stalled(fil_twi_bridge_t *b)
 {
-    if (b->master_stalled && b->slave->cycle - b->stall_slave_cycle > FIL_TWI_STALL_TIMEOUT_CYCLES) {
+    if (b->master_stalled &&
+        b->slave->cycle - b->stall_slave_cycle > FIL_TWI_STALL_TIMEOUT_CYCLES) {
         b->timeouts++;
         fil_twi_bridge_flush(b);
     }

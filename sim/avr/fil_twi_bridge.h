@@ -1,4 +1,5 @@
-/* TWI bridge between two simulated AVR cores (master core <-> slave core) for simavr 1.6 (notes §5.4). */
+/* TWI bridge between two simulated AVR cores (master core <-> slave core) for simavr 1.6 (notes
+ * §5.4). */
 #ifndef FIL_TWI_BRIDGE_H
 #define FIL_TWI_BRIDGE_H
 
@@ -10,7 +11,7 @@
 #include <sim_avr.h>
 
 #define FIL_TWI_QUEUE 64u
-#define FIL_TWI_SLAVE_EVENT_CYCLES 1440u /* 9 bits at 100 kHz, 16 MHz */
+#define FIL_TWI_SLAVE_EVENT_CYCLES 1440u     /* 9 bits at 100 kHz, 16 MHz */
 #define FIL_TWI_STALL_TIMEOUT_CYCLES 160000u /* 10 ms of slave time: master reads 0xFF, counted */
 
 /* The master core's TWI module talks in IRQ messages and expects the slave to answer inside the
@@ -29,11 +30,11 @@ typedef struct {
     uint8_t q_head, q_tail;
     uint8_t cache[FIL_TWI_QUEUE];
     uint8_t c_head, c_tail;
-    bool slave_busy;      /* an event was delivered; waiting for the slave's TWCR write */
-    bool expect_byte;     /* ... and the slave must load TWDR for the master */
+    bool slave_busy;  /* an event was delivered; waiting for the slave's TWCR write */
+    bool expect_byte; /* ... and the slave must load TWDR for the master */
     bool timer_armed;
-    bool slave_open;      /* the slave is addressed (0x60/0xA8 delivered, no 0xA0 yet) */
-    bool master_active;   /* the master addressed our slave */
+    bool slave_open;    /* the slave is addressed (0x60/0xA8 delivered, no 0xA0 yet) */
+    bool master_active; /* the master addressed our slave */
     bool master_stalled;
     avr_cycle_count_t stall_slave_cycle;
     /* statistics */
@@ -41,7 +42,8 @@ typedef struct {
 } fil_twi_bridge_t;
 
 /* Connects master's TWI to slave's. Returns 0 or -1 (err filled). */
-int fil_twi_bridge_init(fil_twi_bridge_t *b, avr_t *master, avr_t *slave, char *err, size_t err_len);
+int fil_twi_bridge_init(fil_twi_bridge_t *b, avr_t *master, avr_t *slave, char *err,
+                        size_t err_len);
 /* Scheduler hook: true while the master core must not be stepped. Handles the stall timeout. */
 bool fil_twi_bridge_master_stalled(fil_twi_bridge_t *b);
 /* Forget everything in flight (a stall timeout). */

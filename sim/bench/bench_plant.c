@@ -275,8 +275,8 @@ int bench_plant_create(bench_plant_t *bp, const bench_plant_params_t *p, sunreal
     bp->t_s = t0_s;
     layout(bp);
     for (int d = 0; d < 2; d++) {
-        bp->cmd[d] = (plant_drive_cmd_t){.mode = PLANT_MODE_TORQUE, .t0_s = t0_s,
-                                         .torque_min_nm = -1e9, .torque_max_nm = 1e9};
+        bp->cmd[d] = (plant_drive_cmd_t){
+            .mode = PLANT_MODE_TORQUE, .t0_s = t0_s, .torque_min_nm = -1e9, .torque_max_nm = 1e9};
     }
     sunrealtype y0[N_MAX] = {0}, atol[N_MAX];
     y0[I_W1] = omega0_radps;
@@ -286,9 +286,16 @@ int bench_plant_create(bench_plant_t *bp, const bench_plant_params_t *p, sunreal
      * default 30 % threshold CVODE refactors the Newton matrix every ~3 steps. Newton still
      * converges with a matrix up to 100 % off in gamma here (measured: 4.5x fewer setups, same
      * step count), so allow that (dgmax_lsetup). */
-    cvode_solver_params_t sp = {.rhs = plant_rhs, .jac = plant_jac, .user = bp, .size = bp->n,
-                                .t0_s = t0_s, .y0 = y0, .rtol = p->rtol, .atol = atol,
-                                .max_steps = p->max_steps_per_interval, .dgmax_lsetup = 1.0};
+    cvode_solver_params_t sp = {.rhs = plant_rhs,
+                                .jac = plant_jac,
+                                .user = bp,
+                                .size = bp->n,
+                                .t0_s = t0_s,
+                                .y0 = y0,
+                                .rtol = p->rtol,
+                                .atol = atol,
+                                .max_steps = p->max_steps_per_interval,
+                                .dgmax_lsetup = 1.0};
     bp->solver = cvode_solver_create(&sp, err, err_len);
     if (!bp->solver)
         return -1;
@@ -323,8 +330,8 @@ void bench_plant_command(bench_plant_t *bp, plant_drive_id_t drive, const plant_
     if (nc.mode != old.mode && nc.mode == PLANT_MODE_SPEED) {
         /* bumpless: the integrator takes the torque the drive makes now */
         sunrealtype err = speed_loop_reference(lp, &nc, bp->t_s) - y[iw];
-        y[ix] = before.torque_nm - lp->speed_kp_nmspr * err - lp->inertia_ff_kgm2 * nc.reference_rate -
-                nc.torque_ff_nm;
+        y[ix] = before.torque_nm - lp->speed_kp_nmspr * err -
+                lp->inertia_ff_kgm2 * nc.reference_rate - nc.torque_ff_nm;
         bp->need_reinit = true;
     }
     bp->cmd[drive] = nc;

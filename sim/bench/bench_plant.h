@@ -21,24 +21,24 @@ typedef enum { PLANT_DRIVE_DM = 0, PLANT_DRIVE_DYNO = 1 } plant_drive_id_t;
 
 typedef struct {
     pmsm_params_t pmsm;
-    inverter_loss_params_t inverter;   /* DM inverter, referred to its phase-current amplitude */
+    inverter_loss_params_t inverter; /* DM inverter, referred to its phase-current amplitude */
     dc_machine_params_t dcm;
     shaft_params_t shaft;
     dc_source_params_t source;
-    sunrealtype rtol;                  /* CVODE relative tolerance */
-    sunrealtype atol_current_a;        /* absolute tolerances per kind of state */
+    sunrealtype rtol;           /* CVODE relative tolerance */
+    sunrealtype atol_current_a; /* absolute tolerances per kind of state */
     sunrealtype atol_speed_radps;
     sunrealtype atol_twist_rad;
-    sunrealtype atol_torque_nm;        /* speed-PI integrators */
-    sunrealtype reinit_jump_nm;        /* command jumps beyond this (in N m) re-initialise CVODE */
-    long max_steps_per_interval;       /* CVODE mxstep: a stuck solver fails instead of hanging */
+    sunrealtype atol_torque_nm;  /* speed-PI integrators */
+    sunrealtype reinit_jump_nm;  /* command jumps beyond this (in N m) re-initialise CVODE */
+    long max_steps_per_interval; /* CVODE mxstep: a stuck solver fails instead of hanging */
 } bench_plant_params_t;
 
 /* Sampled outputs at the current time (what the drives and the battery emulator measure). */
 typedef struct {
     sunrealtype t_s;
     sunrealtype omega_dm_radps, omega_dyno_radps;
-    sunrealtype torque_dm_nm, torque_dyno_nm; /* air-gap torques, motoring positive */
+    sunrealtype torque_dm_nm, torque_dyno_nm;         /* air-gap torques, motoring positive */
     sunrealtype torque_dm_ref_nm, torque_dyno_ref_nm; /* what the current loops are asked for */
     sunrealtype shaft_torque_nm;
     sunrealtype id_a, iq_a, ia_a, vd_v, vq_v, va_v, duty;
@@ -48,9 +48,9 @@ typedef struct {
     /* integrals since the start (J; angle in rad) */
     sunrealtype dc_positive_j, dc_negative_j; /* consumed (>= 0) and recovered (<= 0) */
     sunrealtype pmsm_copper_j, inverter_j, viscous_j, damping_j, dcm_copper_j;
-    sunrealtype dyno_absorbed_j;  /* mechanical work into the dyno's air gap (-T_dyno w) */
-    sunrealtype angle_dm_rad;     /* integral of the DM speed */
-    sunrealtype stored_j;         /* rotor kinetic + spring + PMSM magnetic energy now */
+    sunrealtype dyno_absorbed_j; /* mechanical work into the dyno's air gap (-T_dyno w) */
+    sunrealtype angle_dm_rad;    /* integral of the DM speed */
+    sunrealtype stored_j;        /* rotor kinetic + spring + PMSM magnetic energy now */
 } bench_plant_outputs_t;
 
 typedef cvode_solver_counts_t bench_plant_counts_t; /* CVODE totals since create */
@@ -58,12 +58,12 @@ typedef cvode_solver_counts_t bench_plant_counts_t; /* CVODE totals since create
 typedef struct {
     bench_plant_params_t p;
     cvode_solver_t *solver;
-    sunrealtype *y;          /* the solver's state vector */
-    bool failed;             /* a failed advance: the plant refuses to go on */
+    sunrealtype *y; /* the solver's state vector */
+    bool failed;    /* a failed advance: the plant refuses to go on */
     plant_drive_cmd_t cmd[2];
     sunrealtype t_s;
     bool need_reinit;
-    int n;                   /* state size */
+    int n;                         /* state size */
     int i_w2, i_twist, i_x1, i_x2; /* indices (rigid: i_w2 = omega_dm, i_twist = -1) */
     /* energy integrals (J, angle rad), trapezoidal over CVODE's internal steps */
     sunrealtype energy[BENCH_PLANT_ENERGY_COUNT];

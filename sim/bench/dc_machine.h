@@ -20,12 +20,12 @@ typedef struct {
 
 typedef struct {
     sunrealtype ia_ref_a;
-    sunrealtype va_v;         /* averaged chopper output = duty x V_link */
-    sunrealtype duty;         /* in [-1, 1] */
+    sunrealtype va_v; /* averaged chopper output = duty x V_link */
+    sunrealtype duty; /* in [-1, 1] */
     sunrealtype dia_dt;
-    sunrealtype torque_nm;    /* K i_a */
+    sunrealtype torque_nm; /* K i_a */
     sunrealtype copper_loss_w;
-    sunrealtype dia_dtorque;  /* for the Jacobian */
+    sunrealtype dia_dtorque; /* for the Jacobian */
     bool voltage_limited;
 } dc_machine_eval_t;
 

@@ -1,11 +1,12 @@
-/* Inverter / converter loss model: constant + current-proportional + current-squared, and standby. */
+/* Inverter / converter loss model: constant + current-proportional + current-squared, and standby.
+ */
 #ifndef INVERTER_LOSS_H
 #define INVERTER_LOSS_H
 
 #include <sundials/sundials_types.h>
 
 typedef struct {
-    sunrealtype const_w;        /* P0: gate drive, fans, switching at zero current (while enabled) */
+    sunrealtype const_w; /* P0: gate drive, fans, switching at zero current (while enabled) */
     sunrealtype linear_w_per_a; /* P1: device threshold voltages x current (V = W/A) */
     sunrealtype square_ohm;     /* P2: on-state resistances x current^2 */
     sunrealtype standby_w;      /* control electronics, drawn always */

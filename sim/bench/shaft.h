@@ -12,16 +12,16 @@ typedef struct {
     sunrealtype inertia_dyno_kgm2; /* rotor 2: dyno + half the coupling */
     sunrealtype viscous_dm_nmspr;  /* B_DM, N m per rad/s */
     sunrealtype viscous_dyno_nmspr;
-    sunrealtype stiffness_nmpr;    /* k, N m/rad */
-    sunrealtype damping_nmspr;     /* c, N m s/rad */
+    sunrealtype stiffness_nmpr; /* k, N m/rad */
+    sunrealtype damping_nmspr;  /* c, N m s/rad */
 } shaft_params_t;
 
 typedef struct {
     sunrealtype dw_dm_dt, dw_dyno_dt, dtwist_dt;
-    sunrealtype shaft_torque_nm;   /* k theta + c (w1 - w2): transmitted from DM to dyno */
-    sunrealtype viscous_loss_w;    /* B1 w1^2 + B2 w2^2 */
-    sunrealtype damping_loss_w;    /* c (w1 - w2)^2 */
-    sunrealtype stored_j;          /* rotor kinetic + spring potential energy */
+    sunrealtype shaft_torque_nm; /* k theta + c (w1 - w2): transmitted from DM to dyno */
+    sunrealtype viscous_loss_w;  /* B1 w1^2 + B2 w2^2 */
+    sunrealtype damping_loss_w;  /* c (w1 - w2)^2 */
+    sunrealtype stored_j;        /* rotor kinetic + spring potential energy */
 } shaft_eval_t;
 
 int shaft_validate(const shaft_params_t *p, const char **what);

@@ -63,7 +63,8 @@ torque_cmd_t speed_loop_torque(const speed_loop_params_t *p, const plant_drive_c
     sunrealtype u;
     if (c->mode == PLANT_MODE_SPEED) {
         sunrealtype err = speed_loop_reference(p, c, t_s) - omega_radps;
-        u = p->speed_kp_nmspr * err + x_nm + p->inertia_ff_kgm2 * c->reference_rate + c->torque_ff_nm;
+        u = p->speed_kp_nmspr * err + x_nm + p->inertia_ff_kgm2 * c->reference_rate +
+            c->torque_ff_nm;
         out.dtorque_domega = -p->speed_kp_nmspr;
         out.dtorque_dx = 1.0;
         out.dx_dt = p->speed_ki_nmpr * err;

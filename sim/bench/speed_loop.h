@@ -14,20 +14,21 @@ typedef enum {
 /* What a drive is told (held over a control step, with a first-order hold of the reference). */
 typedef struct {
     plant_mode_t mode;
-    sunrealtype reference;        /* N m or rad/s at time t0_s */
-    sunrealtype reference_rate;   /* N m/s or rad/s^2: ref(t) = reference + rate (t - t0) */
-    sunrealtype t0_s;             /* when the command was given */
-    sunrealtype torque_ff_nm;     /* speed mode: torque feed-forward added to the PI (CiA 402
-                                     torque offset 0x60B2); 0 = none */
-    sunrealtype torque_min_nm;    /* user torque window inside the machine limits */
+    sunrealtype reference;      /* N m or rad/s at time t0_s */
+    sunrealtype reference_rate; /* N m/s or rad/s^2: ref(t) = reference + rate (t - t0) */
+    sunrealtype t0_s;           /* when the command was given */
+    sunrealtype torque_ff_nm;   /* speed mode: torque feed-forward added to the PI (CiA 402
+                                   torque offset 0x60B2); 0 = none */
+    sunrealtype torque_min_nm;  /* user torque window inside the machine limits */
     sunrealtype torque_max_nm;
 } plant_drive_cmd_t;
 
 /* The drive's mechanical limits and speed-loop gains. */
 typedef struct {
-    sunrealtype torque_max_nm;   /* |T| limit (peak torque) */
-    sunrealtype power_max_w;     /* |T w| limit (peak power) */
-    sunrealtype speed_max_radps; /* |w| limit: speed references are clamped; torque mode folds back */
+    sunrealtype torque_max_nm; /* |T| limit (peak torque) */
+    sunrealtype power_max_w;   /* |T w| limit (peak power) */
+    sunrealtype
+        speed_max_radps; /* |w| limit: speed references are clamped; torque mode folds back */
     sunrealtype speed_kp_nmspr;  /* speed PI: N m per rad/s */
     sunrealtype speed_ki_nmpr;   /* speed PI: N m per rad (integral gain, per s^2 of error) */
     sunrealtype inertia_ff_kgm2; /* acceleration feed-forward: + J_ff x reference rate (0 = off) */

@@ -1,4 +1,5 @@
-/* NiMH pack plant: OCV and resistance tables from data/battery (ADVISOR ESS_NIMH6), scaled to the pack. */
+/* NiMH pack plant: OCV and resistance tables from data/battery (ADVISOR ESS_NIMH6), scaled to the
+ * pack. */
 #include "sim/hev/hev_battery.h"
 
 /* Per cell, SOC 0..1 step 0.1: data/battery/nimh_ocv.csv. */
@@ -27,7 +28,8 @@ sunrealtype hev_battery_ocv_v(const hev_battery_params_t *p, sunrealtype soc_fra
     return table_at(ocv_cell_v, soc_frac) * p->cells;
 }
 
-sunrealtype hev_battery_resistance_ohm(const hev_battery_params_t *p, sunrealtype soc_frac, int charging)
+sunrealtype hev_battery_resistance_ohm(const hev_battery_params_t *p, sunrealtype soc_frac,
+                                       int charging)
 {
     sunrealtype r = table_at(charging ? r_chg_module_ohm : r_dis_module_ohm, soc_frac);
     return r * p->resistance_scale * p->cells / 6.0;

@@ -1,4 +1,5 @@
-/* Small-scale HEV plant part: CVODE (BDF, dense) integration to each control instant, sampled outputs. */
+/* Small-scale HEV plant part: CVODE (BDF, dense) integration to each control instant, sampled
+ * outputs. */
 #include "sim/hev/hev_car.h"
 
 #include <math.h>
@@ -85,8 +86,13 @@ static int setup_solver(struct hev_car *c, char *err, size_t err_len)
         atol[i] = c->p.atol_radps;
     atol[HEV_Y_DRIVE] = 1e-5;  /* N m */
     atol[HEV_Y_CHARGE] = 1e-2; /* C: 2.3e-6 of the 1.2 Ah capacity */
-    cvode_solver_params_t sp = {.rhs = car_rhs, .user = c, .size = HEV_Y_COUNT, .t0_s = 0.0,
-                                .rtol = c->p.rtol, .atol = atol, .max_steps = 20000};
+    cvode_solver_params_t sp = {.rhs = car_rhs,
+                                .user = c,
+                                .size = HEV_Y_COUNT,
+                                .t0_s = 0.0,
+                                .rtol = c->p.rtol,
+                                .atol = atol,
+                                .max_steps = 20000};
     c->solver = cvode_solver_create(&sp, err, (size_t)err_len);
     if (!c->solver)
         return -1;
@@ -94,8 +100,8 @@ static int setup_solver(struct hev_car *c, char *err, size_t err_len)
     return 0;
 }
 
-hev_car_t *hev_car_create(const hev_car_params_t *p, const hev_car_locks_t *locks, sunrealtype soc0_frac,
-                          char *err, size_t err_len)
+hev_car_t *hev_car_create(const hev_car_params_t *p, const hev_car_locks_t *locks,
+                          sunrealtype soc0_frac, char *err, size_t err_len)
 {
     struct hev_car *c = calloc(1, sizeof *c);
     if (!c) {
@@ -103,7 +109,8 @@ hev_car_t *hev_car_create(const hev_car_params_t *p, const hev_car_locks_t *lock
         return NULL;
     }
     c->p = *p;
-    if (hev_car_derive(p, soc0_frac, &c->d, err, err_len) != 0 || setup_solver(c, err, err_len) != 0) {
+    if (hev_car_derive(p, soc0_frac, &c->d, err, err_len) != 0 ||
+        setup_solver(c, err, err_len) != 0) {
         hev_car_destroy(c);
         return NULL;
     }
@@ -122,16 +129,19 @@ void hev_car_destroy(hev_car_t *c)
     free(c);
 }
 
-/* Discrete changes and large jumps restart the BDF history (CVodeReInit); small set-point moves do not. */
+/* Discrete changes and large jumps restart the BDF history (CVodeReInit); small set-point moves do
+ * not. */
 static int needs_reinit(const struct hev_car *c, const hev_car_inputs_t *in)
 {
     const hev_car_inputs_t *l = &c->last_in;
     if (!c->have_last)
         return 1;
-    return in->ignition != l->ignition || in->starter != l->starter || in->drive_enable != l->drive_enable ||
+    return in->ignition != l->ignition || in->starter != l->starter ||
+           in->drive_enable != l->drive_enable ||
            memcmp(&in->locks, &l->locks, sizeof in->locks) != 0 ||
            fabs(in->motor_speed_cmd_rpm - l->motor_speed_cmd_rpm) > 300.0 ||
-           fabs(in->throttle_frac - l->throttle_frac) > 0.05 || fabs(in->generator_duty - l->generator_duty) > 0.05;
+           fabs(in->throttle_frac - l->throttle_frac) > 0.05 ||
+           fabs(in->generator_duty - l->generator_duty) > 0.05;
 }
 
 /* A lock that engages stops its member at once; coupling the ring puts it at the motor's speed. */
@@ -153,7 +163,8 @@ static void accumulate(struct hev_car *c, const hev_car_aux_t *a0, sunrealtype d
     const hev_car_aux_t *a1 = &c->aux;
     hev_car_outputs_t *o = &c->out;
     sunrealtype h = 0.5 * dt;
-    o->battery_energy_j += h * (a0->battery_current_a * a0->pack_v + a1->battery_current_a * a1->pack_v);
+    o->battery_energy_j +=
+        h * (a0->battery_current_a * a0->pack_v + a1->battery_current_a * a1->pack_v);
     o->motor_energy_j += h * (a0->motor_power_w + a1->motor_power_w);
     o->generator_energy_j += h * (a0->gen_bus_power_w + a1->gen_bus_power_w);
     o->engine_energy_j += h * (a0->engine_power_w + a1->engine_power_w);
@@ -161,19 +172,22 @@ static void accumulate(struct hev_car *c, const hev_car_aux_t *a0, sunrealtype d
     o->rolling_energy_j += h * (a0->rolling_power_w + a1->rolling_power_w);
     o->starter_energy_j += h * (a0->starter_power_w + a1->starter_power_w);
     o->fuel_g += h * (a0->fuel_gps + a1->fuel_gps);
-    c->motor_revs += h * (fabs(a0->motor_radps) + fabs(a1->motor_radps)) / (2 * M_PI) * c->p.motor_hall_ppr;
+    c->motor_revs +=
+        h * (fabs(a0->motor_radps) + fabs(a1->motor_radps)) / (2 * M_PI) * c->p.motor_hall_ppr;
     const sunrealtype *y = c->y;
     c->engine_revs += dt * fabs(y[HEV_Y_ENGINE]) / (2 * M_PI) * c->p.engine_hall_ppr;
 }
 
-int hev_car_advance(hev_car_t *c, const hev_car_inputs_t *in, sunrealtype dt_s, char *err, size_t err_len)
+int hev_car_advance(hev_car_t *c, const hev_car_inputs_t *in, sunrealtype dt_s, char *err,
+                    size_t err_len)
 {
     if (!(dt_s > 0)) {
         snprintf(err, (size_t)err_len, "advance: dt must be > 0");
         return -100;
     }
     if (in->locks.ring_coupled && in->locks.ring_locked) {
-        snprintf(err, (size_t)err_len, "advance: the ring cannot be locked while coupled to the motor");
+        snprintf(err, (size_t)err_len,
+                 "advance: the ring cannot be locked while coupled to the motor");
         return -101;
     }
     int reinit = needs_reinit(c, in);

@@ -1,4 +1,5 @@
-/* Default parameters of the small-scale HEV plant; identical to data/hev/car.ini (docs/hev-sim.md). */
+/* Default parameters of the small-scale HEV plant; identical to data/hev/car.ini (docs/hev-sim.md).
+ */
 #include "sim/hev/hev_car.h"
 
 static void vehicle_defaults(hev_car_params_t *p)

@@ -11,13 +11,14 @@ static sunrealtype clampd(sunrealtype x, sunrealtype lo, sunrealtype hi)
     return x < lo ? lo : (x > hi ? hi : x);
 }
 
-int hev_car_derive(const hev_car_params_t *p, sunrealtype soc0, hev_car_derived_t *d, char *err, size_t err_len)
+int hev_car_derive(const hev_car_params_t *p, sunrealtype soc0, hev_car_derived_t *d, char *err,
+                   size_t err_len)
 {
     const char *bad = NULL;
     if (!(p->wheel_radius_m > 0 && p->motor_per_wheel > 0 && p->roller_radius_m > 0))
         bad = "wheel_radius_m, motor_per_wheel and roller_radius_m must be > 0";
-    else if (!(p->motor_kt_nm_per_a > 0 && p->motor_resistance_ohm > 0 && p->motor_inertia_kgm2 > 0 &&
-               p->motor_max_current_a > 0 && p->motor_max_power_w > 0))
+    else if (!(p->motor_kt_nm_per_a > 0 && p->motor_resistance_ohm > 0 &&
+               p->motor_inertia_kgm2 > 0 && p->motor_max_current_a > 0 && p->motor_max_power_w > 0))
         bad = "motor constants must be > 0";
     else if (!(p->engine_peak_torque_nm > 0 && p->engine_inertia_kgm2 > 0 &&
                p->engine_top_rpm > p->engine_idle_rpm && p->engine_idle_rpm > p->engine_fire_rpm))
@@ -32,7 +33,8 @@ int hev_car_derive(const hev_car_params_t *p, sunrealtype soc0, hev_car_derived_
     else if (!(p->battery.cells >= 1 && p->battery.capacity_mah > 0 && p->battery.charge_eff > 0 &&
                p->battery.charge_eff <= 1 && p->battery.resistance_scale > 0))
         bad = "battery: cells >= 1, capacity > 0, charge_eff in (0, 1], resistance_scale > 0";
-    else if (!(p->clutch_slip_radps > 0 && p->clutch_max_nm > 0 && p->rtol > 0 && p->atol_radps > 0))
+    else if (!(p->clutch_slip_radps > 0 && p->clutch_max_nm > 0 && p->rtol > 0 &&
+               p->atol_radps > 0))
         bad = "clutch slip band, clutch max torque and solver tolerances must be > 0";
     else if (!(soc0 >= 0 && soc0 <= 1))
         bad = "initial SOC must be within [0, 1]";
@@ -41,9 +43,12 @@ int hev_car_derive(const hev_car_params_t *p, sunrealtype soc0, hev_car_derived_
         return -1;
     }
     sunrealtype g = p->motor_per_wheel;
-    sunrealtype roller_at_wheel = p->roller_inertia_kgm2 * pow(p->wheel_radius_m / p->roller_radius_m, 2);
-    d->vehicle_inertia_at_motor_kgm2 = (p->wheel_inertia_kgm2 + roller_at_wheel) / (g * g) + p->motor_inertia_kgm2;
-    sunrealtype w_top = p->engine_top_rpm * RPM_TO_RADPS, w_idle = p->engine_idle_rpm * RPM_TO_RADPS;
+    sunrealtype roller_at_wheel =
+        p->roller_inertia_kgm2 * pow(p->wheel_radius_m / p->roller_radius_m, 2);
+    d->vehicle_inertia_at_motor_kgm2 =
+        (p->wheel_inertia_kgm2 + roller_at_wheel) / (g * g) + p->motor_inertia_kgm2;
+    sunrealtype w_top = p->engine_top_rpm * RPM_TO_RADPS,
+                w_idle = p->engine_idle_rpm * RPM_TO_RADPS;
     sunrealtype f_top = p->engine_friction_nm + p->engine_friction_nms_per_rad * w_top;
     if (!(f_top < p->engine_peak_torque_nm)) {
         snprintf(err, (size_t)err_len, "engine friction at top speed exceeds the peak torque");
@@ -60,18 +65,21 @@ int hev_car_derive(const hev_car_params_t *p, sunrealtype soc0, hev_car_derived_
     return 0;
 }
 
-/* Engine: indicated torque x combustion factor - friction + starter. Returns net torque before the clutch. */
-static sunrealtype engine_torque(const hev_car_params_t *p, const hev_car_derived_t *d, const hev_car_inputs_t *u,
-                                 sunrealtype w, hev_car_aux_t *a)
+/* Engine: indicated torque x combustion factor - friction + starter. Returns net torque before the
+ * clutch. */
+static sunrealtype engine_torque(const hev_car_params_t *p, const hev_car_derived_t *d,
+                                 const hev_car_inputs_t *u, sunrealtype w, hev_car_aux_t *a)
 {
     sunrealtype thr = clampd(u->throttle_frac, 0.0, 1.0);
     sunrealtype eff = d->engine_idle_frac + (1.0 - d->engine_idle_frac) * thr;
     sunrealtype rr = w / d->engine_top_omega_radps;
     sunrealtype curve = p->engine_peak_torque_nm * (1.0 - rr * rr);
     curve = curve > 0 ? curve : 0;
-    sunrealtype w_fire = p->engine_fire_rpm * RPM_TO_RADPS, band = p->engine_fire_band_rpm * RPM_TO_RADPS;
+    sunrealtype w_fire = p->engine_fire_rpm * RPM_TO_RADPS,
+                band = p->engine_fire_band_rpm * RPM_TO_RADPS;
     sunrealtype fire = u->ignition ? clampd((w - w_fire) / (band > 0 ? band : 1.0), 0.0, 1.0) : 0.0;
-    sunrealtype friction = p->engine_friction_nm * tanh(w / 5.0) + p->engine_friction_nms_per_rad * w;
+    sunrealtype friction =
+        p->engine_friction_nm * tanh(w / 5.0) + p->engine_friction_nms_per_rad * w;
     sunrealtype starter = 0.0;
     a->starter_current_a = 0.0;
     if (u->starter) {
@@ -96,7 +104,7 @@ static sunrealtype clutch_torque(const hev_car_params_t *p, sunrealtype w_e, sun
 
 /* Motor drive: PI speed loop on the shaft, limited by current, power and the pack voltage. */
 static sunrealtype drive_torque(const hev_car_params_t *p, const hev_car_inputs_t *u, sunrealtype w,
-                               sunrealtype x_int, sunrealtype bus_v, sunrealtype *dx, int *sat)
+                                sunrealtype x_int, sunrealtype bus_v, sunrealtype *dx, int *sat)
 {
     sunrealtype e = u->motor_speed_cmd_rpm * RPM_TO_RADPS - w;
     sunrealtype t = p->drive_kp_nms_per_rad * e + x_int;
@@ -105,7 +113,8 @@ static sunrealtype drive_torque(const hev_car_params_t *p, const hev_car_inputs_
     sunrealtype t_pow = p->motor_max_power_w / aw;
     t_max = t_pow < t_max ? t_pow : t_max;
     /* voltage limit when motoring forward: i <= (V - k w) / R */
-    sunrealtype t_volt = p->motor_kt_nm_per_a * (0.95 * bus_v - p->motor_kt_nm_per_a * w) / p->motor_resistance_ohm;
+    sunrealtype t_volt =
+        p->motor_kt_nm_per_a * (0.95 * bus_v - p->motor_kt_nm_per_a * w) / p->motor_resistance_ohm;
     sunrealtype hi = t_volt < t_max ? t_volt : t_max;
     hi = hi > 0 ? hi : 0;
     sunrealtype lo = -t_max;
@@ -130,8 +139,8 @@ static sunrealtype drive_torque(const hev_car_params_t *p, const hev_car_inputs_
 }
 
 /* Generator on the averaged buck-boost converter: terminal V_t = V_b (1 - D)/D, diode (i >= 0). */
-static sunrealtype generator_current(const hev_car_params_t *p, const hev_car_inputs_t *u, sunrealtype w_s,
-                                     sunrealtype bus_v, sunrealtype *bus_ratio)
+static sunrealtype generator_current(const hev_car_params_t *p, const hev_car_inputs_t *u,
+                                     sunrealtype w_s, sunrealtype bus_v, sunrealtype *bus_ratio)
 {
     sunrealtype duty = u->generator_duty;
     *bus_ratio = 0;
@@ -145,23 +154,27 @@ static sunrealtype generator_current(const hev_car_params_t *p, const hev_car_in
 }
 
 /* Electrical balance at the pack: fixed-point on V = OCV + R(I) I with the loads' currents. */
-static void electrical(const hev_car_params_t *p, const hev_car_inputs_t *u, sunrealtype w_m, sunrealtype x_int,
-                       sunrealtype w_s, hev_car_aux_t *a, sunrealtype *dx_drive, sunrealtype *i_gen)
+static void electrical(const hev_car_params_t *p, const hev_car_inputs_t *u, sunrealtype w_m,
+                       sunrealtype x_int, sunrealtype w_s, hev_car_aux_t *a, sunrealtype *dx_drive,
+                       sunrealtype *i_gen)
 {
     sunrealtype v = a->ocv_v;
     sunrealtype r_dis = hev_battery_resistance_ohm(&p->battery, a->soc_frac, 0);
     sunrealtype r_chg = hev_battery_resistance_ohm(&p->battery, a->soc_frac, 1);
     for (int it = 0; it < 5; it++) {
-        a->motor_torque_nm = drive_torque(p, u, w_m, x_int, a->ocv_v, dx_drive, &a->motor_saturated);
+        a->motor_torque_nm =
+            drive_torque(p, u, w_m, x_int, a->ocv_v, dx_drive, &a->motor_saturated);
         sunrealtype iq = a->motor_torque_nm / p->motor_kt_nm_per_a;
         sunrealtype mech = a->motor_torque_nm * w_m;
-        a->motor_power_w = mech + iq * iq * p->motor_resistance_ohm + p->drive_loss_frac * fabs(mech) +
+        a->motor_power_w = mech + iq * iq * p->motor_resistance_ohm +
+                           p->drive_loss_frac * fabs(mech) +
                            (u->drive_enable ? p->drive_standby_w : 0.0);
         sunrealtype ratio;
         *i_gen = generator_current(p, u, w_s, v, &ratio);
         a->gen_bus_current_a = -(*i_gen) * ratio * p->converter_eff; /* generating: negative */
         a->motor_current_a = a->motor_power_w / v;
-        a->battery_current_a = -(a->motor_current_a + a->gen_bus_current_a + a->starter_current_a + p->aux_current_a);
+        a->battery_current_a =
+            -(a->motor_current_a + a->gen_bus_current_a + a->starter_current_a + p->aux_current_a);
         sunrealtype r = a->battery_current_a > 0 ? r_chg : r_dis;
         sunrealtype v_new = a->ocv_v + r * a->battery_current_a;
         v = v_new > 0.3 * a->ocv_v ? v_new : 0.3 * a->ocv_v;
@@ -172,9 +185,9 @@ static void electrical(const hev_car_params_t *p, const hev_car_inputs_t *u, sun
 }
 
 /* Planetary dynamics in (w_s, w_r) with w_c = a w_s + b w_r; locks remove a coordinate. */
-static void planetary_accel(const hev_car_params_t *p, const hev_car_derived_t *d, const hev_car_inputs_t *u,
-                            sunrealtype t_s, sunrealtype t_r, sunrealtype t_c, sunrealtype j_r,
-                            sunrealtype *dw_s, sunrealtype *dw_r)
+static void planetary_accel(const hev_car_params_t *p, const hev_car_derived_t *d,
+                            const hev_car_inputs_t *u, sunrealtype t_s, sunrealtype t_r,
+                            sunrealtype t_c, sunrealtype j_r, sunrealtype *dw_s, sunrealtype *dw_r)
 {
     sunrealtype a = d->a_sun, b = d->b_ring, jc = p->carrier_inertia_kgm2;
     sunrealtype m11 = p->sun_inertia_kgm2 + jc * a * a, m12 = jc * a * b, m22 = j_r + jc * b * b;
@@ -194,7 +207,8 @@ static void planetary_accel(const hev_car_params_t *p, const hev_car_derived_t *
     }
 }
 
-/* Road load seen at the motor shaft from the rollers: rolling (smooth through zero) + dyno resistor. */
+/* Road load seen at the motor shaft from the rollers: rolling (smooth through zero) + dyno
+ * resistor. */
 static sunrealtype load_torque(const hev_car_params_t *p, sunrealtype v, hev_car_aux_t *a)
 {
     sunrealtype band = p->rolling_band_mps > 0 ? p->rolling_band_mps : 0.01;
@@ -219,7 +233,8 @@ void hev_car_rhs(const hev_car_params_t *p, const hev_car_derived_t *d, const he
     sunrealtype soc_raw = d->soc0_frac + y[HEV_Y_CHARGE] / d->capacity_c;
     a->soc_frac = clampd(soc_raw, 0.0, 1.0);
     a->ocv_v = hev_battery_ocv_v(&p->battery, a->soc_frac);
-    if (soc_raw < 0.0) /* exhausted: the voltage collapses (about 1 V per cell per 5 % over-discharge) */
+    if (soc_raw <
+        0.0) /* exhausted: the voltage collapses (about 1 V per cell per 5 % over-discharge) */
         a->ocv_v = clampd(a->ocv_v * (1.0 + 16.0 * soc_raw), 0.2 * a->ocv_v, a->ocv_v);
     sunrealtype t_eng = engine_torque(p, d, u, w_e, a);
     sunrealtype dx = 0, i_gen = 0;

@@ -1,4 +1,5 @@
-/* Right-hand side of the small-scale HEV plant: shaft, planetary, engine, clutch, machines, battery. */
+/* Right-hand side of the small-scale HEV plant: shaft, planetary, engine, clutch, machines,
+ * battery. */
 #ifndef HEV_CAR_MODEL_H
 #define HEV_CAR_MODEL_H
 
@@ -19,7 +20,7 @@ enum {
 typedef struct {
     sunrealtype vehicle_inertia_at_motor_kgm2; /* wheels + rollers + motor rotor */
     sunrealtype engine_top_omega_radps, engine_idle_frac;
-    sunrealtype a_sun, b_ring;                 /* Z_s/(Z_s+Z_r), Z_r/(Z_s+Z_r) */
+    sunrealtype a_sun, b_ring; /* Z_s/(Z_s+Z_r), Z_r/(Z_s+Z_r) */
     sunrealtype capacity_c;
     sunrealtype soc0_frac;
 } hev_car_derived_t;
@@ -35,7 +36,8 @@ typedef struct {
     int firing, motor_saturated;
 } hev_car_aux_t;
 
-int hev_car_derive(const hev_car_params_t *p, sunrealtype soc0, hev_car_derived_t *d, char *err, size_t err_len);
+int hev_car_derive(const hev_car_params_t *p, sunrealtype soc0, hev_car_derived_t *d, char *err,
+                   size_t err_len);
 void hev_car_rhs(const hev_car_params_t *p, const hev_car_derived_t *d, const hev_car_inputs_t *u,
                  const sunrealtype *y, sunrealtype *dy, hev_car_aux_t *aux);
 

@@ -25,8 +25,9 @@ typedef struct {
 typedef struct {
     double duration_s, soc_start, soc_end, soc_min, soc_max;
     double true_soc_start, true_soc_end, true_soc_min, true_soc_max;
-    double engine_on_s, fuel_g, speed_error_rms_mps, speed_error_max_mps; /* against the VCU's reference */
-    double speed_error_cycle_rms_mps, speed_error_cycle_max_mps;         /* against the drive cycle */
+    double engine_on_s, fuel_g, speed_error_rms_mps,
+        speed_error_max_mps;                                     /* against the VCU's reference */
+    double speed_error_cycle_rms_mps, speed_error_cycle_max_mps; /* against the drive cycle */
     double battery_j, motor_j, generator_j, engine_j, dyno_j, rolling_j, starter_j;
     double distance_m, wall_s, realtime_ratio;
     long engine_starts, solver_steps, solver_rhs, solver_reinits;

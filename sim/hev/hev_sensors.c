@@ -26,13 +26,16 @@ static int32_t quantize(sunrealtype v, sunrealtype lsb)
     return (int32_t)lround(v);
 }
 
-int32_t hev_sensors_current_ma(hev_sensors_state_t *s, const hev_sensors_params_t *p, sunrealtype current_a)
+int32_t hev_sensors_current_ma(hev_sensors_state_t *s, const hev_sensors_params_t *p,
+                               sunrealtype current_a)
 {
-    sunrealtype ma = current_a * 1000.0 + p->current_offset_ma + p->current_noise_ma * noise_unit(s);
+    sunrealtype ma =
+        current_a * 1000.0 + p->current_offset_ma + p->current_noise_ma * noise_unit(s);
     return quantize(ma, p->current_lsb_ma);
 }
 
-int32_t hev_sensors_voltage_mv(hev_sensors_state_t *s, const hev_sensors_params_t *p, sunrealtype voltage_v)
+int32_t hev_sensors_voltage_mv(hev_sensors_state_t *s, const hev_sensors_params_t *p,
+                               sunrealtype voltage_v)
 {
     sunrealtype mv = voltage_v * 1000.0 + p->voltage_noise_mv * noise_unit(s);
     return quantize(mv < 0.0 ? 0.0 : mv, p->voltage_lsb_mv);

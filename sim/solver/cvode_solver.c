@@ -1,4 +1,5 @@
-/* One CVODE integrator for the plants: every SUNDIALS call checked and named in the failure message. */
+/* One CVODE integrator for the plants: every SUNDIALS call checked and named in the failure
+ * message. */
 #include "sim/solver/cvode_solver.h"
 
 #include <math.h>
@@ -18,9 +19,9 @@ struct cvode_solver {
     N_Vector atol; /* NULL with a scalar tolerance */
     SUNMatrix jac;
     SUNLinearSolver ls;
-    sunrealtype t_s;               /* time CVODE last reached */
-    cvode_solver_counts_t before;  /* totals of the runs before the last CVodeReInit */
-    char msg[200];                 /* last message from CVODE's error handler */
+    sunrealtype t_s;              /* time CVODE last reached */
+    cvode_solver_counts_t before; /* totals of the runs before the last CVodeReInit */
+    char msg[200];                /* last message from CVODE's error handler */
 };
 
 static void on_cvode_error(int code, const char *module, const char *function, char *msg,

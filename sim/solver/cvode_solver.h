@@ -1,4 +1,5 @@
-/* One CVODE integrator (BDF, dense direct solver) for the plants: create, stop times, reinit, counts, every call checked. */
+/* One CVODE integrator (BDF, dense direct solver) for the plants: create, stop times, reinit,
+ * counts, every call checked. */
 #ifndef CVODE_SOLVER_H
 #define CVODE_SOLVER_H
 
@@ -11,16 +12,16 @@
  * CVodeSetErrHandlerFn, CVodeGetReturnFlagName returning malloc'd text. */
 
 typedef struct {
-    CVRhsFn rhs;              /* ydot = f(t, y): 0, > 0 recoverable (CVODE retries), < 0 fatal */
-    CVLsJacFn jac;            /* dense analytic Jacobian, or NULL for CVODE's difference quotients */
-    void *user;               /* handed to rhs and jac (CVodeSetUserData) */
-    int size;                 /* number of states, >= 1 */
-    sunrealtype t0_s;         /* initial time (s) */
-    const sunrealtype *y0;    /* size initial values, or NULL for all zero */
-    sunrealtype rtol;         /* relative tolerance, > 0 */
-    const sunrealtype *atol;  /* size absolute tolerances (CVodeSVtolerances), or NULL: */
-    sunrealtype atol_scalar;  /* one absolute tolerance for every state (CVodeSStolerances) */
-    long max_steps;           /* CVodeSetMaxNumSteps (internal steps per CVode call); 0: CVODE's 500 */
+    CVRhsFn rhs;             /* ydot = f(t, y): 0, > 0 recoverable (CVODE retries), < 0 fatal */
+    CVLsJacFn jac;           /* dense analytic Jacobian, or NULL for CVODE's difference quotients */
+    void *user;              /* handed to rhs and jac (CVodeSetUserData) */
+    int size;                /* number of states, >= 1 */
+    sunrealtype t0_s;        /* initial time (s) */
+    const sunrealtype *y0;   /* size initial values, or NULL for all zero */
+    sunrealtype rtol;        /* relative tolerance, > 0 */
+    const sunrealtype *atol; /* size absolute tolerances (CVodeSVtolerances), or NULL: */
+    sunrealtype atol_scalar; /* one absolute tolerance for every state (CVodeSStolerances) */
+    long max_steps; /* CVodeSetMaxNumSteps (internal steps per CVode call); 0: CVODE's 500 */
     sunrealtype dgmax_lsetup; /* CVodeSetDeltaGammaMaxLSetup; 0: CVODE's 0.3 */
 } cvode_solver_params_t;
 
@@ -29,7 +30,8 @@ typedef struct {
     long steps, rhs_evals, jac_evals, lin_setups, err_test_fails, nonlin_fails, reinits;
 } cvode_solver_counts_t;
 
-typedef struct cvode_solver cvode_solver_t; /* opaque: owns the SUNContext, vectors, matrix, solver */
+typedef struct cvode_solver
+    cvode_solver_t; /* opaque: owns the SUNContext, vectors, matrix, solver */
 
 /* Every failure message has the form
  *   "SUNDIALS <call> failed at t = <t> s (<CVODE flag name>): <CVODE's own message>"

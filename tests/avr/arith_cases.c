@@ -53,18 +53,23 @@ static void q16_case(arith_t *a, fix_q16_t g, int32_t x)
 uint32_t arith_cases_hash(uint16_t n, uint32_t *count)
 {
     arith_t a = {2166136261u, 0, 0x9E3779B9u};
-    static const uint32_t edge_d[] = {1u, 2u, 3u, 255u, 256u, 32767u, 32768u, 32769u, 65534u, 65535u};
-    static const uint32_t edge_n[] = {0u, 1u, 65535u, 65536u, 0x7FFFFFFFu, 0x80000000u, 0xFFFFFFFFu};
+    static const uint32_t edge_d[] = {1u,     2u,     3u,     255u,   256u,
+                                      32767u, 32768u, 32769u, 65534u, 65535u};
+    static const uint32_t edge_n[] = {0u,          1u,          65535u,     65536u,
+                                      0x7FFFFFFFu, 0x80000000u, 0xFFFFFFFFu};
     for (uint8_t i = 0; i < sizeof edge_d / sizeof edge_d[0]; i++)
         for (uint8_t j = 0; j < sizeof edge_n / sizeof edge_n[0]; j++) {
             put(&a, fix_udiv32_16(edge_n[j], (uint16_t)edge_d[i]));
             put(&a, (uint32_t)fix_div((int32_t)(edge_n[j] >> 1), edge_d[i]));
             put(&a, (uint32_t)fix_div(-(int32_t)(edge_n[j] >> 1), edge_d[i] << 8));
-            uint32_t nb = (edge_n[j] & 0xFFFFu) | ((uint32_t)(edge_d[i] - 1u) << 16); /* quotient < 2^16 */
+            uint32_t nb =
+                (edge_n[j] & 0xFFFFu) | ((uint32_t)(edge_d[i] - 1u) << 16); /* quotient < 2^16 */
             put(&a, fix_udiv_short(nb, (uint16_t)edge_d[i]));
             put(&a, fix_div_sat16(edge_n[j], edge_d[i] << (i & 7u)));
             put(&a, fix_q16_apply_u16(edge_n[j], (uint16_t)edge_d[i]));
-            put(&a, (uint32_t)fix_q16_apply_i16(edge_n[j], (int16_t)(edge_d[i] == 32768u ? -32767 : -(int32_t)(edge_d[i] & 0x7FFFu))));
+            put(&a, (uint32_t)fix_q16_apply_i16(
+                        edge_n[j],
+                        (int16_t)(edge_d[i] == 32768u ? -32767 : -(int32_t)(edge_d[i] & 0x7FFFu))));
         }
     for (uint16_t k = 0; k < n; k++) {
         uint32_t r = next(&a), s = next(&a);
@@ -74,7 +79,9 @@ uint32_t arith_cases_hash(uint16_t n, uint32_t *count)
         uint8_t gw = width(g), sh = (uint8_t)(gw > 15u ? gw - 15u : 0u);
         q16_case(&a, g, (int32_t)s >> sh);
         put(&a, fix_q16_apply_u16(g, (uint16_t)r));
-        put(&a, (uint32_t)fix_q16_apply_i16(g, (int16_t)((int32_t)(r & 0xFFFFu) - 32767 > 32767 ? 32767 : (int32_t)(r & 0xFFFFu) - 32767)));
+        put(&a, (uint32_t)fix_q16_apply_i16(g, (int16_t)((int32_t)(r & 0xFFFFu) - 32767 > 32767
+                                                             ? 32767
+                                                             : (int32_t)(r & 0xFFFFu) - 32767)));
         /* divisions: divisor of any width for fix_div, 1..65535 for the short ones */
         uint32_t den = log_value(&a);
         put(&a, (uint32_t)fix_div((int32_t)s >> (r % 31u), den));

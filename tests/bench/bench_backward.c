@@ -18,7 +18,8 @@ static int run(const char *vehicle_name, const char *cycle_name)
     char err[512];
     vehicle_params_t v;
     cycle_data_t d;
-    if (vehicle_load(vehicle_name, &v, err, sizeof err) || cycle_load(cycle_name, &d, err, sizeof err)) {
+    if (vehicle_load(vehicle_name, &v, err, sizeof err) ||
+        cycle_load(cycle_name, &d, err, sizeof err)) {
         fprintf(stderr, "bench_backward: %s\n", err);
         return 1;
     }

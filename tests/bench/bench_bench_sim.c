@@ -23,14 +23,15 @@ static double cpu_s(void)
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
-static int bench_case(const char *name, const char *bench, sup_mode_t mode, bool brake,
-                      bool rigid, double period_s)
+static int bench_case(const char *name, const char *bench, sup_mode_t mode, bool brake, bool rigid,
+                      double period_s)
 {
     char err[512];
     vehicle_params_t v;
     bench_plant_params_t pp;
     cycle_data_t c;
-    if (vehicle_load(bench, &v, err, sizeof err) || plant_file_load(bench, &v, &pp, err, sizeof err) ||
+    if (vehicle_load(bench, &v, err, sizeof err) ||
+        plant_file_load(bench, &v, &pp, err, sizeof err) ||
         cycle_load("udds", &c, err, sizeof err)) {
         fprintf(stderr, "%s\n", err);
         return 1;
@@ -50,9 +51,13 @@ static int bench_case(const char *name, const char *bench, sup_mode_t mode, bool
     bench_plant_counts_t counts = {0};
     static sim_bench_t sb;
     for (int k = 0; k < REPEATS; k++) {
-        supervisor_params_t sp = {.mode = mode, .braking_model = brake, .period_us = period_us,
-                                  .period_s = (float)period_s, .vehicle = &v,
-                                  .cycle = &c.cycle, .driver = drv,
+        supervisor_params_t sp = {.mode = mode,
+                                  .braking_model = brake,
+                                  .period_us = period_us,
+                                  .period_s = (float)period_s,
+                                  .vehicle = &v,
+                                  .cycle = &c.cycle,
+                                  .driver = drv,
                                   .dm_torque_max_nm = v.motor_peak_torque_nm,
                                   .torque_feedforward = true};
         if (mode == SUP_MODE_DRIVER)
@@ -62,8 +67,12 @@ static int bench_case(const char *name, const char *bench, sup_mode_t mode, bool
             return 1;
         }
         /* the samples go to the statistics only, as in `bench sim --no-plots` without files */
-        bench_loop_config_t lc = {.sup = &sp, .dm = &sb.dm, .dyno = &sb.dyno, .clock = &sb.clock,
-                                  .meter = &sb.meter, .duration_us = (uint64_t)llround(dur * 1e6),
+        bench_loop_config_t lc = {.sup = &sp,
+                                  .dm = &sb.dm,
+                                  .dyno = &sb.dyno,
+                                  .clock = &sb.clock,
+                                  .meter = &sb.meter,
+                                  .duration_us = (uint64_t)llround(dur * 1e6),
                                   .record_every = every};
         double c0 = cpu_s();
         if (bench_loop_run(&lc, &r, err, sizeof err)) {
@@ -93,8 +102,10 @@ typedef struct {
 static drive_err_t st_read(void *ctx, uint64_t now_us, drive_feedback_t *f)
 {
     const stub_drive_t *d = ctx;
-    *f = (drive_feedback_t){.speed_radps = d->w, .torque_nm = 0.5f * d->w,
-                            .state = DRIVE_STATE_ENABLED, .sample_us = now_us};
+    *f = (drive_feedback_t){.speed_radps = d->w,
+                            .torque_nm = 0.5f * d->w,
+                            .state = DRIVE_STATE_ENABLED,
+                            .sample_us = now_us};
     return DRIVE_OK;
 }
 
@@ -126,9 +137,15 @@ static int bench_tick(const char *bench, sup_mode_t mode)
     driver_model_init(&dm, &v, &c.cycle, 2.0f, v.motor_peak_torque_nm);
     driver_if_t drv;
     driver_model_bind(&dm, &drv);
-    supervisor_params_t sp = {.mode = mode, .braking_model = true, .period_us = 10000, .period_s = 0.01f,
-                              .vehicle = &v, .cycle = &c.cycle, .driver = drv,
-                              .dm_torque_max_nm = 120.0f, .torque_feedforward = true};
+    supervisor_params_t sp = {.mode = mode,
+                              .braking_model = true,
+                              .period_us = 10000,
+                              .period_s = 0.01f,
+                              .vehicle = &v,
+                              .cycle = &c.cycle,
+                              .driver = drv,
+                              .dm_torque_max_nm = 120.0f,
+                              .torque_feedforward = true};
     supervisor_state_t st;
     supervisor_init(&st, &sp);
     double worst = 0.0, total = 0.0;

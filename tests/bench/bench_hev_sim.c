@@ -46,7 +46,8 @@ static int bench_config(vcu_config_t config, const char *name, const drive_cycle
 static void vcu_bench_inputs(const vcu_coef_t *k, long j, vcu_inputs_t *in)
 {
     in->ref_speed_mmps = 2000 + 1500 * (int32_t)((j >> 10) & 3);
-    in->motor_speed_rpm = (uint16_t)hev_motor_rpm_from_mmps(&k->drivetrain, in->ref_speed_mmps * 99 / 100);
+    in->motor_speed_rpm =
+        (uint16_t)hev_motor_rpm_from_mmps(&k->drivetrain, in->ref_speed_mmps * 99 / 100);
     in->engine_speed_rpm = (uint16_t)(12000 + (j & 255));
     in->generator_speed_rpm = 9000;
     in->pack_current_ma = -800 + (int32_t)(j & 1023);

@@ -29,7 +29,8 @@ static double cpu_s(void)
     getrusage(RUSAGE_SELF, &a);
     getrusage(RUSAGE_CHILDREN, &b);
     return (double)(a.ru_utime.tv_sec + a.ru_stime.tv_sec + b.ru_utime.tv_sec + b.ru_stime.tv_sec) +
-           1e-6 * (double)(a.ru_utime.tv_usec + a.ru_stime.tv_usec + b.ru_utime.tv_usec + b.ru_stime.tv_usec);
+           1e-6 * (double)(a.ru_utime.tv_usec + a.ru_stime.tv_usec + b.ru_utime.tv_usec +
+                           b.ru_stime.tv_usec);
 }
 
 static char dir[64];
@@ -99,7 +100,8 @@ static double runner_rate(const char *text, size_t *cases)
     return (double)*cases / t;
 }
 
-/* The local engine (2 workers, records written) over a sweep file: cases per wall and CPU second. */
+/* The local engine (2 workers, records written) over a sweep file: cases per wall and CPU second.
+ */
 static void engine_rate(const char *text, const char *name)
 {
     char path[128], out[160], err[800];
@@ -108,15 +110,16 @@ static void engine_rate(const char *text, const char *name)
     static sweep_file_t sf;
     sweep_plan_t pl;
     if (write_sweep(path, text) || sweep_file_load(path, &sf, err, sizeof err) ||
-        sweep_plan_make(&pl, &sf, err, sizeof err) || sweep_dir_prepare(out, path, err, sizeof err)) {
+        sweep_plan_make(&pl, &sf, err, sizeof err) ||
+        sweep_dir_prepare(out, path, err, sizeof err)) {
         fprintf(stderr, "bench_sweep: %s\n", err);
         return;
     }
     size_t *todo = malloc(pl.count * sizeof *todo);
     for (size_t i = 0; i < pl.count; i++)
         todo[i] = i;
-    sweep_local_opts_t o = {.pl = &pl, .dir = out, .todo = todo, .todo_count = pl.count, .jobs = 2,
-                            .writer = "bench"};
+    sweep_local_opts_t o = {
+        .pl = &pl, .dir = out, .todo = todo, .todo_count = pl.count, .jobs = 2, .writer = "bench"};
     sweep_local_result_t res;
     double w0 = now_s(), c0 = cpu_s();
     int rc = sweep_local_run(&o, &res, err, sizeof err);
@@ -127,8 +130,8 @@ static void engine_rate(const char *text, const char *name)
     }
     printf("  local engine, 2 workers, %-28s %7zu cases: %8.0f cases/s wall, %8.0f cases per CPU s "
            "(%.1f us CPU per case; wall %.2f s, CPU %.2f s)\n",
-           name, pl.count, (double)pl.count / wall, (double)pl.count / cpu, 1e6 * cpu / (double)pl.count,
-           wall, cpu);
+           name, pl.count, (double)pl.count / wall, (double)pl.count / cpu,
+           1e6 * cpu / (double)pl.count, wall, cpu);
     free(todo);
     sweep_plan_free(&pl);
     sweep_file_free(&sf);
@@ -151,47 +154,70 @@ int main(int argc, char **argv)
     char hevlab[600], cmd[2400];
     snprintf(hevlab, sizeof hevlab, "%s", argv[0]);
     char *slash = strrchr(hevlab, '/');
-    snprintf(slash ? slash : hevlab, sizeof hevlab - (size_t)(slash ? slash - hevlab : 0), "/../hevlab");
+    snprintf(slash ? slash : hevlab, sizeof hevlab - (size_t)(slash ? slash - hevlab : 0),
+             "/../hevlab");
 
     printf("sweeps (docs/performance.md \"Sweeps\"); CPU-time rates: the 2 cores are shared\n");
     double loop = loop_rate();
     printf("  plain backward loop, bench B, UDDS, one core:          %8.0f UDDS per CPU s\n", loop);
     size_t n = 0;
     double same = runner_rate("[sweep]\ncommand = road\nbase = bench_b\ncycles = udds\n[vary]\n"
-                              "scale_max_mph = range 50 69.99 step 0.01\n", &n);
-    printf("  road runner, one vehicle (UDDS scaled), in-process:    %8.0f cases per CPU s (%zu cases, "
-           "%.0f %% of the loop)\n", same, n, 100.0 * same / loop);
+                              "scale_max_mph = range 50 69.99 step 0.01\n",
+                              &n);
+    printf("  road runner, one vehicle (UDDS scaled), in-process:    %8.0f cases per CPU s (%zu "
+           "cases, "
+           "%.0f %% of the loop)\n",
+           same, n, 100.0 * same / loop);
     double fresh = runner_rate("[sweep]\ncommand = road\nbase = bench_b\ncycles = udds\n[vary]\n"
-                               "vehicle.mass_kg = range 1000 2999 step 1\n", &n);
-    printf("  road runner, a new vehicle every case, in-process:     %8.0f cases per CPU s (%zu cases, "
-           "%.0f %% of the loop; the vehicle file loaded each time)\n", fresh, n, 100.0 * fresh / loop);
+                               "vehicle.mass_kg = range 1000 2999 step 1\n",
+                               &n);
+    printf("  road runner, a new vehicle every case, in-process:     %8.0f cases per CPU s (%zu "
+           "cases, "
+           "%.0f %% of the loop; the vehicle file loaded each time)\n",
+           fresh, n, 100.0 * fresh / loop);
     double cyc = runner_rate("[sweep]\ncommand = road\nbase = bench_b\n"
                              "cycles = udds hwfet us06 nycc la92 ftp75 sc03 nedc\n[vary]\n"
-                             "vehicle.mass_kg = range 1000 1499 step 1\n", &n);
-    printf("  road runner, 8 cycles per vehicle, in-process:         %8.0f cases per CPU s (%zu cases)\n",
+                             "vehicle.mass_kg = range 1000 1499 step 1\n",
+                             &n);
+    printf("  road runner, 8 cycles per vehicle, in-process:         %8.0f cases per CPU s (%zu "
+           "cases)\n",
            cyc, n);
     engine_rate("[sweep]\ncommand = road\nbase = bench_b\ncycles = udds\n[vary]\n"
-                "brake = list on off\nscale_max_mph = range 50 59.999 step 0.001\n", "road_one_vehicle_20000");
-    engine_rate("[sweep]\ncommand = road\nbase = bench_b\ncycles = udds\n[fixed]\nbrake = on\n[vary]\n"
-                "brake.regen_cutoff_rpm = range 0 999 step 1\nbrake.regen_limit_nm = range -100 -1 step 5\n",
-                "road_new_vehicle_20000");
+                "brake = list on off\nscale_max_mph = range 50 59.999 step 0.001\n",
+                "road_one_vehicle_20000");
+    engine_rate(
+        "[sweep]\ncommand = road\nbase = bench_b\ncycles = udds\n[fixed]\nbrake = on\n[vary]\n"
+        "brake.regen_cutoff_rpm = range 0 999 step 1\nbrake.regen_limit_nm = range -100 -1 step "
+        "5\n",
+        "road_new_vehicle_20000");
     engine_rate("[sweep]\ncommand = road\nbase = bench_b\ncycles = udds hwfet\n[vary]\n"
-                "vehicle.mass_kg = range 1000 50999 step 1\n", "road_2_cycles_100000");
+                "vehicle.mass_kg = range 1000 50999 step 1\n",
+                "road_2_cycles_100000");
 
-    snprintf(cmd, sizeof cmd, "%s sweep run data/sweeps/hev_thermostat.ini --out %s/hev --jobs 2 >/dev/null", hevlab, dir);
+    snprintf(cmd, sizeof cmd,
+             "%s sweep run data/sweeps/hev_thermostat.ini --out %s/hev --jobs 2 >/dev/null", hevlab,
+             dir);
     double t = timed(cmd);
-    printf("  hev sim sweep (hev_thermostat.ini, 6 UDDS at 10 mph), 2 workers: %.2f s wall, %.2f cases/s\n", t, 6 / t);
-    snprintf(cmd, sizeof cmd, "%s sweep run data/sweeps/bench_regen.ini --out %s/bench --jobs 2 >/dev/null", hevlab, dir);
+    printf("  hev sim sweep (hev_thermostat.ini, 6 UDDS at 10 mph), 2 workers: %.2f s wall, %.2f "
+           "cases/s\n",
+           t, 6 / t);
+    snprintf(cmd, sizeof cmd,
+             "%s sweep run data/sweeps/bench_regen.ini --out %s/bench --jobs 2 >/dev/null", hevlab,
+             dir);
     t = timed(cmd);
-    printf("  bench sim sweep (bench_regen.ini, 4 x 300 s of UDDS), 2 workers: %.2f s wall, %.2f cases/s\n", t, 4 / t);
+    printf("  bench sim sweep (bench_regen.ini, 4 x 300 s of UDDS), 2 workers: %.2f s wall, %.2f "
+           "cases/s\n",
+           t, 4 / t);
 
     /* Slurm: the same 48 road cases as 1 task and as 12 tasks on a private cluster. */
-    snprintf(cmd, sizeof cmd, "sh tests/sweep/slurm_cluster.sh start %s/cl > %s/cl.env 2>%s/cl.err", dir, dir, dir);
+    snprintf(cmd, sizeof cmd, "sh tests/sweep/slurm_cluster.sh start %s/cl > %s/cl.env 2>%s/cl.err",
+             dir, dir, dir);
     if (system(cmd) == 0) {
         double t1 = 0, t12 = 0;
         for (int k = 0; k < 2; k++) {
             snprintf(cmd, sizeof cmd,
-                     ". %s/cl.env && %s sweep run data/sweeps/road_small.ini --out %s/sl%d --engine slurm "
+                     ". %s/cl.env && %s sweep run data/sweeps/road_small.ini --out %s/sl%d "
+                     "--engine slurm "
                      "--chunk %d --wait >/dev/null",
                      dir, hevlab, dir, k, k ? 4 : 48);
             double tk = timed(cmd);
@@ -200,8 +226,10 @@ int main(int argc, char **argv)
             else
                 t1 = tk;
         }
-        printf("  slurm (single node, 2 CPUs): 48 road cases as 1 task %.2f s, as 12 tasks %.2f s: %.2f s "
-               "of wall per extra task (two run at a time)\n", t1, t12, (t12 - t1) / 11.0);
+        printf("  slurm (single node, 2 CPUs): 48 road cases as 1 task %.2f s, as 12 tasks %.2f s: "
+               "%.2f s "
+               "of wall per extra task (two run at a time)\n",
+               t1, t12, (t12 - t1) / 11.0);
         snprintf(cmd, sizeof cmd, "sh tests/sweep/slurm_cluster.sh stop %s/cl", dir);
         if (system(cmd) != 0)
             fprintf(stderr, "bench_sweep: could not stop the cluster\n");

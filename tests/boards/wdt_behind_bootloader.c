@@ -1,4 +1,5 @@
-/* The watchdog mark through a bootloader that clears MCUSR (as optiboot does): the VCU image in simavr, hung by TEST_HANG. */
+/* The watchdog mark through a bootloader that clears MCUSR (as optiboot does): the VCU image in
+ * simavr, hung by TEST_HANG. */
 /* usage: wdt_behind_bootloader VCU.ELF VECTOR6_ADDR CAUSE_ADDR [clear]
  *   VECTOR6_ADDR: byte address of __vector_6 (WDT_vect); CAUSE_ADDR: SRAM address of hal_wdt_mcusr
  *   (both from avr-nm). With "clear", MCUSR is zeroed at every reset before the image's boot code
@@ -36,8 +37,11 @@ int main(int argc, char **argv)
     unsigned long vec = strtoul(argv[2], NULL, 0), cause_addr = strtoul(argv[3], NULL, 0);
     int clear = argc > 4 && !strcmp(argv[4], "clear");
     if (vec == 0 || vec >= 0x8000 || cause_addr < 0x100 || cause_addr >= 0x900)
-        return fprintf(stderr, "%s: VECTOR6_ADDR is a flash byte address, CAUSE_ADDR an SRAM address "
-                               "(0x100..0x8ff)\n", argv[0]), 2;
+        return fprintf(stderr,
+                       "%s: VECTOR6_ADDR is a flash byte address, CAUSE_ADDR an SRAM address "
+                       "(0x100..0x8ff)\n",
+                       argv[0]),
+               2;
     avr_global_logger_set(quiet);
     elf_firmware_t fw;
     memset(&fw, 0, sizeof fw);
@@ -74,14 +78,15 @@ int main(int argc, char **argv)
         if (avr->pc == vec && !isr_seen && hung) {
             isr_seen = 1;
             isr_cycle = avr->cycle;
-            printf("WDT_vect at %.1f ms after the hang\n", (double)(avr->cycle - hang_at) * 1e3 / F_HZ);
+            printf("WDT_vect at %.1f ms after the hang\n",
+                   (double)(avr->cycle - hang_at) * 1e3 / F_HZ);
         }
         if (avr->pc == 0 && last_pc != 0) { /* a reset: the bootloader would run here */
             resets++;
             printf("reset at %.1f ms after the hang (%.1f ms after WDT_vect), MCUSR 0x%02x%s\n",
                    (double)(avr->cycle - hang_at) * 1e3 / F_HZ,
-                   isr_seen ? (double)(avr->cycle - isr_cycle) * 1e3 / F_HZ : -1.0, avr->data[MCUSR_ADDR],
-                   clear ? ", cleared (bootloader)" : "");
+                   isr_seen ? (double)(avr->cycle - isr_cycle) * 1e3 / F_HZ : -1.0,
+                   avr->data[MCUSR_ADDR], clear ? ", cleared (bootloader)" : "");
             if (clear)
                 avr->data[MCUSR_ADDR] = 0;
         }

@@ -87,3 +87,14 @@ for f in $(find common boards firmware sim host -name '*.[ch]' | LC_ALL=C sort);
   grep -q -- "\`$stem[.\`]" docs/architecture.md || grep -q -- "\`$stem\`" docs/architecture.md || missing="$missing $f"
 done
 [ -z "$missing" ] && ok "docs/architecture.md lists every module" || no "docs/architecture.md lists every module (missing:$missing)"
+
+# every tracked C source is formatted as .clang-format says (make format fixes it)
+if command -v clang-format >/dev/null 2>&1; then
+  if git ls-files '*.c' '*.h' | xargs clang-format --dry-run --Werror >"$T/fmt" 2>&1; then
+    ok "clang-format: every C source formatted"
+  else
+    no "clang-format: $(grep -c 'warning:' "$T/fmt") places not formatted (make format)"; grep 'warning:' "$T/fmt" | head -5
+  fi
+else
+  no "clang-format is installed (make deps)"
+fi

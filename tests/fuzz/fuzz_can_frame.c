@@ -1,4 +1,5 @@
-/* Fuzz target: the CAN frame text form (host/can/can_frame: cansend syntax parsed, candump -L form written). */
+/* Fuzz target: the CAN frame text form (host/can/can_frame: cansend syntax parsed, candump -L form
+ * written). */
 #include "host/can/can_frame.h"
 #include "tests/fuzz/fuzz_util.h"
 
@@ -35,16 +36,20 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     }
     free(text);
     if (size >= 14) { /* id (4), flags, dlc, data (8) */
-        can_frame_t g = {.id = (uint32_t)(data[0] | data[1] << 8 | data[2] << 16 | (uint32_t)data[3] << 24),
-                         .extended = data[4] & 1u, .rtr = (data[4] >> 1) & 1u,
-                         .error = (data[4] >> 2) & 1u, .dlc = data[5]};
+        can_frame_t g = {
+            .id = (uint32_t)(data[0] | data[1] << 8 | data[2] << 16 | (uint32_t)data[3] << 24),
+            .extended = data[4] & 1u,
+            .rtr = (data[4] >> 1) & 1u,
+            .error = (data[4] >> 2) & 1u,
+            .dlc = data[5]};
         memcpy(g.data, data + 6, CAN_FRAME_DLC_MAX);
         if (g.rtr || g.dlc > CAN_FRAME_DLC_MAX) /* data beyond dlc is not carried */
             memset(g.data, 0, sizeof g.data);
         else
             memset(g.data + g.dlc, 0, CAN_FRAME_DLC_MAX - g.dlc);
         if (g.error)
-            g.extended = false; /* the text form has no format for an error frame (noted in docs/reliability.md) */
+            g.extended = false; /* the text form has no format for an error frame (noted in
+                                   docs/reliability.md) */
         if (can_frame_check(&g, NULL, 0) == 0)
             round_trip(&g);
     }

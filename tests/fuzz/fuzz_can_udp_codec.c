@@ -1,4 +1,5 @@
-/* Fuzz target: the virtual CAN bus's datagrams (host/can/can_udp_codec: python-can's msgpack map, strictly decoded). */
+/* Fuzz target: the virtual CAN bus's datagrams (host/can/can_udp_codec: python-can's msgpack map,
+ * strictly decoded). */
 #include "host/can/can_bus.h"
 #include "host/can/can_udp_codec.h"
 #include "tests/fuzz/fuzz_util.h"

@@ -1,4 +1,5 @@
-/* Fuzz target: drive-cycle files (host/files/cycle_file, in memory through cycle_parse) and the statistics of what they give. */
+/* Fuzz target: drive-cycle files (host/files/cycle_file, in memory through cycle_parse) and the
+ * statistics of what they give. */
 #include <math.h>
 
 #include "common/vehicle/cycle_stats.h"

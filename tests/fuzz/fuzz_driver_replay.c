@@ -1,4 +1,5 @@
-/* Fuzz target: replay traces of driver mode (host/bench/driver_replay over host/util/trace_csv), bench sim --driver replay. */
+/* Fuzz target: replay traces of driver mode (host/bench/driver_replay over host/util/trace_csv),
+ * bench sim --driver replay. */
 #include <math.h>
 
 #include "host/bench/driver_replay.h"

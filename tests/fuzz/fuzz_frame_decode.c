@@ -1,4 +1,5 @@
-/* Fuzz target: the serial frame decoder (common/link/frame) on an arbitrary byte stream, as the VCU and the PC receive it. */
+/* Fuzz target: the serial frame decoder (common/link/frame) on an arbitrary byte stream, as the VCU
+ * and the PC receive it. */
 #include "common/link/frame.h"
 #include "tests/fuzz/fuzz_util.h"
 

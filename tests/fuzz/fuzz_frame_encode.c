@@ -1,4 +1,5 @@
-/* Fuzz target: the serial frame encoder into the decoder (common/link/frame), behind noise: what is sent is what is received. */
+/* Fuzz target: the serial frame encoder into the decoder (common/link/frame), behind noise: what is
+ * sent is what is received. */
 #include "common/link/frame.h"
 #include "tests/fuzz/fuzz_util.h"
 

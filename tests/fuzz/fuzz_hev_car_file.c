@@ -1,4 +1,5 @@
-/* Fuzz target: the small car's INI file (host/files/hev_car_file: plant parameters and VCU calibration). */
+/* Fuzz target: the small car's INI file (host/files/hev_car_file: plant parameters and VCU
+ * calibration). */
 #include "host/files/hev_car_file.h"
 #include "tests/fuzz/fuzz_util.h"
 

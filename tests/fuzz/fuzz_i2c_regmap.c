@@ -1,4 +1,5 @@
-/* Fuzz target: the I2C register protocol (common/link/i2c_regmap): bus events against the slave's register file, and the master's block decoder. */
+/* Fuzz target: the I2C register protocol (common/link/i2c_regmap): bus events against the slave's
+ * register file, and the master's block decoder. */
 #include "common/link/i2c_regmap.h"
 #include "tests/fuzz/fuzz_util.h"
 
@@ -13,7 +14,8 @@ static void check_config(const i2c_regmap_t *r)
 {
     for (unsigned reg = I2C_REG_CFG_MOTOR_EPR; reg <= I2C_REG_CFG_GEN_EPR; reg++)
         FUZZ_REQUIRE(r->live[reg] >= 1 && r->live[reg] <= 48);
-    FUZZ_REQUIRE(r->live[I2C_REG_CFG_TIMEOUT_10MS] >= 1 && r->live[I2C_REG_CFG_TIMEOUT_10MS] <= 250);
+    FUZZ_REQUIRE(r->live[I2C_REG_CFG_TIMEOUT_10MS] >= 1 &&
+                 r->live[I2C_REG_CFG_TIMEOUT_10MS] <= 250);
 }
 
 static int same_report(const i2c_speed_report_t *a, const i2c_speed_report_t *b)
@@ -27,8 +29,9 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
     i2c_regmap_t r;
     i2c_regmap_init(&r);
-    i2c_speed_report_t last = {0}; /* init's block: a valid one with speeds 0 (defect 9 of issue 15) */
-    int block_from = -1;   /* reads so far of a block started at register 0, or -1 */
+    i2c_speed_report_t last = {
+        0};              /* init's block: a valid one with speeds 0 (defect 9 of issue 15) */
+    int block_from = -1; /* reads so far of a block started at register 0, or -1 */
     uint8_t block[I2C_BLOCK_LEN];
     i2c_speed_report_t latched = {0};
     size_t i = 0;
@@ -59,11 +62,14 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
             }
         } else if (op == 3 && i + 11 <= size) {
             const uint8_t *b = data + i;
-            last = (i2c_speed_report_t){.status = b[0], .seq = b[1],
+            last = (i2c_speed_report_t){.status = b[0],
+                                        .seq = b[1],
                                         .motor_rpm = (uint16_t)(b[2] | b[3] << 8),
                                         .engine_rpm = (uint16_t)(b[4] | b[5] << 8),
                                         .generator_rpm = (uint16_t)(b[6] | b[7] << 8),
-                                        .age_ms = b[8], .errors = b[9], .reset_cause = b[10]};
+                                        .age_ms = b[8],
+                                        .errors = b[9],
+                                        .reset_cause = b[10]};
             i2c_regmap_set_report(&r, &last);
             i += 11;
         }

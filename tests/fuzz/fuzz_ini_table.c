@@ -1,4 +1,5 @@
-/* Fuzz target: the strict INI reader and its typed key tables (host/util/ini_file) with one key of every type. */
+/* Fuzz target: the strict INI reader and its typed key tables (host/util/ini_file) with one key of
+ * every type. */
 #include <math.h>
 #include <stdbool.h>
 
@@ -36,16 +37,41 @@ static const ini_name_t colours[] = {{"red", 3}, {"green", 7}, {NULL, 0}};
 #define O(field) offsetof(cfg_t, field)
 static const ini_key_t keys[] = {
     {.section = "num", .key = "f_x", .type = INI_FLOAT, .offset = O(f), .min = -1e30, .max = 1e30},
-    {.section = "num", .key = "d_x", .type = INI_DOUBLE, .offset = O(d), .min = -1e300, .max = 1e300},
-    {.section = "num", .key = "i_x", .type = INI_INT, .offset = O(i), .min = -2147483648.0, .max = 2147483647.0},
+    {.section = "num",
+     .key = "d_x",
+     .type = INI_DOUBLE,
+     .offset = O(d),
+     .min = -1e300,
+     .max = 1e300},
+    {.section = "num",
+     .key = "i_x",
+     .type = INI_INT,
+     .offset = O(i),
+     .min = -2147483648.0,
+     .max = 2147483647.0},
     {.section = "num", .key = "l_x", .type = INI_LONG, .offset = O(l), .min = -1e15, .max = 1e15},
-    {.section = "num", .key = "u_x", .type = INI_U32, .offset = O(u), .min = 0, .max = 4294967295.0},
+    {.section = "num",
+     .key = "u_x",
+     .type = INI_U32,
+     .offset = O(u),
+     .min = 0,
+     .max = 4294967295.0},
     {.section = "word", .key = "b", .type = INI_BOOL, .offset = O(b)},
     {.section = "word", .key = "colour", .type = INI_ENUM, .offset = O(colour), .names = colours},
-    {.section = "word", .key = "name", .type = INI_STRING, .offset = O(name), .size = sizeof(cfg_t){0}.name},
+    {.section = "word",
+     .key = "name",
+     .type = INI_STRING,
+     .offset = O(name),
+     .size = sizeof(cfg_t){0}.name},
     {.section = "word", .key = "custom", .type = INI_CUSTOM, .parse = parse_custom},
-    {.section = "must", .key = "req", .type = INI_DOUBLE, .offset = O(req), .min = 0, .max = 1,
-     .flags = INI_REQUIRED, .mark = 1},
+    {.section = "must",
+     .key = "req",
+     .type = INI_DOUBLE,
+     .offset = O(req),
+     .min = 0,
+     .max = 1,
+     .flags = INI_REQUIRED,
+     .mark = 1},
 };
 static const char *const skipped[] = {"other", NULL};
 
@@ -71,8 +97,11 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
     const char *path = fuzz_scratch_file(data, size, "ini");
     const ini_table_t strict = {.keys = keys, .count = sizeof keys / sizeof keys[0]};
-    const ini_table_t lenient = {.keys = keys, .count = sizeof keys / sizeof keys[0], .nocase = true,
-                                 .skip_unknown_sections = true, .skip_sections = skipped};
+    const ini_table_t lenient = {.keys = keys,
+                                 .count = sizeof keys / sizeof keys[0],
+                                 .nocase = true,
+                                 .skip_unknown_sections = true,
+                                 .skip_sections = skipped};
     check(path, &strict);
     check(path, &lenient);
     return 0;

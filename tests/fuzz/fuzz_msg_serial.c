@@ -1,4 +1,5 @@
-/* Fuzz target: the serial messages both ways (common/link/msg_serial): every unpacker on arbitrary payloads, every packer on arbitrary values. */
+/* Fuzz target: the serial messages both ways (common/link/msg_serial): every unpacker on arbitrary
+ * payloads, every packer on arbitrary values. */
 #include "common/link/msg_serial.h"
 #include "tests/fuzz/fuzz_util.h"
 
@@ -12,14 +13,14 @@ typedef bool (*unpack_fn)(const uint8_t *p, uint8_t len, void *m);
 typedef uint8_t (*pack_fn)(uint8_t *p, const void *m);
 
 /* Typed wrappers, so that every call goes through its own prototype. */
-#define WRAP(name, type)                                                    \
-    static bool unpack_##name(const uint8_t *p, uint8_t len, void *m)       \
-    {                                                                       \
-        return msg_unpack_##name(p, len, (type *)m);                        \
-    }                                                                       \
-    static uint8_t pack_##name(uint8_t *p, const void *m)                   \
-    {                                                                       \
-        return msg_pack_##name(p, (const type *)m);                         \
+#define WRAP(name, type)                                                                           \
+    static bool unpack_##name(const uint8_t *p, uint8_t len, void *m)                              \
+    {                                                                                              \
+        return msg_unpack_##name(p, len, (type *)m);                                               \
+    }                                                                                              \
+    static uint8_t pack_##name(uint8_t *p, const void *m)                                          \
+    {                                                                                              \
+        return msg_pack_##name(p, (const type *)m);                                                \
     }
 static uint8_t msg_pack_u8(uint8_t *p, const msg_u8_t *m) /* the protocol has no packer for it */
 {
@@ -35,7 +36,10 @@ WRAP(io_setpoint, msg_io_setpoint_t)
 WRAP(ack, msg_ack_t)
 WRAP(info, msg_info_t)
 WRAP(u8, msg_u8_t)
-#define KIND(name, type, len) {unpack_##name, pack_##name, sizeof(type), len}
+#define KIND(name, type, len)                                                                      \
+    {                                                                                              \
+        unpack_##name, pack_##name, sizeof(type), len                                              \
+    }
 
 static const struct {
     unpack_fn unpack;

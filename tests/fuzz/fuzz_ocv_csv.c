@@ -1,4 +1,5 @@
-/* Fuzz target: OCV-vs-SOC measurement CSV files (host/files/hev_ocv_csv, the input of hevlab ocv-fit). */
+/* Fuzz target: OCV-vs-SOC measurement CSV files (host/files/hev_ocv_csv, the input of hevlab
+ * ocv-fit). */
 #include <math.h>
 
 #include "host/files/hev_ocv_csv.h"
@@ -15,11 +16,13 @@ static void check(const char *path, const char *column)
     fuzz_require_one_line_error(rc, err, path);
     if (rc != 0)
         return;
-    FUZZ_REQUIRE(pts.count <= HEV_OCV_CSV_MAX_POINTS); /* none is allowed: ocv-fit names the count */
+    FUZZ_REQUIRE(pts.count <=
+                 HEV_OCV_CSV_MAX_POINTS); /* none is allowed: ocv-fit names the count */
     for (size_t i = 0; i < pts.count; i++) {
         FUZZ_REQUIRE(pts.soc_frac[i] >= 0.0 && pts.soc_frac[i] <= 1.0);
         FUZZ_REQUIRE(i == 0 || pts.soc_frac[i] > pts.soc_frac[i - 1]);
-        FUZZ_REQUIRE(isfinite(pts.voltage_v[i]) && pts.voltage_v[i] > 0.0 && pts.voltage_v[i] < 1000.0);
+        FUZZ_REQUIRE(isfinite(pts.voltage_v[i]) && pts.voltage_v[i] > 0.0 &&
+                     pts.voltage_v[i] < 1000.0);
     }
 }
 

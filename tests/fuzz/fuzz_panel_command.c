@@ -1,4 +1,5 @@
-/* Fuzz target: the panel's control commands (host/panel/panel_command over panel_json), POST /api/command bodies. */
+/* Fuzz target: the panel's control commands (host/panel/panel_command over panel_json), POST
+ * /api/command bodies. */
 #include <math.h>
 #include <string.h>
 
@@ -26,10 +27,12 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         if (!(c.set & flags[i]))
             continue;
         FUZZ_REQUIRE(names[i][0] != '\0' && strlen(names[i]) < PANEL_NAME_MAX);
-        FUZZ_REQUIRE(strspn(names[i], "abcdefghijklmnopqrstuvwxyz0123456789-_") == strlen(names[i]));
+        FUZZ_REQUIRE(strspn(names[i], "abcdefghijklmnopqrstuvwxyz0123456789-_") ==
+                     strlen(names[i]));
     }
     if (c.set & PANEL_SET_SOC_WINDOW)
-        FUZZ_REQUIRE(c.s.soc_low_frac >= 0.0 && c.s.soc_low_frac < c.s.soc_high_frac && c.s.soc_high_frac <= 1.0);
+        FUZZ_REQUIRE(c.s.soc_low_frac >= 0.0 && c.s.soc_low_frac < c.s.soc_high_frac &&
+                     c.s.soc_high_frac <= 1.0);
     if (c.set & PANEL_SET_CS)
         FUZZ_REQUIRE(c.s.cs_soc_frac >= 0.0 && c.s.cs_soc_frac <= 1.0);
     if (c.set & PANEL_SET_TIME_SCALE)

@@ -1,4 +1,5 @@
-/* Fuzz target: the PC side's receive path (host/link/serial_link over a socket pair): frames, sequence gaps, command ACKs, message decoding. */
+/* Fuzz target: the PC side's receive path (host/link/serial_link over a socket pair): frames,
+ * sequence gaps, command ACKs, message decoding. */
 #include <errno.h>
 #include <sys/socket.h>
 
@@ -22,11 +23,20 @@ static void decode(const frame_t *f)
     msg_param_t p;
     msg_info_t i;
     switch (f->id) { /* what hev monitor does with them */
-    case MSG_TELEMETRY: (void)msg_unpack_telemetry(f->payload, f->len, &t); break;
-    case MSG_ACK: (void)msg_unpack_ack(f->payload, f->len, &a); break;
-    case MSG_PARAM_VALUE: (void)msg_unpack_param(f->payload, f->len, &p); break;
-    case MSG_INFO: (void)msg_unpack_info(f->payload, f->len, &i); break;
-    default: break;
+    case MSG_TELEMETRY:
+        (void)msg_unpack_telemetry(f->payload, f->len, &t);
+        break;
+    case MSG_ACK:
+        (void)msg_unpack_ack(f->payload, f->len, &a);
+        break;
+    case MSG_PARAM_VALUE:
+        (void)msg_unpack_param(f->payload, f->len, &p);
+        break;
+    case MSG_INFO:
+        (void)msg_unpack_info(f->payload, f->len, &i);
+        break;
+    default:
+        break;
     }
 }
 

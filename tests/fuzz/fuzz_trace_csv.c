@@ -1,4 +1,5 @@
-/* Fuzz target: numeric CSV tables (host/util/trace_csv: read, column lookup, interpolation), the reader of traces. */
+/* Fuzz target: numeric CSV tables (host/util/trace_csv: read, column lookup, interpolation), the
+ * reader of traces. */
 #include <math.h>
 
 #include "host/util/trace_csv.h"
@@ -39,7 +40,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
             double x = x0 + (x1 - x0) * (double)k / 8.0;
             double y = csv_table_interp(&t, 0, (int)(t.cols - 1), x, &cursor);
             if (isfinite(x1 - x0))
-                FUZZ_REQUIRE(!isfinite(y) || (y >= lo - 1e-9 * fabs(lo) && y <= hi + 1e-9 * fabs(hi)));
+                FUZZ_REQUIRE(!isfinite(y) ||
+                             (y >= lo - 1e-9 * fabs(lo) && y <= hi + 1e-9 * fabs(hi)));
         }
     }
     csv_table_free(&t);

@@ -1,4 +1,5 @@
-/* Shared helpers of the fuzz targets: the entry point, an invariant check, a scratch file for loaders that take a path. */
+/* Shared helpers of the fuzz targets: the entry point, an invariant check, a scratch file for
+ * loaders that take a path. */
 #ifndef FUZZ_UTIL_H
 #define FUZZ_UTIL_H
 
@@ -14,12 +15,12 @@
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 
 /* A broken promise is a finding: the fuzzer and the corpus replay both stop on the abort. */
-#define FUZZ_REQUIRE(cond)                                                                   \
-    do {                                                                                     \
-        if (!(cond)) {                                                                       \
-            fprintf(stderr, "%s:%d: fuzz invariant failed: %s\n", __FILE__, __LINE__, #cond); \
-            abort();                                                                         \
-        }                                                                                    \
+#define FUZZ_REQUIRE(cond)                                                                         \
+    do {                                                                                           \
+        if (!(cond)) {                                                                             \
+            fprintf(stderr, "%s:%d: fuzz invariant failed: %s\n", __FILE__, __LINE__, #cond);      \
+            abort();                                                                               \
+        }                                                                                          \
     } while (0)
 
 static char fuzz_scratch_path[64];
@@ -42,7 +43,8 @@ static inline const char *fuzz_scratch_file(const uint8_t *data, size_t size, co
         fuzz_scratch_fd = (int)syscall(SYS_memfd_create, "hevlab-fuzz", 0u);
 #endif
         if (fuzz_scratch_fd >= 0)
-            snprintf(fuzz_scratch_path, sizeof fuzz_scratch_path, "/proc/self/fd/%d", fuzz_scratch_fd);
+            snprintf(fuzz_scratch_path, sizeof fuzz_scratch_path, "/proc/self/fd/%d",
+                     fuzz_scratch_fd);
         else
             snprintf(fuzz_scratch_path, sizeof fuzz_scratch_path, "/tmp/fuzz-hevlab-%ld.%s",
                      (long)getpid(), ext);

@@ -1,4 +1,5 @@
-/* Fuzz target: vehicle/bench INI files (host/files/vehicle_file, then host/files/plant_file on the same file, as bench sim reads it). */
+/* Fuzz target: vehicle/bench INI files (host/files/vehicle_file, then host/files/plant_file on the
+ * same file, as bench sim reads it). */
 #include <math.h>
 
 #include "host/files/plant_file.h"

@@ -1,4 +1,5 @@
-/* Corpus replay without libFuzzer: every file named (or inside a directory named) goes once through LLVMFuzzerTestOneInput. */
+/* Corpus replay without libFuzzer: every file named (or inside a directory named) goes once through
+ * LLVMFuzzerTestOneInput. */
 #include <dirent.h>
 #include <errno.h>
 #include <stdint.h>

@@ -1,4 +1,5 @@
-/* Writes the binary seed corpora of the wire fuzz targets, made by hevlab's own encoders (make fuzz-seeds). */
+/* Writes the binary seed corpora of the wire fuzz targets, made by hevlab's own encoders (make
+ * fuzz-seeds). */
 #include <errno.h>
 #include <stdio.h>
 #include <string.h>
@@ -11,7 +12,8 @@
 #include "host/can/can_udp_codec.h"
 
 /* Generated seeds: tests/fuzz/corpus/{frame_decode,frame_encode,msg_serial,serial_link,i2c_regmap}/
- * and can_udp_codec/: gen_*.bin. Rerun after a protocol change; the files are not for hand edits. */
+ * and can_udp_codec/: gen_*.bin. Rerun after a protocol change; the files are not for hand edits.
+ */
 
 static const char *root;
 static int failed;
@@ -51,15 +53,28 @@ static void add_frame(buf_t *o, uint8_t id, uint8_t seq, const uint8_t *p, uint8
 
 static msg_telemetry_t telemetry(void)
 {
-    return (msg_telemetry_t){.time_ms = 123456, .run_time_ms = 45000, .mode = MSG_MODE_CYCLE,
-                             .run_state = MSG_RUN_RUNNING, .config = MSG_CONFIG_SPLIT,
-                             .outputs = MSG_OUT_IGNITION | MSG_OUT_ENGINE_ON, .fault_flags = 0,
-                             .ref_speed_mmps = 2100, .speed_mmps = 2050, .motor_rpm = 5200,
-                             .engine_rpm = 9800, .generator_rpm = 3100, .pack_mv = 7350,
-                             .pack_current_ma = -1800, .soc_ppm = 612000,
-                             .motor_speed_cmd_rpm = 5300, .throttle_permille = 420,
-                             .gen_duty_permille = 350, .step_cycles = 1650, .step_cycles_max = 1950,
-                             .rx_bad_frames = 1, .i2c_errors = 0};
+    return (msg_telemetry_t){.time_ms = 123456,
+                             .run_time_ms = 45000,
+                             .mode = MSG_MODE_CYCLE,
+                             .run_state = MSG_RUN_RUNNING,
+                             .config = MSG_CONFIG_SPLIT,
+                             .outputs = MSG_OUT_IGNITION | MSG_OUT_ENGINE_ON,
+                             .fault_flags = 0,
+                             .ref_speed_mmps = 2100,
+                             .speed_mmps = 2050,
+                             .motor_rpm = 5200,
+                             .engine_rpm = 9800,
+                             .generator_rpm = 3100,
+                             .pack_mv = 7350,
+                             .pack_current_ma = -1800,
+                             .soc_ppm = 612000,
+                             .motor_speed_cmd_rpm = 5300,
+                             .throttle_permille = 420,
+                             .gen_duty_permille = 350,
+                             .step_cycles = 1650,
+                             .step_cycles_max = 1950,
+                             .rx_bad_frames = 1,
+                             .i2c_errors = 0};
 }
 
 static void wire_seeds(void)
@@ -68,32 +83,57 @@ static void wire_seeds(void)
     msg_telemetry_t t = telemetry();
     msg_ack_t ack = {.acked_id = MSG_START, .status = MSG_ACK_OK};
     msg_ack_t nak = {.acked_id = MSG_SET_MODE, .status = MSG_ACK_BAD_STATE};
-    msg_info_t info = {.protocol_version = MSG_PROTOCOL_VERSION, .board_role = 1, .reset_cause = 8,
-                       .settings_status = 1, .fw_version = 0x0102};
+    msg_info_t info = {.protocol_version = MSG_PROTOCOL_VERSION,
+                       .board_role = 1,
+                       .reset_cause = 8,
+                       .settings_status = 1,
+                       .fw_version = 0x0102};
     msg_param_t par = {.param_id = 4, .value = -200000};
     msg_soc_window_t win = {.soc_low_permille = 550, .soc_high_permille = 650};
     msg_driver_speed_t drv = {.speed_mmps = 2500};
     msg_telem_rate_t rate = {.period_ms = 100};
-    msg_io_setpoint_t io = {.motor_speed_cmd_rpm = 9000, .throttle_permille = 300,
-                            .gen_duty_permille = 500, .flags = MSG_IO_RUN | MSG_IO_DRIVE};
+    msg_io_setpoint_t io = {.motor_speed_cmd_rpm = 9000,
+                            .throttle_permille = 300,
+                            .gen_duty_permille = 500,
+                            .flags = MSG_IO_RUN | MSG_IO_DRIVE};
     msg_u8_t mode = {.value = MSG_MODE_DRIVER};
 
     /* msg_serial: KIND byte (the target's order) + payload */
-    static const char *const kinds[] = {"telemetry", "soc_window", "driver_speed", "telem_rate", "param",
-                                        "io_setpoint", "ack", "info", "u8"};
+    static const char *const kinds[] = {"telemetry",  "soc_window", "driver_speed",
+                                        "telem_rate", "param",      "io_setpoint",
+                                        "ack",        "info",       "u8"};
     for (size_t i = 0; i < sizeof kinds / sizeof kinds[0]; i++) {
         uint8_t m[1 + FRAME_MAX_PAYLOAD];
         uint8_t n = 0;
         switch (i) {
-        case 0: n = msg_pack_telemetry(m + 1, &t); break;
-        case 1: n = msg_pack_soc_window(m + 1, &win); break;
-        case 2: n = msg_pack_driver_speed(m + 1, &drv); break;
-        case 3: n = msg_pack_telem_rate(m + 1, &rate); break;
-        case 4: n = msg_pack_param(m + 1, &par); break;
-        case 5: n = msg_pack_io_setpoint(m + 1, &io); break;
-        case 6: n = msg_pack_ack(m + 1, &nak); break;
-        case 7: n = msg_pack_info(m + 1, &info); break;
-        default: m[1] = mode.value; n = MSG_U8_LEN; break;
+        case 0:
+            n = msg_pack_telemetry(m + 1, &t);
+            break;
+        case 1:
+            n = msg_pack_soc_window(m + 1, &win);
+            break;
+        case 2:
+            n = msg_pack_driver_speed(m + 1, &drv);
+            break;
+        case 3:
+            n = msg_pack_telem_rate(m + 1, &rate);
+            break;
+        case 4:
+            n = msg_pack_param(m + 1, &par);
+            break;
+        case 5:
+            n = msg_pack_io_setpoint(m + 1, &io);
+            break;
+        case 6:
+            n = msg_pack_ack(m + 1, &nak);
+            break;
+        case 7:
+            n = msg_pack_info(m + 1, &info);
+            break;
+        default:
+            m[1] = mode.value;
+            n = MSG_U8_LEN;
+            break;
         }
         m[0] = (uint8_t)i;
         put("msg_serial", kinds[i], m, (size_t)n + 1u);
@@ -116,7 +156,8 @@ static void wire_seeds(void)
     add_frame(&pc, MSG_START, 4, NULL, 0);
     add_frame(&pc, MSG_HEARTBEAT, 5, NULL, 0);
     put("frame_decode", "pc_stream", pc.b, pc.n);
-    const uint8_t junk[] = {0x00, 0xA5, 0x13, 0xA5, 0x5A, 0xFF, 0x01, 0x02}; /* a false sync, LEN 255 */
+    const uint8_t junk[] = {0x00, 0xA5, 0x13, 0xA5,
+                            0x5A, 0xFF, 0x01, 0x02}; /* a false sync, LEN 255 */
     add(&noisy, junk, sizeof junk);
     uint8_t f[FRAME_MAX_BYTES];
     size_t n = frame_encode(f, sizeof f, MSG_ACK, 9, p, msg_pack_ack(p, &ack));
@@ -174,9 +215,14 @@ static void i2c_seeds(void)
     n = sizeof cfg;
     put("i2c_regmap", "config_write_read", b, n);
     /* a master-side block as the slave encodes it */
-    i2c_speed_report_t r = {.status = I2C_STATUS_RUNNING | I2C_STATUS_CFG_DEFAULT, .seq = 200,
-                            .motor_rpm = 12000, .engine_rpm = 0, .generator_rpm = 450, .age_ms = 9,
-                            .errors = 2, .reset_cause = 1};
+    i2c_speed_report_t r = {.status = I2C_STATUS_RUNNING | I2C_STATUS_CFG_DEFAULT,
+                            .seq = 200,
+                            .motor_rpm = 12000,
+                            .engine_rpm = 0,
+                            .generator_rpm = 450,
+                            .age_ms = 9,
+                            .errors = 2,
+                            .reset_cause = 1};
     i2c_speed_encode_block(b, &r);
     put("i2c_regmap", "encoded_block", b, I2C_BLOCK_LEN);
 }
@@ -185,12 +231,14 @@ static void can_seeds(void)
 {
     /* the virtual bus's datagrams as hevlab (and python-can) send them */
     const can_frame_t frames[] = {
-        {.id = 0x181, .dlc = 8, .data = {0x37, 0x02, 0x10, 0x27, 0x00, 0x00, 0xE8, 0x03}}, /* a TPDO */
-        {.id = 0x080, .dlc = 0},                                                         /* SYNC */
-        {.id = 0x601, .dlc = 8, .data = {0x40, 0x41, 0x60, 0x00}},                       /* SDO read */
+        {.id = 0x181,
+         .dlc = 8,
+         .data = {0x37, 0x02, 0x10, 0x27, 0x00, 0x00, 0xE8, 0x03}}, /* a TPDO */
+        {.id = 0x080, .dlc = 0},                                    /* SYNC */
+        {.id = 0x601, .dlc = 8, .data = {0x40, 0x41, 0x60, 0x00}},  /* SDO read */
         {.id = 0x1F334455, .extended = true, .dlc = 2, .data = {0xAB, 0xCD}},
         {.id = 0x123, .rtr = true, .dlc = 5},
-        {.id = 0x40, .error = true, .dlc = 8},                                           /* bus-off */
+        {.id = 0x40, .error = true, .dlc = 8}, /* bus-off */
     };
     static const char *const names[] = {"tpdo", "sync", "sdo_read", "extended", "remote", "error"};
     for (size_t i = 0; i < sizeof frames / sizeof frames[0]; i++) {

@@ -1,4 +1,5 @@
-/* Guest test program of the qemu SocketCAN suite: hevlab's SocketCAN backend against vcan/vxcan, beside can-utils. */
+/* Guest test program of the qemu SocketCAN suite: hevlab's SocketCAN backend against vcan/vxcan,
+ * beside can-utils. */
 /*
  * Linked statically (gcc -static) by tests/socketcan/run-in-qemu.sh and run by guest-init.sh
  * inside a stock Debian kernel. Subcommands (each exits 0 when its check holds, 1 with the reason
@@ -56,13 +57,14 @@ typedef struct {
     struct can_frame cf; /* id with CAN_EFF/RTR/ERR flags, len, data */
     int64_t ts_ns;       /* kernel receive time, CLOCK_REALTIME ns since the epoch; 0 = none */
 #if HEVLAB_CAN_BACKEND
-    can_frame_t hevlab;  /* as hevlab's can_bus_recv returned it */
+    can_frame_t hevlab; /* as hevlab's can_bus_recv returned it */
 #endif
 } tf_t;
 
 #if HEVLAB_CAN_BACKEND
 /* hevlab's CAN seam (host/can/can_bus.h) opened as socketcan:IFACE; frames converted to and from
- * the kernel's struct can_frame only here, so the checks below see exactly what went on the wire. */
+ * the kernel's struct can_frame only here, so the checks below see exactly what went on the wire.
+ */
 #include "host/can/can_bus.h"
 #include "host/can/can_error.h"
 #include "host/can/can_frame.h"
@@ -90,7 +92,10 @@ static int tb_open(tb_t *b, const char *ifname, bool errors, int rcvbuf_bytes)
     return 0;
 }
 
-static void tb_close(tb_t *b) { can_bus_close(b->bus); }
+static void tb_close(tb_t *b)
+{
+    can_bus_close(b->bus);
+}
 
 static can_frame_t to_hevlab(const tf_t *t)
 {
@@ -112,7 +117,8 @@ static tf_t from_hevlab(const can_frame_t *f)
     t.cf.can_id = f->id | (f->error ? CAN_ERR_FLAG : 0) | (f->extended ? CAN_EFF_FLAG : 0) |
                   (f->rtr ? CAN_RTR_FLAG : 0);
     t.cf.len = f->dlc;
-    if (!f->rtr) memcpy(t.cf.data, f->data, sizeof t.cf.data);
+    if (!f->rtr)
+        memcpy(t.cf.data, f->data, sizeof t.cf.data);
     return t;
 }
 
@@ -120,7 +126,8 @@ static int tb_send(tb_t *b, const tf_t *t)
 {
     can_frame_t f = to_hevlab(t);
     int rc = can_bus_send(b->bus, &f);
-    if (rc == CAN_BUS_OK) return 0;
+    if (rc == CAN_BUS_OK)
+        return 0;
     errno = rc == CAN_BUS_AGAIN ? ENOBUFS : rc == CAN_BUS_SYSTEM ? can_bus_errno(b->bus) : EINVAL;
     return -1;
 }
@@ -145,9 +152,11 @@ static int tb_recv(tb_t *b, tf_t *t, int timeout_ms)
         struct timespec now;
         clock_gettime(CLOCK_MONOTONIC, &now);
         long spent_ms = (now.tv_sec - t0.tv_sec) * 1000 + (now.tv_nsec - t0.tv_nsec) / 1000000;
-        if (spent_ms >= timeout_ms) return 0;
+        if (spent_ms >= timeout_ms)
+            return 0;
         struct pollfd p = {.fd = can_bus_fd(b->bus), .events = POLLIN};
-        if (poll(&p, 1, (int)(timeout_ms - spent_ms)) < 0) return -1;
+        if (poll(&p, 1, (int)(timeout_ms - spent_ms)) < 0)
+            return -1;
     }
 }
 
@@ -173,26 +182,44 @@ static int tf_parse(const char *text, tf_t *t)
 static void tf_format(const tf_t *t, char *buf, size_t size)
 {
     can_frame_t f = to_hevlab(t);
-    if (can_frame_format(&f, buf, size) == 0) snprintf(buf, size, "(can_frame_format failed)");
+    if (can_frame_format(&f, buf, size) == 0)
+        snprintf(buf, size, "(can_frame_format failed)");
 }
 
 /* Checks can_error_decode on injected frame i of the table below: NULL or what is wrong. */
 static const char *decoded_wrong(int i, const can_frame_t *f)
 {
     can_error_info_t e;
-    if (can_error_decode(f, &e)) return "can_error_decode refused it";
+    if (can_error_decode(f, &e))
+        return "can_error_decode refused it";
     switch (i) {
-    case 0: return e.controller && e.rx_passive && e.tx_passive && e.error_passive ? NULL : "not rx+tx passive";
-    case 1: return e.controller && e.rx_overflow && !e.error_passive ? NULL : "not rx overflow";
-    case 2: return e.bus_off && !e.controller ? NULL : "not bus-off";
-    case 3: return e.lost_arbitration && e.lost_arbitration_bit == 7 ? NULL : "not lost arbitration at bit 7";
-    case 4: return e.protocol && e.protocol_type == CAN_ERR_PROT_STUFF && e.protocol_location == CAN_ERR_PROT_LOC_ACK
-                       ? NULL : "not a stuff error at the ACK slot";
-    case 5: return e.no_ack ? NULL : "not no-ACK";
-    case 6: return e.restarted && !e.bus_off ? NULL : "not restarted";
-    case 7: return e.controller && e.tx_warning && e.counters_valid && e.tx_errors == 96 && e.rx_errors == 128
-                       ? NULL : "not tx warning with counters 96/128";
-    default: return "no expectation";
+    case 0:
+        return e.controller && e.rx_passive && e.tx_passive && e.error_passive
+                   ? NULL
+                   : "not rx+tx passive";
+    case 1:
+        return e.controller && e.rx_overflow && !e.error_passive ? NULL : "not rx overflow";
+    case 2:
+        return e.bus_off && !e.controller ? NULL : "not bus-off";
+    case 3:
+        return e.lost_arbitration && e.lost_arbitration_bit == 7 ? NULL
+                                                                 : "not lost arbitration at bit 7";
+    case 4:
+        return e.protocol && e.protocol_type == CAN_ERR_PROT_STUFF &&
+                       e.protocol_location == CAN_ERR_PROT_LOC_ACK
+                   ? NULL
+                   : "not a stuff error at the ACK slot";
+    case 5:
+        return e.no_ack ? NULL : "not no-ACK";
+    case 6:
+        return e.restarted && !e.bus_off ? NULL : "not restarted";
+    case 7:
+        return e.controller && e.tx_warning && e.counters_valid && e.tx_errors == 96 &&
+                       e.rx_errors == 128
+                   ? NULL
+                   : "not tx warning with counters 96/128";
+    default:
+        return "no expectation";
     }
 }
 #define TB_NAME "hevlab socketcan backend"
@@ -210,14 +237,16 @@ static int tb_open(tb_t *b, const char *ifname, bool errors, int rcvbuf_bytes)
     memset(b, 0, sizeof *b);
     snprintf(b->ifname, sizeof b->ifname, "%s", ifname);
     b->fd = socket(PF_CAN, SOCK_RAW | SOCK_NONBLOCK, CAN_RAW);
-    if (b->fd < 0) return -1;
+    if (b->fd < 0)
+        return -1;
     int one = 1;
     can_err_mask_t mask = errors ? CAN_ERR_MASK : 0;
     struct sockaddr_can a = {.can_family = AF_CAN, .can_ifindex = (int)if_nametoindex(ifname)};
     if (a.can_ifindex == 0 || setsockopt(b->fd, SOL_SOCKET, SO_TIMESTAMPNS, &one, sizeof one) ||
         setsockopt(b->fd, SOL_SOCKET, SO_RXQ_OVFL, &one, sizeof one) ||
         setsockopt(b->fd, SOL_CAN_RAW, CAN_RAW_ERR_FILTER, &mask, sizeof mask) ||
-        (rcvbuf_bytes > 0 && setsockopt(b->fd, SOL_SOCKET, SO_RCVBUF, &rcvbuf_bytes, sizeof rcvbuf_bytes)) ||
+        (rcvbuf_bytes > 0 &&
+         setsockopt(b->fd, SOL_SOCKET, SO_RCVBUF, &rcvbuf_bytes, sizeof rcvbuf_bytes)) ||
         bind(b->fd, (struct sockaddr *)&a, sizeof a)) {
         close(b->fd);
         return -1;
@@ -225,7 +254,10 @@ static int tb_open(tb_t *b, const char *ifname, bool errors, int rcvbuf_bytes)
     return 0;
 }
 
-static void tb_close(tb_t *b) { close(b->fd); }
+static void tb_close(tb_t *b)
+{
+    close(b->fd);
+}
 
 static int tb_send(tb_t *b, const tf_t *f)
 {
@@ -237,16 +269,21 @@ static int tb_recv(tb_t *b, tf_t *f, int timeout_ms)
 {
     struct pollfd p = {.fd = b->fd, .events = POLLIN};
     int n = poll(&p, 1, timeout_ms);
-    if (n <= 0) return n;
+    if (n <= 0)
+        return n;
     char ctl[CMSG_SPACE(sizeof(struct timespec)) + CMSG_SPACE(sizeof(uint32_t))];
     struct iovec iov = {.iov_base = &f->cf, .iov_len = sizeof f->cf};
-    struct msghdr m = {.msg_iov = &iov, .msg_iovlen = 1, .msg_control = ctl, .msg_controllen = sizeof ctl};
+    struct msghdr m = {
+        .msg_iov = &iov, .msg_iovlen = 1, .msg_control = ctl, .msg_controllen = sizeof ctl};
     ssize_t got = recvmsg(b->fd, &m, 0);
-    if (got < 0) return errno == EAGAIN ? 0 : -1;
-    if (got != (ssize_t)sizeof f->cf) return -1;
+    if (got < 0)
+        return errno == EAGAIN ? 0 : -1;
+    if (got != (ssize_t)sizeof f->cf)
+        return -1;
     f->ts_ns = 0;
     for (struct cmsghdr *c = CMSG_FIRSTHDR(&m); c; c = CMSG_NXTHDR(&m, c)) {
-        if (c->cmsg_level != SOL_SOCKET) continue;
+        if (c->cmsg_level != SOL_SOCKET)
+            continue;
         if (c->cmsg_type == SO_TIMESTAMPNS) {
             struct timespec ts;
             memcpy(&ts, CMSG_DATA(c), sizeof ts);
@@ -261,13 +298,19 @@ static int tb_recv(tb_t *b, tf_t *f, int timeout_ms)
     return 1;
 }
 
-static uint64_t tb_overflows(const tb_t *b) { return b->overflows; }
+static uint64_t tb_overflows(const tb_t *b)
+{
+    return b->overflows;
+}
 
 static int hexval(char c)
 {
-    if (c >= '0' && c <= '9') return c - '0';
-    if (c >= 'a' && c <= 'f') return c - 'a' + 10;
-    if (c >= 'A' && c <= 'F') return c - 'A' + 10;
+    if (c >= '0' && c <= '9')
+        return c - '0';
+    if (c >= 'a' && c <= 'f')
+        return c - 'a' + 10;
+    if (c >= 'A' && c <= 'F')
+        return c - 'A' + 10;
     return -1;
 }
 
@@ -276,13 +319,16 @@ static int tf_parse(const char *s, tf_t *f)
 {
     memset(f, 0, sizeof *f);
     const char *hash = strchr(s, '#');
-    if (!hash || (hash - s != 3 && hash - s != 8)) return -1;
+    if (!hash || (hash - s != 3 && hash - s != 8))
+        return -1;
     uint32_t id = 0;
     for (const char *p = s; p < hash; p++) {
-        if (hexval(*p) < 0) return -1;
+        if (hexval(*p) < 0)
+            return -1;
         id = id << 4 | (uint32_t)hexval(*p);
     }
-    if (hash - s == 8 && !(id & CAN_ERR_FLAG)) id |= CAN_EFF_FLAG;
+    if (hash - s == 8 && !(id & CAN_ERR_FLAG))
+        id |= CAN_EFF_FLAG;
     f->cf.can_id = id;
     const char *d = hash + 1;
     if (*d == 'R') {
@@ -290,8 +336,12 @@ static int tf_parse(const char *s, tf_t *f)
         return d[1] ? -1 : 0;
     }
     while (*d) {
-        if (*d == '.') { d++; continue; }
-        if (hexval(d[0]) < 0 || hexval(d[1]) < 0 || f->cf.len == CAN_MAX_DLEN) return -1;
+        if (*d == '.') {
+            d++;
+            continue;
+        }
+        if (hexval(d[0]) < 0 || hexval(d[1]) < 0 || f->cf.len == CAN_MAX_DLEN)
+            return -1;
         f->cf.data[f->cf.len++] = (uint8_t)(hexval(d[0]) << 4 | hexval(d[1]));
         d += 2;
     }
@@ -303,14 +353,18 @@ static void tf_format(const tf_t *f, char *buf, size_t size)
 {
     int n;
     canid_t id = f->cf.can_id;
-    if (id & CAN_ERR_FLAG) n = snprintf(buf, size, "%08X#", id & (CAN_ERR_MASK | CAN_ERR_FLAG));
-    else if (id & CAN_EFF_FLAG) n = snprintf(buf, size, "%08X#", id & CAN_EFF_MASK);
-    else n = snprintf(buf, size, "%03X#", id & CAN_SFF_MASK);
+    if (id & CAN_ERR_FLAG)
+        n = snprintf(buf, size, "%08X#", id & (CAN_ERR_MASK | CAN_ERR_FLAG));
+    else if (id & CAN_EFF_FLAG)
+        n = snprintf(buf, size, "%08X#", id & CAN_EFF_MASK);
+    else
+        n = snprintf(buf, size, "%03X#", id & CAN_SFF_MASK);
     if (id & CAN_RTR_FLAG) {
         snprintf(buf + n, size - (size_t)n, "R");
         return;
     }
-    for (int i = 0; i < f->cf.len && n + 3 < (int)size; i++) n += snprintf(buf + n, size - (size_t)n, "%02X", f->cf.data[i]);
+    for (int i = 0; i < f->cf.len && n + 3 < (int)size; i++)
+        n += snprintf(buf + n, size - (size_t)n, "%02X", f->cf.data[i]);
 }
 
 #define TB_NAME "raw CAN_RAW stand-in"
@@ -330,7 +384,8 @@ static int tc_open(tc_t *c, const char *path, const char *ifname)
 {
     char err[256];
     c->c = can_capture_open(path, ifname, err, sizeof err);
-    if (!c->c) fprintf(stderr, "can_capture_open: %s\n", err);
+    if (!c->c)
+        fprintf(stderr, "can_capture_open: %s\n", err);
     return c->c ? 0 : -1;
 }
 
@@ -341,7 +396,10 @@ static int tc_write(tc_t *c, const char *ifname, const tf_t *f)
     return can_capture_write(c->c, &f->hevlab);
 }
 
-static int tc_close(tc_t *c) { return can_capture_close(c->c); }
+static int tc_close(tc_t *c)
+{
+    return can_capture_close(c->c);
+}
 #define TC_NAME "hevlab can_capture"
 #else
 typedef struct {
@@ -364,11 +422,15 @@ static int tc_write(tc_t *c, const char *ifname, const tf_t *f)
     return fflush(c->f) ? -1 : 0;
 }
 
-static int tc_close(tc_t *c) { return fclose(c->f) ? -1 : 0; }
+static int tc_close(tc_t *c)
+{
+    return fclose(c->f) ? -1 : 0;
+}
 #define TC_NAME "test-side writer"
 #endif
 
-/* ---- helpers ------------------------------------------------------------------------------------- */
+/* ---- helpers
+ * ------------------------------------------------------------------------------------- */
 
 static int64_t now_ns(clockid_t clk)
 {
@@ -391,7 +453,8 @@ static int fail(const char *fmt, ...)
 
 static int open_or_say(tb_t *b, const char *ifname, bool errors, int rcvbuf)
 {
-    if (tb_open(b, ifname, errors, rcvbuf) == 0) return 0;
+    if (tb_open(b, ifname, errors, rcvbuf) == 0)
+        return 0;
     fprintf(stderr, "cannot open %s: %s\n", ifname, strerror(errno));
     return -1;
 }
@@ -404,14 +467,16 @@ static tf_t numbered(uint32_t i)
     return f;
 }
 
-/* ---- subcommands ----------------------------------------------------------------------------------- */
+/* ---- subcommands
+ * ----------------------------------------------------------------------------------- */
 
 static size_t nl_put(char *buf, size_t at, unsigned short type, const void *data, size_t len)
 {
     struct nlattr *a = (struct nlattr *)(buf + at);
     a->nla_type = type;
     a->nla_len = (unsigned short)(NLA_HDRLEN + len);
-    if (len) memcpy(buf + at + NLA_HDRLEN, data, len);
+    if (len)
+        memcpy(buf + at + NLA_HDRLEN, data, len);
     return at + NLA_ALIGN(a->nla_len);
 }
 
@@ -454,25 +519,32 @@ static int cmd_mklink(const char *a, const char *b)
 static int cmd_send(const char *ifname, int n, char **frames)
 {
     tb_t b;
-    if (open_or_say(&b, ifname, false, 0)) return 1;
+    if (open_or_say(&b, ifname, false, 0))
+        return 1;
     for (int i = 0; i < n; i++) {
         tf_t f;
-        if (tf_parse(frames[i], &f)) return fail("cannot parse frame '%s'", frames[i]);
-        if (tb_send(&b, &f)) return fail("send %s on %s: %s", frames[i], ifname, strerror(errno));
+        if (tf_parse(frames[i], &f))
+            return fail("cannot parse frame '%s'", frames[i]);
+        if (tb_send(&b, &f))
+            return fail("send %s on %s: %s", frames[i], ifname, strerror(errno));
     }
     tb_close(&b);
     return 0;
 }
 
-static int cmd_recv(const char *ifname, int want, bool errors, const char *capture, const char *ready)
+static int cmd_recv(const char *ifname, int want, bool errors, const char *capture,
+                    const char *ready)
 {
     tb_t b;
     tc_t c = {0};
-    if (open_or_say(&b, ifname, errors, 0)) return 1;
-    if (capture && tc_open(&c, capture, ifname)) return fail("cannot open capture %s", capture);
+    if (open_or_say(&b, ifname, errors, 0))
+        return 1;
+    if (capture && tc_open(&c, capture, ifname))
+        return fail("cannot open capture %s", capture);
     if (ready) {
         FILE *r = fopen(ready, "w");
-        if (!r || fclose(r)) return fail("cannot write %s", ready);
+        if (!r || fclose(r))
+            return fail("cannot write %s", ready);
     }
     int got = 0;
     int64_t deadline = now_ns(CLOCK_MONOTONIC) + 30000000000LL; /* generous: TCG under load */
@@ -480,21 +552,26 @@ static int cmd_recv(const char *ifname, int want, bool errors, const char *captu
         int left_ms = (int)((deadline - now_ns(CLOCK_MONOTONIC)) / 1000000);
         tf_t f;
         int r = left_ms > 0 ? tb_recv(&b, &f, left_ms) : 0;
-        if (r < 0) return fail("receive on %s: %s", ifname, strerror(errno));
-        if (r == 0) return fail("%d of %d frames within 30 s", got, want);
+        if (r < 0)
+            return fail("receive on %s: %s", ifname, strerror(errno));
+        if (r == 0)
+            return fail("%d of %d frames within 30 s", got, want);
         char text[64];
         tf_format(&f, text, sizeof text);
         printf("(%010lld.%06lld) %s %s\n", (long long)(f.ts_ns / 1000000000),
                (long long)(f.ts_ns % 1000000000 / 1000), ifname, text);
-        if (capture && tc_write(&c, ifname, &f)) return fail("capture write failed");
+        if (capture && tc_write(&c, ifname, &f))
+            return fail("capture write failed");
         got++;
     }
-    if (capture && tc_close(&c)) return fail("capture close failed");
+    if (capture && tc_close(&c))
+        return fail("capture close failed");
     tb_close(&b);
     return fflush(stdout) ? 1 : 0;
 }
 
-/* Drain b until the bus is quiet for 100 ms; checks the numbers come in order. Returns frames read. */
+/* Drain b until the bus is quiet for 100 ms; checks the numbers come in order. Returns frames read.
+ */
 static long drain(tb_t *b, uint32_t *next, int *order_errors)
 {
     long n = 0;
@@ -502,7 +579,8 @@ static long drain(tb_t *b, uint32_t *next, int *order_errors)
     while (tb_recv(b, &f, 100) == 1) {
         uint32_t i;
         memcpy(&i, f.cf.data, 4);
-        if (i < *next) (*order_errors)++;
+        if (i < *next)
+            (*order_errors)++;
         *next = i + 1;
         n++;
     }
@@ -513,7 +591,8 @@ static int cmd_overflow(const char *ifname, int flood)
 {
     tb_t rx, tx;
     /* A small queue (the kernel doubles SO_RCVBUF; at least ~2 KiB): a few dozen frames fit. */
-    if (open_or_say(&rx, ifname, false, 4096) || open_or_say(&tx, ifname, false, 0)) return 1;
+    if (open_or_say(&rx, ifname, false, 4096) || open_or_say(&tx, ifname, false, 0))
+        return 1;
     uint32_t seq = 0, next = 0;
     long read_total = 0;
     int order_errors = 0;
@@ -521,26 +600,31 @@ static int cmd_overflow(const char *ifname, int flood)
         for (int i = 0; i < flood; i++) {
             tf_t f = numbered(seq++);
             while (tb_send(&tx, &f)) {
-                if (errno != ENOBUFS && errno != EAGAIN) return fail("flood send: %s", strerror(errno));
+                if (errno != ENOBUFS && errno != EAGAIN)
+                    return fail("flood send: %s", strerror(errno));
                 usleep(100);
             }
         }
         long n = drain(&rx, &next, &order_errors);
         /* The kernel tells the count with the next frame queued after the drops: send one. */
         tf_t mark = numbered(seq++);
-        if (tb_send(&tx, &mark)) return fail("marker send: %s", strerror(errno));
+        if (tb_send(&tx, &mark))
+            return fail("marker send: %s", strerror(errno));
         n += drain(&rx, &next, &order_errors);
         read_total += n;
         uint64_t lost = (uint64_t)seq - (uint64_t)read_total;
-        printf("round %d: sent %" PRIu32 ", read %ld, overflows counted %" PRIu64 ", lost %" PRIu64 "\n",
+        printf("round %d: sent %" PRIu32 ", read %ld, overflows counted %" PRIu64 ", lost %" PRIu64
+               "\n",
                round, seq, read_total, tb_overflows(&rx), lost);
         if (n == 0 || tb_overflows(&rx) == 0)
-            return fail("round %d: read %ld, counted %" PRIu64 ": no overflow provoked", round, n, tb_overflows(&rx));
-        if (tb_overflows(&rx) != lost)
-            return fail("round %d: %" PRIu64 " frames lost but %" PRIu64 " overflows counted", round, lost,
+            return fail("round %d: read %ld, counted %" PRIu64 ": no overflow provoked", round, n,
                         tb_overflows(&rx));
+        if (tb_overflows(&rx) != lost)
+            return fail("round %d: %" PRIu64 " frames lost but %" PRIu64 " overflows counted",
+                        round, lost, tb_overflows(&rx));
     }
-    if (order_errors) return fail("%d frames out of order", order_errors);
+    if (order_errors)
+        return fail("%d frames out of order", order_errors);
     tb_close(&rx);
     tb_close(&tx);
     return 0;
@@ -571,29 +655,37 @@ static int cmd_errors(const char *ifname)
     int n = (int)(sizeof injected / sizeof injected[0]);
     for (int i = 0; i < n; i++) {
         tf_t f, got;
-        if (tf_parse(injected[i].frame, &f)) return fail("cannot parse %s", injected[i].frame);
-        if (tb_send(&tx, &f)) return fail("inject %s: %s", injected[i].frame, strerror(errno));
-        if (tb_recv(&with, &got, 1000) != 1) return fail("%s (%s): not received", injected[i].frame, injected[i].what);
+        if (tf_parse(injected[i].frame, &f))
+            return fail("cannot parse %s", injected[i].frame);
+        if (tb_send(&tx, &f))
+            return fail("inject %s: %s", injected[i].frame, strerror(errno));
+        if (tb_recv(&with, &got, 1000) != 1)
+            return fail("%s (%s): not received", injected[i].frame, injected[i].what);
         if (!(got.cf.can_id & CAN_ERR_FLAG) || (got.cf.can_id & CAN_ERR_MASK) != injected[i].cls ||
             memcmp(got.cf.data, f.cf.data, 8))
-            return fail("%s (%s): received as id %08X", injected[i].frame, injected[i].what, got.cf.can_id);
+            return fail("%s (%s): received as id %08X", injected[i].frame, injected[i].what,
+                        got.cf.can_id);
 #if HEVLAB_CAN_BACKEND
         const char *wrong = decoded_wrong(i, &got.hevlab);
         char text[160];
         can_error_text(&got.hevlab, text, sizeof text);
-        if (wrong) return fail("%s (%s): can_error_decode: %s; can_error_text: %s", injected[i].frame, injected[i].what, wrong, text);
+        if (wrong)
+            return fail("%s (%s): can_error_decode: %s; can_error_text: %s", injected[i].frame,
+                        injected[i].what, wrong, text);
         printf("%s -> %s (can_error_text: %s)\n", injected[i].frame, injected[i].what, text);
 #else
         printf("%s -> %s\n", injected[i].frame, injected[i].what);
 #endif
     }
     tf_t stray;
-    if (tb_recv(&without, &stray, 50) != 0) return fail("a socket without the error mask received an error frame");
+    if (tb_recv(&without, &stray, 50) != 0)
+        return fail("a socket without the error mask received an error frame");
 #if HEVLAB_CAN_BACKEND
     can_stats_t st;
     can_bus_stats(with.bus, &st);
     if (st.error_frames != (uint64_t)n || st.frames_in != (uint64_t)n)
-        return fail("stats: %" PRIu64 " error frames of %" PRIu64 " in, want %d of %d", st.error_frames, st.frames_in, n, n);
+        return fail("stats: %" PRIu64 " error frames of %" PRIu64 " in, want %d of %d",
+                    st.error_frames, st.frames_in, n, n);
 #endif
     tb_close(&with);
     tb_close(&without);
@@ -604,31 +696,40 @@ static int cmd_errors(const char *ifname)
 static int cmd_stamps(const char *ifname, int n)
 {
     tb_t rx, tx;
-    if (open_or_say(&rx, ifname, false, 0) || open_or_say(&tx, ifname, false, 0)) return 1;
+    if (open_or_say(&rx, ifname, false, 0) || open_or_say(&tx, ifname, false, 0))
+        return 1;
     int64_t prev = 0, first = 0;
     for (int i = 0; i < n; i += 25) { /* bursts of 25, drained in between: nothing is lost */
         int64_t before = now_ns(CLOCK_REALTIME);
         for (int k = i; k < i + 25 && k < n; k++) {
             tf_t f = numbered((uint32_t)k);
-            if (tb_send(&tx, &f)) return fail("send: %s", strerror(errno));
+            if (tb_send(&tx, &f))
+                return fail("send: %s", strerror(errno));
         }
         for (int k = i; k < i + 25 && k < n; k++) {
             tf_t f;
-            if (tb_recv(&rx, &f, 1000) != 1) return fail("frame %d not received", k);
+            if (tb_recv(&rx, &f, 1000) != 1)
+                return fail("frame %d not received", k);
             int64_t after = now_ns(CLOCK_REALTIME);
             uint32_t num;
             memcpy(&num, f.cf.data, 4);
-            if (num != (uint32_t)k) return fail("frame %d arrived as %" PRIu32, k, num);
-            if (f.ts_ns == 0) return fail("frame %d has no kernel timestamp", k);
-            if (f.ts_ns < prev) return fail("frame %d: timestamp %lld ns before the previous one", k, (long long)(prev - f.ts_ns));
+            if (num != (uint32_t)k)
+                return fail("frame %d arrived as %" PRIu32, k, num);
+            if (f.ts_ns == 0)
+                return fail("frame %d has no kernel timestamp", k);
+            if (f.ts_ns < prev)
+                return fail("frame %d: timestamp %lld ns before the previous one", k,
+                            (long long)(prev - f.ts_ns));
             if (f.ts_ns < before || f.ts_ns > after)
                 return fail("frame %d: timestamp outside [send, receive] by %lld ns", k,
                             (long long)(f.ts_ns < before ? before - f.ts_ns : f.ts_ns - after));
             prev = f.ts_ns;
-            if (!first) first = f.ts_ns;
+            if (!first)
+                first = f.ts_ns;
         }
     }
-    printf("%d frames, kernel timestamps non-decreasing over %.3f ms\n", n, (double)(prev - first) / 1e6);
+    printf("%d frames, kernel timestamps non-decreasing over %.3f ms\n", n,
+           (double)(prev - first) / 1e6);
     tb_close(&rx);
     tb_close(&tx);
     return 0;
@@ -637,35 +738,48 @@ static int cmd_stamps(const char *ifname, int n)
 static int cmd_idle(const char *ifname)
 {
     tb_t b;
-    if (open_or_say(&b, ifname, true, 0)) return 1;
+    if (open_or_say(&b, ifname, true, 0))
+        return 1;
     tf_t f;
     int64_t t0 = now_ns(CLOCK_MONOTONIC);
     int r = tb_recv(&b, &f, 0);
     int64_t dt = now_ns(CLOCK_MONOTONIC) - t0;
     tb_close(&b);
-    if (r != 0) return fail("receive on an idle bus returned %d", r);
-    if (dt > 50000000) return fail("non-blocking receive took %lld ms", (long long)(dt / 1000000));
+    if (r != 0)
+        return fail("receive on an idle bus returned %d", r);
+    if (dt > 50000000)
+        return fail("non-blocking receive took %lld ms", (long long)(dt / 1000000));
     return 0;
 }
 
 int main(int argc, char **argv)
 {
-    if (argc >= 4 && !strcmp(argv[1], "mklink")) return cmd_mklink(argv[2], argv[3]);
-    if (argc >= 4 && !strcmp(argv[1], "send")) return cmd_send(argv[2], argc - 3, argv + 3);
+    if (argc >= 4 && !strcmp(argv[1], "mklink"))
+        return cmd_mklink(argv[2], argv[3]);
+    if (argc >= 4 && !strcmp(argv[1], "send"))
+        return cmd_send(argv[2], argc - 3, argv + 3);
     if (argc >= 4 && !strcmp(argv[1], "recv")) {
         bool errors = false;
         const char *capture = NULL, *ready = NULL;
         for (int i = 4; i < argc; i++) {
-            if (!strcmp(argv[i], "--errors")) errors = true;
-            else if (!strcmp(argv[i], "--capture") && i + 1 < argc) capture = argv[++i];
-            else if (!strcmp(argv[i], "--ready") && i + 1 < argc) ready = argv[++i];
-            else return fail("recv: unknown option %s", argv[i]);
+            if (!strcmp(argv[i], "--errors"))
+                errors = true;
+            else if (!strcmp(argv[i], "--capture") && i + 1 < argc)
+                capture = argv[++i];
+            else if (!strcmp(argv[i], "--ready") && i + 1 < argc)
+                ready = argv[++i];
+            else
+                return fail("recv: unknown option %s", argv[i]);
         }
         return cmd_recv(argv[2], atoi(argv[3]), errors, capture, ready);
     }
-    if (argc >= 4 && !strcmp(argv[1], "overflow")) return cmd_overflow(argv[2], atoi(argv[3]));
-    if (argc >= 3 && !strcmp(argv[1], "errors")) return cmd_errors(argv[2]);
-    if (argc >= 4 && !strcmp(argv[1], "stamps")) return cmd_stamps(argv[2], atoi(argv[3]));
-    if (argc >= 3 && !strcmp(argv[1], "idle")) return cmd_idle(argv[2]);
+    if (argc >= 4 && !strcmp(argv[1], "overflow"))
+        return cmd_overflow(argv[2], atoi(argv[3]));
+    if (argc >= 3 && !strcmp(argv[1], "errors"))
+        return cmd_errors(argv[2]);
+    if (argc >= 4 && !strcmp(argv[1], "stamps"))
+        return cmd_stamps(argv[2], atoi(argv[3]));
+    if (argc >= 3 && !strcmp(argv[1], "idle"))
+        return cmd_idle(argv[2]);
     return fail("usage: cantest mklink|send|recv|overflow|errors|stamps|idle ... (see the source)");
 }

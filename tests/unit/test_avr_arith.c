@@ -1,6 +1,6 @@
-/* Cross-target check of common/base/fix_math's AVR inline assembly: the cases of tests/avr/arith_cases.c
- * run on the ATmega328P in simavr (build/avr/test_arith.elf) and here; the two hashes of every
- * result must be equal (bit-exact). */
+/* Cross-target check of common/base/fix_math's AVR inline assembly: the cases of
+ * tests/avr/arith_cases.c run on the ATmega328P in simavr (build/avr/test_arith.elf) and here; the
+ * two hashes of every result must be equal (bit-exact). */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -34,11 +34,13 @@ static void avr_results_equal_the_hosts(void **state)
     assert_int_equal(fil_elf_symbol(path, "avr_arith_hash", &hash_at, NULL), 0);
     assert_int_equal(fil_elf_symbol(path, "avr_arith_count", &count_at, NULL), 0);
     int st = cpu_Running;
-    while (!c.avr->data[done_at] && c.avr->cycle < 400000000u && st != cpu_Crashed && st != cpu_Done)
+    while (!c.avr->data[done_at] && c.avr->cycle < 400000000u && st != cpu_Crashed &&
+           st != cpu_Done)
         st = avr_run(c.avr);
     assert_true(c.avr->data[done_at] == 1);
     uint32_t count = 0, hash = arith_cases_hash(ARITH_CASES_PER_KIND, &count);
-    print_message("AVR arithmetic: %lu results, hash %08lx on the AVR, %08lx on the host, %.1f M AVR cycles\n",
+    print_message("AVR arithmetic: %lu results, hash %08lx on the AVR, %08lx on the host, %.1f M "
+                  "AVR cycles\n",
                   (unsigned long)ram_u32(c.avr, count_at), (unsigned long)ram_u32(c.avr, hash_at),
                   (unsigned long)hash, (double)c.avr->cycle * 1e-6);
     assert_int_equal(ram_u32(c.avr, count_at), count);

@@ -163,7 +163,8 @@ static void constant_speed_flat_road(void **state)
     assert_float_equal(a.ledger.consumed_j.sum - s.ledger.consumed_j.sum, 300.0 * 99.0 / 0.97,
                        REL_TOL * e_batt);
     assert_float_equal(a.ledger.aux_j.sum, 300.0 * 99.0, REL_TOL * 300.0 * 99.0);
-    assert_float_equal(ledger_closure_residual_j(&a.ledger), 0.0, REL_TOL * a.ledger.consumed_j.sum);
+    assert_float_equal(ledger_closure_residual_j(&a.ledger), 0.0,
+                       REL_TOL * a.ledger.consumed_j.sum);
 }
 
 /* Pure inertia (lossless chain, no road load, all-regen): accelerating to 20 m/s draws the kinetic
@@ -274,8 +275,8 @@ static void regen_share_limits_regeneration(void **state)
     v.brake.regen_limit_nm = -1e5f;
     v.brake.regen_cutoff_radps = 0.0f;
     v.brake.regen_fade_band_radps = 0.0f;
-    v.brake.share = (regen_share_t){.mode = REGEN_SHARE_TABLE, .count = 2,
-                                    .speed_mps = {0.0f, 40.0f}, .share = {0.5f, 0.5f}};
+    v.brake.share = (regen_share_t){
+        .mode = REGEN_SHARE_TABLE, .count = 2, .speed_mps = {0.0f, 40.0f}, .share = {0.5f, 0.5f}};
     assert_int_equal(vehicle_finalize(&v), CORE_OK);
     backward_step_t st;
     backward_step(&v, 0.0f, 20.0f, 18.0f, 1.0f, &st);
@@ -283,8 +284,10 @@ static void regen_share_limits_regeneration(void **state)
     assert_true(wheel_w < 0.0);
     assert_float_equal(st.dm_power_w, 0.5 * wheel_w, 1e-5 * -wheel_w);
     assert_float_equal(st.powers.friction_power_w, -0.5 * wheel_w, 1e-5 * -wheel_w);
-    v.brake.share = (regen_share_t){.mode = REGEN_SHARE_LOGISTIC, .max_regen = 0.98f,
-                                    .regen_a = 500.0f, .regen_b_per_mph = 0.99f};
+    v.brake.share = (regen_share_t){.mode = REGEN_SHARE_LOGISTIC,
+                                    .max_regen = 0.98f,
+                                    .regen_a = 500.0f,
+                                    .regen_b_per_mph = 0.99f};
     assert_int_equal(vehicle_finalize(&v), CORE_OK);
     double expect = 0.98 / (1.0 + 500.0 * exp(-0.99 * 21.0));
     assert_float_equal(brake_regen_share(&v.brake, 20.0f * 0.44704f), expect, 1e-5);
@@ -315,7 +318,7 @@ static void grade_is_m_g_h(void **state)
 
     vehicle_params_t braked = ideal(BRAKE_POLICY_SPLIT, -0.05f);
     s = run(&braked, &t, &w);
-    assert_true(s.ledger.friction_j.sum > 0.01 * mgh); /* the rear axle's share */
+    assert_true(s.ledger.friction_j.sum > 0.01 * mgh);  /* the rear axle's share */
     assert_true(s.ledger.recovered_j.sum < -0.5 * mgh); /* the front axle regenerates */
     assert_float_equal(s.ledger.recovered_j.sum - s.ledger.friction_j.sum, -mgh, REL_TOL * mgh);
 }
@@ -333,7 +336,8 @@ static void brake_on_versus_off(void **state)
     watch_t w;
     for (int lossless = 0; lossless <= 1; lossless++) {
         backward_summary_t r[3];
-        const brake_policy_t policy[3] = {BRAKE_POLICY_ALL_REGEN, BRAKE_POLICY_SPLIT, BRAKE_POLICY_NONE};
+        const brake_policy_t policy[3] = {BRAKE_POLICY_ALL_REGEN, BRAKE_POLICY_SPLIT,
+                                          BRAKE_POLICY_NONE};
         for (int k = 0; k < 3; k++) {
             vehicle_params_t v = ev();
             if (lossless) {

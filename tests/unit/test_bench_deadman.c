@@ -21,8 +21,11 @@
 
 static drive_command_t cmd(drive_request_t r, drive_mode_t m, float ref)
 {
-    return (drive_command_t){.request = r, .mode = m, .reference = ref,
-                             .torque_min_nm = -100.0f, .torque_max_nm = 100.0f};
+    return (drive_command_t){.request = r,
+                             .mode = m,
+                             .reference = ref,
+                             .torque_min_nm = -100.0f,
+                             .torque_max_nm = 100.0f};
 }
 
 static drive_state_t state_of(const drive_if_t *d, uint64_t t_us)
@@ -49,8 +52,10 @@ static void state_machine(void **state)
     make(&sb);
     const drive_if_t *dm = &sb.dm;
     assert_int_equal(state_of(dm, 0), DRIVE_STATE_SWITCH_ON_DISABLED);
-    assert_int_equal(dm->command(dm->ctx, 0, &(drive_command_t){.request = DRIVE_REQ_ENABLE,
-                                                                 .torque_min_nm = -1, .torque_max_nm = 1}),
+    assert_int_equal(dm->command(dm->ctx, 0,
+                                 &(drive_command_t){.request = DRIVE_REQ_ENABLE,
+                                                    .torque_min_nm = -1,
+                                                    .torque_max_nm = 1}),
                      DRIVE_OK);
     assert_int_equal(state_of(dm, 0), DRIVE_STATE_SWITCH_ON_DISABLED);
     drive_state_t path[] = {DRIVE_STATE_READY, DRIVE_STATE_SWITCHED_ON, DRIVE_STATE_ENABLED};
@@ -88,7 +93,8 @@ static void state_machine(void **state)
     assert_int_equal(sb.clock.wait_until(sb.clock.ctx, t0 + PERIOD_US, err, sizeof err), 0);
     dm->read(dm->ctx, 0, &f);
     assert_true(fabsf(f.torque_nm) < 0.5f);
-    for (uint64_t t = t0 + 2 * PERIOD_US; t <= t0 + SIM_DRIVE_REACTION_US + PERIOD_US; t += PERIOD_US)
+    for (uint64_t t = t0 + 2 * PERIOD_US; t <= t0 + SIM_DRIVE_REACTION_US + PERIOD_US;
+         t += PERIOD_US)
         assert_int_equal(sb.clock.wait_until(sb.clock.ctx, t, err, sizeof err), 0);
     assert_int_equal(state_of(dm, 0), DRIVE_STATE_SWITCH_ON_DISABLED);
     assert_int_equal(f.fault_code, 0);
@@ -102,8 +108,10 @@ static void master_dies_drives_go_safe(void **state)
     make(&sb);
     const drive_if_t *dm = &sb.dm, *dyno = &sb.dyno;
     for (int i = 0; i < 3; i++) {
-        drive_command_t a = cmd(drive_request_towards_enabled(state_of(dm, 0)), DRIVE_MODE_SPEED, 0);
-        drive_command_t b = cmd(drive_request_towards_enabled(state_of(dyno, 0)), DRIVE_MODE_TORQUE, 0);
+        drive_command_t a =
+            cmd(drive_request_towards_enabled(state_of(dm, 0)), DRIVE_MODE_SPEED, 0);
+        drive_command_t b =
+            cmd(drive_request_towards_enabled(state_of(dyno, 0)), DRIVE_MODE_TORQUE, 0);
         dm->command(dm->ctx, 0, &a);
         dyno->command(dyno->ctx, 0, &b);
     }
@@ -199,15 +207,23 @@ static int run_with_flaky_dm(bool fail_reads, bench_loop_result_t *r, char *err,
     assert_int_equal(sim_bench_create(&sb, &p, PERIOD_US, e, sizeof e), 0);
     flaky_t f = {.inner = &sb.dm, .from_us = 500000, .fail_reads = fail_reads};
     drive_if_t dm = {.ctx = &f, .name = "flaky-dm", .read = flaky_read, .command = flaky_command};
-    supervisor_params_t sp = {.mode = SUP_MODE_DRIVE_CYCLE, .period_us = PERIOD_US,
-                              .period_s = 0.01f, .vehicle = &v, .cycle = &c.cycle,
+    supervisor_params_t sp = {.mode = SUP_MODE_DRIVE_CYCLE,
+                              .period_us = PERIOD_US,
+                              .period_s = 0.01f,
+                              .vehicle = &v,
+                              .cycle = &c.cycle,
                               .dm_torque_max_nm = v.motor_peak_torque_nm,
                               .torque_feedforward = true};
     sample_buffer_t buf;
     assert_int_equal(sample_buffer_init(&buf, 200), 0);
     sample_sink_t sink = sample_buffer_bind(&buf);
-    bench_loop_config_t lc = {.sup = &sp, .dm = &dm, .dyno = &sb.dyno, .clock = &sb.clock,
-                              .meter = &sb.meter, .sink = &sink, .duration_us = 1500000,
+    bench_loop_config_t lc = {.sup = &sp,
+                              .dm = &dm,
+                              .dyno = &sb.dyno,
+                              .clock = &sb.clock,
+                              .meter = &sb.meter,
+                              .sink = &sink,
+                              .duration_us = 1500000,
                               .record_every = 1};
     int rc = bench_loop_run(&lc, r, err, n);
     /* the dyno ends disabled by the loop's safe stop */

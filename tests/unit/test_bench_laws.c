@@ -1,5 +1,6 @@
-/* Unit tests of common/vehicle/bench_laws and common/vehicle/backward: SPEC 3.1/3.2 closed forms, zero-speed
- * rule, driver-mode integrator, and ledger closure on a synthetic trapezoid speed profile. */
+/* Unit tests of common/vehicle/bench_laws and common/vehicle/backward: SPEC 3.1/3.2 closed forms,
+ * zero-speed rule, driver-mode integrator, and ledger closure on a synthetic trapezoid speed
+ * profile. */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -31,8 +32,8 @@ static void dyno_law_closed_form(void **state)
     float eta_g = 0.9f * 2.3f;
     float expect = tr / eta_g - (0.0086f + 0.0133f) * w + (33.029f / (eta_g * 2.3f) - 0.038f) * dw;
     assert_float_equal(bench_dyno_torque_drive_cycle_nm(b, tr, w, dw, 10.0f), expect, 1e-3);
-    assert_float_equal(bench_dm_torque_expected_nm(b, tr, dw), 33.029f / (eta_g * 2.3f) * dw + tr / eta_g,
-                       1e-3);
+    assert_float_equal(bench_dm_torque_expected_nm(b, tr, dw),
+                       33.029f / (eta_g * 2.3f) * dw + tr / eta_g, 1e-3);
     /* Zero-speed rule: reference at rest and not accelerating -> exactly zero. */
     assert_true(bench_dyno_torque_drive_cycle_nm(b, 12.0f, 0.0f, 0.0f, 0.0f) == 0.0f);
     /* The DM's shaft balance with this dyno torque gives the expected DM torque:

@@ -13,15 +13,20 @@
 
 static void cmd_torque(bench_plant_t *bp, plant_drive_id_t d, double torque_nm)
 {
-    plant_drive_cmd_t c = {.mode = PLANT_MODE_TORQUE, .reference = torque_nm,
-                           .torque_min_nm = -1e9, .torque_max_nm = 1e9};
+    plant_drive_cmd_t c = {.mode = PLANT_MODE_TORQUE,
+                           .reference = torque_nm,
+                           .torque_min_nm = -1e9,
+                           .torque_max_nm = 1e9};
     bench_plant_command(bp, d, &c);
 }
 
 static void cmd_speed(bench_plant_t *bp, plant_drive_id_t d, double omega_radps, double rate)
 {
-    plant_drive_cmd_t c = {.mode = PLANT_MODE_SPEED, .reference = omega_radps,
-                           .reference_rate = rate, .torque_min_nm = -1e9, .torque_max_nm = 1e9};
+    plant_drive_cmd_t c = {.mode = PLANT_MODE_SPEED,
+                           .reference = omega_radps,
+                           .reference_rate = rate,
+                           .torque_min_nm = -1e9,
+                           .torque_max_nm = 1e9};
     bench_plant_command(bp, d, &c);
 }
 
@@ -57,8 +62,8 @@ static void test_pmsm_steady_torque(void **state)
     assert_true(fabs(o.omega_dm_radps - 100.0) < 0.05);
     assert_true(fabs(o.shaft_torque_nm - (50.0 - p.shaft.viscous_dm_nmspr * 100.0)) < 0.05);
     /* DC power = shaft power + copper + inverter losses (+ viscous) in steady state */
-    double expect_w = 50.0 * o.omega_dm_radps + 1.5 * p.pmsm.rs_ohm * o.iq_a * o.iq_a +
-                      o.inverter_loss_w;
+    double expect_w =
+        50.0 * o.omega_dm_radps + 1.5 * p.pmsm.rs_ohm * o.iq_a * o.iq_a + o.inverter_loss_w;
     assert_true(fabs(o.dc_power_w - expect_w) < 1e-3 * expect_w);
     bench_plant_destroy(&bp);
 }
@@ -169,8 +174,8 @@ static void test_energy_closure(void **state)
     bench_plant_outputs_t o;
     bench_plant_outputs(&bp, &o);
     double net = o.dc_positive_j + o.dc_negative_j;
-    double out = o.dyno_absorbed_j + o.pmsm_copper_j + o.inverter_j + o.viscous_j + o.damping_j +
-                 o.stored_j;
+    double out =
+        o.dyno_absorbed_j + o.pmsm_copper_j + o.inverter_j + o.viscous_j + o.damping_j + o.stored_j;
     assert_true(o.dc_positive_j > 1000.0);
     assert_true(o.dc_negative_j < 0.0);
     assert_true(fabs(net - out) < 1e-3 * o.dc_positive_j);
@@ -225,10 +230,10 @@ static void test_solver_failure(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_pmsm_steady_torque),   cmocka_unit_test(test_current_loop_bandwidth),
-        cmocka_unit_test(test_dm_speed_step),        cmocka_unit_test(test_dyno_speed_step),
-        cmocka_unit_test(test_rigid_speed_step),     cmocka_unit_test(test_energy_closure),
-        cmocka_unit_test(test_invalid_parameters),   cmocka_unit_test(test_solver_failure),
+        cmocka_unit_test(test_pmsm_steady_torque), cmocka_unit_test(test_current_loop_bandwidth),
+        cmocka_unit_test(test_dm_speed_step),      cmocka_unit_test(test_dyno_speed_step),
+        cmocka_unit_test(test_rigid_speed_step),   cmocka_unit_test(test_energy_closure),
+        cmocka_unit_test(test_invalid_parameters), cmocka_unit_test(test_solver_failure),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

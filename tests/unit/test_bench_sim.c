@@ -1,6 +1,6 @@
-/* Tests of the simulated bench with the supervisor (host/bench/supervisor + sim/): forward simulation
- * against the backward calculator, duality of the two modes, braking-model limits, the energy
- * ledger's closure, the driver model, a 1 ms period. Short UDDS segments keep it quick. */
+/* Tests of the simulated bench with the supervisor (host/bench/supervisor + sim/): forward
+ * simulation against the backward calculator, duality of the two modes, braking-model limits, the
+ * energy ledger's closure, the driver model, a 1 ms period. Short UDDS segments keep it quick. */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -65,13 +65,21 @@ static void run(run_t *r, sup_mode_t mode, bool brake, double period_s, double d
     assert_non_null(sb);
     if (sim_bench_create(sb, &r->plant, period_us, err, sizeof err))
         fail_msg("sim_bench_create: %s", err);
-    supervisor_params_t sp = {.mode = mode, .braking_model = brake, .period_us = period_us,
-                              .period_s = (float)period_s, .vehicle = &r->v,
-                              .cycle = &r->cycle.cycle, .driver = driver,
+    supervisor_params_t sp = {.mode = mode,
+                              .braking_model = brake,
+                              .period_us = period_us,
+                              .period_s = (float)period_s,
+                              .vehicle = &r->v,
+                              .cycle = &r->cycle.cycle,
+                              .driver = driver,
                               .dm_torque_max_nm = r->v.motor_peak_torque_nm,
                               .torque_feedforward = true};
-    bench_loop_config_t lc = {.sup = &sp, .dm = &sb->dm, .dyno = &sb->dyno, .clock = &sb->clock,
-                              .meter = &sb->meter, .sink = &sink,
+    bench_loop_config_t lc = {.sup = &sp,
+                              .dm = &sb->dm,
+                              .dyno = &sb->dyno,
+                              .clock = &sb->clock,
+                              .meter = &sb->meter,
+                              .sink = &sink,
                               .duration_us = (uint64_t)llround(duration_s * 1e6),
                               .record_every = 1};
     bench_loop_result_t lr;
@@ -204,8 +212,8 @@ static void test_duality(void **state)
         emax = fabs(e) > emax ? fabs(e) : emax;
     }
     double n = (double)a.res.rows;
-    print_message("duality: speed rms %.4f max %.4f m/s, dyno torque rms %.3f N m\n",
-                  sqrt(e2 / n), emax, sqrt(t2 / n));
+    print_message("duality: speed rms %.4f max %.4f m/s, dyno torque rms %.3f N m\n", sqrt(e2 / n),
+                  emax, sqrt(t2 / n));
     assert_true(sqrt(e2 / n) < 0.02);
     assert_true(emax < 0.1);
     assert_true(sqrt(t2 / n) < 1.0);
@@ -273,7 +281,8 @@ static void test_driver_model(void **state)
     run_t r;
     load(&r, "bench_b");
     driver_model_t dm;
-    assert_int_equal(driver_model_init(&dm, &r.v, &r.cycle.cycle, 2.0f, r.v.motor_peak_torque_nm), 0);
+    assert_int_equal(driver_model_init(&dm, &r.v, &r.cycle.cycle, 2.0f, r.v.motor_peak_torque_nm),
+                     0);
     driver_if_t drv;
     driver_model_bind(&dm, &drv);
     run(&r, SUP_MODE_DRIVER, true, 0.01, SEGMENT_S, drv);

@@ -1,4 +1,5 @@
-/* Unit tests of common/vehicle/brake_split: I curve, regen limit, low-speed fade, friction referral. */
+/* Unit tests of common/vehicle/brake_split: I curve, regen limit, low-speed fade, friction
+ * referral. */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>

@@ -44,7 +44,7 @@ static void test_sync_plus_four_pdos_at_500k(void **st)
     assert_int_equal(b.frames, 5);
     assert_int_equal(b.worst_bits, 55 + 4 * 135);
     assert_int_equal(b.nominal_bits, 47 + 4 * 111);
-    assert_float_equal(b.worst_us, 1190.0, 1e-9); /* performance-facts: 1.19 ms */
+    assert_float_equal(b.worst_us, 1190.0, 1e-9);        /* performance-facts: 1.19 ms */
     assert_float_equal(b.worst_load_frac, 0.119, 1e-12); /* 12 % at the source's 100 Hz */
     assert_true(b.fits);
     p.period_us = 4000; /* 250 Hz: 30 % */

@@ -67,7 +67,8 @@ static void test_log_file_is_candump_L(void **st)
     for (size_t i = 0; i < 4; i++, line = strtok(NULL, "\n")) {
         can_frame_t g;
         char chan[16];
-        assert_int_equal(can_capture_parse_log_line(line, &g, chan, sizeof chan, err, sizeof err), 0);
+        assert_int_equal(can_capture_parse_log_line(line, &g, chan, sizeof chan, err, sizeof err),
+                         0);
         assert_true(can_frame_equal(&g, &frames[i]));
         assert_int_equal(g.timestamp_ns / 1000, frames[i].timestamp_ns / 1000);
         assert_string_equal(chan, "vcan0");
@@ -86,12 +87,13 @@ static void test_pcap_bytes(void **st)
     uint8_t b[512];
     size_t n = slurp(path, b, sizeof b);
     assert_int_equal(n, 24 + 4 * 32);
-    const uint8_t head[24] = {0xd4, 0xc3, 0xb2, 0xa1, 2, 0, 4, 0, 0, 0, 0, 0,
+    const uint8_t head[24] = {0xd4, 0xc3, 0xb2, 0xa1, 2,  0, 4, 0, 0,   0, 0, 0,
                               0,    0,    0,    0,    16, 0, 0, 0, 227, 0, 0, 0};
     assert_memory_equal(b, head, 24);
-    const uint8_t rec0[32] = {0x00, 0xf1, 0x53, 0x65, 0x40, 0xe2, 0x01, 0x00, 16, 0, 0, 0, 16, 0, 0, 0,
-                              0x00, 0x00, 0x01, 0x23, 4, 0, 0, 0, 0xde, 0xad, 0xbe, 0xef, 0, 0, 0, 0};
-    assert_memory_equal(b + 24, rec0, 32); /* 1700000000 s, 123456 us; id big-endian */
+    const uint8_t rec0[32] = {0x00, 0xf1, 0x53, 0x65, 0x40, 0xe2, 0x01, 0x00, 16,   0, 0,
+                              0,    16,   0,    0,    0,    0x00, 0x00, 0x01, 0x23, 4, 0,
+                              0,    0,    0xde, 0xad, 0xbe, 0xef, 0,    0,    0,    0};
+    assert_memory_equal(b + 24, rec0, 32);           /* 1700000000 s, 123456 us; id big-endian */
     const uint8_t id1[4] = {0x9f, 0x33, 0x44, 0x55}; /* CAN_EFF_FLAG | id */
     assert_memory_equal(b + 24 + 32 + 16, id1, 4);
     const uint8_t id2[4] = {0x40, 0x00, 0x01, 0x00}; /* CAN_RTR_FLAG | 0x100 */
@@ -125,12 +127,14 @@ static void test_open_and_parse_errors(void **st)
     };
     for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
         err[0] = 0;
-        assert_int_equal(can_capture_parse_log_line(bad[i].line, &f, chan, sizeof chan, err, sizeof err), -1);
+        assert_int_equal(
+            can_capture_parse_log_line(bad[i].line, &f, chan, sizeof chan, err, sizeof err), -1);
         if (!strstr(err, bad[i].want))
             fail_msg("'%s': '%s' lacks '%s'", bad[i].line, err, bad[i].want);
     }
-    assert_int_equal(can_capture_parse_log_line("(1.000000) c 001#\r\n", &f, chan, sizeof chan, err,
-                                                sizeof err), 0);
+    assert_int_equal(
+        can_capture_parse_log_line("(1.000000) c 001#\r\n", &f, chan, sizeof chan, err, sizeof err),
+        0);
 }
 
 int main(void)

@@ -65,11 +65,21 @@ static void test_round_trip_every_field(void **st)
         for (int kind = 0; kind < 5; kind++) {
             can_frame_t f = {.dlc = (uint8_t)dlc};
             switch (kind) {
-            case 0: f.id = 0x7FF; break;
-            case 1: f.id = 0x1FFFFFFF, f.extended = true; break;
-            case 2: f.id = 0x100, f.rtr = true; break;
-            case 3: f.id = 0x12345, f.extended = true, f.rtr = true; break;
-            default: f.id = 0x244, f.error = true; break;
+            case 0:
+                f.id = 0x7FF;
+                break;
+            case 1:
+                f.id = 0x1FFFFFFF, f.extended = true;
+                break;
+            case 2:
+                f.id = 0x100, f.rtr = true;
+                break;
+            case 3:
+                f.id = 0x12345, f.extended = true, f.rtr = true;
+                break;
+            default:
+                f.id = 0x244, f.error = true;
+                break;
             }
             for (unsigned i = 0; i < dlc && !f.rtr; i++)
                 f.data[i] = (uint8_t)(0xA0 + 7 * i + kind);
@@ -177,7 +187,10 @@ static void test_malformed_datagrams_refused_with_reason(void **st)
     uint8_t buf[CAN_UDP_DATAGRAM_MAX];
     can_frame_t f = {.id = 0x123, .dlc = 2, .data = {1, 2}};
     size_t n = can_udp_encode(&f, 1.0, buf, sizeof buf);
-    uint8_t *dlc = after(buf, n, "\xa3" "dlc", 4);
+    uint8_t *dlc = after(buf, n,
+                         "\xa3"
+                         "dlc",
+                         4);
     *dlc = 9;
     expect_malformed(buf, n, "key 'dlc': 9 is above 8");
     *dlc = 3;
@@ -223,7 +236,10 @@ static void test_fd_frames_are_unsupported_not_malformed(void **st)
     uint8_t buf[CAN_UDP_DATAGRAM_MAX];
     can_frame_t f = {.id = 0x123, .dlc = 2, .data = {1, 2}};
     size_t n = can_udp_encode(&f, 1.0, buf, sizeof buf);
-    uint8_t *fd = after(buf, n, "\xa5" "is_fd", 6);
+    uint8_t *fd = after(buf, n,
+                        "\xa5"
+                        "is_fd",
+                        6);
     *fd = 0xc3;
     can_frame_t g = {.id = 0x55};
     char err[160];

@@ -90,7 +90,9 @@ static void test_heartbeat_and_sync(void **st)
 static void test_emcy(void **st)
 {
     (void)st;
-    canopen_emcy_t e = {.node_id = 1, .error_code = 0x8130, .error_register = 0x11,
+    canopen_emcy_t e = {.node_id = 1,
+                        .error_code = 0x8130,
+                        .error_register = 0x11,
                         .manufacturer = {1, 2, 3, 4, 5}};
     canopen_msg_t m;
     assert_int_equal(canopen_emcy_encode(&m, &e), 0);
@@ -110,8 +112,13 @@ static void test_sdo_expedited(void **st)
 {
     (void)st;
     /* write u16 0x6040 = 0x000F to node 1: 2B 40 60 00 0F 00 00 00 (CiA 301 example) */
-    canopen_sdo_t s = {.kind = CANOPEN_SDO_INIT_DOWNLOAD, .index = 0x6040, .sub = 0,
-                       .expedited = true, .size_indicated = true, .len = 2, .data = {0x0F, 0x00}};
+    canopen_sdo_t s = {.kind = CANOPEN_SDO_INIT_DOWNLOAD,
+                       .index = 0x6040,
+                       .sub = 0,
+                       .expedited = true,
+                       .size_indicated = true,
+                       .len = 2,
+                       .data = {0x0F, 0x00}};
     canopen_msg_t m;
     assert_int_equal(canopen_sdo_encode(&m, 1, &s), 0);
     static const uint8_t w[8] = {0x2B, 0x40, 0x60, 0x00, 0x0F, 0x00, 0x00, 0x00};
@@ -138,8 +145,12 @@ static void test_sdo_expedited(void **st)
     assert_int_equal(m.cob_id, 0x581);
     assert_int_equal(m.data[0], 0x60);
     /* upload response u32 expedited: 43 */
-    canopen_sdo_t ur = {.kind = CANOPEN_SDO_INIT_UPLOAD, .from_server = true, .index = 0x1000,
-                        .expedited = true, .size_indicated = true, .len = 4,
+    canopen_sdo_t ur = {.kind = CANOPEN_SDO_INIT_UPLOAD,
+                        .from_server = true,
+                        .index = 0x1000,
+                        .expedited = true,
+                        .size_indicated = true,
+                        .len = 4,
                         .data = {0x92, 0x01, 0x02, 0x00}};
     assert_int_equal(canopen_sdo_encode(&m, 1, &ur), 0);
     assert_int_equal(m.data[0], 0x43);
@@ -153,14 +164,21 @@ static void test_sdo_segmented_and_abort(void **st)
 {
     (void)st;
     canopen_msg_t m;
-    canopen_sdo_t s = {.kind = CANOPEN_SDO_INIT_UPLOAD, .from_server = true, .index = 0x1008,
-                       .size_indicated = true, .size = 11};
+    canopen_sdo_t s = {.kind = CANOPEN_SDO_INIT_UPLOAD,
+                       .from_server = true,
+                       .index = 0x1008,
+                       .size_indicated = true,
+                       .size = 11};
     assert_int_equal(canopen_sdo_encode(&m, 2, &s), 0);
     assert_int_equal(m.data[0], 0x41);
     assert_int_equal(canopen_get_u32(m.data + 4), 11);
     /* last upload segment with 4 bytes, toggle 1: 0001 011 1 = 0x17 */
-    canopen_sdo_t seg = {.kind = CANOPEN_SDO_UPLOAD_SEGMENT, .from_server = true, .toggle = true,
-                         .last = true, .len = 4, .data = {'a', 'b', 'c', 'd'}};
+    canopen_sdo_t seg = {.kind = CANOPEN_SDO_UPLOAD_SEGMENT,
+                         .from_server = true,
+                         .toggle = true,
+                         .last = true,
+                         .len = 4,
+                         .data = {'a', 'b', 'c', 'd'}};
     assert_int_equal(canopen_sdo_encode(&m, 2, &seg), 0);
     assert_int_equal(m.data[0], 0x17);
     canopen_sdo_t d = {0};
@@ -182,7 +200,9 @@ static void test_sdo_segmented_and_abort(void **st)
     assert_int_equal(canopen_sdo_encode(&m, 2, &ds), 0);
     assert_int_equal(m.data[0], 0x20);
     /* abort: 80 idx sub code */
-    canopen_sdo_t ab = {.kind = CANOPEN_SDO_ABORT, .from_server = true, .index = 0x6060,
+    canopen_sdo_t ab = {.kind = CANOPEN_SDO_ABORT,
+                        .from_server = true,
+                        .index = 0x6060,
                         .abort_code = CANOPEN_SDO_ABORT_NO_OBJECT};
     assert_int_equal(canopen_sdo_encode(&m, 2, &ab), 0);
     static const uint8_t w[8] = {0x80, 0x60, 0x60, 0x00, 0x00, 0x00, 0x02, 0x06};
@@ -224,16 +244,20 @@ static void test_pdo(void **st)
     assert_int_equal((int32_t)r[2], -123456);
     m.dlc = 7;
     assert_int_equal(canopen_pdo_unpack(&map, &m, r), CANOPEN_ERR_LENGTH);
-    canopen_pdo_map_t big = {.count = 3, .entry = {{0x606C, 0, 32}, {0x6064, 0, 32}, {0x6041, 0, 8}}};
+    canopen_pdo_map_t big = {.count = 3,
+                             .entry = {{0x606C, 0, 32}, {0x6064, 0, 32}, {0x6041, 0, 8}}};
     assert_int_equal(canopen_pdo_map_bytes(&big), CANOPEN_ERR_VALUE);
 }
 
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_cob_ids),       cmocka_unit_test(test_nmt),
-        cmocka_unit_test(test_heartbeat_and_sync), cmocka_unit_test(test_emcy),
-        cmocka_unit_test(test_sdo_expedited), cmocka_unit_test(test_sdo_segmented_and_abort),
+        cmocka_unit_test(test_cob_ids),
+        cmocka_unit_test(test_nmt),
+        cmocka_unit_test(test_heartbeat_and_sync),
+        cmocka_unit_test(test_emcy),
+        cmocka_unit_test(test_sdo_expedited),
+        cmocka_unit_test(test_sdo_segmented_and_abort),
         cmocka_unit_test(test_pdo),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

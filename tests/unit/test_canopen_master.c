@@ -28,8 +28,8 @@ typedef struct {
     drive_if_t di;
 } rig_t;
 
-static const cia402_scale_t scale = {.rated_torque_nm = 100.0f, .velocity_unit_radps = 0.0104719755f,
-                                     .increments_per_rev = 4096.0f};
+static const cia402_scale_t scale = {
+    .rated_torque_nm = 100.0f, .velocity_unit_radps = 0.0104719755f, .increments_per_rev = 4096.0f};
 
 static void open_rig(rig_t *r, const char *name)
 {
@@ -106,8 +106,11 @@ static void test_tpdo_decode_and_timeout(void **st)
     assert_int_equal(fb.state, DRIVE_STATE_FAULT);
     assert_int_equal(fb.fault_code, CIA402_DRIVE_FAULT_TPDO_TIMEOUT);
     /* whatever the supervisor asks now: quick stop at 0 N m */
-    drive_command_t c = {.request = DRIVE_REQ_ENABLE, .mode = DRIVE_MODE_TORQUE, .reference = 50.0f,
-                         .torque_min_nm = -100.0f, .torque_max_nm = 100.0f};
+    drive_command_t c = {.request = DRIVE_REQ_ENABLE,
+                         .mode = DRIVE_MODE_TORQUE,
+                         .reference = 50.0f,
+                         .torque_min_nm = -100.0f,
+                         .torque_max_nm = 100.0f};
     assert_int_equal(r.di.command(r.di.ctx, 40000, &c), DRIVE_OK);
     uint32_t out[3];
     assert_int_equal(recv_rpdo(&r, 1, out), 0);
@@ -121,9 +124,13 @@ static void test_rpdo_encode_and_edges(void **st)
     (void)st;
     rig_t r;
     open_rig(&r, "mem:t2");
-    drive_command_t c = {.request = DRIVE_REQ_ENABLE, .mode = DRIVE_MODE_SPEED, .reference = 104.719755f,
-                         .reference_rate = 1.0471976f, .torque_ff_nm = 12.0f,
-                         .torque_min_nm = -80.0f, .torque_max_nm = 90.0f};
+    drive_command_t c = {.request = DRIVE_REQ_ENABLE,
+                         .mode = DRIVE_MODE_SPEED,
+                         .reference = 104.719755f,
+                         .reference_rate = 1.0471976f,
+                         .torque_ff_nm = 12.0f,
+                         .torque_min_nm = -80.0f,
+                         .torque_max_nm = 90.0f};
     assert_int_equal(r.di.command(r.di.ctx, 0, &c), DRIVE_OK);
     uint32_t v[3];
     assert_int_equal(recv_rpdo(&r, 3, v), 0); /* RPDO3 (limits) first, RPDO1 last */
@@ -173,7 +180,8 @@ static void test_emcy_and_overspeed_trip(void **st)
     co_send(r.peer, &m, 0);
     co_master_poll(&r.m, 5000);
     assert_true(r.m.tripped);
-    assert_non_null(strstr(r.m.trip_cause, "EMCY from DM drive (node 1): 0x3210 DC link over-voltage"));
+    assert_non_null(
+        strstr(r.m.trip_cause, "EMCY from DM drive (node 1): 0x3210 DC link over-voltage"));
     drive_feedback_t fb;
     r.di.read(r.di.ctx, 5000, &fb);
     assert_int_equal(fb.state, DRIVE_STATE_FAULT);
@@ -203,9 +211,11 @@ static void test_sdo_client_server(void **st)
     assert_int_equal(can_bus_open(&mb, "mem:sdo", NULL, err, sizeof err), 0);
     assert_int_equal(can_bus_open(&slave_bus, "mem:sdo", NULL, err, sizeof err), 0);
     co_slave_app_t app = {0};
-    co_od_entry_t extra[] = {{.index = 0x2F00, .type = CO_T_STRING, .access = CO_RW, .name = "note"}};
+    co_od_entry_t extra[] = {
+        {.index = 0x2F00, .type = CO_T_STRING, .access = CO_RW, .name = "note"}};
     assert_int_equal(co_slave_init(&slave, slave_bus, 5, 0x00020192u, "a rather long device name",
-                                   extra, 1, &app), 0);
+                                   extra, 1, &app),
+                     0);
     slave.nmt = CANOPEN_NMT_STATE_PRE_OPERATIONAL;
     co_sdo_client_t c;
     co_sdo_client_init(&c, mb);
@@ -224,7 +234,9 @@ static void test_sdo_client_server(void **st)
     assert_int_equal(co_slave_get(&slave, 0x1017, 0), 50);
     /* aborts, in words */
     assert_int_equal(co_sdo_write_u32(&c, 5, 0x1000, 0, 1, 4, err, sizeof err), -1);
-    assert_non_null(strstr(err, "SDO write 0x1000:00 of node 5: abort 0x06010002 (attempt to write a read-only object)"));
+    assert_non_null(strstr(
+        err,
+        "SDO write 0x1000:00 of node 5: abort 0x06010002 (attempt to write a read-only object)"));
     assert_int_equal(co_sdo_read_u32(&c, 5, 0x6077, 0, &v, err, sizeof err), -1);
     assert_non_null(strstr(err, "0x06020000 (object does not exist"));
     assert_int_equal(co_sdo_read_u32(&c, 5, 0x1018, 9, &v, err, sizeof err), -1);

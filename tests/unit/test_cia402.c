@@ -41,8 +41,8 @@ static void test_controlword_commands(void **st)
     /* bit 7 held: no new reset, the low bits decide */
     assert_int_equal(cia402_command_from_controlword(0x0080, 0x0080), CIA402_CMD_DISABLE_VOLTAGE);
     for (int c = CIA402_CMD_DISABLE_VOLTAGE; c <= CIA402_CMD_FAULT_RESET; c++)
-        assert_int_equal(cia402_command_from_controlword(
-                             cia402_controlword_of((cia402_command_t)c), 0), c);
+        assert_int_equal(
+            cia402_command_from_controlword(cia402_controlword_of((cia402_command_t)c), 0), c);
     assert_int_equal(cia402_controlword_of(CIA402_CMD_ENABLE_OPERATION), 0x000F);
     assert_int_equal(cia402_controlword_of(CIA402_CMD_SHUTDOWN), 0x0006);
 }
@@ -50,11 +50,12 @@ static void test_controlword_commands(void **st)
 static void test_scaling(void **st)
 {
     (void)st;
-    cia402_scale_t s = {.rated_torque_nm = 60.0f, .velocity_unit_radps = 0.0104719755f,
+    cia402_scale_t s = {.rated_torque_nm = 60.0f,
+                        .velocity_unit_radps = 0.0104719755f,
                         .increments_per_rev = 4096.0f};
     assert_int_equal(cia402_permille_from_nm(&s, 60.0f), 1000);
     assert_int_equal(cia402_permille_from_nm(&s, -30.0f), -500);
-    assert_int_equal(cia402_permille_from_nm(&s, 0.029f), 0);   /* half a step rounds down */
+    assert_int_equal(cia402_permille_from_nm(&s, 0.029f), 0); /* half a step rounds down */
     assert_int_equal(cia402_permille_from_nm(&s, 0.031f), 1);
     assert_int_equal(cia402_permille_from_nm(&s, 1e6f), 32767); /* saturates */
     assert_int_equal(cia402_permille_from_nm(&s, -1e6f), -32768);

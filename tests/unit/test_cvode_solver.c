@@ -29,8 +29,8 @@ static int decay_rhs(sunrealtype t, N_Vector y, N_Vector ydot, void *user)
     return d->rhs_result;
 }
 
-static int decay_jac(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix J, void *user,
-                     N_Vector t1, N_Vector t2, N_Vector t3)
+static int decay_jac(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix J, void *user, N_Vector t1,
+                     N_Vector t2, N_Vector t3)
 {
     (void)t, (void)fy, (void)t1, (void)t2, (void)t3;
     decay_t *d = user;
@@ -51,9 +51,14 @@ static void test_scalar_decay_matches_exp(void **state)
     (void)state;
     decay_t d = {.k = {2.0, 0.0}};
     char err[256] = "";
-    cvode_solver_params_t p = {.rhs = decay_rhs, .user = &d, .size = 1, .t0_s = 0.0,
-                               .y0 = (const sunrealtype[]){1.0}, .rtol = RTOL,
-                               .atol_scalar = 1e-14, .max_steps = 5000};
+    cvode_solver_params_t p = {.rhs = decay_rhs,
+                               .user = &d,
+                               .size = 1,
+                               .t0_s = 0.0,
+                               .y0 = (const sunrealtype[]){1.0},
+                               .rtol = RTOL,
+                               .atol_scalar = 1e-14,
+                               .max_steps = 5000};
     cvode_solver_t *s = cvode_solver_create(&p, err, sizeof err);
     assert_non_null(s);
     for (int i = 1; i <= 3; i++) {
@@ -76,10 +81,16 @@ static void test_vector_decay_one_step_with_jacobian(void **state)
     (void)state;
     decay_t d = {.k = {1.0, 10.0}};
     char err[256] = "";
-    cvode_solver_params_t p = {.rhs = decay_rhs, .jac = decay_jac, .user = &d, .size = 2,
-                               .t0_s = 1.0, .y0 = (const sunrealtype[]){3.0, 2.0},
-                               .rtol = RTOL, .atol = (const sunrealtype[]){1e-12, 1e-13},
-                               .max_steps = 5000, .dgmax_lsetup = 1.0};
+    cvode_solver_params_t p = {.rhs = decay_rhs,
+                               .jac = decay_jac,
+                               .user = &d,
+                               .size = 2,
+                               .t0_s = 1.0,
+                               .y0 = (const sunrealtype[]){3.0, 2.0},
+                               .rtol = RTOL,
+                               .atol = (const sunrealtype[]){1e-12, 1e-13},
+                               .max_steps = 5000,
+                               .dgmax_lsetup = 1.0};
     cvode_solver_t *s = cvode_solver_create(&p, err, sizeof err);
     assert_non_null(s);
     assert_int_equal(cvode_solver_set_stop_time(s, 1.4, err, sizeof err), 0);
@@ -111,9 +122,13 @@ static void test_reinit_restarts_from_edited_state(void **state)
     (void)state;
     decay_t d = {.k = {2.0, 0.0}};
     char err[256] = "";
-    cvode_solver_params_t p = {.rhs = decay_rhs, .user = &d, .size = 1,
-                               .y0 = (const sunrealtype[]){1.0}, .rtol = RTOL,
-                               .atol_scalar = 1e-14, .max_steps = 5000};
+    cvode_solver_params_t p = {.rhs = decay_rhs,
+                               .user = &d,
+                               .size = 1,
+                               .y0 = (const sunrealtype[]){1.0},
+                               .rtol = RTOL,
+                               .atol_scalar = 1e-14,
+                               .max_steps = 5000};
     cvode_solver_t *s = cvode_solver_create(&p, err, sizeof err);
     assert_non_null(s);
     assert_int_equal(cvode_solver_advance(s, 1.0, err, sizeof err), 0);
@@ -135,14 +150,19 @@ static void test_failures_name_the_call(void **state)
     (void)state;
     decay_t d = {.k = {2.0, 0.0}};
     char err[256] = "";
-    cvode_solver_params_t p = {.rhs = decay_rhs, .user = &d, .size = 1,
-                               .y0 = (const sunrealtype[]){1.0}, .rtol = RTOL,
-                               .atol_scalar = 1e-14, .max_steps = 5};
+    cvode_solver_params_t p = {.rhs = decay_rhs,
+                               .user = &d,
+                               .size = 1,
+                               .y0 = (const sunrealtype[]){1.0},
+                               .rtol = RTOL,
+                               .atol_scalar = 1e-14,
+                               .max_steps = 5};
     cvode_solver_t *s = cvode_solver_create(&p, err, sizeof err);
     assert_non_null(s);
     /* mxstep = 5 is not enough to reach t = 10 at this tolerance */
     assert_int_equal(cvode_solver_advance(s, 10.0, err, sizeof err), CV_TOO_MUCH_WORK);
-    assert_non_null(strstr(err, "SUNDIALS CVode failed at t = 0.000000 s (CV_TOO_MUCH_WORK): CVode: "));
+    assert_non_null(
+        strstr(err, "SUNDIALS CVode failed at t = 0.000000 s (CV_TOO_MUCH_WORK): CVode: "));
     assert_non_null(strstr(err, "mxstep"));
     cvode_solver_destroy(s);
 
@@ -152,14 +172,16 @@ static void test_failures_name_the_call(void **state)
     assert_int_equal(cvode_solver_advance(s, 1.0, err, sizeof err), 0);
     /* a stop time behind the present: CVODE refuses and says why */
     assert_int_equal(cvode_solver_set_stop_time(s, 0.5, err, sizeof err), CV_ILL_INPUT);
-    assert_non_null(strstr(err, "SUNDIALS CVodeSetStopTime failed at t = 1.000000 s (CV_ILL_INPUT): "
-                                "CVodeSetStopTime: "));
+    assert_non_null(strstr(err,
+                           "SUNDIALS CVodeSetStopTime failed at t = 1.000000 s (CV_ILL_INPUT): "
+                           "CVodeSetStopTime: "));
     assert_non_null(strstr(err, "behind"));
     /* an unrecoverable right-hand side */
     d.rhs_result = -1;
     assert_int_equal(cvode_solver_reinit(s, 1.0, err, sizeof err), 0);
     assert_int_equal(cvode_solver_advance(s, 2.0, err, sizeof err), CV_RHSFUNC_FAIL);
-    assert_non_null(strstr(err, "SUNDIALS CVode failed at t = 1.000000 s (CV_RHSFUNC_FAIL): CVode: "));
+    assert_non_null(
+        strstr(err, "SUNDIALS CVode failed at t = 1.000000 s (CV_RHSFUNC_FAIL): CVode: "));
     cvode_solver_destroy(s);
 }
 
@@ -168,8 +190,8 @@ static void test_create_validates_its_parameters(void **state)
     (void)state;
     decay_t d = {.k = {2.0, 0.0}};
     char err[256] = "";
-    cvode_solver_params_t good = {.rhs = decay_rhs, .user = &d, .size = 1, .rtol = RTOL,
-                                  .atol_scalar = 1e-14};
+    cvode_solver_params_t good = {
+        .rhs = decay_rhs, .user = &d, .size = 1, .rtol = RTOL, .atol_scalar = 1e-14};
     cvode_solver_params_t p = good;
     p.rtol = 0.0;
     assert_null(cvode_solver_create(&p, err, sizeof err));

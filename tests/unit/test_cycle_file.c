@@ -46,7 +46,8 @@ static void accepts_mps_mph_kmh_and_epa(void **state)
     /* EPA schedule text: a title line, a quoted header, tab-separated data. */
     assert_int_equal(parse("UDDS.TXT Urban Dynamometer Driving Schedule\n"
                            "\"Test Time, secs\",\"Target Speed, mph\"\n0\t0.0\n1\t3.0\n2\t5.9\n",
-                           &d), 0);
+                           &d),
+                     0);
     assert_int_equal(d.count, 3);
     assert_float_equal(d.speed_mps[2], 5.9 * 0.44704, 1e-5);
     cycle_free(&d);

@@ -53,7 +53,8 @@ static void scaling_and_repetition(void **state)
     assert_float_equal(drive_cycle_accel_mps2(&c, 0.5f), 1.0, 1e-6);
     c.repeat_count = 3;
     assert_float_equal(drive_cycle_duration_s(&c), 12.0, 0);
-    assert_float_equal(drive_cycle_speed_mps(&c, 5.5f), 1.5 * 2.0 / 2.0 * 1.0 + 0.0, 1.0); /* 1.5 scaled */
+    assert_float_equal(drive_cycle_speed_mps(&c, 5.5f), 1.5 * 2.0 / 2.0 * 1.0 + 0.0,
+                       1.0); /* 1.5 scaled */
     assert_float_equal(drive_cycle_speed_mps(&c, 9.5f), drive_cycle_speed_mps(&c, 1.5f), 1e-6);
     assert_int_equal(drive_cycle_total_samples(&c), 13);
     cycle_stats_t s = cycle_stats_compute(&c);

@@ -53,9 +53,13 @@ static void init_and_zero_length_step(void **state)
     assert_true(ledger_consumed_wh(&l) == 0.0f && ledger_recovered_wh(&l) == 0.0f);
     assert_true(ledger_net_wh(&l) == 0.0f && ledger_friction_wh(&l) == 0.0f);
     assert_true(ledger_closure_residual_j(&l) == 0.0f);
-    ledger_powers_t p = {.battery_power_w = 5000.0f, .friction_power_w = 100.0f,
-                         .rolling_power_w = 200.0f, .aero_power_w = 300.0f,
-                         .grade_power_w = 400.0f, .loss_power_w = 500.0f, .aux_power_w = 600.0f};
+    ledger_powers_t p = {.battery_power_w = 5000.0f,
+                         .friction_power_w = 100.0f,
+                         .rolling_power_w = 200.0f,
+                         .aero_power_w = 300.0f,
+                         .grade_power_w = 400.0f,
+                         .loss_power_w = 500.0f,
+                         .aux_power_w = 600.0f};
     ledger_step(&l, &p, 1234.5f, 0.0f);
     assert_true(l.consumed_j.sum == 0.0f && l.recovered_j.sum == 0.0f);
     assert_true(l.friction_j.sum == 0.0f && l.rolling_j.sum == 0.0f && l.aux_j.sum == 0.0f);
@@ -117,8 +121,10 @@ static void closure_of_a_consistent_history(void **state)
     float rolling_total = 0.0f;
     for (int i = 0; i < 3000; i++) {
         float dke_w = i < 1000 ? 20000.0f : (i < 2000 ? 0.0f : -15000.0f);
-        ledger_powers_t p = {.rolling_power_w = 150.0f, .aero_power_w = 80.0f + 0.1f * (float)i,
-                             .grade_power_w = i < 1500 ? 300.0f : -300.0f, .aux_power_w = 50.0f};
+        ledger_powers_t p = {.rolling_power_w = 150.0f,
+                             .aero_power_w = 80.0f + 0.1f * (float)i,
+                             .grade_power_w = i < 1500 ? 300.0f : -300.0f,
+                             .aux_power_w = 50.0f};
         p.friction_power_w = dke_w < 0.0f ? 2000.0f : 0.0f;
         p.loss_power_w = 0.1f * fabsf(dke_w) + 40.0f;
         p.battery_power_w = p.rolling_power_w + p.aero_power_w + p.grade_power_w + p.aux_power_w +

@@ -135,14 +135,17 @@ static void fix_div_is_exact_below_2p16(void **state)
     uint32_t rs = 777u;
     double worst = 0.0;
     for (uint32_t i = 0; i < 3000000u; i++) {
-        uint32_t d = i < 65535u ? i + 1u : (i < 1000000u ? (uint32_t)rng_range(&rs, 1, 65535) : rng_log(&rs));
+        uint32_t d = i < 65535u
+                         ? i + 1u
+                         : (i < 1000000u ? (uint32_t)rng_range(&rs, 1, 65535) : rng_log(&rs));
         if (d == 0u)
             continue;
         int32_t num = (int32_t)rng_range(&rs, -2147483647, 2147483647) >> (rng_next(&rs) % 31u);
         int32_t got = fix_div(num, d);
         if (d < 65536u) {
             if (got != div_rounded(num, d))
-                fail_msg("fix_div(%d, %u) = %d, rounded quotient %lld", num, d, got, (long long)div_rounded(num, d));
+                fail_msg("fix_div(%d, %u) = %d, rounded quotient %lld", num, d, got,
+                         (long long)div_rounded(num, d));
         } else {
             double q = (double)num / (double)d;
             double e = fabs((double)got - q) - 0.5;
@@ -162,23 +165,25 @@ static void fix_div_is_exact_below_2p16(void **state)
     }
     assert_int_equal(fix_div(1000, 10), 100);
     assert_int_equal(fix_div(-1000, 10), -100);
-    assert_int_equal(fix_div(5, 10), 1);   /* halves away from zero */
+    assert_int_equal(fix_div(5, 10), 1); /* halves away from zero */
     assert_int_equal(fix_div(-5, 10), -1);
-    assert_int_equal(fix_div(7, 0), 7);    /* 0 counts as 1 */
+    assert_int_equal(fix_div(7, 0), 7); /* 0 counts as 1 */
     /* fix_div_sat16: the same rounding for num >= 0, saturated at 65535 */
     for (uint32_t i = 0; i < 200000u; i++) {
         uint32_t d = (uint32_t)rng_range(&rs, 1, 65535), n = rng_next(&rs) >> (rng_next(&rs) % 32u);
         uint64_t q = ((uint64_t)n + d / 2u) / d;
         if (fix_div_sat16(n, d) != (q > 65535u ? 65535u : q))
-            fail_msg("fix_div_sat16(%u, %u) = %u, rounded quotient %llu", n, d, fix_div_sat16(n, d), (unsigned long long)q);
+            fail_msg("fix_div_sat16(%u, %u) = %u, rounded quotient %llu", n, d, fix_div_sat16(n, d),
+                     (unsigned long long)q);
     }
     assert_int_equal(fix_div_sat16(0xFFFFFFFFu, 1), 65535);
-    assert_int_equal(fix_div_sat16(131071, 2), 65535);    /* 65535.5 rounds up: saturated */
+    assert_int_equal(fix_div_sat16(131071, 2), 65535); /* 65535.5 rounds up: saturated */
     assert_int_equal(fix_div_sat16(131069, 2), 65535);
     assert_int_equal(fix_div_sat16(131068, 2), 65534);
     assert_int_equal(fix_div_sat16(3u << 20, 3u << 17), 8); /* halved divisor */
     assert_int_equal(fix_div(0, 12345), 0);
-    print_message("fix_div above 2^16: worst (|e| - 0.5) / (|q| + 1) %.3g (bound 3.05e-5)\n", worst);
+    print_message("fix_div above 2^16: worst (|e| - 0.5) / (|q| + 1) %.3g (bound 3.05e-5)\n",
+                  worst);
 }
 
 /* The float PI and its fixed form driven side by side with integer errors and feed-forwards. */
@@ -273,9 +278,9 @@ static void pi_fix_matches_float_pi_vcu_gains(void **state)
  * ulp of the value (from_float forms kp x 2^24 in float: 24 bits).
  * ki dt: NOT within 2 LSB over the whole range. (ki period) >> 6 truncates (up to 1.07 LSB) and the
  * factor 1.073741824 is applied as 1 + 4833 / 2^16 = 1.0737457 (3.6e-6 relative too large):
- * measured 37 LSB above exact at ki 30 / s, 20 ms (reported as a defect of common/base/pi_fix.c). So
- * ki dt is asserted within 2 LSB + 4e-6 relative (+ the float ulp) of from_float, and within
- * 2 LSB at the default gains (kp = ki = 0.3, 10 ms). */
+ * measured 37 LSB above exact at ki 30 / s, 20 ms (reported as a defect of common/base/pi_fix.c).
+ * So ki dt is asserted within 2 LSB + 4e-6 relative (+ the float ulp) of from_float, and within 2
+ * LSB at the default gains (kp = ki = 0.3, 10 ms). */
 static void set_gains_x1000_matches_from_float(void **state)
 {
     (void)state;
@@ -287,7 +292,10 @@ static void set_gains_x1000_matches_from_float(void **state)
             int32_t ki = 30000 - kp;
             pi_fix_params_t a, b;
             pi_fix_set_gains_x1000(&a, kp, ki, per);
-            pi_params_t p = {.kp = (float)kp * 1e-3f, .ki_ps = (float)ki * 1e-3f, .out_min = -1.0f, .out_max = 1.0f};
+            pi_params_t p = {.kp = (float)kp * 1e-3f,
+                             .ki_ps = (float)ki * 1e-3f,
+                             .out_min = -1.0f,
+                             .out_max = 1.0f};
             assert_int_equal(pi_fix_from_float(&b, &p, 1.0f, 1.0f, per), CORE_OK);
             double kp_exact = (double)kp * 1e-3 * 256.0 * 65536.0;
             double ki_exact = (double)ki * 1e-3 * (double)per * 1e-6 * 256.0 * 65536.0;
@@ -321,7 +329,8 @@ static void set_gains_x1000_matches_from_float(void **state)
 /* Throttle of the fixed engine map against the float map, default engine (vcu_defaults()), over
  * 6,000..30,000 rpm (10 rpm steps) and 0..0.3 N m (100 uN m steps): within 2 per mille. Measured
  * worst 1.035 per mille at 29,000 rpm, 9,100 uN m (near the top speed the curve is small, so its
- * rounding weighs more). common/hev/hev_engine_map.h says "within 1 per mille": not quite (reported).
+ * rounding weighs more). common/hev/hev_engine_map.h says "within 1 per mille": not quite
+ * (reported).
  */
 static void engine_throttle_permille_matches_float(void **state)
 {

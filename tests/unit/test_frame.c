@@ -1,4 +1,5 @@
-/* Unit tests of common/link/frame and common/link/msg_serial: round trips, corrupted and hostile streams. */
+/* Unit tests of common/link/frame and common/link/msg_serial: round trips, corrupted and hostile
+ * streams. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -188,7 +189,9 @@ static void test_command_ranges(void **st)
 {
     (void)st;
     uint8_t p[8];
-    msg_io_setpoint_t io = {.motor_speed_cmd_rpm = 500, .throttle_permille = 300, .gen_duty_permille = 200,
+    msg_io_setpoint_t io = {.motor_speed_cmd_rpm = 500,
+                            .throttle_permille = 300,
+                            .gen_duty_permille = 200,
                             .flags = MSG_IO_RUN},
                       io2;
     assert_int_equal(msg_pack_io_setpoint(p, &io), MSG_IO_SETPOINT_LEN);

@@ -1,4 +1,5 @@
-/* Unit tests of common/hev/hall_speed: constant speed, low speed over several windows, decay, timeout. */
+/* Unit tests of common/hev/hall_speed: constant speed, low speed over several windows, decay,
+ * timeout. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>

@@ -1,4 +1,5 @@
-/* Plant tests of sim/hev/hev_car: engine idle and top speed, locks and Willis, sensors, parameter file. */
+/* Plant tests of sim/hev/hev_car: engine idle and top speed, locks and Willis, sensors, parameter
+ * file. */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -23,7 +24,8 @@ static hev_car_t *make_car(vcu_config_t config, hev_car_params_t *p)
     return car;
 }
 
-static void run_engine(hev_car_t *car, vcu_config_t config, double throttle, double duty, double seconds)
+static void run_engine(hev_car_t *car, vcu_config_t config, double throttle, double duty,
+                       double seconds)
 {
     hev_car_inputs_t u = {0};
     u.locks = hev_run_locks(config);
@@ -47,7 +49,8 @@ static void engine_idles_near_8000_and_tops_near_30000(void **state)
     assert_true(o->engine_firing);
     assert_true(fabs(o->engine_speed_rpm - 8000.0) < 300.0);
     run_engine(car, VCU_CONFIG_ELECTRIC, 1.0, 0.0, 8.0);
-    assert_true(fabs(o->engine_speed_rpm - 30000.0) < 1500.0); /* clutch engaged, gear set unloaded */
+    assert_true(fabs(o->engine_speed_rpm - 30000.0) <
+                1500.0); /* clutch engaged, gear set unloaded */
     assert_true(o->fuel_g > 0.0);
     hev_car_destroy(car);
 }
@@ -59,10 +62,11 @@ static void series_locks_and_willis_in_the_plant(void **state)
     hev_car_t *car = make_car(VCU_CONFIG_SERIES, &p);
     run_engine(car, VCU_CONFIG_SERIES, 0.3, 0.6, 6.0);
     const hev_car_outputs_t *o = hev_car_outputs(car);
-    assert_float_equal(o->ring_speed_rpm, 0.0, 1e-9);                        /* ring locked */
-    assert_float_equal(o->generator_speed_rpm, o->carrier_speed_rpm * 60.0 / 14.0, 1e-6 * o->generator_speed_rpm);
-    assert_true(o->generator_current_a < -0.5);                              /* generating */
-    assert_true(o->battery_current_a > 0.5);                                 /* charging */
+    assert_float_equal(o->ring_speed_rpm, 0.0, 1e-9); /* ring locked */
+    assert_float_equal(o->generator_speed_rpm, o->carrier_speed_rpm * 60.0 / 14.0,
+                       1e-6 * o->generator_speed_rpm);
+    assert_true(o->generator_current_a < -0.5); /* generating */
+    assert_true(o->battery_current_a > 0.5);    /* charging */
     /* the clutch is locked up: engine = 2.5 x carrier within the slip band */
     assert_true(fabs(o->engine_speed_rpm - 2.5 * o->carrier_speed_rpm) < 200.0);
     hev_car_destroy(car);
@@ -83,10 +87,12 @@ static void sensors_are_deterministic_and_offset(void **state)
     for (int k = 0; k < 1000; k++) {
         hev_car_advance(a, &u, 0.01, err, sizeof err);
         hev_car_advance(b, &u, 0.01, err, sizeof err);
-        assert_int_equal(hev_car_outputs(a)->current_sensor_ma, hev_car_outputs(b)->current_sensor_ma);
+        assert_int_equal(hev_car_outputs(a)->current_sensor_ma,
+                         hev_car_outputs(b)->current_sensor_ma);
         sum += hev_car_outputs(a)->current_sensor_ma;
     }
-    assert_true(fabs(sum / 1000.0 - p.sensors.current_offset_ma) < 10.0); /* true current 0 at rest */
+    assert_true(fabs(sum / 1000.0 - p.sensors.current_offset_ma) <
+                10.0); /* true current 0 at rest */
     hev_car_destroy(a);
     hev_car_destroy(b);
 }

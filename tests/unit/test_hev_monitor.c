@@ -1,4 +1,5 @@
-/* Tests of `hevlab hev monitor` against a scripted board on a pseudo-terminal: ports, values, answers, noise, boot. */
+/* Tests of `hevlab hev monitor` against a scripted board on a pseudo-terminal: ports, values,
+ * answers, noise, boot. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -44,7 +45,7 @@ typedef struct {
     int frames_before_boot; /* frames the monitor sent before the board was up */
     int commands_in;        /* frames other than heartbeats */
     int stops_in;
-    int hupcl_after;        /* HUPCL of the port after the monitor ended */
+    int hupcl_after; /* HUPCL of the port after the monitor ended */
     uint8_t set_id;
     int32_t set_value;
 } board_t;

@@ -12,7 +12,8 @@
 #include "host/hev/hev_run.h"
 #include "common/base/units.h"
 
-/* Stated tracking limits on UDDS scaled to 10 mph (docs/hev-sim.md), the same for every configuration. */
+/* Stated tracking limits on UDDS scaled to 10 mph (docs/hev-sim.md), the same for every
+ * configuration. */
 #define RMS_LIMIT_MPS 0.02
 #define MAX_LIMIT_MPS 0.10
 
@@ -30,7 +31,8 @@ static int watch_soc(void *ctx, const hev_run_sample_t *x)
         w->reached = 1;
     if (w->reached && (x->soc_vcu < w->band_lo || x->soc_vcu > w->band_hi))
         w->outside++;
-    if (w->base_rpm > 0 && x->t_s > 10.0 && x->engine_state == 2 && x->motor_rpm < 0.9 * w->base_rpm) {
+    if (w->base_rpm > 0 && x->t_s > 10.0 && x->engine_state == 2 &&
+        x->motor_rpm < 0.9 * w->base_rpm) {
         w->idle_checked++;
         if (x->throttle != 0.0 || x->engine_rpm < 7000.0 || x->engine_rpm > 9500.0)
             w->idle_bad++;
@@ -66,8 +68,9 @@ static void electric_tracks_and_soc_falls(void **state)
     assert_true(s.speed_error_rms_mps < RMS_LIMIT_MPS);
     assert_true(s.speed_error_max_mps < MAX_LIMIT_MPS);
     assert_true(s.soc_end < s.soc_start - 0.1);
-    assert_true(fabs(s.soc_end - s.true_soc_end) < 0.01); /* the coulomb counter agrees with the plant */
-    assert_true(fabs(s.soc_start - 0.9) < 0.02);           /* SOC_0 from the rested OCV */
+    assert_true(fabs(s.soc_end - s.true_soc_end) <
+                0.01);                           /* the coulomb counter agrees with the plant */
+    assert_true(fabs(s.soc_start - 0.9) < 0.02); /* SOC_0 from the rested OCV */
     assert_int_equal(s.engine_starts, 0);
     assert_true(s.fuel_g == 0.0);
     /* energy: the drive's input covers the dyno, rolling and losses; the pack delivered it */

@@ -154,7 +154,8 @@ static void empty_battery_stops_the_motor_with_a_flag(void **state)
 }
 
 /* n control steps of 10 ms with the same inputs; out is the last step's. */
-static void steps(vcu_state_t *s, const vcu_coef_t *k, const vcu_inputs_t *in, int n, vcu_outputs_t *out)
+static void steps(vcu_state_t *s, const vcu_coef_t *k, const vcu_inputs_t *in, int n,
+                  vcu_outputs_t *out)
 {
     for (int i = 0; i < n; i++)
         vcu_step(s, k, in, 10000, out);
@@ -304,7 +305,8 @@ static void thermostat_operating_point_through_the_vcu_matches_the_float_map(voi
     const hev_drivetrain_t *d = &p.drivetrain;
     float torque_nm = hev_engine_torque_for_generator_current(d, p.thermostat.charge_current_a);
     double want_permille =
-        1000.0 * (double)hev_engine_map_throttle(&d->engine, torque_nm, radps_from_rpm(p.thermostat.engine_speed_rpm));
+        1000.0 * (double)hev_engine_map_throttle(&d->engine, torque_nm,
+                                                 radps_from_rpm(p.thermostat.engine_speed_rpm));
     double want_ma = 1000.0 * (double)p.thermostat.charge_current_a;
     double worst_ma = 0.0, worst_permille = 0.0;
     for (unsigned n = 0; n < VCU_TICKS; n++) { /* every rate group: the outputs hold */
@@ -317,8 +319,9 @@ static void thermostat_operating_point_through_the_vcu_matches_the_float_map(voi
         worst_ma = e_ma > worst_ma ? e_ma : worst_ma;
         worst_permille = e_permille > worst_permille ? e_permille : worst_permille;
     }
-    print_message("thermostat op point via the VCU: %d mA (float %.1f), throttle %u (float %.2f) per mille\n",
-                  out.generator_current_cmd_ma, want_ma, out.throttle_permille, want_permille);
+    print_message(
+        "thermostat op point via the VCU: %d mA (float %.1f), throttle %u (float %.2f) per mille\n",
+        out.generator_current_cmd_ma, want_ma, out.throttle_permille, want_permille);
     assert_true(worst_ma <= 2.0);
     assert_true(worst_permille <= 2.0);
     assert_true(want_permille > 50.0 && want_permille < 950.0); /* a throttle inside the map */
@@ -335,9 +338,12 @@ static op_point_t op_point(const hev_drivetrain_fix_t *k, const hev_strategy_out
     op_point_t op = {.throttle_permille = 0, .current_ma = 0};
     if (so->engine_power_mw == HEV_ENGINE_IDLE)
         return op;
-    int32_t torque_unm = hev_engine_torque_unm_from_power(so->engine_power_mw, so->engine_op_speed_rpm);
-    op.throttle_permille = hev_engine_map_throttle_permille(&k->engine, torque_unm, so->engine_op_speed_rpm);
-    op.current_ma = so->generator_reacts ? hev_generator_current_ma_for_engine_torque(k, torque_unm) : 0;
+    int32_t torque_unm =
+        hev_engine_torque_unm_from_power(so->engine_power_mw, so->engine_op_speed_rpm);
+    op.throttle_permille =
+        hev_engine_map_throttle_permille(&k->engine, torque_unm, so->engine_op_speed_rpm);
+    op.current_ma =
+        so->generator_reacts ? hev_generator_current_ma_for_engine_torque(k, torque_unm) : 0;
     return op;
 }
 
@@ -364,7 +370,8 @@ static void rate_groups_decision_within_ten_steps_duty_on_odd_steps(void **state
     vcu_outputs_t out;
     uint16_t prev_duty = 0, thr_before = 0;
     int decisions = 0, duty_changes = 0, worst_decision = 0, worst_input = 0;
-    long decided = -100, changed = 0, since_change = -1; /* steps from a reference change to its decision */
+    long decided = -100, changed = 0,
+         since_change = -1; /* steps from a reference change to its decision */
     op_point_t want = {.throttle_permille = 0, .current_ma = 0};
     bool current_seen = true;
     int32_t step_permille = k.throttle_step_q8 / 256;
@@ -374,7 +381,8 @@ static void rate_groups_decision_within_ten_steps_duty_on_odd_steps(void **state
             changed = n;
         in.ref_speed_mmps = ref_mmps;
         in.motor_speed_rpm = (uint16_t)hev_motor_rpm_from_mmps(&k.drivetrain, ref_mmps);
-        in.engine_speed_rpm = (uint16_t)(s.so.engine_speed_cmd_rpm > 0 ? s.so.engine_speed_cmd_rpm : 0);
+        in.engine_speed_rpm =
+            (uint16_t)(s.so.engine_speed_cmd_rpm > 0 ? s.so.engine_speed_cmd_rpm : 0);
         in.generator_speed_rpm = (uint16_t)(8000 + (n * 113) % 3000);
         in.pack_voltage_mv = 7600 + (int32_t)((n * 7) % 200);
         unsigned tick = s.tick;
@@ -385,9 +393,10 @@ static void rate_groups_decision_within_ten_steps_duty_on_odd_steps(void **state
             duty_changes++;
         }
         prev_duty = out.generator_duty_permille;
-        if (tick == VCU_TICK_STRATEGY && (before.engine_power_mw != s.so.engine_power_mw ||
-                                          before.engine_op_speed_rpm != s.so.engine_op_speed_rpm ||
-                                          before.engine_speed_cmd_rpm != s.so.engine_speed_cmd_rpm)) {
+        if (tick == VCU_TICK_STRATEGY &&
+            (before.engine_power_mw != s.so.engine_power_mw ||
+             before.engine_op_speed_rpm != s.so.engine_op_speed_rpm ||
+             before.engine_speed_cmd_rpm != s.so.engine_speed_cmd_rpm)) {
             assert_true(current_seen); /* the previous decision reached the current */
             since_change = changed > decided ? n - changed : -1;
             decided = n;
@@ -402,25 +411,30 @@ static void rate_groups_decision_within_ten_steps_duty_on_odd_steps(void **state
             worst_input = since_change >= 0 && lat_in > worst_input ? lat_in : worst_input;
         }
         if (n == decided + (long)VCU_TICK_OP_THROTTLE - (long)VCU_TICK_STRATEGY - 1)
-            thr_before = out.throttle_permille; /* the last step on the previous op throttle */
+            thr_before = out.throttle_permille;   /* the last step on the previous op throttle */
         if (n == decided + (long)VCU_TICKS - 1) { /* the last step before the next decision */
             assert_int_equal(out.engine_state, VCU_ENGINE_RUNNING);
             assert_int_equal(out.strategy_phase, SPLIT_PHASE_CS_ENGINE);
             assert_true(current_seen);
-            assert_int_equal(out.generator_current_cmd_ma, want.current_ma); /* no trim: speed held */
+            assert_int_equal(out.generator_current_cmd_ma,
+                             want.current_ma); /* no trim: speed held */
             assert_int_equal(s.op_throttle_permille, want.throttle_permille);
-            int32_t slewed = (int32_t)(VCU_TICKS + VCU_TICK_STRATEGY - VCU_TICK_OP_THROTTLE) * step_permille;
+            int32_t slewed =
+                (int32_t)(VCU_TICKS + VCU_TICK_STRATEGY - VCU_TICK_OP_THROTTLE) * step_permille;
             int32_t left = abs_i32((int32_t)thr_before - want.throttle_permille) - slewed;
-            assert_true(abs_i32((int32_t)out.throttle_permille - want.throttle_permille) <= (left > 0 ? left : 0) + 1);
+            assert_true(abs_i32((int32_t)out.throttle_permille - want.throttle_permille) <=
+                        (left > 0 ? left : 0) + 1);
         }
     }
-    print_message("rate groups: %d decisions, %d duty changes (odd steps only); decision -> current %d steps, "
+    print_message("rate groups: %d decisions, %d duty changes (odd steps only); decision -> "
+                  "current %d steps, "
                   "reference change -> current %d steps\n",
                   decisions, duty_changes, worst_decision, worst_input);
     assert_true(decisions >= 20); /* the reference changes every 37 steps: the checks are live */
     assert_true(duty_changes >= 100);
     assert_true(worst_decision > 0 && worst_decision < (int)VCU_TICKS);
-    assert_true(worst_input < (int)(VCU_TICKS + VCU_TICKS)); /* the next decision, then the stages */
+    assert_true(worst_input <
+                (int)(VCU_TICKS + VCU_TICKS)); /* the next decision, then the stages */
 }
 
 /* us -> ms without a division (common/hev/hev_timer.c): exact over the fast range and beyond. */

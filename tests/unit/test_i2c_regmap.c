@@ -1,4 +1,5 @@
-/* Unit tests of common/link/i2c_regmap: snapshot, auto-increment, config writes, CRC check on the master. */
+/* Unit tests of common/link/i2c_regmap: snapshot, auto-increment, config writes, CRC check on the
+ * master. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -20,8 +21,14 @@ static void test_block_round_trip(void **st)
     (void)st;
     i2c_regmap_t r;
     i2c_regmap_init(&r);
-    i2c_speed_report_t rep = {.status = I2C_STATUS_RUNNING, .seq = 42, .motor_rpm = 17999, .engine_rpm = 8000,
-                              .generator_rpm = 30000, .age_ms = 3, .errors = 1, .reset_cause = 8},
+    i2c_speed_report_t rep = {.status = I2C_STATUS_RUNNING,
+                              .seq = 42,
+                              .motor_rpm = 17999,
+                              .engine_rpm = 8000,
+                              .generator_rpm = 30000,
+                              .age_ms = 3,
+                              .errors = 1,
+                              .reset_cause = 8},
                        got;
     i2c_regmap_set_report(&r, &rep);
     uint8_t b[I2C_BLOCK_LEN];
@@ -40,7 +47,8 @@ static void test_snapshot_is_consistent(void **st)
     i2c_regmap_t r;
     i2c_regmap_init(&r);
     i2c_speed_report_t a = {.seq = 1, .motor_rpm = 100, .engine_rpm = 200, .generator_rpm = 300},
-                       b2 = {.seq = 2, .motor_rpm = 101, .engine_rpm = 201, .generator_rpm = 301}, got;
+                       b2 = {.seq = 2, .motor_rpm = 101, .engine_rpm = 201, .generator_rpm = 301},
+                       got;
     i2c_regmap_set_report(&r, &a);
     i2c_regmap_on_start(&r);
     i2c_regmap_on_write(&r, 0); /* latch */
@@ -76,7 +84,11 @@ static void test_block_before_first_report_is_valid(void **st)
 static void test_corruption_rejected(void **st)
 {
     (void)st;
-    i2c_speed_report_t rep = {.seq = 9, .motor_rpm = 1234, .engine_rpm = 5678, .generator_rpm = 9012}, got;
+    i2c_speed_report_t rep = {.seq = 9,
+                              .motor_rpm = 1234,
+                              .engine_rpm = 5678,
+                              .generator_rpm = 9012},
+                       got;
     uint8_t b[I2C_BLOCK_LEN];
     i2c_speed_encode_block(b, &rep);
     for (int i = 0; i < I2C_BLOCK_LEN; i++)

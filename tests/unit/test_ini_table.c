@@ -1,4 +1,5 @@
-/* The typed INI key table reader: every type, range and whole-number checks, unknown and missing keys, messages. */
+/* The typed INI key table reader: every type, range and whole-number checks, unknown and missing
+ * keys, messages. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stdbool.h>
@@ -46,22 +47,52 @@ static const ini_name_t models[] = {{"torsional", 0}, {"rigid", 1}, {NULL, 0}};
 
 #define O(field) offsetof(cfg_t, field)
 static const ini_key_t keys[] = {
-    {.section = "num", .key = "f", .type = INI_FLOAT, .offset = O(f), .min = -1, .max = 1, .mark = 1},
-    {.section = "num", .key = "d", .type = INI_DOUBLE, .offset = O(d), .min = 0, .max = 10, .mark = 2},
-    {.section = "num", .key = "x2", .type = INI_DOUBLE, .offset = O(rpm_as_radps), .min = 0,
-     .max = 100, .store = store_double_x2},
+    {.section = "num",
+     .key = "f",
+     .type = INI_FLOAT,
+     .offset = O(f),
+     .min = -1,
+     .max = 1,
+     .mark = 1},
+    {.section = "num",
+     .key = "d",
+     .type = INI_DOUBLE,
+     .offset = O(d),
+     .min = 0,
+     .max = 10,
+     .mark = 2},
+    {.section = "num",
+     .key = "x2",
+     .type = INI_DOUBLE,
+     .offset = O(rpm_as_radps),
+     .min = 0,
+     .max = 100,
+     .store = store_double_x2},
     {.section = "num", .key = "i", .type = INI_INT, .offset = O(i), .min = -5, .max = 5},
     {.section = "num", .key = "l", .type = INI_LONG, .offset = O(l), .min = 0, .max = 1e12},
     {.section = "num", .key = "u", .type = INI_U32, .offset = O(u), .min = 0, .max = 4294967295.0},
     {.section = "word", .key = "b", .type = INI_BOOL, .offset = O(b)},
-    {.section = "word", .key = "model", .type = INI_BOOL, .offset = O(model_rigid), .names = models},
+    {.section = "word",
+     .key = "model",
+     .type = INI_BOOL,
+     .offset = O(model_rigid),
+     .names = models},
     {.section = "word", .key = "colour", .type = INI_ENUM, .offset = O(colour), .names = colours},
-    {.section = "word", .key = "name", .type = INI_STRING, .offset = O(name), .size = sizeof(cfg_t){0}.name},
+    {.section = "word",
+     .key = "name",
+     .type = INI_STRING,
+     .offset = O(name),
+     .size = sizeof(cfg_t){0}.name},
     {.section = "word", .key = "custom", .type = INI_CUSTOM, .parse = parse_custom},
 };
 static const ini_key_t required_keys[] = {
     {.section = "num", .key = "d", .type = INI_DOUBLE, .offset = O(d), .min = 0, .max = 10},
-    {.section = "must", .key = "req", .type = INI_DOUBLE, .offset = O(req), .min = 0, .max = 1,
+    {.section = "must",
+     .key = "req",
+     .type = INI_DOUBLE,
+     .offset = O(req),
+     .min = 0,
+     .max = 1,
      .flags = INI_REQUIRED},
 };
 
@@ -112,12 +143,13 @@ static void test_every_type_is_stored(void **state)
     (void)state;
     cfg_t c;
     unsigned marks = 0;
-    assert_int_equal(read_text(&table,
-                               "[num]\nf = -0.25\nd = 7.5\nx2 = 21\ni = -5\nl = 1e12\nu = 4294967295\n"
-                               "[word]\nb = true\nmodel = rigid\ncolour = green\nname = abcdefg\n"
-                               "custom = ok\n",
-                               &c, &marks),
-                     0);
+    assert_int_equal(
+        read_text(&table,
+                  "[num]\nf = -0.25\nd = 7.5\nx2 = 21\ni = -5\nl = 1e12\nu = 4294967295\n"
+                  "[word]\nb = true\nmodel = rigid\ncolour = green\nname = abcdefg\n"
+                  "custom = ok\n",
+                  &c, &marks),
+        0);
     assert_true(c.f == -0.25f);
     assert_true(c.d == 7.5);
     assert_true(c.rpm_as_radps == 42.0); /* through the row's store function */
@@ -159,7 +191,8 @@ static void test_range_errors(void **state)
     expect(&table, "[num]\nu = 4294967296\n", ":2: u is outside its range 0 .. 4.29497e+09");
     expect(&table, "[num]\nd = -1e-300\n", ":2: d is outside its range 0 .. 10");
     cfg_t c;
-    assert_int_equal(read_text(&table, "[num]\nf = 1\ni = 5\nd = 0\n", &c, NULL), 0); /* inclusive */
+    assert_int_equal(read_text(&table, "[num]\nf = 1\ni = 5\nd = 0\n", &c, NULL),
+                     0); /* inclusive */
 }
 
 static void test_unknown_keys_and_sections(void **state)
@@ -182,9 +215,8 @@ static void test_unknown_keys_and_sections(void **state)
 
     ini_table_t skipping = table;
     skipping.skip_unknown_sections = true;
-    assert_int_equal(read_text(&skipping, "x = 1\n[other]\nanything = at all\n[num]\nd = 2\n", &c,
-                               NULL),
-                     0);
+    assert_int_equal(
+        read_text(&skipping, "x = 1\n[other]\nanything = at all\n[num]\nd = 2\n", &c, NULL), 0);
     assert_true(c.d == 2.0);
     expect(&skipping, "[num]\nzz = 1\n", ":2: unknown key 'zz' in [num]"); /* a known section */
 
@@ -227,7 +259,8 @@ static void test_loader_wording(void **state)
     ini_table_t t = table;
     t.message = own_message;
     expect(&t, "[num]\nzz = 1\n", ":2: unknown key 'zz'");
-    expect(&t, "[word]\nmodel = floppy\n", ":2: [word] model must be torsional or rigid, not 'floppy'");
+    expect(&t, "[word]\nmodel = floppy\n",
+           ":2: [word] model must be torsional or rigid, not 'floppy'");
     expect(&t, "[num]\nd = x\n", ":2: d = 'x' is not a number"); /* the default */
 }
 
@@ -237,7 +270,8 @@ static void test_file_problems(void **state)
     cfg_t c;
     assert_int_equal(ini_table_read("/nonexistent/x.ini", &table, &c, NULL, err, sizeof err), -1);
     assert_non_null(strstr(err, "/nonexistent/x.ini: cannot open"));
-    expect(&table, "[num]\nd = 1\nd = 2\n", ":3: duplicate key 'd' in [num] (first given on line 2)");
+    expect(&table, "[num]\nd = 1\nd = 2\n",
+           ":3: duplicate key 'd' in [num] (first given on line 2)");
 }
 
 int main(void)

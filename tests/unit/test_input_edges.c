@@ -1,4 +1,5 @@
-/* Input edge cases of the file loaders (issue 15, defect 11): FIFOs, NUL bytes, empty INI, hex, close times, memory. */
+/* Input edge cases of the file loaders (issue 15, defect 11): FIFOs, NUL bytes, empty INI, hex,
+ * close times, memory. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -92,7 +93,8 @@ static void expect_fifo_refused(load_fn load, const char *what)
     unlink(path);
     if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
         fail_msg("%s: a FIFO was %s", what,
-                 WIFSIGNALED(status) ? "waited on (killed by the 3 s alarm)" : "not refused as such");
+                 WIFSIGNALED(status) ? "waited on (killed by the 3 s alarm)"
+                                     : "not refused as such");
 }
 
 static void fifo_inputs_are_refused(void **state)
@@ -121,7 +123,8 @@ static void expect_vehicle_error(const char *bytes, size_t n, const char *fragme
 static void ini_nul_empty_and_hex(void **state)
 {
     (void)state;
-    static const char nul_in_line[] = "[vehicle]\nmass_kg = 4\0" "00\n";
+    static const char nul_in_line[] = "[vehicle]\nmass_kg = 4\0"
+                                      "00\n";
     expect_vehicle_error(nul_in_line, sizeof nul_in_line - 1, ":2: binary data (NUL byte)");
     static const char nul_only[] = "\0\0\0\0\0\0\0\0";
     expect_vehicle_error(nul_only, sizeof nul_only - 1, ":1: binary data (NUL byte)");
@@ -172,10 +175,13 @@ static void cycle_times_and_numbers(void **state)
     /* near 1e6 s the float step is 0.0625 s: was "not strictly increasing" with no line */
     expect_cycle_error("time_s,speed_mps\n0,0\n999999.87,0\n999999.88,0\n",
                        "c.csv:4: time 999999.88 s is too close to the previous 999999.87 s");
-    expect_cycle_error("time_s,speed_mps\n0,0\n2,1\n1.5,1\n", "c.csv:4: time goes backwards (1.5 s after 2 s)");
+    expect_cycle_error("time_s,speed_mps\n0,0\n2,1\n1.5,1\n",
+                       "c.csv:4: time goes backwards (1.5 s after 2 s)");
     /* a cycle that starts at t = 100 or -100 was shifted to 0 without a word */
-    expect_cycle_error("time_s,speed_mps\n100,0\n101,1\n", "c.csv:2: the first sample is at t = 100 s");
-    expect_cycle_error("time_s,speed_mps\n-100,0\n-99,1\n", "c.csv:2: the first sample is at t = -100 s");
+    expect_cycle_error("time_s,speed_mps\n100,0\n101,1\n",
+                       "c.csv:2: the first sample is at t = 100 s");
+    expect_cycle_error("time_s,speed_mps\n-100,0\n-99,1\n",
+                       "c.csv:2: the first sample is at t = -100 s");
     /* still fine */
     cycle_data_t c;
     const char *good = "time_s,speed_mps\n0,0\n0.1,0.5\n0.2,1\n";

@@ -11,8 +11,10 @@
 
 static motor_map_t grid(void)
 {
-    motor_map_t m = {.speed_count = 2, .torque_count = 3,
-                     .speed_radps = {100.0f, 300.0f}, .torque_nm = {0.0f, 50.0f, 100.0f},
+    motor_map_t m = {.speed_count = 2,
+                     .torque_count = 3,
+                     .speed_radps = {100.0f, 300.0f},
+                     .torque_nm = {0.0f, 50.0f, 100.0f},
                      .eff = {{0.70f, 0.80f, 0.90f}, {0.80f, 0.90f, 0.94f}}};
     assert_int_equal(motor_map_validate(&m), CORE_OK);
     return m;

@@ -1,4 +1,5 @@
-/* Unit tests of common/hev/ocv: fit against the data, monotone, inverse round trip, out-of-range flags. */
+/* Unit tests of common/hev/ocv: fit against the data, monotone, inverse round trip, out-of-range
+ * flags. */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>

@@ -1,4 +1,5 @@
-/* The panel's command parser quotes names from the body on one line (found by tests/fuzz/fuzz_panel_command). */
+/* The panel's command parser quotes names from the body on one line (found by
+ * tests/fuzz/fuzz_panel_command). */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -20,7 +21,8 @@ static void unknown_member_with_a_newline_stays_one_line(void **state)
 {
     (void)state;
     char err[300];
-    assert_int_equal(parse("{\"command\":\"configure\",\"\\nnfig\":\"series\"}", err, sizeof err), -1);
+    assert_int_equal(parse("{\"command\":\"configure\",\"\\nnfig\":\"series\"}", err, sizeof err),
+                     -1);
     assert_null(strchr(err, '\n'));
     assert_string_equal(err, "unknown member '?nfig' for command 'configure'");
 }
@@ -39,9 +41,12 @@ static void a_long_name_is_cut_at_40_characters(void **state)
 {
     (void)state;
     char err[300];
-    assert_int_equal(parse("{\"command\":\"start\",\"aaaaaaaaaabbbbbbbbbbccccccccccddddddddddEEEE\":1}",
-                           err, sizeof err), -1);
-    assert_string_equal(err, "unknown member 'aaaaaaaaaabbbbbbbbbbccccccccccdddddddddd' for command 'start'");
+    assert_int_equal(
+        parse("{\"command\":\"start\",\"aaaaaaaaaabbbbbbbbbbccccccccccddddddddddEEEE\":1}", err,
+              sizeof err),
+        -1);
+    assert_string_equal(
+        err, "unknown member 'aaaaaaaaaabbbbbbbbbbccccccccccdddddddddd' for command 'start'");
 }
 
 int main(void)

@@ -1,4 +1,5 @@
-/* Unit tests of common/base/pi_ctrl: proportional/integral action, limits, anti-windup, bumpless. */
+/* Unit tests of common/base/pi_ctrl: proportional/integral action, limits, anti-windup, bumpless.
+ */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>

@@ -1,4 +1,5 @@
-/* Unit tests of common/hev/planetary: Willis identities, lock ratios, ideal torque balance and power. */
+/* Unit tests of common/hev/planetary: Willis identities, lock ratios, ideal torque balance and
+ * power. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -25,7 +26,8 @@ static void lock_ratios(void **state)
 {
     (void)state;
     /* ring locked: sun-to-carrier 1 + 46/14 (source: about 4.3:1) */
-    assert_float_equal(1.0f / planetary_carrier_per_sun_ring_locked(&G), 1.0f + 46.0f / 14.0f, 1e-5);
+    assert_float_equal(1.0f / planetary_carrier_per_sun_ring_locked(&G), 1.0f + 46.0f / 14.0f,
+                       1e-5);
     assert_float_equal(planetary_carrier_speed(&G, 4285.714f, 0.0f), 1000.0f, 1e-2);
     /* sun locked: carrier = 46/60 ring */
     assert_float_equal(planetary_carrier_per_ring_sun_locked(&G), 46.0f / 60.0f, 1e-6);
@@ -37,9 +39,9 @@ static void torque_balance_and_power(void **state)
     (void)state;
     float ts, tr, tc = 0.6f;
     planetary_torques_from_carrier(&G, tc, &ts, &tr);
-    assert_float_equal(ts + tr + tc, 0.0f, 1e-6);        /* static balance */
-    assert_float_equal(ts / tr, 14.0f / 46.0f, 1e-6);    /* T_s : T_r = Z_s : Z_r */
-    assert_float_equal(tc / ts, -60.0f / 14.0f, 1e-5);   /* T_c = -(Z_s + Z_r)/Z_s T_s */
+    assert_float_equal(ts + tr + tc, 0.0f, 1e-6);      /* static balance */
+    assert_float_equal(ts / tr, 14.0f / 46.0f, 1e-6);  /* T_s : T_r = Z_s : Z_r */
+    assert_float_equal(tc / ts, -60.0f / 14.0f, 1e-5); /* T_c = -(Z_s + Z_r)/Z_s T_s */
     float ws = 1500.0f, wr = 700.0f, wc = planetary_carrier_speed(&G, ws, wr);
     assert_float_equal(ts * ws + tr * wr + tc * wc, 0.0f, 1e-3); /* ideal gear: no power lost */
 }

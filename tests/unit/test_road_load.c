@@ -1,4 +1,5 @@
-/* Unit tests of common/vehicle/road_load: closed-form forces, zero-speed rule, wind, grade, coast-down. */
+/* Unit tests of common/vehicle/road_load: closed-form forces, zero-speed rule, wind, grade,
+ * coast-down. */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -25,8 +26,8 @@ static void forces_at_20_mps_flat(void **state)
     (void)state;
     road_load_params_t p = bench_a();
     road_load_forces_t f = road_load_forces(&p, 20.0f, 0.0f, 0.0f);
-    assert_float_equal(f.rolling_n, 400.0 * 9.81 * 0.01, 1e-3);          /* 39.24 N */
-    assert_float_equal(f.aero_n, 0.5 * 1.22 * 0.304 * 400.0, 1e-3);       /* 74.176 N */
+    assert_float_equal(f.rolling_n, 400.0 * 9.81 * 0.01, 1e-3);     /* 39.24 N */
+    assert_float_equal(f.aero_n, 0.5 * 1.22 * 0.304 * 400.0, 1e-3); /* 74.176 N */
     assert_float_equal(f.grade_n, 0.0, 1e-6);
     assert_float_equal(f.total_n, 39.24 + 74.176, 1e-3);
 }
@@ -105,10 +106,8 @@ static void validate_rejects_bad_parameters(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(forces_at_20_mps_flat),
-        cmocka_unit_test(grade_and_wind),
-        cmocka_unit_test(zero_speed_rule_and_continuity),
-        cmocka_unit_test(coastdown_abc),
+        cmocka_unit_test(forces_at_20_mps_flat),           cmocka_unit_test(grade_and_wind),
+        cmocka_unit_test(zero_speed_rule_and_continuity),  cmocka_unit_test(coastdown_abc),
         cmocka_unit_test(validate_rejects_bad_parameters),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

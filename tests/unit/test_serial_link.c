@@ -1,4 +1,5 @@
-/* Unit tests of host/link/serial_link: several frames arriving in one read are all delivered, in order. */
+/* Unit tests of host/link/serial_link: several frames arriving in one read are all delivered, in
+ * order. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -27,7 +28,8 @@ static void frames_in_one_read_are_all_received(void **state)
     size_t n = 0;
     for (uint8_t k = 0; k < 5; k++) { /* 5 x 46 bytes: one read of up to 256 holds them all */
         memset(payload, 0x30 + k, sizeof payload);
-        n += frame_encode(stream + n, sizeof stream - n, 0x21, (uint8_t)(200u + k), payload, sizeof payload);
+        n += frame_encode(stream + n, sizeof stream - n, 0x21, (uint8_t)(200u + k), payload,
+                          sizeof payload);
     }
     assert_true(n > 3 * FRAME_MAX_BYTES / 2); /* more than the decoder's window */
     assert_int_equal(write(p[1], stream, n), (ssize_t)n);

@@ -1,4 +1,5 @@
-/* Unit tests of common/hev/soc_counter: exact integral over 1 h, charge efficiency, offset, clamps, bounds. */
+/* Unit tests of common/hev/soc_counter: exact integral over 1 h, charge efficiency, offset, clamps,
+ * bounds. */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -8,7 +9,8 @@
 
 #include "common/hev/soc_counter.h"
 
-static const soc_counter_params_t P = {.capacity_mah = 1200, .charge_eff_q16 = 59310, .calibration_samples = 50};
+static const soc_counter_params_t P = {
+    .capacity_mah = 1200, .charge_eff_q16 = 59310, .calibration_samples = 50};
 
 /* Synthetic 1-hour profile at 100 Hz: discharge pulses, regen, a sine ripple (mA, + charging). */
 static int32_t profile_ma(long k)
@@ -32,9 +34,9 @@ static void matches_exact_integral_over_one_hour(void **state)
     double soc_exact = exact_c / (1200 * 3.6);
     double soc = soc_counter_soc_ppm(&s) * 1e-6;
     double moved = fabs(soc_exact - 0.8);
-    assert_true(moved > 0.1);                             /* the profile really moves the SOC */
-    assert_true(fabs(soc - soc_exact) <= 0.001 * moved);  /* within 0.1 % of the integral */
-    assert_true(fabs(soc - soc_exact) < 2e-6);            /* in fact exact to the ppm rounding */
+    assert_true(moved > 0.1);                            /* the profile really moves the SOC */
+    assert_true(fabs(soc - soc_exact) <= 0.001 * moved); /* within 0.1 % of the integral */
+    assert_true(fabs(soc - soc_exact) < 2e-6);           /* in fact exact to the ppm rounding */
 }
 
 static void charge_efficiency_applies_only_on_charge(void **state)
@@ -87,20 +89,24 @@ static void overflow_bounds(void **state)
 {
     (void)state;
     /* The largest capacity and the largest sample over 2 h at 100 Hz: exact, no overflow. */
-    soc_counter_params_t big = {.capacity_mah = SOC_COUNTER_MAX_CAPACITY_MAH, .charge_eff_q16 = 65535,
+    soc_counter_params_t big = {.capacity_mah = SOC_COUNTER_MAX_CAPACITY_MAH,
+                                .charge_eff_q16 = 65535,
                                 .calibration_samples = 1};
     soc_counter_state_t s;
     soc_counter_init(&s, &big, 0);
-    for (long k = 0; k < 90000; k++) /* 100 A for 1,800 s at 20 ms: 50 Ah of 100 Ah, x 65535/65536 */
+    for (long k = 0; k < 90000;
+         k++) /* 100 A for 1,800 s at 20 ms: 50 Ah of 100 Ah, x 65535/65536 */
         soc_counter_step(&s, &big, SOC_COUNTER_MAX_CURRENT_MA, SOC_COUNTER_MAX_DT_US);
     assert_int_equal(soc_counter_soc_ppm(&s), 499992);
     assert_false(s.flags & SOC_FLAG_INPUT_CLAMPED);
-    for (long k = 0; k < 630000; k++) /* then -100 A at 10 ms for the rest of the 2 h: clamps at 0 */
+    for (long k = 0; k < 630000;
+         k++) /* then -100 A at 10 ms for the rest of the 2 h: clamps at 0 */
         soc_counter_step(&s, &big, -SOC_COUNTER_MAX_CURRENT_MA, 10000);
     assert_int_equal(soc_counter_soc_ppm(&s), 0);
     assert_true(s.flags & SOC_FLAG_EMPTY);
     assert_false(s.flags & SOC_FLAG_INPUT_CLAMPED);
-    soc_counter_params_t too_big = {.capacity_mah = SOC_COUNTER_MAX_CAPACITY_MAH + 1, .charge_eff_q16 = 65535,
+    soc_counter_params_t too_big = {.capacity_mah = SOC_COUNTER_MAX_CAPACITY_MAH + 1,
+                                    .charge_eff_q16 = 65535,
                                     .calibration_samples = 1};
     assert_int_equal(soc_counter_validate(&too_big), CORE_ERR_PARAM);
     /* beyond the documented per-sample range: clamped and flagged */
@@ -120,7 +126,9 @@ static void accumulate_then_normalize_equals_step(void **state)
     (void)state;
     soc_counter_params_t caps[] = {
         P,
-        {.capacity_mah = SOC_COUNTER_MAX_CAPACITY_MAH, .charge_eff_q16 = 65535, .calibration_samples = 1},
+        {.capacity_mah = SOC_COUNTER_MAX_CAPACITY_MAH,
+         .charge_eff_q16 = 65535,
+         .calibration_samples = 1},
         {.capacity_mah = 100, .charge_eff_q16 = 65535, .calibration_samples = 1},
     };
     for (unsigned c = 0; c < sizeof caps / sizeof caps[0]; c++) {
@@ -129,7 +137,8 @@ static void accumulate_then_normalize_equals_step(void **state)
         soc_counter_init(&b, &caps[c], 500000);
         long early = 0;
         for (long k = 0; k < 200000; k++) {
-            int32_t big = c == 1 ? SOC_COUNTER_MAX_CURRENT_MA : 5000; /* neither reaches 0 or full */
+            int32_t big =
+                c == 1 ? SOC_COUNTER_MAX_CURRENT_MA : 5000; /* neither reaches 0 or full */
             int32_t i = c == 0 ? profile_ma(k) : (int32_t)((k / 777) % 2 ? big : -big + 1);
             uint32_t dt = c == 0 ? 10000u : (k % 3 ? SOC_COUNTER_MAX_DT_US : 7777u);
             soc_counter_step(&a, &caps[c], i, dt);
@@ -139,20 +148,23 @@ static void accumulate_then_normalize_equals_step(void **state)
             if (k % (c == 0 ? 20 : 60) == 0) { /* the large samples read every 60: early carries */
                 soc_counter_normalize(&b);
                 if (a.soc_ppm != b.soc_ppm || a.rem_nc != b.rem_nc || a.flags != b.flags)
-                    fail_msg("capacity %u mAh, sample %ld: step %d ppm + %d nC, accumulate %d ppm + %d nC",
+                    fail_msg("capacity %u mAh, sample %ld: step %d ppm + %d nC, accumulate %d ppm "
+                             "+ %d nC",
                              caps[c].capacity_mah, k, a.soc_ppm, a.rem_nc, b.soc_ppm, b.rem_nc);
             }
         }
         if (c > 0)
             assert_true(early > 0); /* the early carry was exercised */
-        print_message("capacity %u mAh: equal at every read, %ld early carries\n", caps[c].capacity_mah, early);
+        print_message("capacity %u mAh: equal at every read, %ld early carries\n",
+                      caps[c].capacity_mah, early);
     }
 }
 
 static void validate(void **state)
 {
     (void)state;
-    soc_counter_params_t bad = {.capacity_mah = 0, .charge_eff_q16 = 59310, .calibration_samples = 50};
+    soc_counter_params_t bad = {
+        .capacity_mah = 0, .charge_eff_q16 = 59310, .calibration_samples = 50};
     assert_int_equal(soc_counter_validate(&bad), CORE_ERR_PARAM);
     assert_int_equal(soc_counter_validate(NULL), CORE_ERR_NULL);
 }

@@ -1,4 +1,5 @@
-/* The streamed speed metrics equal the whole-array ones bit for bit, in memory bounded by the EPA window. */
+/* The streamed speed metrics equal the whole-array ones bit for bit, in memory bounded by the EPA
+ * window. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -49,16 +50,17 @@ static void make_run(size_t n, double step_s, bool jitter, double *t, double *re
 
 static void assert_same(const speed_metrics_t *a, const speed_metrics_t *b, size_t n)
 {
-    if (a->speed_error_rms_mps != b->speed_error_rms_mps || a->speed_error_max_mps != b->speed_error_max_mps ||
+    if (a->speed_error_rms_mps != b->speed_error_rms_mps ||
+        a->speed_error_max_mps != b->speed_error_max_mps ||
         a->epa_excursions != b->epa_excursions || a->epa_excursion_s != b->epa_excursion_s ||
         a->j2951.er_pct != b->j2951.er_pct || a->j2951.dr_pct != b->j2951.dr_pct ||
         a->j2951.eer_pct != b->j2951.eer_pct || a->j2951.ascr_pct != b->j2951.ascr_pct ||
         a->j2951.iwr_pct != b->j2951.iwr_pct || a->j2951.rmsse_kmh != b->j2951.rmsse_kmh)
         fail_msg("n = %zu: stream differs: rms %.17g/%.17g exc %u/%u %.17g/%.17g ER %.17g/%.17g "
                  "RMSSE %.17g/%.17g",
-                 n, a->speed_error_rms_mps, b->speed_error_rms_mps, a->epa_excursions, b->epa_excursions,
-                 a->epa_excursion_s, b->epa_excursion_s, a->j2951.er_pct, b->j2951.er_pct,
-                 a->j2951.rmsse_kmh, b->j2951.rmsse_kmh);
+                 n, a->speed_error_rms_mps, b->speed_error_rms_mps, a->epa_excursions,
+                 b->epa_excursions, a->epa_excursion_s, b->epa_excursion_s, a->j2951.er_pct,
+                 b->j2951.er_pct, a->j2951.rmsse_kmh, b->j2951.rmsse_kmh);
 }
 
 static void check(size_t n, double step_s, bool jitter, size_t *cap_out, uint32_t *exc_out)

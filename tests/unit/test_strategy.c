@@ -47,8 +47,10 @@ static op_point_t op_point(const hev_drivetrain_fix_t *k, const hev_strategy_out
     if (out->engine_power_mw == HEV_ENGINE_IDLE)
         return op;
     assert_true(out->engine_power_mw >= 0 && out->engine_op_speed_rpm >= 1);
-    op.torque_unm = hev_engine_torque_unm_from_power(out->engine_power_mw, out->engine_op_speed_rpm);
-    op.throttle_permille = hev_engine_map_throttle_permille(&k->engine, op.torque_unm, out->engine_op_speed_rpm);
+    op.torque_unm =
+        hev_engine_torque_unm_from_power(out->engine_power_mw, out->engine_op_speed_rpm);
+    op.throttle_permille =
+        hev_engine_map_throttle_permille(&k->engine, op.torque_unm, out->engine_op_speed_rpm);
     if (out->generator_reacts)
         op.current_ma = hev_generator_current_ma_for_engine_torque(k, op.torque_unm);
     return op;
@@ -161,12 +163,14 @@ static void thermostat_operating_point_reacts_the_charge_current(void **state)
     strategy_thermostat_step(&t.s, &t.k, &in, &out);
     assert_true(out.engine_on);
     op_point_t op = op_point(&t.dp.k, &out);
-    print_message("thermostat op point: %d mW at %d rpm -> %d uNm, throttle %u, current %d mA (charge %d mA)\n",
+    print_message("thermostat op point: %d mW at %d rpm -> %d uNm, throttle %u, current %d mA "
+                  "(charge %d mA)\n",
                   out.engine_power_mw, out.engine_op_speed_rpm, op.torque_unm, op.throttle_permille,
                   op.current_ma, t.k.charge_current_ma);
     assert_true(op.throttle_permille > 0 && op.throttle_permille < 1000);
     assert_int_equal(t.k.charge_current_ma, (int32_t)(t.p.charge_current_a * 1000.0f + 0.5f));
-    assert_true(op.current_ma >= t.k.charge_current_ma - 2 && op.current_ma <= t.k.charge_current_ma + 2);
+    assert_true(op.current_ma >= t.k.charge_current_ma - 2 &&
+                op.current_ma <= t.k.charge_current_ma + 2);
 }
 
 static void thermostat_min_times_stop_chatter(void **state)
@@ -210,8 +214,10 @@ static void follower_idles_below_base_speed(void **state)
         hev_strategy_in_t in = input(v_mmps, 600000, &dp.k);
         strategy_follower_step(&s, &k, &dp.k, &in, &out);
         assert_true(out.engine_on);
-        /* the engine speed is tied to the motor (sun locked); the motor reacts, not the generator */
-        assert_int_equal(out.engine_op_speed_rpm, fix_q16_apply(dp.k.engine_per_ring, in.motor_speed_rpm));
+        /* the engine speed is tied to the motor (sun locked); the motor reacts, not the generator
+         */
+        assert_int_equal(out.engine_op_speed_rpm,
+                         fix_q16_apply(dp.k.engine_per_ring, in.motor_speed_rpm));
         assert_false(out.generator_reacts);
         assert_int_equal(op_point(&dp.k, &out).current_ma, 0);
         if (in.motor_speed_rpm < k.base_motor_speed_rpm) {
@@ -241,7 +247,8 @@ static void follower_idles_below_base_speed(void **state)
                           ? assist_out.engine_power_mw + k.charge_power_mw
                           : k.engine_power_max_mw));
     assert_true(out.engine_power_mw > assist_out.engine_power_mw);
-    assert_true(op_point(&dp.k, &out).throttle_permille > op_point(&dp.k, &assist_out).throttle_permille);
+    assert_true(op_point(&dp.k, &out).throttle_permille >
+                op_point(&dp.k, &assist_out).throttle_permille);
     in = input(4000, 420000, &dp.k); /* hysteresis: still charging until soc_charge_stop */
     strategy_follower_step(&s, &k, &dp.k, &in, &out);
     assert_int_equal(out.phase, FOLLOWER_PHASE_CHARGE);

@@ -1,4 +1,5 @@
-/* Sweep case generation: counts of grid / zip / samples, Latin hypercube strata, stable ids, overlay, records. */
+/* Sweep case generation: counts of grid / zip / samples, Latin hypercube strata, stable ids,
+ * overlay, records. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stdbool.h>
@@ -96,8 +97,9 @@ static void zip_counts(void **state)
     (void)state;
     static sweep_file_t sf;
     sweep_plan_t pl;
-    plan_of(HEAD "cycles = udds hwfet\ncombine = zip\n[vary]\nvehicle.mass_kg = list 1000 1500 2000\n"
-                 "vehicle.gear_ratio = list 2 3 4\nroad.rolling_coeff = random 0.005 0.01\n",
+    plan_of(HEAD
+            "cycles = udds hwfet\ncombine = zip\n[vary]\nvehicle.mass_kg = list 1000 1500 2000\n"
+            "vehicle.gear_ratio = list 2 3 4\nroad.rolling_coeff = random 0.005 0.01\n",
             &sf, &pl);
     assert_int_equal(pl.count, 3 * 2);
     sweep_case_t c;
@@ -149,7 +151,8 @@ static void lhs_stratified(void **state)
         assert_int_equal(hits_r[s], 1);
     }
     /* the two permutations differ (the columns are not the same design) */
-    uint32_t *a = sweep_sample_lhs_perm(11, "vehicle.mass_kg", N), *b = sweep_sample_lhs_perm(11, "road.rolling_coeff", N);
+    uint32_t *a = sweep_sample_lhs_perm(11, "vehicle.mass_kg", N),
+             *b = sweep_sample_lhs_perm(11, "road.rolling_coeff", N);
     assert_true(memcmp(a, b, N * sizeof *a) != 0);
     free(a);
     free(b);
@@ -179,8 +182,10 @@ static void stable_ids(void **state)
     (void)state;
     static sweep_file_t s1, s2;
     sweep_plan_t p1, p2;
-    plan_of(HEAD "cycles = udds\n[vary]\nvehicle.mass_kg = list 1000 1500\nvehicle.gear_ratio = list 2 3\n",
-            &s1, &p1);
+    plan_of(
+        HEAD
+        "cycles = udds\n[vary]\nvehicle.mass_kg = list 1000 1500\nvehicle.gear_ratio = list 2 3\n",
+        &s1, &p1);
     plan_of(HEAD "cycles = hwfet udds\n[vary]\nvehicle.gear_ratio = list 3 2 5\n"
                  "vehicle.mass_kg = list 1500 1000.0 1.2e3\n",
             &s2, &p2);
@@ -194,7 +199,8 @@ static void stable_ids(void **state)
             if (!strcmp(a.id, b.id)) {
                 same++;
                 assert_string_equal(a.cycle, b.cycle);
-                assert_string_equal(sweep_case_value(&a, "vehicle.mass_kg"), sweep_case_value(&b, "vehicle.mass_kg"));
+                assert_string_equal(sweep_case_value(&a, "vehicle.mass_kg"),
+                                    sweep_case_value(&b, "vehicle.mass_kg"));
             }
         }
     }
@@ -208,9 +214,10 @@ static void ids_differ(void **state)
     (void)state;
     static sweep_file_t sf;
     sweep_plan_t pl;
-    plan_of(HEAD "cycles = udds hwfet\n[vary]\nbrake.regen_limit_nm = range -100 -1 step 1\n", &sf, &pl);
+    plan_of(HEAD "cycles = udds hwfet\n[vary]\nbrake.regen_limit_nm = range -100 -1 step 1\n", &sf,
+            &pl);
     sweep_case_t c;
-    char (*ids)[17] = calloc(pl.count, sizeof *ids);
+    char(*ids)[17] = calloc(pl.count, sizeof *ids);
     for (size_t i = 0; i < pl.count; i++) {
         sweep_case_get(&pl, i, &c);
         memcpy(ids[i], c.id, 17);
@@ -220,7 +227,8 @@ static void ids_differ(void **state)
     char text[2000];
     sweep_case_get(&pl, 0, &c);
     sweep_case_canonical(&pl, &c, text, sizeof text);
-    assert_string_equal(text, "command=road\nbase=bench_b\ncycle=udds\nbrake.regen_limit_nm=-100\n");
+    assert_string_equal(text,
+                        "command=road\nbase=bench_b\ncycle=udds\nbrake.regen_limit_nm=-100\n");
     free(ids);
     done(&sf, &pl);
 }
@@ -228,13 +236,17 @@ static void ids_differ(void **state)
 static void overlay_replaces_and_adds(void **state)
 {
     (void)state;
-    const char *base = "; comment\n[vehicle]\nmass_kg = 1500 ; inline\ngear_ratio = 2\n\n[brake]\npolicy = split\n";
-    sweep_kv_t kv[] = {{"vehicle.mass_kg", "900"}, {"brake.regen_limit_nm", "-40"}, {"road.grade_pct", "2"},
+    const char *base = "; comment\n[vehicle]\nmass_kg = 1500 ; inline\ngear_ratio = "
+                       "2\n\n[brake]\npolicy = split\n";
+    sweep_kv_t kv[] = {{"vehicle.mass_kg", "900"},
+                       {"brake.regen_limit_nm", "-40"},
+                       {"road.grade_pct", "2"},
                        {"Vehicle.Gear_Ratio", "3"}};
     char *t = sweep_overlay_apply(base, kv, 4);
     assert_non_null(t);
-    assert_string_equal(t, "; comment\n[vehicle]\nmass_kg = 900\nGear_Ratio = 3\n\n[brake]\npolicy = split\n"
-                           "regen_limit_nm = -40\n\n[road]\ngrade_pct = 2\n");
+    assert_string_equal(
+        t, "; comment\n[vehicle]\nmass_kg = 900\nGear_Ratio = 3\n\n[brake]\npolicy = split\n"
+           "regen_limit_nm = -40\n\n[road]\ngrade_pct = 2\n");
     free(t);
 }
 
@@ -255,7 +267,8 @@ static void records_round_trip(void **state)
     assert_int_equal(sweep_record_put(fd, "00000000000000bb", &r), 0);
     assert_int_equal(sweep_record_start(fd, "00000000000000cc"), 0);
     assert_int_equal(sweep_record_start(fd, "00000000000000aa"), 0); /* ok stays ok */
-    assert_true(write(fd, "R\t00000000000000dd\tok\t0.1\t\tx=", 27) == 27); /* a killed writer's tail */
+    assert_true(write(fd, "R\t00000000000000dd\tok\t0.1\t\tx=", 27) ==
+                27); /* a killed writer's tail */
     close(fd);
     sweep_records_t rs;
     assert_int_equal(sweep_records_read(&rs, dir, err, sizeof err), 0);
@@ -281,11 +294,16 @@ static void records_round_trip(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(grid_counts),        cmocka_unit_test(range_steps_are_exact),
-        cmocka_unit_test(zip_counts),         cmocka_unit_test(samples_times_grid),
-        cmocka_unit_test(lhs_stratified),     cmocka_unit_test(random_is_seeded),
-        cmocka_unit_test(stable_ids),         cmocka_unit_test(ids_differ),
-        cmocka_unit_test(overlay_replaces_and_adds), cmocka_unit_test(records_round_trip),
+        cmocka_unit_test(grid_counts),
+        cmocka_unit_test(range_steps_are_exact),
+        cmocka_unit_test(zip_counts),
+        cmocka_unit_test(samples_times_grid),
+        cmocka_unit_test(lhs_stratified),
+        cmocka_unit_test(random_is_seeded),
+        cmocka_unit_test(stable_ids),
+        cmocka_unit_test(ids_differ),
+        cmocka_unit_test(overlay_replaces_and_adds),
+        cmocka_unit_test(records_round_trip),
     };
     int rc = cmocka_run_group_tests(tests, NULL, NULL);
     char cmd[100];

@@ -1,4 +1,5 @@
-/* Sweep files: bad ones give one clear "FILE:LINE: problem" (base-file keys refused by name by their loader). */
+/* Sweep files: bad ones give one clear "FILE:LINE: problem" (base-file keys refused by name by
+ * their loader). */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stdbool.h>
@@ -90,12 +91,14 @@ static void good_files(void **state)
 static void bad_files(void **state)
 {
     (void)state;
-    expect(HEAD "[vary]\nbrake.no_such_key = list 1 2\n", 6, "brake.no_such_key = 1: refused by the "
+    expect(HEAD "[vary]\nbrake.no_such_key = list 1 2\n", 6,
+           "brake.no_such_key = 1: refused by the "
            "vehicle file bench_b: unknown key 'no_such_key' in [brake]");
     expect(HEAD "[vary]\nnosection.mass_kg = list 1 2\n", 6, "unknown section [nosection]");
     expect(HEAD "[vary]\nvehicle.mass_kg = list 1000 -5\n", 6, "mass_kg is outside its range");
     expect(HEAD "[fixed]\nbrake.policy = sometimes\n", 6, "'sometimes' is not");
-    expect(HEAD "[vary]\nvehicle.mass_kg = range 1000 900 step 10\n", 6, "does not lead from 1000 to 900");
+    expect(HEAD "[vary]\nvehicle.mass_kg = range 1000 900 step 10\n", 6,
+           "does not lead from 1000 to 900");
     expect(HEAD "[vary]\nvehicle.mass_kg = range 1000 2000 step 0\n", 6, "does not lead");
     expect(HEAD "[vary]\nvehicle.mass_kg = range 1000 2000\n", 6, "expected range LO HI step S");
     expect(HEAD "[vary]\nvehicle.mass_kg = sweep 1 2\n", 6, "'sweep' is not a way to vary");
@@ -103,29 +106,38 @@ static void bad_files(void **state)
     expect(HEAD "[vary]\nvehicle.mass_kg = list 1 2 1.0\n", 6, "list gives 1 twice");
     expect(HEAD "[vary]\nvehicle.mass_kg = lhs 2 1\n", 6, "needs LO < HI");
     expect(HEAD "[vary]\nvehicle.mass_kg = lhs 1000 2000\n", 6, "need [sweep] samples = N");
-    expect(HEAD "samples = 10\n[vary]\nvehicle.mass_kg = list 1 2\n", 0, "no parameter is random or lhs");
-    expect(HEAD "combine = zip\n[vary]\nvehicle.mass_kg = list 1 2 3\nvehicle.gear_ratio = list 1 2\n", 8,
-           "vehicle.gear_ratio has 2 values, vehicle.mass_kg (line 7) has 3");
+    expect(HEAD "samples = 10\n[vary]\nvehicle.mass_kg = list 1 2\n", 0,
+           "no parameter is random or lhs");
+    expect(HEAD
+           "combine = zip\n[vary]\nvehicle.mass_kg = list 1 2 3\nvehicle.gear_ratio = list 1 2\n",
+           8, "vehicle.gear_ratio has 2 values, vehicle.mass_kg (line 7) has 3");
     expect(HEAD "[vary]\nfrobnicate = list 1 2\n", 6, "'frobnicate' is not an option of road");
     expect(HEAD "[vary]\nbrake = list on maybe\n", 6, "brake 'maybe' is not on or off");
     expect(HEAD "[vary]\nrepeat = list 1 2.5\n", 6, "repeat must be a whole number");
     expect(HEAD "[vary]\nrepeat = random 1 3\n", 6, "random and lhs need a continuous number");
     expect(HEAD "[fixed]\nvehicle.mass_kg = 1000\n[vary]\nvehicle.mass_kg = list 1 2\n", 8,
            "vehicle.mass_kg is given twice (first on line 6)");
-    expect(HEAD "[vary]\nvehicle.mass_kg = list 1 2\nvehicle.mass_kg = list 3\n", 7, "duplicate key");
-    expect("[sweep]\ncommand = rood\nbase = bench_b\ncycles = udds\n", 2, "'rood' is not road, bench sim or hev sim");
+    expect(HEAD "[vary]\nvehicle.mass_kg = list 1 2\nvehicle.mass_kg = list 3\n", 7,
+           "duplicate key");
+    expect("[sweep]\ncommand = rood\nbase = bench_b\ncycles = udds\n", 2,
+           "'rood' is not road, bench sim or hev sim");
     expect("[sweep]\ncommand = road\ncycles = udds\n", 0, "missing key 'base' in [sweep]");
     expect("[sweep]\ncommand = road\nbase = bench_b\n", 0, "missing key 'cycles' in [sweep]");
     expect(HEAD "[other]\nx = 1\n", 6, "unknown section [other]");
     expect(HEAD "seed = -1\n", 5, "seed is outside its range");
     expect(HEAD "samples = 2.5\n", 5, "samples must be a whole number");
-    expect("[sweep]\ncommand = road\nbase = bench_b\ncycles = udds nocycle\n", 0, "nocycle: unknown cycle");
-    expect("[sweep]\ncommand = road\nbase = no_such_vehicle\ncycles = udds\n", 0, "base = no_such_vehicle");
+    expect("[sweep]\ncommand = road\nbase = bench_b\ncycles = udds nocycle\n", 0,
+           "nocycle: unknown cycle");
+    expect("[sweep]\ncommand = road\nbase = no_such_vehicle\ncycles = udds\n", 0,
+           "base = no_such_vehicle");
     expect("[sweep]\ncommand = hev sim\nbase = car\ncycles = udds\n", 0, "hev sim needs config");
-    expect("[sweep]\ncommand = hev sim\nbase = car\ncycles = udds\n[fixed]\nconfig = series\n[vary]\n"
-           "thermostat.soc_lo = list 0.3 0.4\n", 8, "refused by the car file car");
-    expect("[sweep]\ncommand = bench sim\nbase = bench_a\ncycles = udds\n[vary]\npmsm.no_key = list 1 2\n", 6,
-           "pmsm.no_key = 1: refused by the vehicle file bench_a");
+    expect(
+        "[sweep]\ncommand = hev sim\nbase = car\ncycles = udds\n[fixed]\nconfig = series\n[vary]\n"
+        "thermostat.soc_lo = list 0.3 0.4\n",
+        8, "refused by the car file car");
+    expect("[sweep]\ncommand = bench sim\nbase = bench_a\ncycles = udds\n[vary]\npmsm.no_key = "
+           "list 1 2\n",
+           6, "pmsm.no_key = 1: refused by the vehicle file bench_a");
 }
 
 int main(void)

@@ -62,7 +62,8 @@ static void shipped_files(void **state)
 static void bad_files(void **state)
 {
     (void)state;
-    expect_error("[vehicle]\nmass_kg = 400\nmass_kgs = 3\n", ":3: unknown key 'mass_kgs' in [vehicle]");
+    expect_error("[vehicle]\nmass_kg = 400\nmass_kgs = 3\n",
+                 ":3: unknown key 'mass_kgs' in [vehicle]");
     expect_error("[vehical]\nmass_kg = 400\n", ":2: unknown section [vehical]");
     expect_error("[vehicle]\nmass_kg = heavy\n", ":2: mass_kg = 'heavy' is not a number");
     expect_error("[vehicle]\nmass_kg = -5\n", ":2: mass_kg is outside its range");
@@ -86,7 +87,8 @@ static void mass_factor_key(void **state)
 {
     (void)state;
     vehicle_params_t v;
-    const char *path = write_tmp("[vehicle]\nmass_kg = 1000\nwheel_radius_m = 0.3\n[inertia]\nmass_factor = 1.1\n");
+    const char *path = write_tmp(
+        "[vehicle]\nmass_kg = 1000\nwheel_radius_m = 0.3\n[inertia]\nmass_factor = 1.1\n");
     assert_int_equal(vehicle_load(path, &v, err, sizeof err), 0);
     unlink(path);
     assert_float_equal(v.inertia_wheel_kgm2, 1.1 * 1000 * 0.09, 1e-3);
