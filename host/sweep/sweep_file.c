@@ -262,8 +262,10 @@ int sweep_file_load(const char *path, sweep_file_t *sf, char *err, size_t err_le
     sf->seed = 1;
     if (ini_table_read(path, &sweep_table, sf, NULL, err, err_len) != 0)
         return -1;
-    if (ini_file_read(path, on_entry, sf, err, err_len) != 0)
+    if (ini_file_read(path, on_entry, sf, err, err_len) != 0) {
+        sweep_file_free(sf); /* a refused file keeps nothing it allocated */
         return -1;
+    }
     if (sf->command == SWEEP_CMD_HEV) {
         bool have = false;
         for (size_t i = 0; i < sf->count; i++)
@@ -273,6 +275,7 @@ int sweep_file_load(const char *path, sweep_file_t *sf, char *err, size_t err_le
                      "%s: hev sim needs config (electric, series, parallel or split) "
                      "in [fixed] or [vary]",
                      path);
+            sweep_file_free(sf);
             return -1;
         }
     }
