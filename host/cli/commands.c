@@ -12,6 +12,7 @@ int cmd_panel(int argc, char **argv);
 int cmd_can(int argc, char **argv);
 int cmd_drives(int argc, char **argv);
 int cmd_vehicle(int argc, char **argv);
+int cmd_uno(int argc, char **argv);
 
 const cli_command_t cli_commands[] = {
     {"cycle", "drive cycles: statistics of a built-in cycle or a file", cmd_cycle},
@@ -29,5 +30,7 @@ const cli_command_t cli_commands[] = {
      cmd_drives},
     {"ocv-fit", "fit an OCV-vs-SOC polynomial to battery measurements (CSV)", cmd_ocv_fit},
     {"sweep", "parameter studies over road, bench sim or hev sim, local or on Slurm", cmd_sweep},
+    {"uno", "a simulated Uno behind its bootloader on a pty (uno sim): make flash, hev monitor",
+     cmd_uno},
     {0, 0, 0},
 };

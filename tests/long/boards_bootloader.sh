@@ -1,0 +1,150 @@
+#!/bin/sh
+# Firmware in the loop through the bootloader [boards] (make test-long): optiboot built from Debian's
+# arduino-core-avr, a simulated Uno (hevlab uno sim) on a pseudo-terminal, both images flashed by
+# make flash (avrdude), the VCU decoded by hev monitor, the watchdog scenario through optiboot.
+set -u
+. "$(dirname "$0")/../cli/lib/common.sh"
+B=${HEVLAB_BUILD:-build}
+OB=/usr/share/arduino/hardware/arduino/avr/bootloaders/optiboot
+# optiboot's Makefile options for atmega328 (-Os -fno-inline-small-functions -fno-split-wide-types
+# -mshort-calls) plus three that shrink it into the 512-byte boot section (docs/firmware.md)
+OB_OPT="-Os -fno-inline-small-functions -fno-split-wide-types -mshort-calls -fno-inline-functions-called-once -fno-tree-scev-cprop -fno-move-loop-invariants"
+t_start=$(date +%s)
+SIM_PID=""
+trap '[ -n "$SIM_PID" ] && kill "$SIM_PID" 2>/dev/null; rm -rf "$T"' EXIT
+
+hex_span() { # FILE -> "lo hi bytes" of the data records (hex addresses, decimal count)
+  awk 'function h(s,  i, v) { v = 0; for (i = 1; i <= length(s); i++) v = v * 16 + index("0123456789ABCDEF", toupper(substr(s, i, 1))) - 1; return v }
+       /^:/ { n = h(substr($0, 2, 2)); a = h(substr($0, 4, 4))
+         if (substr($0, 8, 2) == "00" && n > 0) { if (b == 0 || a < lo) lo = a; if (a + n > hi) hi = a + n; b += n } }
+       END { printf "0x%04x 0x%04x %d\n", lo, hi, b }' "$1"
+}
+
+if [ ! -f "$OB/optiboot.c" ] || [ ! -f "$OB/Makefile" ]; then
+  no "optiboot's source is installed ($OB: the arduino-core-avr package, docs/packages.txt)"
+  exit 1
+fi
+for f in "$B/avr/vcu.hex" "$B/avr/speed.hex" "$H"; do
+  [ -f "$f" ] || { no "$f exists (make firmware, make)"; exit 1; }
+done
+
+# 1. optiboot, built at test time from the installed package with its own Makefile
+cp -r "$OB" "$T/optiboot" && rm -f "$T/optiboot"/*.hex
+if make -s -C "$T/optiboot" atmega328 OPTIMIZE="$OB_OPT" >"$T/optiboot.log" 2>&1 &&
+  [ -f "$T/optiboot/optiboot_atmega328.hex" ]; then
+  ok "optiboot builds from arduino-core-avr (atmega328, 115200 baud, 16 MHz)"
+else
+  no "optiboot builds from arduino-core-avr"; tail -5 "$T/optiboot.log"; exit 1
+fi
+BOOT="$T/optiboot/optiboot_atmega328.hex"
+set -- $(hex_span "$BOOT")
+lo=$1 hi=$2 size=$3
+echo "# optiboot: $size B at $lo-$hi (the prebuilt $(hex_span "$OB/optiboot_atmega328.hex"))"
+[ "$size" -le 512 ] && [ $((lo)) -ge $((0x7e00)) ] && [ $((hi)) -le $((0x8000)) ] &&
+  ok "optiboot fits the 512-byte boot section ($size B at $lo-$hi)" ||
+  no "optiboot fits the 512-byte boot section ($size B at $lo-$hi)"
+expect_exit "uno sim refuses the prebuilt optiboot (it runs past the end of flash)" 2 "do not fit" \
+  "$H" uno sim --boot "$OB/optiboot_atmega328.hex" --seconds 1
+printf ':10000000\n' >"$T/bad.hex"
+expect_exit "uno sim refuses a cut HEX record, naming the line" 2 "bad.hex:1:" \
+  "$H" uno sim --boot "$T/bad.hex" --seconds 1
+
+# 2. a simulated Uno per board; make flash as a user runs it
+start_uno() { # role
+  rm -f "$T/uno-$1"
+  "$H" uno sim --boot "$BOOT" --link "$T/uno-$1" --seconds 900 >"$T/$1.sim" 2>&1 &
+  SIM_PID=$!
+  for _ in 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20; do
+    [ -e "$T/uno-$1" ] && return 0
+    sleep 0.25
+  done
+  return 1
+}
+stop_uno() { # role: SIGTERM, then its totals line
+  kill "$SIM_PID" 2>/dev/null
+  wait "$SIM_PID"
+  rc=$?
+  SIM_PID=""
+  sed 's/^/    /' "$T/$1.sim"
+  [ $rc -eq 0 ] && ok "$1: uno sim ends cleanly on SIGTERM" || no "$1: uno sim ends cleanly on SIGTERM (rc=$rc)"
+}
+flash() { # role -> flashed bytes in $written
+  t0=$(date +%s)
+  make --no-print-directory BUILD="$B" flash BOARD="$1" PORT="$T/uno-$1" >"$T/$1.flash" 2>&1
+  rc=$?
+  t1=$(date +%s)
+  sed 's/^/    /' "$T/$1.flash"
+  written=$(sed -n 's/^avrdude: \([0-9]*\) bytes of flash written/\1/p' "$T/$1.flash")
+  verified=$(sed -n 's/^avrdude: \([0-9]*\) bytes of flash verified/\1/p' "$T/$1.flash")
+  echo "# $1: make flash took $((t1 - t0)) s"
+  [ $rc -eq 0 ] && [ -n "$written" ] && [ "$written" = "$verified" ] &&
+    ok "$1: make flash BOARD=$1 writes and verifies $written B through optiboot" ||
+    no "$1: make flash BOARD=$1 writes and verifies through optiboot (rc=$rc)"
+  want=$(hex_span "$B/avr/$1.hex" | cut -d' ' -f3)
+  [ "$written" = "$want" ] && ok "$1: the whole image was written ($want B)" ||
+    no "$1: the whole image was written (${written:-0} of $want B)"
+}
+# the application started behind optiboot from the flash SPM wrote (after optiboot's own
+# watchdog reset that ends a programming session)
+started_from_flash() { # role bytes
+  sleep 1
+  grep -q "application started ($2 B of flash programmed)" "$T/$1.sim" &&
+    ok "$1: the application starts behind optiboot from the flash it wrote ($2 B)" ||
+    no "$1: the application starts behind optiboot from the flash it wrote ($2 B)"
+}
+
+if start_uno vcu; then ok "vcu: uno sim makes its pseudo-terminal"; else no "vcu: uno sim makes its pseudo-terminal"; cat "$T/vcu.sim"; exit 1; fi
+flash vcu
+started_from_flash vcu "$written"
+# hev monitor: the port open resets the board (DTR), the monitor waits for its INFO after optiboot
+"$H" hev monitor --port "$T/uno-vcu" --seconds 2 >"$T/mon.out" 2>&1
+rc=$?
+sed -n '1,3p;$p' "$T/mon.out" | sed 's/^/    /'
+[ $rc -eq 0 ] && grep -q "^info: protocol 1, role 1, " "$T/mon.out" &&
+  ok "vcu: hev monitor decodes its INFO after the bootloader" ||
+  no "vcu: hev monitor decodes its INFO after the bootloader (rc=$rc)"
+n_tm=$(grep -c "^t=" "$T/mon.out")
+grep -Eq "^monitor: [0-9]+ frames, [0-9]+ telemetry, 0 CRC errors, 0 length errors, 0 bytes dropped, 0 sequence gaps" "$T/mon.out" &&
+  [ "$n_tm" -ge 10 ] && ok "vcu: hev monitor decodes its telemetry ($n_tm frames in 2 s, no errors)" ||
+  no "vcu: hev monitor decodes its telemetry ($n_tm frames)"
+grep -q "port opened: DTR reset" "$T/vcu.sim" && ok "vcu: opening the port reset the board" ||
+  no "vcu: opening the port reset the board"
+# a command on port open: the monitor waits for the board before sending it
+"$H" hev monitor --port "$T/uno-vcu" --seconds 0 --stop >"$T/stop.out" 2>&1
+rc=$?
+[ $rc -eq 0 ] && grep -q "^--stop: ok" "$T/stop.out" && ok "vcu: hev monitor --stop is answered after the auto-reset" ||
+  no "vcu: hev monitor --stop is answered after the auto-reset (rc=$rc: $(tail -n 2 "$T/stop.out"))"
+
+# 3. the watchdog scenario through the real bootloader
+if cc -std=c99 -O2 -Wall -Wextra -Werror -D_DEFAULT_SOURCE -I. -o "$T/port_hang" tests/boards/port_hang.c \
+  host/link/serial_link.c common/link/frame.c common/link/msg_serial.c common/base/crc.c; then
+  timeout 30 "$T/port_hang" "$T/uno-vcu" >"$T/hang.out" 2>&1
+  rc=$?
+  sed 's/^/    /' "$T/hang.out"
+  [ $rc -eq 0 ] && ok "vcu: TEST_HANG: the watchdog resets it and it comes back" || no "vcu: TEST_HANG: the watchdog resets it and it comes back (rc=$rc)"
+  grep -q "^boot: .*reset cause 0x00" "$T/hang.out" &&
+    ok "vcu: after the DTR reset optiboot leaves no cause (0x00: it cleared MCUSR)" ||
+    no "vcu: after the DTR reset optiboot leaves no cause"
+  grep -q "^hang: .*reset cause 0x08" "$T/hang.out" &&
+    ok "vcu: after TEST_HANG the reset cause is the watchdog (0x08) through optiboot" ||
+    no "vcu: after TEST_HANG the reset cause is the watchdog (0x08) through optiboot"
+  f=$(sed -n 's/^faults 0x\(....\)$/\1/p' "$T/hang.out")
+  [ -n "$f" ] && [ $((0x$f & 0x0002)) -ne 0 ] && ok "vcu: the WATCHDOG fault is latched (faults 0x$f)" ||
+    no "vcu: the WATCHDOG fault is latched (faults 0x${f:-none})"
+  grep -q "watchdog reset (MCUSR 0x08)" "$T/vcu.sim" && ok "vcu: the simulated chip saw a watchdog reset (WDRF)" ||
+    no "vcu: the simulated chip saw a watchdog reset"
+else
+  no "tests/boards/port_hang.c builds"
+fi
+stop_uno vcu
+
+# 4. the speed board (I2C only: nothing on its UART): flashed, verified, its application runs
+if start_uno speed; then ok "speed: uno sim makes its pseudo-terminal"; else no "speed: uno sim makes its pseudo-terminal"; exit 1; fi
+flash speed
+started_from_flash speed "$written"
+sleep 2 # its watchdog (120 ms) would reset a board that does not run
+after=$(sed -n '/application started/,$p' "$T/speed.sim" | grep -c "watchdog reset")
+[ "$after" -eq 0 ] && ok "speed: the application keeps running (no watchdog reset in 2 s)" ||
+  no "speed: the application keeps running ($after watchdog resets)"
+stop_uno speed
+echo "# boards_bootloader: $(($(date +%s) - t_start)) s"
