@@ -16,6 +16,7 @@
 #define SERIAL_HEARTBEAT_NS 200000000LL /* well inside the board's dead-man time */
 #define SERIAL_TELEM_MS 20u             /* 50 Hz telemetry from the board */
 #define SERIAL_ACK_MS 3000
+#define SERIAL_BOOT_MS 3000 /* how long a run waits for the board after opening its port */
 #define SERIAL_SILENCE_NS 3000000000LL /* no telemetry this long while running: link lost */
 #define DIAL_FULL_MMPS 4470.0          /* the dial at 1: 10 mph, as the VCU's own dial */
 
@@ -114,11 +115,33 @@ static int command(serial_link_t *l, serial_feed_t *fd, uint8_t id, const uint8_
     return -1;
 }
 
+/* Opening an Uno's port resets it (DTR): its bootloader listens for about 1 s and takes or drops
+ * whatever arrives, so nothing is sent before the board is up (its INFO frame after the bootloader,
+ * or 0.25 s of telemetry from a board that did not reset, as hev fil's pty: serial_link_wait_boot).
+ * HELLO only asks for the INFO that such a board did not send. */
+static int wait_board(serial_link_t *l, serial_feed_t *fd, const char *port, char *err,
+                      size_t err_len)
+{
+    int up = serial_link_wait_boot(l, SERIAL_BOOT_MS, on_frame, fd);
+    if (up < 0)
+        return snprintf(err, err_len, "%s: I/O error while waiting for the board (%s)", port,
+                        serial_link_io_error(l)),
+               -1;
+    if (up == 0)
+        return snprintf(err, err_len,
+                        "%s: the board did not come up within %d ms of opening the port (no INFO "
+                        "frame, no telemetry): is it a VCU board, and is the port right?",
+                        port, SERIAL_BOOT_MS),
+               -1;
+    if (up == SERIAL_LINK_BOOT_RUNNING)
+        serial_link_send(l, MSG_HELLO, NULL, 0);
+    return 0;
+}
+
 static int set_up(serial_link_t *l, serial_feed_t *fd, const panel_settings_t *s, char *err,
                   size_t err_len)
 {
     uint8_t p[FRAME_MAX_PAYLOAD];
-    serial_link_send(l, MSG_HELLO, NULL, 0);
     p[0] = (uint8_t)panel_name_index(serial_configs, s->config);
     if (command(l, fd, MSG_SET_CONFIG, p, 1, "the configuration", err, err_len))
         return -1;
@@ -150,7 +173,10 @@ static int serial_run(void *ctx, const panel_settings_t *s, const sample_sink_t 
     serial_feed_t fd = {.sink = sink};
     snprintf(fd.firmware, sizeof fd.firmware, "VCU board (no INFO frame)");
     __atomic_store_n(&src->dial_ppm, 0, __ATOMIC_RELAXED);
-    int rc = set_up(&l, &fd, s, err, err_len);
+    int rc = wait_board(&l, &fd, src->port, err, err_len);
+    bool up = rc == 0;
+    if (up)
+        rc = set_up(&l, &fd, s, err, err_len);
     bool driver = !strcmp(s->mode, "driver");
     int sent_dial = -1;
     int64_t next_hb = 0, start_ns = mono_ns();
@@ -191,7 +217,8 @@ static int serial_run(void *ctx, const panel_settings_t *s, const sample_sink_t 
             break;
         }
     }
-    serial_link_command(&l, MSG_STOP, NULL, 0, SERIAL_ACK_MS, on_frame, &fd);
+    if (up) /* the safe state; a board that never came up is sent nothing */
+        serial_link_command(&l, MSG_STOP, NULL, 0, SERIAL_ACK_MS, on_frame, &fd);
     snprintf(end->firmware, sizeof end->firmware, "%s", fd.firmware);
     serial_link_close(&l);
     return rc;
