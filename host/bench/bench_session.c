@@ -385,6 +385,8 @@ int bench_session_run(const bench_session_opts_t *o)
         }
         ss->have_thread = true;
         ring_sink = sink_thread_bind(&ss->thread);
+        if (parts.trace_dropped)
+            *parts.trace_dropped = &ss->thread.ring.dropped;
         sink = &ring_sink;
         if (!o->rig) {
             rt = rt_clock_bind(&ss->rt, period_us, &ss->sb.clock);

@@ -23,6 +23,8 @@ typedef struct {
     const bench_meter_t *meter; /* may be NULL */
     const bench_plant_t *plant; /* the plant behind it, for CVODE's counters; may be NULL */
     bool ring;                  /* samples leave the tick through a ring and a thread */
+    /* with ring: set to the ring's drop count (the health guard reads it in the tick); or NULL */
+    const uint64_t **trace_dropped;
 } bench_rig_parts_t;
 
 /* A bench provider: open() builds the parts for a run of `ticks` ticks of period_us (0, or -1

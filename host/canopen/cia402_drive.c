@@ -18,6 +18,7 @@ void cia402_drive_init(cia402_drive_t *d, co_master_t *m, uint8_t node, const ch
     snprintf(d->name, sizeof d->name, "%s", name);
     d->scale = *scale;
     d->statusword = cia402_statusword_of(CIA402_NOT_READY);
+    d->tpdo_misses_max = CIA402_DRIVE_TPDO_MISSES_MAX;
 }
 
 static void on_pdo(void *ctx, const canopen_msg_t *msg, uint64_t now_us)
@@ -32,6 +33,10 @@ static void on_pdo(void *ctx, const canopen_msg_t *msg, uint64_t now_us)
         d->m->malformed++;
         return;
     }
+    if (c.pdo_number <= 2 && d->window_end_ns > 0 && d->m->rx_ns > d->window_end_ns) {
+        d->tpdo_outside_window++; /* after the synchronous window: no SYNC's sample */
+        return;
+    }
     switch (c.pdo_number) {
     case 1:
         d->statusword = (uint16_t)v[0];
@@ -42,6 +47,11 @@ static void on_pdo(void *ctx, const canopen_msg_t *msg, uint64_t now_us)
         d->tpdo1_sync = d->sync_no;
         d->got_tpdo1 = true;
         d->misses_in_row = 0;
+        float t_nm = cia402_nm_from_permille(&d->scale, d->torque_permille);
+        if (d->torque_trip_nm > 0.0f && d->m->running && fabsf(t_nm) > d->torque_trip_nm)
+            co_master_trip(d->m, d->sample_us, CIA402_DRIVE_FAULT_EXCESS_TORQUE,
+                           "excess torque: %s at %.1f N m (limit %.1f N m)", d->name, (double)t_nm,
+                           (double)d->torque_trip_nm);
         if (d->speed_limit_radps > 0.0f && d->m->running &&
             fabsf(cia402_radps_from_velocity(&d->scale, d->velocity)) > d->speed_limit_radps)
             co_master_trip(d->m, d->sample_us, CIA402_DRIVE_FAULT_OVERSPEED,
@@ -73,12 +83,14 @@ void cia402_drive_on_sync(cia402_drive_t *d, uint64_t sync_no, uint64_t t_us)
 {
     if (d->sync_no > 0 && d->tpdo1_sync != d->sync_no) {
         d->tpdo_missed++;
-        if (++d->misses_in_row >= CIA402_DRIVE_TPDO_MISSES_MAX && !d->comm_fault && d->m->running) {
+        if (++d->misses_in_row >= d->tpdo_misses_max && !d->comm_fault && d->m->running) {
             d->comm_fault = true;
             d->comm_code = CIA402_DRIVE_FAULT_TPDO_TIMEOUT;
             co_master_trip(d->m, t_us, CIA402_DRIVE_FAULT_TPDO_TIMEOUT,
-                           "TPDO timeout: no TPDO1 from %s (node %u) for %u SYNCs", d->name,
-                           d->node, d->misses_in_row);
+                           "TPDO timeout: no TPDO1 from %s (node %u) for %u SYNCs (%llu TPDOs "
+                           "so far received outside the SYNC window)",
+                           d->name, d->node, d->misses_in_row,
+                           (unsigned long long)d->tpdo_outside_window);
         }
     }
     d->sync_no = sync_no;
@@ -88,6 +100,30 @@ void cia402_drive_on_sync(cia402_drive_t *d, uint64_t sync_no, uint64_t t_us)
 bool cia402_drive_fresh(const cia402_drive_t *d)
 {
     return d->tpdo1_sync == d->sync_no && d->got_tpdo1;
+}
+
+float cia402_drive_limit_torque(cia402_drive_t *d, float want_nm, uint64_t now_us)
+{
+    float t = want_nm;
+    if (d->torque_limit_nm > 0.0f && fabsf(t) > d->torque_limit_nm) {
+        t = copysignf(d->torque_limit_nm, t);
+        d->torque_clamped++;
+    }
+    if (d->torque_rate_nmps > 0.0f) {
+        /* from the last command (the drives start at 0 N m) by at most rate x elapsed time */
+        float dt = d->commanded && now_us > d->last_command_us
+                       ? (float)(now_us - d->last_command_us) * 1e-6f
+                       : 0.0f;
+        float step = d->torque_rate_nmps * dt, from = d->commanded ? d->last_torque_nm : 0.0f;
+        if (t > from + step || t < from - step) {
+            t = t > from ? from + step : from - step;
+            d->torque_rate_limited++;
+        }
+    }
+    d->last_torque_nm = t;
+    d->last_command_us = now_us;
+    d->commanded = true;
+    return t;
 }
 
 static drive_err_t cd_read(void *ctx, uint64_t now_us, drive_feedback_t *out)
@@ -120,16 +156,33 @@ static void send_pdo(cia402_drive_t *d, uint8_t n, const uint32_t *v)
 static drive_err_t cd_command(void *ctx, uint64_t now_us, const drive_command_t *c)
 {
     cia402_drive_t *d = ctx;
-    (void)now_us;
     if (!isfinite(c->reference) || !isfinite(c->reference_rate) || !isfinite(c->torque_ff_nm) ||
         !(c->torque_min_nm <= c->torque_max_nm) || (unsigned)c->request > DRIVE_REQ_FAULT_RESET)
         return DRIVE_ERR_INVALID;
     drive_command_t cmd = *c;
     if (d->m->tripped || d->comm_fault) {
-        /* safe state: quick stop at 0 N m whatever the supervisor asks */
+        /* safe state: quick stop at 0 N m whatever the supervisor asks, at once (no rate
+         * limit: the drive's quick-stop reaction 0x605A ramps) */
         cmd.request = DRIVE_REQ_QUICK_STOP;
         cmd.mode = DRIVE_MODE_TORQUE;
         cmd.reference = cmd.reference_rate = cmd.torque_ff_nm = 0.0f;
+        d->last_torque_nm = 0.0f;
+        d->last_command_us = now_us;
+        d->commanded = true;
+    } else {
+        /* the bench file's torque limit and torque-rate limit on what the master commands */
+        float l = d->torque_limit_nm, r = d->torque_rate_nmps;
+        if (cmd.mode == DRIVE_MODE_SPEED) {
+            cmd.torque_ff_nm = cia402_drive_limit_torque(d, cmd.torque_ff_nm, now_us);
+        } else {
+            cmd.reference = cia402_drive_limit_torque(d, cmd.reference, now_us);
+            if (r > 0.0f)
+                cmd.reference_rate = fmaxf(fminf(cmd.reference_rate, r), -r);
+        }
+        if (l > 0.0f) {
+            cmd.torque_max_nm = fminf(fmaxf(cmd.torque_max_nm, -l), l);
+            cmd.torque_min_nm = fminf(fmaxf(cmd.torque_min_nm, -l), l);
+        }
     }
     bool speed = cmd.mode == DRIVE_MODE_SPEED;
     uint16_t cw = cia402_controlword_of((cia402_command_t)cmd.request);

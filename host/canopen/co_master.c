@@ -160,6 +160,7 @@ static void other_frame(void *ctx, const canopen_msg_t *msg)
     co_master_t *m = ctx;
     m->frames_in++;
     m->bits += 47u + 8u * msg->dlc;
+    m->rx_ns = 0;
     dispatch(m, msg, m->now_us);
 }
 
@@ -192,6 +193,7 @@ void co_master_poll(co_master_t *m, uint64_t now_us)
             m->malformed++;
             continue;
         }
+        m->rx_ns = f.timestamp_ns;
         dispatch(m, &msg, now_us);
     }
     if (m->heartbeat_period_ms &&

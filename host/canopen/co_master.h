@@ -43,8 +43,11 @@ typedef struct {
     uint64_t trip_us;
     char trip_cause[160];
     uint64_t frames_in, frames_out, malformed, error_frames, unknown, send_failures;
-    uint64_t bits;           /* nominal bits of every frame seen or sent (bus load) */
-    uint64_t now_us;         /* the latest time given to poll (SDO waits use it) */
+    uint64_t bits;   /* nominal bits of every frame seen or sent (bus load) */
+    uint64_t now_us; /* the latest time given to poll (SDO waits use it) */
+    /* receive time stamp of the frame being dispatched (kernel, CLOCK_REALTIME ns; mem: bench
+     * time; 0 = none): the drives' SYNC window */
+    int64_t rx_ns;
     int64_t stamp_ns;        /* on sent frames (mem: lockstep: bench time) */
     void (*pump)(void *ctx); /* in-process simulated nodes (lockstep), or NULL */
     void *pump_ctx;

@@ -15,6 +15,13 @@ static int64_t mono_ns(void)
     return (int64_t)ts.tv_sec * 1000000000 + ts.tv_nsec;
 }
 
+static int64_t real_ns(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_REALTIME, &ts); /* the clock of the kernel's receive time stamps */
+    return (int64_t)ts.tv_sec * 1000000000 + ts.tv_nsec;
+}
+
 static void poll_master(co_sync_t *s, uint64_t t_us)
 {
     int64_t a = mono_ns();
@@ -59,12 +66,18 @@ static int sync_wait_until(void *ctx, uint64_t t_us, char *err, size_t err_len)
             if (++s->overruns_in_row > s->overruns_in_row_max)
                 s->overruns_in_row_max = s->overruns_in_row;
             if (s->overruns_in_row >= CO_SYNC_OVERRUNS_TRIP)
-                co_master_trip(s->m, t_us, 0x6000u /* device software */,
+                co_master_trip(s->m, t_us, CO_SYNC_FAULT_OVERRUNS,
                                "health guard: %llu consecutive overruns (latest %.1f ms late)",
                                (unsigned long long)s->overruns_in_row, (double)late / 1e6);
         } else {
             s->overruns_in_row = 0;
         }
+        if (s->trace_dropped && *s->trace_dropped > s->trace_miss_max)
+            co_master_trip(s->m, t_us, CO_SYNC_FAULT_TRACE_MISS,
+                           "health guard: %llu trace samples lost (the writer fell behind; "
+                           "at most %llu allowed)",
+                           (unsigned long long)*s->trace_dropped,
+                           (unsigned long long)s->trace_miss_max);
     } else if (s->n < s->cap) {
         s->late_us[s->n] = 0;
     }
@@ -89,8 +102,11 @@ static int sync_wait_until(void *ctx, uint64_t t_us, char *err, size_t err_len)
         }
         poll_master(s, t_us);
     } else {
-        /* the TPDOs of this SYNC: wait for them up to half a period */
-        int64_t until = mono_ns() + (int64_t)s->period_us * 500;
+        /* the TPDOs of this SYNC: wait for them to the end of the synchronous window; the
+         * drives discard what their kernel receive stamp puts after it */
+        int64_t window_ns = (int64_t)s->window_us * 1000;
+        int64_t until = mono_ns() + window_ns;
+        s->dm->window_end_ns = s->dyno->window_end_ns = real_ns() + window_ns;
         for (;;) {
             poll_master(s, t_us);
             if (all_fresh(s))
@@ -136,6 +152,7 @@ int co_sync_bind(co_sync_t *s, co_master_t *m, cia402_drive_t *dm, cia402_drive_
     s->sim = sim;
     s->period_us = period_us;
     s->realtime = realtime;
+    s->window_us = period_us / 2u;
     s->cap = ticks;
     s->late_us = calloc(ticks ? ticks : 1, sizeof *s->late_us);
     s->compute_ns = calloc(ticks ? ticks : 1, sizeof *s->compute_ns);
@@ -148,6 +165,41 @@ int co_sync_bind(co_sync_t *s, co_master_t *m, cia402_drive_t *dm, cia402_drive_
                            .wait_until = sync_wait_until,
                            .idle = sync_idle};
     return 0;
+}
+
+void co_sync_set_limits(co_sync_t *s, const hil_limits_t *l, const bench_plant_params_t *pp)
+{
+    const speed_loop_params_t *loop[2] = {&pp->pmsm.loop, &pp->dcm.loop};
+    cia402_drive_t *d[2] = {s->dm, s->dyno};
+    double rate[2] = {l->dm_torque_rate_nmps, l->dyno_torque_rate_nmps};
+    for (int i = 0; i < 2; i++) {
+        d[i]->torque_limit_nm = (float)loop[i]->torque_max_nm;
+        d[i]->torque_trip_nm =
+            (float)(loop[i]->torque_max_nm * (1.0 + l->torque_trip_margin_pct / 100.0));
+        d[i]->speed_limit_radps =
+            (float)(loop[i]->speed_max_radps * (1.0 + l->speed_trip_margin_pct / 100.0));
+        d[i]->torque_rate_nmps = (float)rate[i];
+        d[i]->tpdo_misses_max = l->tpdo_timeout_syncs;
+    }
+    s->window_us = (uint32_t)((double)s->period_us * l->sync_window_pct / 100.0);
+    s->trace_miss_max = l->trace_miss_max;
+}
+
+void co_sync_summary(const co_sync_t *s, json_out_t *j)
+{
+    json_int(j, "tpdo_outside_window_dm", (long long)s->dm->tpdo_outside_window);
+    json_int(j, "tpdo_outside_window_dyno", (long long)s->dyno->tpdo_outside_window);
+    json_num(j, "sync_window_ms", s->window_us / 1000.0);
+    json_int(j, "tpdo_timeout_syncs", (long long)s->dm->tpdo_misses_max);
+    json_num(j, "torque_limit_dm_nm", s->dm->torque_limit_nm);
+    json_num(j, "torque_limit_dyno_nm", s->dyno->torque_limit_nm);
+    json_num(j, "torque_rate_dm_nm_per_s", s->dm->torque_rate_nmps);
+    json_num(j, "torque_rate_dyno_nm_per_s", s->dyno->torque_rate_nmps);
+    json_int(j, "torque_clamped_ticks_dm", (long long)s->dm->torque_clamped);
+    json_int(j, "torque_clamped_ticks_dyno", (long long)s->dyno->torque_clamped);
+    json_int(j, "torque_rate_limited_ticks_dm", (long long)s->dm->torque_rate_limited);
+    json_int(j, "torque_rate_limited_ticks_dyno", (long long)s->dyno->torque_rate_limited);
+    json_int(j, "trace_samples_lost", s->trace_dropped ? (long long)*s->trace_dropped : 0);
 }
 
 void co_sync_free(co_sync_t *s)

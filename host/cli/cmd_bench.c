@@ -272,6 +272,10 @@ int cmd_bench(int argc, char **argv)
     int rc = parse_opts(argc - 1, argv + 1, &o, run ? &h : NULL);
     if (rc)
         return rc;
+    /* the bench file's [hil] section: bench run's limits and guard thresholds */
+    char lerr[512];
+    if (run && hil_limits_load(o.bench, &h.limits, lerr, sizeof lerr))
+        return cli_usage_error("%s", lerr);
     static hil_rig_t rig; /* large; lives for the one run of the process */
     bench_rig_t provider;
     if (run) {

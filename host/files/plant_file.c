@@ -80,9 +80,10 @@ static const ini_key_t plant_keys[] = {
     W("solver", "max_steps", INI_LONG, p.max_steps_per_interval, 10, 1e9),
 };
 
-/* Exactly the sections of plant_keys (the vehicle loader skips them). */
+/* The sections of plant_keys, and [hil] (host/files/hil_limits_file): the vehicle loader
+ * skips them. */
 const char *const plant_file_sections[] = {"pmsm",      "dcm",    "shaft", "inverter",
-                                           "dc_source", "solver", NULL};
+                                           "dc_source", "solver", "hil",   NULL};
 
 /* This loader's wording (the shell suites check parts of it); the rest is the default. */
 static void plant_message(const ini_issue_t *is, char *msg, size_t len)

@@ -17,7 +17,8 @@ hil_opts_t hil_opts_default(void)
                         .master_heartbeat_ms = 20,
                         .master_timeout_ms = 100,
                         .node_heartbeat_ms = 50,
-                        .realtime = true};
+                        .realtime = true,
+                        .limits = hil_limits_defaults()};
 }
 
 static void pump(void *ctx)
@@ -110,9 +111,6 @@ static int rig_open(void *ctx, const vehicle_params_t *v, const bench_plant_para
         return -1;
     for (unsigned i = 0; i < r->m.nodes; i++)
         r->m.node[i].heartbeat_timeout_ms = 3u * r->o.node_heartbeat_ms;
-    /* overspeed guard: 10 % above the drives' speed limits of the bench file */
-    r->dm.speed_limit_radps = (float)(1.1 * pp->pmsm.loop.speed_max_radps);
-    r->dyno.speed_limit_radps = (float)(1.1 * pp->dcm.loop.speed_max_radps);
     if (co_sync_bind(&r->sync, &r->m, &r->dm, &r->dyno, &r->src, r->have_sim ? &r->sim : NULL,
                      period_us, r->o.realtime, (size_t)ticks + 1, &r->clock)) {
         snprintf(err, err_len, "out of memory for %llu ticks of measurements",
@@ -120,6 +118,8 @@ static int rig_open(void *ctx, const vehicle_params_t *v, const bench_plant_para
         return -1;
     }
     r->have_sync = true;
+    /* torque, torque-rate and speed limits, TPDO timeout, SYNC window, trace misses */
+    co_sync_set_limits(&r->sync, &r->o.limits, pp);
     co_master_start(&r->m, 0);
     if (r->have_sim)
         co_sim_drives_pump(&r->sim);
@@ -130,7 +130,8 @@ static int rig_open(void *ctx, const vehicle_params_t *v, const bench_plant_para
                                .clock = &r->clock,
                                .meter = &r->meter,
                                .plant = r->have_sim ? &r->sim.sb.plant : NULL,
-                               .ring = r->o.realtime};
+                               .ring = r->o.realtime,
+                               .trace_dropped = &r->sync.trace_dropped};
     return 0;
 }
 
@@ -175,6 +176,7 @@ static void rig_summary(void *ctx, json_out_t *j)
     json_num(j, "p99", co_sync_compute_percentile_ns(s, 99.0) / 1e3);
     json_num(j, "max", co_sync_compute_percentile_ns(s, 100.0) / 1e3);
     json_close(j);
+    co_sync_summary(s, j);
     json_bool(j, "tripped", r->m.tripped);
     json_str(j, "trip_cause", r->m.tripped ? r->m.trip_cause : "");
     json_num(j, "trip_t_s", r->m.tripped ? (double)r->m.trip_us / 1e6 : 0.0);

@@ -24,6 +24,7 @@ typedef struct {
     uint16_t master_heartbeat_ms; /* the master's heartbeat (default 20) */
     uint16_t master_timeout_ms;   /* the drives' consumer time for it (default 100) */
     uint16_t node_heartbeat_ms;   /* the nodes' heartbeats (default 50) */
+    hil_limits_t limits;          /* the bench file's [hil] section (co_sync_set_limits) */
 } hil_opts_t;
 
 typedef struct {

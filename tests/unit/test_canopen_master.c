@@ -2,7 +2,8 @@
  * seam decodes its TPDOs (statusword state, torque per mille, velocity, unwrapped position),
  * sends RPDO1 last with the fault-reset edge, reports TPDO timeout, EMCY and overspeed trips as
  * fault and then commands quick stop; the SDO client against a simulated node's server
- * (expedited, segmented, abort words, timeout). */
+ * (expedited, segmented, abort words, timeout); the torque and torque-rate limits, the
+ * excess-torque trip, the SYNC window, the TPDO timeout in SYNCs, the trace-miss guard. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -20,6 +21,8 @@
 #include "host/canopen/co_pdo_layout.h"
 #include "host/canopen/co_sdo_client.h"
 #include "host/canopen/co_slave.h"
+#include "host/canopen/co_source.h"
+#include "host/canopen/co_sync.h"
 
 typedef struct {
     can_bus_t *mbus, *peer;
@@ -189,6 +192,161 @@ static void test_emcy_and_overspeed_trip(void **st)
     close_rig(&r);
 }
 
+static int16_t sent_torque(rig_t *r, float ref_nm, uint64_t now_us)
+{
+    drive_command_t c = {.request = DRIVE_REQ_ENABLE,
+                         .mode = DRIVE_MODE_TORQUE,
+                         .reference = ref_nm,
+                         .torque_min_nm = -100.0f,
+                         .torque_max_nm = 100.0f};
+    assert_int_equal(r->di.command(r->di.ctx, now_us, &c), DRIVE_OK);
+    uint32_t v[3];
+    assert_int_equal(recv_rpdo(r, 1, v), 0);
+    return (int16_t)v[1];
+}
+
+static void test_torque_limits(void **st)
+{
+    (void)st;
+    rig_t r;
+    open_rig(&r, "mem:t5");
+    /* 1,000 N m/s from 0 N m (where the drives start): 10 N m per 10 ms tick towards 50 N m */
+    r.d.torque_rate_nmps = 1000.0f;
+    assert_int_equal(sent_torque(&r, 50.0f, 0), 0);
+    assert_int_equal(sent_torque(&r, 50.0f, 10000), 100); /* per mille of 100 N m */
+    assert_int_equal(sent_torque(&r, 50.0f, 20000), 200);
+    assert_int_equal(sent_torque(&r, -50.0f, 30000), 100); /* down at the same slope */
+    assert_int_equal(sent_torque(&r, 5.0f, 40000), 50);    /* within the step: as asked */
+    assert_int_equal(r.d.torque_rate_limited, 4);
+    /* the first-order hold's rate is held to the limit too */
+    drive_command_t c = {.request = DRIVE_REQ_ENABLE,
+                         .mode = DRIVE_MODE_TORQUE,
+                         .reference = 5.0f,
+                         .reference_rate = 5000.0f,
+                         .torque_min_nm = -100.0f,
+                         .torque_max_nm = 100.0f};
+    assert_int_equal(r.di.command(r.di.ctx, 50000, &c), DRIVE_OK);
+    uint32_t v[3];
+    assert_int_equal(recv_rpdo(&r, 2, v), 0);
+    assert_int_equal((int32_t)v[1], 10000); /* 1,000 N m/s = 10,000 per mille/s */
+    assert_int_equal(recv_rpdo(&r, 1, v), 0);
+    /* the torque limit: +-30 N m on the reference and on the window */
+    r.d.torque_rate_nmps = 0.0f;
+    r.d.torque_limit_nm = 30.0f;
+    assert_int_equal(sent_torque(&r, 80.0f, 60000), 300);
+    assert_int_equal(sent_torque(&r, -80.0f, 70000), -300);
+    assert_int_equal(r.d.torque_clamped, 2);
+    c.mode = DRIVE_MODE_SPEED;
+    c.torque_ff_nm = 45.0f;
+    c.torque_max_nm = 90.0f;
+    c.torque_min_nm = -80.0f;
+    r.d.ticks = 10; /* RPDO3 goes out on a change or every 10th tick */
+    r.d.last_lim[0] = 0;
+    assert_int_equal(r.di.command(r.di.ctx, 80000, &c), DRIVE_OK);
+    assert_int_equal(recv_rpdo(&r, 3, v), 0);
+    assert_int_equal(v[0], 300);
+    assert_int_equal(v[1], 300);
+    assert_int_equal(recv_rpdo(&r, 2, v), 0);
+    assert_int_equal((int16_t)v[0], 300); /* the torque offset clamped */
+    assert_int_equal(recv_rpdo(&r, 1, v), 0);
+    /* torque actual beyond the limit plus its margin trips (0x8311) */
+    r.d.torque_trip_nm = 33.0f;
+    cia402_drive_on_sync(&r.d, 1, 90000);
+    uint32_t v1[3] = {0x0637, 320, 0}; /* 32 N m: within */
+    tpdo(&r, 1, v1);
+    co_master_poll(&r.m, 90000);
+    assert_false(r.m.tripped);
+    cia402_drive_on_sync(&r.d, 2, 100000);
+    v1[1] = (uint16_t)(int16_t)-340; /* -34 N m */
+    tpdo(&r, 1, v1);
+    co_master_poll(&r.m, 100000);
+    assert_true(r.m.tripped);
+    assert_int_equal(r.m.trip_code, CIA402_DRIVE_FAULT_EXCESS_TORQUE);
+    assert_non_null(
+        strstr(r.m.trip_cause, "excess torque: DM drive at -34.0 N m (limit 33.0 N m)"));
+    /* the safe state is at once: no rate limit on the way to 0 N m */
+    r.d.torque_rate_nmps = 1.0f;
+    assert_int_equal(sent_torque(&r, 30.0f, 110000), 0);
+    close_rig(&r);
+}
+
+static void tpdo_at(rig_t *r, const uint32_t *v, int64_t stamp_ns)
+{
+    canopen_msg_t m = {.cob_id = canopen_cob_tpdo(1, 1)};
+    canopen_pdo_pack(co_pdo_drive_tpdo(1), v, &m);
+    assert_int_equal(co_send(r->peer, &m, stamp_ns), 0);
+}
+
+static void test_sync_window_and_timeout(void **st)
+{
+    (void)st;
+    rig_t r;
+    open_rig(&r, "mem:t6");
+    r.d.tpdo_misses_max = 3;
+    uint32_t v1[3] = {0x0637, 100, 0};
+    /* a TPDO1 received after the window of its SYNC belongs to none: discarded */
+    cia402_drive_on_sync(&r.d, 1, 10000);
+    r.d.window_end_ns = 15000000;
+    tpdo_at(&r, v1, 15000001);
+    co_master_poll(&r.m, 10000);
+    assert_false(cia402_drive_fresh(&r.d));
+    assert_int_equal(r.d.tpdo_outside_window, 1);
+    tpdo_at(&r, v1, 14999999);
+    co_master_poll(&r.m, 10000);
+    assert_true(cia402_drive_fresh(&r.d));
+    /* three SYNCs without TPDO1 (tpdo_timeout_syncs = 3): the third trips, not the second */
+    cia402_drive_on_sync(&r.d, 2, 20000);
+    cia402_drive_on_sync(&r.d, 3, 30000);
+    cia402_drive_on_sync(&r.d, 4, 40000);
+    assert_false(r.m.tripped);
+    cia402_drive_on_sync(&r.d, 5, 50000);
+    assert_true(r.m.tripped);
+    assert_non_null(strstr(r.m.trip_cause, "for 3 SYNCs (1 TPDOs so far received outside"));
+    close_rig(&r);
+}
+
+static void test_trace_miss_guard(void **st)
+{
+    (void)st;
+    rig_t r;
+    open_rig(&r, "mem:t7");
+    cia402_drive_t dyno;
+    drive_if_t dyno_if;
+    co_source_t src;
+    bench_meter_t meter;
+    cia402_drive_init(&dyno, &r.m, 2, "dyno drive", &scale);
+    assert_int_equal(cia402_drive_bind(&dyno, &dyno_if), 0);
+    assert_int_equal(co_source_bind(&src, &r.m, 3, &meter), 0);
+    co_sync_t s;
+    bench_clock_t clk;
+    /* real time at a 2 ms period, nobody answering: each tick waits its 1 ms window */
+    assert_int_equal(co_sync_bind(&s, &r.m, &r.d, &dyno, &src, NULL, 2000, true, 8, &clk), 0);
+    hil_limits_t l = hil_limits_defaults();
+    l.tpdo_timeout_syncs = 10;
+    l.trace_miss_max = 2;
+    bench_plant_params_t pp;
+    bench_plant_defaults(&pp);
+    co_sync_set_limits(&s, &l, &pp);
+    assert_int_equal(s.window_us, 1000);
+    assert_float_equal(r.d.torque_limit_nm, 130.0f, 1e-3f);
+    assert_float_equal(r.d.torque_trip_nm, 143.0f, 1e-3f);
+    uint64_t dropped = 0;
+    s.trace_dropped = &dropped;
+    char err[128];
+    assert_int_equal(clk.wait_until(clk.ctx, 0, err, sizeof err), 0);
+    dropped = 2; /* as many as allowed */
+    assert_int_equal(clk.wait_until(clk.ctx, 2000, err, sizeof err), 0);
+    assert_false(r.m.tripped);
+    dropped = 3;
+    assert_int_equal(clk.wait_until(clk.ctx, 4000, err, sizeof err), 0);
+    assert_true(r.m.tripped);
+    assert_int_equal(r.m.trip_code, CO_SYNC_FAULT_TRACE_MISS);
+    assert_non_null(strstr(r.m.trip_cause, "3 trace samples lost"));
+    assert_int_equal(r.m.trip_us, 4000);
+    co_sync_free(&s);
+    close_rig(&r);
+}
+
 /* an SDO server (a simulated slave) on the other node, answering while the client waits */
 static co_slave_t slave;
 static can_bus_t *slave_bus;
@@ -274,6 +432,9 @@ int main(void)
         cmocka_unit_test(test_rpdo_encode_and_edges),
         cmocka_unit_test(test_emcy_and_overspeed_trip),
         cmocka_unit_test(test_sdo_client_server),
+        cmocka_unit_test(test_torque_limits),
+        cmocka_unit_test(test_sync_window_and_timeout),
+        cmocka_unit_test(test_trace_miss_guard),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
