@@ -1,6 +1,7 @@
 /* Uno digital outputs (LED D13, test point D12, starter D4, ignition D8, drive enable D2) and gear
  * jumpers (D5-D7): pins of boards/uno/pins.h. */
 #include <avr/io.h>
+#include <avr/pgmspace.h>
 
 #include "boards/uno/board.h"
 #include "boards/hal_gpio.h"
@@ -16,7 +17,8 @@ typedef struct {
         BOARD_PORT_REG(BOARD_PIN_##name##_PORT), BOARD_DDR_REG(BOARD_PIN_##name##_PORT),           \
             BOARD_PIN_##name##_BIT                                                                 \
     }
-static const pin_t outs[HAL_OUT_COUNT] = {
+/* in flash (25 B of RAM otherwise) */
+static const pin_t outs[HAL_OUT_COUNT] PROGMEM = {
     [HAL_OUT_LED] = PIN(LED),
     [HAL_OUT_TEST_POINT] = PIN(TEST_POINT),
     [HAL_OUT_STARTER] = PIN(STARTER),
@@ -45,18 +47,20 @@ void hal_gpio_init(void)
 
 void hal_out_set(hal_out_t o, bool on)
 {
-    const pin_t *p = &outs[o];
+    volatile uint8_t *port = (volatile uint8_t *)pgm_read_word(&outs[o].port);
+    volatile uint8_t *ddr = (volatile uint8_t *)pgm_read_word(&outs[o].ddr);
+    uint8_t mask = (uint8_t)(1u << pgm_read_byte(&outs[o].bit));
     if (on)
-        *p->port |= (uint8_t)(1u << p->bit);
+        *port |= mask;
     else
-        *p->port &= (uint8_t) ~(1u << p->bit);
-    *p->ddr |= (uint8_t)(1u << p->bit);
+        *port &= (uint8_t)~mask;
+    *ddr |= mask;
 }
 
 void hal_out_toggle(hal_out_t o)
 {
-    const pin_t *p = &outs[o];
-    *p->port ^= (uint8_t)(1u << p->bit);
+    volatile uint8_t *port = (volatile uint8_t *)pgm_read_word(&outs[o].port);
+    *port ^= (uint8_t)(1u << pgm_read_byte(&outs[o].bit));
 }
 
 bool hal_in_get(hal_in_t i)

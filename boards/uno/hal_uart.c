@@ -1,4 +1,4 @@
-/* Uno USART0: interrupt-driven RX/TX with ring buffers (RX 32 B, TX 128 B). */
+/* Uno USART0: interrupt-driven RX/TX with ring buffers (RX 32 B, TX 64 B). */
 #include <avr/interrupt.h>
 #include <avr/io.h>
 
@@ -6,7 +6,7 @@
 #include "boards/hal_uart.h"
 
 #define RX_SIZE 32u /* powers of two */
-#define TX_SIZE 128u
+#define TX_SIZE 64u /* holds a telemetry frame (53 B) and an ACK (9 B): 63 usable */
 
 static volatile uint8_t rx_buf[RX_SIZE];
 static volatile uint8_t rx_head, rx_tail;

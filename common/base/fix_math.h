@@ -110,6 +110,22 @@ uint32_t fix_udiv32_16(uint32_t n, uint16_t d);
  * caller clips anyway, like the throttle's). */
 uint16_t fix_div_sat16(uint32_t num, uint32_t den);
 
+/* The test and subtraction of one pass of the restoring division, after the shift of the quotient
+ * register n (%[n]) into the remainder r (%[r]); loops on %[bits] (fix_udiv_passes, fix_udiv_q10).
+ */
+#define FIX_UDIV_PASS_ASM                                                                          \
+    "brcs 2f\n\t"                                                                                  \
+    "cp   %A[r], %A[d]\n\t"                                                                        \
+    "cpc  %B[r], %B[d]\n\t"                                                                        \
+    "brcs 3f\n"                                                                                    \
+    "2:\n\t"                                                                                       \
+    "sub  %A[r], %A[d]\n\t"                                                                        \
+    "sbc  %B[r], %B[d]\n\t"                                                                        \
+    "inc  %A[n]\n"                                                                                 \
+    "3:\n\t"                                                                                       \
+    "dec  %[bits]\n\t"                                                                             \
+    "brne 1b"
+
 /* The passes of the restoring division: n shifts left through the remainder r (< d), each
  * quotient bit enters n's low bit (r >= 2^16 after the shift means r > d: subtract); about 14
  * AVR cycles a pass. bits >= 1. (Host builds divide.) */
@@ -123,18 +139,7 @@ static inline FIX_ALWAYS_INLINE uint32_t fix_udiv_passes(uint32_t n, uint16_t r,
             "rol  %C[n]\n\t"
             "rol  %D[n]\n\t"
             "rol  %A[r]\n\t"
-            "rol  %B[r]\n\t"
-            "brcs 2f\n\t"
-            "cp   %A[r], %A[d]\n\t"
-            "cpc  %B[r], %B[d]\n\t"
-            "brcs 3f\n"
-            "2:\n\t"
-            "sub  %A[r], %A[d]\n\t"
-            "sbc  %B[r], %B[d]\n\t"
-            "inc  %A[n]\n"
-            "3:\n\t"
-            "dec  %[bits]\n\t"
-            "brne 1b"
+            "rol  %B[r]\n\t" FIX_UDIV_PASS_ASM
             : [n] "+r"(n), [r] "+r"(r), [bits] "+r"(bits)
             : [d] "r"(d));
     return n;
@@ -147,6 +152,47 @@ static inline FIX_ALWAYS_INLINE uint16_t fix_udiv_short(uint32_t n, uint16_t d)
 {
 #if defined(__AVR__)
     return (uint16_t)fix_udiv_passes(n << 16, (uint16_t)(n >> 16), d, 16);
+#else
+    return (uint16_t)(n / d);
+#endif
+}
+
+/* floor(n / d) for a quotient known to fit 10 bits (n < d 2^10, d >= 1; the converter duty in per
+ * mille): 10 passes on a 16-bit quotient register instead of fix_udiv_short()'s 16 on 32 bits
+ * (about 130 AVR cycles instead of 200), the same result. */
+static inline FIX_ALWAYS_INLINE uint16_t fix_udiv_q10(uint32_t n, uint16_t d)
+{
+#if defined(__AVR__)
+    uint16_t r, q;
+    uint8_t t, bits = 10;
+    __asm__("mov  %A[r], %B[x]\n\t" /* r = n >> 10 (< d), q = n << 6 (its low 10 bits on top) */
+            "mov  %B[r], %C[x]\n\t"
+            "mov  %[t], %D[x]\n\t"
+            "lsr  %[t]\n\t"
+            "ror  %B[r]\n\t"
+            "ror  %A[r]\n\t"
+            "lsr  %[t]\n\t"
+            "ror  %B[r]\n\t"
+            "ror  %A[r]\n\t"
+            "mov  %B[n], %B[x]\n\t"
+            "mov  %A[n], %A[x]\n\t"
+            "lsr  %B[n]\n\t" /* q = (n & 0x3FF) << 6: (n >> 2) << 8, the lowest two bits at 7, 6 */
+            "ror  %A[n]\n\t"
+            "ror  %[t]\n\t"
+            "lsr  %B[n]\n\t"
+            "ror  %A[n]\n\t"
+            "ror  %[t]\n\t"
+            "mov  %B[n], %A[n]\n\t"
+            "mov  %A[n], %[t]\n\t"
+            "andi %A[n], 0xC0\n"
+            "1:\n\t"
+            "lsl  %A[n]\n\t"
+            "rol  %B[n]\n\t"
+            "rol  %A[r]\n\t"
+            "rol  %B[r]\n\t" FIX_UDIV_PASS_ASM
+            : [r] "=&r"(r), [n] "=&d"(q), [t] "=&r"(t), [bits] "+r"(bits)
+            : [x] "r"(n), [d] "r"(d));
+    return q;
 #else
     return (uint16_t)(n / d);
 #endif

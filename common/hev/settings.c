@@ -2,9 +2,11 @@
 #include "common/hev/settings.h"
 
 #include "common/base/crc.h"
+#include "common/base/rom.h"
 #include "common/link/msg_wire.h"
 
-static const settings_range_t ranges[SETTINGS_COUNT] = {
+/* in the AVR's flash (96 B of RAM otherwise): read through range_get() */
+static const settings_range_t ranges[SETTINGS_COUNT] ROM_CONST = {
     [SET_CONFIG] = {0, 3, 1},
     [SET_MODE] = {0, 2, 0},
     [SET_SOC_LOW_PERMILLE] = {50, 950, 400},
@@ -23,24 +25,40 @@ static const settings_range_t ranges[SETTINGS_COUNT] = {
     [SET_SOC_INIT_PERMILLE] = {-1, 1000, 600},
 };
 
-const settings_range_t *settings_range(uint8_t id)
+static int32_t range_min(uint8_t id)
 {
-    return id < SETTINGS_COUNT ? &ranges[id] : 0;
+    return rom_read_i16(&ranges[id].min);
+}
+
+static int32_t range_max(uint8_t id)
+{
+    return rom_read_i16(&ranges[id].max);
+}
+
+bool settings_range(uint8_t id, settings_range_t *r)
+{
+    if (id >= SETTINGS_COUNT)
+        return false;
+    if (r) {
+        r->min = rom_read_i16(&ranges[id].min);
+        r->max = rom_read_i16(&ranges[id].max);
+        r->def = rom_read_i16(&ranges[id].def);
+    }
+    return true;
 }
 
 void settings_defaults(settings_t *s)
 {
     /* NOLINTNEXTLINE(bugprone-too-small-loop-variable): 16 ids, an 8-bit AVR counter */
     for (uint8_t i = 0; i < SETTINGS_COUNT; i++)
-        s->value[i] = ranges[i].def;
+        s->value[i] = rom_read_i16(&ranges[i].def);
 }
 
 core_err_t settings_set(settings_t *s, uint8_t id, int32_t value)
 {
-    const settings_range_t *r = settings_range(id);
-    if (!r)
+    if (id >= SETTINGS_COUNT)
         return CORE_ERR_RANGE;
-    if (value < r->min || value > r->max)
+    if (value < range_min(id) || value > range_max(id))
         return CORE_ERR_PARAM;
     s->value[id] = value;
     return CORE_OK;
@@ -50,7 +68,7 @@ core_err_t settings_validate(const settings_t *s)
 {
     /* NOLINTNEXTLINE(bugprone-too-small-loop-variable): 16 ids, an 8-bit AVR counter */
     for (uint8_t i = 0; i < SETTINGS_COUNT; i++)
-        if (s->value[i] < ranges[i].min || s->value[i] > ranges[i].max)
+        if (s->value[i] < range_min(i) || s->value[i] > range_max(i))
             return CORE_ERR_PARAM;
     if (s->value[SET_SOC_LOW_PERMILLE] >= s->value[SET_SOC_HIGH_PERMILLE])
         return CORE_ERR_PARAM;

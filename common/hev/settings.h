@@ -3,6 +3,7 @@
 #ifndef SETTINGS_H
 #define SETTINGS_H
 
+#include <stdbool.h>
 #include <stddef.h>
 #include <stdint.h>
 
@@ -45,8 +46,9 @@ typedef struct {
 #define SETTINGS_VERSION 1u
 #define SETTINGS_IMAGE_BYTES (4u + 4u * SETTINGS_COUNT + 2u)
 
-/* The range and default of parameter id (NULL if id is unknown). */
-const settings_range_t *settings_range(uint8_t id);
+/* The range and default of parameter id into *r (r may be NULL: a check of the id only); false if
+ * id is unknown. (The table is in the AVR's flash: common/base/rom.h.) */
+bool settings_range(uint8_t id, settings_range_t *r);
 void settings_defaults(settings_t *s);
 /* CORE_OK, CORE_ERR_PARAM (out of range) or CORE_ERR_RANGE (unknown id). */
 core_err_t settings_set(settings_t *s, uint8_t id, int32_t value);

@@ -433,8 +433,8 @@ static uint16_t vcu_generator_duty(const vcu_coef_t *p, int32_t current_ma, uint
     uint16_t duty = p->generator_duty_max_permille;
     if (terminal_mv > 0) { /* D = V_b / (V_b + V_t), rounded; the sum clipped to 16 bits */
         uint16_t den = (uint16_t)(terminal_mv < 65535 - pack16 ? pack16 + terminal_mv : 65535);
-        duty =
-            fix_udiv_short(fix_umul16(pack16, 1000u) + (den >> 1), den); /* den >= pack: <= 1000 */
+        duty = fix_udiv_q10(fix_umul16(pack16, 1000u) + (den >> 1),
+                            den); /* den >= pack: <= 1000, 10 bits */
     }
     if (duty > p->generator_duty_max_permille) {
         *saturated = true;

@@ -72,7 +72,7 @@ static int8_t set_params(vcu_app_t *a, uint8_t id0, int32_t v0, uint8_t id1, int
 {
     if (!idle(a) && id0 != SET_TELEM_PERIOD_MS)
         return MSG_ACK_BAD_STATE;
-    if (!settings_range(id0) || !settings_range(id1))
+    if (!settings_range(id0, 0) || !settings_range(id1, 0))
         return MSG_ACK_BAD_VALUE;
     int32_t old0 = a->settings.value[id0], old1 = a->settings.value[id1];
     int8_t st = MSG_ACK_OK;
@@ -160,7 +160,7 @@ static void handle(vcu_app_t *a, const frame_t *f)
         break;
     }
     case MSG_PARAM_GET:
-        if (!msg_unpack_param(f->payload, f->len, &prm) || !settings_range(prm.param_id)) {
+        if (!msg_unpack_param(f->payload, f->len, &prm) || !settings_range(prm.param_id, 0)) {
             st = MSG_ACK_BAD_VALUE;
         } else {
             prm.value = a->settings.value[prm.param_id];

@@ -65,6 +65,9 @@ uint32_t arith_cases_hash(uint16_t n, uint32_t *count)
             uint32_t nb =
                 (edge_n[j] & 0xFFFFu) | ((uint32_t)(edge_d[i] - 1u) << 16); /* quotient < 2^16 */
             put(&a, fix_udiv_short(nb, (uint16_t)edge_d[i]));
+            /* quotient < 2^10: the largest, and the edge numerators below it */
+            put(&a, fix_udiv_q10(1023u * edge_d[i] + edge_d[i] - 1u, (uint16_t)edge_d[i]));
+            put(&a, fix_udiv_q10(edge_n[j] % (edge_d[i] << 10), (uint16_t)edge_d[i]));
             put(&a, fix_div_sat16(edge_n[j], edge_d[i] << (i & 7u)));
             put(&a, fix_q16_apply_u16(edge_n[j], (uint16_t)edge_d[i]));
             put(&a, (uint32_t)fix_q16_apply_i16(
@@ -90,6 +93,7 @@ uint32_t arith_cases_hash(uint16_t n, uint32_t *count)
         put(&a, fix_udiv32_16(next(&a) >> (s % 32u), d16));
         uint32_t nb = (r & 0xFFFFu) | ((uint32_t)(s % d16) << 16);
         put(&a, fix_udiv_short(nb, d16));
+        put(&a, fix_udiv_q10((r % 1024u) * d16 + s % d16, d16));
         put(&a, fix_div_sat16(r >> 1, den));
     }
     *count = a.count;
