@@ -310,8 +310,9 @@ int uno_boot_run(const uno_boot_opts_t *o, uno_boot_stats_t *st, char *err, size
     avr_cycle_count_t end =
         o->seconds > 0 ? (avr_cycle_count_t)(o->seconds * FIL_F_CPU_HZ) : (avr_cycle_count_t)-1;
     avr_cycle_count_t next_service = 0;
-    avr_flashaddr_t last_pc = u.avr ? u.avr->pc : 0;
-    u.wall0_ns = mono_ns() - (int64_t)(sim_s(&u) * 1e9);
+    avr_flashaddr_t last_pc = rc == 0 ? u.avr->pc : 0;
+    if (rc == 0) /* the wall clock starts at the chip's power-on time */
+        u.wall0_ns = mono_ns() - (int64_t)(sim_s(&u) * 1e9);
     while (rc == 0 && !(o->stop && *o->stop) && u.avr->cycle < end) {
         if (u.parked) {
             u.avr->cycle += UART_BYTE_CYCLES; /* the chip spins through erased flash */

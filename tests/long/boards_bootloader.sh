@@ -115,6 +115,48 @@ rc=$?
 [ $rc -eq 0 ] && grep -q "^--stop: ok" "$T/stop.out" && ok "vcu: hev monitor --stop is answered after the auto-reset" ||
   no "vcu: hev monitor --stop is answered after the auto-reset (rc=$rc: $(tail -n 2 "$T/stop.out"))"
 
+# the panel's pty: source on the same port: it waits for the board after the auto-reset; the
+# simulated Uno has no speed board on its I2C, so the VCU has SPEED_LINK latched and refuses START
+# (MSG_ACK_FAULT): the run must get that far, with the board's INFO (before: "did not answer the
+# configuration", its first commands lost in the bootloader)
+python3 - "$H" "$T/uno-vcu" "$T/runs" >"$T/panel.out" 2>&1 <<'PYEOF'
+import http.client, json, re, subprocess, sys, time
+hevlab, port, runs = sys.argv[1:4]
+out = open(runs + ".out", "w+")
+p = subprocess.Popen([hevlab, "panel", "--source", "pty:" + port, "--listen", "127.0.0.1:0", "--runs", runs,
+                      "--seconds", "60"], stdout=out, stderr=subprocess.PIPE, text=True)
+web = None
+for _ in range(200):
+    out.seek(0)
+    m = re.match(r"panel: http://127\.0\.0\.1:(\d+)/", out.readline())
+    if m:
+        web = int(m.group(1))
+        break
+    time.sleep(0.05)
+def req(method, path, body=None):
+    c = http.client.HTTPConnection("127.0.0.1", web, timeout=10)
+    c.request(method, path, body=body, headers={"Content-Type": "application/json"} if body else {})
+    r = c.getresponse()
+    d = r.read()
+    c.close()
+    return r.status, d
+st, body = req("POST", "/api/command", json.dumps({"command": "start"}))
+end, s = time.time() + 20, {}
+while time.time() < end:
+    s = json.loads(req("GET", "/api/status")[1])
+    if s["state"] == "idle" and s.get("last_run"):
+        break
+    time.sleep(0.1)
+p.terminate()
+p.wait()
+r = s.get("last_run") or {}
+print("panel: start %d, run end %s: %s; %s" % (st, r.get("end"), r.get("detail"), r.get("firmware")))
+PYEOF
+sed 's/^/    /' "$T/panel.out"
+grep -q "^panel: start 200, run end error: the board refused START .*; VCU firmware 1.0" "$T/panel.out" &&
+  ok "vcu: the panel's pty: source waits for the board after the auto-reset (set-up answered, its INFO read)" ||
+  no "vcu: the panel's pty: source waits for the board after the auto-reset"
+
 # 3. the watchdog scenario through the real bootloader
 if cc -std=c99 -O2 -Wall -Wextra -Werror -D_DEFAULT_SOURCE -I. -o "$T/port_hang" tests/boards/port_hang.c \
   host/link/serial_link.c common/link/frame.c common/link/msg_serial.c common/base/crc.c; then
