@@ -12,7 +12,10 @@
 typedef struct {
     int32_t cs_soc_ppm;         /* charge-sustaining level (default 500,000) */
     float engine_speed_min_rpm; /* optimal engine speed at rest / low speed */
-    float generator_speed_rpm;  /* generator speed kept while driving (sets the engine speed) */
+    /* the engine speed is the larger of the one that turns the generator at this speed for the
+     * reference ring speed (Willis) and the floor: so the generator turns at it only where that
+     * engine speed is above the floor (ring above 5,043 rpm with the defaults), faster below */
+    float generator_speed_rpm;
     float engine_speed_max_rpm;
     float engine_speed_per_soc_rpm; /* the speed floor rises by this per unit SOC below the level */
     float engine_power_base_w;      /* engine power at the CS level */

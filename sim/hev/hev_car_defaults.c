@@ -11,7 +11,7 @@ static void vehicle_defaults(hev_car_params_t *p)
     p->roller_inertia_kgm2 = 0.0096; /* 6 kg x (0.04 m)^2: the car's mass on the roller surface */
     p->rolling_force_n = 0.6;
     p->rolling_band_mps = 0.05;
-    p->dyno_k_vs_per_rad = 0.03;
+    p->dyno_k_vs_per_rad = 0.0508; /* calibrated: 48 points of SOC per all-electric scaled UDDS */
     p->dyno_armature_ohm = 0.3;
     p->dyno_load_ohm = 0.5;
 }

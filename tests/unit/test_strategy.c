@@ -306,6 +306,16 @@ static void split_depletes_then_sustains(void **state)
     in = input(1500, 499000, &dp.k);
     strategy_split_step(&s, &k, &dp.k, &in, &out);
     int32_t rpm_at_level = out.engine_speed_cmd_rpm;
+    /* below the crossover (ring (60 x 12,000 / 2.5 - 14 x 4,000) / 46 = 5,043 rpm) the floor, not
+     * the generator target, sets the engine speed: 12,000 + 20 rpm for 0.1 % below the level, and
+     * the generator turns faster than its target, at the floor's Willis speed */
+    assert_true(out.motor_speed_cmd_rpm < 5043);
+    assert_int_equal(out.engine_speed_cmd_rpm, 12020);
+    gen_rpm = planetary_sun_speed(&d->gear, (float)out.engine_speed_cmd_rpm / d->engine_per_carrier,
+                                  (float)out.motor_speed_cmd_rpm);
+    assert_true(gen_rpm > p.generator_speed_rpm + 5000.0f);
+    assert_float_equal(planetary_sun_speed(&d->gear, 12000.0f / d->engine_per_carrier, 0.0f),
+                       20571.4f, 0.1f); /* at rest: 60 x 12,000 / (2.5 x 14) */
     in = input(1500, 470000, &dp.k);
     strategy_split_step(&s, &k, &dp.k, &in, &out);
     /* was 1 rpm; now 2 rpm: each floor is rounded to 1 rpm (0.5 each) and its SOC deficit is taken
