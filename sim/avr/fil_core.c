@@ -6,10 +6,12 @@
 #include <libelf.h>
 #include <stdarg.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
 
 #include <avr_extint.h>
+#include <sim_io.h>
 #include <avr_uart.h>
 #include <sim_elf.h>
 
@@ -35,17 +37,22 @@ void fil_quiet_logs(void)
 
 int fil_core_load(fil_core_t *c, const char *name, const char *elf_path, char *err, size_t err_len)
 {
-    memset(c, 0, sizeof *c);
+    memset(c, 0, sizeof *c); /* P9: fw zeroed before elf_read_firmware */
     snprintf(c->name, sizeof c->name, "%s", name);
-    elf_firmware_t fw;
-    memset(&fw, 0, sizeof fw); /* P9 */
-    if (access(elf_path, R_OK) != 0 || elf_read_firmware(elf_path, &fw) != 0) {
+    if (access(elf_path, R_OK) != 0) {
         snprintf(err, (size_t)err_len, "%s: cannot read firmware %s", name, elf_path);
+        return -1;
+    }
+    c->have_fw = true; /* what a failed read allocated is freed too */
+    if (elf_read_firmware(elf_path, &c->fw) != 0) {
+        snprintf(err, (size_t)err_len, "%s: cannot read firmware %s", name, elf_path);
+        fil_core_free(c);
         return -1;
     }
     c->avr = avr_make_mcu_by_name("atmega328p");
     if (!c->avr) {
         snprintf(err, (size_t)err_len, "simavr has no atmega328p");
+        fil_core_free(c);
         return -1;
     }
     avr_init(c->avr);
@@ -53,12 +60,28 @@ int fil_core_load(fil_core_t *c, const char *name, const char *elf_path, char *e
     c->avr->vcc = 5000;               /* P2 */
     c->avr->avcc = 5000;
     c->avr->aref = 5000;
-    avr_load_firmware(c->avr, &fw);
+    avr_load_firmware(c->avr, &c->fw);
     c->avr->sleep = no_sleep; /* P3: run as fast as possible */
     uint32_t flags = 0;       /* P4: no poll-sleep, no stdio echo */
     avr_ioctl(c->avr, AVR_IOCTL_UART_SET_FLAGS('0'), &flags);
     fil_core_after_reset(c);
     return 0;
+}
+
+/* What elf_read_firmware allocated (simavr 1.6 has no function for it): flash and data image,
+ * EEPROM, fuse and lock sections, the symbol table. */
+static void free_firmware(elf_firmware_t *fw)
+{
+    free(fw->flash);
+    free(fw->eeprom);
+    free(fw->fuse);
+    free(fw->lockbits);
+#if ELF_SYMBOLS
+    for (uint32_t i = 0; fw->symbol && i < fw->symbolcount; i++)
+        free(fw->symbol[i]);
+    free(fw->symbol);
+#endif
+    memset(fw, 0, sizeof *fw);
 }
 
 void fil_core_after_reset(fil_core_t *c)
@@ -70,11 +93,42 @@ void fil_core_after_reset(fil_core_t *c)
     avr_extint_set_strict_lvl_trig(c->avr, 1, 0);
 }
 
+/* The IRQs avr_terminate leaves behind (simavr 1.6 frees only the IO modules' own): the blocks
+ * avr_iomem_getirq allocated for IO registers, then every IRQ still in the core's pool (those
+ * built into the core: interrupt vectors, the interrupt table) for its name and notify hooks;
+ * last the pool's table. avr_free_irq clears the IRQ's slot in its pool. */
+static void free_core_irqs(avr_t *avr)
+{
+    for (int i = 0; i < MAX_IOs; i++)
+        if (avr->io[i].irq) {
+            avr_free_irq(avr->io[i].irq, AVR_IOMEM_IRQ_ALL + 1);
+            avr->io[i].irq = NULL;
+        }
+    avr_irq_pool_t *pool = &avr->irq_pool;
+    for (int i = 0; i < pool->count; i++) {
+        avr_irq_t *irq = pool->irq[i];
+        if (!irq) /* freed already (its slot is cleared) */
+            continue;
+        irq->flags &= (uint8_t)~IRQ_FLAG_ALLOC; /* part of a block: its name and hooks only */
+        avr_free_irq(irq, 1);
+    }
+    free(pool->irq);
+    pool->irq = NULL;
+}
+
 void fil_core_free(fil_core_t *c)
 {
     if (c->avr) {
+        /* avr_terminate frees the IO modules (their IRQs and hooks), flash and SRAM, but not
+         * the core avr_core_allocate made, nor the IRQs outside the modules */
         avr_terminate(c->avr);
+        free_core_irqs(c->avr);
+        free(c->avr);
         c->avr = NULL;
+    }
+    if (c->have_fw) {
+        free_firmware(&c->fw);
+        c->have_fw = false;
     }
 }
 

@@ -8,18 +8,24 @@
 #include <stdint.h>
 
 #include <sim_avr.h>
+#include <sim_elf.h>
 #include <sim_irq.h>
 
 #define FIL_F_CPU_HZ 16000000u
 
 typedef struct {
     avr_t *avr;
+    elf_firmware_t fw; /* the ELF image simavr read (its symbols may back the core's trace) */
+    bool have_fw;
     char name[16];
 } fil_core_t;
 
 /* Loads path into a new ATmega328P at 16 MHz, 5 V supplies, no-op sleep (P1-P4 of the notes),
- * UART flags cleared. Returns 0, or -1 with a reason in err. */
+ * UART flags cleared. Returns 0, or -1 with a reason in err and nothing left allocated. */
 int fil_core_load(fil_core_t *c, const char *name, const char *elf_path, char *err, size_t err_len);
+/* Frees the core and the ELF image; a second call, or one after a failed load (which frees what
+ * it had allocated), does nothing. simavr 1.6 has no counterpart of elf_read_firmware, and its
+ * avr_terminate leaves the core itself and its IRQ pool allocated: all three are freed here. */
 void fil_core_free(fil_core_t *c);
 /* Settings simavr's reset of a core forgets (re-apply after a watchdog reset). */
 void fil_core_after_reset(fil_core_t *c);

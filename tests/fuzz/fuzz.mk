@@ -99,15 +99,14 @@ $(HOSTB)/fuzz/seed_gen: tests/fuzz/seed_gen.c $(LIB)
 # Its own build directory; LTO off (faster builds, exact reports). The firmware images are built
 # too (the FIL suites run them; avr-gcc, not instrumented). Every report goes to a log file in
 # $(ASANB)/sanitizer-logs/ and also fails the process (exit 23): the run fails when any log
-# exists, even for a test that only looks at an exit status. LeakSanitizer suppressions: only
-# the FIL harness's known leak (issue 15 defect 12), tests/fuzz/lsan.supp.
+# exists, even for a test that only looks at an exit status. No LeakSanitizer suppression (the
+# FIL harness's leak, issue 15 defect 12, is fixed: tests/unit/test_fil_core.c).
 ASANB      ?= build-asan
 # -Wno-format-truncation: under ASan gcc's range analysis loses the bounds it has in the normal
 # build and warns of snprintf truncations there are not (the normal build keeps the warning).
 ASAN_FLAGS := -fsanitize=address,undefined -fsanitize=float-cast-overflow -fno-sanitize-recover=all \
               -fno-omit-frame-pointer -Wno-format-truncation
 ASAN_ENV    = ASAN_OPTIONS=detect_leaks=1:exitcode=23:log_path=$(CURDIR)/$(ASANB)/sanitizer-logs/asan \
-              LSAN_OPTIONS=suppressions=$(CURDIR)/tests/fuzz/lsan.supp:print_suppressions=0 \
               UBSAN_OPTIONS=halt_on_error=1:exitcode=23:print_stacktrace=1:log_path=$(CURDIR)/$(ASANB)/sanitizer-logs/ubsan
 
 test-asan: deps
