@@ -3,6 +3,7 @@
 
 #include <math.h>
 #include <stdarg.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -39,4 +40,34 @@ bool cli_parse_double(const char *s, double *out)
         return false;
     *out = v;
     return true;
+}
+
+bool cli_parse_long_in(const char *s, long lo, long hi, long *out)
+{
+    double d;
+    if (!cli_parse_double(s, &d) || d != floor(d) || d < (double)lo || d > (double)hi)
+        return false;
+    *out = (long)d;
+    return true;
+}
+
+int cli_parse_param(const char *tool, const char *opt, const char *v, long *pid, long *val)
+{
+    char buf[64];
+    if (strlen(v) >= sizeof buf)
+        return cli_usage_error("%s: %s '%.40s...' is too long", tool, opt, v);
+    snprintf(buf, sizeof buf, "%s", v);
+    char *eq = strchr(buf, '=');
+    if (val ? !eq : eq != NULL)
+        return cli_usage_error("%s: %s needs ID%s (got '%s')", tool, opt, val ? "=VALUE" : "", v);
+    if (eq)
+        *eq = '\0';
+    if (!cli_parse_long_in(buf, 0, 255, pid))
+        return cli_usage_error("%s: %s '%s': the parameter id must be a whole number 0..255", tool,
+                               opt, v);
+    if (val && !cli_parse_long_in(eq + 1, INT32_MIN, INT32_MAX, val))
+        return cli_usage_error("%s: %s '%s': the value must be a whole number in "
+                               "[-2147483648, 2147483647] (scaled as docs/protocol-serial.md says)",
+                               tool, opt, v);
+    return 0;
 }

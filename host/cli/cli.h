@@ -21,5 +21,11 @@ bool cli_wants_help(int argc, char **argv);
 /* Strict number parsing: the whole string must be a finite decimal number (host/util/decimal.h:
  * no blanks, no hexadecimal, no inf/nan). */
 bool cli_parse_double(const char *s, double *out);
+/* A whole number in [lo, hi] in cli_parse_double's syntax (no fraction, no truncation). */
+bool cli_parse_long_in(const char *s, long lo, long hi, long *out);
+/* A VCU parameter: "ID=VALUE" (val non-NULL) or "ID" (val NULL), the id a whole number 0..255 (a
+ * wire uint8), the value one in the int32 range. 0, or a usage error "TOOL: OPT '...': ..." and
+ * its exit status (2). Whether the setting takes that value is the caller's check. */
+int cli_parse_param(const char *tool, const char *opt, const char *v, long *pid, long *val);
 
 #endif

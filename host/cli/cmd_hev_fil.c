@@ -2,6 +2,7 @@
  * as `hev sim`. */
 #include <errno.h>
 #include <math.h>
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -67,7 +68,12 @@ static const char fil_help[] =
     "  --profile FILE     AVR cycles spent at each flash address inside the step window: \"ADDR "
     "CYCLES\"\n"
     "  --profile-min N    with --profile: only the steps of N cycles or more (the costly ones)\n"
-    "The VCU settings are pre-programmed in its EEPROM image (as a configured board would be).\n";
+    "The VCU settings are pre-programmed in its EEPROM image (as a configured board would be).\n"
+    "Bad input: one line on stderr naming what and where, exit status 2 (--param takes whole\n"
+    "decimal numbers: an id 0..255 and a value in the setting's range). A run failure: exit 1.\n"
+    "Ctrl-C or SIGTERM ends the run (after the current AVR instruction): trace, summary.json\n"
+    "(\"interrupted\": true) and plots are kept up to there, exit status 1. The trace is written\n"
+    "in whole rows at least once a second, so even a killed run (kill -9) leaves whole rows.\n";
 
 typedef struct {
     const char *config, *cycle, *out, *build;
@@ -155,10 +161,15 @@ static int parse(int argc, char **argv, fil_opts_t *o, fil_config_t *c)
                     "hev fil: --soc-window needs LO,HI with 0.05 <= LO < HI <= 1 (got '%s')", v);
         } else if (!strcmp(a, "--param")) {
             long id, val;
-            if (sscanf(v, "%ld=%ld", &id, &val) != 2 || id < 0 || id > 255 ||
-                settings_set(&c->settings, (uint8_t)id, (int32_t)val) != CORE_OK)
-                rc = cli_usage_error(
-                    "hev fil: --param ID=VALUE: unknown id or value out of range (got '%s')", v);
+            settings_range_t r;
+            rc = cli_parse_param("hev fil", a, v, &id, &val);
+            if (!rc && !settings_range((uint8_t)id, &r))
+                rc = cli_usage_error("hev fil: --param '%s': there is no setting %ld "
+                                     "(docs/protocol-serial.md, parameter table)",
+                                     v, id);
+            else if (!rc && settings_set(&c->settings, (uint8_t)id, (int32_t)val) != CORE_OK)
+                rc = cli_usage_error("hev fil: --param '%s': setting %ld takes %d..%d", v, id,
+                                     r.min, r.max);
         } else if (!strcmp(a, "--mode")) {
             if (!strcmp(v, "drive-cycle"))
                 c->mode = FIL_MODE_CYCLE;
@@ -313,6 +324,14 @@ static void print_fil(void *ctx, const hev_run_summary_t *run, const char *dir)
            s->step_cycles_max, s->conf_bitexact, s->conf_steps, dir, dir);
 }
 
+static volatile sig_atomic_t fil_interrupted;
+
+static void on_stop_signal(int sig)
+{
+    (void)sig;
+    fil_interrupted = 1;
+}
+
 int cmd_hev_fil(int argc, char **argv)
 {
     if (cli_wants_help(argc, argv))
@@ -326,6 +345,13 @@ int cmd_hev_fil(int argc, char **argv)
         return rc;
     char title[200];
     snprintf(title, sizeof title, "%s, udds (firmware in the loop)", o.config);
+    /* Ctrl-C or SIGTERM ends the run after the current step (or, before START, at once): the
+     * trace, summary.json ("interrupted": true) and plots are kept up to there, exit status 1. */
+    c.stop = &fil_interrupted;
+    struct sigaction sa = {.sa_handler = on_stop_signal};
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, NULL);
+    sigaction(SIGTERM, &sa, NULL);
     fil_runner_t runner = {.o = &o, .c = &c};
     hev_session_t session = {.tool = "hev fil",
                              .out = o.out,
@@ -339,6 +365,7 @@ int cmd_hev_fil(int argc, char **argv)
                              .run_ctx = &runner,
                              .summary_extra = summary_fil,
                              .print_text = print_fil,
-                             .ctx = &runner};
+                             .ctx = &runner,
+                             .stop = &fil_interrupted};
     return hev_session_run(&session);
 }

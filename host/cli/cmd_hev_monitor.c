@@ -159,39 +159,6 @@ static int param_get(serial_link_t *l, mon_t *m, const char *port, uint8_t pid)
            EXIT_FAILURE_RUN;
 }
 
-/* A whole decimal integer in [lo, hi] (no hex, no trailing text, no truncation). */
-static bool parse_int_in(const char *s, long lo, long hi, long *out)
-{
-    double d;
-    if (!cli_parse_double(s, &d) || d != floor(d) || d < (double)lo || d > (double)hi)
-        return false;
-    *out = (long)d;
-    return true;
-}
-
-/* "ID=VALUE" of --set, or "ID" of --get (value NULL): the id a wire uint8, the value an int32. */
-static int parse_param(const char *opt, const char *v, long *pid, long *val)
-{
-    char buf[64];
-    if (strlen(v) >= sizeof buf)
-        return cli_usage_error("hev monitor: %s '%.40s...' is too long", opt, v);
-    snprintf(buf, sizeof buf, "%s", v);
-    char *eq = strchr(buf, '=');
-    if (val ? !eq : eq != NULL)
-        return cli_usage_error("hev monitor: %s needs ID%s (got '%s')", opt, val ? "=VALUE" : "",
-                               v);
-    if (eq)
-        *eq = '\0';
-    if (!parse_int_in(buf, 0, 255, pid))
-        return cli_usage_error(
-            "hev monitor: %s '%s': the parameter id must be a whole number 0..255", opt, v);
-    if (val && !parse_int_in(eq + 1, INT32_MIN, INT32_MAX, val))
-        return cli_usage_error("hev monitor: %s '%s': the value must be a whole number in "
-                               "[-2147483648, 2147483647] (scaled as docs/protocol-serial.md says)",
-                               opt, v);
-    return 0;
-}
-
 /* Runs one command word (and its value); returns 0, or an exit status. */
 static int run_command(serial_link_t *l, mon_t *m, const char *port, const char *a, const char *v,
                        int *used)
@@ -241,18 +208,18 @@ static int run_command(serial_link_t *l, mon_t *m, const char *port, const char 
         id = MSG_DRIVER_SPEED, len = msg_pack_driver_speed(p, &s);
     } else if (!strcmp(a, "--telem-ms")) {
         long ms;
-        if (!parse_int_in(v, 0, 60000, &ms))
+        if (!cli_parse_long_in(v, 0, 60000, &ms))
             return cli_usage_error(
                 "hev monitor: --telem-ms needs a whole number 0..60000 (got '%s')", v);
         msg_telem_rate_t r = {(uint16_t)ms};
         id = MSG_TELEM_RATE, len = msg_pack_telem_rate(p, &r);
     } else if (!strcmp(a, "--get")) {
         long pid;
-        int rc = parse_param(a, v, &pid, NULL);
+        int rc = cli_parse_param("hev monitor", a, v, &pid, NULL);
         return rc ? rc : param_get(l, m, port, (uint8_t)pid);
     } else if (!strcmp(a, "--set")) {
         long pid, val;
-        int rc = parse_param(a, v, &pid, &val);
+        int rc = cli_parse_param("hev monitor", a, v, &pid, &val);
         if (rc)
             return rc;
         msg_param_t prm = {.param_id = (uint8_t)pid, .value = (int32_t)val};
@@ -299,7 +266,8 @@ int cmd_hev_monitor(int argc, char **argv)
                 return cli_usage_error("hev monitor: --seconds needs a number in [0, 1e7]");
         } else if (!strcmp(argv[i], "--baud") && i + 1 < argc) {
             const char *b = argv[++i];
-            if (!parse_int_in(b, 1, 4000000, &baud) || !serial_link_baud_supported((uint32_t)baud))
+            if (!cli_parse_long_in(b, 1, 4000000, &baud) ||
+                !serial_link_baud_supported((uint32_t)baud))
                 return cli_usage_error(
                     "hev monitor: --baud '%s' is not a supported rate (9600, 19200, "
                     "38400, 57600, 115200 or 230400)",

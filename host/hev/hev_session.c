@@ -164,6 +164,8 @@ int hev_session_run(const hev_session_t *s)
     sample_sink_t sink = hev_trace_sink_bind(&t);
     session_feed_t feed = {.sink = &sink, .stop = s->stop};
     int rc = s->run(s->run_ctx, feed_step, &feed, &sum, err, sizeof err);
+    if (rc == 0 && s->stop && *s->stop)
+        feed.interrupted = true; /* also when the runner saw the flag before any step */
     char close_err[64];
     if (sink.close(sink.ctx, close_err, sizeof close_err) != 0 && rc == 0) {
         rc = -1;

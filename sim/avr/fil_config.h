@@ -3,6 +3,7 @@
 #ifndef FIL_CONFIG_H
 #define FIL_CONFIG_H
 
+#include <signal.h>
 #include <stdbool.h>
 #include <stdint.h>
 
@@ -43,6 +44,9 @@ typedef struct {
     const char *profile_path;   /* AVR cycles per flash address inside the control step's window */
     int32_t profile_min_cycles; /* with profile_path: only the steps of this many cycles or more (<
                                    0: every step) */
+    /* set (by a SIGINT/SIGTERM handler) to end the run: fil_run returns 0 after the instruction
+     * in which it was seen, also before START (NULL: no such stop) */
+    const volatile sig_atomic_t *stop;
 } fil_config_t;
 
 typedef struct {

@@ -355,7 +355,7 @@ int fil_run(const fil_config_t *cfg_in, hev_run_sample_fn on_sample, void *ctx, 
         cfg.seconds = drive_cycle_duration_s(&f->conf.cycle);
     double wall0 = wall_now();
     avr_cycle_count_t end = (avr_cycle_count_t)((cfg.rest_s + cfg.seconds + 0.05) * FIL_F_CPU_HZ);
-    while (rc == 0 && !f->fail) {
+    while (rc == 0 && !f->fail && !(cfg.stop && *cfg.stop)) {
         avr_t *a = f->vcu.avr;
         avr_t *next = fil_sched_next(&f->sched);
         if (!next)

@@ -1,8 +1,9 @@
 #!/bin/sh
 # CLI suite of [hardening] (issue 15): logs that survive (kill -9 leaves whole rows, SIGINT and
-# SIGTERM end bench sim and hev sim with the summary written, "interrupted": true, exit 1),
+# SIGTERM end bench sim, hev sim and hev fil with the summary written, "interrupted": true,
+# exit 1), hev fil's --param parsed strictly,
 # write errors on stdout, bench sim memory independent of the run's length, hex numbers and
-# FIFOs refused. Prints "ok - name" / "not ok - name"; run by tests/run_suites.sh. About 40 s.
+# FIFOs refused. Prints "ok - name" / "not ok - name"; run by tests/run_suites.sh. About 50 s.
 set -u
 . "$(dirname "$0")/lib/common.sh"
 D=${HEVLAB_DATA:-data}
@@ -92,6 +93,76 @@ python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); assert d["interrupt
 python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); assert d["interrupted"] is False' \
   "$T/h5/summary.json" 2>/dev/null && ok "hev sim: a whole run says interrupted: false" ||
   no "hev sim: a whole run says interrupted: false"
+
+# --- hev fil (firmware in the loop): the same signals and kill -9, the strict --param
+# started_fil DIR ARGS...: starts hev fil into DIR in the background (pid in $pid) and waits
+# until its trace has 5 data rows (up to 600 s: a sanitizer build runs the AVRs far slower).
+started_fil() {
+  dir=$1; shift
+  "$H" hev fil --config series --cycle udds --out "$dir" --no-plots "$@" >/dev/null 2>"$T/err" &
+  pid=$!
+  n=0
+  while [ $n -lt 6000 ] && kill -0 $pid 2>/dev/null; do
+    rows=$(grep -c '^[0-9]' "$dir/trace.csv" 2>/dev/null)
+    [ "${rows:-0}" -ge 5 ] && break
+    sleep 0.1; n=$((n + 1))
+  done
+}
+if [ -f "${HEVLAB_BUILD:-build}/avr/vcu.elf" ]; then
+  for sig in INT TERM; do
+    started_fil "$T/f$sig"
+    kill -$sig $pid
+    wait $pid
+    rc=$?
+    if [ "$rc" -eq 1 ] && [ "$(wc -l <"$T/err")" -eq 1 ] && grep -q "hev fil: interrupted at t = " "$T/err" &&
+       r=$(whole_rows "$T/f$sig/trace.csv" 18 2>"$T/perr") &&
+       python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); assert d["interrupted"] is True, d["interrupted"]; assert abs(d["duration_s"] - float(sys.argv[2])) < 0.2, (d["duration_s"], sys.argv[2]); assert d["fil"]["steps"] > 0'          "$T/f$sig/summary.json" "$(echo "$r" | cut -d' ' -f2)" 2>>"$T/perr"; then
+      ok "hev fil: SIG$sig ends the run: exit 1, one line, summary interrupted at the trace's end ($(sed 's/.*at t = //; s/ s .*//' "$T/err") s)"
+    else
+      no "hev fil: SIG$sig (rc=$rc, stderr: $(head -c 200 "$T/err"), $(tail -1 "$T/perr" 2>/dev/null))"
+    fi
+  done
+  # before START: the VCU on a pseudo-terminal waits for a PC that never comes
+  "$H" hev fil --config series --cycle udds --out "$T/fpty" --no-plots --pty >/dev/null 2>"$T/err" &
+  pid=$!
+  n=0
+  while [ $n -lt 600 ] && ! grep -q "VCU serial port on" "$T/err" 2>/dev/null; do sleep 0.1; n=$((n + 1)); done
+  kill -TERM $pid
+  wait $pid
+  rc=$?
+  if [ "$rc" -eq 1 ] && grep -q "hev fil: interrupted at t = 0.00 s" "$T/err" &&
+     python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); assert d["interrupted"] is True and d["duration_s"] == 0'        "$T/fpty/summary.json" 2>/dev/null; then
+    ok "hev fil --pty: SIGTERM before START ends the run: exit 1, summary interrupted, no step"
+  else
+    no "hev fil --pty: SIGTERM before START (rc=$rc, stderr: $(head -c 200 "$T/err"))"
+  fi
+  started_fil "$T/fk9" --trace-hz 100
+  kill -9 $pid 2>/dev/null
+  wait $pid 2>/dev/null
+  if r=$(whole_rows "$T/fk9/trace.csv" 18 2>"$T/perr"); then
+    ok "hev fil: kill -9 leaves a trace of whole rows ($r s)"
+  else
+    no "hev fil: kill -9 leaves a trace of whole rows ($(tail -1 "$T/perr"))"
+  fi
+  "$H" hev fil --config series --cycle udds --seconds 1 --out "$T/f1" --no-plots >/dev/null 2>&1
+  python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); assert d["interrupted"] is False' \
+    "$T/f1/summary.json" 2>/dev/null && ok "hev fil: a whole run says interrupted: false" ||
+    no "hev fil: a whole run says interrupted: false"
+else
+  no "hev fil: ${HEVLAB_BUILD:-build}/avr/vcu.elf is missing (make firmware)"
+fi
+expect_exit "hev fil: --param 4=300abc is refused (was 300)" 2 "hev fil: --param '4=300abc': the value must be a whole number" \
+  "$H" hev fil --config series --cycle udds --out "$T/fp" --param 4=300abc
+expect_exit "hev fil: --param 4=4294967396 is refused (was 100)" 2 "hev fil: --param '4=4294967396': the value must be a whole number" \
+  "$H" hev fil --config series --cycle udds --out "$T/fp" --param 4=4294967396
+expect_exit "hev fil: --param 260=200 is refused (was setting 4)" 2 "the parameter id must be a whole number 0..255" \
+  "$H" hev fil --config series --cycle udds --out "$T/fp" --param 260=200
+expect_exit "hev fil: --param 4=0x10 is refused" 2 "hev fil: --param '4=0x10': the value must be a whole number" \
+  "$H" hev fil --config series --cycle udds --out "$T/fp" --param 4=0x10
+expect_exit "hev fil: --param 250=1 names the unknown setting" 2 "hev fil: --param '250=1': there is no setting 250" \
+  "$H" hev fil --config series --cycle udds --out "$T/fp" --param 250=1
+expect_exit "hev fil: --param 4=99999999 gives the setting's range" 2 "hev fil: --param '4=99999999': setting 4 takes 0..30000" \
+  "$H" hev fil --config series --cycle udds --out "$T/fp" --param 4=99999999
 
 # --- write errors on stdout: a full stdout is a failure (exit 1), not "ok"
 if [ -w /dev/full ]; then
