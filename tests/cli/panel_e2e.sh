@@ -38,7 +38,7 @@ for src in hev bench; do
     kill "$pid" 2>/dev/null
     continue
   fi
-  timeout 90 node tests/panel/e2e.cjs "$B" "$url" "$src" "$B/shots" ${PANEL_DOCS_IMG:+"$PANEL_DOCS_IMG"} >"$B/$src.txt" 2>&1
+  timeout 240 node tests/panel/e2e.cjs "$B" "$url" "$src" "$B/shots" ${PANEL_DOCS_IMG:+"$PANEL_DOCS_IMG"} >"$B/$src.txt" 2>&1
   rc=$?
   cat "$B/$src.txt"
   grep -q "^ok - $src: no script errors" "$B/$src.txt" ||

@@ -84,8 +84,14 @@ async function main() {
   const rate = (after.n - before.n) / 3;
   metric("sse_samples_per_s", rate.toFixed(1));
   report("telemetry at 20 Hz or more in the browser (" + rate.toFixed(1) + "/s)", rate >= 20, rate);
-  report("the charts move", after.f.every((f, i) => f > before.f[i] + 20), JSON.stringify([before.f, after.f]));
-  report("the cycle runs (t = " + after.t.toFixed(1) + " s, speed " + after.v.toFixed(2) + " m/s)", after.t > 20, after.t);
+  // behaviour, not pace: every chart draws 20 more frames and the run passes t = 20 s, however
+  // long a slow build or a loaded machine takes (the rate above is the measured figure)
+  const moved = await waitFor(page, (b) => window.panel.charts.every((c, i) => c.frames > b[i] + 20), before.f, 30000);
+  const ran = await waitFor(page, () => window.panel.stats.last.t_s > 20, null, 30000);
+  const now = await page.evaluate(() => ({ f: window.panel.charts.map((c) => c.frames), t: window.panel.stats.last.t_s,
+    v: window.panel.stats.last.speed_mps }));
+  report("the charts move", moved, JSON.stringify([before.f, now.f]));
+  report("the cycle runs (t = " + now.t.toFixed(1) + " s, speed " + now.v.toFixed(2) + " m/s)", ran, now.t);
   fs.mkdirSync(shotDir, { recursive: true });
   await page.screenshot({ path: path.join(shotDir, kind + "-cycle.png") });
   if (docsDir) await page.screenshot({ path: path.join(docsDir, "panel-" + kind + "-cycle.png") });
@@ -135,10 +141,14 @@ async function main() {
   }), [key, target]);
   metric("click_to_changed_sample_ms", latency.toFixed(1));
   report("the dial reaches the controller (first changed sample after " + latency.toFixed(0) + " ms)", latency >= 0 && latency < 1000, latency);
-  const v0 = await page.evaluate(() => window.panel.stats.last.speed_mps);
-  await sleep(kind === "hev" ? 3000 : 3000);
-  const v1 = await page.evaluate(() => window.panel.stats.last.speed_mps);
-  report("the dial changes the speed in driver mode (" + v0.toFixed(2) + " -> " + v1.toFixed(2) + " m/s)", v1 > v0 + 0.5, [v0, v1]);
+  // gated on simulated time, not on the wall clock: 12 s of the run (3 s of wall time at time
+  // scale 4 when the simulation keeps pace; a slow build, ASan or a loaded machine take longer)
+  const s0 = await page.evaluate(() => ({ t: window.panel.stats.last.t_s, v: window.panel.stats.last.speed_mps }));
+  const simS = 12;
+  const reached = await waitFor(page, (t) => window.panel.stats.last.t_s >= t, s0.t + simS, 60000);
+  const s1 = await page.evaluate(() => ({ t: window.panel.stats.last.t_s, v: window.panel.stats.last.speed_mps }));
+  report("the dial changes the speed in driver mode (" + s0.v.toFixed(2) + " -> " + s1.v.toFixed(2) + " m/s in " +
+    (s1.t - s0.t).toFixed(1) + " simulated s)", reached && s1.v > s0.v + 0.5, JSON.stringify([s0, s1, reached]));
   await page.screenshot({ path: path.join(shotDir, kind + "-driver.png") });
   if (docsDir) await page.screenshot({ path: path.join(docsDir, "panel-" + kind + "-driver.png") });
   await page.click("#stop");
