@@ -137,9 +137,12 @@ check "kernel receive timestamps present, monotonic, within the receive window (
   cantest stamps vcan0 500
 check "non-blocking receive on an idle bus returns at once with no frame" cantest idle vcan0
 
+# ---- hevlab's HIL loop on vcan0 (guest-hil.sh): drives sim + bench run, candump, an NMT stop -----
+[ -f /hil.sh ] && . /hil.sh
+
 case "$inject" in
   fail) check "injected failure (SOCKETCAN_INJECT=fail)" false ;;
-  hang) sleep 100000 ;;
+  hang) while :; do :; done ;;   # busy: with -icount sleep=off an idle guest's sleep ends at once
   panic) exit 1 ;;   # init exits: the kernel panics ("Attempted to kill init")
 esac
 

@@ -7,18 +7,40 @@
 # "not ok" lines with the reason: this test is never skipped silently.
 # Downloads (kernel, busybox-static, can-utils, libc6 .debs: fetched, unpacked, never installed)
 # are cached in BUILD/socketcan/pkg; a warm run downloads nothing.
-# Environment: SOCKETCAN_ACCEL=tcg|kvm (default tcg),
-# SOCKETCAN_TIMEOUT=seconds (default 90), SOCKETCAN_INJECT=fail|hang|panic (proves that each of
-# these is reported as a failure; make socketcan-selftest).
+# Then hevlab itself (BUILD/host/hevlab or $HEVLAB, with the shared objects ldd names) runs the
+# HIL loop in the guest: drives sim + bench run on vcan0, candump the observer, cansend an NMT stop.
+# Environment: SOCKETCAN_ACCEL=tcg|kvm (default tcg), SOCKETCAN_HIL=CYCLE:SECONDS|0 (the HIL loop
+# run, default nedc:32; 0: no HIL checks), SOCKETCAN_TRIP=seconds (the trip run, default 10),
+# SOCKETCAN_ICOUNT=qemu -icount value (default shift=0,sleep=off; empty: the wall clock),
+# SOCKETCAN_TIMEOUT=seconds (default 120 + 8 per HIL second), SOCKETCAN_INJECT=fail|hang|panic|nolib
+# (proves that each of these is reported as a failure; make socketcan-selftest).
 set -u
 build=${1:-build}
 here=tests/socketcan
 cache="$build/socketcan"
 pkg="$cache/pkg"
 work="$cache/run"
-timeout_s=${SOCKETCAN_TIMEOUT:-90}
+# The HIL checks (guest-hil.sh): the loop run's cycle and length (0: no HIL checks), the trip
+# run's --duration. NEDC's first 32 s: one whole hill (12-28 s), ending at standstill.
+hil=${SOCKETCAN_HIL:-nedc:32}
+trip_s=${SOCKETCAN_TRIP:-10}
+case "$hil" in
+  0) hil_s=0 ;;
+  [a-z]*:[0-9]*) hil_s=${hil##*:} ;;
+  *) hil_s=x ;;
+esac
+case "$hil_s$trip_s" in
+  *[!0-9]*|'') echo "not ok - socketcan: SOCKETCAN_HIL is CYCLE:SECONDS or 0 ('$hil'), SOCKETCAN_TRIP whole seconds ('$trip_s')"
+               echo "socketcan: 0 passed, 1 failed"; exit 1 ;;
+esac
+# The guest's clock: instruction counting (-icount shift=0: 1 ns per instruction; sleep=off: idle
+# time is skipped), so the guest's 10 ms loop does not see the host's load, and a busy host only
+# makes the run longer. SOCKETCAN_ICOUNT= (empty) runs the guest on the host's wall clock.
+icount=${SOCKETCAN_ICOUNT-shift=0,sleep=off}
+timeout_s=${SOCKETCAN_TIMEOUT:-$((120 + 8 * hil_s))}
 inject=${SOCKETCAN_INJECT:-}
 checks=12   # the checks guest-init.sh makes (docs/socketcan-tests.md lists them)
+[ "$hil_s" -gt 0 ] && checks=$((checks + 8))   # and guest-hil.sh's
 
 say() { echo "socketcan: $*" >&2; }
 # skip REASON: qemu or the packages cannot be had; said as a failed check (never a silent pass).
@@ -156,6 +178,19 @@ if [ ! -x "$work/cantest" ] || [ "$(cat "$work/cantest.mode" 2>/dev/null)" != "$
   echo "$mode" >"$work/cantest.mode"
 fi
 
+# ---- hevlab for the HIL checks: the host's binary, the shared objects ldd names, the host's loader -
+# Not a static link: Debian ships no libxlsxwriter.a, and gnutls (under microhttpd) would pull
+# p11-kit, which has none either. The host's userland runs on the guest's stock kernel; it is kept
+# apart in /opt/hevlab (its own libc, libm and loader, matching each other), and /bin/hevlab runs
+# it through that loader, so the guest's libc from the libc6 .deb (for can-utils) is not mixed in.
+hev=${HEVLAB:-$build/host/hevlab}
+if [ "$hil_s" -gt 0 ]; then
+  [ -x "$hev" ] || fail "hil: $hev is not built (make BUILD=$build host): the HIL checks run it in the guest"
+  hevlibs=$(ldd "$hev" 2>&1) || fail "hil: ldd $hev failed: $(echo "$hevlibs" | head -n 1)"
+  missing=$(echo "$hevlibs" | grep 'not found' | awk '{print $1}' | tr '\n' ' ')
+  [ -z "$missing" ] || fail "hil: $hev needs shared objects this host does not have: $missing"
+fi
+
 # ---- initramfs: busybox, the five modules, can-utils with glibc, cantest, /init ------------------
 ird="$work/initramfs"
 rm -rf "$ird" && mkdir -p "$ird/bin" "$ird/lib/modules" "$ird/lib64" "$ird/lib/x86_64-linux-gnu" \
@@ -168,20 +203,43 @@ cp "$files/libc.so.6" "$ird/lib/x86_64-linux-gnu/" && cp "$files/ld-linux-x86-64
   fail "libc.so.6 / ld-linux-x86-64.so.2 missing from $files (rm -rf $cache)"
 cp "$work/cantest" "$ird/bin/cantest" && cp "$here/guest-init.sh" "$ird/init" &&
   chmod 755 "$ird/init" || fail "cannot copy the guest program"
+if [ "$hil_s" -gt 0 ]; then
+  o="$ird/opt/hevlab"
+  mkdir -p "$o/bin" "$o/lib" && strip -o "$o/bin/hevlab" "$hev" 2>/dev/null || cp "$hev" "$o/bin/hevlab" ||
+    fail "hil: cannot copy $hev"
+  # "libX.so.N => /path (addr)" and the loader as "/lib64/ld-linux-x86-64.so.2 (addr)"
+  for lib in $(echo "$hevlibs" | awk '$2 == "=>" && $3 ~ /^\// {print $3} $1 ~ /^\// {print $1}'); do
+    cp -L "$lib" "$o/lib/" || fail "hil: cannot copy $lib (ldd $hev)"
+  done
+  ld=$(ls "$o"/lib/ld-linux*.so.* 2>/dev/null | head -n 1)
+  [ -n "$ld" ] || fail "hil: ldd $hev names no ld-linux loader"
+  cp "$here/guest-hil.sh" "$ird/hil.sh" && mkdir -p "$o/data" && cp -R data/. "$o/data/" ||
+    fail "hil: cannot copy guest-hil.sh and data/"
+  printf '#!/bin/sh\nHEVLAB_DATA=/opt/hevlab/data exec /opt/hevlab/lib/%s --library-path /opt/hevlab/lib /opt/hevlab/bin/hevlab "$@"\n' \
+    "$(basename "$ld")" >"$ird/bin/hevlab" && chmod 755 "$ird/bin/hevlab" || fail "hil: cannot write /bin/hevlab"
+  # SOCKETCAN_INJECT=nolib: one of hevlab's shared objects (not libc, libm, the loader) left out
+  if [ "$inject" = nolib ]; then
+    gone=$(ls "$o/lib" | grep -v '^libc\.\|^libm\.\|^ld-' | head -n 1)
+    rm -f "$o/lib/$gone"
+    say "injected: $gone left out of the guest's /opt/hevlab/lib"
+  fi
+fi
 (cd "$ird" && find . | LC_ALL=C sort | cpio -o -H newc --quiet -R 0:0) | gzip -1 >"$work/initramfs.cpio.gz" ||
   fail "cpio/gzip of the initramfs failed"
 
 # ---- boot ----------------------------------------------------------------------------------------
 # TCG by default: it runs everywhere. KVM only when asked (nested KVM hung on these VMs).
 accel=${SOCKETCAN_ACCEL:-tcg}
+[ "$accel" = tcg ] || icount=""   # instruction counting is TCG's
 result="$work/result.txt"
 console="$work/console.log"
 rm -f "$result" "$console"
 append="console=ttyS0 quiet panic=-1 cryptomgr.notests hevlab.backend=$backend hevlab.capture=$capture"
+[ "$hil_s" -gt 0 ] && append="$append hevlab.hil=$hil hevlab.trip=$trip_s"
 [ -n "$inject" ] && append="$append hevlab.inject=$inject"
 t0=$(date +%s.%N)
 timeout "$timeout_s" qemu-system-x86_64 -nodefaults -display none -no-reboot -m 256M \
-  -accel "$accel" -smp 1 \
+  -accel "$accel" -smp 1 ${icount:+-icount "$icount"} \
   -serial "file:$console" -serial "file:$result" \
   -kernel "$files/vmlinux" -initrd "$work/initramfs.cpio.gz" -append "$append" \
   </dev/null >"$work/qemu.log" 2>&1
