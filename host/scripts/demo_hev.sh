@@ -14,7 +14,7 @@ report="$out/report_hev.md"
 
 json_get() { # file key
   python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); v=d[sys.argv[2]]
-print(("%.3f" % v) if isinstance(v, float) else v)' "$@"
+print(("%.3f" % v) if isinstance(v, float) or sys.argv[2].startswith("soc") else v)' "$@"
 }
 
 run() { # config soc0 passes extra...
