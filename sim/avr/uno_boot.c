@@ -6,7 +6,6 @@
 #include <poll.h>
 #include <pty.h>
 #include <stdbool.h>
-#include <stdlib.h>
 #include <string.h>
 #include <termios.h>
 #include <time.h>
@@ -287,10 +286,8 @@ static void finish(uno_t *u, const uno_boot_opts_t *o)
     if (u->avr) {
         u->st->app_bytes = app_bytes(u);
         u->st->sim_s = sim_s(u);
-        /* avr_terminate frees the IOs, flash and SRAM, not the core nor its IRQ pool's table */
-        avr_terminate(u->avr);
-        free(u->avr->irq_pool.irq);
-        free(u->avr);
+        u->core.avr = u->avr; /* no ELF image: fil_core_free frees the core and all its IRQs */
+        fil_core_free(&u->core);
         u->avr = NULL;
     }
     u->st->wall_s = (double)(mono_ns() - u->wall0_ns) * 1e-9;
