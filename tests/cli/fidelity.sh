@@ -51,3 +51,26 @@ PY
   then ok "Leaf $c within 1 % of FASTSim, ledger closed, losses >= 0 ($(python3 -c 'import json,sys; print("%.5f" % json.load(open(sys.argv[1]))["kwh_per_mi"])' "$T/$c.json") kWh/mi)"
   else no "Leaf $c within 1 % of FASTSim: $(cat "$T/err")"; fi
 done
+# The project's example EVs under the physical drivetrain law against the source's law on the same
+# file (docs/validation.md): traction unchanged, the recovered energy by about eta^2 = 0.941
+# (eta = 0.97; measured 0.931 and 0.937 at the battery), and the net Wh the page records (0.1 %).
+for pair in ev_compact:1538.6:1561.4 ev_coastdown:1700.3:1729.7; do
+  v=${pair%%:*}; rest=${pair#*:}; before=${rest%%:*}; after=${rest##*:}
+  sed '/^\[vehicle\]/a drivetrain_law = source' "data/vehicles/$v.ini" >"$T/${v}_source.ini"
+  if "$H" road --vehicle "data/vehicles/$v.ini" --cycle udds --json >"$T/$v.phys.json" 2>"$T/err" &&
+     "$H" road --vehicle "$T/${v}_source.ini" --cycle udds --json >"$T/$v.src.json" 2>>"$T/err" &&
+     python3 - "$T/$v.phys.json" "$T/$v.src.json" "$before" "$after" >"$T/msg" <<'PY'
+import json, sys
+p, s = (json.load(open(f)) for f in sys.argv[1:3]); before, after = map(float, sys.argv[3:5])
+ep, es = p["energy_wh"], s["energy_wh"]
+ratio = ep["recovered"] / es["recovered"]
+ok = p["drivetrain_law"] == "physical" and s["drivetrain_law"] == "source" \
+     and abs(ep["consumed"] - es["consumed"]) < 0.5 and 0.92 < ratio < 0.945 \
+     and abs(es["net"] / before - 1) < 1e-3 and abs(ep["net"] / after - 1) < 1e-3 \
+     and p["mechanical_wh"]["losses_driveline"] >= 0
+print("net %.1f -> %.1f Wh, recovered x %.3f" % (es["net"], ep["net"], ratio))
+sys.exit(0 if ok else 1)
+PY
+  then ok "$v UDDS, physical vs source law: $(cat "$T/msg")"
+  else no "$v UDDS, physical vs source law: $(cat "$T/msg") $(head -c 300 "$T/err")"; fi
+done
