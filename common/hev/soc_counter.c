@@ -94,6 +94,16 @@ static uint32_t udiv_small(uint32_t x, uint32_t d)
     return q;
 }
 
+/* floor(x / d) as udiv_small(); a d that is a multiple of 256 below 2^24 (the car's pack: 4,320,000
+ * nC a ppm = 256 x 16,875) takes the short division on x / 256 instead: floor(floor(x / 256) /
+ * (d / 256)) = floor(x / d), about 150 AVR cycles instead of 270 for the SOC read's quotient. */
+static uint32_t udiv_ppm(uint32_t x, uint32_t d)
+{
+    if ((d & 0xFFu) == 0u && d < 0x1000000ul)
+        return fix_udiv32_16(x >> 8, (uint16_t)(d >> 8));
+    return udiv_small(x, d);
+}
+
 /* The whole ppm of rem into soc_ppm; returns the rest, in [0, nc_per_ppm) (|rem| < 2^31). */
 static FIX_NOINLINE int32_t carry_ppm(soc_counter_state_t *s, int32_t rem)
 {
@@ -101,7 +111,7 @@ static FIX_NOINLINE int32_t carry_ppm(soc_counter_state_t *s, int32_t rem)
         return rem;
     /* the quotient truncated toward zero, as rem / nc_per_ppm */
     int32_t whole =
-        (int32_t)udiv_small(rem >= 0 ? (uint32_t)rem : 0u - (uint32_t)rem, (uint32_t)s->nc_per_ppm);
+        (int32_t)udiv_ppm(rem >= 0 ? (uint32_t)rem : 0u - (uint32_t)rem, (uint32_t)s->nc_per_ppm);
     if (rem < 0)
         whole = -whole;
     s->soc_ppm += whole;
