@@ -115,7 +115,9 @@ static void fil_run_gives_everything_back(void **state)
 int main(int argc, char **argv)
 {
     (void)argc;
-#ifndef __SANITIZE_ADDRESS__
+#ifdef __SANITIZE_ADDRESS__
+    (void)argv;
+#else
     /* glibc's per-thread cache holds freed chunks that mallinfo2 still counts as in use: the
      * test runs again with it off, where the counts are exact */
     const char *tun = getenv("GLIBC_TUNABLES");
