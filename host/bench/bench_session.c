@@ -15,6 +15,7 @@
 #include "common/vehicle/bench_laws.h"
 #include "host/bench/bench_loop.h"
 #include "host/bench/bench_stats.h"
+#include "host/bench/driver_live.h"
 #include "host/bench/driver_model.h"
 #include "host/bench/driver_replay.h"
 #include "host/bench/rt_clock.h"
@@ -31,6 +32,12 @@
 
 #define DRIVER_MODEL_BW_RADPS 2.0f /* project default: a calm human driver */
 
+/* The command in messages: "bench sim", or the rig's ("bench run"). */
+static const char *who(const bench_session_opts_t *o)
+{
+    return o->rig ? o->rig->name : "bench sim";
+}
+
 /* Everything a run owns; bench_session_free() releases whatever was made, once. */
 typedef struct {
     vehicle_params_t v;
@@ -39,6 +46,8 @@ typedef struct {
     bool have_cycle;
     driver_model_t model;
     driver_replay_t replay;
+    driver_live_t live;
+    bool have_live;
     driver_if_t driver;
     sim_bench_t sb;
     bool have_bench;
@@ -62,7 +71,7 @@ typedef struct {
 
 static void bench_session_free(bench_session_t *ss, const bench_session_opts_t *o)
 {
-    if (ss->have_rig)
+    if (ss->have_rig && o->rig)
         o->rig->close(o->rig->ctx);
     if (ss->have_thread)
         sink_thread_free(&ss->thread);
@@ -77,6 +86,8 @@ static void bench_session_free(bench_session_t *ss, const bench_session_opts_t *
     if (ss->have_cycle)
         cycle_free(&ss->cyc);
     driver_replay_free(&ss->replay);
+    if (ss->have_live)
+        driver_live_stop(&ss->live);
 }
 
 static int make_dir(const char *dir)
@@ -114,6 +125,7 @@ static int clear_outputs(const char *dir)
 typedef struct {
     double wall0_s;
     bool tty, shown;
+    const char *who;
 } progress_t;
 
 static double mono_s(void)
@@ -134,7 +146,7 @@ static void progress_cb(void *user, uint64_t t_us, uint64_t duration_us)
     for (int i = 0; i < 40; i++)
         bar[i] = i < pct * 40 / 100 ? '#' : '.';
     bar[40] = '\0';
-    fprintf(stderr, "\rbench sim [%s] %3d%% (t = %.0f / %.0f s)", bar, pct, t_s, duration_s);
+    fprintf(stderr, "\r%s [%s] %3d%% (t = %.0f / %.0f s)", p->who, bar, pct, t_s, duration_s);
     p->shown = true;
 }
 
@@ -213,25 +225,50 @@ static void write_summary(FILE *f, const bench_session_opts_t *o, const vehicle_
     json_close(&j);
     json_num(&j, "wall_s", ss->loop.wall_s);
     json_num(&j, "realtime_ratio", ss->loop.wall_s > 0.0 ? duration_s / ss->loop.wall_s : 0.0);
+    if (ss->have_live) {
+        const driver_live_t *l = &ss->live;
+        json_key_object(&j, "live_input");
+        json_str(&j, "kind", l->kind == DRIVER_LIVE_KEYS ? "keys" : "stdin");
+        json_int(&j, "lines", (long long)l->line);
+        json_num(&j, "deadman_s", l->deadman_s);
+        json_int(&j, "deadman_entries", l->silences);
+        json_num(&j, "deadman_first_t_s", l->silences ? l->first_silent_t_s : 0.0);
+        json_bool(&j, "deadman_at_end", l->silent);
+        json_close(&j);
+    }
     if (o->rig && o->rig->summary)
         o->rig->summary(o->rig->ctx, &j);
     json_end(&j);
 }
 
-static int setup_driver(const bench_session_opts_t *o, const vehicle_params_t *v,
-                        const cycle_data_t *c, driver_model_t *model, driver_replay_t *replay,
-                        driver_if_t *out)
+static int setup_driver(const bench_session_opts_t *o, bench_session_t *ss)
 {
     char err[512];
+    const vehicle_params_t *v = &ss->v;
     if (!strncmp(o->driver, "replay:", 7)) {
-        if (driver_replay_load(replay, o->driver + 7, "dm_torque_nm", err, sizeof err))
-            return cli_usage_error("bench sim: --driver: %s", err);
-        driver_replay_bind(replay, out);
+        if (driver_replay_load(&ss->replay, o->driver + 7, "dm_torque_nm", err, sizeof err))
+            return cli_usage_error("%s: --driver: %s", who(o), err);
+        driver_replay_bind(&ss->replay, &ss->driver);
         return 0;
     }
-    if (driver_model_init(model, v, &c->cycle, DRIVER_MODEL_BW_RADPS, v->motor_peak_torque_nm))
-        return cli_usage_error("bench sim: driver model: invalid vehicle parameters");
-    driver_model_bind(model, out);
+    bool keys = !strcmp(o->driver, "keys");
+    if (keys || !strcmp(o->driver, "stdin")) {
+        if (!o->estop)
+            return cli_usage_error("%s: --driver %s is bench run's (live input ends in an "
+                                   "E-stop of the CANopen bench)",
+                                   who(o), o->driver);
+        if (driver_live_start(&ss->live, keys ? DRIVER_LIVE_KEYS : DRIVER_LIVE_STREAM, 0,
+                              o->lockstep, v->motor_peak_torque_nm, o->deadman_ms, o->estop, stderr,
+                              err, sizeof err))
+            return cli_usage_error("%s: %s", who(o), err);
+        ss->have_live = true;
+        driver_live_bind(&ss->live, &ss->driver);
+        return 0;
+    }
+    if (driver_model_init(&ss->model, v, &ss->cyc.cycle, DRIVER_MODEL_BW_RADPS,
+                          v->motor_peak_torque_nm))
+        return cli_usage_error("%s: driver model: invalid vehicle parameters", who(o));
+    driver_model_bind(&ss->model, &ss->driver);
     return 0;
 }
 
@@ -249,8 +286,7 @@ static int prepare(const bench_session_opts_t *o, bench_session_t *ss)
         return cli_usage_error("%s", err);
     ss->have_cycle = true;
     int rc;
-    if (o->mode == SUP_MODE_DRIVER &&
-        (rc = setup_driver(o, &ss->v, &ss->cyc, &ss->model, &ss->replay, &ss->driver)))
+    if (o->mode == SUP_MODE_DRIVER && (rc = setup_driver(o, ss)))
         return rc;
     if (o->brake < 0 && ss->v.brake.policy == BRAKE_POLICY_NONE)
         /* The supervisor has the braking model (split) or the DM braking alone (all-regen);
@@ -262,7 +298,7 @@ static int prepare(const bench_session_opts_t *o, bench_session_t *ss)
     double period = o->period_ms / 1000.0;
     double cycle_s = drive_cycle_duration_s(&ss->cyc.cycle);
     if (o->duration_s > cycle_s + 1e-9)
-        return cli_usage_error("bench sim: --duration %g s is longer than the cycle (%g s)",
+        return cli_usage_error("%s: --duration %g s is longer than the cycle (%g s)", who(o),
                                o->duration_s, cycle_s);
     ss->duration_s = o->duration_s > 0.0 ? o->duration_s : cycle_s;
     double duration = ss->duration_s;
@@ -276,23 +312,22 @@ static int prepare(const bench_session_opts_t *o, bench_session_t *ss)
     const bench_plant_params_t *pp = &ss->pp;
     double w_lim = fmin(pp->pmsm.loop.speed_max_radps, pp->dcm.loop.speed_max_radps);
     if (w_need > w_lim)
-        return cli_usage_error(
-            "bench sim: %s at %.1f m/s needs %.0f rpm at the motor; the simulated "
-            "drives reach %.0f rpm (DM) and %.0f rpm (dyno)",
-            o->cycle, v_max, w_need * 60.0 / (2.0 * M_PI),
-            pp->pmsm.loop.speed_max_radps * 60.0 / (2.0 * M_PI),
-            pp->dcm.loop.speed_max_radps * 60.0 / (2.0 * M_PI));
+        return cli_usage_error("%s: %s at %.1f m/s needs %.0f rpm at the motor; the simulated "
+                               "drives reach %.0f rpm (DM) and %.0f rpm (dyno)",
+                               who(o), o->cycle, v_max, w_need * 60.0 / (2.0 * M_PI),
+                               pp->pmsm.loop.speed_max_radps * 60.0 / (2.0 * M_PI),
+                               pp->dcm.loop.speed_max_radps * 60.0 / (2.0 * M_PI));
     if (ss->replay.table.rows) {
         /* Past its end the replay would hold its last torque for the rest of the run. */
         double t_end = csv_table_at(&ss->replay.table, ss->replay.table.rows - 1, ss->replay.col_t);
         if (t_end < duration - period)
-            return cli_usage_error("bench sim: --driver replay trace ends at %g s, the run at %g s "
+            return cli_usage_error("%s: --driver replay trace ends at %g s, the run at %g s "
                                    "(record it over the whole run, or give --duration)",
-                                   t_end, duration);
+                                   who(o), t_end, duration);
     }
     if (make_dir(o->out) || clear_outputs(o->out)) {
         int e = errno;
-        return cli_usage_error("bench sim: cannot use --out %s (%s)", o->out, strerror(e));
+        return cli_usage_error("%s: cannot use --out %s (%s)", who(o), o->out, strerror(e));
     }
     return 0;
 }
@@ -305,7 +340,7 @@ static int open_sinks(const bench_session_opts_t *o, bench_session_t *ss, const 
     sink_fan_init(&ss->fan);
     snprintf(path, sizeof path, "%s/trace.csv", o->out);
     if (bench_trace_sink_open(&ss->trace, path, title, err, sizeof err)) {
-        fprintf(stderr, "hevlab: bench sim: %s\n", err);
+        fprintf(stderr, "hevlab: %s: %s\n", who(o), err);
         return EXIT_FAILURE_RUN;
     }
     ss->have_trace = true;
@@ -317,7 +352,7 @@ static int open_sinks(const bench_session_opts_t *o, bench_session_t *ss, const 
     sink_fan_add(&ss->fan, &ss->stats_sink);
     if (o->plots) {
         if (bench_plot_sink_open(&ss->plots, o->out, title, expected_samples)) {
-            fprintf(stderr, "hevlab: bench sim: out of memory for the plots\n");
+            fprintf(stderr, "hevlab: %s: out of memory for the plots\n", who(o));
             return EXIT_FAILURE_RUN;
         }
         ss->have_plots = true;
@@ -360,7 +395,7 @@ int bench_session_run(const bench_session_opts_t *o)
         ss->have_rig = true;
     } else {
         if (sim_bench_create(&ss->sb, &ss->pp, period_us, err, sizeof err)) {
-            fprintf(stderr, "hevlab: bench sim: %s\n", err);
+            fprintf(stderr, "hevlab: %s: %s\n", who(o), err);
             rc = EXIT_FAILURE_RUN;
             goto done;
         }
@@ -379,7 +414,7 @@ int bench_session_run(const bench_session_opts_t *o)
     if (o->realtime || parts.ring) {
         /* paced: the files are written by another thread, the tick only pushes into a ring */
         if (sink_thread_start(&ss->thread, 1u << 14, &ss->fan_sink, err, sizeof err)) {
-            fprintf(stderr, "hevlab: bench sim: %s\n", err);
+            fprintf(stderr, "hevlab: %s: %s\n", who(o), err);
             rc = EXIT_FAILURE_RUN;
             goto done;
         }
@@ -402,7 +437,9 @@ int bench_session_run(const bench_session_opts_t *o)
                               .driver = ss->driver,
                               .dm_torque_max_nm = ss->v.motor_peak_torque_nm,
                               .torque_feedforward = o->feedforward != 0};
-    progress_t prog = {.wall0_s = mono_s(), .tty = isatty(2) != 0 && !o->realtime};
+    progress_t prog = {.wall0_s = mono_s(),
+                       .tty = isatty(2) != 0 && !o->realtime && !ss->have_live,
+                       .who = who(o)};
     bench_loop_config_t lc = {.sup = &sp,
                               .dm = parts.dm,
                               .dyno = parts.dyno,
@@ -417,6 +454,12 @@ int bench_session_run(const bench_session_opts_t *o)
     int run_rc = bench_loop_run(&lc, &ss->loop, err, sizeof err);
     if (prog.shown)
         fputc('\n', stderr);
+    if (ss->have_live) /* what the live input still has to say comes before the report */
+        driver_live_stop(&ss->live);
+    /* the rig's slow side (its capture) is closed before the summary counts it */
+    char finish_err[512] = "";
+    int finish_rc =
+        o->rig && o->rig->finish ? o->rig->finish(o->rig->ctx, finish_err, sizeof finish_err) : 0;
     if (parts.plant)
         bench_plant_counts(parts.plant, &ss->counts);
     char close_err[512] = "";
@@ -431,17 +474,17 @@ int bench_session_run(const bench_session_opts_t *o)
     if (run_rc && !fault) {
         /* a failed run leaves no partial trace that could pass for a result */
         clear_outputs(o->out);
-        fprintf(stderr, "hevlab: bench sim: %s\n", err);
+        fprintf(stderr, "hevlab: %s: %s\n", who(o), err);
         rc = EXIT_FAILURE_RUN;
         goto done;
     }
     if (close_rc) {
-        fprintf(stderr, "hevlab: bench sim: %s\n", close_err);
+        fprintf(stderr, "hevlab: %s: %s\n", who(o), close_err);
         rc = EXIT_FAILURE_RUN;
         goto done;
     }
     if (bench_stats_finish(&ss->stats)) {
-        fprintf(stderr, "hevlab: bench sim: out of memory\n");
+        fprintf(stderr, "hevlab: %s: out of memory\n", who(o));
         rc = EXIT_FAILURE_RUN;
         goto done;
     }
@@ -451,21 +494,21 @@ int bench_session_run(const bench_session_opts_t *o)
         /* The dyno's law assumes the trace is met; beyond the DM's peak torque its inertia term
          * drives the shaft backwards. Not an error of the program, but never a valid emulation. */
         fprintf(stderr,
-                "hevlab: bench sim: warning: the DM sat at its %.0f N m peak for %.1f s and "
+                "hevlab: %s: warning: the DM sat at its %.0f N m peak for %.1f s and "
                 "the bench ran backwards (%.1f m/s): the cycle needs more torque than the DM "
                 "has (hevlab road: torque_limited_steps)\n",
-                (double)v->motor_peak_torque_nm, b->dm_saturated_s, b->min_speed_mps);
+                who(o), (double)v->motor_peak_torque_nm, b->dm_saturated_s, b->min_speed_mps);
     char path[PATH_MAX];
     snprintf(path, sizeof path, "%s/summary.json", o->out);
     FILE *f = fopen(path, "w");
     if (!f) {
-        fprintf(stderr, "hevlab: bench sim: %s: cannot write (%s)\n", path, strerror(errno));
+        fprintf(stderr, "hevlab: %s: %s: cannot write (%s)\n", who(o), path, strerror(errno));
         rc = EXIT_FAILURE_RUN;
         goto done;
     }
     write_summary(f, o, v, ss->brake, ss, b, ss->duration_s);
     if (fclose(f)) {
-        fprintf(stderr, "hevlab: bench sim: %s: write failed (%s)\n", path, strerror(errno));
+        fprintf(stderr, "hevlab: %s: %s: write failed (%s)\n", who(o), path, strerror(errno));
         rc = EXIT_FAILURE_RUN;
         goto done;
     }
@@ -473,15 +516,15 @@ int bench_session_run(const bench_session_opts_t *o)
         const supervisor_state_t *st = &ss->loop.state;
         if (ss->loop.status == SUP_FAULT_REVERSE)
             fprintf(stderr,
-                    "hevlab: bench sim: safety stop at t = %.2f s: the bench ran backwards "
+                    "hevlab: %s: safety stop at t = %.2f s: the bench ran backwards "
                     "(%.2f m/s): the cycle needs more torque than the DM has; both drives "
                     "set to 0 N m (trace kept up to the stop)\n",
-                    ss->safety_stop_t_s, (double)st->fault_speed_mps);
+                    who(o), ss->safety_stop_t_s, (double)st->fault_speed_mps);
         else
             fprintf(stderr,
-                    "hevlab: bench sim: stopped at t = %.2f s: %s (%s, error code 0x%04x); "
+                    "hevlab: %s: stopped at t = %.2f s: %s (%s, error code 0x%04x); "
                     "both drives held at 0 N m (trace kept up to the stop)\n",
-                    ss->safety_stop_t_s, sup_status_name(ss->loop.status),
+                    who(o), ss->safety_stop_t_s, sup_status_name(ss->loop.status),
                     drive_state_name(st->fault_drive_state), st->fault_code);
         if (o->rig && o->rig->report)
             o->rig->report(o->rig->ctx, stderr);
@@ -511,15 +554,19 @@ int bench_session_run(const bench_session_opts_t *o)
             o->rig->report(o->rig->ctx, stdout);
     }
     if (fflush(stdout) != 0 || ferror(stdout)) { /* --json or the report into a full disk or pipe */
-        fprintf(stderr, "hevlab: bench sim: writing to stdout failed: %s\n", strerror(errno));
+        fprintf(stderr, "hevlab: %s: writing to stdout failed: %s\n", who(o), strerror(errno));
         rc = EXIT_FAILURE_RUN;
         goto done;
     }
+    if (finish_rc) {
+        fprintf(stderr, "hevlab: %s: %s\n", who(o), finish_err);
+        rc = EXIT_FAILURE_RUN;
+    }
     if (ss->loop.end == BENCH_END_STOPPED) {
         fprintf(stderr,
-                "hevlab: bench sim: interrupted at t = %.2f s (trace and summary kept up "
+                "hevlab: %s: interrupted at t = %.2f s (trace and summary kept up "
                 "to there)\n",
-                (double)ss->loop.end_t_us / 1e6);
+                who(o), (double)ss->loop.end_t_us / 1e6);
         rc = EXIT_FAILURE_RUN;
     }
 done:

@@ -9,6 +9,7 @@
 #include <stdio.h>
 
 #include "host/bench/bench_clock.h"
+#include "host/bench/bench_estop.h"
 #include "host/bench/bench_sample.h"
 #include "host/bench/drive_if.h"
 #include "host/bench/supervisor.h"
@@ -38,6 +39,8 @@ typedef struct {
                 size_t err_len);
     void (*summary)(void *ctx, json_out_t *j);
     void (*report)(void *ctx, FILE *f);
+    int (*finish)(void *ctx, char *err, size_t err_len); /* after the loop, before the summary:
+                                                          * 0, or -1 (a capture write failed) */
     void (*close)(void *ctx);
 } bench_rig_t;
 
@@ -51,6 +54,11 @@ typedef struct {
     bool realtime; /* pace the simulated bench to the wall clock; samples leave through a ring */
     volatile sig_atomic_t *stop; /* may be NULL: set to end the run early (SIGINT) */
     const bench_rig_t *rig;      /* NULL: the simulated bench (bench sim); else this bench */
+    /* --driver keys|stdin (bench run): the live input's dead-man (0: its default), whether the
+     * bench runs in lockstep (the stream is then the pace), and the E-stop latch it sets */
+    uint32_t deadman_ms;
+    bool lockstep;
+    bench_estop_t *estop;
 } bench_session_opts_t;
 
 /* Runs `hevlab bench sim` (or, with o->rig, `bench run` on that bench) with these options:

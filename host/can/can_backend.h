@@ -26,6 +26,8 @@ struct can_bus {
     char uri[CAN_BUS_URI_MAX];
     char channel[CAN_BUS_URI_MAX];
     char problem[CAN_BUS_PROBLEM_MAX];
+    can_bus_tap_fn tap; /* can_bus_set_tap, or NULL */
+    void *tap_ctx;
 };
 
 /* Control-message space for one SO_TIMESTAMPNS and one SO_RXQ_OVFL. */

@@ -142,9 +142,11 @@ int can_bus_send(can_bus_t *b, const can_frame_t *f)
     if (can_frame_check(f, NULL, 0) != 0)
         return CAN_BUS_INVALID;
     int rc = b->ops->send(b, f);
-    if (rc == CAN_BUS_OK)
+    if (rc == CAN_BUS_OK) {
         b->stats.frames_out++;
-    else if (rc != CAN_BUS_AGAIN)
+        if (b->tap)
+            b->tap(b->tap_ctx, f, true);
+    } else if (rc != CAN_BUS_AGAIN)
         b->stats.send_errors++;
     return rc;
 }
@@ -156,8 +158,16 @@ int can_bus_recv(can_bus_t *b, can_frame_t *f)
         b->stats.frames_in++;
         if (f->error)
             b->stats.error_frames++;
+        if (b->tap)
+            b->tap(b->tap_ctx, f, false);
     }
     return rc;
+}
+
+void can_bus_set_tap(can_bus_t *b, can_bus_tap_fn tap, void *ctx)
+{
+    b->tap = tap;
+    b->tap_ctx = ctx;
 }
 
 int can_bus_fd(const can_bus_t *b)

@@ -86,6 +86,13 @@ const char *can_bus_channel(const can_bus_t *b);
 int can_bus_errno(const can_bus_t *b);
 const char *can_bus_last_problem(const can_bus_t *b);
 
+/* A tap sees every frame this handle sends (out = true, after the send succeeded) or receives
+ * (out = false), from the thread that sent or received it: a capture hooks in here. It runs
+ * inside can_bus_send/can_bus_recv, so in a real-time tick it must not block or do I/O. NULL
+ * removes it. */
+typedef void (*can_bus_tap_fn)(void *ctx, const can_frame_t *f, bool out);
+void can_bus_set_tap(can_bus_t *b, can_bus_tap_fn tap, void *ctx);
+
 /* Closes the bus and frees it (NULL is fine). */
 void can_bus_close(can_bus_t *b);
 

@@ -1,4 +1,5 @@
-/* hevlab bench sim: the supervisor against the simulated bench; trace, summary, plots. */
+/* hevlab bench sim|run: the supervisor against the simulated bench or CANopen drives; trace,
+ * summary, plots. */
 #include <errno.h>
 #include <math.h>
 #include <signal.h>
@@ -6,6 +7,7 @@
 #include <string.h>
 
 #include "host/bench/bench_session.h"
+#include "host/can/can_capture.h"
 #include "host/cli/cli.h"
 #include "host/hil/hil_rig.h"
 #include "host/util/host_error.h"
@@ -58,18 +60,35 @@ static void run_help(FILE *f)
         "  --drives sim          the simulated drives in this process (mem: only): lockstep,\n"
         "                        faster than real time, unless --realtime\n"
         "  --boot-timeout-ms MS  wait for the nodes' boot-up (default 3000)\n"
-        "  --drop-pct P          with --drives sim: the drives lose P %% of the frames (test)\n"
-        "  --fault-at S          with --drives sim: the DM drive faults at S seconds (test)\n\n"
+        "  --drop-pct P          with --drives sim: the drives lose P % of the frames (test)\n"
+        "  --fault-at S          with --drives sim: the DM drive faults at S seconds (test)\n"
+        "  --capture FILE        every frame in and out of the master to FILE: .log (candump\n"
+        "                        -L) or .pcap (LINKTYPE_CAN_SOCKETCAN); written by a thread\n"
+        "                        outside the tick, complete up to a trip or a signal\n"
+        "  --driver keys|stdin   (with --mode driver) live pedals: keys on the terminal (up/down\n"
+        "                        or w/s 10 % steps, 0-9 accelerator 0-90 %, space release, '.'\n"
+        "                        hold, e E-stop; real time only), or lines on stdin:\n"
+        "                        '[T] accel X', '[T] brake X' (X 0..1), '[T] release',\n"
+        "                        '[T] estop', '#' comments; T = bench time in s, required in\n"
+        "                        lockstep (the run then waits for the stream); a bad line is\n"
+        "                        an E-stop naming its line\n"
+        "  --deadman-ms MS       live input silent this long: accelerator released, 10 % brake\n"
+        "                        pedal until input is back (default 1000 stdin, 3000 keys)\n\n"
         "Any trip (heartbeat or TPDO timeout, EMCY, NMT state, bus-off, consecutive overruns)\n"
-        "brings both drives to quick stop at 0 N m and keeps the outputs up to the trip.\n"
-        "Exit status: 0 ok, 1 run failed or tripped, 2 bad input.\n",
+        "brings both drives to quick stop at 0 N m and keeps the outputs up to the trip. So does\n"
+        "an E-stop: the e key, an estop line, SIGINT (Ctrl-C), SIGTERM or SIGHUP, taken at the\n"
+        "next tick (summary.json: hil.estop, hil.trip_cause). Exit status: 0 ok, 1 run failed,\n"
+        "tripped or E-stopped, 2 bad input.\n",
         f);
 }
+
+/* The subcommand in messages: "bench sim" or "bench run". */
+static const char *cmd = "bench sim";
 
 static int need_value(int i, int argc, char **argv)
 {
     if (i + 1 >= argc)
-        return cli_usage_error("bench sim: option %s needs a value", argv[i]);
+        return cli_usage_error("%s: option %s needs a value", cmd, argv[i]);
     return 0;
 }
 
@@ -80,21 +99,23 @@ static int on_off(const char *opt, const char *v, int *out)
     else if (!strcmp(v, "off"))
         *out = 0;
     else
-        return cli_usage_error("bench sim: %s must be on or off, not '%s'", opt, v);
+        return cli_usage_error("%s: %s must be on or off, not '%s'", cmd, opt, v);
     return 0;
 }
 
 /* The options only `bench run` has: 1 when a was one of them (i moved past its value), 0 when
  * not, or the exit status of a bad value. */
-static int run_opt(int *i, int argc, char **argv, hil_opts_t *h, bool *realtime_given)
+static int run_opt(int *i, int argc, char **argv, hil_opts_t *h, bool *realtime_given,
+                   uint32_t *deadman_ms)
 {
     const char *a = argv[*i];
     if (!strcmp(a, "--realtime")) {
         *realtime_given = true;
         return 1;
     }
-    static const char *const with_value[] = {"--bus",      "--drives",   "--boot-timeout-ms",
-                                             "--drop-pct", "--fault-at", NULL};
+    static const char *const with_value[] = {"--bus",        "--drives",   "--boot-timeout-ms",
+                                             "--drop-pct",   "--fault-at", "--capture",
+                                             "--deadman-ms", NULL};
     bool known = false;
     for (const char *const *w = with_value; *w; w++)
         known = known || !strcmp(a, *w);
@@ -106,6 +127,18 @@ static int run_opt(int *i, int argc, char **argv, hil_opts_t *h, bool *realtime_
     double x;
     if (!strcmp(a, "--bus")) {
         h->bus_uri = v;
+    } else if (!strcmp(a, "--capture")) {
+        if (can_capture_format_for(v) < 0)
+            return -cli_usage_error("bench run: --capture %s: a capture file ends in .log "
+                                    "(candump -L) or .pcap",
+                                    v);
+        h->capture = v;
+    } else if (!strcmp(a, "--deadman-ms")) {
+        if (!cli_parse_double(v, &x) || x < 100 || x > 60000 || x != floor(x))
+            return -cli_usage_error("bench run: --deadman-ms must be a whole number from 100 to "
+                                    "60000, not '%s'",
+                                    v);
+        *deadman_ms = (uint32_t)x;
     } else if (!strcmp(a, "--drives")) {
         if (strcmp(v, "sim"))
             return -cli_usage_error("bench run: --drives must be sim, not '%s'", v);
@@ -139,7 +172,7 @@ static int parse_opts(int argc, char **argv, bench_opts_t *o, hil_opts_t *h)
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
         if (h) {
-            int r = run_opt(&i, argc, argv, h, &realtime_given);
+            int r = run_opt(&i, argc, argv, h, &realtime_given, &o->deadman_ms);
             if (r < 0)
                 return -r;
             if (r)
@@ -158,7 +191,7 @@ static int parse_opts(int argc, char **argv, bench_opts_t *o, hil_opts_t *h)
             continue;
         }
         if (strncmp(a, "--", 2))
-            return cli_usage_error("bench sim: unexpected argument '%s' (see --help)", a);
+            return cli_usage_error("%s: unexpected argument '%s' (see --help)", cmd, a);
         static const char *const with_value[] = {
             "--bench", "--cycle",       "--out",       "--driver",   "--shaft", "--mode",
             "--brake", "--feedforward", "--period-ms", "--duration", NULL};
@@ -166,7 +199,7 @@ static int parse_opts(int argc, char **argv, bench_opts_t *o, hil_opts_t *h)
         for (const char *const *w = with_value; *w; w++)
             known = known || !strcmp(a, *w);
         if (!known)
-            return cli_usage_error("bench sim: unknown option '%s' (see --help)", a);
+            return cli_usage_error("%s: unknown option '%s' (see --help)", cmd, a);
         if (need_value(i, argc, argv))
             return EXIT_BAD_INPUT;
         const char *v = argv[++i];
@@ -186,7 +219,7 @@ static int parse_opts(int argc, char **argv, bench_opts_t *o, hil_opts_t *h)
             else if (!strcmp(v, "driver"))
                 o->mode = SUP_MODE_DRIVER;
             else
-                return cli_usage_error("bench sim: --mode must be drive-cycle or driver, not '%s'",
+                return cli_usage_error("%s: --mode must be drive-cycle or driver, not '%s'", cmd,
                                        v);
         } else if (!strcmp(a, "--brake")) {
             if (on_off(a, v, &o->brake))
@@ -198,33 +231,37 @@ static int parse_opts(int argc, char **argv, bench_opts_t *o, hil_opts_t *h)
             /* The simulated drives trip their 100 ms dead-man when a reference is 100 ms late:
              * a 100 ms period tripped it at the first tick. */
             if (!cli_parse_double(v, &o->period_ms) || o->period_ms < 0.1 || o->period_ms > 50.0)
-                return cli_usage_error("bench sim: --period-ms must be a number in [0.1, 50] "
+                return cli_usage_error("%s: --period-ms must be a number in [0.1, 50] "
                                        "(the drives' dead-man is 100 ms), not '%s'",
-                                       v);
+                                       cmd, v);
             double us = o->period_ms * 1000.0;
             if (fabs(us - round(us)) > 1e-6)
-                return cli_usage_error("bench sim: --period-ms must be a whole number of "
+                return cli_usage_error("%s: --period-ms must be a whole number of "
                                        "microseconds, not '%s'",
-                                       v);
+                                       cmd, v);
         } else if (!strcmp(a, "--duration")) {
             if (!cli_parse_double(v, &o->duration_s) || !(o->duration_s > 0.0) ||
                 o->duration_s > 1e6)
-                return cli_usage_error("bench sim: --duration must be a positive number of "
+                return cli_usage_error("%s: --duration must be a positive number of "
                                        "seconds, not '%s'",
-                                       v);
+                                       cmd, v);
         } else {
-            return cli_usage_error("bench sim: unknown option '%s' (see --help)", a);
+            return cli_usage_error("%s: unknown option '%s' (see --help)", cmd, a);
         }
     }
     if (!o->bench || !o->cycle || !o->out)
-        return cli_usage_error("bench sim: --bench, --cycle and --out are required (see --help)");
+        return cli_usage_error("%s: --bench, --cycle and --out are required (see --help)", cmd);
     if (o->shaft && strcmp(o->shaft, "torsional") && strcmp(o->shaft, "rigid"))
-        return cli_usage_error("bench sim: --shaft must be torsional or rigid, not '%s'", o->shaft);
-    if (strcmp(o->driver, "model") && strncmp(o->driver, "replay:", 7))
-        return cli_usage_error("bench sim: --driver must be model or replay:TRACE.csv, not '%s'",
-                               o->driver);
+        return cli_usage_error("%s: --shaft must be torsional or rigid, not '%s'", cmd, o->shaft);
+    bool live = !strcmp(o->driver, "keys") || !strcmp(o->driver, "stdin");
+    if (strcmp(o->driver, "model") && strncmp(o->driver, "replay:", 7) && !(h && live))
+        return cli_usage_error(h ? "%s: --driver must be model, replay:TRACE.csv, keys or stdin, "
+                                   "not '%s'"
+                                 : "%s: --driver must be model or replay:TRACE.csv, not '%s' "
+                                   "(keys and stdin are bench run's)",
+                               cmd, o->driver);
     if (o->mode == SUP_MODE_DRIVE_CYCLE && strcmp(o->driver, "model"))
-        return cli_usage_error("bench sim: --driver applies to --mode driver only");
+        return cli_usage_error("%s: --driver applies to --mode driver only", cmd);
     if (h) {
         if (!h->bus_uri)
             return cli_usage_error("bench run: --bus is required (see --help)");
@@ -234,16 +271,21 @@ static int parse_opts(int argc, char **argv, bench_opts_t *o, hil_opts_t *h)
         if (!h->sim_drives && (h->sim.drop_fraction > 0 || h->sim.fault_at_us))
             return cli_usage_error("bench run: --drop-pct and --fault-at need --drives sim");
         h->realtime = realtime_given || !h->sim_drives;
+        if (o->deadman_ms && !live)
+            return cli_usage_error("bench run: --deadman-ms is for --driver keys or stdin");
+        if (!strcmp(o->driver, "keys") && !h->realtime)
+            return cli_usage_error("bench run: --driver keys needs a real-time run (--realtime "
+                                   "with --drives sim, or drives on a bus)");
     }
     return 0;
 }
 
+/* bench sim: 1 = interrupted; bench run: the signal's number, an E-stop at the next tick */
 static volatile sig_atomic_t interrupted;
 
 static void on_sigint(int sig)
 {
-    (void)sig;
-    interrupted = 1;
+    interrupted = sig;
 }
 
 int cmd_bench(int argc, char **argv)
@@ -258,6 +300,7 @@ int cmd_bench(int argc, char **argv)
         return EXIT_OK;
     }
     bool run = !strcmp(argv[1], "run");
+    cmd = run ? "bench run" : "bench sim";
     if (strcmp(argv[1], "sim") && !run)
         return cli_usage_error("bench: unknown subcommand '%s' (try hevlab bench --help)", argv[1]);
     if (cli_wants_help(argc - 1, argv + 1)) {
@@ -277,17 +320,26 @@ int cmd_bench(int argc, char **argv)
     if (run && hil_limits_load(o.bench, &h.limits, lerr, sizeof lerr))
         return cli_usage_error("%s", lerr);
     static hil_rig_t rig; /* large; lives for the one run of the process */
+    static bench_estop_t estop;
     bench_rig_t provider;
+    /* bench sim: Ctrl-C ends the run at the next tick, the outputs kept up to there; bench run:
+     * a signal is an E-stop (a trip at the next tick: quick stop, 0 N m, outputs kept) */
+    o.stop = &interrupted;
     if (run) {
+        h.signal = &interrupted;
+        h.estop = &estop;
         provider = hil_rig_bind(&rig, &h);
         o.rig = &provider;
         o.realtime = false; /* the rig paces itself (SYNC clock) */
+        o.stop = NULL;
+        o.estop = &estop;
+        o.lockstep = !h.realtime;
     }
-    /* Ctrl-C ends the run at the next tick: the outputs are kept up to there. */
-    o.stop = &interrupted;
     struct sigaction sa = {.sa_handler = on_sigint};
     sigemptyset(&sa.sa_mask);
     sigaction(SIGINT, &sa, NULL);
     sigaction(SIGTERM, &sa, NULL);
+    if (run)
+        sigaction(SIGHUP, &sa, NULL);
     return bench_session_run(&o);
 }

@@ -4,6 +4,7 @@
 
 #include <errno.h>
 #include <sched.h>
+#include <signal.h>
 #include <stdio.h>
 #include <string.h>
 #include <sys/mman.h>
@@ -19,6 +20,48 @@ hil_opts_t hil_opts_default(void)
                         .node_heartbeat_ms = 50,
                         .realtime = true,
                         .limits = hil_limits_defaults()};
+}
+
+static const char *signal_words(int sig)
+{
+    switch (sig) {
+    case SIGINT:
+        return "SIGINT (Ctrl-C)";
+    case SIGTERM:
+        return "SIGTERM";
+    case SIGHUP:
+        return "SIGHUP (the terminal closed)";
+    default:
+        return "a signal";
+    }
+}
+
+/* The loop's clock: co_sync's, then the E-stops: a signal or the live input's latch trips the
+ * master at this tick, so the supervisor sees both drives in fault and brings them to quick stop
+ * at 0 N m in this same tick. */
+static int rig_wait_until(void *ctx, uint64_t t_us, char *err, size_t err_len)
+{
+    hil_rig_t *r = ctx;
+    if (r->sync_clock.wait_until(r->sync_clock.ctx, t_us, err, err_len))
+        return -1;
+    if (r->m.tripped)
+        return 0;
+    int sig = r->o.signal ? *r->o.signal : 0;
+    const char *cause = r->o.estop ? bench_estop_cause(r->o.estop) : NULL;
+    if (sig) {
+        r->estopped = true;
+        co_master_trip(&r->m, t_us, HIL_ESTOP_CODE, "E-stop: %s", signal_words(sig));
+    } else if (cause) {
+        r->estopped = true;
+        co_master_trip(&r->m, t_us, HIL_ESTOP_CODE, "E-stop: %s", cause);
+    }
+    return 0;
+}
+
+static int rig_idle(void *ctx, char *err, size_t err_len)
+{
+    hil_rig_t *r = ctx;
+    return r->sync_clock.idle(r->sync_clock.ctx, err, err_len);
 }
 
 static void pump(void *ctx)
@@ -75,6 +118,13 @@ static int rig_open(void *ctx, const vehicle_params_t *v, const bench_plant_para
     bo.mem_queue_frames = 4096;
     if (can_bus_open(&r->bus, r->o.bus_uri, &bo, err, err_len))
         return -1;
+    /* lockstep: frames dated by the bench time (the master's now_us) from the capture's start */
+    if (r->o.capture) {
+        if (hil_capture_open(&r->cap, r->o.capture, r->bus, r->o.realtime ? NULL : &r->m.now_us,
+                             err, err_len))
+            return -1;
+        r->have_cap = true;
+    }
     co_master_init(&r->m, r->bus, CO_NODE_MASTER);
     r->m.heartbeat_period_ms = r->o.master_heartbeat_ms;
     if (r->o.sim_drives) {
@@ -112,7 +162,7 @@ static int rig_open(void *ctx, const vehicle_params_t *v, const bench_plant_para
     for (unsigned i = 0; i < r->m.nodes; i++)
         r->m.node[i].heartbeat_timeout_ms = 3u * r->o.node_heartbeat_ms;
     if (co_sync_bind(&r->sync, &r->m, &r->dm, &r->dyno, &r->src, r->have_sim ? &r->sim : NULL,
-                     period_us, r->o.realtime, (size_t)ticks + 1, &r->clock)) {
+                     period_us, r->o.realtime, (size_t)ticks + 1, &r->sync_clock)) {
         snprintf(err, err_len, "out of memory for %llu ticks of measurements",
                  (unsigned long long)ticks);
         return -1;
@@ -120,6 +170,8 @@ static int rig_open(void *ctx, const vehicle_params_t *v, const bench_plant_para
     r->have_sync = true;
     /* torque, torque-rate and speed limits, TPDO timeout, SYNC window, trace misses */
     co_sync_set_limits(&r->sync, &r->o.limits, pp);
+    r->clock = (bench_clock_t){
+        .ctx = r, .name = r->sync_clock.name, .wait_until = rig_wait_until, .idle = rig_idle};
     co_master_start(&r->m, 0);
     if (r->have_sim)
         co_sim_drives_pump(&r->sim);
@@ -154,6 +206,11 @@ static void rig_summary(void *ctx, json_out_t *j)
     json_int(j, "syncs", (long long)s->syncs);
     json_int(j, "frames_in", (long long)r->m.frames_in);
     json_int(j, "frames_out", (long long)r->m.frames_out);
+    can_stats_t bs;
+    can_bus_stats(r->bus, &bs);
+    /* every frame of the master's bus handle, SDO transfers included: what --capture holds */
+    json_int(j, "bus_frames_in", (long long)bs.frames_in);
+    json_int(j, "bus_frames_out", (long long)bs.frames_out);
     json_int(j, "tpdo_missed_dm", (long long)r->dm.tpdo_missed);
     json_int(j, "tpdo_missed_dyno", (long long)r->dyno.tpdo_missed);
     json_int(j, "tpdo_missed_source", (long long)r->src.missed);
@@ -176,8 +233,16 @@ static void rig_summary(void *ctx, json_out_t *j)
     json_num(j, "p99", co_sync_compute_percentile_ns(s, 99.0) / 1e3);
     json_num(j, "max", co_sync_compute_percentile_ns(s, 100.0) / 1e3);
     json_close(j);
+    if (r->o.capture) {
+        json_key_object(j, "capture");
+        json_str(j, "file", r->o.capture);
+        json_int(j, "frames", (long long)hil_capture_written(&r->cap));
+        json_int(j, "dropped", (long long)r->cap.dropped);
+        json_close(j);
+    }
     co_sync_summary(s, j);
     json_bool(j, "tripped", r->m.tripped);
+    json_bool(j, "estop", r->estopped);
     json_str(j, "trip_cause", r->m.tripped ? r->m.trip_cause : "");
     json_num(j, "trip_t_s", r->m.tripped ? (double)r->m.trip_us / 1e6 : 0.0);
     json_close(j);
@@ -200,6 +265,9 @@ static void rig_report(void *ctx, FILE *f)
             (unsigned long long)r->m.frames_out, (unsigned long long)r->dm.tpdo_missed,
             (unsigned long long)r->dyno.tpdo_missed, (unsigned long long)r->src.missed,
             100.0 * bus_load(r));
+    if (r->o.capture)
+        fprintf(f, "  capture %s: %lu frames%s\n", r->o.capture, hil_capture_written(&r->cap),
+                r->cap.dropped ? " (some dropped: see summary.json)" : "");
     fprintf(f, "  compute per tick p50 %.1f us, p99 %.1f us, max %.1f us",
             co_sync_compute_percentile_ns(s, 50.0) / 1e3,
             co_sync_compute_percentile_ns(s, 99.0) / 1e3,
@@ -214,15 +282,31 @@ static void rig_report(void *ctx, FILE *f)
     fputc('\n', f);
 }
 
-static void rig_close(void *ctx)
+/* After the loop (the drives disabled): leave operational, then close the capture, so that
+ * the file and summary.json's counts hold the same frames. */
+static int rig_finish(void *ctx, char *err, size_t err_len)
 {
     hil_rig_t *r = ctx;
+    if (r->finished)
+        return 0;
+    r->finished = true;
     if (r->bus) {
         /* the drives are disabled by now: leave operational (their 0x6007 reaction is moot) */
         co_master_nmt(&r->m, CANOPEN_NMT_PRE_OPERATIONAL, 0);
         if (r->have_sim)
             co_sim_drives_pump(&r->sim);
     }
+    if (!r->have_cap)
+        return 0;
+    r->have_cap = false;
+    return hil_capture_close(&r->cap, err, err_len);
+}
+
+static void rig_close(void *ctx)
+{
+    hil_rig_t *r = ctx;
+    char err[300];
+    rig_finish(r, err, sizeof err); /* when the run ended before the loop (open failed) */
     if (r->have_sync)
         co_sync_free(&r->sync);
     if (r->have_sim)
@@ -242,5 +326,6 @@ bench_rig_t hil_rig_bind(hil_rig_t *r, const hil_opts_t *o)
                          .open = rig_open,
                          .summary = rig_summary,
                          .report = rig_report,
+                         .finish = rig_finish,
                          .close = rig_close};
 }

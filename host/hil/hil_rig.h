@@ -4,9 +4,11 @@
 #ifndef HIL_RIG_H
 #define HIL_RIG_H
 
+#include <signal.h>
 #include <stdbool.h>
 #include <stdint.h>
 
+#include "host/bench/bench_estop.h"
 #include "host/bench/bench_session.h"
 #include "host/can/can_bus.h"
 #include "host/canopen/cia402_drive.h"
@@ -14,6 +16,10 @@
 #include "host/canopen/co_sim_drives.h"
 #include "host/canopen/co_source.h"
 #include "host/canopen/co_sync.h"
+#include "host/hil/hil_capture.h"
+
+/* The error code of an E-stop trip (CiA 301 EMCY class FFxx: device specific). */
+#define HIL_ESTOP_CODE 0xFF00u
 
 typedef struct {
     const char *bus_uri;
@@ -25,6 +31,10 @@ typedef struct {
     uint16_t master_timeout_ms;   /* the drives' consumer time for it (default 100) */
     uint16_t node_heartbeat_ms;   /* the nodes' heartbeats (default 50) */
     hil_limits_t limits;          /* the bench file's [hil] section (co_sync_set_limits) */
+    const char *capture;          /* --capture FILE (.log or .pcap), or NULL */
+    /* E-stops, taken at each tick: a signal number set by a handler, the live input's latch */
+    volatile sig_atomic_t *signal;
+    const bench_estop_t *estop;
 } hil_opts_t;
 
 typedef struct {
@@ -38,7 +48,10 @@ typedef struct {
     co_sync_t sync;
     drive_if_t dm_if, dyno_if;
     bench_meter_t meter;
-    bench_clock_t clock;
+    bench_clock_t clock, sync_clock; /* the loop's: co_sync's with the E-stops taken */
+    hil_capture_t cap;
+    bool have_cap;
+    bool estopped, finished;
     uint32_t period_us;
     bool sched_fifo, mlocked;
     char names[3][33];
