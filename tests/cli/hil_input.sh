@@ -106,10 +106,27 @@ s = json.load(open(sys.argv[1] + "/summary.json"))
 h = s["hil"]
 assert h["estop"] and h["trip_cause"] == "E-stop: estop on stdin line 3 (bench time 1.000 s)", h
 assert abs(h["trip_t_s"] - 1.01) < 1e-9, h
-last = [r for r in open(sys.argv[1] + "/trace.csv") if not r.startswith("#")][-1]
-assert abs(float(last.split(",")[0]) - 1.01) < 1e-9, last
+rows = [r for r in open(sys.argv[1] + "/trace.csv") if not r.startswith("#")]
+col = rows[0].split(",").index("dm_torque_ref_nm")
+last = rows[-1].split(",")
+assert abs(float(last[0]) - 1.01) < 1e-9 and float(last[col]) == 0.0, last[:9]
 n = sum(1 for _ in open(sys.argv[2]))
 assert n == h["bus_frames_in"] + h["bus_frames_out"] == h["capture"]["frames"], (n, h)
+PY
+
+# the replay driver on bench run: bench sim's driver-mode trace replayed over the CANopen path
+"$H" bench sim --bench bench_a --cycle udds --duration 30 --mode driver --out "$T/rs" --no-plots >"$T/out" 2>"$T/err" &&
+  "$H" $RUN --duration 30 --mode driver --driver "replay:$T/rs/trace.csv" --out "$T/rr" >"$T/out" 2>"$T/err" &&
+  "$H" compare "$T/rs/trace.csv" "$T/rr/trace.csv" --signal speed_mps --json >"$T/cmp.json" 2>"$T/err"
+rc=$?
+python3 - "$T/rs" "$T/rr" "$T/cmp.json" <<'PY' && [ $rc -eq 0 ] && ok "--driver replay on bench run: bench sim's driver trace replayed, speed RMS < 0.01 m/s, energies within 0.5 %" || no "--driver replay on bench run (rc=$rc: $(head -c 300 "$T/err"))"
+import json, sys
+a = json.load(open(sys.argv[1] + "/summary.json")); b = json.load(open(sys.argv[2] + "/summary.json"))
+assert b["driver"].startswith("replay:") and not b["hil"]["tripped"], b["hil"]
+for k in ("consumed", "recovered"):
+    x, y = a["energy_wh"][k], b["energy_wh"][k]
+    assert abs(y - x) <= 0.005 * abs(x) + 0.01, (k, x, y)
+assert json.load(open(sys.argv[3]))["rms_difference"] < 0.01
 PY
 
 # ---- signals: E-stops in any mode ----
@@ -126,22 +143,30 @@ import json, sys
 s = json.load(open(sys.argv[1] + "/summary.json"))
 h = s["hil"]
 assert h["estop"] and h["tripped"] and h["trip_cause"].startswith("E-stop: SIG" + sys.argv[2]), h
-assert s["safety_stop"] and 0 < h["trip_t_s"] < 600, h
+assert s["safety_stop"] and 0 <= h["trip_t_s"] < 600, h  # 0: the signal came during the boot
 assert int(sys.argv[3]) == h["bus_frames_in"] + h["bus_frames_out"] == h["capture"]["frames"], (sys.argv[3], h)
-last = [r for r in open(sys.argv[1] + "/trace.csv") if not r.startswith("#")][-1]
-assert abs(float(last.split(",")[0]) - h["trip_t_s"]) < 1e-9, (last[:40], h)
+rows = [r for r in open(sys.argv[1] + "/trace.csv") if not r.startswith("#")]
+col = rows[0].split(",").index("dm_torque_ref_nm")
+last = rows[-1].split(",")
+assert abs(float(last[0]) - h["trip_t_s"]) < 1e-9, (last[:3], h)
+assert float(last[col]) == 0.0, last[col]  # the trip's tick commands 0 N m (quick stop)
 PY
 done
 
 # ---- keys on a pseudo-terminal (real time, 20 ms period: 5 overruns in a row are unlikely) ----
 KEYS="bench run --bus mem:k --drives sim --realtime --period-ms 20 --bench bench_a --cycle udds --duration 30 --mode driver --driver keys --no-plots"
-python3 "$HERE/../hil/pty_keys.py" "$T/k1.log" 1.0:3 0.5:w 0.5:e -- "$H" $KEYS --out "$T/k1" >"$T/k1.res" 2>&1
+python3 "$HERE/../hil/pty_keys.py" "$T/k1.log" 1.0:3 0.5:w 0.5:e -- "$H" $KEYS --out "$T/k1" --capture "$T/k1.log.pcap" >"$T/k1.res" 2>&1
 python3 - "$T/k1" <<'PY' && grep -q "rc 1" "$T/k1.res" && grep -q "terminal restored" "$T/k1.res" && grep -q "accelerator  40 %" "$T/k1.log" && whole "$T/k1" && ok "keys: 3 then w = 40 %, the e key E-stops, terminal restored" || no "keys: e key E-stop ($(cat "$T/k1.res"; tail -c 300 "$T/k1.log"))"
 import json, sys
 s = json.load(open(sys.argv[1] + "/summary.json"))
 h = s["hil"]
 assert h["estop"] and h["trip_cause"] == "E-stop: key 'e'" and s["driver"] == "keys", h
+c = h["capture"]  # real time: dated CLOCK_REALTIME at the tap, through the ring, none dropped
+assert c["dropped"] == 0 and c["frames"] == h["bus_frames_in"] + h["bus_frames_out"] > 0, h
 PY
+n=$(tshark -r "$T/k1.log.pcap" 2>/dev/null | wc -l)
+[ "$n" -eq "$(python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["hil"]["capture"]["frames"])' "$T/k1/summary.json")" ] &&
+  ok "keys: the real-time capture holds every frame (tshark: $n)" || no "keys: real-time capture ($n frames read by tshark)"
 python3 "$HERE/../hil/pty_keys.py" "$T/k2.log" 1.0:5 1.5:. '0.8:\x03' -- "$H" $KEYS --deadman-ms 500 --out "$T/k2" >"$T/k2.res" 2>&1
 python3 - "$T/k2" <<'PY' && grep -q "rc 1" "$T/k2.res" && grep -q "terminal restored" "$T/k2.res" && grep -q "live input silent for 0.5 s" "$T/k2.log" && whole "$T/k2" && ok "keys: the dead-man when the keys go silent, Ctrl-C E-stops (SIGINT), terminal restored" || no "keys: dead-man and Ctrl-C ($(cat "$T/k2.res"; tail -c 300 "$T/k2.log"))"
 import json, sys
