@@ -3,14 +3,15 @@
 #   make flash BOARD=vcu|speed PORT=/dev/ttyACM0, make flash-all PORT_VCU=... PORT_SPEED=...
 # The images are built with link-time optimisation and call prologues (-flto -mcall-prologues
 # -fno-inline-small-functions -fno-split-wide-types -fno-move-loop-invariants): 5.5 KB less flash
-# than plain -Os; -fconserve-stack (inlining that grows a frame refused): 656 B less flash and 34 B
-# less peak stack on the VCU (docs/firmware.md). common/ is
+# than plain -Os; -fconserve-stack (inlining that grows a frame refused) -fno-gcse -fno-tree-pre
+# -mstrict-X: 936 B less flash and 48 B less peak stack on the VCU, the worst control step within
+# 6 cycles, 64 B less flash on the speed board (docs/firmware.md). common/ is
 # therefore compiled a second time for the firmware, into build/avr/fw/ (avr-check keeps its own).
 
 FW_BOARD   ?= uno
 FW_ROLES   := speed vcu
 FW_OPT     := -flto -mcall-prologues -fno-inline-small-functions -fno-split-wide-types -fno-move-loop-invariants \
-              -fconserve-stack
+              -fconserve-stack -fno-gcse -fno-tree-pre -mstrict-X
 FW_CFLAGS   = $(AVR_CFLAGS) $(FW_OPT) -DVCU_TABLE_REFERENCE_ONLY=1
 FW_LDFLAGS := -mmcu=$(AVR_MCU) -Os $(FW_OPT) -Wl,--gc-sections -Wl,--relax
 FWB        := $(AVRB)/fw

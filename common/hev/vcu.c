@@ -150,7 +150,7 @@ core_err_t vcu_compile(vcu_params_t *p, vcu_coef_t *k)
 }
 
 /* The strategy's decision and the engine operating point as after a stop: engine off, idle. */
-static void vcu_idle_strategy(vcu_state_t *s)
+static FIX_NOINLINE void vcu_idle_strategy(vcu_state_t *s)
 {
     s->so.engine_on = false;
     s->so.engine_speed_cmd_rpm = 0;
