@@ -1,5 +1,7 @@
 #!/bin/sh
 # Suite: real SocketCAN inside qemu (tests/socketcan/run-in-qemu.sh): one ok/not ok line per check made in the guest.
+# Then the HIL checks: hevlab's drives sim + bench run on vcan0 (NEDC's first 32 s), candump the
+# observer, cansend an NMT stop (tests/socketcan/guest-hil.sh; about 43 s of CPU, docs/socketcan-tests.md).
 # No qemu or no packages is a "not ok" with the reason, never a silent pass (make deps installs them).
 build=${HEVLAB_BUILD:-build}
 out=$(mktemp /tmp/sock-suite.XXXXXX)
