@@ -83,7 +83,9 @@ void cia402_drive_on_sync(cia402_drive_t *d, uint64_t sync_no, uint64_t t_us)
 {
     if (d->sync_no > 0 && d->tpdo1_sync != d->sync_no) {
         d->tpdo_missed++;
-        if (++d->misses_in_row >= d->tpdo_misses_max && !d->comm_fault && d->m->running) {
+        if (++d->misses_in_row > d->misses_in_row_max)
+            d->misses_in_row_max = d->misses_in_row;
+        if (d->misses_in_row >= d->tpdo_misses_max && !d->comm_fault && d->m->running) {
             d->comm_fault = true;
             d->comm_code = CIA402_DRIVE_FAULT_TPDO_TIMEOUT;
             co_master_trip(d->m, t_us, CIA402_DRIVE_FAULT_TPDO_TIMEOUT,

@@ -36,7 +36,7 @@ typedef struct {
     uint64_t sample_us; /* bench time of that SYNC */
     /* lost or late frames: TPDO1s that did not arrive for their SYNC */
     uint64_t tpdo_missed, tpdo_late, bad_pdos, rpdos_sent;
-    uint32_t misses_in_row;
+    uint32_t misses_in_row, misses_in_row_max; /* SYNCs in a row without TPDO1: now, longest */
     bool comm_fault;
     uint16_t comm_code;
     /* what went out last (RPDO3 on change, the controlword for the fault-reset edge) */

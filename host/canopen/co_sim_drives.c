@@ -34,11 +34,17 @@ int co_sim_drives_create(co_sim_drives_t *h, const bench_plant_params_t *pp, uin
     }
     h->dm.inject_fault_us = h->opt.fault_at_us;
     h->stamped = !strncmp(can_bus_uri(bus), "mem:", 4);
+    if (co_delay_init(&h->delay, h->opt.delay_us, h->opt.jitter_us, 777u)) {
+        snprintf(err, err_len, "out of memory for the delay line");
+        sim_bench_destroy(&h->sb);
+        return -1;
+    }
     return 0;
 }
 
 void co_sim_drives_destroy(co_sim_drives_t *h)
 {
+    co_delay_free(&h->delay);
     sim_bench_destroy(&h->sb);
 }
 
@@ -110,10 +116,20 @@ static void tick(co_sim_drives_t *h)
     co_slave_tick(&h->src.node, h->t_us);
 }
 
+static int64_t mono_us(void);
+
 void co_sim_drives_pump(co_sim_drives_t *h)
 {
     can_frame_t f;
-    while (can_bus_recv(h->bus, &f) == CAN_BUS_OK)
+    bool delayed = co_delay_on(&h->delay);
+    int64_t now = delayed ? mono_us() : 0;
+    while (can_bus_recv(h->bus, &f) == CAN_BUS_OK) {
+        if (delayed)
+            co_delay_push(&h->delay, &f, now); /* handled when due (a full line loses it) */
+        else
+            handle(h, &f);
+    }
+    while (delayed && co_delay_pop(&h->delay, now, &f))
         handle(h, &f);
     tick(h);
 }
@@ -133,8 +149,10 @@ int co_sim_drives_serve(co_sim_drives_t *h, volatile sig_atomic_t *stop, bool ve
     uint64_t syncs_seen = h->syncs;
     while (!(stop && *stop)) {
         struct pollfd p = {.fd = can_bus_fd(h->bus), .events = POLLIN};
-        int wait_ms = (int)(h->period_us / 1000u);
-        poll(&p, 1, wait_ms > 0 ? wait_ms : 1);
+        int64_t wait_us = h->period_us, due_us = co_delay_next_us(&h->delay, mono_us());
+        if (due_us >= 0 && due_us < wait_us)
+            wait_us = due_us;                       /* a held frame falls due first */
+        poll(&p, 1, (int)((wait_us + 999) / 1000)); /* a held frame: up to 1 ms late */
         co_sim_drives_pump(h);
         int64_t now = mono_us();
         if (h->syncs != syncs_seen) {

@@ -10,6 +10,7 @@
 
 #include "host/bench/sim_bench.h"
 #include "host/can/can_bus.h"
+#include "host/canopen/co_delay.h"
 #include "host/canopen/co_sim_cia402.h"
 #include "host/canopen/co_sim_source.h"
 
@@ -25,6 +26,9 @@
 typedef struct {
     double drop_fraction; /* fault injection: frames lost on their way in (0..1) */
     uint64_t fault_at_us; /* fault injection: the DM faults at this plant time (0 = never) */
+    /* fault injection: every frame held this long (+ a uniform 0..jitter draw) on its way in,
+     * in order (host/canopen/co_delay; real time only) */
+    uint32_t delay_us, jitter_us;
 } co_sim_drives_opts_t;
 
 typedef struct {
@@ -36,8 +40,9 @@ typedef struct {
     uint64_t t_us; /* plant time */
     co_sim_drives_opts_t opt;
     uint32_t rng;
-    bool stamped; /* mem: frames carry the sender's bench time (lockstep) */
-    bool failed;  /* the plant failed: err holds why */
+    co_delay_t delay; /* the frames held by --delay-ms / --jitter-ms */
+    bool stamped;     /* mem: frames carry the sender's bench time (lockstep) */
+    bool failed;      /* the plant failed: err holds why */
     char err[256];
     uint64_t frames_in, frames_dropped, frames_ignored, syncs;
 } co_sim_drives_t;

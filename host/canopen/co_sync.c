@@ -29,6 +29,16 @@ static void poll_master(co_sync_t *s, uint64_t t_us)
     s->decode_ns += mono_ns() - a;
 }
 
+/* The in-process simulated drives: through the master's pump hook when set (one seam for every
+ * caller; make bench's callgrind count excludes it by name), else directly. */
+static void pump_sim(co_sync_t *s)
+{
+    if (s->m->pump)
+        s->m->pump(s->m->pump_ctx);
+    else
+        co_sim_drives_pump(s->sim);
+}
+
 static bool all_fresh(const co_sync_t *s)
 {
     return cia402_drive_fresh(s->dm) && cia402_drive_fresh(s->dyno) && co_source_fresh(s->src);
@@ -85,7 +95,7 @@ static int sync_wait_until(void *ctx, uint64_t t_us, char *err, size_t err_len)
         s->n++;
     s->m->stamp_ns = (int64_t)t_us * 1000;
     if (s->sim)
-        co_sim_drives_pump(s->sim); /* the RPDOs of the last tick reach the drives */
+        pump_sim(s); /* the RPDOs of the last tick reach the drives */
     poll_master(s, t_us);
     s->syncs++;
     cia402_drive_on_sync(s->dm, s->syncs, t_us);
@@ -95,7 +105,7 @@ static int sync_wait_until(void *ctx, uint64_t t_us, char *err, size_t err_len)
     canopen_sync_encode(&sync, 0);
     co_master_send(s->m, &sync);
     if (s->sim) {
-        co_sim_drives_pump(s->sim);
+        pump_sim(s);
         if (s->sim->failed) {
             snprintf(err, err_len, "simulated drives: %s", s->sim->err);
             return -1;
@@ -131,7 +141,7 @@ static int sync_idle(void *ctx, char *err, size_t err_len)
     (void)err;
     (void)err_len;
     if (s->sim) {
-        co_sim_drives_pump(s->sim); /* the drives take the enable step, answer with TPDO3 */
+        pump_sim(s); /* the drives take the enable step, answer with TPDO3 */
     } else {
         struct timespec ts = {.tv_sec = 0, .tv_nsec = (long)s->period_us * 1000};
         nanosleep(&ts, NULL);
@@ -189,6 +199,8 @@ void co_sync_summary(const co_sync_t *s, json_out_t *j)
 {
     json_int(j, "tpdo_outside_window_dm", (long long)s->dm->tpdo_outside_window);
     json_int(j, "tpdo_outside_window_dyno", (long long)s->dyno->tpdo_outside_window);
+    json_int(j, "tpdo_misses_in_row_max_dm", (long long)s->dm->misses_in_row_max);
+    json_int(j, "tpdo_misses_in_row_max_dyno", (long long)s->dyno->misses_in_row_max);
     json_num(j, "sync_window_ms", s->window_us / 1000.0);
     json_int(j, "tpdo_timeout_syncs", (long long)s->dm->tpdo_misses_max);
     json_num(j, "torque_limit_dm_nm", s->dm->torque_limit_nm);

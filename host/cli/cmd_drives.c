@@ -5,6 +5,7 @@
 #include <signal.h>
 #include <stdio.h>
 #include <string.h>
+#include <sys/mman.h>
 
 #include "host/can/can_bus.h"
 #include "host/canopen/co_eds.h"
@@ -41,6 +42,9 @@ static void drives_help(FILE *f)
         "  --period-ms MS     the master's SYNC period (default 10)\n"
         "  --shaft torsional|rigid   override the file's [shaft] model\n"
         "  --drop-pct P       lose P % of the received frames (fault injection)\n"
+        "  --delay-ms D       hold every received frame D ms, in order (fault injection; not\n"
+        "                     on mem:; 0 to 1000, to within 1 ms)\n"
+        "  --jitter-ms J      and a further uniform 0..J ms (never reordered; 0 to 1000)\n"
         "  --fault-at S       the DM drive faults (0x2310) at S seconds of plant time\n"
         "  --verbose          progress on stderr\n",
         f);
@@ -68,7 +72,7 @@ static int drives_eds(int argc, char **argv)
 static int drives_sim(int argc, char **argv)
 {
     const char *bus_uri = NULL, *bench = NULL, *shaft = NULL;
-    double period_ms = 10.0, drop_pct = 0.0, fault_at_s = 0.0;
+    double period_ms = 10.0, drop_pct = 0.0, fault_at_s = 0.0, delay_ms = 0.0, jitter_ms = 0.0;
     bool verbose = false;
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
@@ -94,6 +98,10 @@ static int drives_sim(int argc, char **argv)
         } else if (!strcmp(a, "--drop-pct")) {
             if (!cli_parse_double(v, &drop_pct) || drop_pct < 0.0 || drop_pct > 100.0)
                 return cli_usage_error("drives sim: --drop-pct must be 0 to 100, not '%s'", v);
+        } else if (!strcmp(a, "--delay-ms") || !strcmp(a, "--jitter-ms")) {
+            double *dst = a[2] == 'd' ? &delay_ms : &jitter_ms;
+            if (!cli_parse_double(v, dst) || *dst < 0.0 || *dst > 1000.0)
+                return cli_usage_error("drives sim: %s must be 0 to 1000 ms, not '%s'", a, v);
         } else if (!strcmp(a, "--fault-at")) {
             if (!cli_parse_double(v, &fault_at_s) || !(fault_at_s > 0.0) || fault_at_s > 1e6)
                 return cli_usage_error("drives sim: --fault-at must be a positive time, not '%s'",
@@ -104,6 +112,9 @@ static int drives_sim(int argc, char **argv)
     }
     if (!bus_uri || !bench)
         return cli_usage_error("drives sim: --bus and --bench are required (see --help)");
+    if ((delay_ms > 0.0 || jitter_ms > 0.0) && !strncmp(bus_uri, "mem:", 4))
+        return cli_usage_error("drives sim: --delay-ms and --jitter-ms are wall-clock delays: "
+                               "not on a mem: bus (lockstep)");
     if (shaft && strcmp(shaft, "torsional") && strcmp(shaft, "rigid"))
         return cli_usage_error("drives sim: --shaft must be torsional or rigid, not '%s'", shaft);
     char err[512];
@@ -115,13 +126,17 @@ static int drives_sim(int argc, char **argv)
     if (shaft)
         pp.shaft.rigid = !strcmp(shaft, "rigid");
     can_bus_t *bus = NULL;
-    if (can_bus_open(&bus, bus_uri, NULL, err, sizeof err)) {
+    can_bus_options_t bo = can_bus_options_default();
+    bo.rcvbuf_bytes = 1 << 20; /* 1 MiB: a second of the bus while the process is held up */
+    if (can_bus_open(&bus, bus_uri, &bo, err, sizeof err)) {
         fprintf(stderr, "hevlab: drives sim: %s\n", err);
         return EXIT_FAILURE_RUN;
     }
     static co_sim_drives_t h; /* large; one per process */
     co_sim_drives_opts_t opt = {.drop_fraction = drop_pct / 100.0,
-                                .fault_at_us = (uint64_t)(fault_at_s * 1e6)};
+                                .fault_at_us = (uint64_t)(fault_at_s * 1e6),
+                                .delay_us = (uint32_t)llround(delay_ms * 1000.0),
+                                .jitter_us = (uint32_t)llround(jitter_ms * 1000.0)};
     if (co_sim_drives_create(&h, &pp, (uint32_t)llround(period_ms * 1000.0), bus, &opt, err,
                              sizeof err)) {
         fprintf(stderr, "hevlab: drives sim: %s\n", err);
@@ -135,7 +150,11 @@ static int drives_sim(int argc, char **argv)
     /* the simulated drives answer SYNC like hardware would: SCHED_FIFO below the master's 80
      * when permitted (silently otherwise: they only model the drives' own timing) */
     struct sched_param sp = {.sched_priority = 70};
-    (void)sched_setscheduler(0, SCHED_FIFO, &sp);
+    bool fifo = sched_setscheduler(0, SCHED_FIFO, &sp) == 0;
+    bool locked = mlockall(MCL_CURRENT | MCL_FUTURE) == 0; /* no page fault in a reply */
+    if (verbose)
+        fprintf(stderr, "hevlab: drives sim: SCHED_FIFO %s, mlockall %s\n", fifo ? "yes" : "no",
+                locked ? "yes" : "no");
     int rc = co_sim_drives_serve(&h, &stop_requested, verbose, err, sizeof err);
     drive_feedback_t dm = {0}, dyno = {0};
     h.sb.dm.read(h.sb.dm.ctx, h.t_us, &dm);
@@ -147,11 +166,12 @@ static int drives_sim(int argc, char **argv)
         dyno.state = DRIVE_STATE_FAULT;
     fprintf(stderr,
             "hevlab: drives sim: %s at t = %.2f s: %llu SYNCs, %llu frames in (%llu "
-            "dropped by --drop-pct, %llu not CANopen); DM %s, dyno %s; EMCYs sent %llu\n",
+            "dropped by --drop-pct, %llu held by --delay-ms, %llu not CANopen); DM %s, dyno %s; "
+            "EMCYs sent %llu\n",
             rc ? "stopped (error)" : "stopped", (double)h.t_us / 1e6, (unsigned long long)h.syncs,
             (unsigned long long)h.frames_in, (unsigned long long)h.frames_dropped,
-            (unsigned long long)h.frames_ignored, drive_state_name(dm.state),
-            drive_state_name(dyno.state),
+            (unsigned long long)h.delay.delayed, (unsigned long long)h.frames_ignored,
+            drive_state_name(dm.state), drive_state_name(dyno.state),
             (unsigned long long)(h.dm.emcys_sent + h.dyno.emcys_sent));
     if (rc)
         fprintf(stderr, "hevlab: drives sim: %s\n", err);

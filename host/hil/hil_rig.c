@@ -172,11 +172,14 @@ static int rig_open(void *ctx, const vehicle_params_t *v, const bench_plant_para
     co_sync_set_limits(&r->sync, &r->o.limits, pp);
     r->clock = (bench_clock_t){
         .ctx = r, .name = r->sync_clock.name, .wait_until = rig_wait_until, .idle = rig_idle};
+    /* SCHED_FIFO and mlockall before NMT start: locking every page can take longer than the
+     * drives' 100 ms RPDO and heartbeat timeouts on a loaded machine (both drives then faulted
+     * before the first tick) */
+    if (r->o.realtime)
+        realtime_setup(r);
     co_master_start(&r->m, 0);
     if (r->have_sim)
         co_sim_drives_pump(&r->sim);
-    if (r->o.realtime)
-        realtime_setup(r);
     *out = (bench_rig_parts_t){.dm = &r->dm_if,
                                .dyno = &r->dyno_if,
                                .clock = &r->clock,

@@ -3,8 +3,14 @@
 # on udp: (python-can's udp_multicast) inside a private network namespace (unshare -n, as root:
 # no datagram leaves the machine), a python-can observer (Debian's python3-can) checking the SYNC
 # period and the PDO counts, and fault injection: NMT stop and EMCY from the observer, a short
-# RPDO, garbage datagrams, the drives process killed, the master killed. Each ends in the safe
-# state of docs/hil.md. HIL_UDP_DURATION (default 60 s of UDDS) sets the long normal run.
+# RPDO, garbage datagrams, frames delayed (drives sim --delay-ms), the drives process killed, the
+# master killed. Each ends in the safe state of docs/hil.md. HIL_UDP_DURATION (default 300 s of
+# UDDS) sets the long normal run.
+# The runs that must complete (the normal run, garbage, a small delay) use bench A with
+# [hil] tpdo_timeout_syncs = 5: on this loaded 2-core VM a SCHED_FIFO process still sees stalls of
+# up to 30 ms (hypervisor steal; the network softirq deferred to ksoftirqd, which is SCHED_OTHER),
+# and the default of 2 SYNCs tripped a 300 s run at 134 s with load 17 (docs/hil.md). The trip
+# cases keep the default (2 SYNCs): the documented safety is what they check.
 set -u
 if [ "${HIL_NETNS:-}" != 1 ]; then
   if [ "$(id -u)" != 0 ] || ! command -v unshare >/dev/null 2>&1 || ! command -v ip >/dev/null 2>&1; then
@@ -18,7 +24,7 @@ PY=/usr/bin/python3
 OBS="$PY $(dirname "$0")/../hil/pycan_observer.py"
 G=239.74.163.2
 BUS=udp:$G
-DUR=${HIL_UDP_DURATION:-60}
+DUR=${HIL_UDP_DURATION:-300}
 
 if ip link set lo up && ip link set lo multicast on && ip route add 224.0.0.0/4 dev lo; then
   ok "namespace: lo up with multicast and a 224.0.0.0/4 route"
@@ -26,10 +32,16 @@ else
   no "namespace set-up"; exit 0
 fi
 $PY -c "import can" 2>/dev/null && ok "python3-can importable" || { no "python3-can importable (make deps)"; exit 0; }
+# the observer at SCHED_FIFO 60 when permitted (below the drives' 70 and the master's 80): a
+# python process at normal priority lost 3 % of the SYNCs of a 300 s run under load 17
+if chrt -f 60 true 2>/dev/null; then OBS="chrt -f 60 $OBS"; fi
+CI="$T/bench_ci.ini"
+{ cat "$(dirname "$0")/../../data/vehicles/bench_a.ini"; printf '\n[hil]\ntpdo_timeout_syncs = 5\n'; } >"$CI"
 
 DP=""
-start_drives() { # extra drives-sim options...
-  "$H" drives sim --bus $BUS --bench bench_a "$@" >"$T/drives.log" 2>&1 &
+BENCH=bench_a
+start_drives() { # extra drives-sim options... (the bench file: $BENCH)
+  "$H" drives sim --bus $BUS --bench "$BENCH" "$@" >"$T/drives.log" 2>&1 &
   DP=$!
   sleep 0.3
 }
@@ -53,18 +65,33 @@ observe() {
 run() {
   name=$1; dur=$2; shift 2
   observe "$name" $((dur + 20)) 1.5 "$@"
-  "$H" bench run --bus $BUS --bench bench_a --cycle udds --duration "$dur" --out "$T/$name" \
+  "$H" bench run --bus $BUS --bench "$BENCH" --cycle udds --duration "$dur" --out "$T/$name" \
     --no-plots >"$T/$name.out" 2>"$T/$name.err"
   rc=$?
   wait $op
 }
 
 # 1. the normal run: no frame lost, SYNC period and PDO counts as the observer sees them
+BENCH=$CI
 start_drives
 run normal "$DUR"
 stop_drives
+BENCH=bench_a
+$PY - "$T/normal/summary.json" <<'PY' 2>/dev/null || echo "# normal run: no summary.json"
+import json, sys
+h = json.load(open(sys.argv[1]))["hil"]
+print("# normal run: %d SYNCs; TPDOs missed DM %d, dyno %d, source %d (longest run %d/%d SYNCs), "
+      "outside the window %d/%d; %d overruns (%d in a row); wake-up late p50 %g p99 %g p99.9 %g "
+      "max %g us; compute p50 %g p99 %g us; sched_fifo %s, mlockall %s"
+      % (h["syncs"], h["tpdo_missed_dm"], h["tpdo_missed_dyno"], h["tpdo_missed_source"],
+         h["tpdo_misses_in_row_max_dm"], h["tpdo_misses_in_row_max_dyno"],
+         h["tpdo_outside_window_dm"], h["tpdo_outside_window_dyno"], h["overruns"],
+         h["overruns_in_row_max"], h["late_us"]["p50"], h["late_us"]["p99"],
+         h["late_us"]["p99_9"], h["late_us"]["max"], h["compute_us"]["p50"],
+         h["compute_us"]["p99"], h["sched_fifo"], h["mlockall"]))
+PY
 [ $rc -eq 0 ] && ok "bench run over udp: ${DUR} s of UDDS, drives in another process" ||
-  no "bench run over udp ($(head -c 300 "$T/normal.err"))"
+  no "bench run over udp ($(head -c 300 "$T/normal.err"); drives: $(tail -c 300 "$T/drives.log"))"
 $PY - "$T/normal" "$T/normal.obs" "$DUR" <<'PY' && ok "no frame lost (observer: one TPDO1/TPDO2 per node per SYNC), SYNC period 10 ms" || no "no frame lost, SYNC period, PDO counts"
 import json, sys
 h = json.load(open(sys.argv[1] + "/summary.json"))["hil"]
@@ -99,10 +126,40 @@ trip_case short short-pdo "EMCY from DM drive (node 1): 0x8210" "a short RPDO: t
 grep -q "dyno drive: quick stop\|quick stop, 0 N m" "$T/emcy.err" && ok "trip report says both drives quick stop at 0 N m" || no "trip report says quick stop"
 
 # 5. garbage datagrams on the bus: counted and dropped by the CAN layer, the run goes on
+BENCH=$CI
 start_drives
 run garbage 6 --inject garbage 2
 stop_drives
 [ $rc -eq 0 ] && ok "garbage datagrams: dropped, the run completes" || no "garbage datagrams ($(head -c 300 "$T/garbage.err"))"
+
+expect_exit "drives sim --delay-ms on mem: refused" 2 "not on a mem: bus" \
+  "$H" drives sim --bus mem:x --bench bench_a --delay-ms 3
+expect_exit "drives sim --delay-ms -1 refused" 2 "--delay-ms must be 0 to 1000 ms, not '-1'" \
+  "$H" drives sim --bus $BUS --bench bench_a --delay-ms -1
+expect_exit "drives sim --jitter-ms abc refused" 2 "--jitter-ms must be 0 to 1000 ms, not 'abc'" \
+  "$H" drives sim --bus $BUS --bench bench_a --jitter-ms abc
+# 5b. frames delayed on their way into the drives (SYNC and RPDOs): 2 ms +- 1 ms of jitter is well
+# inside the 5 ms SYNC window: the run completes with every TPDO in its window; 8 ms puts every
+# reply outside the window: TPDO timeout after 2 SYNCs (bench A's default), the late TPDOs counted
+start_drives --delay-ms 2 --jitter-ms 1
+run delay2 25
+stop_drives
+BENCH=bench_a
+if [ $rc -eq 0 ] && grep -q "held by --delay-ms" "$T/drives.log" &&
+    $PY -c "import json,sys; h=json.load(open(sys.argv[1]))['hil']; sys.exit(0 if h['tpdo_misses_in_row_max_dm'] < 5 and not h['tripped'] else 1)" "$T/delay2/summary.json"; then
+  ok "frames delayed 2-3 ms: the run completes (25 s)"
+else
+  no "frames delayed 2-3 ms ($(head -c 300 "$T/delay2.err"); $(tail -c 200 "$T/drives.log"))"
+fi
+start_drives --delay-ms 8
+run delay8 8
+stop_drives
+if [ $rc -eq 1 ] && grep -q "TPDO timeout: no TPDO1 from .* for 2 SYNCs ([1-9][0-9]* TPDOs so far received outside the SYNC window)" "$T/delay8.err" &&
+    grep -q '"tripped": *true' "$T/delay8/summary.json" && [ -s "$T/delay8/trace.csv" ]; then
+  ok "frames delayed 8 ms (beyond the 5 ms SYNC window): TPDO timeout after 2 SYNCs, outputs kept"
+else
+  no "frames delayed 8 ms ($(head -c 400 "$T/delay8.err"))"
+fi
 
 # 6. the drives process killed: TPDO timeout within two periods, exit 1, trace up to the trip
 start_drives

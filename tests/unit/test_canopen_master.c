@@ -301,6 +301,7 @@ static void test_sync_window_and_timeout(void **st)
     assert_false(r.m.tripped);
     cia402_drive_on_sync(&r.d, 5, 50000);
     assert_true(r.m.tripped);
+    assert_int_equal(r.d.misses_in_row_max, 3);
     assert_non_null(strstr(r.m.trip_cause, "for 3 SYNCs (1 TPDOs so far received outside"));
     close_rig(&r);
 }
