@@ -262,6 +262,7 @@ static int setup_driver(const bench_session_opts_t *o, bench_session_t *ss)
                               err, sizeof err))
             return cli_usage_error("%s: %s", who(o), err);
         ss->have_live = true;
+        ss->live.signal = o->estop_signal;
         driver_live_bind(&ss->live, &ss->driver);
         return 0;
     }

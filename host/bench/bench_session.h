@@ -59,6 +59,7 @@ typedef struct {
     uint32_t deadman_ms;
     bool lockstep;
     bench_estop_t *estop;
+    volatile sig_atomic_t *estop_signal; /* the signal flag the rig trips on (may be NULL) */
 } bench_session_opts_t;
 
 /* Runs `hevlab bench sim` (or, with o->rig, `bench run` on that bench) with these options:

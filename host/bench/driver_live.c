@@ -375,6 +375,9 @@ float driver_live_demand_nm(void *ctx, float t_s, float dt_s, float speed_mps)
         bool later = take_due(d, t);
         if (!d->lockstep || later)
             break;
+        /* an E-stop (or a signal's) is taken at the next tick: do not wait for the stream */
+        if (bench_estop_cause(d->estop) || (d->signal && *d->signal))
+            break;
         if (__atomic_load_n(&d->eof, __ATOMIC_ACQUIRE)) {
             take_due(d, t); /* what the reader queued before it stopped */
             break;

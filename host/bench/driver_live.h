@@ -5,6 +5,7 @@
 #define DRIVER_LIVE_H
 
 #include <pthread.h>
+#include <signal.h>
 #include <stdbool.h>
 #include <stddef.h>
 #include <stdint.h>
@@ -42,7 +43,8 @@ typedef struct {
     float accel_max_nm, brake_max_nm;
     double deadman_s;
     bench_estop_t *estop;
-    FILE *msg; /* where the reader says what happens (stderr) */
+    volatile sig_atomic_t *signal; /* may be NULL: a signal's E-stop ends a lockstep wait */
+    FILE *msg;                     /* where the reader says what happens (stderr) */
     /* reader -> tick: SPSC queue */
     driver_live_update_t q[DRIVER_LIVE_QUEUE];
     uint32_t head, tail;

@@ -333,6 +333,7 @@ int cmd_bench(int argc, char **argv)
         o.realtime = false; /* the rig paces itself (SYNC clock) */
         o.stop = NULL;
         o.estop = &estop;
+        o.estop_signal = &interrupted;
         o.lockstep = !h.realtime;
     }
     struct sigaction sa = {.sa_handler = on_sigint};

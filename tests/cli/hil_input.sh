@@ -114,6 +114,22 @@ n = sum(1 for _ in open(sys.argv[2]))
 assert n == h["bus_frames_in"] + h["bus_frames_out"] == h["capture"]["frames"], (n, h)
 PY
 
+# a stream that stalls in lockstep (the run waits for it): a signal still E-stops at once
+mkfifo "$T/fifo"
+"$H" $RUN --duration 6 --mode driver --driver stdin --out "$T/w" <"$T/fifo" >"$T/out" 2>"$T/err" &
+pid=$!
+(printf '0 accel 0.3\n0.5 accel 0.3\n'; exec sleep 20) >"$T/fifo" &
+feeder=$!
+sleep 2
+kill -TERM $pid
+wait $pid
+kill $feeder 2>/dev/null
+python3 - "$T/w" <<'PY' && whole "$T/w" && ok "a lockstep run waiting for its stream: SIGTERM E-stops at the tick it waits in (0.51 s)" || no "stalled stream and SIGTERM ($(head -c 300 "$T/err"))"
+import json, sys
+h = json.load(open(sys.argv[1] + "/summary.json"))["hil"]
+assert h["trip_cause"] == "E-stop: SIGTERM" and abs(h["trip_t_s"] - 0.51) < 1e-9, h
+PY
+
 # the replay driver on bench run: bench sim's driver-mode trace replayed over the CANopen path
 "$H" bench sim --bench bench_a --cycle udds --duration 30 --mode driver --out "$T/rs" --no-plots >"$T/out" 2>"$T/err" &&
   "$H" $RUN --duration 30 --mode driver --driver "replay:$T/rs/trace.csv" --out "$T/rr" >"$T/out" 2>"$T/err" &&
