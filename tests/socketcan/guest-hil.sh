@@ -17,27 +17,35 @@ hil_bus=socketcan:vcan0
 # jget FILE KEY: the number after "KEY": in a summary.json (the keys asked for occur once).
 jget() { sed -n "s/.*\"$2\":\(-\{0,1\}[0-9.e+-]*\).*/\1/p" "$1" | head -n 1; }
 
+# An awk function for both readers below: 1 for an id#data the master sends (NMT 0x000, SYNC
+# 0x080, RPDO1-4 and SDO requests: CANOPEN function codes 4-12 even, its heartbeat 0x77F), else 0;
+# worked out once per id (busybox awk under TCG is slow per operation).
+MASTER_AWK='
+function master_frame(f,  h, id, v, fc) {
+  h = index(f, "#"); id = substr(f, 1, h - 1)
+  if (!(id in cls_)) {
+    v = -1
+    if (h == 4) v = (index(H_, substr(id, 1, 1)) - 1) * 256 + (index(H_, substr(id, 2, 1)) - 1) * 16 + index(H_, substr(id, 3, 1)) - 1
+    fc = int(v / 128)
+    cls_[id] = (v == 0 || v == 128 || v == 1919 || (fc >= 4 && fc <= 12 && fc % 2 == 0)) ? 1 : 0
+  }
+  return cls_[id]
+}
+BEGIN { H_ = "0123456789ABCDEF" }'
+
 # observe LOG: candump -L's log counted, as KEY=VALUE lines (sourced by the checks): syncs,
 # sync_first/sync_last (s), c_<ID> (frames per id), master (the frames the master sends: NMT,
 # SYNC, RPDOs, SDO requests, its heartbeat 0x77F), drops (candump -d's DROPCOUNT lines), nmt_t
 # (the time of the first 000#0201, "none"), qs_syncs_1/qs_syncs_2 (SYNCs from that frame to the
 # first RPDO1 of node 1/2 with controlword 0x0002 and 0 torque, quick stop at 0 N m; -1: none).
 observe() {
-  awk '
-  # one pass, the class of an id worked out once: busybox awk under TCG is slow per operation
-  BEGIN { H = "0123456789ABCDEF" }
+  awk "$MASTER_AWK"'
   /^DROPCOUNT/ { drops++; next }
   /^\(/ {
     n++
     h = index($3, "#"); id = substr($3, 1, h - 1)
     c[id]++
-    if (!(id in cls)) {
-      v = -1
-      if (h == 4) v = (index(H, substr(id, 1, 1)) - 1) * 256 + (index(H, substr(id, 2, 1)) - 1) * 16 + index(H, substr(id, 3, 1)) - 1
-      fc = int(v / 128)   # CANopen function code: 0 NMT, 1 SYNC, even 4..12 RPDO1-4 and SDO rx
-      cls[id] = (v == 0 || v == 128 || v == 1919 || (fc >= 4 && fc <= 12 && fc % 2 == 0)) ? 1 : 0
-    }
-    if (cls[id]) nm++
+    if (master_frame($3)) nm++
     if (id == "080") { t = $1; syncs++; if (syncs == 1) sf = t; sl = t; since++ }
     else if (id == "000" && nmt_t == "" && substr($3, 5) == "0201") { nmt_t = substr($1, 2, length($1) - 2); since = 0 }
     else if (nmt_t != "" && (id == "201" || id == "202") && substr($3, 5, 8) == "02000000") {
@@ -51,6 +59,11 @@ observe() {
     printf "nmt_t=%s\nqs_syncs_1=%s\nqs_syncs_2=%s\n", nmt_t == "" ? "none" : nmt_t, q1 == "" ? -1 : q1, q2 == "" ? -1 : q2
     for (k in c) printf "c_%s=%d\n", k, c[k]
   }' "$1"
+}
+
+# mframes LOG: the frames the master sends, id#data one per line, in the log's order.
+mframes() {
+  awk "$MASTER_AWK"' /^\(/ && master_frame($3) { print $3 }' "$1"
 }
 
 # observer_start LOG: the observer, candump -L of vcan0 with drop monitoring (-d) and a 4 MiB
@@ -87,14 +100,15 @@ if hevlab --help >/tmp/out 2>&1 && grep -q '^usage: hevlab COMMAND' /tmp/out; th
 else
   no "hevlab runs in the guest: $(grep -v '^ *$' /tmp/out | head -n 1)"
   detail /tmp/out
-  # the seven checks below, each a failure that says why (the host counts them)
+  # the eight checks below, each a failure that says why (the host counts them)
   for c in "loop run on vcan0" "candump: SYNCs and TPDOs" "no frame lost" "energies against the run on mem:" \
-           "NMT stop trips the master" "quick stop within two SYNCs" "trace and summary up to the trip"; do
+           "NMT stop trips the master" "quick stop within two SYNCs" "trace and summary up to the trip" \
+           "--capture against candump"; do
     no "$c: not run (hevlab does not run in the guest)"
   done
   hil_run=0
 fi
-# checks 2-8 (their variables stay global: the console shows them on a failure)
+# checks 2-9 (their variables stay global: the console shows them on a failure)
 hil_checks() {
 
 # ---- 2. the loop on vcan0: drives sim + bench run, candump the observer --------------------------
@@ -169,7 +183,7 @@ fi
 observer_start /tmp/trip.log
 drives_start
 hevlab bench run --bus $hil_bus --bench $hil_bench --cycle udds --duration "$hil_trip_s" --out /tmp/trip \
-  --no-plots >/tmp/trip.out 2>/tmp/trip.err &
+  --no-plots --capture /tmp/trip.cap.log >/tmp/trip.out 2>/tmp/trip.err &
 mp=$!
 # two seconds after the first SYNC: the nodes are operational and enabled
 wait_for grep -q ' 080#' /tmp/trip.log && sleep 2 && cansend vcan0 000#0201
@@ -207,6 +221,27 @@ if [ -n "$tt" ] && [ -n "$last" ] && grep -q '"energy_wh"' $ht &&
   ok "trace.csv and summary.json complete up to the trip ($rows rows, the last at $last s; trip at $tt s)"
 else
   no "trace.csv and summary.json up to the trip (trip at ${tt:-?} s, last row ${last:-?} s, ${rows:-?} rows)"
+fi
+# 9. hevlab's own capture (--capture) of the trip run against candump and summary.json's counts
+# (in the trip run: its writer thread wakes every millisecond, which doubles the guest's work in
+# a long run; here it also shows the capture complete up to the trip). The NMT frame cansend
+# injected is received by the master, not sent: left out of the comparison of its frames.
+b_out=$(jget $ht bus_frames_out)
+b_in=$(jget $ht bus_frames_in)
+cap_n=$(sed -n 's/.*"capture":{[^}]*"frames":\([0-9]*\).*/\1/p' $ht)
+cap_drop=$(sed -n 's/.*"capture":{[^}]*"dropped":\([0-9]*\).*/\1/p' $ht)
+mframes /tmp/trip.log | grep -vx '000#0201' >/tmp/trip.m.cd
+mframes /tmp/trip.cap.log | grep -vx '000#0201' >/tmp/trip.m.cap
+m_sent=$(wc -l </tmp/trip.m.cd)
+cap_lines=$(grep -c '^(' /tmp/trip.cap.log)
+nodes_cd=$((frames - master))
+if [ -n "$b_out" ] && [ "$b_out" = "$m_sent" ] && cmp -s /tmp/trip.m.cd /tmp/trip.m.cap && [ "$cap_drop" = 0 ] &&
+   [ "$cap_n" = "$cap_lines" ] && [ "$cap_n" = $((b_in + b_out)) ] && [ "$b_in" -le $((nodes_cd + 1)) ] &&
+   grep -q ' 000#0201$' /tmp/trip.cap.log; then
+  ok "hevlab's --capture against candump, up to the trip: the master's $b_out frames (summary's bus_frames_out) line for line as candump saw them; $cap_n frames = bus_frames_in + bus_frames_out, none dropped, the NMT stop among them; $b_in received of the nodes' $nodes_cd + 1 on the bus"
+else
+  no "hevlab's --capture against candump: bus_frames_out ${b_out:-?} (candump: $m_sent), capture ${cap_n:-?} frames ($cap_lines lines, ${cap_drop:-?} dropped), bus_frames_in ${b_in:-?} (candump's node frames: $nodes_cd + 1)"
+  diff /tmp/trip.m.cd /tmp/trip.m.cap >/tmp/d; detail /tmp/d
 fi
 }
 [ "$hil_run" = 1 ] && hil_checks

@@ -12,7 +12,7 @@
 # Environment: SOCKETCAN_ACCEL=tcg|kvm (default tcg), SOCKETCAN_HIL=CYCLE:SECONDS|0 (the HIL loop
 # run, default nedc:32; 0: no HIL checks), SOCKETCAN_TRIP=seconds (the trip run, default 10),
 # SOCKETCAN_ICOUNT=qemu -icount value (default shift=0,sleep=off; empty: the wall clock),
-# SOCKETCAN_TIMEOUT=seconds (default 120 + 8 per HIL second), SOCKETCAN_INJECT=fail|hang|panic|nolib
+# SOCKETCAN_TIMEOUT=seconds (default 180 + 12 per HIL second), SOCKETCAN_INJECT=fail|hang|panic|nolib
 # (proves that each of these is reported as a failure; make socketcan-selftest).
 set -u
 build=${1:-build}
@@ -37,10 +37,10 @@ esac
 # time is skipped), so the guest's 10 ms loop does not see the host's load, and a busy host only
 # makes the run longer. SOCKETCAN_ICOUNT= (empty) runs the guest on the host's wall clock.
 icount=${SOCKETCAN_ICOUNT-shift=0,sleep=off}
-timeout_s=${SOCKETCAN_TIMEOUT:-$((120 + 8 * hil_s))}
+timeout_s=${SOCKETCAN_TIMEOUT:-$((180 + 12 * hil_s))}
 inject=${SOCKETCAN_INJECT:-}
 checks=12   # the checks guest-init.sh makes (docs/socketcan-tests.md lists them)
-[ "$hil_s" -gt 0 ] && checks=$((checks + 8))   # and guest-hil.sh's
+[ "$hil_s" -gt 0 ] && checks=$((checks + 9))   # and guest-hil.sh's
 
 say() { echo "socketcan: $*" >&2; }
 # skip REASON: qemu or the packages cannot be had; said as a failed check (never a silent pass).
