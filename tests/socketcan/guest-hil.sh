@@ -101,7 +101,7 @@ else
   no "hevlab runs in the guest: $(grep -v '^ *$' /tmp/out | head -n 1)"
   detail /tmp/out
   # the eight checks below, each a failure that says why (the host counts them)
-  for c in "loop run on vcan0" "candump: SYNCs and TPDOs" "no frame lost" "energies against the run on mem:" \
+  for c in "loop run on vcan0" "candump: SYNCs and TPDOs" "no frame lost" "energies against the mem: run" \
            "NMT stop trips the master" "quick stop within two SYNCs" "trace and summary up to the trip" \
            "--capture against candump"; do
     no "$c: not run (hevlab does not run in the guest)"
