@@ -38,8 +38,8 @@ fi
 # of ours with the port open (/proc; other users' processes are not visible, avrdude then fails).
 real=$(readlink -f "$port")
 busy=""
-for fd in /proc/[0-9]*/fd/*; do
-  [ "$(readlink "$fd" 2>/dev/null)" = "$real" ] || continue
+# one find over /proc, not one readlink per descriptor (that took 10 s with 700 descriptors open)
+for fd in $(find /proc/[0-9]*/fd -maxdepth 1 -lname "$real" 2>/dev/null); do
   pid=${fd#/proc/}
   pid=${pid%%/*}
   [ "$pid" = "$$" ] && continue
