@@ -17,8 +17,46 @@ void cia402_drive_init(cia402_drive_t *d, co_master_t *m, uint8_t node, const ch
     d->node = node;
     snprintf(d->name, sizeof d->name, "%s", name);
     d->scale = *scale;
+    d->rpdo = co_pdo_drive_rpdo(1); /* the defaults; the rig sets the bench file's */
+    d->tpdo = co_pdo_drive_tpdo(1);
     d->statusword = cia402_statusword_of(CIA402_NOT_READY);
     d->tpdo_misses_max = CIA402_DRIVE_TPDO_MISSES_MAX;
+}
+
+/* The objects of a TPDO, by index (the map says where each one is). */
+static void decode_entry(cia402_drive_t *d, uint16_t index, uint32_t v)
+{
+    switch (index) {
+    case CIA402_OBJ_STATUSWORD:
+        d->statusword = (uint16_t)v;
+        break;
+    case CIA402_OBJ_TORQUE_ACTUAL:
+        d->torque_permille = (int16_t)v;
+        break;
+    case CIA402_OBJ_VELOCITY_ACTUAL:
+        d->velocity = (int32_t)v;
+        break;
+    case CIA402_OBJ_POSITION_ACTUAL:
+        d->position_inc = (int32_t)v;
+        if (d->position_init)
+            d->position_rad +=
+                (double)(int32_t)((uint32_t)d->position_inc - (uint32_t)d->position_prev) *
+                (2.0 * M_PI) / (double)d->scale.increments_per_rev;
+        else
+            d->position_rad =
+                (double)d->position_inc * (2.0 * M_PI) / (double)d->scale.increments_per_rev;
+        d->position_prev = d->position_inc;
+        d->position_init = true;
+        break;
+    case CIA402_OBJ_ERROR_CODE:
+        d->error_code = (uint16_t)v;
+        break;
+    case CIA402_OBJ_MODES_DISPLAY:
+        d->mode_display = (int8_t)v;
+        break;
+    default:
+        break; /* mapped for a logger or tool: not the master's */
+    }
 }
 
 static void on_pdo(void *ctx, const canopen_msg_t *msg, uint64_t now_us)
@@ -27,8 +65,9 @@ static void on_pdo(void *ctx, const canopen_msg_t *msg, uint64_t now_us)
     (void)now_us;
     canopen_cob_t c = canopen_cob_classify(msg->cob_id);
     uint32_t v[CANOPEN_PDO_ENTRIES_MAX];
-    if (c.pdo_number < 1 || c.pdo_number > CO_PDO_DRIVE_TPDOS ||
-        canopen_pdo_unpack(co_pdo_drive_tpdo(c.pdo_number), msg, v)) {
+    const canopen_pdo_map_t *map =
+        c.pdo_number >= 1 && c.pdo_number <= CO_PDO_DRIVE_TPDOS ? &d->tpdo[c.pdo_number - 1] : NULL;
+    if (!map || !map->count || canopen_pdo_unpack(map, msg, v)) {
         d->bad_pdos++;
         d->m->malformed++;
         return;
@@ -37,13 +76,11 @@ static void on_pdo(void *ctx, const canopen_msg_t *msg, uint64_t now_us)
         d->tpdo_outside_window++; /* after the synchronous window: no SYNC's sample */
         return;
     }
-    switch (c.pdo_number) {
-    case 1:
-        d->statusword = (uint16_t)v[0];
-        d->torque_permille = (int16_t)v[1];
-        d->velocity = (int32_t)v[2];
+    for (unsigned k = 0; k < map->count; k++)
+        decode_entry(d, map->entry[k].index, v[k]);
+    if (c.pdo_number == 1) {
         if (d->got_tpdo1 && d->tpdo1_sync == d->sync_no)
-            break; /* a duplicate */
+            return; /* a duplicate */
         d->tpdo1_sync = d->sync_no;
         d->got_tpdo1 = true;
         d->misses_in_row = 0;
@@ -58,24 +95,6 @@ static void on_pdo(void *ctx, const canopen_msg_t *msg, uint64_t now_us)
                            "overspeed: %s at %.0f rpm (limit %.0f rpm)", d->name,
                            (double)cia402_radps_from_velocity(&d->scale, d->velocity) * 30.0 / M_PI,
                            (double)d->speed_limit_radps * 30.0 / M_PI);
-        break;
-    case 2:
-        d->position_inc = (int32_t)v[0];
-        if (d->position_init)
-            d->position_rad +=
-                (double)(int32_t)((uint32_t)d->position_inc - (uint32_t)d->position_prev) *
-                (2.0 * M_PI) / (double)d->scale.increments_per_rev;
-        else
-            d->position_rad =
-                (double)d->position_inc * (2.0 * M_PI) / (double)d->scale.increments_per_rev;
-        d->position_prev = d->position_inc;
-        d->position_init = true;
-        d->error_code = (uint16_t)v[1];
-        d->mode_display = (int8_t)v[2];
-        break;
-    case 3:
-        d->statusword = (uint16_t)v[0]; /* event-driven: a state change */
-        break;
     }
 }
 
@@ -147,11 +166,53 @@ static drive_err_t cd_read(void *ctx, uint64_t now_us, drive_feedback_t *out)
     return DRIVE_OK;
 }
 
-static void send_pdo(cia402_drive_t *d, uint8_t n, const uint32_t *v)
+/* The values the master sends, by object (the RPDO maps say which PDO carries each). */
+typedef struct {
+    uint16_t cw;
+    int16_t torque, offset;
+    int32_t velocity, rate;
+    int8_t mode;
+    uint16_t lim_pos, lim_neg;
+} rpdo_values_t;
+
+static uint32_t rpdo_value(const rpdo_values_t *r, uint16_t index)
 {
-    canopen_msg_t msg = {.cob_id = canopen_cob_rpdo(n, d->node)};
-    canopen_pdo_pack(co_pdo_drive_rpdo(n), v, &msg);
-    if (co_master_send(d->m, &msg) == 0)
+    switch (index) {
+    case CIA402_OBJ_CONTROLWORD:
+        return r->cw;
+    case CIA402_OBJ_TARGET_TORQUE:
+        return (uint16_t)r->torque;
+    case CIA402_OBJ_TARGET_VELOCITY:
+        return (uint32_t)r->velocity;
+    case CIA402_OBJ_TORQUE_OFFSET:
+        return (uint16_t)r->offset;
+    case 0x2100u: /* hevlab's reference rate (co_sim_cia402.h) */
+        return (uint32_t)r->rate;
+    case CIA402_OBJ_MODES:
+        return (uint8_t)r->mode;
+    case CIA402_OBJ_POS_TORQUE_LIMIT:
+        return r->lim_pos;
+    case CIA402_OBJ_NEG_TORQUE_LIMIT:
+        return r->lim_neg;
+    default:
+        return 0u; /* co_net_check_roles allows no other object in an RPDO */
+    }
+}
+
+static void build_pdo(const cia402_drive_t *d, uint8_t n, const rpdo_values_t *r,
+                      canopen_msg_t *msg)
+{
+    const canopen_pdo_map_t *map = &d->rpdo[n - 1];
+    uint32_t v[CANOPEN_PDO_ENTRIES_MAX];
+    for (unsigned k = 0; k < map->count; k++)
+        v[k] = rpdo_value(r, map->entry[k].index);
+    *msg = (canopen_msg_t){.cob_id = canopen_cob_rpdo(n, d->node)};
+    canopen_pdo_pack(map, v, msg);
+}
+
+static void send_pdo(cia402_drive_t *d, const canopen_msg_t *msg)
+{
+    if (co_master_send(d->m, msg) == 0)
         d->rpdos_sent++;
 }
 
@@ -193,21 +254,33 @@ static drive_err_t cd_command(void *ctx, uint64_t now_us, const drive_command_t 
     float rate_units = speed ? cmd.reference_rate / d->scale.velocity_unit_radps
                              : cmd.reference_rate * 1000.0f / d->scale.rated_torque_nm;
     rate_units = fmaxf(fminf(rate_units, 2.0e9f), -2.0e9f);
-    uint32_t v2[3] = {(uint16_t)cia402_permille_from_nm(&d->scale, cmd.torque_ff_nm),
-                      (uint32_t)(int32_t)lrintf(rate_units),
-                      (uint8_t)(int8_t)(speed ? CIA402_MODE_CSV : CIA402_MODE_CST)};
-    uint16_t lim[2] = {cia402_limit_permille_from_nm(&d->scale, cmd.torque_max_nm),
-                       cia402_limit_permille_from_nm(&d->scale, -cmd.torque_min_nm)};
-    if (lim[0] != d->last_lim[0] || lim[1] != d->last_lim[1] || d->ticks % 10u == 0u) {
-        uint32_t v3[2] = {lim[0], lim[1]};
-        send_pdo(d, 3, v3);
-        d->last_lim[0] = lim[0];
-        d->last_lim[1] = lim[1];
+    rpdo_values_t r = {
+        .cw = cw,
+        .torque = speed ? 0 : cia402_permille_from_nm(&d->scale, cmd.reference),
+        .velocity = speed ? cia402_velocity_from_radps(&d->scale, cmd.reference) : 0,
+        .offset = cia402_permille_from_nm(&d->scale, cmd.torque_ff_nm),
+        .rate = (int32_t)lrintf(rate_units),
+        .mode = (int8_t)(speed ? CIA402_MODE_CSV : CIA402_MODE_CST),
+        .lim_pos = cia402_limit_permille_from_nm(&d->scale, cmd.torque_max_nm),
+        .lim_neg = cia402_limit_permille_from_nm(&d->scale, -cmd.torque_min_nm),
+    };
+    canopen_msg_t msg;
+    if (d->rpdo[2].count) {
+        build_pdo(d, 3, &r, &msg);
+        if (msg.dlc != d->last_rpdo3.dlc || memcmp(msg.data, d->last_rpdo3.data, msg.dlc) ||
+            d->ticks % 10u == 0u) {
+            send_pdo(d, &msg);
+            d->last_rpdo3 = msg;
+        }
     }
-    send_pdo(d, 2, v2);
-    uint32_t v1[3] = {cw, speed ? 0u : (uint16_t)cia402_permille_from_nm(&d->scale, cmd.reference),
-                      speed ? (uint32_t)cia402_velocity_from_radps(&d->scale, cmd.reference) : 0u};
-    send_pdo(d, 1, v1); /* last: RPDO1 commits the tick's command at the drive */
+    if (d->rpdo[1].count) {
+        build_pdo(d, 2, &r, &msg);
+        send_pdo(d, &msg);
+    }
+    build_pdo(d, 1, &r, &msg);
+    send_pdo(d, &msg); /* last: RPDO1 commits the tick's command at the drive */
+    d->last_lim[0] = r.lim_pos;
+    d->last_lim[1] = r.lim_neg;
     d->last_cw = cw;
     d->ticks++;
     return DRIVE_OK;

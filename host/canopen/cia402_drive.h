@@ -6,6 +6,7 @@
 #include <stdbool.h>
 #include <stdint.h>
 
+#include "common/link/canopen_pdo.h"
 #include "common/link/cia402.h"
 #include "host/bench/drive_if.h"
 #include "host/canopen/co_master.h"
@@ -42,6 +43,9 @@ typedef struct {
     /* what went out last (RPDO3 on change, the controlword for the fault-reset edge) */
     uint16_t last_cw;
     uint16_t last_lim[2];
+    canopen_msg_t last_rpdo3; /* sent again on a change of its contents, every 10th tick */
+    /* the PDO maps (CO_PDO_DRIVE_RPDOS / TPDOS each): co_pdo_layout's, or the bench file's */
+    const canopen_pdo_map_t *rpdo, *tpdo;
     uint32_t ticks;
     /* the limits of the bench file (co_sync_set_limits sets them; 0 = off) */
     float speed_limit_radps;  /* overspeed guard: |velocity actual| above it trips */

@@ -2,6 +2,7 @@
 #include "host/canopen/co_config.h"
 
 #include <stdio.h>
+#include <string.h>
 
 #include "host/canopen/co_pdo_layout.h"
 #include "host/canopen/co_sim_cia402.h"
@@ -51,10 +52,45 @@ static int config_comm(co_sdo_client_t *c, uint8_t node, const co_config_comm_t 
                : 0;
 }
 
-int co_config_drive(co_sdo_client_t *c, uint8_t node, const co_config_comm_t *comm,
+/* 0x1000 of the node against its EDS/DCF's (when one is named). */
+static int check_device_type(const co_net_node_t *n, uint32_t type, char *err, size_t err_len)
+{
+    if (n->has_device_type && type != n->device_type) {
+        snprintf(err, err_len, "node %u: device type 0x1000 = 0x%08X, but %s says 0x%08X", n->id,
+                 type, n->eds, n->device_type);
+        return -1;
+    }
+    return 0;
+}
+
+/* One scaling object: the bench file's (or EDS's) value if set, else the node's by SDO. */
+static int scale_of(co_sdo_client_t *c, const co_net_node_t *n, uint16_t index, double given,
+                    double per_count, const char *key, double *out, char *err, size_t err_len)
+{
+    if (given > 0.0) {
+        *out = given;
+        return 0;
+    }
+    uint32_t v;
+    if (co_sdo_read_u32(c, n->id, index, 0, &v, err, err_len)) {
+        size_t len = strlen(err);
+        snprintf(err + len, err_len - len, " (or set %s in the node's [canopen.*] section)", key);
+        return -1;
+    }
+    if (v == 0) {
+        snprintf(err, err_len, "node %u: 0x%04X is 0 (set %s in the bench file)", n->id, index,
+                 key);
+        return -1;
+    }
+    *out = (double)v * per_count;
+    return 0;
+}
+
+int co_config_drive(co_sdo_client_t *c, const co_net_node_t *n, const co_config_comm_t *comm,
                     cia402_scale_t *scale, char *name, size_t name_len, char *err, size_t err_len)
 {
-    uint32_t type, rated, unit, inc;
+    uint8_t node = n->id;
+    uint32_t type;
     if (co_sdo_read_u32(c, node, 0x1000, 0, &type, err, err_len))
         return -1;
     if ((type & 0xFFFFu) != 402u) {
@@ -62,23 +98,21 @@ int co_config_drive(co_sdo_client_t *c, uint8_t node, const co_config_comm_t *co
                  type);
         return -1;
     }
-    size_t n = 0;
-    if (co_sdo_upload(c, node, 0x1008, 0, name, name_len - 1, &n, err, err_len))
+    if (check_device_type(n, type, err, err_len))
+        return -1;
+    size_t len = 0;
+    if (co_sdo_upload(c, node, 0x1008, 0, name, name_len - 1, &len, err, err_len))
         return -1; /* a segmented upload: the name is longer than 4 bytes */
-    name[n] = '\0';
-    if (co_sdo_read_u32(c, node, 0x6076, 0, &rated, err, err_len) ||
-        co_sdo_read_u32(c, node, CO_SIM_OBJ_VELOCITY_UNIT, 0, &unit, err, err_len) ||
-        co_sdo_read_u32(c, node, CO_SIM_OBJ_INCREMENTS, 0, &inc, err, err_len))
+    name[len] = '\0';
+    double rated, unit, inc;
+    if (scale_of(c, n, 0x6076, n->rated_torque_nm, 1e-3, "rated_torque_nm", &rated, err, err_len) ||
+        scale_of(c, n, CO_SIM_OBJ_VELOCITY_UNIT, n->velocity_unit_radps, 1e-6, "velocity_unit_rpm",
+                 &unit, err, err_len) ||
+        scale_of(c, n, CO_SIM_OBJ_INCREMENTS, n->increments_per_rev, 1.0, "increments_per_rev",
+                 &inc, err, err_len))
         return -1;
-    if (rated == 0 || unit == 0 || inc == 0) {
-        snprintf(err, err_len,
-                 "node %u: rated torque 0x6076, velocity unit 0x2101 or increments "
-                 "0x2102 is 0",
-                 node);
-        return -1;
-    }
-    scale->rated_torque_nm = (float)rated / 1000.0f;
-    scale->velocity_unit_radps = (float)unit / 1e6f;
+    scale->rated_torque_nm = (float)rated;
+    scale->velocity_unit_radps = (float)unit;
     scale->increments_per_rev = (float)inc;
     if (config_comm(c, node, comm, err, err_len) ||
         co_sdo_write_u32(c, node, 0x6007, 0, CIA402_ABORT_FAULT, 2, err, err_len) ||
@@ -86,13 +120,16 @@ int co_config_drive(co_sdo_client_t *c, uint8_t node, const co_config_comm_t *co
         co_sdo_write_u32(c, node, 0x6060, 0, CIA402_MODE_CST, 1, err, err_len))
         return -1;
     for (uint8_t k = 1; k <= CO_PDO_DRIVE_RPDOS; k++)
-        if (co_config_pdo(c, node, false, k, co_pdo_drive_rpdo(k), CANOPEN_PDO_TT_EVENT, err,
-                          err_len))
+        if (n->rpdo[k - 1].count ? co_config_pdo(c, node, false, k, &n->rpdo[k - 1],
+                                                 CANOPEN_PDO_TT_EVENT, err, err_len)
+                                 : co_config_pdo_off(c, node, false, k, err, err_len))
             return -1;
     for (uint8_t k = 1; k <= CO_PDO_DRIVE_TPDOS; k++)
-        if (co_config_pdo(c, node, true, k, co_pdo_drive_tpdo(k),
-                          k == CO_PDO_EVENT_TPDO ? CANOPEN_PDO_TT_EVENT : CANOPEN_PDO_TT_SYNC, err,
-                          err_len))
+        if (n->tpdo[k - 1].count
+                ? co_config_pdo(c, node, true, k, &n->tpdo[k - 1],
+                                k == CO_PDO_EVENT_TPDO ? CANOPEN_PDO_TT_EVENT : CANOPEN_PDO_TT_SYNC,
+                                err, err_len)
+                : co_config_pdo_off(c, node, true, k, err, err_len))
             return -1;
     if (co_config_pdo_off(c, node, false, 4, err, err_len) ||
         co_config_pdo_off(c, node, true, 4, err, err_len))
@@ -100,14 +137,19 @@ int co_config_drive(co_sdo_client_t *c, uint8_t node, const co_config_comm_t *co
     return 0;
 }
 
-int co_config_source(co_sdo_client_t *c, uint8_t node, const co_config_comm_t *comm, char *err,
-                     size_t err_len)
+int co_config_source(co_sdo_client_t *c, const co_net_node_t *n, const co_config_comm_t *comm,
+                     char *err, size_t err_len)
 {
-    if (config_comm(c, node, comm, err, err_len))
+    uint32_t type;
+    if (n->has_device_type && (co_sdo_read_u32(c, n->id, 0x1000, 0, &type, err, err_len) ||
+                               check_device_type(n, type, err, err_len)))
+        return -1;
+    if (config_comm(c, n->id, comm, err, err_len))
         return -1;
     for (uint8_t k = 1; k <= CO_PDO_SOURCE_TPDOS; k++)
-        if (co_config_pdo(c, node, true, k, co_pdo_source_tpdo(k), CANOPEN_PDO_TT_SYNC, err,
-                          err_len))
+        if (n->tpdo[k - 1].count ? co_config_pdo(c, n->id, true, k, &n->tpdo[k - 1],
+                                                 CANOPEN_PDO_TT_SYNC, err, err_len)
+                                 : co_config_pdo_off(c, n->id, true, k, err, err_len))
             return -1;
     return 0;
 }

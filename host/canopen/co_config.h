@@ -10,6 +10,7 @@
 
 #include "common/link/canopen_pdo.h"
 #include "common/link/cia402.h"
+#include "host/canopen/co_net.h"
 #include "host/canopen/co_sdo_client.h"
 
 typedef struct {
@@ -26,13 +27,16 @@ int co_config_pdo(co_sdo_client_t *c, uint8_t node, bool tpdo, uint8_t n,
 int co_config_pdo_off(co_sdo_client_t *c, uint8_t node, bool tpdo, uint8_t n, char *err,
                       size_t err_len);
 
-/* A CiA 402 drive: device type profile 402 checked, communication objects, abort connection
- * option 0x6007 = 1 (fault), quick-stop option 0x605A = 2, hevlab's PDO layout; the rated torque
- * 0x6076 and the velocity unit read back into *scale (name from 0x1008 into name). */
-int co_config_drive(co_sdo_client_t *c, uint8_t node, const co_config_comm_t *comm,
+/* A CiA 402 drive n (its id, PDO maps, scaling, device type of its EDS/DCF): device type
+ * profile 402 checked (and equal to its EDS/DCF's), communication objects, abort connection
+ * option 0x6007 = 1 (fault), quick-stop option 0x605A = 2, the PDO maps; *scale is the bench
+ * file's (or EDS/DCF's) where given, else read back from 0x6076 (rated torque), 0x2101
+ * (velocity unit) and 0x2102 (increments); name from 0x1008 into name. */
+int co_config_drive(co_sdo_client_t *c, const co_net_node_t *n, const co_config_comm_t *comm,
                     cia402_scale_t *scale, char *name, size_t name_len, char *err, size_t err_len);
-/* The DC source: communication objects and its two TPDOs. */
-int co_config_source(co_sdo_client_t *c, uint8_t node, const co_config_comm_t *comm, char *err,
-                     size_t err_len);
+/* The DC source n: device type checked against its EDS/DCF's if one is named, communication
+ * objects, its two TPDOs. */
+int co_config_source(co_sdo_client_t *c, const co_net_node_t *n, const co_config_comm_t *comm,
+                     char *err, size_t err_len);
 
 #endif

@@ -29,8 +29,7 @@ static const char *access_name(co_access_t a)
 
 static int cmp_index(const void *a, const void *b)
 {
-    const co_od_entry_t *x = *(const co_od_entry_t *const *)a,
-                        *y = *(const co_od_entry_t *const *)b;
+    const co_od_entry_t *x = a, *y = b;
     if (x->index != y->index)
         return x->index < y->index ? -1 : 1;
     return x->sub < y->sub ? -1 : x->sub > y->sub;
@@ -47,21 +46,21 @@ static void write_var(FILE *f, const co_od_entry_t *e)
     fprintf(f, "PDOMapping=%d\n\n", e->mappable ? 1 : 0);
 }
 
-static void list(FILE *f, const char *section, const co_od_entry_t *const *e, size_t n, unsigned lo,
+static void list(FILE *f, const char *section, const co_od_entry_t *e, size_t n, unsigned lo,
                  unsigned hi, bool mandatory)
 {
     unsigned count = 0;
     for (size_t i = 0; i < n; i++) {
-        bool m = e[i]->index == 0x1000 || e[i]->index == 0x1001 || e[i]->index == 0x1018;
-        if (e[i]->sub == 0 && e[i]->index >= lo && e[i]->index <= hi && m == mandatory)
+        bool m = e[i].index == 0x1000 || e[i].index == 0x1001 || e[i].index == 0x1018;
+        if (e[i].sub == 0 && e[i].index >= lo && e[i].index <= hi && m == mandatory)
             count++;
     }
     fprintf(f, "[%s]\nSupportedObjects=%u\n", section, count);
     count = 0;
     for (size_t i = 0; i < n; i++) {
-        bool m = e[i]->index == 0x1000 || e[i]->index == 0x1001 || e[i]->index == 0x1018;
-        if (e[i]->sub == 0 && e[i]->index >= lo && e[i]->index <= hi && m == mandatory)
-            fprintf(f, "%u=0x%04X\n", ++count, e[i]->index);
+        bool m = e[i].index == 0x1000 || e[i].index == 0x1001 || e[i].index == 0x1018;
+        if (e[i].sub == 0 && e[i].index >= lo && e[i].index <= hi && m == mandatory)
+            fprintf(f, "%u=0x%04X\n", ++count, e[i].index);
     }
     fputc('\n', f);
 }
@@ -69,9 +68,9 @@ static void list(FILE *f, const char *section, const co_od_entry_t *const *e, si
 int co_eds_write(FILE *f, const co_slave_t *node, const char *file_name, const char *description)
 {
     size_t n = node->od.count;
-    const co_od_entry_t *e[CO_SLAVE_OD_MAX];
-    for (size_t i = 0; i < n; i++)
-        e[i] = &node->od.entry[i];
+    /* a sorted copy of the entries (sorting pointers made sizeof a pointer's: lint) */
+    co_od_entry_t e[CO_SLAVE_OD_MAX];
+    memcpy(e, node->od.entry, n * sizeof e[0]);
     qsort(e, n, sizeof e[0], cmp_index);
     const co_od_entry_t *name = co_od_find(&node->od, 0x1008, 0);
     fprintf(f,
@@ -93,38 +92,38 @@ int co_eds_write(FILE *f, const co_slave_t *node, const char *file_name, const c
     fprintf(f, "[OptionalObjects]\n");
     unsigned count = 0;
     for (size_t i = 0; i < n; i++)
-        if (e[i]->sub == 0 &&
-            !(e[i]->index == 0x1000 || e[i]->index == 0x1001 || e[i]->index == 0x1018) &&
-            (e[i]->index < 0x2000 || e[i]->index >= 0x6000))
+        if (e[i].sub == 0 &&
+            !(e[i].index == 0x1000 || e[i].index == 0x1001 || e[i].index == 0x1018) &&
+            (e[i].index < 0x2000 || e[i].index >= 0x6000))
             count++;
     fprintf(f, "SupportedObjects=%u\n", count);
     count = 0;
     for (size_t i = 0; i < n; i++)
-        if (e[i]->sub == 0 &&
-            !(e[i]->index == 0x1000 || e[i]->index == 0x1001 || e[i]->index == 0x1018) &&
-            (e[i]->index < 0x2000 || e[i]->index >= 0x6000))
-            fprintf(f, "%u=0x%04X\n", ++count, e[i]->index);
+        if (e[i].sub == 0 &&
+            !(e[i].index == 0x1000 || e[i].index == 0x1001 || e[i].index == 0x1018) &&
+            (e[i].index < 0x2000 || e[i].index >= 0x6000))
+            fprintf(f, "%u=0x%04X\n", ++count, e[i].index);
     fputc('\n', f);
     list(f, "ManufacturerObjects", e, n, 0x2000, 0x5FFF, false);
     for (size_t i = 0; i < n;) {
         size_t j = i;
-        while (j < n && e[j]->index == e[i]->index)
+        while (j < n && e[j].index == e[i].index)
             j++;
-        if (j - i == 1 && e[i]->sub == 0) {
-            fprintf(f, "[%04X]\n", e[i]->index);
-            write_var(f, e[i]);
+        if (j - i == 1 && e[i].sub == 0) {
+            fprintf(f, "[%04X]\n", e[i].index);
+            write_var(f, &e[i]);
         } else {
             /* a record: its name is sub-index 0's up to the colon */
             char rec[64];
-            snprintf(rec, sizeof rec, "%s", e[i]->name);
+            snprintf(rec, sizeof rec, "%s", e[i].name);
             char *colon = strchr(rec, ':');
             if (colon)
                 *colon = '\0';
-            fprintf(f, "[%04X]\nParameterName=%s\nObjectType=0x9\nSubNumber=%u\n\n", e[i]->index,
+            fprintf(f, "[%04X]\nParameterName=%s\nObjectType=0x9\nSubNumber=%u\n\n", e[i].index,
                     rec, (unsigned)(j - i));
             for (size_t k = i; k < j; k++) {
-                fprintf(f, "[%04Xsub%X]\n", e[k]->index, e[k]->sub);
-                write_var(f, e[k]);
+                fprintf(f, "[%04Xsub%X]\n", e[k].index, e[k].sub);
+                write_var(f, &e[k]);
             }
         }
         i = j;

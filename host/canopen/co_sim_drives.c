@@ -7,6 +7,7 @@
 #include <time.h>
 
 #include "host/canopen/co_frame.h"
+#include "host/canopen/co_pdo_layout.h"
 
 int co_sim_drives_create(co_sim_drives_t *h, const bench_plant_params_t *pp, uint32_t period_us,
                          can_bus_t *bus, const co_sim_drives_opts_t *opt, char *err, size_t err_len)
@@ -19,19 +20,43 @@ int co_sim_drives_create(co_sim_drives_t *h, const bench_plant_params_t *pp, uin
         h->opt = *opt;
     if (sim_bench_create(&h->sb, pp, period_us, err, err_len))
         return -1;
-    cia402_scale_t dm = {.rated_torque_nm = (float)pp->pmsm.loop.torque_max_nm,
-                         .velocity_unit_radps = CO_SIM_VELOCITY_UNIT_RADPS,
-                         .increments_per_rev = CO_SIM_INCREMENTS_PER_REV};
-    cia402_scale_t dy = dm;
-    dy.rated_torque_nm = (float)pp->dcm.loop.torque_max_nm;
-    if (co_sim_cia402_init(&h->dm, bus, CO_NODE_DM, "hevlab PMSM drive", &h->sb.dm, &dm, err,
-                           err_len) ||
-        co_sim_cia402_init(&h->dyno, bus, CO_NODE_DYNO, "hevlab DC dyno drive", &h->sb.dyno, &dy,
-                           err, err_len) ||
-        co_sim_source_init(&h->src, bus, CO_NODE_SOURCE, &h->sb.meter, err, err_len)) {
+    co_net_t defaults;
+    co_net_defaults(&defaults);
+    const co_net_t *net = h->opt.net ? h->opt.net : &defaults;
+    /* the scaling the bench file sets; else the peak torque as rated torque, 0.1 rpm, 4096 */
+    cia402_scale_t sc[2];
+    const double peak[2] = {pp->pmsm.loop.torque_max_nm, pp->dcm.loop.torque_max_nm};
+    for (int r = 0; r < 2; r++) {
+        const co_net_node_t *n = &net->node[r];
+        sc[r] = (cia402_scale_t){
+            .rated_torque_nm = (float)(n->rated_torque_nm > 0 ? n->rated_torque_nm : peak[r]),
+            .velocity_unit_radps = n->velocity_unit_radps > 0 ? (float)n->velocity_unit_radps
+                                                              : CO_SIM_VELOCITY_UNIT_RADPS,
+            .increments_per_rev = n->increments_per_rev > 0 ? (float)n->increments_per_rev
+                                                            : CO_SIM_INCREMENTS_PER_REV};
+    }
+    if (co_sim_cia402_init(&h->dm, bus, net->node[CO_NET_DM].id, "hevlab PMSM drive", &h->sb.dm,
+                           &sc[0], err, err_len) ||
+        co_sim_cia402_init(&h->dyno, bus, net->node[CO_NET_DYNO].id, "hevlab DC dyno drive",
+                           &h->sb.dyno, &sc[1], err, err_len) ||
+        co_sim_source_init(&h->src, bus, net->node[CO_NET_SOURCE].id, &h->sb.meter, err, err_len)) {
         sim_bench_destroy(&h->sb);
         return -1;
     }
+    /* the bench file's maps as the nodes' defaults (the master configures the same by SDO) */
+    co_slave_t *drive[2] = {&h->dm.node, &h->dyno.node};
+    for (int r = 0; r < 2; r++)
+        for (uint8_t k = 1; k <= CO_NET_PDOS; k++) {
+            co_slave_default_pdo(drive[r], false, k, CANOPEN_PDO_TT_EVENT,
+                                 &net->node[r].rpdo[k - 1]);
+            co_slave_default_pdo(drive[r], true, k,
+                                 k == CO_PDO_EVENT_TPDO ? CANOPEN_PDO_TT_EVENT
+                                                        : CANOPEN_PDO_TT_SYNC,
+                                 &net->node[r].tpdo[k - 1]);
+        }
+    for (uint8_t k = 1; k <= CO_PDO_SOURCE_TPDOS; k++)
+        co_slave_default_pdo(&h->src.node, true, k, CANOPEN_PDO_TT_SYNC,
+                             &net->node[CO_NET_SOURCE].tpdo[k - 1]);
     h->dm.inject_fault_us = h->opt.fault_at_us;
     h->stamped = !strncmp(can_bus_uri(bus), "mem:", 4);
     if (co_delay_init(&h->delay, h->opt.delay_us, h->opt.jitter_us, 777u)) {

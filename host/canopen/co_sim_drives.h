@@ -10,11 +10,13 @@
 
 #include "host/bench/sim_bench.h"
 #include "host/can/can_bus.h"
+#include "host/canopen/co_net.h"
 #include "host/canopen/co_delay.h"
 #include "host/canopen/co_sim_cia402.h"
 #include "host/canopen/co_sim_source.h"
 
-/* Node ids of the bench (project defaults; docs/hil.md). */
+/* Node ids of the bench (project defaults; docs/hil.md; the bench file's [canopen.*] sections
+ * may set others: host/canopen/co_net.h). */
 #define CO_NODE_DM 1u
 #define CO_NODE_DYNO 2u
 #define CO_NODE_SOURCE 3u
@@ -26,6 +28,7 @@
 typedef struct {
     double drop_fraction; /* fault injection: frames lost on their way in (0..1) */
     uint64_t fault_at_us; /* fault injection: the DM faults at this plant time (0 = never) */
+    const co_net_t *net;  /* node ids, PDO maps, scaling of the bench file (NULL = defaults) */
     /* fault injection: every frame held this long (+ a uniform 0..jitter draw) on its way in,
      * in order (host/canopen/co_delay; real time only) */
     uint32_t delay_us, jitter_us;

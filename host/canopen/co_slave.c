@@ -143,7 +143,7 @@ void co_slave_default_pdo(co_slave_t *s, bool tpdo, uint8_t n, uint8_t transmiss
         co_od_set(&s->od, mapi, (uint8_t)(k + 1), canopen_pdo_entry_pack(&map->entry[k]));
     co_od_set(&s->od, mapi, 0, map->count);
     uint32_t cob = co_od_get(&s->od, comm, 1) & ~CANOPEN_PDO_COB_INVALID;
-    co_od_set(&s->od, comm, 1, cob);
+    co_od_set(&s->od, comm, 1, map->count ? cob : cob | CANOPEN_PDO_COB_INVALID);
     co_od_set(&s->od, comm, 2, transmission);
 }
 
@@ -172,7 +172,8 @@ void co_slave_emcy(co_slave_t *s, uint16_t code, uint64_t now_us)
     co_slave_set(s, 0x1001, 0, reg);
     canopen_emcy_t e = {.node_id = s->node_id, .error_code = code, .error_register = reg};
     canopen_msg_t m;
-    canopen_emcy_encode(&m, &e);
+    if (canopen_emcy_encode(&m, &e) != CANOPEN_OK)
+        return; /* an invalid node id: nothing to send */
     send(s, &m);
 }
 

@@ -51,7 +51,8 @@ int co_slave_init(co_slave_t *s, can_bus_t *bus, uint8_t node_id, uint32_t devic
                   const char *name, const co_od_entry_t *app_entries, unsigned app_count,
                   const co_slave_app_t *app);
 
-/* Sets a default PDO (enabled, the node's default COB-id, a transmission type, a map). */
+/* Sets a default PDO (enabled, the node's default COB-id, a transmission type, a map; a map of
+ * no entries leaves the PDO disabled). */
 void co_slave_default_pdo(co_slave_t *s, bool tpdo, uint8_t n, uint8_t transmission,
                           const canopen_pdo_map_t *map);
 

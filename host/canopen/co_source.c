@@ -13,21 +13,38 @@ static void on_pdo(void *ctx, const canopen_msg_t *msg, uint64_t now_us)
     (void)now_us;
     canopen_cob_t c = canopen_cob_classify(msg->cob_id);
     uint32_t v[CANOPEN_PDO_ENTRIES_MAX];
-    if (c.pdo_number < 1 || c.pdo_number > CO_PDO_SOURCE_TPDOS ||
-        canopen_pdo_unpack(co_pdo_source_tpdo(c.pdo_number), msg, v)) {
+    const canopen_pdo_map_t *map = c.pdo_number >= 1 && c.pdo_number <= CO_PDO_SOURCE_TPDOS
+                                       ? &s->tpdo[c.pdo_number - 1]
+                                       : NULL;
+    if (!map || !map->count || canopen_pdo_unpack(map, msg, v)) {
         s->bad_pdos++;
         s->m->malformed++;
         return;
     }
+    for (unsigned k = 0; k < map->count; k++) {
+        switch (map->entry[k].index) {
+        case 0x2000:
+            s->voltage_v = (double)(uint16_t)v[k] * CO_SOURCE_VOLTAGE_V_PER_COUNT;
+            break;
+        case 0x2001:
+            s->current_a = (double)(int16_t)v[k] * CO_SOURCE_CURRENT_A_PER_COUNT;
+            break;
+        case 0x2002:
+            s->consumed_j = (double)v[k] * CO_SOURCE_ENERGY_J_PER_COUNT;
+            break;
+        case 0x2003:
+            s->recovered_j = (double)(int32_t)v[k] * CO_SOURCE_ENERGY_J_PER_COUNT;
+            break;
+        case 0x2004:
+            s->power_w = (double)(int32_t)v[k] * CO_SOURCE_POWER_W_PER_COUNT;
+            break;
+        default:
+            break;
+        }
+    }
     if (c.pdo_number == 1) {
-        s->voltage_v = (double)(uint16_t)v[0] * CO_SOURCE_VOLTAGE_V_PER_COUNT;
-        s->current_a = (double)(int16_t)v[1] * CO_SOURCE_CURRENT_A_PER_COUNT;
-        s->power_w = (double)(int32_t)v[2] * CO_SOURCE_POWER_W_PER_COUNT;
         s->tpdo1_sync = s->sync_no;
         s->got = true;
-    } else {
-        s->consumed_j = (double)v[0] * CO_SOURCE_ENERGY_J_PER_COUNT;
-        s->recovered_j = (double)(int32_t)v[1] * CO_SOURCE_ENERGY_J_PER_COUNT;
     }
 }
 
@@ -55,6 +72,7 @@ int co_source_bind(co_source_t *src, co_master_t *m, uint8_t node, bench_meter_t
     memset(src, 0, sizeof *src);
     src->m = m;
     src->node = node;
+    src->tpdo = co_pdo_source_tpdo(1); /* the defaults; the rig sets the bench file's */
     if (!co_master_add_node(m, node, "DC source", on_pdo, src))
         return -1;
     *out = (bench_meter_t){.ctx = src, .read = meter_read};

@@ -6,6 +6,7 @@
 #include <stdbool.h>
 #include <stdint.h>
 
+#include "common/link/canopen_pdo.h"
 #include "host/bench/bench_sample.h"
 #include "host/canopen/co_master.h"
 
@@ -15,6 +16,7 @@ typedef struct {
     double voltage_v, current_a, power_w, consumed_j, recovered_j;
     uint64_t sync_no, tpdo1_sync, missed, bad_pdos;
     bool got;
+    const canopen_pdo_map_t *tpdo; /* its TPDO1/TPDO2 maps: co_pdo_layout's or the bench file's */
 } co_source_t;
 
 /* Registers the node with the master and fills the meter (src must outlive it). */

@@ -9,6 +9,7 @@
 #include "host/bench/bench_session.h"
 #include "host/can/can_capture.h"
 #include "host/cli/cli.h"
+#include "host/files/canopen_file.h"
 #include "host/hil/hil_rig.h"
 #include "host/util/host_error.h"
 
@@ -315,6 +316,11 @@ int cmd_bench(int argc, char **argv)
     int rc = parse_opts(argc - 1, argv + 1, &o, run ? &h : NULL);
     if (rc)
         return rc;
+    static co_net_t net; /* the bench file's [canopen*]: node ids, PDO maps, scaling, EDS/DCF */
+    char nerr[1024];
+    if (run && canopen_file_load(o.bench, &net, nerr, sizeof nerr))
+        return cli_usage_error("%s", nerr);
+    h.net = &net;
     /* the bench file's [hil] section: bench run's limits and guard thresholds */
     char lerr[512];
     if (run && hil_limits_load(o.bench, &h.limits, lerr, sizeof lerr))

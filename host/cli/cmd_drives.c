@@ -11,6 +11,7 @@
 #include "host/canopen/co_eds.h"
 #include "host/canopen/co_sim_drives.h"
 #include "host/cli/cli.h"
+#include "host/files/canopen_file.h"
 #include "host/files/plant_file.h"
 #include "host/files/vehicle_file.h"
 #include "host/util/host_error.h"
@@ -32,13 +33,15 @@ static void drives_help(FILE *f)
         "       hevlab drives eds --out DIR\n\n"
         "sim: puts the simulated bench on the bus as three CANopen nodes (docs/hil.md): the PMSM\n"
         "drive (node 1) and the DC dynamometer drive (node 2), CiA 402, over one shaft plant, and\n"
-        "the DC source (node 3) with its energy meter. Each SYNC advances the plant by one\n"
+        "the DC source (node 3) with its energy meter; the bench file's [canopen.dm],\n"
+        "[canopen.dyno], [canopen.source] sections may set other node ids, PDO maps and scaling\n"
+        "(the same bench run reads). Each SYNC advances the plant by one\n"
         "period; when the SYNCs stop the plant runs on the wall clock and the drives' own\n"
         "timeouts (RPDO 100 ms, master heartbeat) bring them to quick stop. Runs until SIGINT.\n"
         "eds: writes the three nodes' EDS files (CiA 306) into DIR.\n\n"
         "options:\n"
         "  --bus URI          socketcan:IFACE, udp:GROUP[:PORT] or mem:NAME\n"
-        "  --bench FILE       bench file (the plant sections)\n"
+        "  --bench FILE       bench file (the plant and [canopen*] sections)\n"
         "  --period-ms MS     the master's SYNC period (default 10)\n"
         "  --shaft torsional|rigid   override the file's [shaft] model\n"
         "  --drop-pct P       lose P % of the received frames (fault injection)\n"
@@ -120,8 +123,10 @@ static int drives_sim(int argc, char **argv)
     char err[512];
     vehicle_params_t v;
     bench_plant_params_t pp;
+    static co_net_t net; /* the same node ids, maps and scaling as bench run takes */
     if (vehicle_load(bench, &v, err, sizeof err) ||
-        plant_file_load(bench, &v, &pp, err, sizeof err))
+        plant_file_load(bench, &v, &pp, err, sizeof err) ||
+        canopen_file_load(bench, &net, err, sizeof err))
         return cli_usage_error("%s", err);
     if (shaft)
         pp.shaft.rigid = !strcmp(shaft, "rigid");
@@ -136,7 +141,8 @@ static int drives_sim(int argc, char **argv)
     co_sim_drives_opts_t opt = {.drop_fraction = drop_pct / 100.0,
                                 .fault_at_us = (uint64_t)(fault_at_s * 1e6),
                                 .delay_us = (uint32_t)llround(delay_ms * 1000.0),
-                                .jitter_us = (uint32_t)llround(jitter_ms * 1000.0)};
+                                .jitter_us = (uint32_t)llround(jitter_ms * 1000.0),
+                                .net = &net};
     if (co_sim_drives_create(&h, &pp, (uint32_t)llround(period_ms * 1000.0), bus, &opt, err,
                              sizeof err)) {
         fprintf(stderr, "hevlab: drives sim: %s\n", err);

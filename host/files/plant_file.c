@@ -80,10 +80,11 @@ static const ini_key_t plant_keys[] = {
     W("solver", "max_steps", INI_LONG, p.max_steps_per_interval, 10, 1e9),
 };
 
-/* The sections of plant_keys, and [hil] (host/files/hil_limits_file): the vehicle loader
- * skips them. */
-const char *const plant_file_sections[] = {"pmsm",      "dcm",    "shaft", "inverter",
-                                           "dc_source", "solver", "hil",   NULL};
+/* The sections of plant_keys, and [hil] (host/files/hil_limits_file) and the CANopen ones
+ * (host/files/canopen_file): the vehicle loader skips them. */
+const char *const plant_file_sections[] = {
+    "pmsm", "dcm",     "shaft",      "inverter",     "dc_source",      "solver",
+    "hil",  "canopen", "canopen.dm", "canopen.dyno", "canopen.source", NULL};
 
 /* This loader's wording (the shell suites check parts of it); the rest is the default. */
 static void plant_message(const ini_issue_t *is, char *msg, size_t len)

@@ -125,7 +125,13 @@ static int rig_open(void *ctx, const vehicle_params_t *v, const bench_plant_para
             return -1;
         r->have_cap = true;
     }
-    co_master_init(&r->m, r->bus, CO_NODE_MASTER);
+    if (r->o.net)
+        r->net = *r->o.net;
+    else
+        co_net_defaults(&r->net);
+    const co_net_node_t *nd = r->net.node;
+    r->o.sim.net = &r->net;
+    co_master_init(&r->m, r->bus, r->net.master_id);
     r->m.heartbeat_period_ms = r->o.master_heartbeat_ms;
     if (r->o.sim_drives) {
         if (can_bus_open(&r->sim_bus, r->o.bus_uri, &bo, err, err_len) ||
@@ -140,24 +146,29 @@ static int rig_open(void *ctx, const vehicle_params_t *v, const bench_plant_para
     }
     cia402_scale_t unset = {
         .rated_torque_nm = 1.0f, .velocity_unit_radps = 1.0f, .increments_per_rev = 1.0f};
-    cia402_drive_init(&r->dm, &r->m, CO_NODE_DM, "DM drive", &unset);
-    cia402_drive_init(&r->dyno, &r->m, CO_NODE_DYNO, "dyno drive", &unset);
+    cia402_drive_init(&r->dm, &r->m, nd[CO_NET_DM].id, "DM drive", &unset);
+    cia402_drive_init(&r->dyno, &r->m, nd[CO_NET_DYNO].id, "dyno drive", &unset);
+    r->dm.rpdo = nd[CO_NET_DM].rpdo;
+    r->dm.tpdo = nd[CO_NET_DM].tpdo;
+    r->dyno.rpdo = nd[CO_NET_DYNO].rpdo;
+    r->dyno.tpdo = nd[CO_NET_DYNO].tpdo;
     if (cia402_drive_bind(&r->dm, &r->dm_if) || cia402_drive_bind(&r->dyno, &r->dyno_if) ||
-        co_source_bind(&r->src, &r->m, CO_NODE_SOURCE, &r->meter)) {
+        co_source_bind(&r->src, &r->m, nd[CO_NET_SOURCE].id, &r->meter)) {
         snprintf(err, err_len, "too many nodes");
         return -1;
     }
+    r->src.tpdo = nd[CO_NET_SOURCE].tpdo;
     if (co_master_boot(&r->m, r->o.boot_timeout_ms, err, err_len))
         return -1;
     co_config_comm_t comm = {.period_us = period_us,
                              .heartbeat_ms = r->o.node_heartbeat_ms,
-                             .master_id = CO_NODE_MASTER,
+                             .master_id = r->net.master_id,
                              .master_timeout_ms = r->o.master_timeout_ms};
-    if (co_config_drive(&r->m.sdo, CO_NODE_DM, &comm, &r->dm.scale, r->names[0], sizeof r->names[0],
-                        err, err_len) ||
-        co_config_drive(&r->m.sdo, CO_NODE_DYNO, &comm, &r->dyno.scale, r->names[1],
+    if (co_config_drive(&r->m.sdo, &nd[CO_NET_DM], &comm, &r->dm.scale, r->names[0],
+                        sizeof r->names[0], err, err_len) ||
+        co_config_drive(&r->m.sdo, &nd[CO_NET_DYNO], &comm, &r->dyno.scale, r->names[1],
                         sizeof r->names[1], err, err_len) ||
-        co_config_source(&r->m.sdo, CO_NODE_SOURCE, &comm, err, err_len))
+        co_config_source(&r->m.sdo, &nd[CO_NET_SOURCE], &comm, err, err_len))
         return -1;
     for (unsigned i = 0; i < r->m.nodes; i++)
         r->m.node[i].heartbeat_timeout_ms = 3u * r->o.node_heartbeat_ms;

@@ -13,6 +13,7 @@
 #include "host/can/can_bus.h"
 #include "host/canopen/cia402_drive.h"
 #include "host/canopen/co_master.h"
+#include "host/canopen/co_net.h"
 #include "host/canopen/co_sim_drives.h"
 #include "host/canopen/co_source.h"
 #include "host/canopen/co_sync.h"
@@ -30,8 +31,10 @@ typedef struct {
     uint16_t master_heartbeat_ms; /* the master's heartbeat (default 20) */
     uint16_t master_timeout_ms;   /* the drives' consumer time for it (default 100) */
     uint16_t node_heartbeat_ms;   /* the nodes' heartbeats (default 50) */
-    hil_limits_t limits;          /* the bench file's [hil] section (co_sync_set_limits) */
-    const char *capture;          /* --capture FILE (.log or .pcap), or NULL */
+    const co_net_t *net; /* node ids, PDO maps, scaling: the bench file's [canopen*] (NULL: the
+                          * defaults); the in-process simulated drives get the same */
+    hil_limits_t limits; /* the bench file's [hil] section (co_sync_set_limits) */
+    const char *capture; /* --capture FILE (.log or .pcap), or NULL */
     /* E-stops, taken at each tick: a signal number set by a handler, the live input's latch */
     volatile sig_atomic_t *signal;
     const bench_estop_t *estop;
@@ -53,6 +56,7 @@ typedef struct {
     bool have_cap;
     bool estopped, finished;
     uint32_t period_us;
+    co_net_t net; /* the network the rig was opened with */
     bool sched_fifo, mlocked;
     char names[3][33];
 } hil_rig_t;
