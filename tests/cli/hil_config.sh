@@ -66,6 +66,37 @@ expect_exit "no drives: the boot-up timeout names nodes 5, 6, 7" 1 \
   "$H" bench run --bus mem:cfgmiss --bench "$T/moved.ini" --cycle udds --duration 1 \
   --out "$T/miss" --boot-timeout-ms 50
 
+# drives sim and bench run as two processes on udp: (a private network namespace, as root, as
+# tests/cli/hil_udp.sh does) read the same moved ids and maps from the file: 10 s of UDDS in
+# real time, energies within 0.5 % of the lockstep run of the same file
+{ cat "$T/moved.ini"; printf '\n[hil]\ntpdo_timeout_syncs = 5\n'; } >"$T/moved_rt.ini"
+"$H" bench run --bus mem:cfg10 --drives sim --bench "$T/moved_rt.ini" --cycle udds --duration 10 \
+  --out "$T/lock10" --no-plots >/dev/null 2>"$T/lock10.err" || no "lockstep 10 s of the moved ids"
+if [ "$(id -u)" != 0 ] || ! command -v unshare >/dev/null 2>&1 || ! command -v ip >/dev/null 2>&1; then
+  no "two processes on udp: needs root, unshare and ip for a private network namespace (make deps)"
+else
+  unshare -n sh -c '
+    ip link set lo up && ip link set lo multicast on && ip route add 224.0.0.0/4 dev lo || exit 3
+    "$1" drives sim --bus udp:239.74.163.3 --bench "$2" >"$3/drives10.log" 2>&1 &
+    dp=$!
+    sleep 0.3
+    "$1" bench run --bus udp:239.74.163.3 --bench "$2" --cycle udds --duration 10 \
+      --out "$3/rt10" --no-plots >"$3/rt10.out" 2>"$3/rt10.err"
+    rc=$?
+    kill -INT $dp; wait $dp
+    exit $rc' sh "$H" "$T/moved_rt.ini" "$T"
+  rc=$?
+  python3 - "$T/lock10" "$T/rt10" <<'PY' && [ $rc -eq 0 ] && ok "drives sim + bench run on udp: with nodes 5, 6, 7 from the same file: 10 s, energies as in lockstep" || no "drives sim + bench run on udp with the moved ids (rc=$rc: $(head -c 300 "$T/rt10.err"))"
+import json, sys
+sa, sb = (json.load(open(d + "/summary.json")) for d in sys.argv[1:3])
+h = sb["hil"]
+assert not h["tripped"] and h["syncs"] >= 1000, h
+for k in ("consumed", "recovered"):
+    x, y = sa["energy_wh"][k], sb["energy_wh"][k]
+    assert abs(y - x) <= 5e-3 * abs(x) + 0.01, (k, x, y)
+PY
+fi
+
 # an EDS for the DM (its dictionary checks the maps; its 0x2101/0x2102 are the scaling) and a
 # DCF for the dyno (its NodeID 6 and its ParameterValue of 0x6076 are used)
 cp "$BENCH" "$T/eds.ini"
