@@ -11,7 +11,7 @@
 #include "host/util/decimal.h"
 #include "host/util/host_error.h"
 
-int cli_usage_error(const char *fmt, ...)
+void cli_usage_message(const char *fmt, ...)
 {
     va_list ap;
     va_start(ap, fmt);
@@ -19,7 +19,6 @@ int cli_usage_error(const char *fmt, ...)
     vfprintf(stderr, fmt, ap);
     fputc('\n', stderr);
     va_end(ap);
-    return EXIT_BAD_INPUT;
 }
 
 bool cli_wants_help(int argc, char **argv)

@@ -4,6 +4,8 @@
 
 #include <stdbool.h>
 
+#include "host/util/host_error.h"
+
 /* A subcommand: argv[0] is the subcommand word. Returns the process exit status. */
 typedef struct {
     const char *name;    /* "cycle", "road", "bench", ... */
@@ -14,8 +16,12 @@ typedef struct {
 /* The table lives in host/cli/commands.c: one line per subcommand. */
 extern const cli_command_t cli_commands[];
 
-/* Prints "hevlab: message" on stderr and returns EXIT_BAD_INPUT. */
-int cli_usage_error(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
+/* Prints "hevlab: message" on stderr. */
+void cli_usage_message(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
+/* cli_usage_message, then EXIT_BAD_INPUT as the expression's value: a macro, so that the status is
+ * visible where it is returned (clang-tidy's analyzer took an unknown function's status for 0 and
+ * followed paths that cannot happen). */
+#define cli_usage_error(...) (cli_usage_message(__VA_ARGS__), EXIT_BAD_INPUT)
 /* True if argv has -h or --help. */
 bool cli_wants_help(int argc, char **argv);
 /* Strict number parsing: the whole string must be a finite decimal number (host/util/decimal.h:

@@ -133,7 +133,7 @@ static int parse_args(const char *cmd, int argc, char **argv, const arg_spec_t *
                 (s->integer && x != floor(x)))
                 return cli_usage_error("can %s: %s '%s' is not %s %g..%g", cmd, w, v,
                                        s->integer ? "a whole number" : "a number", s->min, s->max);
-            *(double *)field = x;
+            memcpy(field, &x, sizeof x); /* the member at s->offset is a double */
         } else if (!a->bus && max_words > 0) {
             a->bus = w;
         } else if (a->bus && max_words > 1) {
@@ -333,7 +333,8 @@ static int can_send(int argc, char **argv)
     }
     catch_signals();
     int status = EXIT_OK;
-    for (double r = 0; r < a.repeat && status == EXIT_OK && !can_stop; r++)
+    long repeat = (long)a.repeat; /* a whole number 1..1e9 (parse_args) */
+    for (long r = 0; r < repeat && status == EXIT_OK && !can_stop; r++)
         for (int i = 0; i < a.nframes && !can_stop; i++) {
             if ((r > 0 || i > 0))
                 sleep_ms(a.gap_ms);

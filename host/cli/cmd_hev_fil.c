@@ -194,15 +194,15 @@ static int parse(int argc, char **argv, fil_opts_t *o, fil_config_t *c)
         else if (!strcmp(a, "--garbage-at"))
             rc = num(a, v, 0, 100000, &c->garbage_at_s);
         else if (!strcmp(a, "--garbage-bytes")) {
-            rc = num(a, v, 1, 1000000, &d);
-            c->garbage_bytes = (uint32_t)d;
+            if (!(rc = num(a, v, 1, 1000000, &d)))
+                c->garbage_bytes = (uint32_t)d;
         } else if (!strcmp(a, "--steps"))
             c->steps_path = v;
         else if (!strcmp(a, "--profile"))
             c->profile_path = v;
         else if (!strcmp(a, "--profile-min")) {
-            rc = num(a, v, 0, 1000000, &d);
-            c->profile_min_cycles = (int32_t)d;
+            if (!(rc = num(a, v, 0, 1000000, &d)))
+                c->profile_min_cycles = (int32_t)d;
         } else
             return cli_usage_error("hev fil: unknown argument '%s' (hevlab hev fil --help)", a);
         if (rc)

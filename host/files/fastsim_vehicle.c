@@ -313,7 +313,7 @@ int fastsim_vehicle_import(const char *csv_path, const fastsim_pick_t *pick, FIL
     if (default_map) {
         memcpy(perc, fs_perc, sizeof fs_perc);
         default_curve(x[C_MC_KW], eff);
-        ne = np = 11;
+        ne = 11; /* the default curve: 11 points of perc and eff */
     } else if (np != ne) {
         at_fail(&c, pf, "mc_pwr_out_perc has not as many points as mc_eff_map%s%s", "", "");
         goto done;

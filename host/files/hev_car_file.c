@@ -37,7 +37,7 @@ static void store_ms(void *dst, double ms)
 #define C_U32(f) .type = INI_U32, .offset = offsetof(hev_load_ctx_t, car.f)
 #define K(sec, k, dest, lo, hi)                                                                    \
     {                                                                                              \
-        .section = sec, .key = k, dest, .min = lo, .max = hi                                       \
+        .section = (sec), .key = (k), dest, .min = (lo), .max = (hi)                               \
     }
 
 static const ini_key_t hev_keys[] = {

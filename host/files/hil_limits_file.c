@@ -9,7 +9,8 @@
 #define HO(field) offsetof(hil_limits_t, field)
 #define HR(k, type_, field, lo, hi)                                                                \
     {                                                                                              \
-        .section = "hil", .key = k, .type = type_, .offset = HO(field), .min = lo, .max = hi       \
+        .section = "hil", .key = (k), .type = (type_), .offset = HO(field), .min = (lo),           \
+        .max = (hi)                                                                                \
     }
 
 static const ini_key_t hil_keys[] = {

@@ -76,18 +76,19 @@ static const ini_name_t eff_axes[] = {
 /* a float key of vehicle_params_t */
 #define F(sec, k, field, lo, hi)                                                                   \
     {                                                                                              \
-        .section = sec, .key = k, .type = INI_FLOAT, .offset = VO(field), .min = lo, .max = hi     \
+        .section = (sec), .key = (k), .type = INI_FLOAT, .offset = VO(field), .min = (lo),         \
+        .max = (hi)                                                                                \
     }
 /* the same with a loader mark / a unit conversion */
 #define FM(sec, k, field, lo, hi, m)                                                               \
     {                                                                                              \
-        .section = sec, .key = k, .type = INI_FLOAT, .offset = VO(field), .min = lo, .max = hi,    \
-        .mark = m                                                                                  \
+        .section = (sec), .key = (k), .type = INI_FLOAT, .offset = VO(field), .min = (lo),         \
+        .max = (hi), .mark = (m)                                                                   \
     }
 #define FS(sec, k, field, lo, hi, fn)                                                              \
     {                                                                                              \
-        .section = sec, .key = k, .type = INI_FLOAT, .offset = VO(field), .min = lo, .max = hi,    \
-        .store = fn                                                                                \
+        .section = (sec), .key = (k), .type = INI_FLOAT, .offset = VO(field), .min = (lo),         \
+        .max = (hi), .store = (fn)                                                                 \
     }
 
 static const ini_key_t vehicle_keys[] = {

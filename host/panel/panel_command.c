@@ -12,7 +12,7 @@
 static const char *printable(const char *s, char *out, size_t n)
 {
     size_t i = 0;
-    for (; s[i] && i < 40 && i + 1 < n; i++)
+    for (; i < 40 && i + 1 < n && s[i]; i++)
         out[i] = (unsigned char)s[i] < 0x20 || s[i] == 0x7f ? '?' : s[i];
     out[i] = '\0';
     return out;

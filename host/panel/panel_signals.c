@@ -151,10 +151,14 @@ const panel_signal_t *panel_signals(sample_kind_t kind, size_t *count)
 static bool add(char *buf, size_t len, size_t *n, const char *fmt, int prec, const char *str,
                 double v)
 {
-    /* fmt is a %s format when str is given, else a %.*f one (cppcheck pairs it with both): */
-    /* cppcheck-suppress [invalidPrintfArgType_s,wrongPrintfScanfArgNum] */
-    int k =
-        str ? snprintf(buf + *n, len - *n, fmt, str) : snprintf(buf + *n, len - *n, fmt, prec, v);
+    /* fmt is a %s format when str is given, else a %.*f one (cppcheck pairs it with both) */
+    int k;
+    if (str)
+        // cppcheck-suppress [invalidPrintfArgType_s,wrongPrintfScanfArgNum]
+        k = snprintf(buf + *n, len - *n, fmt, str);
+    else
+        // cppcheck-suppress [invalidPrintfArgType_s,wrongPrintfScanfArgNum]
+        k = snprintf(buf + *n, len - *n, fmt, prec, v);
     if (k < 0 || (size_t)k >= len - *n)
         return false;
     *n += (size_t)k;

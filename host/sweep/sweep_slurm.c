@@ -63,7 +63,8 @@ static int run_capture(char *const argv[], char *out, size_t len)
     close(fds[1]);
     size_t n = 0;
     ssize_t r;
-    char sink[256];
+    char sink[256]; /* what does not fit in out: read into and dropped, never read from */
+    // cppcheck-suppress legacyUninitvar ; read() writes sink, it is not read
     while ((r = read(fds[0], n + 1 < len ? out + n : sink,
                      n + 1 < len ? len - 1 - n : sizeof sink)) > 0 ||
            (r < 0 && errno == EINTR))
