@@ -33,13 +33,29 @@ static char *slurp(const ctx_t *c, size_t *len)
         snprintf(c->err, c->err_len, "%s: cannot open: %s", c->path, why);
         return NULL;
     }
-    char *buf = malloc(CSV_MAX_FILE_BYTES + 1);
+    /* grown as the file is read (64 KiB, doubling): an 8 MiB buffer for every file held the fuzz
+     * target at 9 files/s under ASan; one more byte than the limit shows a file over it */
+    size_t cap = 64u << 10, n = 0;
+    char *buf = malloc(cap + 1);
+    while (buf) {
+        n += fread(buf + n, 1, cap - n, f);
+        if (n < cap || ferror(f) || cap > CSV_MAX_FILE_BYTES)
+            break;
+        size_t next = 2 * cap > CSV_MAX_FILE_BYTES ? CSV_MAX_FILE_BYTES + 1u : 2 * cap;
+        char *grown = realloc(buf, next + 1);
+        if (!grown) {
+            free(buf);
+            buf = NULL;
+        } else {
+            buf = grown;
+            cap = next;
+        }
+    }
     if (!buf) {
         fclose(f);
         fail(c, 0, 0, "out of memory");
         return NULL;
     }
-    size_t n = fread(buf, 1, CSV_MAX_FILE_BYTES + 1, f);
     int read_err = ferror(f) ? errno : 0;
     fclose(f);
     if (read_err) {
