@@ -2,7 +2,8 @@
 # make demo: runs the demonstration into RESULTS (default results/) and writes RESULTS/report.md.
 #   host/scripts/demo.sh BUILD RESULTS
 # Sections: the backward calculation of benches A and B (this script), then the sections of the
-# simulated bench, the small hybrid car, firmware-in-the-loop and fidelity (FASTSim) when their scripts exist.
+# simulated bench, the HIL host's CANopen path, the small hybrid car, firmware-in-the-loop, fidelity
+# (FASTSim) and sweeps when their scripts exist.
 set -eu
 build="$1"
 out="$2"
@@ -74,7 +75,7 @@ for t in a_off a_on b_off b_on; do
     "$(json_get "$j" energy_wh friction)"
 done
 
-for part in bench hev fil fidelity sweep; do
+for part in bench hil hev fil fidelity sweep; do
   script="$here/demo_$part.sh"
   if [ -f "$script" ]; then
     echo
