@@ -7,10 +7,12 @@
 # master killed. Each ends in the safe state of docs/hil.md. HIL_UDP_DURATION (default 300 s of
 # UDDS) sets the long normal run.
 # The runs that must complete (the normal run, garbage, a small delay) use bench A with
-# [hil] tpdo_timeout_syncs = 5: on this loaded 2-core VM a SCHED_FIFO process still sees stalls of
-# up to 30 ms (hypervisor steal; the network softirq deferred to ksoftirqd, which is SCHED_OTHER),
-# and the default of 2 SYNCs tripped a 300 s run at 134 s with load 17 (docs/hil.md). The trip
-# cases keep the default (2 SYNCs): the documented safety is what they check.
+# [hil] tpdo_timeout_syncs = 10 (100 ms, the drives' own RPDO timeout): on this loaded 2-core VM
+# a SCHED_FIFO process still sees stalls of up to 30 ms (hypervisor steal; the network softirq
+# deferred to ksoftirqd, which is SCHED_OTHER); the default of 2 SYNCs tripped a 300 s run at
+# 134 s with load 17, and 5 SYNCs a run beside another HIL run (docs/hil.md). Frames lost are
+# gated on the observer's counts. The trip cases keep the default (2 SYNCs): the documented
+# safety is what they check.
 set -u
 if [ "${HIL_NETNS:-}" != 1 ]; then
   if [ "$(id -u)" != 0 ] || ! command -v unshare >/dev/null 2>&1 || ! command -v ip >/dev/null 2>&1; then
@@ -36,7 +38,7 @@ $PY -c "import can" 2>/dev/null && ok "python3-can importable" || { no "python3-
 # python process at normal priority lost 3 % of the SYNCs of a 300 s run under load 17
 if chrt -f 60 true 2>/dev/null; then OBS="chrt -f 60 $OBS"; fi
 CI="$T/bench_ci.ini"
-{ cat "$(dirname "$0")/../../data/vehicles/bench_a.ini"; printf '\n[hil]\ntpdo_timeout_syncs = 5\n'; } >"$CI"
+{ cat "$(dirname "$0")/../../data/vehicles/bench_a.ini"; printf '\n[hil]\ntpdo_timeout_syncs = 10\n'; } >"$CI"
 
 DP=""
 BENCH=bench_a
