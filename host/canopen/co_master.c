@@ -98,7 +98,11 @@ static void dispatch(co_master_t *m, const canopen_msg_t *msg, uint64_t now_us)
                 co_master_trip(m, now_us, CANOPEN_EMCY_COMMUNICATION,
                                "%s (node %u) booted again during the run (reset or power loss)",
                                n->name, n->id);
-        } else if (m->running && st != CANOPEN_NMT_STATE_OPERATIONAL) {
+        } else if (st == CANOPEN_NMT_STATE_OPERATIONAL) {
+            n->operational = true;
+        } else if (m->running && n->operational) {
+            /* before its first operational heartbeat a node's pre-operational ones may still be
+             * in flight after the NMT start (a delaying link): the poll's start window covers it */
             co_master_trip(m, now_us, CANOPEN_EMCY_COMMUNICATION,
                            "%s (node %u) left operational (NMT state 0x%02X)", n->name, n->id, st);
         }
@@ -166,9 +170,12 @@ static void other_frame(void *ctx, const canopen_msg_t *msg)
 
 int co_master_start(co_master_t *m, uint64_t now_us)
 {
-    for (unsigned i = 0; i < m->nodes; i++)
+    for (unsigned i = 0; i < m->nodes; i++) {
         m->node[i].heartbeat_us = now_us;
+        m->node[i].operational = false;
+    }
     m->now_us = now_us;
+    m->start_us = now_us;
     m->running = true;
     return co_master_nmt(m, CANOPEN_NMT_START, 0);
 }
@@ -212,6 +219,12 @@ void co_master_poll(co_master_t *m, uint64_t now_us)
             co_master_trip(m, now_us, CANOPEN_EMCY_HEARTBEAT,
                            "no heartbeat from %s (node %u) for %u ms", n->name, n->id,
                            n->heartbeat_timeout_ms);
+        else if (n->heartbeat_timeout_ms && !n->operational &&
+                 now_us - m->start_us > (uint64_t)n->heartbeat_timeout_ms * 1000u)
+            co_master_trip(m, now_us, CANOPEN_EMCY_COMMUNICATION,
+                           "%s (node %u) not operational %u ms after the NMT start (NMT state "
+                           "0x%02X)",
+                           n->name, n->id, n->heartbeat_timeout_ms, (unsigned)n->nmt);
     }
 }
 

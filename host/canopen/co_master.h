@@ -22,6 +22,7 @@ typedef struct {
     void *ctx;
     canopen_nmt_state_t nmt;       /* from its heartbeat */
     bool seen, booted;             /* a heartbeat / a boot-up was received */
+    bool operational;              /* its heartbeat said operational since the NMT start */
     uint64_t heartbeat_us;         /* last heartbeat (master time) */
     uint32_t heartbeat_timeout_ms; /* 0 = not consumed */
     uint64_t emcys;
@@ -36,7 +37,8 @@ typedef struct {
     co_sdo_client_t sdo;
     co_master_node_t node[CO_MASTER_NODES];
     unsigned nodes;
-    bool running; /* NMT start sent: the guard is armed */
+    bool running;      /* NMT start sent: the guard is armed */
+    uint64_t start_us; /* when the NMT start was sent */
     /* the health guard: the first trip latches (cause in words, an error code for 0x603F) */
     bool tripped;
     uint16_t trip_code;

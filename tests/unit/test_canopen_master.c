@@ -3,7 +3,8 @@
  * sends RPDO1 last with the fault-reset edge, reports TPDO timeout, EMCY and overspeed trips as
  * fault and then commands quick stop; the SDO client against a simulated node's server
  * (expedited, segmented, abort words, timeout); the torque and torque-rate limits, the
- * excess-torque trip, the SYNC window, the TPDO timeout in SYNCs, the trace-miss guard. */
+ * excess-torque trip, the SYNC window, the TPDO timeout in SYNCs, the trace-miss guard; the NMT
+ * start's window for pre-operational heartbeats still in flight. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -362,6 +363,53 @@ static void pump_slave(void *ctx)
             co_slave_handle(&slave, &m, 0);
 }
 
+static void heartbeat(rig_t *r, uint8_t n, canopen_nmt_state_t st)
+{
+    canopen_msg_t m;
+    canopen_heartbeat_encode(&m, n, st);
+    assert_int_equal(co_send(r->peer, &m, 0), 0);
+}
+
+/* After the NMT start a node's pre-operational heartbeats may still be in flight (a delaying
+ * link): not a trip until the node has said operational, or the consumer time has passed. */
+static void test_nmt_start_window(void **st)
+{
+    (void)st;
+    rig_t r;
+    open_rig(&r, "mem:t9");
+    r.m.running = false;
+    r.m.node[0].heartbeat_timeout_ms = 150;
+    assert_int_equal(co_master_start(&r.m, 1000000), 0);
+    heartbeat(&r, 1, CANOPEN_NMT_STATE_PRE_OPERATIONAL); /* sent before the start arrived */
+    co_master_poll(&r.m, 1010000);
+    assert_false(r.m.tripped);
+    heartbeat(&r, 1, CANOPEN_NMT_STATE_OPERATIONAL);
+    co_master_poll(&r.m, 1050000);
+    assert_false(r.m.tripped);
+    co_master_poll(&r.m, 1200000); /* past the window: operational, so no trip */
+    assert_false(r.m.tripped);
+    heartbeat(&r, 1, CANOPEN_NMT_STATE_PRE_OPERATIONAL); /* now it left operational */
+    co_master_poll(&r.m, 1210000);
+    assert_true(r.m.tripped);
+    assert_non_null(strstr(r.m.trip_cause, "DM drive (node 1) left operational (NMT state 0x7F)"));
+    close_rig(&r);
+
+    open_rig(&r, "mem:t10"); /* a node that never enters operational */
+    r.m.running = false;
+    r.m.node[0].heartbeat_timeout_ms = 150;
+    assert_int_equal(co_master_start(&r.m, 1000000), 0);
+    heartbeat(&r, 1, CANOPEN_NMT_STATE_PRE_OPERATIONAL);
+    co_master_poll(&r.m, 1100000);
+    assert_false(r.m.tripped);
+    heartbeat(&r, 1, CANOPEN_NMT_STATE_PRE_OPERATIONAL);
+    co_master_poll(&r.m, 1151000);
+    assert_true(r.m.tripped);
+    assert_non_null(strstr(r.m.trip_cause,
+                           "DM drive (node 1) not operational 150 ms after the NMT start (NMT "
+                           "state 0x7F)"));
+    close_rig(&r);
+}
+
 static void test_sdo_client_server(void **st)
 {
     (void)st;
@@ -436,6 +484,7 @@ int main(void)
         cmocka_unit_test(test_torque_limits),
         cmocka_unit_test(test_sync_window_and_timeout),
         cmocka_unit_test(test_trace_miss_guard),
+        cmocka_unit_test(test_nmt_start_window),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
