@@ -78,6 +78,8 @@ static void on_pdo(void *ctx, const canopen_msg_t *msg, uint64_t now_us)
     }
     for (unsigned k = 0; k < map->count; k++)
         decode_entry(d, map->entry[k].index, v[k]);
+    if (c.pdo_number == 2)
+        d->tpdo2_sync = d->sync_no;
     if (c.pdo_number == 1) {
         if (d->got_tpdo1 && d->tpdo1_sync == d->sync_no)
             return; /* a duplicate */
@@ -120,7 +122,10 @@ void cia402_drive_on_sync(cia402_drive_t *d, uint64_t sync_no, uint64_t t_us)
 
 bool cia402_drive_fresh(const cia402_drive_t *d)
 {
-    return d->tpdo1_sync == d->sync_no && d->got_tpdo1;
+    /* both synchronous TPDOs of this SYNC (TPDO2 carries the position the friction energy
+     * comes from), unless the bench file leaves TPDO2 unmapped */
+    return d->tpdo1_sync == d->sync_no && d->got_tpdo1 &&
+           (d->tpdo[1].count == 0 || d->tpdo2_sync == d->sync_no);
 }
 
 float cia402_drive_limit_torque(cia402_drive_t *d, float want_nm, uint64_t now_us)

@@ -34,7 +34,8 @@ typedef struct {
     uint64_t sync_no;    /* SYNCs sent (co_sync sets it) */
     uint64_t tpdo1_sync; /* the SYNC of the last TPDO1 */
     bool got_tpdo1;
-    uint64_t sample_us; /* bench time of that SYNC */
+    uint64_t tpdo2_sync; /* the SYNC of the last TPDO2 (position, error code, mode display) */
+    uint64_t sample_us;  /* bench time of that SYNC */
     /* lost or late frames: TPDO1s that did not arrive for their SYNC */
     uint64_t tpdo_missed, tpdo_late, bad_pdos, rpdos_sent;
     uint32_t misses_in_row, misses_in_row_max; /* SYNCs in a row without TPDO1: now, longest */

@@ -42,6 +42,8 @@ static void on_pdo(void *ctx, const canopen_msg_t *msg, uint64_t now_us)
             break;
         }
     }
+    if (c.pdo_number == 2)
+        s->tpdo2_sync = s->sync_no;
     if (c.pdo_number == 1) {
         s->tpdo1_sync = s->sync_no;
         s->got = true;
@@ -88,5 +90,7 @@ void co_source_on_sync(co_source_t *src, uint64_t sync_no)
 
 bool co_source_fresh(const co_source_t *src)
 {
-    return src->got && src->tpdo1_sync == src->sync_no;
+    /* both TPDOs of this SYNC: TPDO2 (the energy meter) comes last on the bus */
+    return src->got && src->tpdo1_sync == src->sync_no &&
+           (src->tpdo[1].count == 0 || src->tpdo2_sync == src->sync_no);
 }

@@ -14,7 +14,7 @@ typedef struct {
     co_master_t *m;
     uint8_t node;
     double voltage_v, current_a, power_w, consumed_j, recovered_j;
-    uint64_t sync_no, tpdo1_sync, missed, bad_pdos;
+    uint64_t sync_no, tpdo1_sync, tpdo2_sync, missed, bad_pdos;
     bool got;
     const canopen_pdo_map_t *tpdo; /* its TPDO1/TPDO2 maps: co_pdo_layout's or the bench file's */
 } co_source_t;

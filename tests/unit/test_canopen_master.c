@@ -271,11 +271,16 @@ static void test_torque_limits(void **st)
     close_rig(&r);
 }
 
+static void tpdo_n_at(rig_t *r, uint8_t pdo, const uint32_t *v, int64_t stamp_ns)
+{
+    canopen_msg_t m = {.cob_id = canopen_cob_tpdo(pdo, 1)};
+    canopen_pdo_pack(co_pdo_drive_tpdo(pdo), v, &m);
+    assert_int_equal(co_send(r->peer, &m, stamp_ns), 0);
+}
+
 static void tpdo_at(rig_t *r, const uint32_t *v, int64_t stamp_ns)
 {
-    canopen_msg_t m = {.cob_id = canopen_cob_tpdo(1, 1)};
-    canopen_pdo_pack(co_pdo_drive_tpdo(1), v, &m);
-    assert_int_equal(co_send(r->peer, &m, stamp_ns), 0);
+    tpdo_n_at(r, 1, v, stamp_ns);
 }
 
 static void test_sync_window_and_timeout(void **st)
@@ -293,6 +298,10 @@ static void test_sync_window_and_timeout(void **st)
     assert_false(cia402_drive_fresh(&r.d));
     assert_int_equal(r.d.tpdo_outside_window, 1);
     tpdo_at(&r, v1, 14999999);
+    co_master_poll(&r.m, 10000);
+    assert_false(cia402_drive_fresh(&r.d)); /* its TPDO2 (position) is still to come */
+    uint32_t v2[3] = {4096, 0, 10};
+    tpdo_n_at(&r, 2, v2, 14999999);
     co_master_poll(&r.m, 10000);
     assert_true(cia402_drive_fresh(&r.d));
     /* three SYNCs without TPDO1 (tpdo_timeout_syncs = 3): the third trips, not the second */
