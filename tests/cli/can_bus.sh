@@ -86,7 +86,7 @@ expect_exit "can dump: unwritable capture" 2 "/nonexistent/x.pcap: cannot write"
   "$H" can dump udp:ipv4 --capture /nonexistent/x.pcap
 expect_exit "can stats: hop limit out of range" 2 "--hop-limit '256'" "$H" can stats udp:ipv4 --hop-limit 256
 # This kernel may have no SocketCAN (exit 1) or no such interface (exit 2): either way one line.
-timeout 10 "$H" can dump socketcan:can-absent9 --count 1 >"$T/out" 2>"$T/err"
+timeout -k 5 10 "$H" can dump socketcan:can-absent9 --count 1 >"$T/out" 2>"$T/err"
 rc=$?
 if { [ $rc -eq 1 ] || [ $rc -eq 2 ]; } && [ "$(wc -l <"$T/err")" -eq 1 ] && grep -q "socketcan:can-absent9: " "$T/err"; then
   ok "can dump socketcan: a missing interface or kernel support is named ($(cut -c1-80 "$T/err"))"
@@ -111,7 +111,7 @@ expect_exit "can budget: bit rate too high" 2 "--bitrate '2000000'" "$H" can bud
 
 # ---- python-can -> hevlab (every field), captured --------------------------------------------
 if [ $have_py = 1 ]; then
-  timeout 20 "$H" can dump udp:ipv4 --count "$N" --timeout 10 --log "$T/in.log" --capture "$T/in.pcap" \
+  timeout -k 5 20 "$H" can dump udp:ipv4 --count "$N" --timeout 10 --log "$T/in.log" --capture "$T/in.pcap" \
     >"$T/dump.out" 2>"$T/dump.err" &
   dump=$!
   wait_udp 1
@@ -162,10 +162,10 @@ fi
 if [ $have_py = 1 ]; then
   grep -v ' 20000004#' "$T/out.log" >"$T/replay.log" # the data and remote frames (python-can 4.1's reader
   nrep=$(wc -l <"$T/replay.log")             # keeps only bus-error error frames)
-  timeout 30 "$H" can dump udp:ipv4 --count "$nrep" --timeout 20 >"$T/rp" 2>"$T/erp" &
+  timeout -k 5 30 "$H" can dump udp:ipv4 --count "$nrep" --timeout 20 >"$T/rp" 2>"$T/erp" &
   rp=$!
   wait_udp 1
-  timeout 25 $PY -m can.player -i udp_multicast -c 239.74.163.2 --hop-limit=0 "$T/replay.log" >/dev/null 2>"$T/player.err"
+  timeout -k 5 25 $PY -m can.player -i udp_multicast -c 239.74.163.2 --hop-limit=0 "$T/replay.log" >/dev/null 2>"$T/player.err"
   prc=$?
   wait $rp
   rc=$?
@@ -176,9 +176,9 @@ fi
 
 # ---- two hevlab processes (and two listeners at once), IPv4 and IPv6 ----------------------------
 for grp in ipv4 ipv6 "[ff15::4856]:43113"; do
-  timeout 20 "$H" can dump "udp:$grp" --count "$N" --timeout 10 >"$T/d1" 2>"$T/e1" &
+  timeout -k 5 20 "$H" can dump "udp:$grp" --count "$N" --timeout 10 >"$T/d1" 2>"$T/e1" &
   d1=$!
-  timeout 20 "$H" can dump "udp:$grp" --count "$N" --timeout 10 >"$T/d2" 2>"$T/e2" &
+  timeout -k 5 20 "$H" can dump "udp:$grp" --count "$N" --timeout 10 >"$T/d2" 2>"$T/e2" &
   d2=$!
   wait_udp 2
   "$H" can send "udp:$grp" $FRAMES 2>"$T/send.err"
@@ -192,7 +192,7 @@ for grp in ipv4 ipv6 "[ff15::4856]:43113"; do
   else no "hevlab -> hevlab on udp:$grp (send $src, dumps $r1 $r2)"; head -2 "$T/e1" "$T/send.err"; fi
 done
 if [ $have_py = 1 ]; then
-  timeout 20 "$H" can dump udp:ipv6 --count 3 --timeout 10 >"$T/d6" 2>"$T/e6" &
+  timeout -k 5 20 "$H" can dump udp:ipv6 --count 3 --timeout 10 >"$T/d6" 2>"$T/e6" &
   d6=$!
   wait_udp 1
   $PEER send ipv6 123#01 1F334455#R2 7FF# 2>/dev/null
@@ -212,9 +212,9 @@ fi
 
 # ---- malformed, oversized and CAN FD datagrams are counted and dropped, never decoded ----------
 if [ $have_py = 1 ]; then
-  timeout 60 "$H" can stats udp:ipv4 --seconds 50 --json >"$T/stats.json" 2>"$T/stats.err" &
+  timeout -k 5 60 "$H" can stats udp:ipv4 --seconds 50 --json >"$T/stats.json" 2>"$T/stats.err" &
   st=$!
-  timeout 20 "$H" can dump udp:ipv4 --count 1 --timeout 10 >"$T/dm" 2>"$T/em" &
+  timeout -k 5 20 "$H" can dump udp:ipv4 --count 1 --timeout 10 >"$T/dm" 2>"$T/em" &
   dm=$!
   wait_udp 2
   # garbage, 5000 bytes (longer than python-can's 4096-byte buffer), a map with dlc 9, a nested
@@ -247,7 +247,7 @@ fi
 
 # ---- a peer that vanishes ---------------------------------------------------------------------
 if [ $have_py = 1 ]; then
-  timeout 30 "$H" can dump udp:ipv4 >"$T/dv" 2>"$T/ev" &
+  timeout -k 5 30 "$H" can dump udp:ipv4 >"$T/dv" 2>"$T/ev" &
   dv=$!
   wait_udp 1
   $PEER flood ipv4 2>"$T/flood.err" &
