@@ -146,10 +146,24 @@ assert json.load(open(sys.argv[3]))["rms_difference"] < 0.01
 PY
 
 # ---- signals: E-stops in any mode ----
+# UDDS ten times over (13,690 s, minutes of lockstep even on a fast machine: a 600 s run once
+# ended in under 2 s, before the signal); the signal goes once the trace has rows (booted)
+python3 - "$T/udds10.csv" <<'PY'
+import sys
+rows = [l.split(",") for l in open("data/cycles/udds.csv").read().split()[1:]]
+with open(sys.argv[1], "w") as f:
+    f.write("time_s,speed_mps\n")
+    for k in range(10):
+        for t, v in rows[1 if k else 0:]:
+            f.write("%d,%s\n" % (int(t) + k * int(rows[-1][0]), v))
+PY
 for sig in TERM INT; do
-  "$H" $RUN --duration 600 --out "$T/sig$sig" --capture "$T/sig$sig.pcap" >"$T/out" 2>"$T/err$sig" &
+  "$H" bench run --bus mem:in --drives sim --bench bench_a --cycle "$T/udds10.csv" --no-plots --out "$T/sig$sig" --capture "$T/sig$sig.pcap" >"$T/out" 2>"$T/err$sig" &
   pid=$!
-  sleep 2
+  i=0
+  while [ $i -lt 300 ] && [ "$(cat "$T/sig$sig/trace.csv" 2>/dev/null | wc -l)" -lt 50 ]; do
+    sleep 0.1; i=$((i + 1))
+  done
   kill -$sig $pid
   wait $pid
   rc=$?
@@ -159,7 +173,7 @@ import json, sys
 s = json.load(open(sys.argv[1] + "/summary.json"))
 h = s["hil"]
 assert h["estop"] and h["tripped"] and h["trip_cause"].startswith("E-stop: SIG" + sys.argv[2]), h
-assert s["safety_stop"] and 0 <= h["trip_t_s"] < 600, h  # 0: the signal came during the boot
+assert s["safety_stop"] and 0 < h["trip_t_s"] < 13690, h  # the signal came after the boot
 assert int(sys.argv[3]) == h["bus_frames_in"] + h["bus_frames_out"] == h["capture"]["frames"], (sys.argv[3], h)
 rows = [r for r in open(sys.argv[1] + "/trace.csv") if not r.startswith("#")]
 col = rows[0].split(",").index("dm_torque_ref_nm")
