@@ -178,7 +178,7 @@ static int drives_sim(int argc, char **argv)
             (unsigned long long)h.frames_in, (unsigned long long)h.frames_dropped,
             (unsigned long long)h.delay.delayed, (unsigned long long)h.frames_ignored,
             drive_state_name(dm.state), drive_state_name(dyno.state),
-            (unsigned long long)(h.dm.emcys_sent + h.dyno.emcys_sent));
+            (unsigned long long)h.dm.emcys_sent + (unsigned long long)h.dyno.emcys_sent);
     if (rc)
         fprintf(stderr, "hevlab: drives sim: %s\n", err);
     co_sim_drives_destroy(&h);

@@ -27,16 +27,18 @@ static const ini_name_t shaft_models[] = {{"torsional", 0}, {"rigid", 1}, {NULL,
  */
 #define R(sec, k, field, lo, hi)                                                                   \
     {                                                                                              \
-        .section = sec, .key = k, .type = INI_DOUBLE, .offset = PO(field), .min = lo, .max = hi    \
+        .section = (sec), .key = (k), .type = INI_DOUBLE, .offset = PO(field), .min = (lo),        \
+        .max = (hi)                                                                                \
     }
 #define RPM(sec, k, field, lo, hi)                                                                 \
     {                                                                                              \
-        .section = sec, .key = k, .type = INI_DOUBLE, .offset = PO(field), .min = lo, .max = hi,   \
-        .store = store_rpm                                                                         \
+        .section = (sec), .key = (k), .type = INI_DOUBLE, .offset = PO(field), .min = (lo),        \
+        .max = (hi), .store = store_rpm                                                            \
     }
 #define W(sec, k, type_, field, lo, hi)                                                            \
     {                                                                                              \
-        .section = sec, .key = k, .type = type_, .offset = PO(field), .min = lo, .max = hi         \
+        .section = (sec), .key = (k), .type = (type_), .offset = PO(field), .min = (lo),           \
+        .max = (hi)                                                                                \
     }
 
 static const ini_key_t plant_keys[] = {

@@ -107,16 +107,17 @@ static void get_runs(panel_api_t *a, const panel_request_t *req, panel_reply_t *
 /* /api/runs/N.csv or /api/runs/N.xlsx */
 static void get_run_file(panel_api_t *a, const panel_request_t *req, panel_reply_t *out)
 {
-    unsigned id;
-    char ext[8], tail;
     const char *name = req->path + strlen("/api/runs/");
-    if (sscanf(name, "%u.%7[a-z]%c", &id, ext, &tail) != 2 ||
-        (strcmp(ext, "csv") && strcmp(ext, "xlsx")))
+    char *dot = NULL;
+    errno = 0;
+    unsigned long id = name[0] >= '0' && name[0] <= '9' ? strtoul(name, &dot, 10) : 0;
+    const char *ext = dot && *dot == '.' ? dot + 1 : "";
+    if (!dot || errno || id > 1000000000ul || (strcmp(ext, "csv") && strcmp(ext, "xlsx")))
         return panel_reply_error(out, 404, "no such log: %.80s (runs/N.csv or runs/N.xlsx)",
                                  req->path);
     char csv[PATH_MAX], path[PATH_MAX + 8], err[300];
-    if (!panel_run_log_path(a->run, id, csv, sizeof csv))
-        return panel_reply_error(out, 404, "no run %u in this session (GET /api/runs)", id);
+    if (!panel_run_log_path(a->run, (unsigned)id, csv, sizeof csv))
+        return panel_reply_error(out, 404, "no run %lu in this session (GET /api/runs)", id);
     bool xlsx = !strcmp(ext, "xlsx");
     snprintf(path, sizeof path, "%s", csv);
     if (xlsx) {

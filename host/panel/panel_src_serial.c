@@ -99,7 +99,8 @@ static void on_frame(void *ctx, const frame_t *f)
         }
     } else if (f->id == MSG_INFO && msg_unpack_info(f->payload, f->len, &info)) {
         snprintf(fd->firmware, sizeof fd->firmware, "VCU firmware %u.%u, protocol %u",
-                 info.fw_version >> 8, info.fw_version & 0xFFu, info.protocol_version);
+                 (unsigned)(info.fw_version >> 8u), (unsigned)(info.fw_version & 0xFFu),
+                 (unsigned)info.protocol_version);
     }
 }
 

@@ -229,7 +229,10 @@ def api_hev():
             ok = str(e)
         report("GET /api/runs/1.xlsx downloads a workbook", st == 200 and ok is True, (st, ct, ok))
         report("an unknown run is 404", p.req("GET", "/api/runs/99.csv")[0] == 404)
-        report("a bad log name is 404", p.req("GET", "/api/runs/1.txt")[0] == 404 and p.req("GET", "/api/runs/../x")[0] == 404)
+        bad = ["/api/runs/1.txt", "/api/runs/../x", "/api/runs/1.csvx", "/api/runs/x1.csv", "/api/runs/-1.csv",
+               "/api/runs/+1.csv", "/api/runs/%201.csv", "/api/runs/1", "/api/runs/99999999999999999999.csv"]
+        codes = [p.req("GET", b)[0] for b in bad]
+        report("a bad log name is 404", codes == [404] * len(bad), list(zip(bad, codes)))
         # driver mode: the dial moves the reference
         st, _, body = p.cmd({"command": "start", "mode": "driver", "time_scale": 5})
         report("a driver-mode run starts", st == 200, body[:200])
