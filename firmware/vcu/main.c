@@ -193,12 +193,14 @@ static void led_update(vcu_app_t *a)
 }
 
 /* The coulomb counter kept across a watchdog reset: .noinit is not cleared at boot, and what a
- * power-on leaves there fails the magic or the CRC. Saved after every step (15 bytes). */
+ * power-on leaves there fails the magic or the CRC. Saved after every step (17 bytes). The offset
+ * is kept whole: the calibration can take up to the sensor's full scale (-37.9 A at 0 V on A1, a
+ * sensor not connected), which an int16 clamped and the counter then drifted after the reset. */
 typedef struct {
     uint16_t magic;
     int32_t soc_ppm;
     int32_t rem_nc;
-    int16_t offset_ma;
+    int32_t offset_ma;
     uint8_t flags;
     uint16_t crc; /* CRC-16 of the bytes before it */
 } fw_soc_keep_t;
@@ -211,8 +213,7 @@ static void soc_keep_save(const soc_counter_state_t *s)
     soc_keep.magic = FW_SOC_KEEP_MAGIC;
     soc_keep.soc_ppm = s->soc_ppm;
     soc_keep.rem_nc = s->rem_nc;
-    soc_keep.offset_ma =
-        (int16_t)(s->offset_ma > 32767 ? 32767 : (s->offset_ma < -32768 ? -32768 : s->offset_ma));
+    soc_keep.offset_ma = s->offset_ma;
     soc_keep.flags = s->flags;
     soc_keep.crc = crc16((const uint8_t *)&soc_keep, offsetof(fw_soc_keep_t, crc));
 }
