@@ -1,7 +1,8 @@
 #!/bin/sh
 # Firmware in the loop through the bootloader [boards] (make test-long): optiboot built from Debian's
 # arduino-core-avr, a simulated Uno (hevlab uno sim) on a pseudo-terminal, both images flashed by
-# make flash (avrdude), the VCU decoded by hev monitor, the watchdog scenario through optiboot.
+# make flash (avrdude), the VCU decoded by hev monitor, the watchdog scenario through optiboot
+# (reset cause, WATCHDOG fault, the coulomb counter kept).
 set -u
 . "$(dirname "$0")/../cli/lib/common.sh"
 B=${HEVLAB_BUILD:-build}
@@ -157,10 +158,16 @@ grep -q "^panel: start 200, run end error: the board refused START .*; VCU firmw
   ok "vcu: the panel's pty: source waits for the board after the auto-reset (set-up answered, its INFO read)" ||
   no "vcu: the panel's pty: source waits for the board after the auto-reset"
 
-# 3. the watchdog scenario through the real bootloader
+# 3. the watchdog scenario through the real bootloader, the SOC first set off its default:
+# soc_init_permille 450 by PARAM_SET (RAM only: a reset that loses the counter comes back at the
+# EEPROM's default 600, i.e. 600,000 ppm), held 1 s (past the 50-step offset calibration), then
+# TEST_HANG. The simulated Uno's A1 (current sensor) sits at a constant 0 V: the calibrated offset
+# equals every sample, the net current is 0 and the counter cannot move while stopped, before or
+# after the reset, so the SOC after it must be exactly the one before (tests/cli/boards_wdt.sh has
+# the figures of the image that clamped the kept offset: 118 ppm off 0.1 s after the reset).
 if cc -std=c99 -O2 -Wall -Wextra -Werror -D_DEFAULT_SOURCE -I. -o "$T/port_hang" tests/boards/port_hang.c \
   host/link/serial_link.c common/link/frame.c common/link/msg_serial.c common/base/crc.c; then
-  timeout 30 "$T/port_hang" "$T/uno-vcu" >"$T/hang.out" 2>&1
+  timeout 30 "$T/port_hang" "$T/uno-vcu" 450 >"$T/hang.out" 2>&1
   rc=$?
   sed 's/^/    /' "$T/hang.out"
   [ $rc -eq 0 ] && ok "vcu: TEST_HANG: the watchdog resets it and it comes back" || no "vcu: TEST_HANG: the watchdog resets it and it comes back (rc=$rc)"
@@ -175,6 +182,13 @@ if cc -std=c99 -O2 -Wall -Wextra -Werror -D_DEFAULT_SOURCE -I. -o "$T/port_hang"
     no "vcu: the WATCHDOG fault is latched (faults 0x${f:-none})"
   grep -q "watchdog reset (MCUSR 0x08)" "$T/vcu.sim" && ok "vcu: the simulated chip saw a watchdog reset (WDRF)" ||
     no "vcu: the simulated chip saw a watchdog reset"
+  before=$(sed -n 's/^before: soc \([0-9]*\) ppm.*/\1/p' "$T/hang.out")
+  after=$(sed -n 's/^after: soc \([0-9]*\) ppm.*/\1/p' "$T/hang.out")
+  [ "${before:-0}" = 450000 ] && ok "vcu: the SOC before the hang is the one set (450,000 ppm)" ||
+    no "vcu: the SOC before the hang is the one set (${before:-none} ppm)"
+  [ -n "$after" ] && [ "$after" = "$before" ] &&
+    ok "vcu: the coulomb counter continues after the watchdog reset through optiboot ($after ppm, not the default 600,000)" ||
+    no "vcu: the coulomb counter continues after the watchdog reset through optiboot (${after:-none} ppm, before ${before:-none})"
 else
   no "tests/boards/port_hang.c builds"
 fi
