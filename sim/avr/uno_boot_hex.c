@@ -102,7 +102,7 @@ int uno_hex_read(const char *path, uint8_t *mem, uint32_t mem_size, uno_hex_span
         switch (type) {
         case 0x00: {
             uint32_t at = base + addr;
-            if (at + count > mem_size) {
+            if (at > mem_size || count > mem_size - at) { /* base + addr + count may wrap */
                 rc = snprintf(err, err_len,
                               "%s:%d: %u bytes at 0x%05lx do not fit the %lu-byte flash", path,
                               lineno, count, (unsigned long)at, (unsigned long)mem_size);

@@ -59,6 +59,11 @@ static void test_extended_linear_address(void **state)
     assert_int_equal(
         read_text(":020000040001F9\n:0100000055AA\n:00000001FF\n", &s, err, sizeof err), -1);
     assert_non_null(strstr(err, ":2: 1 bytes at 0x10000 do not fit the 32768-byte flash"));
+    /* base 0xFFFF0000 + address 0xFFFF: the end address wraps past 2^32 (found by fuzz_uno_hex's
+     * review: the check once added before comparing, and wrote far outside the flash) */
+    assert_int_equal(
+        read_text(":02000004FFFFFC\n:02FFFF000102FD\n:00000001FF\n", &s, err, sizeof err), -1);
+    assert_non_null(strstr(err, ":2: 2 bytes at 0xffffffff do not fit the 32768-byte flash"));
 }
 
 static void expect_refused(const char *text, const char *want)
