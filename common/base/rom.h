@@ -16,9 +16,19 @@ static inline __attribute__((always_inline)) int16_t rom_read_i16(const int16_t 
             : "=r"(v), "+z"(p));
     return (int16_t)v;
 }
+static inline __attribute__((always_inline)) uint8_t rom_read_u8(const uint8_t *p)
+{
+    uint8_t v;
+    __asm__("lpm %0, Z" : "=r"(v) : "z"(p));
+    return v;
+}
 #else
 #define ROM_CONST
 static inline int16_t rom_read_i16(const int16_t *p)
+{
+    return *p;
+}
+static inline uint8_t rom_read_u8(const uint8_t *p)
 {
     return *p;
 }

@@ -230,9 +230,8 @@ static int32_t vcu_mmps_from_mps(float speed_mps)
 /* mm/s per s -> mm/s per ms x 2^16: x 65.536, as a Q16 gain */
 static const fix_q16_t vcu_q16_per_ms_per_s = 4294967ul;
 
-core_err_t vcu_ref_table_init(vcu_ref_table_t *t,
-                              uint16_t (*read_raw)(const void *ctx, uint32_t index),
-                              const void *ctx, uint32_t count, uint16_t max_mmps)
+core_err_t vcu_ref_table_init(vcu_ref_table_t *t, uint16_t (*read_raw)(void *ctx, uint32_t index),
+                              void *ctx, uint32_t count, uint16_t max_mmps)
 {
     if (!t || !read_raw)
         return CORE_ERR_NULL;

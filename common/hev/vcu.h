@@ -85,10 +85,12 @@ typedef struct {
 
 /* A drive cycle for the VCU's reference in integers (the firmware's UDDS in flash): one raw sample
  * per second, raw x mmps_per_raw = mm/s. When coef.ref_table is set it replaces coef.cycle, and
- * the drive-cycle reference costs no float operation even when a new 1 s segment starts. */
+ * the drive-cycle reference costs no float operation even when a new 1 s segment starts. The
+ * reader may keep state in ctx (a decoding cursor: common/vehicle/cycle_code.h); the step reads
+ * forward, one sample a second. */
 typedef struct {
-    uint16_t (*read_raw)(const void *ctx, uint32_t index);
-    const void *ctx;
+    uint16_t (*read_raw)(void *ctx, uint32_t index);
+    void *ctx;
     uint32_t count; /* samples (>= 2) */
     fix_q16_t mmps_per_raw;
 } vcu_ref_table_t;
@@ -198,9 +200,8 @@ typedef struct {
 
 /* t from a raw reader, scaled so that its largest sample is max_mmps (integers only: the firmware
  * and the host derive the same table; the scale's resolution is 2^-15 mm/s per raw unit). */
-core_err_t vcu_ref_table_init(vcu_ref_table_t *t,
-                              uint16_t (*read_raw)(const void *ctx, uint32_t index),
-                              const void *ctx, uint32_t count, uint16_t max_mmps);
+core_err_t vcu_ref_table_init(vcu_ref_table_t *t, uint16_t (*read_raw)(void *ctx, uint32_t index),
+                              void *ctx, uint32_t count, uint16_t max_mmps);
 /* The small car's UDDS scaled to 10 mph (the source), 4,470.4 mm/s: the firmware's flash cycle. */
 #define VCU_SCALED_UDDS_MAX_MMPS 4470u
 /* Rate groups of vcu_step(): every step the coulomb counter's sample, reference, vehicle speed

@@ -11,6 +11,7 @@
 #include "common/link/msg_trace.h"
 #include "common/hev/settings.h"
 #include "common/hev/vcu.h"
+#include "common/vehicle/cycle_code.h"
 
 #define FW_VERSION 0x0100u
 #define FW_ROLE_VCU 1u
@@ -38,6 +39,7 @@ typedef struct {
     vcu_inputs_t in;
     vcu_outputs_t out;
     vcu_ref_table_t ref_table;  /* the UDDS in flash: the step's reference */
+    cycle_code_t udds_cursor;   /* its decoding cursor */
     uint32_t cycle_duration_ms; /* the stored cycle's length: the run ends there */
     frame_decoder_t rx;
     speed_link_t link;

@@ -312,7 +312,7 @@ int main(void)
     uint8_t img[SETTINGS_IMAGE_BYTES];
     hal_nv_read(FW_NV_SETTINGS_ADDR, img, sizeof img);
     a->settings_status = settings_decode(&a->settings, img, sizeof img) == CORE_OK ? 0u : 1u;
-    cycle_pgm_udds_table(&a->ref_table, VCU_SCALED_UDDS_MAX_MMPS);
+    cycle_pgm_udds_table(&a->ref_table, &a->udds_cursor, VCU_SCALED_UDDS_MAX_MMPS);
     a->cycle_duration_ms = cycle_pgm_udds_duration_ms();
     a->in.pack_voltage_mv = 7200;
     if (app_apply_settings(a) != CORE_OK) {
@@ -342,6 +342,8 @@ int main(void)
             control_tick(a, missed);
             if (!a->hang)
                 hal_wdt_kick();
+            /* the drive cycle's next sample decoded now, outside the step (once a second) */
+            cycle_code_ahead(&a->udds_cursor);
         }
         comms_poll(a);
         if (a->hang)

@@ -29,6 +29,7 @@
 #include "host/sink/sink_thread.h"
 #include "host/util/host_error.h"
 #include "host/util/json_out.h"
+#include "host/util/make_dirs.h"
 
 #define DRIVER_MODEL_BW_RADPS 2.0f /* project default: a calm human driver */
 
@@ -88,23 +89,6 @@ static void bench_session_free(bench_session_t *ss, const bench_session_opts_t *
     driver_replay_free(&ss->replay);
     if (ss->have_live)
         driver_live_stop(&ss->live);
-}
-
-static int make_dir(const char *dir)
-{
-    char buf[PATH_MAX];
-    snprintf(buf, sizeof buf, "%s", dir);
-    for (char *p = buf + 1; *p; p++) {
-        if (*p == '/') {
-            *p = '\0';
-            if (mkdir(buf, 0777) && errno != EEXIST)
-                return -1;
-            *p = '/';
-        }
-    }
-    if (mkdir(buf, 0777) && errno != EEXIST)
-        return -1;
-    return 0;
 }
 
 /* Removes the outputs of an earlier run in dir, so a failed run never leaves a stale summary
@@ -326,7 +310,7 @@ static int prepare(const bench_session_opts_t *o, bench_session_t *ss)
                                    "(record it over the whole run, or give --duration)",
                                    who(o), t_end, duration);
     }
-    if (make_dir(o->out) || clear_outputs(o->out)) {
+    if (make_dirs(o->out, NULL, 0) || clear_outputs(o->out)) {
         int e = errno;
         return cli_usage_error("%s: cannot use --out %s (%s)", who(o), o->out, strerror(e));
     }

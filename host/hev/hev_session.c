@@ -17,6 +17,7 @@
 #include "host/hev/hev_plots.h"
 #include "host/hev/hev_trace.h"
 #include "host/util/host_error.h"
+#include "host/util/make_dirs.h"
 
 static void print_text(const char *config, const hev_run_summary_t *s, const char *dir)
 {
@@ -39,22 +40,11 @@ int hev_session_prepare_out(const char *tool, const char *dir)
                                           "plot_d_soc.png",
                                           NULL};
     char buf[1024];
-    snprintf(buf, sizeof buf, "%s", dir);
-    for (char *p = buf + 1; *p; p++) { /* parents too, as bench sim does */
-        if (*p != '/')
-            continue;
-        *p = '\0';
-        if (mkdir(buf, 0777) != 0 && errno != EEXIST) {
-            fprintf(stderr, "hevlab: %s: cannot create directory: %s\n", buf, strerror(errno));
-            return EXIT_BAD_INPUT;
-        }
-        *p = '/';
-    }
-    struct stat st;
-    if (mkdir(dir, 0777) != 0 && errno != EEXIST) {
-        fprintf(stderr, "hevlab: %s: cannot create directory: %s\n", dir, strerror(errno));
+    if (make_dirs(dir, buf, sizeof buf) != 0) { /* parents too, as bench sim does */
+        fprintf(stderr, "hevlab: %s: cannot create directory: %s\n", buf, strerror(errno));
         return EXIT_BAD_INPUT;
     }
+    struct stat st;
     if (stat(dir, &st) != 0 || !S_ISDIR(st.st_mode)) {
         fprintf(stderr, "hevlab: %s: %s: --out is not a directory\n", tool, dir);
         return EXIT_BAD_INPUT;

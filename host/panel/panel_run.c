@@ -9,23 +9,9 @@
 #include <time.h>
 
 #include "host/util/json_out.h"
+#include "host/util/make_dirs.h"
 
 static const char *const state_names[] = {"idle", "running", "stopping"};
-
-static int make_dirs(const char *dir)
-{
-    char buf[PATH_MAX];
-    snprintf(buf, sizeof buf, "%s", dir);
-    for (char *p = buf + 1; *p; p++) {
-        if (*p != '/')
-            continue;
-        *p = '\0';
-        if (mkdir(buf, 0777) && errno != EEXIST)
-            return -1;
-        *p = '/';
-    }
-    return mkdir(buf, 0777) && errno != EEXIST ? -1 : 0;
-}
 
 int panel_run_init(panel_run_t *r, panel_source_t *src, panel_sse_t *hub, const char *dir,
                    char *err, size_t err_len)
@@ -35,7 +21,7 @@ int panel_run_init(panel_run_t *r, panel_source_t *src, panel_sse_t *hub, const 
     r->hub = hub;
     r->settings = src->defaults;
     snprintf(r->dir, sizeof r->dir, "%s", dir);
-    if (make_dirs(dir))
+    if (make_dirs(dir, NULL, 0))
         return snprintf(err, err_len, "%s: cannot create the log directory: %s", dir,
                         strerror(errno)),
                -1;

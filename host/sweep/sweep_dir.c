@@ -11,27 +11,13 @@
 #include <unistd.h>
 
 #include "host/sweep/sweep_overlay.h"
-
-static int make_dirs(const char *dir)
-{
-    char buf[PATH_MAX];
-    snprintf(buf, sizeof buf, "%s", dir);
-    for (char *p = buf + 1; *p; p++) {
-        if (*p != '/')
-            continue;
-        *p = '\0';
-        if (mkdir(buf, 0777) != 0 && errno != EEXIST)
-            return -1;
-        *p = '/';
-    }
-    return mkdir(buf, 0777) != 0 && errno != EEXIST ? -1 : 0;
-}
+#include "host/util/make_dirs.h"
 
 int sweep_dir_prepare(const char *dir, const char *sweep_path, char *err, size_t err_len)
 {
     char parts[PATH_MAX + 8], dst[PATH_MAX + 16], *text = NULL;
     snprintf(parts, sizeof parts, "%s/parts", dir);
-    if (make_dirs(parts) != 0) {
+    if (make_dirs(parts, NULL, 0) != 0) {
         snprintf(err, err_len, "%s: cannot create: %s", parts, strerror(errno));
         return -1;
     }

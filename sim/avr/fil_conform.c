@@ -11,44 +11,60 @@
 #include "common/link/msg_trace.h"
 #include "common/hev/settings_vcu.h"
 
-#define FIL_MPS_PER_DECIMPH 0.044704f /* as firmware/vcu/cycle_pgm.c */
+#define FIL_MPS_PER_DECIMPH 0.044704f /* as firmware/tools/cycle_pack.c */
 
-/* Sample index in 0.1 mph: 10 bits of a 5-byte group of four (as firmware/vcu/cycle_pgm.c). */
-static uint16_t read_packed_raw(const void *ctx, uint32_t index)
+/* Sample index in 0.1 mph through the cursor (as firmware/vcu/cycle_pgm.c). */
+static uint16_t read_code_raw(void *ctx, uint32_t index)
 {
-    const uint8_t *g = (const uint8_t *)ctx + (index / 4u) * 5u;
-    unsigned k = index % 4u;
-    return (uint16_t)(((uint16_t)g[k + 1] << 8 | g[k]) >> (2u * k)) & 0x3FFu;
+    return cycle_code_sample((cycle_code_t *)ctx, (uint16_t)index);
 }
 
-static float read_packed(const void *ctx, uint32_t index)
+static float read_decoded(const void *ctx, uint32_t index)
 {
-    return (float)read_packed_raw(ctx, index) * FIL_MPS_PER_DECIMPH;
+    return (float)((const uint16_t *)ctx)[index] * FIL_MPS_PER_DECIMPH;
 }
 
 static int load_cycle(fil_conform_t *c, const char *elf, char *err, size_t err_len)
 {
     uint32_t addr, size, n_addr;
     uint8_t nb[2];
-    if (fil_elf_symbol(elf, "fw_udds_packed", &addr, &size) != 0 ||
+    if (fil_elf_symbol(elf, "fw_udds_code", &addr, &size) != 0 ||
         fil_elf_symbol(elf, "fw_udds_samples", &n_addr, NULL) != 0 ||
         fil_elf_read_flash(elf, n_addr, nb, 2) != 0) {
-        snprintf(err, (size_t)err_len, "vcu.elf: no fw_udds_packed/fw_udds_samples");
-        return -1;
-    }
-    c->cycle_packed = calloc(1, size + 2);
-    if (!c->cycle_packed || fil_elf_read_flash(elf, addr, c->cycle_packed, size) != 0) {
-        snprintf(err, (size_t)err_len, "vcu.elf: cannot read the cycle table");
+        snprintf(err, (size_t)err_len, "vcu.elf: no fw_udds_code/fw_udds_samples");
         return -1;
     }
     uint16_t n = (uint16_t)(nb[0] | nb[1] << 8);
-    if (drive_cycle_init_reader(&c->cycle, read_packed, c->cycle_packed, n, 1.0f) != CORE_OK ||
+    /* every sample takes at least 3 bits: a table shorter than that is not this code */
+    if (n < 2 || size < ((uint32_t)n * 3u + 7u) / 8u || size > CYCLE_CODE_MAX_BYTES(n)) {
+        snprintf(err, (size_t)err_len, "vcu.elf: fw_udds_code is %u B for %u samples",
+                 (unsigned)size, (unsigned)n);
+        return -1;
+    }
+    /* zero bytes past the end: a corrupt table cannot read beyond the buffer (15 bits a sample) */
+    c->cycle_code = calloc(1, CYCLE_CODE_MAX_BYTES(n));
+    c->cycle_raw = calloc(n, sizeof *c->cycle_raw);
+    if (!c->cycle_code || !c->cycle_raw ||
+        fil_elf_read_flash(elf, addr, c->cycle_code, size) != 0) {
+        snprintf(err, (size_t)err_len, "vcu.elf: cannot read the cycle table");
+        return -1;
+    }
+    cycle_code_init(&c->cycle_cursor, c->cycle_code, n);
+    for (uint16_t i = 0; i < n; i++) {
+        c->cycle_raw[i] = cycle_code_sample(&c->cycle_cursor, i);
+        if (c->cycle_raw[i] > CYCLE_CODE_VALUE_MAX) {
+            snprintf(err, (size_t)err_len, "vcu.elf: fw_udds_code: sample %u decodes to %d",
+                     (unsigned)i, (int16_t)c->cycle_raw[i]);
+            return -1;
+        }
+    }
+    if (drive_cycle_init_reader(&c->cycle, read_decoded, c->cycle_raw, n, 1.0f) != CORE_OK ||
         drive_cycle_scale_to_max(&c->cycle, 10.0f * 0.44704f) != CORE_OK) {
         snprintf(err, (size_t)err_len, "vcu.elf: bad cycle table");
         return -1;
     }
     /* the integer table the firmware's step reads, derived by the same integer operations */
-    if (vcu_ref_table_init(&c->ref_table, read_packed_raw, c->cycle_packed, n,
+    if (vcu_ref_table_init(&c->ref_table, read_code_raw, &c->cycle_cursor, n,
                            VCU_SCALED_UDDS_MAX_MMPS) != CORE_OK) {
         snprintf(err, (size_t)err_len, "vcu.elf: bad cycle table");
         return -1;
@@ -132,6 +148,8 @@ void fil_conform_step(fil_conform_t *c, const settings_t *settings, uint32_t ste
 
 void fil_conform_free(fil_conform_t *c)
 {
-    free(c->cycle_packed);
-    c->cycle_packed = NULL;
+    free(c->cycle_code);
+    free(c->cycle_raw);
+    c->cycle_code = NULL;
+    c->cycle_raw = NULL;
 }

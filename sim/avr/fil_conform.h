@@ -10,6 +10,7 @@
 #include "sim/avr/fil_config.h"
 #include "common/hev/settings.h"
 #include "common/hev/vcu.h"
+#include "common/vehicle/cycle_code.h"
 #include "common/vehicle/drive_cycle.h"
 
 typedef struct {
@@ -17,9 +18,11 @@ typedef struct {
      * settings */
     drive_cycle_t cycle; /* the scaled UDDS (float, for the trace's cycle speed and the dial) */
     vcu_ref_table_t ref_table; /* the integer table the step reads, derived as the firmware does */
-    uint8_t *cycle_packed;
-    vcu_coef_t coef;     /* settings_to_vcu_coef() */
-    uint32_t trace_addr; /* SRAM address of the firmware's step record (fw_trace) */
+    uint8_t *cycle_code;       /* the table's bytes (common/vehicle/cycle_code) */
+    cycle_code_t cycle_cursor; /* the step's reads decode them as the firmware's do */
+    uint16_t *cycle_raw;       /* every sample decoded (0.1 mph), for the float cycle */
+    vcu_coef_t coef;           /* settings_to_vcu_coef() */
+    uint32_t trace_addr;       /* SRAM address of the firmware's step record (fw_trace) */
     /* the replay */
     vcu_state_t host;
     bool host_init;
