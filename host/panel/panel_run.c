@@ -10,6 +10,7 @@
 
 #include "host/util/json_out.h"
 #include "host/util/make_dirs.h"
+#include "host/util/decimal.h"
 
 static const char *const state_names[] = {"idle", "running", "stopping"};
 
@@ -30,9 +31,12 @@ int panel_run_init(panel_run_t *r, panel_source_t *src, panel_sse_t *hub, const 
         return snprintf(err, err_len, "%s: cannot read: %s", dir, strerror(errno)), -1;
     r->next_id = 1;
     for (struct dirent *e; (e = readdir(d));) {
-        unsigned id;
-        if (sscanf(e->d_name, "run-%u.csv", &id) == 1 && id >= r->next_id)
-            r->next_id = id + 1;
+        unsigned long long id; /* run-N.csv */
+        const char *end = strncmp(e->d_name, "run-", 4)
+                              ? NULL
+                              : decimal_parse_whole(e->d_name + 4, UINT_MAX - 1u, &id);
+        if (end && !strcmp(end, ".csv") && id >= r->next_id)
+            r->next_id = (unsigned)id + 1u;
     }
     closedir(d);
     pthread_mutex_init(&r->mu, NULL);

@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "host/sweep/sweep_sample.h"
+#include "host/util/ini_file.h"
 
 static bool sampled(const sweep_param_t *p)
 {
@@ -186,9 +187,10 @@ void sweep_case_get(const sweep_plan_t *pl, size_t index, sweep_case_t *c)
 size_t sweep_case_canonical(const sweep_plan_t *pl, const sweep_case_t *c, char *out, size_t len)
 {
     size_t order[SWEEP_MAX_PARAMS];
-    for (size_t i = 0; i < c->count; i++)
+    size_t count = c->count < SWEEP_MAX_PARAMS ? c->count : SWEEP_MAX_PARAMS;
+    for (size_t i = 0; i < count; i++)
         order[i] = i;
-    for (size_t i = 1; i < c->count; i++) /* insertion sort by name */
+    for (size_t i = 1; i < count; i++) /* insertion sort by name */
         for (size_t j = i;
              j > 0 && strcmp(c->param[order[j - 1]]->name, c->param[order[j]]->name) > 0; j--) {
             size_t t = order[j];
@@ -199,7 +201,7 @@ size_t sweep_case_canonical(const sweep_plan_t *pl, const sweep_case_t *c, char 
     int w = snprintf(out, len, "command=%s\nbase=%s\ncycle=%s\n",
                      sweep_command_name(pl->sf->command), pl->sf->base, c->cycle);
     used = w > 0 ? (size_t)w : 0;
-    for (size_t i = 0; i < c->count; i++) {
+    for (size_t i = 0; i < count; i++) {
         w = snprintf(out + (used < len ? used : len), used < len ? len - used : 0, "%s=%s\n",
                      c->param[order[i]]->name, c->value[order[i]]);
         used += w > 0 ? (size_t)w : 0;
@@ -213,4 +215,10 @@ const char *sweep_case_value(const sweep_case_t *c, const char *name)
         if (!strcmp(c->param[i]->name, name))
             return c->value[i];
     return NULL;
+}
+
+bool sweep_case_number(const sweep_case_t *c, const char *name, double *out)
+{
+    const char *v = sweep_case_value(c, name);
+    return v && ini_parse_number(v, out);
 }

@@ -51,5 +51,8 @@ size_t sweep_case_canonical(const sweep_plan_t *pl, const sweep_case_t *c, char 
 
 /* The value a case gives to name, or NULL. */
 const char *sweep_case_value(const sweep_case_t *c, const char *name);
+/* The case's value of name as a number (the run options are checked as numbers in their
+ * ranges when the sweep file loads, host/sweep/sweep_options): false when it has none. */
+bool sweep_case_number(const sweep_case_t *c, const char *name, double *out);
 
 #endif

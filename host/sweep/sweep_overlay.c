@@ -45,7 +45,7 @@ static void put(text_t *t, const char *s, size_t n)
 {
     if (t->oom)
         return;
-    if (t->len + n + 1 > t->cap) {
+    if (!t->s || t->len + n + 1 > t->cap) {
         size_t cap = (t->len + n + 1) * 2;
         char *ns = realloc(t->s, cap);
         if (!ns) {

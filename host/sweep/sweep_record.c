@@ -1,6 +1,7 @@
 /* Case records: whole lines appended with one write() each; read back into a hash on the case id.
  */
 #include "host/sweep/sweep_record.h"
+#include "host/util/ini_file.h"
 
 #include <dirent.h>
 #include <errno.h>
@@ -220,7 +221,8 @@ void sweep_record_result(const sweep_rec_t *rec, sweep_result_t *r)
     char *f = buf, *tab = strchr(f, '\t');
     if (tab)
         *tab = '\0';
-    r->seconds = atof(f);
+    if (!ini_parse_number(f, &r->seconds)) /* a record cut or edited by hand: no time */
+        r->seconds = 0.0;
     if (!tab)
         return;
     f = tab + 1;

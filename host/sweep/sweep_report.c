@@ -10,6 +10,7 @@
 #include "host/sink/plot.h"
 #include "host/sweep/sweep_dir.h"
 #include "host/util/host_error.h"
+#include "host/util/ini_file.h"
 
 typedef struct {
     size_t index;
@@ -115,8 +116,9 @@ int sweep_report_run(const sweep_report_opts_t *o)
                 continue;
             sweep_record_result(r, res);
             const char *v = figure_of(res, y);
-            if (v)
-                rk[n++] = (ranked_t){i, atof(v)};
+            double x;
+            if (v && ini_parse_number(v, &x))
+                rk[n++] = (ranked_t){i, x};
         }
         sweep_records_free(&rs);
         if (n == 0) {

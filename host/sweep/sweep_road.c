@@ -117,17 +117,17 @@ static void road_run(sweep_runner_t *r, const sweep_case_t *c, sweep_result_t *r
     if (!d)
         return;
     drive_cycle_t cyc = d->cycle;
-    const char *repeat = sweep_case_value(c, "repeat"),
-               *scale = sweep_case_value(c, "scale_max_mph");
-    if (repeat) {
-        cyc.repeat_count = (uint16_t)atoi(repeat);
+    double repeat, scale_mph;
+    if (sweep_case_number(c, "repeat", &repeat)) { /* 1..1000, whole: sweep_options */
+        cyc.repeat_count = (uint16_t)repeat;
         if (cyc.repeat_count > 1 && d->speed_mps[0] != d->speed_mps[d->count - 1]) {
             sweep_result_fail(res, "%s: repeat needs a cycle that ends at its starting speed",
                               c->cycle);
             return;
         }
     }
-    if (scale && drive_cycle_scale_to_max(&cyc, mps_from_mph((float)atof(scale))) != CORE_OK) {
+    if (sweep_case_number(c, "scale_max_mph", &scale_mph) &&
+        drive_cycle_scale_to_max(&cyc, mps_from_mph((float)scale_mph)) != CORE_OK) {
         sweep_result_fail(res, "%s: cannot scale a cycle that never moves", c->cycle);
         return;
     }

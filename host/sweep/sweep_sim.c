@@ -39,8 +39,8 @@ static void on_term(int sig)
 
 static double num_or(const sweep_case_t *c, const char *name, double dflt)
 {
-    const char *v = sweep_case_value(c, name);
-    return v ? atof(v) : dflt;
+    double x;
+    return sweep_case_number(c, name, &x) ? x : dflt;
 }
 
 static int on_off_or(const sweep_case_t *c, const char *name, int dflt)

@@ -17,6 +17,7 @@
 #include "host/sweep/sweep_local.h"
 #include "host/sweep/sweep_overlay.h"
 #include "host/util/host_error.h"
+#include "host/util/decimal.h"
 
 double sweep_slurm_case_s(const sweep_plan_t *pl)
 {
@@ -260,7 +261,8 @@ int sweep_slurm_wait(const char *dir, const sweep_slurm_job_t *job, char *err, s
     return 0;
 }
 
-/* Line task + 2 of tasks-K.txt (after the comment and the fingerprint) into case indices. */
+/* Line task + 2 of tasks-K.txt (after the comment and the fingerprint) into case indices.
+ * 0; -1 without the line (or out of memory); -2 for a bad line, said on stderr. */
 static int task_cases(const char *path, long task, char fp[17], size_t **todo, size_t *n)
 {
     FILE *f = fopen(path, "r");
@@ -277,12 +279,23 @@ static int task_cases(const char *path, long task, char fp[17], size_t **todo, s
         if (ln++ != task + 2)
             continue;
         size_t count = 0, cap_t = 64;
+        bool bad = false;
         size_t *t = malloc(cap_t * sizeof *t);
         for (char *s = strtok(line, " \n"); t && s; s = strtok(NULL, " \n")) {
-            size_t a, b;
-            if (sscanf(s, "%zu-%zu", &a, &b) != 2)
-                b = a = strtoul(s, NULL, 10);
-            for (size_t i = a; t && i <= b; i++) {
+            unsigned long long a, b; /* N or N-M, case indices (their bound is checked later) */
+            const char *end = decimal_parse_whole(s, SWEEP_MAX_CASES, &a);
+            b = a;
+            if (end && *end == '-')
+                end = decimal_parse_whole(end + 1, SWEEP_MAX_CASES, &b);
+            if (!end || *end || b < a) {
+                fprintf(stderr, "hevlab: sweep task: %s:%ld: '%.40s' is not a case or range\n",
+                        path, ln, s);
+                free(t);
+                t = NULL;
+                bad = true;
+                break;
+            }
+            for (size_t i = (size_t)a; t && i <= (size_t)b; i++) {
                 if (count == cap_t) {
                     size_t *nt = realloc(t, (cap_t *= 2) * sizeof *t);
                     if (!nt)
@@ -295,12 +308,20 @@ static int task_cases(const char *path, long task, char fp[17], size_t **todo, s
         }
         *todo = t;
         *n = count;
-        rc = t ? 0 : -1;
+        rc = t ? 0 : bad ? -2 : -1;
         break;
     }
     free(line);
     fclose(f);
     return rc;
+}
+
+/* SLURM_CPUS_PER_TASK: 1 when unset or not a count */
+static int cpus_per_task(const char *v)
+{
+    unsigned long long n;
+    const char *end = v ? decimal_parse_whole(v, 4096, &n) : NULL;
+    return end && !*end && n > 0 ? (int)n : 1;
 }
 
 int sweep_slurm_task(const char *dir, int submission, long task)
@@ -316,10 +337,11 @@ int sweep_slurm_task(const char *dir, int submission, long task)
     snprintf(path, sizeof path, "%s/slurm/tasks-%d.txt", dir, submission);
     size_t *todo = NULL, n = 0;
     int rc = EXIT_OK;
-    if (task_cases(path, task, fp, &todo, &n) != 0) {
+    int got = task_cases(path, task, fp, &todo, &n);
+    if (got == -1)
         fprintf(stderr, "hevlab: sweep task: %s: no line for task %ld\n", path, task);
+    if (got != 0)
         rc = EXIT_BAD_INPUT;
-    }
     snprintf(path, sizeof path, "%s/sweep.ini", dir);
     sweep_dir_fingerprint(path, now);
     if (rc == EXIT_OK && strcmp(fp, now)) {
@@ -340,7 +362,7 @@ int sweep_slurm_task(const char *dir, int submission, long task)
                                 .dir = dir,
                                 .todo = todo,
                                 .todo_count = n,
-                                .jobs = cpus ? atoi(cpus) : 1,
+                                .jobs = cpus_per_task(cpus),
                                 .writer = writer};
         sweep_local_result_t res;
         if (sweep_local_run(&o, &res, err, sizeof err) != 0) {
@@ -362,6 +384,30 @@ int sweep_slurm_task(const char *dir, int submission, long task)
     return rc;
 }
 
+/* A line of jobs.txt, "K JOBID TASKS CHUNK" as sweep_slurm_submit appends it. */
+static bool job_line(const char *line, sweep_slurm_job_t *job)
+{
+    unsigned long long k, tasks, chunk;
+    const char *s = decimal_parse_whole(line, INT_MAX, &k);
+    if (!s || *s != ' ')
+        return false;
+    size_t id_len = strcspn(++s, " \n");
+    if (id_len == 0 || id_len >= sizeof job->job_id || s[id_len] != ' ')
+        return false;
+    memcpy(job->job_id, s, id_len);
+    job->job_id[id_len] = '\0';
+    s = decimal_parse_whole(s + id_len + 1, SWEEP_MAX_CASES, &tasks);
+    if (!s || *s != ' ')
+        return false;
+    s = decimal_parse_whole(s + 1, SWEEP_MAX_CASES, &chunk);
+    if (!s || (*s && *s != '\n'))
+        return false;
+    job->submission = (int)k;
+    job->tasks = (size_t)tasks;
+    job->chunk = (size_t)chunk;
+    return true;
+}
+
 bool sweep_slurm_active(const char *dir)
 {
     char path[PATH_MAX + 32];
@@ -376,8 +422,7 @@ bool sweep_slurm_active(const char *dir)
         bool ok;
         /* a job whose tasks all wrote their end marker is done, even while squeue still shows
          * it completing */
-        if (sscanf(line, "%d %63s %zu", &job.submission, job.job_id, &job.tasks) == 3 &&
-            markers(dir, &job) < job.tasks)
+        if (job_line(line, &job) && markers(dir, &job) < job.tasks)
             active = queued(job.job_id, &ok);
     }
     fclose(f);

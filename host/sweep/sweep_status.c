@@ -14,18 +14,21 @@
 #include "host/sweep/sweep_table.h"
 #include "host/util/host_error.h"
 #include "host/util/json_out.h"
+#include "host/util/decimal.h"
 
 bool sweep_status_local_active(const char *dir)
 {
     char path[PATH_MAX + 16];
     snprintf(path, sizeof path, "%s/local.pid", dir);
     FILE *f = fopen(path, "r");
-    long pid = 0;
     if (!f)
         return false;
-    if (fscanf(f, "%ld", &pid) != 1)
-        pid = 0;
+    char line[32];
+    unsigned long long pid = 0; /* the pid line sweep run wrote */
+    const char *end = fgets(line, sizeof line, f) ? decimal_parse_whole(line, INT_MAX, &pid) : NULL;
     fclose(f);
+    if (!end || (*end && *end != '\n'))
+        return false;
     return pid > 0 && (kill((pid_t)pid, 0) == 0 || errno == EPERM);
 }
 
@@ -55,7 +58,7 @@ int sweep_status_run(const char *dir, bool json)
             json_str(&j, "dir", dir);
             json_str(&j, "command", sweep_command_name(sf->command));
             json_int(&j, "cases", (long long)n.cases);
-            json_int(&j, "done", (long long)(n.ok + n.failed));
+            json_int(&j, "done", (long long)n.ok + (long long)n.failed);
             json_int(&j, "ok", (long long)n.ok);
             json_int(&j, "failed", (long long)n.failed);
             json_int(&j, "running", (long long)running);

@@ -10,6 +10,7 @@
 
 #include "host/sweep/sweep_overlay.h"
 #include "host/util/json_out.h"
+#include "host/util/ini_file.h"
 
 #define MAX_COLUMNS 512
 
@@ -123,7 +124,9 @@ int sweep_table_write(const sweep_plan_t *pl, const sweep_records_t *rs, const c
             if (ci < 0)
                 continue;
             column_t *col = &cols[ci];
-            double x = atof(res->value[k]);
+            double x;
+            if (!ini_parse_number(res->value[k], &x))
+                continue; /* a text figure has no range */
             if (x < col->min)
                 col->min = x, snprintf(col->min_id, sizeof col->min_id, "%s", c.id);
             if (x > col->max)

@@ -21,3 +21,18 @@ const char *decimal_parse(const char *s, double *out)
     *out = v;
     return end;
 }
+
+const char *decimal_parse_whole(const char *s, unsigned long long max, unsigned long long *out)
+{
+    if (*s < '0' || *s > '9')
+        return NULL;
+    unsigned long long v = 0;
+    for (; *s >= '0' && *s <= '9'; s++) {
+        unsigned d = (unsigned)(*s - '0');
+        if (d > max || v > (max - d) / 10u)
+            return NULL;
+        v = v * 10u + d;
+    }
+    *out = v;
+    return s;
+}

@@ -9,4 +9,9 @@
  * a double (ERANGE, also underflow). What follows the number is the caller's to check. */
 const char *decimal_parse(const char *s, double *out);
 
+/* Parses the whole number at s (digits only: no blanks, sign or exponent) of at most max into
+ * *out and returns the first character after it; NULL when s does not start with a digit or the
+ * number is beyond max. For the counts and ids of hevlab's own files (run logs, sweep tasks). */
+const char *decimal_parse_whole(const char *s, unsigned long long max, unsigned long long *out);
+
 #endif

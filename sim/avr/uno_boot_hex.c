@@ -68,7 +68,7 @@ int uno_hex_read(const char *path, uint8_t *mem, uint32_t mem_size, uno_hex_span
                           line[0]);
             break;
         }
-        uint8_t b[262];
+        uint8_t b[262] = {0}; /* record_bytes() fills nb of them */
         size_t bad = 0;
         int nb = record_bytes(line + 1, n - 1, b, sizeof b, &bad);
         if (nb < 0) {

@@ -143,6 +143,10 @@ if env=$(sh "$S/slurm_cluster.sh" start "$C" 2>"$T/cl.err"); then
   [ $rc -eq 0 ] && grep -q "4 tasks of up to 12 cases" "$T/out" && ok "slurm: 48 cases as an array of 4 tasks, exit 0" ||
     no "slurm: 48 cases as an array of 4 tasks, exit 0 (rc=$rc: $(head -c 300 "$T/err") $(cat "$T/sl"/slurm/task-*.out 2>/dev/null | head -c 300))"
   cmp -s "$T/sl/results.csv" "$T/small/results.csv" && ok "slurm: the same table as the local engine" || no "slurm: the same table as the local engine"
+  cp -r "$T/sl" "$T/slc" && k=$(ls "$T/slc/slurm" | sed -n 's/^tasks-\([0-9]*\)\.txt$/\1/p' | head -1)
+  sed -i '3s/.*/0-18446744073709551616/' "$T/slc/slurm/tasks-$k.txt"
+  expect_exit "slurm: a task line that is not cases is refused, naming file and line" 2 "tasks-$k.txt:3: '0-18446744073709551616' is not a case or range" \
+    "$H" sweep task "$T/slc" "$k" 0
   job=$(awk '{print $2}' "$T/sl/slurm/jobs.txt" | head -1)
   scontrol show job "$job" 2>/dev/null >"$T/job.txt"
   grep -q "Partition=p " "$T/job.txt" && grep -q "TimeLimit=00:05:00" "$T/job.txt" && grep -q "NumCPUs=1 \|MinCPUsNode=1" "$T/job.txt" &&
