@@ -38,6 +38,8 @@ core_err_t soc_counter_init(soc_counter_state_t *s, const soc_counter_params_t *
     s->soc_ppm = clamp_ppm(soc0_ppm, &s->flags);
     s->rem_nc = 0;
     s->nc_per_ppm = (int32_t)(p->capacity_mah * 3600UL); /* Q_T / 1e6 in nC, exact */
+    s->carry_ppm = INT32_MAX / s->nc_per_ppm;            /* >= 5 */
+    s->carry_nc = s->carry_ppm * s->nc_per_ppm;
     s->offset_ma = 0;
     s->cal_sum_ma = 0;
     s->cal_count = 0;
@@ -137,8 +139,24 @@ void soc_counter_normalize(soc_counter_state_t *s)
     }
 }
 
-#define SOC_REM_LIMIT_NC                                                                           \
-    0x40000000L /* 2^30: a carried remainder and a sample below it cannot overflow */
+/* rem + dq_nc when that sum would overflow int32: whole chunks of carry_nc (carry_ppm ppm, close
+ * to 2^31 nC) of rem moved into soc_ppm until it fits, a subtraction each (one when |dq_nc| is
+ * below the chunk, as at the car's currents; at most 2), no division, and the sum is then small
+ * (the next SOC read's division is short). The charge soc_ppm x nc_per_ppm + rem_nc is unchanged,
+ * so soc_counter_normalize() gives the same SOC as a carry of every whole ppm. */
+static FIX_NOINLINE int32_t carry_fit(soc_counter_state_t *s, int32_t rem, int32_t dq_nc)
+{
+    int32_t chunk_nc = s->carry_nc, chunk_ppm = s->carry_ppm;
+    if (rem < 0) { /* rem has the sample's sign: chunks against it */
+        chunk_nc = -chunk_nc;
+        chunk_ppm = -chunk_ppm;
+    }
+    do {
+        rem -= chunk_nc;
+        s->soc_ppm += chunk_ppm;
+    } while (dq_nc >= 0 ? rem > INT32_MAX - dq_nc : rem < INT32_MIN - dq_nc);
+    return rem + dq_nc;
+}
 
 void soc_counter_accumulate(soc_counter_state_t *s, const soc_counter_params_t *p,
                             int32_t raw_current_ma, uint32_t dt_us)
@@ -163,17 +181,10 @@ void soc_counter_accumulate(soc_counter_state_t *s, const soc_counter_params_t *
         charging ? mul_q16((int32_t)dq, p->charge_eff_q16) /* coulombic efficiency on charge */
                  : -(int32_t)dq;
     int32_t rem = s->rem_nc;
-    if (dq_nc >= 0 ? rem > INT32_MAX - dq_nc : rem < INT32_MIN - dq_nc) {
-        /* the sum would overflow (a long time between reads, or large currents): the remainder's
-         * whole ppm carried first (it is then below nc_per_ppm <= 3.6e8), and the sample's too
-         * when it alone is 2^30 nC or more */
-        rem = carry_ppm(s, rem);
-        if (dq >= (uint32_t)SOC_REM_LIMIT_NC) {
-            rem += carry_ppm(s, dq_nc);
-            dq_nc = 0;
-        }
-    }
-    s->rem_nc = rem + dq_nc;
+    /* the sum would overflow (a long time between reads, or large currents): chunks carried */
+    s->rem_nc = (dq_nc >= 0 ? rem > INT32_MAX - dq_nc : rem < INT32_MIN - dq_nc)
+                    ? carry_fit(s, rem, dq_nc)
+                    : rem + dq_nc;
 }
 
 void soc_counter_step(soc_counter_state_t *s, const soc_counter_params_t *p, int32_t raw_current_ma,

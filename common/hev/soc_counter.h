@@ -45,6 +45,8 @@ typedef struct {
     int32_t nc_per_ppm; /* capacity_mah x 3600 */
     int32_t offset_ma;  /* current-sensor offset subtracted from every sample */
     int32_t cal_sum_ma; /* calibration accumulator */
+    int32_t carry_ppm;  /* floor((2^31 - 1) / nc_per_ppm), >= 5: the early carry of */
+    int32_t carry_nc;   /* soc_counter_accumulate(), nc_per_ppm x carry_ppm nC (> 2^30) at once */
     uint16_t cal_count;
     uint8_t flags; /* SOC_FLAG_*, latched until soc_counter_clear_flags() */
 } soc_counter_state_t;
@@ -61,12 +63,12 @@ bool soc_counter_calibrate(soc_counter_state_t *s, const soc_counter_params_t *p
  * (soc_counter_accumulate() then soc_counter_normalize()). */
 void soc_counter_step(soc_counter_state_t *s, const soc_counter_params_t *p, int32_t raw_current_ma,
                       uint32_t dt_us);
-/* Adds one sample's charge to the remainder only (rem_nc may then leave [0, nc_per_ppm); it is
- * carried into soc_ppm at once only when adding the sample would overflow int32). The charge is the
- * same as with soc_counter_step(): soc_ppm and rem_nc are exact after soc_counter_normalize() as
- * long as the charge stays inside [0, Q_T] between the two (the clamp then applies to the net of
- * the samples, soc_counter_step() clamps each one). For a control step that integrates every sample
- * and reads SOC less often. */
+/* Adds one sample's charge to the remainder only (rem_nc may then leave [0, nc_per_ppm); when
+ * adding the sample would overflow int32, whole chunks of carry_nc are moved into soc_ppm first, a
+ * subtraction each, no division). The charge is the same as with soc_counter_step(): soc_ppm and
+ * rem_nc are exact after soc_counter_normalize() as long as the charge stays inside [0, Q_T]
+ * between the two (the clamp then applies to the net of the samples, soc_counter_step() clamps each
+ * one). For a control step that integrates every sample and reads SOC less often. */
 void soc_counter_accumulate(soc_counter_state_t *s, const soc_counter_params_t *p,
                             int32_t raw_current_ma, uint32_t dt_us);
 /* Carries the remainder's whole ppm into soc_ppm and clamps the charge to [0, Q_T]. */

@@ -120,7 +120,8 @@ static void overflow_bounds(void **state)
 /* Accumulating samples and carrying at a later read gives exactly the state of carrying every
  * sample (soc_ppm and rem_nc equal after each read) while the charge stays inside [0, Q_T]: the
  * 1-hour profile read every 20 samples, the largest samples on the largest capacity and 5 A on
- * 100 mAh read every 60 (both with the remainder's early carry before an int32 overflow). */
+ * 100 mAh and on the car's 1,200 mAh read every 60 (all three with the remainder's early carry in
+ * chunks before an int32 overflow). */
 static void accumulate_then_normalize_equals_step(void **state)
 {
     (void)state;
@@ -130,6 +131,7 @@ static void accumulate_then_normalize_equals_step(void **state)
          .charge_eff_q16 = 65535,
          .calibration_samples = 1},
         {.capacity_mah = 100, .charge_eff_q16 = 65535, .calibration_samples = 1},
+        {.capacity_mah = 1200, .charge_eff_q16 = 59310, .calibration_samples = 1}, /* the car's */
     };
     for (unsigned c = 0; c < sizeof caps / sizeof caps[0]; c++) {
         soc_counter_state_t a, b;
