@@ -19,6 +19,8 @@ void cia402_drive_init(cia402_drive_t *d, co_master_t *m, uint8_t node, const ch
     d->scale = *scale;
     d->rpdo = co_pdo_drive_rpdo(1); /* the defaults; the rig sets the bench file's */
     d->tpdo = co_pdo_drive_tpdo(1);
+    for (uint8_t k = 1; k <= CO_PDO_DRIVE_RPDOS; k++)
+        d->rpdo_cob[k - 1] = canopen_cob_rpdo(k, node);
     d->statusword = cia402_statusword_of(CIA402_NOT_READY);
     d->tpdo_misses_max = CIA402_DRIVE_TPDO_MISSES_MAX;
 }
@@ -59,28 +61,26 @@ static void decode_entry(cia402_drive_t *d, uint16_t index, uint32_t v)
     }
 }
 
-static void on_pdo(void *ctx, const canopen_msg_t *msg, uint64_t now_us)
+static void on_pdo(void *ctx, unsigned pdo, const canopen_msg_t *msg, uint64_t now_us)
 {
     cia402_drive_t *d = ctx;
     (void)now_us;
-    canopen_cob_t c = canopen_cob_classify(msg->cob_id);
     uint32_t v[CANOPEN_PDO_ENTRIES_MAX];
-    const canopen_pdo_map_t *map =
-        c.pdo_number >= 1 && c.pdo_number <= CO_PDO_DRIVE_TPDOS ? &d->tpdo[c.pdo_number - 1] : NULL;
+    const canopen_pdo_map_t *map = pdo >= 1 && pdo <= CO_PDO_DRIVE_TPDOS ? &d->tpdo[pdo - 1] : NULL;
     if (!map || !map->count || canopen_pdo_unpack(map, msg, v)) {
         d->bad_pdos++;
         d->m->malformed++;
         return;
     }
-    if (c.pdo_number <= 2 && d->window_end_ns > 0 && d->m->rx_ns > d->window_end_ns) {
+    if (pdo <= 2 && d->window_end_ns > 0 && d->m->rx_ns > d->window_end_ns) {
         d->tpdo_outside_window++; /* after the synchronous window: no SYNC's sample */
         return;
     }
     for (unsigned k = 0; k < map->count; k++)
         decode_entry(d, map->entry[k].index, v[k]);
-    if (c.pdo_number == 2)
+    if (pdo == 2)
         d->tpdo2_sync = d->sync_no;
-    if (c.pdo_number == 1) {
+    if (pdo == 1) {
         if (d->got_tpdo1 && d->tpdo1_sync == d->sync_no)
             return; /* a duplicate */
         d->tpdo1_sync = d->sync_no;
@@ -211,7 +211,7 @@ static void build_pdo(const cia402_drive_t *d, uint8_t n, const rpdo_values_t *r
     uint32_t v[CANOPEN_PDO_ENTRIES_MAX];
     for (unsigned k = 0; k < map->count; k++)
         v[k] = rpdo_value(r, map->entry[k].index);
-    *msg = (canopen_msg_t){.cob_id = canopen_cob_rpdo(n, d->node)};
+    *msg = (canopen_msg_t){.cob_id = d->rpdo_cob[n - 1]};
     canopen_pdo_pack(map, v, msg);
 }
 

@@ -10,6 +10,7 @@
 #include "common/link/cia402.h"
 #include "host/bench/drive_if.h"
 #include "host/canopen/co_master.h"
+#include "host/canopen/co_pdo_layout.h"
 
 /* TPDO timeout: this many SYNCs in a row without the drive's TPDO1 and it is reported in fault
  * (both drives then go to their safe state through the supervisor: within two periods). The
@@ -47,6 +48,7 @@ typedef struct {
     canopen_msg_t last_rpdo3; /* sent again on a change of its contents, every 10th tick */
     /* the PDO maps (CO_PDO_DRIVE_RPDOS / TPDOS each): co_pdo_layout's, or the bench file's */
     const canopen_pdo_map_t *rpdo, *tpdo;
+    uint16_t rpdo_cob[CO_PDO_DRIVE_RPDOS]; /* predefined for the node id, or the bench file's */
     uint32_t ticks;
     /* the limits of the bench file (co_sync_set_limits sets them; 0 = off) */
     float speed_limit_radps;  /* overspeed guard: |velocity actual| above it trips */

@@ -19,12 +19,11 @@ int co_config_pdo_off(co_sdo_client_t *c, uint8_t node, bool tpdo, uint8_t n, ch
     return co_sdo_write_u32(c, node, comm, 1, cob | CANOPEN_PDO_COB_INVALID, 4, err, err_len);
 }
 
-int co_config_pdo(co_sdo_client_t *c, uint8_t node, bool tpdo, uint8_t n,
+int co_config_pdo(co_sdo_client_t *c, uint8_t node, bool tpdo, uint8_t n, uint16_t cob,
                   const canopen_pdo_map_t *map, uint8_t tt, char *err, size_t err_len)
 {
     uint16_t comm = (uint16_t)((tpdo ? CANOPEN_OBJ_TPDO_COMM : CANOPEN_OBJ_RPDO_COMM) + n - 1u);
     uint16_t mapi = (uint16_t)((tpdo ? CANOPEN_OBJ_TPDO_MAP : CANOPEN_OBJ_RPDO_MAP) + n - 1u);
-    uint32_t cob = tpdo ? canopen_cob_tpdo(n, node) : canopen_cob_rpdo(n, node);
     if (co_config_pdo_off(c, node, tpdo, n, err, err_len) ||
         co_sdo_write_u32(c, node, mapi, 0, 0, 1, err, err_len))
         return -1;
@@ -120,13 +119,14 @@ int co_config_drive(co_sdo_client_t *c, const co_net_node_t *n, const co_config_
         co_sdo_write_u32(c, node, 0x6060, 0, CIA402_MODE_CST, 1, err, err_len))
         return -1;
     for (uint8_t k = 1; k <= CO_PDO_DRIVE_RPDOS; k++)
-        if (n->rpdo[k - 1].count ? co_config_pdo(c, node, false, k, &n->rpdo[k - 1],
-                                                 CANOPEN_PDO_TT_EVENT, err, err_len)
-                                 : co_config_pdo_off(c, node, false, k, err, err_len))
+        if (n->rpdo[k - 1].count
+                ? co_config_pdo(c, node, false, k, co_net_cob(n, false, k), &n->rpdo[k - 1],
+                                CANOPEN_PDO_TT_EVENT, err, err_len)
+                : co_config_pdo_off(c, node, false, k, err, err_len))
             return -1;
     for (uint8_t k = 1; k <= CO_PDO_DRIVE_TPDOS; k++)
         if (n->tpdo[k - 1].count
-                ? co_config_pdo(c, node, true, k, &n->tpdo[k - 1],
+                ? co_config_pdo(c, node, true, k, co_net_cob(n, true, k), &n->tpdo[k - 1],
                                 k == CO_PDO_EVENT_TPDO ? CANOPEN_PDO_TT_EVENT : CANOPEN_PDO_TT_SYNC,
                                 err, err_len)
                 : co_config_pdo_off(c, node, true, k, err, err_len))
@@ -147,8 +147,8 @@ int co_config_source(co_sdo_client_t *c, const co_net_node_t *n, const co_config
     if (config_comm(c, n->id, comm, err, err_len))
         return -1;
     for (uint8_t k = 1; k <= CO_PDO_SOURCE_TPDOS; k++)
-        if (n->tpdo[k - 1].count ? co_config_pdo(c, n->id, true, k, &n->tpdo[k - 1],
-                                                 CANOPEN_PDO_TT_SYNC, err, err_len)
+        if (n->tpdo[k - 1].count ? co_config_pdo(c, n->id, true, k, co_net_cob(n, true, k),
+                                                 &n->tpdo[k - 1], CANOPEN_PDO_TT_SYNC, err, err_len)
                                  : co_config_pdo_off(c, n->id, true, k, err, err_len))
             return -1;
     return 0;

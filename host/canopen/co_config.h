@@ -20,8 +20,9 @@ typedef struct {
     uint16_t master_timeout_ms; /* its consumer time */
 } co_config_comm_t;
 
-/* Maps one PDO (tpdo or rpdo n = 1..4 of node) and enables it with transmission type tt. */
-int co_config_pdo(co_sdo_client_t *c, uint8_t node, bool tpdo, uint8_t n,
+/* Maps one PDO (tpdo or rpdo n = 1..4 of node) and enables it on COB-id cob with transmission
+ * type tt. */
+int co_config_pdo(co_sdo_client_t *c, uint8_t node, bool tpdo, uint8_t n, uint16_t cob,
                   const canopen_pdo_map_t *map, uint8_t tt, char *err, size_t err_len);
 /* Disables PDO n (COB-id bit 31). */
 int co_config_pdo_off(co_sdo_client_t *c, uint8_t node, bool tpdo, uint8_t n, char *err,

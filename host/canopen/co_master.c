@@ -24,14 +24,16 @@ void co_master_init(co_master_t *m, can_bus_t *bus, uint8_t master_id)
     m->sdo.other_ctx = m;
 }
 
-co_master_node_t *co_master_add_node(co_master_t *m, uint8_t id, const char *name,
-                                     void (*on_pdo)(void *, const canopen_msg_t *, uint64_t),
-                                     void *ctx)
+co_master_node_t *
+co_master_add_node(co_master_t *m, uint8_t id, const char *name,
+                   void (*on_pdo)(void *, unsigned, const canopen_msg_t *, uint64_t), void *ctx)
 {
     if (m->nodes >= CO_MASTER_NODES)
         return NULL;
     co_master_node_t *n = &m->node[m->nodes++];
     *n = (co_master_node_t){.id = id, .name = name, .on_pdo = on_pdo, .ctx = ctx};
+    for (unsigned p = 1; p <= CO_MASTER_TPDOS; p++)
+        n->tpdo_cob[p - 1] = canopen_cob_tpdo((uint8_t)p, id);
     return n;
 }
 
@@ -78,6 +80,14 @@ static co_master_node_t *find(co_master_t *m, uint8_t id)
 
 static void dispatch(co_master_t *m, const canopen_msg_t *msg, uint64_t now_us)
 {
+    /* the nodes' TPDOs first, by the COB-ids they were configured with (the bench file's) */
+    for (unsigned i = 0; i < m->nodes; i++)
+        for (unsigned p = 1; p <= CO_MASTER_TPDOS; p++)
+            if (m->node[i].tpdo_cob[p - 1] == msg->cob_id) {
+                if (m->node[i].on_pdo)
+                    m->node[i].on_pdo(m->node[i].ctx, p, msg, now_us);
+                return;
+            }
     canopen_cob_t c = canopen_cob_classify(msg->cob_id);
     co_master_node_t *n = c.node_id ? find(m, c.node_id) : NULL;
     switch (c.fn) {
@@ -128,9 +138,8 @@ static void dispatch(co_master_t *m, const canopen_msg_t *msg, uint64_t now_us)
         }
         return;
     }
-    case CANOPEN_FN_TPDO:
-        if (n && n->on_pdo)
-            n->on_pdo(n->ctx, msg, now_us);
+    case CANOPEN_FN_TPDO: /* not on any node's TPDO COB-id: another device's, or moved */
+        m->unknown++;
         return;
     case CANOPEN_FN_NMT: {
         /* another NMT master on the bus (or a tool): a stop/reset of our nodes trips the run */

@@ -13,12 +13,15 @@
 #include "host/canopen/co_sdo_client.h"
 
 #define CO_MASTER_NODES 4u
+#define CO_MASTER_TPDOS 4u /* TPDO1-4 of a node */
 
 /* A node the master watches (a drive, the DC source). */
 typedef struct {
     uint8_t id;
     const char *name;
-    void (*on_pdo)(void *ctx, const canopen_msg_t *m, uint64_t now_us); /* its TPDOs */
+    /* its TPDOs: pdo = 1..CO_MASTER_TPDOS, the one whose COB-id the frame has */
+    void (*on_pdo)(void *ctx, unsigned pdo, const canopen_msg_t *m, uint64_t now_us);
+    uint16_t tpdo_cob[CO_MASTER_TPDOS]; /* predefined (0x180 + 0x100 (n - 1) + id) unless set */
     void *ctx;
     canopen_nmt_state_t nmt;       /* from its heartbeat */
     bool seen, booted;             /* a heartbeat / a boot-up was received */
@@ -56,10 +59,11 @@ typedef struct {
 } co_master_t;
 
 void co_master_init(co_master_t *m, can_bus_t *bus, uint8_t master_id);
-/* Registers a node; returns its slot or NULL when full. */
-co_master_node_t *co_master_add_node(co_master_t *m, uint8_t id, const char *name,
-                                     void (*on_pdo)(void *, const canopen_msg_t *, uint64_t),
-                                     void *ctx);
+/* Registers a node, its TPDOs on the predefined COB-ids (set others in the slot's tpdo_cob
+ * before the run); returns its slot or NULL when full. */
+co_master_node_t *
+co_master_add_node(co_master_t *m, uint8_t id, const char *name,
+                   void (*on_pdo)(void *, unsigned, const canopen_msg_t *, uint64_t), void *ctx);
 
 /* Sends one message (counts failures; never blocks). */
 int co_master_send(co_master_t *m, const canopen_msg_t *msg);

@@ -23,6 +23,51 @@ void co_net_defaults(co_net_t *n)
     memcpy(n->node[CO_NET_DYNO].tpdo, n->node[CO_NET_DM].tpdo, sizeof n->node[0].tpdo);
 }
 
+uint16_t co_net_cob(const co_net_node_t *n, bool tpdo, unsigned p)
+{
+    uint16_t cob = tpdo ? n->tpdo_cob[p - 1] : n->rpdo_cob[p - 1];
+    if (cob)
+        return cob;
+    return tpdo ? canopen_cob_tpdo((uint8_t)p, n->id) : canopen_cob_rpdo((uint8_t)p, n->id);
+}
+
+bool co_net_cob_allowed(uint32_t cob)
+{
+    return (cob >= 0x181u && cob <= 0x57Fu) || (cob >= 0x680u && cob <= 0x6DFu);
+}
+
+int co_net_check_cobs(const co_net_t *n, char *why, size_t why_len)
+{
+    struct {
+        uint16_t cob;
+        co_net_role_t role;
+        bool tpdo;
+        unsigned p;
+    } used[CO_NET_NODES * 2u * CO_NET_PDOS];
+    unsigned count = 0;
+    for (int r = 0; r < CO_NET_NODES; r++)
+        for (int t = 0; t < 2; t++)
+            for (unsigned p = 1; p <= CO_NET_PDOS; p++) {
+                const canopen_pdo_map_t *m = t ? &n->node[r].tpdo[p - 1] : &n->node[r].rpdo[p - 1];
+                if (!m->count)
+                    continue;
+                uint16_t cob = co_net_cob(&n->node[r], t == 1, p);
+                for (unsigned k = 0; k < count; k++)
+                    if (used[k].cob == cob) {
+                        snprintf(why, why_len, "%s %sPDO%u 0x%03X is also %s %sPDO%u's",
+                                 co_net_role_name((co_net_role_t)r), t ? "T" : "R", p, cob,
+                                 co_net_role_name(used[k].role), used[k].tpdo ? "T" : "R",
+                                 used[k].p);
+                        return -1;
+                    }
+                used[count].cob = cob;
+                used[count].role = (co_net_role_t)r;
+                used[count].tpdo = t == 1;
+                used[count++].p = p;
+            }
+    return 0;
+}
+
 const char *co_net_role_name(co_net_role_t role)
 {
     return role == CO_NET_DM ? "dm" : role == CO_NET_DYNO ? "dyno" : "source";

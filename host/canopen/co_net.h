@@ -26,6 +26,8 @@ typedef enum { CO_NET_DM = 0, CO_NET_DYNO = 1, CO_NET_SOURCE = 2, CO_NET_NODES =
 typedef struct {
     uint8_t id;
     canopen_pdo_map_t rpdo[CO_NET_PDOS], tpdo[CO_NET_PDOS];
+    /* 11-bit COB-ids of the PDOs; 0 = CiA 301's predefined set for the node id (co_net_cob) */
+    uint16_t rpdo_cob[CO_NET_PDOS], tpdo_cob[CO_NET_PDOS];
     /* Drives' scaling; 0 = not set: taken from the EDS/DCF, else read from the node by SDO
      * (0x6076 rated torque in mN m, 0x2101 velocity unit in micro-rad/s, 0x2102 increments). */
     double rated_torque_nm;
@@ -68,6 +70,18 @@ int co_net_check_map(const co_eds_t *e, co_net_role_t role, bool tpdo, const can
  * 0x606C in TPDO1 or TPDO2; an RPDO object at most once; the source 0x2000-0x2004 in its TPDOs.
  * 0, or -1 with why. */
 int co_net_check_roles(const co_net_node_t *n, co_net_role_t role, char *why, size_t why_len);
+
+/* The COB-id PDO p (1..CO_NET_PDOS) of the node uses: the bench file's, else the predefined
+ * connection set's (RPDO1-3 0x200/0x300/0x400 + id, TPDO1-3 0x180/0x280/0x380 + id). */
+uint16_t co_net_cob(const co_net_node_t *n, bool tpdo, unsigned p);
+
+/* A COB-id a bench file may give a PDO: 0x181-0x57F or 0x680-0x6DF (CiA 301 restricts the
+ * rest: NMT, SYNC, EMCY, TIME, SDO, heartbeat, LSS). */
+bool co_net_cob_allowed(uint32_t cob);
+
+/* No two PDOs in use (mapped) on the network share a COB-id. 0, or -1 with why ("dyno TPDO1
+ * 0x182 is also dm RPDO2's"). */
+int co_net_check_cobs(const co_net_t *n, char *why, size_t why_len);
 
 /* "dm", "dyno", "source". */
 const char *co_net_role_name(co_net_role_t role);

@@ -7,15 +7,13 @@
 #include "host/canopen/co_pdo_layout.h"
 #include "host/canopen/co_sim_source.h"
 
-static void on_pdo(void *ctx, const canopen_msg_t *msg, uint64_t now_us)
+static void on_pdo(void *ctx, unsigned pdo, const canopen_msg_t *msg, uint64_t now_us)
 {
     co_source_t *s = ctx;
     (void)now_us;
-    canopen_cob_t c = canopen_cob_classify(msg->cob_id);
     uint32_t v[CANOPEN_PDO_ENTRIES_MAX];
-    const canopen_pdo_map_t *map = c.pdo_number >= 1 && c.pdo_number <= CO_PDO_SOURCE_TPDOS
-                                       ? &s->tpdo[c.pdo_number - 1]
-                                       : NULL;
+    const canopen_pdo_map_t *map =
+        pdo >= 1 && pdo <= CO_PDO_SOURCE_TPDOS ? &s->tpdo[pdo - 1] : NULL;
     if (!map || !map->count || canopen_pdo_unpack(map, msg, v)) {
         s->bad_pdos++;
         s->m->malformed++;
@@ -42,9 +40,9 @@ static void on_pdo(void *ctx, const canopen_msg_t *msg, uint64_t now_us)
             break;
         }
     }
-    if (c.pdo_number == 2)
+    if (pdo == 2)
         s->tpdo2_sync = s->sync_no;
-    if (c.pdo_number == 1) {
+    if (pdo == 1) {
         s->tpdo1_sync = s->sync_no;
         s->got = true;
     }

@@ -25,6 +25,8 @@ typedef struct {
     int node_id;
     int id_line;
     cf_map_t rpdo[CO_NET_PDOS], tpdo[CO_NET_PDOS];
+    uint16_t rpdo_cob[CO_NET_PDOS], tpdo_cob[CO_NET_PDOS]; /* 0: predefined */
+    int cob_line;                                          /* the last COB-id the file gave */
     double rated_torque_nm, velocity_unit_rpm;
     uint32_t increments_per_rev;
     char eds[CO_NET_PATH_MAX], dcf[CO_NET_PATH_MAX];
@@ -142,6 +144,27 @@ static int parse_id(ini_file_t *f, const ini_key_t *k, void *base, const char *v
     return 1;
 }
 
+/* A PDO's COB-id: 0x hex (as CANopen writes them) or decimal, in the range CiA 301 leaves to
+ * PDOs. */
+static int parse_cob(ini_file_t *f, const ini_key_t *k, void *base, const char *value)
+{
+    bool hex = value[0] == '0' && (value[1] == 'x' || value[1] == 'X');
+    const char *digits = hex ? value + 2 : value;
+    char *end;
+    errno = 0;
+    unsigned long x = strtoul(digits, &end, hex ? 16 : 10);
+    while (*end == ' ' || *end == '\t')
+        end++;
+    if (!isxdigit((unsigned char)digits[0]) || errno || *end || !co_net_cob_allowed(x))
+        return ini_file_fail(f,
+                             "[%s] %s must be a PDO COB-id 0x181 to 0x57F or 0x680 to 0x6DF, "
+                             "not '%s'",
+                             k->section, k->key, value);
+    *(uint16_t *)((char *)base + k->offset) = (uint16_t)x;
+    row_node(base, k)->cob_line = f->line;
+    return 1;
+}
+
 static int parse_path(ini_file_t *f, const ini_key_t *k, void *base, const char *value)
 {
     char *dst = (char *)base + k->offset;
@@ -165,7 +188,13 @@ static int parse_path(ini_file_t *f, const ini_key_t *k, void *base, const char 
         CUSTOM(sec, "rpdo3", NO(r, rpdo[2]), parse_map),                                           \
         CUSTOM(sec, "tpdo1", NO(r, tpdo[0]), parse_map),                                           \
         CUSTOM(sec, "tpdo2", NO(r, tpdo[1]), parse_map),                                           \
-        CUSTOM(sec, "tpdo3", NO(r, tpdo[2]), parse_map)
+        CUSTOM(sec, "tpdo3", NO(r, tpdo[2]), parse_map),                                           \
+        CUSTOM(sec, "rpdo1_cob", NO(r, rpdo_cob[0]), parse_cob),                                   \
+        CUSTOM(sec, "rpdo2_cob", NO(r, rpdo_cob[1]), parse_cob),                                   \
+        CUSTOM(sec, "rpdo3_cob", NO(r, rpdo_cob[2]), parse_cob),                                   \
+        CUSTOM(sec, "tpdo1_cob", NO(r, tpdo_cob[0]), parse_cob),                                   \
+        CUSTOM(sec, "tpdo2_cob", NO(r, tpdo_cob[1]), parse_cob),                                   \
+        CUSTOM(sec, "tpdo3_cob", NO(r, tpdo_cob[2]), parse_cob)
 #define NODE(sec, r)                                                                               \
     CUSTOM(sec, "node_id", NO(r, node_id), parse_id), CUSTOM(sec, "eds", NO(r, eds), parse_path),  \
         CUSTOM(sec, "dcf", NO(r, dcf), parse_path)
@@ -198,6 +227,8 @@ static const ini_key_t canopen_keys[] = {
     NODE("canopen.source", 2),
     CUSTOM("canopen.source", "tpdo1", NO(2, tpdo[0]), parse_map),
     CUSTOM("canopen.source", "tpdo2", NO(2, tpdo[1]), parse_map),
+    CUSTOM("canopen.source", "tpdo1_cob", NO(2, tpdo_cob[0]), parse_cob),
+    CUSTOM("canopen.source", "tpdo2_cob", NO(2, tpdo_cob[1]), parse_cob),
 };
 
 /* Sections that are not CANopen's belong to the vehicle and plant loaders. */
@@ -348,6 +379,8 @@ int canopen_file_load(const char *path_or_name, co_net_t *out, char *err, size_t
         for (unsigned p = 0; p < CO_NET_PDOS; p++) {
             n->rpdo[p] = cn->rpdo[p].map;
             n->tpdo[p] = cn->tpdo[p].map;
+            n->rpdo_cob[p] = cn->rpdo_cob[p];
+            n->tpdo_cob[p] = cn->tpdo_cob[p];
         }
         n->rated_torque_nm = cn->rated_torque_nm;
         n->velocity_unit_radps = cn->velocity_unit_rpm * CF_TWO_PI / 60.0;
@@ -380,6 +413,17 @@ int canopen_file_load(const char *path_or_name, co_net_t *out, char *err, size_t
                          co_net_role_name((co_net_role_t)b));
                 rc = fail(err, err_len, path, c->node[a].id_line, section, msg);
             }
+    }
+    char why[160];
+    if (rc == 0 && co_net_check_cobs(&net, why, sizeof why)) {
+        int line = 0; /* the line of the last COB-id given, if any: where a user looks */
+        for (int r = 0; r < CO_NET_NODES; r++)
+            line = c->node[r].cob_line > line ? c->node[r].cob_line : line;
+        if (line > 0)
+            snprintf(err, err_len, "%s:%d: PDO COB-ids: %s", path, line, why);
+        else
+            snprintf(err, err_len, "%s: PDO COB-ids: %s", path, why);
+        rc = -1;
     }
     free(c);
     if (rc == 0)

@@ -158,6 +158,15 @@ static int rig_open(void *ctx, const vehicle_params_t *v, const bench_plant_para
         return -1;
     }
     r->src.tpdo = nd[CO_NET_SOURCE].tpdo;
+    for (uint8_t k = 1; k <= CO_PDO_DRIVE_RPDOS; k++) {
+        r->dm.rpdo_cob[k - 1] = co_net_cob(&nd[CO_NET_DM], false, k);
+        r->dyno.rpdo_cob[k - 1] = co_net_cob(&nd[CO_NET_DYNO], false, k);
+    }
+    for (unsigned i = 0; i < r->m.nodes; i++) /* the TPDOs by the COB-ids of the bench file */
+        for (int role = 0; role < CO_NET_NODES; role++)
+            if (r->m.node[i].id == nd[role].id)
+                for (unsigned k = 1; k <= CO_NET_PDOS; k++)
+                    r->m.node[i].tpdo_cob[k - 1] = co_net_cob(&nd[role], true, k);
     if (co_master_boot(&r->m, r->o.boot_timeout_ms, err, err_len))
         return -1;
     co_config_comm_t comm = {.period_us = period_us,

@@ -2,23 +2,27 @@
 # CLI suite of [hil] item 1: node ids, PDO maps and scaling from the bench file's [canopen*]
 # sections, and a node's EDS/DCF read for its dictionary. Lockstep on mem: (bench run
 # --drives sim: the master and the simulated nodes from the same file) with the nodes moved to
-# ids 5, 6, 7, the master's heartbeat to 100 and PDOs remapped gives the same trace as the
-# default ids; an EDS and a DCF named; refused files name FILE:LINE and the key; python3's
-# configparser reads the shipped EDS files as an independent INI reader. About 10 s.
+# ids 5, 6, 7, the master's heartbeat to 100, PDOs remapped and five on COB-ids of their own
+# gives the same trace as the default ids (the capture shows the new COB-ids); an EDS and a DCF
+# named; refused files name FILE:LINE and the key; python3's configparser reads the shipped EDS
+# files as an independent INI reader. About 10 s.
 set -u
 . "$(dirname "$0")/lib/common.sh"
 DATA=$(dirname "$0")/../../data
 DUR=${HIL_CONFIG_DURATION:-60}
 BENCH="$DATA/vehicles/bench_a.ini"
 
-run() { # run NAME BENCHFILE: a lockstep bench run into $T/NAME
-  "$H" bench run --bus "mem:cfg$1" --drives sim --bench "$2" --cycle udds --duration "$DUR" \
-    --out "$T/$1" --no-plots >"$T/$1.out" 2>"$T/$1.err"
+run() { # run NAME BENCHFILE [OPTION...]: a lockstep bench run into $T/NAME
+  n=$1 b=$2
+  shift 2
+  "$H" bench run --bus "mem:cfg$n" --drives sim --bench "$b" --cycle udds --duration "$DUR" \
+    --out "$T/$n" --no-plots "$@" >"$T/$n.out" 2>"$T/$n.err"
 }
 
 run base "$BENCH" || { no "bench run with the default ids"; head -3 "$T/base.err"; }
 
-# ids 5, 6, 7, master 100, PDOs remapped (the same objects in other places and orders)
+# ids 5, 6, 7, master 100, PDOs remapped (the same objects in other places and orders), five
+# PDOs on COB-ids of their own (the rest on the predefined set of the new ids)
 cp "$BENCH" "$T/moved.ini"
 cat >>"$T/moved.ini" <<'EOF'
 
@@ -31,17 +35,22 @@ node_id = 5
 tpdo1 = 0x606C 0x6041 0x6077
 rpdo2 = 0x2100, 0x60B2
 rpdo3 = 0x60E0 0x60E1 0x6060
+tpdo1_cob = 0x1F0
+rpdo1_cob = 0x6A0
 
 [canopen.dyno]
 node_id = 6
 ; a raw mapping value (index, sub, bits) as 0x1A01:01 holds it
 tpdo2 = 0x60640020 0x6061 0x603F
+tpdo2_cob = 0x3F1
+rpdo2_cob = 1266
 
 [canopen.source]
 node_id = 0x07
 tpdo1 = 0x2004 0x2000 0x2001
+tpdo2_cob = 0x2F3
 EOF
-if run moved "$T/moved.ini"; then
+if run moved "$T/moved.ini" --capture "$T/moved.log"; then
   ok "bench run with nodes 5, 6, 7, master 100 and remapped PDOs runs ${DUR} s of UDDS"
 else
   no "bench run with nodes 5, 6, 7 and remapped PDOs"; head -3 "$T/moved.err"
@@ -58,6 +67,18 @@ assert sa["energy_wh"] == sb["energy_wh"], (sa["energy_wh"], sb["energy_wh"])
 h = sb["hil"]
 assert h["tpdo_missed_dm"] == 0 and h["tpdo_missed_dyno"] == 0 and h["tpdo_missed_source"] == 0, h
 assert not h["tripped"], h
+PY
+# the capture (candump -L) shows the PDOs on the COB-ids the file gave and none on the ones they
+# replaced: DM TPDO1 0x185 -> 0x1F0, RPDO1 0x205 -> 0x6A0; dyno TPDO2 0x286 -> 0x3F1, RPDO2
+# 0x306 -> 0x4F2 (1266); source TPDO2 0x287 -> 0x2F3
+python3 - "$T/moved.log" <<'PY' && ok "moved COB-ids: each PDO on the bench file's COB-id (capture), none on the predefined one it replaced" || no "moved COB-ids on the bus"
+import collections, sys
+n = collections.Counter(l.split()[2].split("#")[0] for l in open(sys.argv[1]) if "#" in l)
+syncs = n["080"]
+assert syncs > 1000, n.most_common(12)
+for new, old in (("1F0", "185"), ("6A0", "205"), ("3F1", "286"), ("4F2", "306"), ("2F3", "287")):
+    assert n[new] >= syncs - 5 and n[old] == 0, (new, n[new], old, n[old], syncs)
+assert n["186"] >= syncs - 5 and n["385"] > 0, n.most_common(12)  # the predefined ones kept
 PY
 
 # no nodes on the bus: the master waited for the moved ids

@@ -7,7 +7,8 @@
 /* Promise: a refused file gives one "FILE[:LINE]: problem" line; an accepted network has node
  * ids 1..127, all different and none the master's, and maps that pass the checks the loader
  * promises (against the named EDS, else the built-in dictionary: re-checked here without one
- * when no EDS is named), every entry 8, 16 or 32 bits. */
+ * when no EDS is named), every entry 8, 16 or 32 bits; every PDO in use on a COB-id CiA 301
+ * leaves to PDOs, no two on the same one. */
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
     static co_net_t n;
@@ -33,6 +34,13 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
                         co_net_check_map(NULL, (co_net_role_t)r, t == 1, m, why, sizeof why) == 0);
             }
         FUZZ_REQUIRE(co_net_check_roles(x, (co_net_role_t)r, why, sizeof why) == 0);
+        for (unsigned p = 1; p <= CO_NET_PDOS; p++) {
+            if (x->rpdo[p - 1].count)
+                FUZZ_REQUIRE(co_net_cob_allowed(co_net_cob(x, false, p)));
+            if (x->tpdo[p - 1].count)
+                FUZZ_REQUIRE(co_net_cob_allowed(co_net_cob(x, true, p)));
+        }
     }
+    FUZZ_REQUIRE(co_net_check_cobs(&n, why, sizeof why) == 0);
     return 0;
 }

@@ -328,6 +328,20 @@ static void test_bench_sections(void **state)
          "tpdo1: " /* the EDS path follows */},
         {"[canopen.dm]\nvelocity_unit_rpm = 0\n", 2, "velocity_unit_rpm"},
         {"[canopen.dm]\nbogus = 1\n", 2, "unknown key 'bogus' in [canopen.dm]"},
+        {"[canopen.dm]\ntpdo1_cob = 0x701\n", 2,
+         "[canopen.dm] tpdo1_cob must be a PDO COB-id 0x181 to 0x57F or 0x680 to 0x6DF, not "
+         "'0x701'"},
+        {"[canopen.dm]\nrpdo1_cob = 0x180\n", 2, "rpdo1_cob must be a PDO COB-id"},
+        {"[canopen.dm]\nrpdo1_cob = 0x6E0\n", 2, "rpdo1_cob must be a PDO COB-id"},
+        {"[canopen.dm]\nrpdo1_cob = 0x2x1\n", 2, "rpdo1_cob must be a PDO COB-id"},
+        {"[canopen.dm]\nrpdo1_cob = -0x201\n", 2, "rpdo1_cob must be a PDO COB-id"},
+        {"[canopen.dm]\nrpdo1_cob = 0x\n", 2, "rpdo1_cob must be a PDO COB-id"},
+        {"[canopen.source]\ntpdo3_cob = 0x390\n", 2, "unknown key 'tpdo3_cob' in [canopen.source]"},
+        /* 0x182 is the dyno's TPDO1 by the predefined set */
+        {"[canopen.dm]\ntpdo2_cob = 0x182\n", 2,
+         "PDO COB-ids: dyno TPDO1 0x182 is also dm TPDO2's"},
+        {"[canopen.dm]\nrpdo1_cob = 0x6A0\n[canopen.dyno]\nrpdo1_cob = 0x6A0\n", 4,
+         "PDO COB-ids: dyno RPDO1 0x6A0 is also dm RPDO1's"},
     };
     for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
         p = write_tmp("ini", bad[i].text);
