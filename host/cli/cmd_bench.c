@@ -319,14 +319,16 @@ int cmd_bench(int argc, char **argv)
     int rc = parse_opts(argc - 1, argv + 1, &o, run ? &h : NULL);
     if (rc)
         return rc;
-    static co_net_t net; /* the bench file's [canopen*]: node ids, PDO maps, scaling, EDS/DCF */
+    /* the bench file's [canopen*] (node ids, PDO maps, scaling, EDS/DCF) and [hil] (bench run's
+     * limits and guard thresholds): bench sim uses neither but checks both, so that a mistake in
+     * the file is found by whichever command reads it first */
+    static co_net_t net;
     char nerr[1024];
-    if (run && canopen_file_load(o.bench, &net, nerr, sizeof nerr))
+    if (canopen_file_load(o.bench, &net, nerr, sizeof nerr))
         return cli_usage_error("%s", nerr);
     h.net = &net;
-    /* the bench file's [hil] section: bench run's limits and guard thresholds */
     char lerr[512];
-    if (run && hil_limits_load(o.bench, &h.limits, lerr, sizeof lerr))
+    if (hil_limits_load(o.bench, &h.limits, lerr, sizeof lerr))
         return cli_usage_error("%s", lerr);
     static hil_rig_t rig; /* large; lives for the one run of the process */
     static bench_estop_t estop;

@@ -115,6 +115,13 @@ expect_exit "compare: missing column" 2 "no column 'nosuch'" "$H" compare "$T/a/
 printf 'time_s,x\n0,1\n1,oops\n' >"$T/bad.csv"
 expect_exit "compare: bad number names file:line" 2 "bad.csv:3" "$H" compare "$T/bad.csv" "$T/a/trace.csv" --signal x
 expect_exit "--period-ms not a whole number of microseconds" 2 "whole number of microseconds" "$H" bench sim --bench bench_a --cycle udds --out "$T/x" --period-ms 1.0005
+# bench sim uses neither [hil] nor [canopen*] but checks them: a mistake is found by either command
+{ cat "$DATA/vehicles/bench_a.ini"; printf '\n[hil]\ntpdo_timout_syncs = 5\n'; } >"$T/typo_hil.ini"
+expect_exit "bench sim checks the bench file's [hil] section" 2 "typo_hil.ini:[0-9]*: unknown key 'tpdo_timout_syncs' in \[hil\]" \
+  "$H" bench sim --bench "$T/typo_hil.ini" --cycle udds --duration 1 --out "$T/x"
+{ cat "$DATA/vehicles/bench_a.ini"; printf '\n[canopen.dm]\nnode_id = 200\n'; } >"$T/bad_co.ini"
+expect_exit "bench sim checks the bench file's [canopen*] sections" 2 "bad_co.ini:[0-9]*: \[canopen.dm\] node_id must be a node id 1 to 127" \
+  "$H" bench sim --bench "$T/bad_co.ini" --cycle udds --duration 1 --out "$T/x"
 
 # Paced to the wall clock (real-time clock seam, outputs through the ring and its thread): the
 # same trace as the unpaced run of the same 3 s (the clock only waits; the plant is the same).
