@@ -1,12 +1,14 @@
 /* FASTSim vehicle database rows to hevlab vehicle files (battery-electric cars). */
 #include "host/files/fastsim_vehicle.h"
 
+#include <errno.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
 
 #include "host/files/csv_reader.h"
+#include "host/files/vehicle_file.h"
 #include "host/util/ini_file.h"
 
 /* FASTSim constants the mapping mirrors (python/fastsim/parameters.py, vehicle.py). */
@@ -170,8 +172,8 @@ static void default_curve(double mc_kw, double *eff)
         eff[i] = (fs_large[i] + FS_MODERN_MAX_EFF - peak) * w + fs_small[i] * (1 - w);
 }
 
-int fastsim_vehicle_import(const char *csv_path, const fastsim_pick_t *pick, FILE *out,
-                           fastsim_import_info_t *info, char *err, size_t err_len)
+static int import_row(const char *csv_path, const fastsim_pick_t *pick, FILE *out,
+                      fastsim_import_info_t *info, char *err, size_t err_len)
 {
     ctx_t c = {csv_path, err, err_len};
     *info = (fastsim_import_info_t){0};
@@ -224,18 +226,22 @@ int fastsim_vehicle_import(const char *csv_path, const fastsim_pick_t *pick, FIL
             hit = ini_parse_number(x->fields[c_sel].text, &s) && s == (double)pick->selection;
         }
         if (hit && row) {
+            char name_s[80], sel_s[24];
             at_fail(&c, &x->fields[c_name],
                     "a second row named '%s' (use --select with its "
                     "selection number %s)",
-                    pick->name, x->fields[c_sel].text);
+                    csv_printable(pick->name, name_s, sizeof name_s),
+                    csv_printable(x->fields[c_sel].text, sel_s, sizeof sel_s));
             goto done;
         }
         if (hit)
             row = x;
     }
     if (!row) {
+        char name_s[80];
         if (pick->by_name)
-            snprintf(err, err_len, "%s: no row with Scenario name '%s'", csv_path, pick->name);
+            snprintf(err, err_len, "%s: no row with Scenario name '%s'", csv_path,
+                     csv_printable(pick->name, name_s, sizeof name_s));
         else
             snprintf(err, err_len, "%s: no row with selection %ld", csv_path, pick->selection);
         goto done;
@@ -248,11 +254,16 @@ int fastsim_vehicle_import(const char *csv_path, const fastsim_pick_t *pick, FIL
             continue;
         }
         if (!ini_parse_number(f->text, &x[k])) {
-            at_fail(&c, f, "%s = '%s' is not a number", col_names[k], f->text);
+            char shown[48];
+            at_fail(&c, f, "%s = '%s' is not a number", col_names[k],
+                    csv_printable(f->text, shown, sizeof shown));
             goto done;
         }
     }
-    const char *name = row->fields[c_name].text, *type = row->fields[c_type].text;
+    /* the row's texts as they go into messages and the written file's comments: one line each */
+    char name[128], type[32];
+    csv_printable(row->fields[c_name].text, name, sizeof name);
+    csv_printable(row->fields[c_type].text, type, sizeof type);
     snprintf(info->name, sizeof info->name, "%s", name);
     info->line = row->line;
     double sel = 0;
@@ -318,13 +329,14 @@ int fastsim_vehicle_import(const char *csv_path, const fastsim_pick_t *pick, FIL
         at_fail(&c, pf, "mc_pwr_out_perc has not as many points as mc_eff_map%s%s", "", "");
         goto done;
     }
-    const char *year = c_year >= 0 ? row->fields[c_year].text : "";
+    char year[16] = "", path_s[104];
+    if (c_year >= 0)
+        csv_printable(row->fields[c_year].text, year, sizeof year);
 
     fprintf(out, "; %s (FASTSim vehicle database, selection %ld%s%s), imported by\n", name,
             info->selection, year[0] ? ", model year " : "", year);
-    fprintf(out,
-            "; `hevlab vehicle import fastsim %.100s` from line %d. Mirrors FASTSim's battery-\n",
-            csv_path, row->line);
+    fprintf(out, "; `hevlab vehicle import fastsim %s` from line %d. Mirrors FASTSim's battery-\n",
+            csv_printable(csv_path, path_s, sizeof path_s), row->line);
     fprintf(out, "; electric model (NREL FASTSim, Apache-2.0; docs/validation.md):\n");
     fprintf(out,
             ";   mass = glider %g + cargo %g + %g x (trans %g + ESS %g kWh x %g + %g + motor %g + "
@@ -395,5 +407,48 @@ int fastsim_vehicle_import(const char *csv_path, const fastsim_pick_t *pick, FIL
         snprintf(err, err_len, "write failed");
 done:
     csv_free(&t);
+    return rc;
+}
+
+int fastsim_vehicle_import(const char *csv_path, const fastsim_pick_t *pick, FILE *out,
+                           fastsim_import_info_t *info, char *err, size_t err_len)
+{
+    /* written to a scratch file first and read back by hevlab's own loader, so that a row whose
+     * values fall outside a vehicle file's ranges is refused here, not by the next command */
+    FILE *tmp = tmpfile();
+    if (!tmp) {
+        snprintf(err, err_len, "%s: cannot make a scratch file: %s", csv_path, strerror(errno));
+        return -1;
+    }
+    int rc = import_row(csv_path, pick, tmp, info, err, err_len);
+    if (rc == 0 && fflush(tmp) != 0) {
+        snprintf(err, err_len, "%s: cannot write the scratch file: %s", csv_path, strerror(errno));
+        rc = -1;
+    }
+    if (rc == 0) {
+        char path[64], why[512];
+        static vehicle_params_t v; /* large */
+        snprintf(path, sizeof path, "/proc/self/fd/%d", fileno(tmp));
+        if (vehicle_load(path, &v, why, sizeof why) != 0) {
+            const char *what = strncmp(why, path, strlen(path)) ? why : why + strlen(path);
+            what += strspn(what, ":0123456789 "); /* the scratch file's name and line */
+            snprintf(err, err_len, "%s:%d: the row makes no valid hevlab vehicle file: %s",
+                     csv_path, info->line, what);
+            rc = -1;
+        }
+    }
+    if (rc == 0) {
+        rewind(tmp);
+        char buf[4096];
+        size_t n;
+        while ((n = fread(buf, 1, sizeof buf, tmp)) > 0)
+            if (fwrite(buf, 1, n, out) != n)
+                break;
+        if (ferror(tmp) || ferror(out)) {
+            snprintf(err, err_len, "write failed");
+            rc = -1;
+        }
+    }
+    fclose(tmp);
     return rc;
 }

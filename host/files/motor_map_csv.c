@@ -23,11 +23,15 @@ static int number(const char *path, const csv_field_t *f, double lo, double hi, 
 {
     char msg[160];
     if (!ini_parse_number(f->text, out)) {
-        snprintf(msg, sizeof msg, "%s '%s' is not a number", what, f->text);
+        char shown[48];
+        snprintf(msg, sizeof msg, "%s '%s' is not a number", what,
+                 csv_printable(f->text, shown, sizeof shown));
         return field_fail(path, f, err, len, msg);
     }
     if (*out < lo || *out > hi) {
-        snprintf(msg, sizeof msg, "%s %s is outside %g .. %g", what, f->text, lo, hi);
+        char shown[48];
+        snprintf(msg, sizeof msg, "%s %s is outside %g .. %g", what,
+                 csv_printable(f->text, shown, sizeof shown), lo, hi);
         return field_fail(path, f, err, len, msg);
     }
     return 0;

@@ -133,11 +133,63 @@ static void hybrid_refused(void **state)
     remove(p);
 }
 
+/* Texts of the row go into messages and the written file's comments as one line each: a quoted
+ * name holding line breaks cannot add a key to the file, a number holding one is refused in one
+ * line (found by fuzz_fastsim_vehicle; both failed before csv_printable). */
+static void row_texts_stay_on_one_line(void **state)
+{
+    (void)state;
+    FILE *in = fopen(LEAF_CSV, "r");
+    assert_non_null(in);
+    char buf[8192], edited[8400];
+    size_t n = fread(buf, 1, sizeof buf - 1, in);
+    fclose(in);
+    buf[n] = '\0';
+    char *name = strstr(buf, "2016 Leaf 24 kWh");
+    assert_non_null(name);
+    snprintf(edited, sizeof edited, "%.*s\"2016 Leaf\n[vehicle]\nmass_kg = 1\"%s",
+             (int)(name - buf), buf, name + strlen("2016 Leaf 24 kWh"));
+    const char *p = write_tmp("names.csv", edited);
+    char out[256], err[512];
+    snprintf(out, sizeof out, "/tmp/hevlab-test-%d-names.ini", (int)getpid());
+    FILE *f = fopen(out, "w");
+    assert_non_null(f);
+    fastsim_pick_t pick = {.selection = 19};
+    fastsim_import_info_t info;
+    int rc = fastsim_vehicle_import(p, &pick, f, &info, err, sizeof err);
+    fclose(f);
+    if (rc)
+        fail_msg("%s", err);
+    vehicle_params_t v;
+    if (vehicle_load(out, &v, err, sizeof err) != 0)
+        fail_msg("the imported file is refused: %s", err);
+    assert_float_equal(v.mass_kg, 1612.8974, 1e-2); /* not the 1 kg of the name */
+    remove(out);
+    char *drag = strstr(edited, ",0.");
+    assert_non_null(drag);
+    memmove(drag + 2, drag, strlen(drag) + 1); /* ,"\n0.xx": a quoted line break before a number */
+    drag[0] = ',';
+    drag[1] = '"';
+    drag[2] = '\n';
+    char *end = strchr(drag + 3, ',');
+    assert_non_null(end);
+    memmove(end + 1, end, strlen(end) + 1);
+    *end = '"';
+    p = write_tmp("names.csv", edited);
+    f = tmpfile();
+    assert_int_equal(fastsim_vehicle_import(p, &pick, f, &info, err, sizeof err), -1);
+    fclose(f);
+    if (strchr(err, '\n') || !strstr(err, "is not a number"))
+        fail_msg("%s", err);
+    remove(p);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(csv_fields_and_quotes),
         cmocka_unit_test(csv_errors_name_line_and_column),
+        cmocka_unit_test(row_texts_stay_on_one_line),
         cmocka_unit_test(leaf_imports_and_loads),
         cmocka_unit_test(hybrid_refused),
     };
