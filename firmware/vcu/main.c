@@ -223,10 +223,8 @@ static bool soc_keep_restore(soc_counter_state_t *s)
 {
     if (soc_keep.magic != FW_SOC_KEEP_MAGIC ||
         soc_keep.crc != crc16((const uint8_t *)&soc_keep, offsetof(fw_soc_keep_t, crc)) ||
-        soc_keep.soc_ppm < 0 || soc_keep.soc_ppm > SOC_PPM_FULL || soc_keep.rem_nc < -0x40000000L ||
-        soc_keep.rem_nc >
-            0x40000000L) /* the remainder is carried into ppm at the SOC read (10 Hz) */
-        return false;
+        soc_keep.soc_ppm < 0 || soc_keep.soc_ppm > SOC_PPM_FULL)
+        return false; /* any remainder is one the counter can hold (int32: carried on overflow) */
     s->soc_ppm = soc_keep.soc_ppm;
     s->rem_nc = soc_keep.rem_nc;
     s->offset_ma = soc_keep.offset_ma;
