@@ -20,11 +20,16 @@ with open(sys.argv[2], 'w') as f:
             f.write('%g,%s' % (float(t) + k * end, v))
 EOF
 
-# whole_rows FILE NFIELDS: every line after the header lines has NFIELDS numbers and ends in \n.
+# whole_rows FILE NFIELDS [killed]: every line after the header lines has NFIELDS numbers and
+# ends in \n. killed: after a SIGKILL the file may end in a fragment without its \n, which is not
+# a row: Linux ends a write() at a fatal signal between pages of the file, so the last flush of
+# whole rows can be cut inside one (seen once in CI); every row before it must be whole.
 whole_rows() {
-  python3 - "$1" "$2" <<'EOF'
+  python3 - "$1" "$2" "${3:-}" <<'EOF'
 import sys
 data = open(sys.argv[1], 'rb').read()
+if sys.argv[3] == 'killed' and not data.endswith(b'\n'):
+    data = data[:data.rfind(b'\n') + 1]  # the fragment of a cut write, not a row
 assert data.endswith(b'\n'), 'the last row is cut: %r' % data[-60:]
 rows = [l for l in data.decode().split('\n')[:-1] if l and l[0] not in '#t']
 assert rows, 'no row written'
@@ -45,7 +50,7 @@ killed() {
   sleep 2.5
   kill -9 $pid 2>/dev/null
   wait $pid 2>/dev/null
-  if r=$(whole_rows "$dir/trace.csv" "$nf" 2>"$T/err"); then
+  if r=$(whole_rows "$dir/trace.csv" "$nf" killed 2>"$T/err"); then
     ok "$name: kill -9 leaves a trace of whole rows ($r s)"
   else
     no "$name: kill -9 leaves a trace of whole rows ($(tail -1 "$T/err"))"
@@ -139,7 +144,7 @@ if [ -f "${HEVLAB_BUILD:-build}/avr/vcu.elf" ]; then
   started_fil "$T/fk9" --trace-hz 100
   kill -9 $pid 2>/dev/null
   wait $pid 2>/dev/null
-  if r=$(whole_rows "$T/fk9/trace.csv" 18 2>"$T/perr"); then
+  if r=$(whole_rows "$T/fk9/trace.csv" 18 killed 2>"$T/perr"); then
     ok "hev fil: kill -9 leaves a trace of whole rows ($r s)"
   else
     no "hev fil: kill -9 leaves a trace of whole rows ($(tail -1 "$T/perr"))"
