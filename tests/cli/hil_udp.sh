@@ -11,8 +11,13 @@
 # a SCHED_FIFO process still sees stalls of up to 30 ms (hypervisor steal; the network softirq
 # deferred to ksoftirqd, which is SCHED_OTHER); the default of 2 SYNCs tripped a 300 s run at
 # 134 s with load 17, and 5 SYNCs a run beside another HIL run (docs/hil.md). Frames lost are
-# gated on the observer's counts. The trip cases keep the default (2 SYNCs): the documented
-# safety is what they check.
+# gated on the observer's counts. The injected trips (NMT stop, EMCY, short RPDO) use bench A too:
+# they trip at the next tick whatever the timeout. The TPDO-timeout cases (8 ms delay, drives
+# killed) and the master-killed case keep the default of 2 SYNCs.
+# A CI run on a shared VM once stalled these processes for over 100 ms (no load of ours: the
+# suites run one after another), which tripped four cases on a TPDO timeout before what they
+# inject. A case that fails on a TPDO timeout it did not inject is run again, at most 3 times in
+# all, each retry said in a "# retry" line with the trip report; any other failure fails at once.
 set -u
 if [ "${HIL_NETNS:-}" != 1 ]; then
   if [ "$(id -u)" != 0 ] || ! command -v unshare >/dev/null 2>&1 || ! command -v ip >/dev/null 2>&1; then
@@ -73,12 +78,41 @@ run() {
   wait $op
 }
 
+# stalled ERRFILE: the run tripped on a TPDO timeout (code 0x8100: no TPDO1 of a drive for the
+# bench file's SYNCs), a stall of this machine, not what the case injects
+stalled() { grep -q "TPDO timeout: no TPDO1 from" "$1"; }
+# attempts CASE NAME...: runs the function CASE (0 = pass, 1 = fail, 2 = tripped by a stall) up
+# to 3 times while it reports a stall; then ok/no with NAME
+attempts() {
+  fn=$1; shift
+  n=1
+  while :; do
+    $fn; r=$?
+    [ $r -eq 0 ] && { ok "$*"; return; }
+    if [ $r -eq 2 ] && [ $n -lt 3 ]; then
+      echo "# retry $n of '$*': a TPDO timeout it did not inject ($(grep -m1 'trip at t' "$T/last.err" 2>/dev/null | head -c 300))"
+      n=$((n + 1))
+      continue
+    fi
+    no "$* ($why)"
+    return
+  done
+}
+
 # 1. the normal run: no frame lost, SYNC period and PDO counts as the observer sees them
-BENCH=$CI
-start_drives
-run normal "$DUR"
-stop_drives
-BENCH=bench_a
+normal_run() {
+  BENCH=$CI
+  start_drives
+  run normal "$DUR"
+  stop_drives
+  BENCH=bench_a
+  cp "$T/normal.err" "$T/last.err"
+  [ $rc -eq 0 ] && return 0
+  why="$(head -c 300 "$T/normal.err"); drives: $(tail -c 300 "$T/drives.log")"
+  stalled "$T/normal.err" && return 2
+  return 1
+}
+attempts normal_run "bench run over udp: ${DUR} s of UDDS, drives in another process"
 $PY - "$T/normal/summary.json" <<'PY' 2>/dev/null || echo "# normal run: no summary.json"
 import json, sys
 h = json.load(open(sys.argv[1]))["hil"]
@@ -92,8 +126,6 @@ print("# normal run: %d SYNCs; TPDOs missed DM %d, dyno %d, source %d (longest r
          h["late_us"]["p99_9"], h["late_us"]["max"], h["compute_us"]["p50"],
          h["compute_us"]["p99"], h["sched_fifo"], h["mlockall"]))
 PY
-[ $rc -eq 0 ] && ok "bench run over udp: ${DUR} s of UDDS, drives in another process" ||
-  no "bench run over udp ($(head -c 300 "$T/normal.err"); drives: $(tail -c 300 "$T/drives.log"))"
 $PY - "$T/normal" "$T/normal.obs" "$DUR" <<'PY' && ok "no frame lost (observer: one TPDO1/TPDO2 per node per SYNC), SYNC period 10 ms" || no "no frame lost, SYNC period, PDO counts"
 import json, sys
 h = json.load(open(sys.argv[1] + "/summary.json"))["hil"]
@@ -111,16 +143,24 @@ for cob in ("201", "202", "301", "302"):  # RPDO1/2 once per tick, + the enable 
 PY
 
 # 2.-4. the observer injects: the master trips, both drives to quick stop, outputs kept, exit 1
-trip_case() { # name kind pattern
+trip_run() { # uses tc_name tc_kind tc_pat
+  BENCH=$CI
   start_drives
-  run "$1" 8 --inject "$2" 3
+  run "$tc_name" 8 --inject "$tc_kind" 3
   stop_drives
-  if [ $rc -eq 1 ] && grep -q "$3" "$T/$1.err" && grep -q '"tripped": *true' "$T/$1/summary.json" &&
-      [ -s "$T/$1/trace.csv" ]; then
-    ok "$4"
-  else
-    no "$4 (rc=$rc: $(head -c 400 "$T/$1.err"))"
+  BENCH=bench_a
+  cp "$T/$tc_name.err" "$T/last.err"
+  if [ $rc -eq 1 ] && grep -q "$tc_pat" "$T/$tc_name.err" &&
+      grep -q '"tripped": *true' "$T/$tc_name/summary.json" && [ -s "$T/$tc_name/trace.csv" ]; then
+    return 0
   fi
+  why="rc=$rc: $(head -c 400 "$T/$tc_name.err")"
+  stalled "$T/$tc_name.err" && return 2
+  return 1
+}
+trip_case() { # name kind pattern title
+  tc_name=$1; tc_kind=$2; tc_pat=$3
+  attempts trip_run "$4"
 }
 trip_case nmt nmt-stop "NMT command 0x02 to node 1\|left operational" "observer's NMT stop of node 1 trips the master"
 trip_case emcy emcy "EMCY from dyno drive (node 2): 0x1000" "observer's EMCY (node 2, 0x1000) trips the master"
@@ -128,11 +168,19 @@ trip_case short short-pdo "EMCY from DM drive (node 1): 0x8210" "a short RPDO: t
 grep -q "dyno drive: quick stop\|quick stop, 0 N m" "$T/emcy.err" && ok "trip report says both drives quick stop at 0 N m" || no "trip report says quick stop"
 
 # 5. garbage datagrams on the bus: counted and dropped by the CAN layer, the run goes on
-BENCH=$CI
-start_drives
-run garbage 6 --inject garbage 2
-stop_drives
-[ $rc -eq 0 ] && ok "garbage datagrams: dropped, the run completes" || no "garbage datagrams ($(head -c 300 "$T/garbage.err"))"
+garbage_run() {
+  BENCH=$CI
+  start_drives
+  run garbage 6 --inject garbage 2
+  stop_drives
+  BENCH=bench_a
+  cp "$T/garbage.err" "$T/last.err"
+  [ $rc -eq 0 ] && return 0
+  why="$(head -c 300 "$T/garbage.err")"
+  stalled "$T/garbage.err" && return 2
+  return 1
+}
+attempts garbage_run "garbage datagrams: dropped, the run completes"
 
 expect_exit "drives sim --delay-ms on mem: refused" 2 "not on a mem: bus" \
   "$H" drives sim --bus mem:x --bench bench_a --delay-ms 3
@@ -143,16 +191,22 @@ expect_exit "drives sim --jitter-ms abc refused" 2 "--jitter-ms must be 0 to 100
 # 5b. frames delayed on their way into the drives (SYNC and RPDOs): 2 ms +- 1 ms of jitter is well
 # inside the 5 ms SYNC window: the run completes with every TPDO in its window; 8 ms puts every
 # reply outside the window: TPDO timeout after 2 SYNCs (bench A's default), the late TPDOs counted
-start_drives --delay-ms 2 --jitter-ms 1
-run delay2 25
-stop_drives
-BENCH=bench_a
-if [ $rc -eq 0 ] && grep -q "held by --delay-ms" "$T/drives.log" &&
-    $PY -c "import json,sys; h=json.load(open(sys.argv[1]))['hil']; sys.exit(0 if h['tpdo_misses_in_row_max_dm'] < 5 and not h['tripped'] else 1)" "$T/delay2/summary.json"; then
-  ok "frames delayed 2-3 ms: the run completes (25 s)"
-else
-  no "frames delayed 2-3 ms ($(head -c 300 "$T/delay2.err"); $(tail -c 200 "$T/drives.log"))"
-fi
+delay2_run() {
+  BENCH=$CI
+  start_drives --delay-ms 2 --jitter-ms 1
+  run delay2 25
+  stop_drives
+  BENCH=bench_a
+  cp "$T/delay2.err" "$T/last.err"
+  if [ $rc -eq 0 ] && grep -q "held by --delay-ms" "$T/drives.log" &&
+      $PY -c "import json,sys; h=json.load(open(sys.argv[1]))['hil']; sys.exit(0 if h['tpdo_misses_in_row_max_dm'] < 5 and not h['tripped'] else 1)" "$T/delay2/summary.json"; then
+    return 0
+  fi
+  why="$(head -c 300 "$T/delay2.err"); $(tail -c 200 "$T/drives.log")"
+  stalled "$T/delay2.err" && return 2
+  return 1
+}
+attempts delay2_run "frames delayed 2-3 ms: the run completes (25 s)"
 start_drives --delay-ms 8
 run delay8 8
 stop_drives
@@ -185,20 +239,29 @@ PY
 
 # 7. the master killed: the simulated drives stop on their own (heartbeat consumer 100 ms / RPDO
 # dead-man 100 ms): quick stop, then fault, with their EMCYs on the bus
-start_drives
-observe master 40 2
-"$H" bench run --bus $BUS --bench bench_a --cycle udds --duration 40 --out "$T/master" --no-plots \
-  >/dev/null 2>&1 &
-mp=$!
-sleep 25   # UDDS moves from 20 s on
-kill -KILL $mp; wait $mp 2>/dev/null
-wait $op
-sleep 0.5
-stop_drives
-$PY - "$T/master.obs" <<'PY' && grep -q "DM fault, dyno fault" "$T/drives.log" && ok "master killed: both drives stop on their own (fault, EMCYs within 200 ms)" || no "master killed: drives stop on their own ($(tail -c 300 "$T/drives.log"))"
+master_run() {
+  start_drives
+  observe master 40 2
+  "$H" bench run --bus $BUS --bench bench_a --cycle udds --duration 40 --out "$T/master" \
+    --no-plots >/dev/null 2>"$T/master.err" &
+  mp=$!
+  sleep 25   # UDDS moves from 20 s on
+  kill -KILL $mp; wait $mp 2>/dev/null
+  wait $op
+  sleep 0.5
+  stop_drives
+  cp "$T/master.err" "$T/last.err"
+  if $PY - "$T/master.obs" <<'PY' && grep -q "DM fault, dyno fault" "$T/drives.log"; then
 import json, sys
 o = json.load(open(sys.argv[1]))
 last = o["last_sync_s"]
 nodes = {e["node"] for e in o["emcys"] if e["code"] in ("0x8130", "0x8250") and e["t_s"] - last < 0.2}
 assert nodes == {1, 2}, o["emcys"]
 PY
+    return 0
+  fi
+  why="$(tail -c 300 "$T/drives.log")"
+  stalled "$T/master.err" && return 2   # the master tripped before it was killed
+  return 1
+}
+attempts master_run "master killed: both drives stop on their own (fault, EMCYs within 200 ms)"
