@@ -96,18 +96,20 @@ expect_exit "no drives: the boot-up timeout names nodes 5, 6, 7" 1 \
 if [ "$(id -u)" != 0 ] || ! command -v unshare >/dev/null 2>&1 || ! command -v ip >/dev/null 2>&1; then
   no "two processes on udp: needs root, unshare and ip for a private network namespace (make deps)"
 else
-  unshare -n sh -c '
-    ip link set lo up && ip link set lo multicast on && ip route add 224.0.0.0/4 dev lo || exit 3
-    "$1" drives sim --bus udp:239.74.163.3 --bench "$2" >"$3/drives10.log" 2>&1 &
-    dp=$!
-    sleep 0.3
-    "$1" bench run --bus udp:239.74.163.3 --bench "$2" --cycle udds --duration 10 \
-      --out "$3/rt10" --no-plots >"$3/rt10.out" 2>"$3/rt10.err"
+  rt10_run() {
+    unshare -n sh -c '
+      ip link set lo up && ip link set lo multicast on && ip route add 224.0.0.0/4 dev lo || exit 3
+      "$1" drives sim --bus udp:239.74.163.3 --bench "$2" >"$3/drives10.log" 2>&1 &
+      dp=$!
+      sleep 0.3
+      "$1" bench run --bus udp:239.74.163.3 --bench "$2" --cycle udds --duration 10 \
+        --out "$3/rt10" --no-plots >"$3/rt10.out" 2>"$3/rt10.err"
+      rc=$?
+      kill -INT $dp; wait $dp
+      exit $rc' sh "$H" "$T/moved_rt.ini" "$T"
     rc=$?
-    kill -INT $dp; wait $dp
-    exit $rc' sh "$H" "$T/moved_rt.ini" "$T"
-  rc=$?
-  python3 - "$T/lock10" "$T/rt10" <<'PY' && [ $rc -eq 0 ] && ok "drives sim + bench run on udp: with nodes 5, 6, 7 from the same file: 10 s, energies as in lockstep" || no "drives sim + bench run on udp with the moved ids (rc=$rc: $(head -c 300 "$T/rt10.err"))"
+    cp "$T/rt10.err" "$T/last.err"
+    python3 - "$T/lock10" "$T/rt10" <<'PY' && [ $rc -eq 0 ] && return 0
 import json, sys
 sa, sb = (json.load(open(d + "/summary.json")) for d in sys.argv[1:3])
 h = sb["hil"]
@@ -116,6 +118,11 @@ for k in ("consumed", "recovered"):
     x, y = sa["energy_wh"][k], sb["energy_wh"][k]
     assert abs(y - x) <= 5e-3 * abs(x) + 0.01, (k, x, y)
 PY
+    why="rc=$rc: $(head -c 300 "$T/rt10.err")"
+    stalled "$T/rt10.err" && return 2
+    return 1
+  }
+  attempts rt10_run "drives sim + bench run on udp: with nodes 5, 6, 7 from the same file: 10 s, energies as in lockstep"
 fi
 
 # an EDS for the DM (its dictionary checks the maps; its 0x2101/0x2102 are the scaling) and a

@@ -78,27 +78,6 @@ run() {
   wait $op
 }
 
-# stalled ERRFILE: the run tripped on a TPDO timeout (code 0x8100: no TPDO1 of a drive for the
-# bench file's SYNCs), a stall of this machine, not what the case injects
-stalled() { grep -q "TPDO timeout: no TPDO1 from" "$1"; }
-# attempts CASE NAME...: runs the function CASE (0 = pass, 1 = fail, 2 = tripped by a stall) up
-# to 3 times while it reports a stall; then ok/no with NAME
-attempts() {
-  fn=$1; shift
-  n=1
-  while :; do
-    $fn; r=$?
-    [ $r -eq 0 ] && { ok "$*"; return; }
-    if [ $r -eq 2 ] && [ $n -lt 3 ]; then
-      echo "# retry $n of '$*': a TPDO timeout it did not inject ($(grep -m1 'trip at t' "$T/last.err" 2>/dev/null | head -c 300))"
-      n=$((n + 1))
-      continue
-    fi
-    no "$* ($why)"
-    return
-  done
-}
-
 # 1. the normal run: no frame lost, SYNC period and PDO counts as the observer sees them
 normal_run() {
   BENCH=$CI

@@ -30,3 +30,26 @@ expect_exit() {
 
 # json_ok FILE KEY...: FILE is one JSON object holding every KEY.
 json_ok() { python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); [d[k] for k in sys.argv[2:]]' "$@"; }
+
+# Real-time runs on udp: (hil_udp, hil_config). stalled ERRFILE: the run tripped on a TPDO
+# timeout (code 0x8100: no TPDO1 of a drive for the bench file's SYNCs), a stall of this shared
+# machine when the case does not inject one
+stalled() { grep -q "TPDO timeout: no TPDO1 from" "$1"; }
+# attempts CASE NAME...: runs the function CASE (0 = pass, 1 = fail with the reason in $why,
+# 2 = tripped by a stall, its stderr in $T/last.err) up to 3 times while it reports a stall,
+# each retry said in a "# retry" line; then ok/no with NAME
+attempts() {
+  fn=$1; shift
+  n=1
+  while :; do
+    $fn; r=$?
+    [ $r -eq 0 ] && { ok "$*"; return; }
+    if [ $r -eq 2 ] && [ $n -lt 3 ]; then
+      echo "# retry $n of '$*': a TPDO timeout it did not inject ($(grep -m1 'trip at t' "$T/last.err" 2>/dev/null | head -c 300))"
+      n=$((n + 1))
+      continue
+    fi
+    no "$* ($why)"
+    return
+  done
+}
