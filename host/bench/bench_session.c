@@ -232,6 +232,8 @@ static int setup_driver(const bench_session_opts_t *o, bench_session_t *ss)
     if (!strncmp(o->driver, "replay:", 7)) {
         if (driver_replay_load(&ss->replay, o->driver + 7, "dm_torque_nm", err, sizeof err))
             return cli_usage_error("%s: --driver: %s", who(o), err);
+        if (csv_table_cut_note(&ss->replay.table, o->driver + 7, err, sizeof err))
+            fprintf(stderr, "hevlab: %s: --driver: %s\n", who(o), err);
         driver_replay_bind(&ss->replay, &ss->driver);
         return 0;
     }

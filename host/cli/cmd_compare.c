@@ -98,6 +98,8 @@ int cmd_compare(int argc, char **argv)
                 csv_table_free(&t[0]);
             return cli_usage_error("compare: %s", err);
         }
+        if (csv_table_cut_note(&t[k], files[k], err, sizeof err))
+            fprintf(stderr, "hevlab: compare: %s\n", err);
         tname = tname_opt ? tname_opt : csv_table_column(&t[k], "time_s") >= 0 ? "time_s" : "t_s";
         cols[k][0] = csv_table_column(&t[k], tname);
         cols[k][1] = csv_table_column(&t[k], signal);

@@ -4,6 +4,7 @@
 
 #include <errno.h>
 #include <math.h>
+#include <stdbool.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -77,12 +78,17 @@ int csv_table_read(const char *path, csv_table_t *t, char *err, size_t err_len)
         lineno++;
         if (lineno == 1 && !strncmp(line, "\xef\xbb\xbf", 3))
             memmove(line, line + 3, strlen(line + 3) + 1); /* UTF-8 byte-order mark */
-        if (!strchr(line, '\n') && !feof(f)) {
+        bool cut = !strchr(line, '\n');
+        if (cut && !feof(f)) {
             snprintf(err, err_len, "%s:%d: line too long", path, lineno);
             rc = -1;
             break;
         }
         chomp(line);
+        if (cut && t->cols && line[0] != '#' && line[0] != '\0') {
+            t->cut_line = lineno; /* the last line, without its newline: not read */
+            break;
+        }
         if (line[0] == '#' || line[0] == '\0')
             continue;
         if (!t->cols) {
@@ -123,7 +129,8 @@ int csv_table_read(const char *path, csv_table_t *t, char *err, size_t err_len)
         rc = -1;
     }
     if (rc == 0 && t->rows < 2) {
-        snprintf(err, err_len, "%s:%d: fewer than 2 data rows", path, lineno);
+        snprintf(err, err_len, "%s:%d: fewer than 2 data rows%s", path, lineno,
+                 t->cut_line ? " (the last line has no newline and is not read)" : "");
         rc = -1;
     }
     if (rc)
@@ -137,6 +144,16 @@ int csv_table_column(const csv_table_t *t, const char *name)
         if (!strcmp(t->names[i], name))
             return (int)i;
     return -1;
+}
+
+int csv_table_cut_note(const csv_table_t *t, const char *path, char *note, size_t note_len)
+{
+    if (!t->cut_line)
+        return 0;
+    snprintf(note, note_len,
+             "%s:%d: the last line has no newline (a run killed mid-row leaves one): not read",
+             path, t->cut_line);
+    return 1;
 }
 
 void csv_table_free(csv_table_t *t)

@@ -93,6 +93,18 @@ expect_exit "compare: a directory is a read error" 2 "cannot read: Is a director
   "$H" compare "$T/a.csv" "$T/adir" --signal x
 : >"$T/empty.csv"
 expect_exit "compare: empty file says so" 2 "empty.csv: empty file" "$H" compare "$T/a.csv" "$T/empty.csv" --signal x
+# a trace cut inside its last row (a kill -9 between pages of a write): the cut line is not read,
+# and compare says so; 3.7 read as a row would have moved the last point from x = 4 to 3.7
+printf 'time_s,x\n0,1\n1,2\n2,3\n3,3.7' >"$T/cut.csv"
+printf 'time_s,x\n0,1\n1,2\n2,3\n' >"$T/whole.csv"
+"$H" compare "$T/whole.csv" "$T/cut.csv" --signal x --json >"$T/cut.out" 2>"$T/cut.err"
+rc=$?
+if [ $rc -eq 0 ] && grep -q "cut.csv:5: the last line has no newline .*: not read" "$T/cut.err" &&
+    [ "$(wc -l <"$T/cut.err")" -eq 1 ] && python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); sys.exit(0 if d["max_abs_difference"] == 0 and d["points"] == 3 else 1)' "$T/cut.out"; then
+  ok "compare: a last line without its newline (a cut row) is not read, with a note"
+else
+  no "compare: a cut last line (rc=$rc: $(head -c 300 "$T/cut.err"); $(head -c 300 "$T/cut.out"))"
+fi
 
 sed 's/^policy = .*/policy = none/' "$D/vehicles/bench_b.ini" >"$T/none.ini"
 expect_exit "bench sim: [brake] policy none is refused (was silently all-regen)" 2 "policy = none (friction only) is not emulated" \
