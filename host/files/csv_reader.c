@@ -273,15 +273,3 @@ void csv_free(csv_table_t *t)
     free(t->field_store);
     *t = (csv_table_t){0};
 }
-
-const char *csv_printable(const char *text, char *out, size_t len)
-{
-    size_t n = 0;
-    for (; len > 0 && text[n] && n < len - 1; n++) {
-        unsigned char ch = (unsigned char)text[n];
-        out[n] = ch < 0x20u || ch == 0x7Fu ? '?' : (char)ch;
-    }
-    if (len > 0)
-        out[n] = '\0';
-    return out;
-}

@@ -39,8 +39,4 @@ int csv_read(const char *path, csv_table_t *out, char *err, size_t err_len);
 
 void csv_free(csv_table_t *t);
 
-/* text for a message or a comment line: a field's (or any) text with every control character
- * (a quoted field's line break, a tab, a CR) as '?', cut to len - 1 bytes. Returns out. */
-const char *csv_printable(const char *text, char *out, size_t len);
-
 #endif

@@ -8,6 +8,7 @@
 #include <strings.h>
 
 #include "host/files/csv_reader.h"
+#include "host/util/printable.h"
 #include "host/files/vehicle_file.h"
 #include "host/util/ini_file.h"
 
@@ -230,8 +231,8 @@ static int import_row(const char *csv_path, const fastsim_pick_t *pick, FILE *ou
             at_fail(&c, &x->fields[c_name],
                     "a second row named '%s' (use --select with its "
                     "selection number %s)",
-                    csv_printable(pick->name, name_s, sizeof name_s),
-                    csv_printable(x->fields[c_sel].text, sel_s, sizeof sel_s));
+                    printable_text(pick->name, name_s, sizeof name_s),
+                    printable_text(x->fields[c_sel].text, sel_s, sizeof sel_s));
             goto done;
         }
         if (hit)
@@ -241,7 +242,7 @@ static int import_row(const char *csv_path, const fastsim_pick_t *pick, FILE *ou
         char name_s[80];
         if (pick->by_name)
             snprintf(err, err_len, "%s: no row with Scenario name '%s'", csv_path,
-                     csv_printable(pick->name, name_s, sizeof name_s));
+                     printable_text(pick->name, name_s, sizeof name_s));
         else
             snprintf(err, err_len, "%s: no row with selection %ld", csv_path, pick->selection);
         goto done;
@@ -256,14 +257,14 @@ static int import_row(const char *csv_path, const fastsim_pick_t *pick, FILE *ou
         if (!ini_parse_number(f->text, &x[k])) {
             char shown[48];
             at_fail(&c, f, "%s = '%s' is not a number", col_names[k],
-                    csv_printable(f->text, shown, sizeof shown));
+                    printable_text(f->text, shown, sizeof shown));
             goto done;
         }
     }
     /* the row's texts as they go into messages and the written file's comments: one line each */
     char name[128], type[32];
-    csv_printable(row->fields[c_name].text, name, sizeof name);
-    csv_printable(row->fields[c_type].text, type, sizeof type);
+    printable_text(row->fields[c_name].text, name, sizeof name);
+    printable_text(row->fields[c_type].text, type, sizeof type);
     snprintf(info->name, sizeof info->name, "%s", name);
     info->line = row->line;
     double sel = 0;
@@ -331,12 +332,12 @@ static int import_row(const char *csv_path, const fastsim_pick_t *pick, FILE *ou
     }
     char year[16] = "", path_s[104];
     if (c_year >= 0)
-        csv_printable(row->fields[c_year].text, year, sizeof year);
+        printable_text(row->fields[c_year].text, year, sizeof year);
 
     fprintf(out, "; %s (FASTSim vehicle database, selection %ld%s%s), imported by\n", name,
             info->selection, year[0] ? ", model year " : "", year);
     fprintf(out, "; `hevlab vehicle import fastsim %s` from line %d. Mirrors FASTSim's battery-\n",
-            csv_printable(csv_path, path_s, sizeof path_s), row->line);
+            printable_text(csv_path, path_s, sizeof path_s), row->line);
     fprintf(out, "; electric model (NREL FASTSim, Apache-2.0; docs/validation.md):\n");
     fprintf(out,
             ";   mass = glider %g + cargo %g + %g x (trans %g + ESS %g kWh x %g + %g + motor %g + "

@@ -7,6 +7,7 @@
 
 #include "common/base/units.h"
 #include "host/files/csv_reader.h"
+#include "host/util/printable.h"
 #include "host/util/ini_file.h"
 
 #define MAP_HEADER "speed_rpm/torque_nm"
@@ -25,13 +26,13 @@ static int number(const char *path, const csv_field_t *f, double lo, double hi, 
     if (!ini_parse_number(f->text, out)) {
         char shown[48];
         snprintf(msg, sizeof msg, "%s '%s' is not a number", what,
-                 csv_printable(f->text, shown, sizeof shown));
+                 printable_text(f->text, shown, sizeof shown));
         return field_fail(path, f, err, len, msg);
     }
     if (*out < lo || *out > hi) {
         char shown[48];
         snprintf(msg, sizeof msg, "%s %s is outside %g .. %g", what,
-                 csv_printable(f->text, shown, sizeof shown), lo, hi);
+                 printable_text(f->text, shown, sizeof shown), lo, hi);
         return field_fail(path, f, err, len, msg);
     }
     return 0;

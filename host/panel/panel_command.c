@@ -6,17 +6,7 @@
 #include <string.h>
 
 #include "host/panel/panel_json.h"
-
-/* A name from the body, quoted in an error: at most 40 characters, control characters as '?'
- * (JSON escapes such as \n would otherwise break the one-line message). */
-static const char *printable(const char *s, char *out, size_t n)
-{
-    size_t i = 0;
-    for (; i < 40 && i + 1 < n && s[i]; i++)
-        out[i] = (unsigned char)s[i] < 0x20 || s[i] == 0x7f ? '?' : s[i];
-    out[i] = '\0';
-    return out;
-}
+#include "host/util/printable.h"
 
 typedef enum { ARG_NAME, ARG_WINDOW, ARG_FRAC, ARG_BOOL, ARG_SCALE, ARG_DIAL } arg_kind_t;
 
@@ -155,7 +145,7 @@ int panel_command_parse(const char *body, size_t len, panel_command_t *out, char
     if (!members) {
         char name[41];
         snprintf(err, err_len, "unknown command '%s' (configure, start, stop, dial)",
-                 printable(cmd->str, name, sizeof name));
+                 printable_text(cmd->str, name, sizeof name));
         return -1;
     }
     for (unsigned c = root->first; c; c = d->nodes[c].next) {
@@ -168,7 +158,7 @@ int panel_command_parse(const char *body, size_t len, panel_command_t *out, char
         if (!m->key) {
             char name[41];
             snprintf(err, err_len, "unknown member '%s' for command '%s'",
-                     printable(v->key, name, sizeof name), cmd->str);
+                     printable_text(v->key, name, sizeof name), cmd->str);
             return -1;
         }
         if (take_member(d, m, v, out, err, err_len))

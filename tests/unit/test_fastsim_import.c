@@ -135,7 +135,7 @@ static void hybrid_refused(void **state)
 
 /* Texts of the row go into messages and the written file's comments as one line each: a quoted
  * name holding line breaks cannot add a key to the file, a number holding one is refused in one
- * line (found by fuzz_fastsim_vehicle; both failed before csv_printable). */
+ * line (found by fuzz_fastsim_vehicle; both failed before csv_printable, now printable_text). */
 static void row_texts_stay_on_one_line(void **state)
 {
     (void)state;
