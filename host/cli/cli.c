@@ -50,6 +50,20 @@ bool cli_parse_long_in(const char *s, long lo, long hi, long *out)
     return true;
 }
 
+bool cli_parse_soc_window(const char *s, double *lo, double *hi)
+{
+    char buf[64];
+    if (strlen(s) >= sizeof buf)
+        return false;
+    snprintf(buf, sizeof buf, "%s", s);
+    char *comma = strchr(buf, ',');
+    if (!comma)
+        return false;
+    *comma = '\0';
+    return cli_parse_double(buf, lo) && cli_parse_double(comma + 1, hi) && *lo >= 0.0 &&
+           *lo < *hi && *hi <= 1.0;
+}
+
 int cli_parse_param(const char *tool, const char *opt, const char *v, long *pid, long *val)
 {
     char buf[64];

@@ -29,6 +29,8 @@ bool cli_wants_help(int argc, char **argv);
 bool cli_parse_double(const char *s, double *out);
 /* A whole number in [lo, hi] in cli_parse_double's syntax (no fraction, no truncation). */
 bool cli_parse_long_in(const char *s, long lo, long hi, long *out);
+/* A SOC window "LO,HI" (fractions): two numbers in cli_parse_double's syntax, 0 <= LO < HI <= 1. */
+bool cli_parse_soc_window(const char *s, double *lo, double *hi);
 /* A VCU parameter: "ID=VALUE" (val non-NULL) or "ID" (val NULL), the id a whole number 0..255 (a
  * wire uint8), the value one in the int32 range. 0, or a usage error "TOOL: OPT '...': ..." and
  * its exit status (2). Whether the setting takes that value is the caller's check. */

@@ -120,13 +120,7 @@ static int opt_mode(hev_sim_opts_t *o, const char *v)
 }
 static int opt_window(hev_sim_opts_t *o, const char *v)
 {
-    char buf[64];
-    snprintf(buf, sizeof buf, "%s", v);
-    char *comma = strchr(buf, ',');
-    if (comma)
-        *comma = '\0';
-    if (!comma || !cli_parse_double(buf, &o->soc_lo) || !cli_parse_double(comma + 1, &o->soc_hi) ||
-        !(o->soc_lo >= 0 && o->soc_lo < o->soc_hi && o->soc_hi <= 1))
+    if (!cli_parse_soc_window(v, &o->soc_lo, &o->soc_hi))
         return cli_usage_error(
             "hev sim: --soc-window needs LO,HI with 0 <= LO < HI <= 1 (got '%s')", v);
     o->have_window = 1;

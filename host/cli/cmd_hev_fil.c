@@ -146,13 +146,7 @@ static int parse(int argc, char **argv, fil_opts_t *o, fil_config_t *c)
                 rc = cli_usage_error("hev fil: --cs-level out of range");
         } else if (!strcmp(a, "--soc-window")) {
             double lo, hi;
-            char buf[64];
-            snprintf(buf, sizeof buf, "%s", v);
-            char *comma = strchr(buf, ',');
-            if (comma)
-                *comma = 0;
-            if (!comma || !cli_parse_double(buf, &lo) || !cli_parse_double(comma + 1, &hi) ||
-                !(lo < hi) ||
+            if (!cli_parse_soc_window(v, &lo, &hi) ||
                 settings_set(&c->settings, SET_SOC_LOW_PERMILLE, (int32_t)lround(lo * 1000)) !=
                     CORE_OK ||
                 settings_set(&c->settings, SET_SOC_HIGH_PERMILLE, (int32_t)lround(hi * 1000)) !=

@@ -190,13 +190,7 @@ static int run_command(serial_link_t *l, mon_t *m, const char *port, const char 
         id = MSG_SET_CYCLE, p[0] = 0, len = 1;
     } else if (!strcmp(a, "--soc-window")) {
         double lo, hi;
-        char buf[64];
-        snprintf(buf, sizeof buf, "%s", v);
-        char *comma = strchr(buf, ',');
-        if (comma)
-            *comma = '\0';
-        if (!comma || !cli_parse_double(buf, &lo) || !cli_parse_double(comma + 1, &hi) ||
-            !(lo >= 0 && lo < hi && hi <= 1))
+        if (!cli_parse_soc_window(v, &lo, &hi))
             return cli_usage_error(
                 "hev monitor: --soc-window needs LO,HI with 0 <= LO < HI <= 1 (got '%s')", v);
         msg_soc_window_t w = {(uint16_t)lround(lo * 1000), (uint16_t)lround(hi * 1000)};

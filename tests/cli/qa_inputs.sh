@@ -106,6 +106,14 @@ else
   no "compare: a cut last line (rc=$rc: $(head -c 300 "$T/cut.err"); $(head -c 300 "$T/cut.out"))"
 fi
 
+# --soc-window LO,HI: one parser (cli_parse_soc_window) for hev sim, hev fil and hev monitor
+expect_exit "hev fil: --soc-window inverted refused" 2 "hev fil: --soc-window needs LO,HI" \
+  "$H" hev fil --config series --cycle udds --soc-window 0.3,0.2 --out "$T/x"
+expect_exit "hev fil: --soc-window without a comma refused" 2 "hev fil: --soc-window needs LO,HI" \
+  "$H" hev fil --config series --cycle udds --soc-window 0.3 --out "$T/x"
+expect_exit "hev sim: --soc-window of 71 characters refused (was cut to 63 and read)" 2 \
+  "hev sim: --soc-window needs LO,HI" "$H" hev sim --config series --cycle udds \
+  --soc-window "0.3,0.8$(printf '%064d' 0)" --out "$T/x"
 sed 's/^policy = .*/policy = none/' "$D/vehicles/bench_b.ini" >"$T/none.ini"
 expect_exit "bench sim: [brake] policy none is refused (was silently all-regen)" 2 "policy = none (friction only) is not emulated" \
   "$H" bench sim --bench "$T/none.ini" --cycle udds --duration 2 --out "$T/b0" --no-plots
