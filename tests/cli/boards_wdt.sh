@@ -35,11 +35,5 @@ for mode in clear keep; do
   f=$(sed -n 's/^after: .*faults 0x\([0-9a-f]*\),.*/\1/p' "$T/$mode.out")
   [ -n "$f" ] && [ $((0x$f & 0x0002)) -ne 0 ] && ok "$what: the WATCHDOG fault is latched (faults 0x$f)" ||
     no "$what: the WATCHDOG fault is latched (faults 0x${f:-none})"
-  before=$(sed -n 's/^before: soc \([0-9]*\) ppm.*/\1/p' "$T/$mode.out")
-  after=$(sed -n 's/^after: soc \([0-9]*\) ppm.*/\1/p' "$T/$mode.out")
-  [ "${before:-0}" = 450000 ] && ok "$what: the SOC before the hang is the one set (450,000 ppm)" ||
-    no "$what: the SOC before the hang is the one set (${before:-none} ppm)"
-  [ -n "$after" ] && [ "$after" = "$before" ] &&
-    ok "$what: the coulomb counter continues from it after the reset ($after ppm, not the default 600,000)" ||
-    no "$what: the coulomb counter continues after the reset (${after:-none} ppm, before ${before:-none})"
+  soc_kept "$what" "$T/$mode.out"
 done

@@ -182,13 +182,7 @@ if cc -std=c99 -O2 -Wall -Wextra -Werror -D_DEFAULT_SOURCE -I. -o "$T/port_hang"
     no "vcu: the WATCHDOG fault is latched (faults 0x${f:-none})"
   grep -q "watchdog reset (MCUSR 0x08)" "$T/vcu.sim" && ok "vcu: the simulated chip saw a watchdog reset (WDRF)" ||
     no "vcu: the simulated chip saw a watchdog reset"
-  before=$(sed -n 's/^before: soc \([0-9]*\) ppm.*/\1/p' "$T/hang.out")
-  after=$(sed -n 's/^after: soc \([0-9]*\) ppm.*/\1/p' "$T/hang.out")
-  [ "${before:-0}" = 450000 ] && ok "vcu: the SOC before the hang is the one set (450,000 ppm)" ||
-    no "vcu: the SOC before the hang is the one set (${before:-none} ppm)"
-  [ -n "$after" ] && [ "$after" = "$before" ] &&
-    ok "vcu: the coulomb counter continues after the watchdog reset through optiboot ($after ppm, not the default 600,000)" ||
-    no "vcu: the coulomb counter continues after the watchdog reset through optiboot (${after:-none} ppm, before ${before:-none})"
+  soc_kept "vcu through optiboot" "$T/hang.out"
 else
   no "tests/boards/port_hang.c builds"
 fi

@@ -53,3 +53,16 @@ attempts() {
     return
   done
 }
+
+# soc_kept WHAT FILE: the watchdog scenarios (boards_wdt, boards_bootloader): FILE's lines
+# "before: soc N ppm ..." and "after: soc N ppm ..." say the SOC set by PARAM_SET (450,000 ppm)
+# before the hang, and the same after the reset (the default 600,000 if the counter was lost)
+soc_kept() {
+  before=$(sed -n 's/^before: soc \([0-9]*\) ppm.*/\1/p' "$2")
+  after=$(sed -n 's/^after: soc \([0-9]*\) ppm.*/\1/p' "$2")
+  [ "${before:-0}" = 450000 ] && ok "$1: the SOC before the hang is the one set (450,000 ppm)" ||
+    no "$1: the SOC before the hang is the one set (${before:-none} ppm)"
+  [ -n "$after" ] && [ "$after" = "$before" ] &&
+    ok "$1: the coulomb counter continues from it after the reset ($after ppm, not the default 600,000)" ||
+    no "$1: the coulomb counter continues from it after the reset (${after:-none} ppm, before ${before:-none})"
+}
