@@ -98,6 +98,24 @@ static inline FIX_ALWAYS_INLINE int32_t fix_q16_apply_i16(fix_q16_t g, int16_t x
     return x < 0 ? -(int32_t)r : (int32_t)r;
 }
 
+/* fix_q16_apply() for |x| < 2^16, inline: the product of |x| with the sign put back (as
+ * fix_q16_apply() does for these x). */
+static inline FIX_ALWAYS_INLINE int32_t fix_q16_apply_i17(fix_q16_t g, int32_t x)
+{
+    uint32_t r = fix_q16_apply_u16(g, (uint16_t)(x < 0 ? -x : x));
+    return x < 0 ? -(int32_t)r : (int32_t)r;
+}
+
+/* fix_q16_apply() with its usual case inline: 0 <= x < 2^16 takes fix_q16_apply_u16() (the same
+ * product), any other x the call; the same result for every x. For the step's hot products whose
+ * operand is almost always small and positive (no call, no argument moves). */
+static inline FIX_ALWAYS_INLINE int32_t fix_q16_apply_fast(fix_q16_t g, int32_t x)
+{
+    if (((uint32_t)x >> 16) == 0u)
+        return (int32_t)fix_q16_apply_u16(g, (uint16_t)x);
+    return fix_q16_apply(g, x);
+}
+
 /* num / den rounded to the nearest (halves away from zero), den >= 1 (0 counts as 1). Exact for
  * den < 2^16; a larger den is halved, and num with it, until it has 16 bits (relative error below
  * 2^-15 then). About 280 AVR cycles for a quotient below 2^16 (a shift-and-subtract division with

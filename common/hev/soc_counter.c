@@ -66,15 +66,6 @@ bool soc_counter_calibrate(soc_counter_state_t *s, const soc_counter_params_t *p
     return true;
 }
 
-/* x * q16 / 65536 for 0 <= x < 2^31 in 32-bit arithmetic (exact floor) */
-static int32_t mul_q16(int32_t x, uint16_t q16)
-{
-    uint32_t ux = (uint32_t)x;
-    uint32_t hi = fix_umul16((uint16_t)(ux >> 16), q16); /* <= 32767 x 65535 < 2^31 */
-    uint32_t lo = fix_umul16((uint16_t)ux, q16) >> 16;   /* <= 65535 x 65535 < 2^32 */
-    return (int32_t)(hi + lo);
-}
-
 /* floor(x / d) for 0 <= x < 2^31, 0 < d < 2^30 by shift and subtract, starting at the highest
  * multiple needed: log2(x / d) + 1 rounds (1-2 at a 10 ms sample of a few amps, at most 20 for the
  * documented range), exact, about 15 AVR cycles a round instead of ~650 for a 32-bit division. */
@@ -144,7 +135,7 @@ void soc_counter_normalize(soc_counter_state_t *s)
  * below the chunk, as at the car's currents; at most 2), no division, and the sum is then small
  * (the next SOC read's division is short). The charge soc_ppm x nc_per_ppm + rem_nc is unchanged,
  * so soc_counter_normalize() gives the same SOC as a carry of every whole ppm. */
-static FIX_NOINLINE int32_t carry_fit(soc_counter_state_t *s, int32_t rem, int32_t dq_nc)
+FIX_NOINLINE int32_t soc_counter_carry_fit(soc_counter_state_t *s, int32_t rem, int32_t dq_nc)
 {
     int32_t chunk_nc = s->carry_nc, chunk_ppm = s->carry_ppm;
     if (rem < 0) { /* rem has the sample's sign: chunks against it */
@@ -161,30 +152,7 @@ static FIX_NOINLINE int32_t carry_fit(soc_counter_state_t *s, int32_t rem, int32
 void soc_counter_accumulate(soc_counter_state_t *s, const soc_counter_params_t *p,
                             int32_t raw_current_ma, uint32_t dt_us)
 {
-    int32_t current_ma = raw_current_ma - s->offset_ma;
-    if (current_ma > SOC_COUNTER_MAX_CURRENT_MA) {
-        current_ma = SOC_COUNTER_MAX_CURRENT_MA;
-        s->flags |= SOC_FLAG_INPUT_CLAMPED;
-    } else if (current_ma < -SOC_COUNTER_MAX_CURRENT_MA) {
-        current_ma = -SOC_COUNTER_MAX_CURRENT_MA;
-        s->flags |= SOC_FLAG_INPUT_CLAMPED;
-    }
-    if (dt_us > SOC_COUNTER_MAX_DT_US) {
-        dt_us = SOC_COUNTER_MAX_DT_US;
-        s->flags |= SOC_FLAG_INPUT_CLAMPED;
-    }
-    bool charging = current_ma > 0;
-    uint32_t mag_ma = (uint32_t)(charging ? current_ma : -current_ma);
-    /* |i| dt <= 1e5 x 2e4 = 2e9 < 2^31: one 16 x 16 product below 65.5 A */
-    uint32_t dq = mag_ma < 65536u ? fix_umul16((uint16_t)mag_ma, (uint16_t)dt_us) : mag_ma * dt_us;
-    int32_t dq_nc =
-        charging ? mul_q16((int32_t)dq, p->charge_eff_q16) /* coulombic efficiency on charge */
-                 : -(int32_t)dq;
-    int32_t rem = s->rem_nc;
-    /* the sum would overflow (a long time between reads, or large currents): chunks carried */
-    s->rem_nc = (dq_nc >= 0 ? rem > INT32_MAX - dq_nc : rem < INT32_MIN - dq_nc)
-                    ? carry_fit(s, rem, dq_nc)
-                    : rem + dq_nc;
+    soc_counter_accumulate_inline(s, p, raw_current_ma, dt_us);
 }
 
 void soc_counter_step(soc_counter_state_t *s, const soc_counter_params_t *p, int32_t raw_current_ma,

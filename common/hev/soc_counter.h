@@ -7,6 +7,7 @@
 #include <stdint.h>
 
 #include "common/base/core_error.h"
+#include "common/base/fix_math.h"
 
 /* Sign convention (SPEC 5 plots): current_ma > 0 = charging (battery consuming),
  * current_ma < 0 = discharging. SOC = SOC_0 + (1/Q_T) * integral(eta * i dt), eta = coulombic
@@ -71,6 +72,51 @@ void soc_counter_step(soc_counter_state_t *s, const soc_counter_params_t *p, int
  * one). For a control step that integrates every sample and reads SOC less often. */
 void soc_counter_accumulate(soc_counter_state_t *s, const soc_counter_params_t *p,
                             int32_t raw_current_ma, uint32_t dt_us);
+/* The early carry of soc_counter_accumulate() (out of line: it runs only when rem_nc + the sample
+ * would overflow int32); returns the new rem_nc. */
+int32_t soc_counter_carry_fit(soc_counter_state_t *s, int32_t rem, int32_t dq_nc);
+
+/* x * q16 / 65536 for 0 <= x < 2^31 in 32-bit arithmetic (exact floor) */
+static inline FIX_ALWAYS_INLINE int32_t soc_counter_mul_q16(int32_t x, uint16_t q16)
+{
+    uint32_t ux = (uint32_t)x;
+    uint32_t hi = fix_umul16((uint16_t)(ux >> 16), q16); /* <= 32767 x 65535 < 2^31 */
+    uint32_t lo = fix_umul16((uint16_t)ux, q16) >> 16;   /* <= 65535 x 65535 < 2^32 */
+    return (int32_t)(hi + lo);
+}
+
+/* soc_counter_accumulate(), inline: the VCU step's every-step sample then saves no registers of
+ * its own (its caller's are saved outside the step). */
+static inline FIX_ALWAYS_INLINE void soc_counter_accumulate_inline(soc_counter_state_t *s,
+                                                                   const soc_counter_params_t *p,
+                                                                   int32_t raw_current_ma,
+                                                                   uint32_t dt_us)
+{
+    int32_t current_ma = raw_current_ma - s->offset_ma;
+    if (current_ma > SOC_COUNTER_MAX_CURRENT_MA) {
+        current_ma = SOC_COUNTER_MAX_CURRENT_MA;
+        s->flags |= SOC_FLAG_INPUT_CLAMPED;
+    } else if (current_ma < -SOC_COUNTER_MAX_CURRENT_MA) {
+        current_ma = -SOC_COUNTER_MAX_CURRENT_MA;
+        s->flags |= SOC_FLAG_INPUT_CLAMPED;
+    }
+    if (dt_us > SOC_COUNTER_MAX_DT_US) {
+        dt_us = SOC_COUNTER_MAX_DT_US;
+        s->flags |= SOC_FLAG_INPUT_CLAMPED;
+    }
+    bool charging = current_ma > 0;
+    uint32_t mag_ma = (uint32_t)(charging ? current_ma : -current_ma);
+    /* |i| dt <= 1e5 x 2e4 = 2e9 < 2^31: one 16 x 16 product below 65.5 A */
+    uint32_t dq = mag_ma < 65536u ? fix_umul16((uint16_t)mag_ma, (uint16_t)dt_us) : mag_ma * dt_us;
+    int32_t dq_nc = charging ? soc_counter_mul_q16((int32_t)dq, p->charge_eff_q16) /* on charge */
+                             : -(int32_t)dq;
+    int32_t rem = s->rem_nc;
+    /* the sum in wrapping arithmetic: it overflowed (a long time between reads, or large currents)
+     * when both operands' signs differ from its sign; then chunks are carried */
+    int32_t sum = (int32_t)((uint32_t)rem + (uint32_t)dq_nc);
+    s->rem_nc = ((rem ^ sum) & (dq_nc ^ sum)) < 0 ? soc_counter_carry_fit(s, rem, dq_nc) : sum;
+}
+
 /* Carries the remainder's whole ppm into soc_ppm and clamps the charge to [0, Q_T]. */
 void soc_counter_normalize(soc_counter_state_t *s);
 /* SOC in ppm (0..1,000,000), rounded to the nearest ppm. */

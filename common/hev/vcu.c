@@ -657,7 +657,7 @@ void vcu_step(vcu_state_t *s, const vcu_coef_t *p, const vcu_inputs_t *in, uint3
         out->flags |= VCU_FLAG_STOPPED;
         return;
     }
-    soc_counter_accumulate(&s->soc, &p->soc, in->pack_current_ma, dt_us);
+    soc_counter_accumulate_inline(&s->soc, &p->soc, in->pack_current_ma, dt_us);
     int32_t ref_mmps = vcu_reference_mmps(s, p, in);
     vcu_advance_clock(s);
     if (s->battery_empty) {
@@ -667,7 +667,9 @@ void vcu_step(vcu_state_t *s, const vcu_coef_t *p, const vcu_inputs_t *in, uint3
         pi_fix_reset(&s->speed_pi, &p->speed_pi, 0, 0);
         out->flags |= VCU_FLAG_BATTERY_EMPTY;
     }
-    int32_t ref_rpm = hev_motor_rpm_from_mmps(&p->drivetrain, ref_mmps);
+    /* hev_motor_rpm_from_mmps() with its product inline (ref_mmps < 2^16 but for a fast reference)
+     */
+    int32_t ref_rpm = fix_q16_apply_fast(p->drivetrain.motor_rpm_per_mmps, ref_mmps);
     uint8_t tick = s->tick;
     s->tick = (uint8_t)(tick + 1u < VCU_TICKS ? tick + 1u : 0u);
     if (tick == VCU_TICK_STRATEGY) { /* told the time since its previous decision (or the start) */
