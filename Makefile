@@ -2,6 +2,9 @@
 # Out-of-tree: everything lands in $(BUILD)/. `make help` lists the targets. `make V=1` shows commands.
 
 BUILD   ?= build
+# One spelling of the build directory (relative when inside this folder): the .d files name their
+# targets as BUILD was spelled, so build, ./build/ and $(CURDIR)/build must be the same targets.
+override BUILD := $(patsubst $(CURDIR)/%,%,$(abspath $(BUILD)))
 HOSTB   := $(BUILD)/host
 AVRB    := $(BUILD)/avr
 V       ?= 0
