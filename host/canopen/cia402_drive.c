@@ -17,7 +17,7 @@ void cia402_drive_init(cia402_drive_t *d, co_master_t *m, uint8_t node, const ch
     d->node = node;
     snprintf(d->name, sizeof d->name, "%s", name);
     d->scale = *scale;
-    d->rpdo = co_pdo_drive_rpdo(1); /* the defaults; the rig sets the bench file's */
+    d->rpdo = co_pdo_drive_rpdo(1); /* the defaults; cia402_drive_bind sets the bench file's */
     d->tpdo = co_pdo_drive_tpdo(1);
     for (uint8_t k = 1; k <= CO_PDO_DRIVE_RPDOS; k++)
         d->rpdo_cob[k - 1] = canopen_cob_rpdo(k, node);
@@ -291,10 +291,19 @@ static drive_err_t cd_command(void *ctx, uint64_t now_us, const drive_command_t 
     return DRIVE_OK;
 }
 
-int cia402_drive_bind(cia402_drive_t *d, drive_if_t *out)
+int cia402_drive_bind(cia402_drive_t *d, const co_net_node_t *net, drive_if_t *out)
 {
-    if (!co_master_add_node(d->m, d->node, d->name, on_pdo, d))
+    co_master_node_t *slot = co_master_add_node(d->m, d->node, d->name, on_pdo, d);
+    if (!slot)
         return -1;
+    if (net) {
+        d->rpdo = net->rpdo;
+        d->tpdo = net->tpdo;
+        for (unsigned k = 1; k <= CO_PDO_DRIVE_RPDOS; k++)
+            d->rpdo_cob[k - 1] = co_net_cob(net, false, k);
+        for (unsigned k = 1; k <= CO_NET_PDOS; k++)
+            slot->tpdo_cob[k - 1] = co_net_cob(net, true, k);
+    }
     *out = (drive_if_t){.ctx = d, .name = d->name, .read = cd_read, .command = cd_command};
     return 0;
 }

@@ -10,6 +10,7 @@
 #include "common/link/cia402.h"
 #include "host/bench/drive_if.h"
 #include "host/canopen/co_master.h"
+#include "host/canopen/co_net.h"
 #include "host/canopen/co_pdo_layout.h"
 
 /* TPDO timeout: this many SYNCs in a row without the drive's TPDO1 and it is reported in fault
@@ -75,8 +76,10 @@ typedef struct {
 
 void cia402_drive_init(cia402_drive_t *d, co_master_t *m, uint8_t node, const char *name,
                        const cia402_scale_t *scale);
-/* Registers the drive's TPDOs with the master and fills the seam (d must outlive out). */
-int cia402_drive_bind(cia402_drive_t *d, drive_if_t *out);
+/* Registers the drive with the master and fills the seam (d must outlive out). net: the bench
+ * file's node (its PDO maps and COB-ids, the TPDOs dispatched on those), or NULL for
+ * co_pdo_layout's maps on CiA 301's predefined set. */
+int cia402_drive_bind(cia402_drive_t *d, const co_net_node_t *net, drive_if_t *out);
 
 /* A new SYNC went out (sync number, bench time): the TPDOs that follow belong to it. Counts a
  * miss when the previous SYNC's TPDO1 never came. */

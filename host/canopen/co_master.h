@@ -59,8 +59,8 @@ typedef struct {
 } co_master_t;
 
 void co_master_init(co_master_t *m, can_bus_t *bus, uint8_t master_id);
-/* Registers a node, its TPDOs on the predefined COB-ids (set others in the slot's tpdo_cob
- * before the run); returns its slot or NULL when full. */
+/* Registers a node, its TPDOs on the predefined COB-ids (cia402_drive_bind and co_source_bind
+ * set the bench file's in the slot's tpdo_cob); returns its slot or NULL when full. */
 co_master_node_t *
 co_master_add_node(co_master_t *m, uint8_t id, const char *name,
                    void (*on_pdo)(void *, unsigned, const canopen_msg_t *, uint64_t), void *ctx);

@@ -67,14 +67,19 @@ static void meter_read(void *ctx, bench_sample_t *b)
     b->has_meter = true;
 }
 
-int co_source_bind(co_source_t *src, co_master_t *m, uint8_t node, bench_meter_t *out)
+int co_source_bind(co_source_t *src, co_master_t *m, uint8_t node, const co_net_node_t *net,
+                   bench_meter_t *out)
 {
     memset(src, 0, sizeof *src);
     src->m = m;
-    src->node = node;
-    src->tpdo = co_pdo_source_tpdo(1); /* the defaults; the rig sets the bench file's */
-    if (!co_master_add_node(m, node, "DC source", on_pdo, src))
+    src->node = net ? net->id : node;
+    src->tpdo = net ? net->tpdo : co_pdo_source_tpdo(1);
+    co_master_node_t *slot = co_master_add_node(m, src->node, "DC source", on_pdo, src);
+    if (!slot)
         return -1;
+    if (net)
+        for (unsigned k = 1; k <= CO_NET_PDOS; k++)
+            slot->tpdo_cob[k - 1] = co_net_cob(net, true, k);
     *out = (bench_meter_t){.ctx = src, .read = meter_read};
     return 0;
 }

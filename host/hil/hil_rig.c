@@ -148,25 +148,12 @@ static int rig_open(void *ctx, const vehicle_params_t *v, const bench_plant_para
         .rated_torque_nm = 1.0f, .velocity_unit_radps = 1.0f, .increments_per_rev = 1.0f};
     cia402_drive_init(&r->dm, &r->m, nd[CO_NET_DM].id, "DM drive", &unset);
     cia402_drive_init(&r->dyno, &r->m, nd[CO_NET_DYNO].id, "dyno drive", &unset);
-    r->dm.rpdo = nd[CO_NET_DM].rpdo;
-    r->dm.tpdo = nd[CO_NET_DM].tpdo;
-    r->dyno.rpdo = nd[CO_NET_DYNO].rpdo;
-    r->dyno.tpdo = nd[CO_NET_DYNO].tpdo;
-    if (cia402_drive_bind(&r->dm, &r->dm_if) || cia402_drive_bind(&r->dyno, &r->dyno_if) ||
-        co_source_bind(&r->src, &r->m, nd[CO_NET_SOURCE].id, &r->meter)) {
+    if (cia402_drive_bind(&r->dm, &nd[CO_NET_DM], &r->dm_if) ||
+        cia402_drive_bind(&r->dyno, &nd[CO_NET_DYNO], &r->dyno_if) ||
+        co_source_bind(&r->src, &r->m, 0, &nd[CO_NET_SOURCE], &r->meter)) {
         snprintf(err, err_len, "too many nodes");
         return -1;
     }
-    r->src.tpdo = nd[CO_NET_SOURCE].tpdo;
-    for (uint8_t k = 1; k <= CO_PDO_DRIVE_RPDOS; k++) {
-        r->dm.rpdo_cob[k - 1] = co_net_cob(&nd[CO_NET_DM], false, k);
-        r->dyno.rpdo_cob[k - 1] = co_net_cob(&nd[CO_NET_DYNO], false, k);
-    }
-    for (unsigned i = 0; i < r->m.nodes; i++) /* the TPDOs by the COB-ids of the bench file */
-        for (int role = 0; role < CO_NET_NODES; role++)
-            if (r->m.node[i].id == nd[role].id)
-                for (unsigned k = 1; k <= CO_NET_PDOS; k++)
-                    r->m.node[i].tpdo_cob[k - 1] = co_net_cob(&nd[role], true, k);
     if (co_master_boot(&r->m, r->o.boot_timeout_ms, err, err_len))
         return -1;
     co_config_comm_t comm = {.period_us = period_us,

@@ -44,7 +44,7 @@ static void open_rig(rig_t *r, const char *name)
     co_master_init(&r->m, r->mbus, 127);
     r->m.heartbeat_period_ms = 0;
     cia402_drive_init(&r->d, &r->m, 1, "DM drive", &scale);
-    assert_int_equal(cia402_drive_bind(&r->d, &r->di), 0);
+    assert_int_equal(cia402_drive_bind(&r->d, NULL, &r->di), 0);
     r->m.running = true;
 }
 
@@ -326,8 +326,8 @@ static void test_trace_miss_guard(void **st)
     co_source_t src;
     bench_meter_t meter;
     cia402_drive_init(&dyno, &r.m, 2, "dyno drive", &scale);
-    assert_int_equal(cia402_drive_bind(&dyno, &dyno_if), 0);
-    assert_int_equal(co_source_bind(&src, &r.m, 3, &meter), 0);
+    assert_int_equal(cia402_drive_bind(&dyno, NULL, &dyno_if), 0);
+    assert_int_equal(co_source_bind(&src, &r.m, 3, NULL, &meter), 0);
     co_sync_t s;
     bench_clock_t clk;
     /* real time at a 2 ms period, nobody answering: each tick waits its 1 ms window */
