@@ -78,3 +78,24 @@ drive_request_t drive_request_towards_enabled(drive_state_t state)
     }
     return DRIVE_REQ_DISABLE; /* wait: nothing to ask until the drive is ready */
 }
+
+static drive_err_t idle_read(void *ctx, uint64_t now_us, drive_feedback_t *out)
+{
+    (void)ctx;
+    (void)now_us;
+    *out = (drive_feedback_t){.state = DRIVE_STATE_SWITCH_ON_DISABLED};
+    return DRIVE_OK;
+}
+
+static drive_err_t idle_command(void *ctx, uint64_t now_us, const drive_command_t *c)
+{
+    (void)ctx;
+    (void)now_us;
+    (void)c;
+    return DRIVE_OK;
+}
+
+drive_if_t drive_if_idle(const char *name)
+{
+    return (drive_if_t){.name = name, .read = idle_read, .command = idle_command};
+}

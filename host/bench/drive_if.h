@@ -80,4 +80,8 @@ const char *drive_err_name(drive_err_t e);
  * switch on, enable; fault reset from a fault). */
 drive_request_t drive_request_towards_enabled(drive_state_t state);
 
+/* A seam with no drive behind it: reads switch on disabled, takes every command and does
+ * nothing (a simulated drive's dictionary built for its EDS, without a plant). */
+drive_if_t drive_if_idle(const char *name);
+
 #endif

@@ -149,27 +149,11 @@ static int write_one(const char *dir, const char *file, const co_slave_t *node, 
     return 0;
 }
 
-static drive_err_t no_read(void *ctx, uint64_t now_us, drive_feedback_t *out)
-{
-    (void)ctx;
-    (void)now_us;
-    *out = (drive_feedback_t){.state = DRIVE_STATE_SWITCH_ON_DISABLED};
-    return DRIVE_OK;
-}
-
-static drive_err_t no_command(void *ctx, uint64_t now_us, const drive_command_t *c)
-{
-    (void)ctx;
-    (void)now_us;
-    (void)c;
-    return DRIVE_OK;
-}
-
 int co_eds_write_bench(const char *dir, char *err, size_t err_len)
 {
     static co_sim_cia402_t d; /* large: built once for the files */
     static co_sim_source_t s;
-    drive_if_t none = {.name = "eds", .read = no_read, .command = no_command};
+    drive_if_t none = drive_if_idle("eds");
     /* 0x6076 (rated torque) is the bench file's peak torque: 0 here, read it by SDO */
     cia402_scale_t sc = {.rated_torque_nm = 0.0f,
                          .velocity_unit_radps = CO_SIM_VELOCITY_UNIT_RADPS,

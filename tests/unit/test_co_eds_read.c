@@ -34,22 +34,6 @@ static const char *write_tmp(const char *ext, const char *text)
     return tmp_path;
 }
 
-static drive_err_t no_read(void *ctx, uint64_t now_us, drive_feedback_t *out)
-{
-    (void)ctx;
-    (void)now_us;
-    *out = (drive_feedback_t){.state = DRIVE_STATE_SWITCH_ON_DISABLED};
-    return DRIVE_OK;
-}
-
-static drive_err_t no_command(void *ctx, uint64_t now_us, const drive_command_t *c)
-{
-    (void)ctx;
-    (void)now_us;
-    (void)c;
-    return DRIVE_OK;
-}
-
 static co_eds_access_t access_of(co_access_t a)
 {
     return a == CO_RO ? CO_EDS_RO : a == CO_RW ? CO_EDS_RW : a == CO_WO ? CO_EDS_WO : CO_EDS_CONST;
@@ -95,7 +79,7 @@ static void test_shipped_eds_equal_dictionaries(void **state)
     static co_sim_cia402_t d;
     static co_sim_source_t s;
     char err[256];
-    drive_if_t none = {.name = "eds", .read = no_read, .command = no_command};
+    drive_if_t none = drive_if_idle("eds");
     cia402_scale_t sc = {.rated_torque_nm = 0.0f,
                          .velocity_unit_radps = CO_SIM_VELOCITY_UNIT_RADPS,
                          .increments_per_rev = CO_SIM_INCREMENTS_PER_REV};
