@@ -567,23 +567,25 @@ static void vcu_op_point_stage(vcu_state_t *s, const vcu_coef_t *p, uint8_t tick
 static void vcu_engine_outputs(vcu_state_t *s, const vcu_coef_t *p, const vcu_inputs_t *in,
                                bool generator_step, vcu_outputs_t *out)
 {
-    out->engine_ignition =
-        s->engine_state == VCU_ENGINE_CRANKING || s->engine_state == VCU_ENGINE_RUNNING;
-    out->starter_on = s->engine_state == VCU_ENGINE_CRANKING;
-    int32_t want_q8 = s->engine_state == VCU_ENGINE_CRANKING ? p->crank_throttle_q8
-                      : s->engine_state == VCU_ENGINE_RUNNING
-                          ? (int32_t)s->op_throttle_permille * 256
-                          : 0;
-    if (want_q8 > 256000)
-        want_q8 = 256000;
-    if (s->engine_state == VCU_ENGINE_RUNNING) /* slew-limited; closing at once when stopping */
+    uint8_t state = s->engine_state;
+    out->engine_ignition = state == VCU_ENGINE_CRANKING || state == VCU_ENGINE_RUNNING;
+    out->starter_on = state == VCU_ENGINE_CRANKING;
+    int32_t want_q8 = 0; /* off or fault: closed at once */
+    if (state == VCU_ENGINE_RUNNING) {
+        /* the operating point's throttle, at most full (tested on the 16-bit per mille), then
+         * slew-limited */
+        uint16_t th = s->op_throttle_permille;
+        want_q8 = th > 1000u ? 256000 : (int32_t)th * 256;
         want_q8 = fix_clamp_i32(want_q8, s->throttle_q8 - p->throttle_step_q8,
                                 s->throttle_q8 + p->throttle_step_q8);
+    } else if (state == VCU_ENGINE_CRANKING) {
+        want_q8 = p->crank_throttle_q8 > 256000 ? 256000 : p->crank_throttle_q8;
+    }
     s->throttle_q8 = want_q8;
     out->throttle_permille = (uint16_t)((want_q8 + 128) >> 8);
-    if (s->engine_state == VCU_ENGINE_FAULT)
+    if (state == VCU_ENGINE_FAULT)
         out->flags |= VCU_FLAG_ENGINE_FAULT;
-    if (s->engine_state != VCU_ENGINE_RUNNING || s->so.engine_speed_cmd_rpm <= 0) {
+    if (state != VCU_ENGINE_RUNNING || s->so.engine_speed_cmd_rpm <= 0) {
         s->gen_current_ma = 0; /* off at once (the loop only runs on odd steps) */
         s->gen_duty_permille = 0;
         s->gen_saturated = false;
