@@ -39,6 +39,7 @@
              (uint8_t) ~(1u << BOARD_PIN_TEST_POINT_BIT)))
 
 #define HAL_TIMER_HZ BOARD_TIMER1_HZ /* Timer1 at clk/8: 2 MHz counts (0.5 us) */
+#define BOARD_TICK_COUNTS ((uint16_t)(HAL_TIMER_HZ / 100u)) /* 20,000 counts: the 10 ms tick */
 #define HAL_UART_BAUD                                                                              \
     115200UL /* U2X, UBRR 16: 117,647 baud (+2.1 %), what the Uno's 16U2 expects */
 #define HAL_ADC_VREF_MV BOARD_ADC_VREF_MV /* AVcc */

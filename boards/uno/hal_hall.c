@@ -6,7 +6,21 @@
 #include "boards/uno/board.h"
 #include "boards/hal_hall.h"
 
-extern volatile uint16_t hal_time_overflows; /* hal_time.c, free-running mode */
+/* hal_time.c, free-running mode */
+extern volatile uint16_t hal_time_overflows;
+extern volatile uint8_t hal_time_tick_pending;
+extern volatile uint32_t hal_time_ticks;
+
+/* The 10 ms tick of hal_time.c's free-running mode (the mode the Hall capture needs, so the handler
+ * is here: an image without the capture, the VCU, does not carry it): OCR1A advances by 20,000
+ * counts. Measured worst case in simavr: 76 cycles. */
+ISR(TIMER1_COMPA_vect)
+{
+    OCR1A += BOARD_TICK_COUNTS;
+    hal_time_ticks++;
+    if (hal_time_tick_pending < 255u)
+        hal_time_tick_pending++;
+}
 
 static volatile uint16_t hall_count[HAL_HALL_CHANNELS];
 static volatile uint32_t hall_last[HAL_HALL_CHANNELS];

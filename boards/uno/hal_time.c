@@ -1,5 +1,5 @@
-/* Uno time base on Timer1 (clk/8): 10 ms tick as servo frame (mode 14) or free-running with OCR1A.
- */
+/* Uno time base on Timer1 (clk/8): 10 ms tick as servo frame (mode 14) or free-running with OCR1A
+ * (its compare handler beside the Hall capture, boards/uno/hal_hall.c). */
 #include <avr/interrupt.h>
 #include <avr/io.h>
 #include <avr/sleep.h>
@@ -7,8 +7,6 @@
 
 #include "boards/uno/board.h"
 #include "boards/hal_time.h"
-
-#define TICK_COUNTS ((uint16_t)(HAL_TIMER_HZ / 100u)) /* 20,000 */
 
 volatile uint8_t hal_time_tick_pending; /* ticks not yet taken (saturates at 255) */
 volatile uint32_t hal_time_ticks;       /* ticks since boot */
@@ -23,14 +21,14 @@ void hal_time_init(uint8_t mode)
     TCNT1 = 0;
     if (mode == HAL_TIME_SERVO_FRAME) {
         /* fast PWM, TOP = ICR1 (mode 14), non-inverting OC1A/OC1B; period 10 ms */
-        ICR1 = TICK_COUNTS - 1u;
+        ICR1 = BOARD_TICK_COUNTS - 1u;
         OCR1A = 3000; /* 1.5 ms until the application sets its pulses */
         OCR1B = 3000;
         TCCR1A = (1 << COM1A1) | (1 << COM1B1) | (1 << WGM11);
         TCCR1B = (1 << WGM13) | (1 << WGM12) | (1 << CS11);
         TIMSK1 = (1 << TOIE1);
     } else {
-        OCR1A = TICK_COUNTS;
+        OCR1A = BOARD_TICK_COUNTS;
         TCCR1B = (1 << CS11); /* normal mode, free-running 0..0xFFFF */
         TIMSK1 = (1 << OCIE1A) | (1 << TOIE1);
     }
@@ -50,14 +48,9 @@ ISR(TIMER1_OVF_vect)
     }
 }
 
-/* Free-running tick: OCR1A advances by 20,000 counts. Measured worst case in simavr: 76 cycles. */
-ISR(TIMER1_COMPA_vect)
-{
-    OCR1A += TICK_COUNTS;
-    hal_time_ticks++;
-    if (hal_time_tick_pending < 255u)
-        hal_time_tick_pending++;
-}
+/* The free-running mode's tick (TIMER1_COMPA_vect) is in hal_hall.c: the mode exists for the Hall
+ * capture and only an image with it links the handler (116 B less of the VCU, which runs the servo
+ * frame). */
 
 bool hal_tick_take(uint8_t *missed)
 {
@@ -87,7 +80,7 @@ uint16_t hal_tick_phase_counts(void)
     uint16_t now = TCNT1;
     if (time_mode == HAL_TIME_SERVO_FRAME)
         return now;
-    return (uint16_t)(now - (uint16_t)(OCR1A - TICK_COUNTS));
+    return (uint16_t)(now - (uint16_t)(OCR1A - BOARD_TICK_COUNTS));
 }
 
 void hal_idle(void)
