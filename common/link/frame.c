@@ -24,6 +24,13 @@ size_t frame_encode(uint8_t *out, size_t out_size, uint8_t id, uint8_t seq, cons
     return (size_t)len + FRAME_OVERHEAD;
 }
 
+/* The decoder's counters are 32-bit: one out-of-line add (the AVR spends 30-40 B of flash on each
+ * inline 32-bit increment of a static structure). */
+__attribute__((noinline)) static void count(uint32_t *c, uint8_t n)
+{
+    *c += n;
+}
+
 void frame_decoder_init(frame_decoder_t *d)
 {
     memset(d, 0, sizeof *d);
@@ -43,7 +50,7 @@ void frame_decoder_push(frame_decoder_t *d, uint8_t byte)
 {
     if (d->count >= FRAME_MAX_BYTES) {
         drop_front(d, 1);
-        d->stats.bytes_dropped++;
+        count(&d->stats.bytes_dropped, 1);
     }
     d->buf[d->count++] = byte;
 }
@@ -57,15 +64,15 @@ bool frame_decoder_poll(frame_decoder_t *d, frame_t *out)
                                     (skip + 1 >= d->count || d->buf[skip + 1] == FRAME_SYNC1)))
             skip++;
         if (skip > 0) {
-            d->stats.bytes_dropped += skip;
+            count(&d->stats.bytes_dropped, skip);
             drop_front(d, skip);
         }
         if (d->count < FRAME_HEADER_BYTES)
             return false;
         uint8_t len = d->buf[2];
         if (len > FRAME_MAX_PAYLOAD) {
-            d->stats.length_errors++;
-            d->stats.bytes_dropped++;
+            count(&d->stats.length_errors, 1);
+            count(&d->stats.bytes_dropped, 1);
             drop_front(d, 1);
             continue;
         }
@@ -76,8 +83,8 @@ bool frame_decoder_poll(frame_decoder_t *d, frame_t *out)
         uint16_t got = (uint16_t)(d->buf[FRAME_HEADER_BYTES + len] |
                                   ((uint16_t)d->buf[FRAME_HEADER_BYTES + len + 1] << 8));
         if (crc != got) {
-            d->stats.crc_errors++;
-            d->stats.bytes_dropped++;
+            count(&d->stats.crc_errors, 1);
+            count(&d->stats.bytes_dropped, 1);
             drop_front(d, 1);
             continue;
         }
@@ -86,7 +93,7 @@ bool frame_decoder_poll(frame_decoder_t *d, frame_t *out)
         out->seq = d->buf[4];
         memcpy(out->payload, d->buf + FRAME_HEADER_BYTES, len);
         drop_front(d, total);
-        d->stats.frames_ok++;
+        count(&d->stats.frames_ok, 1);
         return true;
     }
 }
