@@ -72,7 +72,7 @@ core_err_t settings_validate(const settings_t *s)
             return CORE_ERR_PARAM;
     if (s->value[SET_SOC_LOW_PERMILLE] >= s->value[SET_SOC_HIGH_PERMILLE])
         return CORE_ERR_PARAM;
-    if (s->value[SET_TELEM_PERIOD_MS] % 10 != 0)
+    if ((uint16_t)s->value[SET_TELEM_PERIOD_MS] % 10u != 0) /* 0..30,000 by its range above */
         return CORE_ERR_PARAM;
     return CORE_OK;
 }
@@ -95,20 +95,20 @@ size_t settings_encode(const settings_t *s, uint8_t *out, size_t out_size)
 
 core_err_t settings_decode(settings_t *s, const uint8_t *in, size_t len)
 {
-    settings_defaults(s);
-    if (!in || len < SETTINGS_IMAGE_BYTES)
-        return CORE_ERR_EMPTY;
-    if (in[0] != SETTINGS_MAGIC0 || in[1] != SETTINGS_MAGIC1 || in[2] != SETTINGS_VERSION ||
-        in[3] != (uint8_t)(4u * SETTINGS_COUNT))
-        return CORE_ERR_PARAM;
-    if (crc16(in, SETTINGS_IMAGE_BYTES - 2u) != wire_get_u16(in + SETTINGS_IMAGE_BYTES - 2u))
-        return CORE_ERR_PARAM;
-    settings_t t;
-    /* NOLINTNEXTLINE(bugprone-too-small-loop-variable): 16 ids, an 8-bit AVR counter */
-    for (uint8_t i = 0; i < SETTINGS_COUNT; i++)
-        t.value[i] = wire_get_i32(in + 4 + 4 * i);
-    if (settings_validate(&t) != CORE_OK)
-        return CORE_ERR_RANGE;
-    *s = t;
-    return CORE_OK;
+    /* decoded in place; on any error the defaults overwrite what was decoded */
+    core_err_t err = CORE_ERR_EMPTY;
+    if (in && len >= SETTINGS_IMAGE_BYTES) {
+        err = CORE_ERR_PARAM;
+        if (in[0] == SETTINGS_MAGIC0 && in[1] == SETTINGS_MAGIC1 && in[2] == SETTINGS_VERSION &&
+            in[3] == (uint8_t)(4u * SETTINGS_COUNT) &&
+            crc16(in, SETTINGS_IMAGE_BYTES - 2u) == wire_get_u16(in + SETTINGS_IMAGE_BYTES - 2u)) {
+            /* NOLINTNEXTLINE(bugprone-too-small-loop-variable): 16 ids, an 8-bit AVR counter */
+            for (uint8_t i = 0; i < SETTINGS_COUNT; i++)
+                s->value[i] = wire_get_i32(in + 4 + 4 * i);
+            err = settings_validate(s) == CORE_OK ? CORE_OK : CORE_ERR_RANGE;
+        }
+    }
+    if (err != CORE_OK)
+        settings_defaults(s);
+    return err;
 }
