@@ -13,6 +13,9 @@
 #include "common/hev/vcu.h"
 #include "common/vehicle/cycle_code.h"
 
+/* C99's static assertion (file scope): a negative array size when cond is false */
+#define FW_ASSERT(name, cond) typedef char fw_assert_##name[(cond) ? 1 : -1]
+
 #define FW_VERSION 0x0100u
 #define FW_ROLE_VCU 1u
 #define FW_NV_SETTINGS_ADDR 0u
@@ -38,9 +41,8 @@ typedef struct {
     vcu_state_t vcu;
     vcu_inputs_t in;
     vcu_outputs_t out;
-    vcu_ref_table_t ref_table;  /* the UDDS in flash: the step's reference */
-    cycle_code_t udds_cursor;   /* its decoding cursor */
-    uint32_t cycle_duration_ms; /* the stored cycle's length: the run ends there */
+    vcu_ref_table_t ref_table; /* the UDDS in flash: the step's reference */
+    cycle_code_t udds_cursor;  /* its decoding cursor */
     frame_decoder_t rx;
     speed_link_t link;
     uint8_t tx_seq;
@@ -61,7 +63,7 @@ typedef struct {
     uint16_t motor_cmd_rpm, throttle_permille, gen_duty_permille;
     uint8_t outputs;           /* MSG_OUT_* */
     bool hang;                 /* MSG_TEST_HANG received: stop kicking the watchdog */
-    int32_t soc_init_permille; /* SOC_0 the VCU state was initialised with */
+    int16_t soc_init_permille; /* SOC_0 the VCU state was initialised with (-1..1000) */
     bool soc_ocv_pending; /* SOC_0 from the rested voltage: taken at the first tick (measured) */
 } vcu_app_t;
 

@@ -39,8 +39,9 @@ core_err_t app_apply_settings(vcu_app_t *a)
     a->mode = (uint8_t)a->settings.value[SET_MODE];
     if (first || a->coef.config != old_config ||
         a->settings.value[SET_SOC_INIT_PERMILLE] != a->soc_init_permille) {
-        a->soc_init_permille = a->settings.value[SET_SOC_INIT_PERMILLE];
-        return vcu_init(&a->vcu, &a->coef, a->soc_init_permille * 1000, a->in.pack_voltage_mv);
+        a->soc_init_permille = (int16_t)a->settings.value[SET_SOC_INIT_PERMILLE]; /* validated */
+        return vcu_init(&a->vcu, &a->coef, a->soc_init_permille * (int32_t)1000,
+                        a->in.pack_voltage_mv);
     }
     return CORE_OK;
 }
@@ -87,10 +88,7 @@ bool app_start(vcu_app_t *a, int8_t *status)
      * calibration carry on */
     a->last_rx_ms = a->now_ms;
     a->last_io_ms = a->now_ms;
-    a->io.motor_speed_cmd_rpm = 0;
-    a->io.throttle_permille = 0;
-    a->io.gen_duty_permille = 0;
-    a->io.flags = 0;
+    memset(&a->io, 0, sizeof a->io); /* no I/O set-point yet: 0 rpm, idle, off */
     a->run_state = MSG_RUN_RUNNING;
     *status = MSG_ACK_OK;
     return true;
@@ -109,6 +107,23 @@ static void fault_stop(vcu_app_t *a, uint16_t fault)
         a->run_state = MSG_RUN_FAULT;
 }
 
+FW_ASSERT(in_speeds, offsetof(vcu_inputs_t, engine_speed_rpm) ==
+                             offsetof(vcu_inputs_t, motor_speed_rpm) + 2u &&
+                         offsetof(vcu_inputs_t, generator_speed_rpm) ==
+                             offsetof(vcu_inputs_t, motor_speed_rpm) + 4u);
+FW_ASSERT(report_speeds, offsetof(i2c_speed_report_t, engine_rpm) ==
+                                 offsetof(i2c_speed_report_t, motor_rpm) + 2u &&
+                             offsetof(i2c_speed_report_t, generator_rpm) ==
+                                 offsetof(i2c_speed_report_t, motor_rpm) + 4u);
+
+/* The dead-man checks: more than the setting's time since *since_ms (wrap-safe); one copy of the
+ * 32-bit arithmetic for both (the run's and I/O mode's set-points). */
+__attribute__((noinline)) static bool expired(const vcu_app_t *a, const uint32_t *since_ms,
+                                              uint8_t limit_id)
+{
+    return (uint32_t)(a->now_ms - *since_ms) > (uint32_t)a->settings.value[limit_id];
+}
+
 static void read_sensors(vcu_app_t *a)
 {
     int32_t pack_pin_mv = hal_adc_take_mv(BOARD_ADC_PACK_VOLTAGE);
@@ -122,10 +137,9 @@ static void read_sensors(vcu_app_t *a)
     else
         dial = (uint32_t)dial_mv * 1000u / HAL_ADC_VREF_MV;
     a->in.dial_permille = (uint16_t)(dial < 1000u ? dial : 1000u);
-    a->in.motor_speed_rpm = a->link.report.motor_rpm;
-    a->in.engine_speed_rpm = a->link.report.engine_rpm;
-    a->in.generator_speed_rpm = a->link.report.generator_rpm;
-    a->in.ref_speed_mmps = 0;
+    /* motor, engine, generator rpm: the same three u16 in a row on both sides */
+    memcpy(&a->in.motor_speed_rpm, &a->link.report.motor_rpm, 3 * sizeof(uint16_t));
+    /* in.ref_speed_mmps stays 0 (static storage, never written): the reference is the table */
 }
 
 /* Actuators: motor drive speed command and throttle as servo pulses (1-2 ms), converter PWM,
@@ -134,14 +148,13 @@ static void read_sensors(vcu_app_t *a)
 static void apply_outputs(vcu_app_t *a, bool safe)
 {
     uint8_t flags = 0;
+    uint16_t motor = 0, throttle = 0, duty = 0;
     if (safe) {
-        a->motor_cmd_rpm = 0;
-        a->throttle_permille = 0;
-        a->gen_duty_permille = 0;
+        /* the safe state: 0 rpm, throttle idle, converter off, every output off */
     } else if (a->mode == MSG_MODE_IO) {
-        a->motor_cmd_rpm = a->io.motor_speed_cmd_rpm;
-        a->throttle_permille = a->io.throttle_permille;
-        a->gen_duty_permille = a->io.gen_duty_permille;
+        motor = a->io.motor_speed_cmd_rpm;
+        throttle = a->io.throttle_permille;
+        duty = a->io.gen_duty_permille;
         if (a->io.flags & MSG_IO_STARTER)
             flags |= MSG_OUT_STARTER;
         if (a->io.flags & MSG_IO_RUN)
@@ -149,11 +162,10 @@ static void apply_outputs(vcu_app_t *a, bool safe)
         if (a->io.flags & MSG_IO_DRIVE)
             flags |= MSG_OUT_DRIVE_ENABLE;
     } else {
-        a->motor_cmd_rpm = a->out.motor_speed_cmd_rpm > BOARD_MOTOR_CMD_MAX_RPM
-                               ? BOARD_MOTOR_CMD_MAX_RPM
-                               : a->out.motor_speed_cmd_rpm;
-        a->throttle_permille = a->out.throttle_permille;
-        a->gen_duty_permille = a->out.generator_duty_permille;
+        motor = a->out.motor_speed_cmd_rpm > BOARD_MOTOR_CMD_MAX_RPM ? BOARD_MOTOR_CMD_MAX_RPM
+                                                                     : a->out.motor_speed_cmd_rpm;
+        throttle = a->out.throttle_permille;
+        duty = a->out.generator_duty_permille;
         if (a->out.starter_on)
             flags |= MSG_OUT_STARTER;
         if (a->out.engine_ignition)
@@ -163,6 +175,9 @@ static void apply_outputs(vcu_app_t *a, bool safe)
         if (a->out.engine_state == VCU_ENGINE_RUNNING)
             flags |= MSG_OUT_ENGINE_ON;
     }
+    a->motor_cmd_rpm = motor;
+    a->throttle_permille = throttle;
+    a->gen_duty_permille = duty;
     a->outputs = flags;
     /* 0..18,000 rpm -> 1000..2000 us: 18 rpm per us (rounded); throttle 1 us per permille */
     hal_servo_set_us(
@@ -205,14 +220,17 @@ typedef struct {
     uint16_t crc; /* CRC-16 of the bytes before it */
 } fw_soc_keep_t;
 
+FW_ASSERT(keep_pair,
+          offsetof(fw_soc_keep_t, rem_nc) == offsetof(fw_soc_keep_t, soc_ppm) + 4u &&
+              offsetof(soc_counter_state_t, rem_nc) == offsetof(soc_counter_state_t, soc_ppm) + 4u);
+
 #define FW_SOC_KEEP_MAGIC 0x50C5u
 static fw_soc_keep_t soc_keep __attribute__((section(".noinit")));
 
 static void soc_keep_save(const soc_counter_state_t *s)
 {
     soc_keep.magic = FW_SOC_KEEP_MAGIC;
-    soc_keep.soc_ppm = s->soc_ppm;
-    soc_keep.rem_nc = s->rem_nc;
+    memcpy(&soc_keep.soc_ppm, &s->soc_ppm, 2 * sizeof(int32_t)); /* soc_ppm, rem_nc */
     soc_keep.offset_ma = s->offset_ma;
     soc_keep.flags = s->flags;
     soc_keep.crc = crc16((const uint8_t *)&soc_keep, offsetof(fw_soc_keep_t, crc));
@@ -225,8 +243,7 @@ static bool soc_keep_restore(soc_counter_state_t *s)
         soc_keep.crc != crc16((const uint8_t *)&soc_keep, offsetof(fw_soc_keep_t, crc)) ||
         soc_keep.soc_ppm < 0 || soc_keep.soc_ppm > SOC_PPM_FULL)
         return false; /* any remainder is one the counter can hold (int32: carried on overflow) */
-    s->soc_ppm = soc_keep.soc_ppm;
-    s->rem_nc = soc_keep.rem_nc;
+    memcpy(&s->soc_ppm, &soc_keep.soc_ppm, 2 * sizeof(int32_t)); /* soc_ppm, rem_nc */
     s->offset_ma = soc_keep.offset_ma;
     s->flags = soc_keep.flags;
     soc_counter_normalize(s);
@@ -248,16 +265,14 @@ static void control_tick(vcu_app_t *a, uint8_t missed)
     if (missed && a->run_state == MSG_RUN_RUNNING)
         a->faults |= MSG_FAULT_OVERRUN;
     bool running = a->run_state == MSG_RUN_RUNNING;
-    if (running &&
-        (uint32_t)(a->now_ms - a->last_rx_ms) > (uint32_t)a->settings.value[SET_DEADMAN_MS])
+    if (running && expired(a, &a->last_rx_ms, SET_DEADMAN_MS))
         fault_stop(a, MSG_FAULT_DEADMAN);
     if (a->faults & MSG_FAULT_SPEED_LINK)
         fault_stop(a, MSG_FAULT_SPEED_LINK);
     running = a->run_state == MSG_RUN_RUNNING;
     bool safe = !running;
     if (a->mode == MSG_MODE_IO) {
-        if (running && (uint32_t)(a->now_ms - a->last_io_ms) >
-                           (uint32_t)a->settings.value[SET_IO_DEADMAN_MS]) {
+        if (running && expired(a, &a->last_io_ms, SET_IO_DEADMAN_MS)) {
             fault_stop(a, MSG_FAULT_DEADMAN);
             safe = true;
         }
@@ -273,7 +288,8 @@ static void control_tick(vcu_app_t *a, uint8_t missed)
         a->step_cycles = (uint16_t)((t1 - t0) * (uint16_t)(BOARD_F_CPU_HZ / HAL_TIMER_HZ));
         if (a->step_cycles > a->step_cycles_max)
             a->step_cycles_max = a->step_cycles;
-        if (running && a->mode == MSG_MODE_CYCLE && a->vcu.time_ms >= a->cycle_duration_ms)
+        if (running && a->mode == MSG_MODE_CYCLE &&
+            a->vcu.time_ms >= cycle_pgm_udds_duration_ms()) /* the stored cycle's end */
             a->run_state = MSG_RUN_DONE;
     }
     apply_outputs(a, safe);
@@ -311,7 +327,6 @@ int main(void)
     hal_nv_read(FW_NV_SETTINGS_ADDR, img, sizeof img);
     a->settings_status = settings_decode(&a->settings, img, sizeof img) == CORE_OK ? 0u : 1u;
     cycle_pgm_udds_table(&a->ref_table, &a->udds_cursor, VCU_SCALED_UDDS_MAX_MMPS);
-    a->cycle_duration_ms = cycle_pgm_udds_duration_ms();
     a->in.pack_voltage_mv = 7200;
     if (app_apply_settings(a) != CORE_OK) {
         settings_defaults(&a->settings);
