@@ -6,28 +6,28 @@
 
 uint8_t msg_pack_telemetry(uint8_t *p, const msg_telemetry_t *m)
 {
-    wire_put_u32(p + 0, m->time_ms);
-    wire_put_u32(p + 4, m->run_time_ms);
-    p[8] = m->mode;
-    p[9] = m->run_state;
-    p[10] = m->config;
-    p[11] = m->outputs;
-    wire_put_u16(p + 12, m->fault_flags);
-    wire_put_u16(p + 14, m->ref_speed_mmps);
-    wire_put_u16(p + 16, m->speed_mmps);
-    wire_put_u16(p + 18, m->motor_rpm);
-    wire_put_u16(p + 20, m->engine_rpm);
-    wire_put_u16(p + 22, m->generator_rpm);
-    wire_put_u16(p + 24, m->pack_mv);
-    wire_put_i16(p + 26, m->pack_current_ma);
-    wire_put_u32(p + 28, m->soc_ppm);
-    wire_put_u16(p + 32, m->motor_speed_cmd_rpm);
-    wire_put_u16(p + 34, m->throttle_permille);
-    wire_put_u16(p + 36, m->gen_duty_permille);
-    wire_put_u16(p + 38, m->step_cycles);
-    wire_put_u16(p + 40, m->step_cycles_max);
-    wire_put_u16(p + 42, m->rx_bad_frames);
-    wire_put_u16(p + 44, m->i2c_errors);
+    wire_put_u32(p + MSG_TELEM_AT_TIME_MS, m->time_ms);
+    wire_put_u32(p + MSG_TELEM_AT_RUN_TIME_MS, m->run_time_ms);
+    p[MSG_TELEM_AT_MODE] = m->mode;
+    p[MSG_TELEM_AT_RUN_STATE] = m->run_state;
+    p[MSG_TELEM_AT_CONFIG] = m->config;
+    p[MSG_TELEM_AT_OUTPUTS] = m->outputs;
+    wire_put_u16(p + MSG_TELEM_AT_FAULT_FLAGS, m->fault_flags);
+    wire_put_u16(p + MSG_TELEM_AT_REF_SPEED, m->ref_speed_mmps);
+    wire_put_u16(p + MSG_TELEM_AT_SPEED, m->speed_mmps);
+    wire_put_u16(p + MSG_TELEM_AT_MOTOR_RPM, m->motor_rpm);
+    wire_put_u16(p + MSG_TELEM_AT_ENGINE_RPM, m->engine_rpm);
+    wire_put_u16(p + MSG_TELEM_AT_GENERATOR_RPM, m->generator_rpm);
+    wire_put_u16(p + MSG_TELEM_AT_PACK_MV, m->pack_mv);
+    wire_put_i16(p + MSG_TELEM_AT_PACK_CURRENT, m->pack_current_ma);
+    wire_put_u32(p + MSG_TELEM_AT_SOC_PPM, m->soc_ppm);
+    wire_put_u16(p + MSG_TELEM_AT_MOTOR_CMD, m->motor_speed_cmd_rpm);
+    wire_put_u16(p + MSG_TELEM_AT_THROTTLE, m->throttle_permille);
+    wire_put_u16(p + MSG_TELEM_AT_GEN_DUTY, m->gen_duty_permille);
+    wire_put_u16(p + MSG_TELEM_AT_STEP_CYCLES, m->step_cycles);
+    wire_put_u16(p + MSG_TELEM_AT_STEP_CYCLES_MAX, m->step_cycles_max);
+    wire_put_u16(p + MSG_TELEM_AT_RX_BAD, m->rx_bad_frames);
+    wire_put_u16(p + MSG_TELEM_AT_I2C_ERRORS, m->i2c_errors);
     return MSG_TELEMETRY_LEN;
 }
 
@@ -35,28 +35,28 @@ bool msg_unpack_telemetry(const uint8_t *p, uint8_t len, msg_telemetry_t *m)
 {
     if (len != MSG_TELEMETRY_LEN)
         return false;
-    m->time_ms = wire_get_u32(p + 0);
-    m->run_time_ms = wire_get_u32(p + 4);
-    m->mode = p[8];
-    m->run_state = p[9];
-    m->config = p[10];
-    m->outputs = p[11];
-    m->fault_flags = wire_get_u16(p + 12);
-    m->ref_speed_mmps = wire_get_u16(p + 14);
-    m->speed_mmps = wire_get_u16(p + 16);
-    m->motor_rpm = wire_get_u16(p + 18);
-    m->engine_rpm = wire_get_u16(p + 20);
-    m->generator_rpm = wire_get_u16(p + 22);
-    m->pack_mv = wire_get_u16(p + 24);
-    m->pack_current_ma = wire_get_i16(p + 26);
-    m->soc_ppm = wire_get_u32(p + 28);
-    m->motor_speed_cmd_rpm = wire_get_u16(p + 32);
-    m->throttle_permille = wire_get_u16(p + 34);
-    m->gen_duty_permille = wire_get_u16(p + 36);
-    m->step_cycles = wire_get_u16(p + 38);
-    m->step_cycles_max = wire_get_u16(p + 40);
-    m->rx_bad_frames = wire_get_u16(p + 42);
-    m->i2c_errors = wire_get_u16(p + 44);
+    m->time_ms = wire_get_u32(p + MSG_TELEM_AT_TIME_MS);
+    m->run_time_ms = wire_get_u32(p + MSG_TELEM_AT_RUN_TIME_MS);
+    m->mode = p[MSG_TELEM_AT_MODE];
+    m->run_state = p[MSG_TELEM_AT_RUN_STATE];
+    m->config = p[MSG_TELEM_AT_CONFIG];
+    m->outputs = p[MSG_TELEM_AT_OUTPUTS];
+    m->fault_flags = wire_get_u16(p + MSG_TELEM_AT_FAULT_FLAGS);
+    m->ref_speed_mmps = wire_get_u16(p + MSG_TELEM_AT_REF_SPEED);
+    m->speed_mmps = wire_get_u16(p + MSG_TELEM_AT_SPEED);
+    m->motor_rpm = wire_get_u16(p + MSG_TELEM_AT_MOTOR_RPM);
+    m->engine_rpm = wire_get_u16(p + MSG_TELEM_AT_ENGINE_RPM);
+    m->generator_rpm = wire_get_u16(p + MSG_TELEM_AT_GENERATOR_RPM);
+    m->pack_mv = wire_get_u16(p + MSG_TELEM_AT_PACK_MV);
+    m->pack_current_ma = wire_get_i16(p + MSG_TELEM_AT_PACK_CURRENT);
+    m->soc_ppm = wire_get_u32(p + MSG_TELEM_AT_SOC_PPM);
+    m->motor_speed_cmd_rpm = wire_get_u16(p + MSG_TELEM_AT_MOTOR_CMD);
+    m->throttle_permille = wire_get_u16(p + MSG_TELEM_AT_THROTTLE);
+    m->gen_duty_permille = wire_get_u16(p + MSG_TELEM_AT_GEN_DUTY);
+    m->step_cycles = wire_get_u16(p + MSG_TELEM_AT_STEP_CYCLES);
+    m->step_cycles_max = wire_get_u16(p + MSG_TELEM_AT_STEP_CYCLES_MAX);
+    m->rx_bad_frames = wire_get_u16(p + MSG_TELEM_AT_RX_BAD);
+    m->i2c_errors = wire_get_u16(p + MSG_TELEM_AT_I2C_ERRORS);
     return m->mode < MSG_MODE_COUNT && m->config < MSG_CONFIG_COUNT &&
            m->run_state <= MSG_RUN_DONE && m->soc_ppm <= 1000000u;
 }

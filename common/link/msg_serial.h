@@ -161,6 +161,30 @@ typedef struct {
     uint16_t i2c_errors;      /* failed speed-board transactions */
 } msg_telemetry_t;
 #define MSG_TELEMETRY_LEN 46u
+/* Wire offsets of the telemetry fields (msg_pack_telemetry(); the VCU firmware packs its frame
+ * from them directly, firmware/vcu/comms.c). */
+#define MSG_TELEM_AT_TIME_MS 0u
+#define MSG_TELEM_AT_RUN_TIME_MS 4u
+#define MSG_TELEM_AT_MODE 8u
+#define MSG_TELEM_AT_RUN_STATE 9u
+#define MSG_TELEM_AT_CONFIG 10u
+#define MSG_TELEM_AT_OUTPUTS 11u
+#define MSG_TELEM_AT_FAULT_FLAGS 12u
+#define MSG_TELEM_AT_REF_SPEED 14u
+#define MSG_TELEM_AT_SPEED 16u
+#define MSG_TELEM_AT_MOTOR_RPM 18u
+#define MSG_TELEM_AT_ENGINE_RPM 20u
+#define MSG_TELEM_AT_GENERATOR_RPM 22u
+#define MSG_TELEM_AT_PACK_MV 24u
+#define MSG_TELEM_AT_PACK_CURRENT 26u
+#define MSG_TELEM_AT_SOC_PPM 28u
+#define MSG_TELEM_AT_MOTOR_CMD 32u
+#define MSG_TELEM_AT_THROTTLE 34u
+#define MSG_TELEM_AT_GEN_DUTY 36u
+#define MSG_TELEM_AT_STEP_CYCLES 38u
+#define MSG_TELEM_AT_STEP_CYCLES_MAX 40u
+#define MSG_TELEM_AT_RX_BAD 42u
+#define MSG_TELEM_AT_I2C_ERRORS 44u
 
 /* Pack returns the payload length; unpack returns false (and leaves *m unspecified) when len is
  * not the message's length or a field is out of its range. */

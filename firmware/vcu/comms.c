@@ -1,6 +1,11 @@
 /* VCU firmware: PC serial link (frames in, commands, ACKs, telemetry out). Main loop only. */
+#include <stddef.h>
+#include <string.h>
+
 #include "firmware/vcu/app.h"
+#include "boards/hal_flash.h"
 #include "boards/hal_uart.h"
+#include "common/link/msg_wire.h"
 
 static void send(vcu_app_t *a, uint8_t id, const uint8_t *payload, uint8_t len)
 {
@@ -31,35 +36,66 @@ static uint16_t u16_sat(int32_t v)
     return (uint16_t)(v < 0 ? 0 : (v > 65535 ? 65535 : v));
 }
 
+#if !defined(__BYTE_ORDER__) || __BYTE_ORDER__ != __ORDER_LITTLE_ENDIAN__
+#error "the telemetry copies little-endian fields byte for byte (the wire is little-endian)"
+#endif
+#define APP_OFF(field) offsetof(vcu_app_t, field)
+FW_ASSERT(mode_run_state, APP_OFF(run_state) == APP_OFF(mode) + 1u);
+FW_ASSERT(speeds, APP_OFF(link.report.engine_rpm) == APP_OFF(link.report.motor_rpm) + 2u &&
+                      APP_OFF(link.report.generator_rpm) == APP_OFF(link.report.motor_rpm) + 4u);
+FW_ASSERT(setpoints, APP_OFF(throttle_permille) == APP_OFF(motor_cmd_rpm) + 2u &&
+                         APP_OFF(gen_duty_permille) == APP_OFF(motor_cmd_rpm) + 4u);
+FW_ASSERT(cycles, APP_OFF(step_cycles_max) == APP_OFF(step_cycles) + 2u);
+/* and on the wire (the entries of several fields below) */
+FW_ASSERT(wire_runs, MSG_TELEM_AT_RUN_STATE == MSG_TELEM_AT_MODE + 1u &&
+                         MSG_TELEM_AT_GENERATOR_RPM == MSG_TELEM_AT_MOTOR_RPM + 4u &&
+                         MSG_TELEM_AT_ENGINE_RPM == MSG_TELEM_AT_MOTOR_RPM + 2u &&
+                         MSG_TELEM_AT_GEN_DUTY == MSG_TELEM_AT_MOTOR_CMD + 4u &&
+                         MSG_TELEM_AT_THROTTLE == MSG_TELEM_AT_MOTOR_CMD + 2u &&
+                         MSG_TELEM_AT_STEP_CYCLES_MAX == MSG_TELEM_AT_STEP_CYCLES + 2u);
+
+/* The telemetry fields that are copies of application fields (msg_telemetry_t's wire layout,
+ * common/link/msg_serial.c): wire offset, offset in vcu_app_t, bytes. A field list in flash and
+ * one copy loop instead of a store per byte (the AVR and the wire are both little-endian, so the
+ * bytes of a value are its wire_put_*); adjacent fields of both sides in one entry. */
+typedef struct {
+    uint8_t wire;
+    uint16_t app;
+    uint8_t n;
+} telem_copy_t;
+static const telem_copy_t telem_copy[] HAL_FLASH_CONST = {
+    {MSG_TELEM_AT_TIME_MS, APP_OFF(now_ms), 4},                  /* time_ms */
+    {MSG_TELEM_AT_RUN_TIME_MS, APP_OFF(vcu.time_ms), 4},         /* run_time_ms */
+    {MSG_TELEM_AT_MODE, APP_OFF(mode), 2},                       /* mode, run_state */
+    {MSG_TELEM_AT_OUTPUTS, APP_OFF(outputs), 1},                 /* outputs */
+    {MSG_TELEM_AT_FAULT_FLAGS, APP_OFF(faults), 2},              /* fault_flags */
+    {MSG_TELEM_AT_MOTOR_RPM, APP_OFF(link.report.motor_rpm), 6}, /* motor, engine, generator rpm */
+    {MSG_TELEM_AT_SOC_PPM, APP_OFF(out.soc_ppm), 4},             /* soc_ppm (>= 0) */
+    {MSG_TELEM_AT_MOTOR_CMD, APP_OFF(motor_cmd_rpm),
+     6}, /* motor command, throttle, converter duty */
+    {MSG_TELEM_AT_STEP_CYCLES, APP_OFF(step_cycles), 4}, /* step_cycles, step_cycles_max */
+    {MSG_TELEM_AT_I2C_ERRORS, APP_OFF(link.errors), 2},  /* i2c_errors */
+};
+
 void comms_send_telemetry(vcu_app_t *a)
 {
-    msg_telemetry_t t;
-    t.time_ms = a->now_ms;
-    t.run_time_ms = a->vcu.time_ms;
-    t.mode = a->mode;
-    t.run_state = a->run_state;
-    t.config = (uint8_t)a->settings.value[SET_CONFIG];
-    t.outputs = a->outputs;
-    t.fault_flags = a->faults;
-    t.ref_speed_mmps = u16_sat(a->out.ref_speed_mmps);
-    t.speed_mmps = u16_sat(hev_mmps_from_motor_rpm(&a->coef.drivetrain, a->in.motor_speed_rpm));
-    t.motor_rpm = a->link.report.motor_rpm;
-    t.engine_rpm = a->link.report.engine_rpm;
-    t.generator_rpm = a->link.report.generator_rpm;
-    t.pack_mv = (uint16_t)a->in.pack_voltage_mv;
-    int32_t ma = a->in.pack_current_ma;
-    t.pack_current_ma = (int16_t)(ma > 32767 ? 32767 : (ma < -32768 ? -32768 : ma));
-    t.soc_ppm = (uint32_t)a->out.soc_ppm;
-    t.motor_speed_cmd_rpm = a->motor_cmd_rpm;
-    t.throttle_permille = a->throttle_permille;
-    t.gen_duty_permille = a->gen_duty_permille;
-    t.step_cycles = a->step_cycles;
-    t.step_cycles_max = a->step_cycles_max;
-    uint32_t bad = a->rx.stats.crc_errors + a->rx.stats.length_errors + a->unknown_ids;
-    t.rx_bad_frames = (uint16_t)(bad > 65535u ? 65535u : bad);
-    t.i2c_errors = a->link.errors;
     uint8_t p[MSG_TELEMETRY_LEN];
-    send(a, MSG_TELEMETRY, p, msg_pack_telemetry(p, &t));
+    for (uint8_t i = 0; i < sizeof telem_copy / sizeof telem_copy[0]; i++) {
+        telem_copy_t c;
+        hal_flash_copy(&c, &telem_copy[i], sizeof c);
+        memcpy(p + c.wire, (const uint8_t *)a + c.app, c.n);
+    }
+    p[MSG_TELEM_AT_CONFIG] = (uint8_t)a->settings.value[SET_CONFIG];
+    wire_put_u16(p + MSG_TELEM_AT_REF_SPEED, u16_sat(a->out.ref_speed_mmps));
+    wire_put_u16(p + MSG_TELEM_AT_SPEED,
+                 u16_sat(hev_mmps_from_motor_rpm(&a->coef.drivetrain, a->in.motor_speed_rpm)));
+    wire_put_u16(p + MSG_TELEM_AT_PACK_MV, (uint16_t)a->in.pack_voltage_mv);
+    int32_t ma = a->in.pack_current_ma;
+    wire_put_i16(p + MSG_TELEM_AT_PACK_CURRENT,
+                 (int16_t)(ma > 32767 ? 32767 : (ma < -32768 ? -32768 : ma)));
+    uint32_t bad = a->rx.stats.crc_errors + a->rx.stats.length_errors + a->unknown_ids;
+    wire_put_u16(p + MSG_TELEM_AT_RX_BAD, (uint16_t)(bad > 65535u ? 65535u : bad));
+    send(a, MSG_TELEMETRY, p, MSG_TELEMETRY_LEN);
 }
 
 static bool idle(const vcu_app_t *a)
@@ -67,31 +103,30 @@ static bool idle(const vcu_app_t *a)
     return a->run_state != MSG_RUN_RUNNING;
 }
 
-/* Sets up to two parameters; everything or nothing (the settings are restored on an error). */
+/* Sets up to two parameters; everything or nothing (the settings are restored on an error). The
+ * cross-parameter check covers every range too: an id below SETTINGS_COUNT is all that is needed
+ * before the values go in (what settings_set() would refuse, settings_validate() refuses). */
 static int8_t set_params(vcu_app_t *a, uint8_t id0, int32_t v0, uint8_t id1, int32_t v1)
 {
     if (!idle(a) && id0 != SET_TELEM_PERIOD_MS)
         return MSG_ACK_BAD_STATE;
-    if (!settings_range(id0, 0) || !settings_range(id1, 0))
+    if (id0 >= SETTINGS_COUNT || id1 >= SETTINGS_COUNT)
         return MSG_ACK_BAD_VALUE;
-    int32_t old0 = a->settings.value[id0], old1 = a->settings.value[id1];
-    int8_t st = MSG_ACK_OK;
-    if (settings_set(&a->settings, id0, v0) != CORE_OK ||
-        settings_set(&a->settings, id1, v1) != CORE_OK ||
-        settings_validate(&a->settings) != CORE_OK || app_apply_settings(a) != CORE_OK) {
-        a->settings.value[id1] = old1;
-        a->settings.value[id0] = old0;
+    int32_t *p0 = &a->settings.value[id0], *p1 = &a->settings.value[id1];
+    int32_t old0 = *p0, old1 = *p1;
+    *p0 = v0;
+    *p1 = v1;
+    if (settings_validate(&a->settings) != CORE_OK || app_apply_settings(a) != CORE_OK) {
+        *p1 = old1;
+        *p0 = old0;
         app_apply_settings(a);
-        st = MSG_ACK_BAD_VALUE;
+        return MSG_ACK_BAD_VALUE;
     }
-    return st;
+    return MSG_ACK_OK;
 }
 
-static int8_t set_param(vcu_app_t *a, uint8_t id, int32_t value)
-{
-    return set_params(a, id, value, id, value);
-}
-
+/* One command. The commands that set parameters only name them (id0/v0 and, for the SOC window,
+ * id1/v1): one call of set_params() after the switch. */
 static void handle(vcu_app_t *a, const frame_t *f)
 {
     if (MSG_ID_VERSION(f->id) != MSG_PROTOCOL_VERSION || (f->id & 0x80u)) {
@@ -100,8 +135,19 @@ static void handle(vcu_app_t *a, const frame_t *f)
     }
     a->last_rx_ms = a->now_ms;
     int8_t st = MSG_ACK_OK;
+    bool set = false, two = false;
+    uint8_t id0 = 0, id1 = 0;
+    int32_t v0 = 0, v1 = 0;
     msg_u8_t u8;
     msg_param_t prm;
+    if (f->id == MSG_TEST_HANG) { /* ahead of the switch: its table then covers ids 1-15 only */
+        if (msg_unpack_u8(f->payload, f->len, &u8) && u8.value == 0xA5u) {
+            a->hang = true;
+            return;
+        }
+        ack(a, f->id, MSG_ACK_BAD_VALUE);
+        return;
+    }
     switch (f->id) {
     case MSG_HEARTBEAT:
         return; /* no ACK: keeps the dead-man alive */
@@ -115,24 +161,35 @@ static void handle(vcu_app_t *a, const frame_t *f)
         app_stop(a);
         break;
     case MSG_SET_MODE:
-        if (!msg_unpack_u8(f->payload, f->len, &u8) || u8.value >= MSG_MODE_COUNT)
+        if (!msg_unpack_u8(f->payload, f->len, &u8) || u8.value >= MSG_MODE_COUNT) {
             st = MSG_ACK_BAD_VALUE;
-        else
-            st = set_param(a, SET_MODE, u8.value);
+        } else {
+            set = true;
+            id0 = SET_MODE;
+            v0 = u8.value;
+        }
         break;
     case MSG_SET_CONFIG:
-        if (!msg_unpack_u8(f->payload, f->len, &u8))
+    case MSG_SET_CYCLE:
+        if (!msg_unpack_u8(f->payload, f->len, &u8)) {
             st = MSG_ACK_BAD_LENGTH;
-        else
-            st = set_param(a, SET_CONFIG, u8.value);
+        } else {
+            set = true;
+            id0 = f->id == MSG_SET_CONFIG ? SET_CONFIG : SET_CYCLE_ID;
+            v0 = u8.value;
+        }
         break;
     case MSG_SET_SOC_WINDOW: {
         msg_soc_window_t w;
-        if (!msg_unpack_soc_window(f->payload, f->len, &w))
+        if (!msg_unpack_soc_window(f->payload, f->len, &w)) {
             st = MSG_ACK_BAD_VALUE;
-        else
-            st = set_params(a, SET_SOC_LOW_PERMILLE, w.soc_low_permille, SET_SOC_HIGH_PERMILLE,
-                            w.soc_high_permille);
+        } else {
+            set = two = true;
+            id0 = SET_SOC_LOW_PERMILLE;
+            v0 = w.soc_low_permille;
+            id1 = SET_SOC_HIGH_PERMILLE;
+            v1 = w.soc_high_permille;
+        }
         break;
     }
     case MSG_DRIVER_SPEED: {
@@ -145,22 +202,19 @@ static void handle(vcu_app_t *a, const frame_t *f)
         }
         break;
     }
-    case MSG_SET_CYCLE:
-        if (!msg_unpack_u8(f->payload, f->len, &u8))
-            st = MSG_ACK_BAD_LENGTH;
-        else
-            st = set_param(a, SET_CYCLE_ID, u8.value);
-        break;
     case MSG_TELEM_RATE: {
         msg_telem_rate_t r;
-        if (!msg_unpack_telem_rate(f->payload, f->len, &r))
+        if (!msg_unpack_telem_rate(f->payload, f->len, &r)) {
             st = MSG_ACK_BAD_VALUE;
-        else
-            st = set_param(a, SET_TELEM_PERIOD_MS, r.period_ms);
+        } else {
+            set = true;
+            id0 = SET_TELEM_PERIOD_MS;
+            v0 = r.period_ms;
+        }
         break;
     }
     case MSG_PARAM_GET:
-        if (!msg_unpack_param(f->payload, f->len, &prm) || !settings_range(prm.param_id, 0)) {
+        if (!msg_unpack_param(f->payload, f->len, &prm) || prm.param_id >= SETTINGS_COUNT) {
             st = MSG_ACK_BAD_VALUE;
         } else {
             prm.value = a->settings.value[prm.param_id];
@@ -170,20 +224,20 @@ static void handle(vcu_app_t *a, const frame_t *f)
         }
         break;
     case MSG_PARAM_SET:
-        if (!msg_unpack_param(f->payload, f->len, &prm))
+        if (!msg_unpack_param(f->payload, f->len, &prm)) {
             st = MSG_ACK_BAD_LENGTH;
-        else
-            st = set_param(a, prm.param_id, prm.value);
+        } else {
+            set = true;
+            id0 = prm.param_id;
+            v0 = prm.value;
+        }
         break;
     case MSG_PARAM_SAVE:
-        if (!idle(a))
-            st = MSG_ACK_BAD_STATE;
-        else
-            app_save_settings(a);
-        break;
     case MSG_PARAM_DEFAULTS:
         if (!idle(a)) {
             st = MSG_ACK_BAD_STATE;
+        } else if (f->id == MSG_PARAM_SAVE) {
+            app_save_settings(a);
         } else {
             settings_defaults(&a->settings);
             app_apply_settings(a);
@@ -205,17 +259,17 @@ static void handle(vcu_app_t *a, const frame_t *f)
     case MSG_HELLO:
         comms_send_info(a);
         return;
-    case MSG_TEST_HANG:
-        if (msg_unpack_u8(f->payload, f->len, &u8) && u8.value == 0xA5u) {
-            a->hang = true;
-            return;
-        }
-        st = MSG_ACK_BAD_VALUE;
-        break;
     default:
         st = MSG_ACK_UNKNOWN;
         a->unknown_ids++;
         break;
+    }
+    if (set) {
+        if (!two) {
+            id1 = id0;
+            v1 = v0;
+        }
+        st = set_params(a, id0, v0, id1, v1);
     }
     ack(a, f->id, st);
 }
