@@ -49,8 +49,7 @@ ISR(TIMER1_OVF_vect)
 }
 
 /* The free-running mode's tick (TIMER1_COMPA_vect) is in hal_hall.c: the mode exists for the Hall
- * capture and only an image with it links the handler (116 B less of the VCU, which runs the servo
- * frame). */
+ * capture, so only an image with the capture links the handler (not the VCU: servo frame). */
 
 bool hal_tick_take(uint8_t *missed)
 {

@@ -9,7 +9,7 @@
 
 /* The record's integer fields after step and dt_us, in record order: offset in the record, offset
  * in vcu_inputs_t (or in vcu_outputs_t with TRACE_OUT), bytes. One loop over a table (in the AVR's
- * flash) instead of a store per byte: 270 B less of the VCU image. */
+ * flash) instead of a store per byte. */
 typedef struct {
     uint8_t rec, src, n;
 } trace_field_t;
