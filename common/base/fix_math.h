@@ -177,12 +177,13 @@ static inline FIX_ALWAYS_INLINE uint16_t fix_udiv_short(uint32_t n, uint16_t d)
 
 /* floor(n / d) for a quotient known to fit 10 bits (n < d 2^10, d >= 1; the converter duty in per
  * mille): 10 passes on a 16-bit quotient register instead of fix_udiv_short()'s 16 on 32 bits
- * (about 130 AVR cycles instead of 200), the same result. */
+ * (about 130 AVR cycles instead of 200), the same result; the loop runs a pair of passes a round
+ * (5 loop counts instead of 10: 15 cycles less for 22 B). */
 static inline FIX_ALWAYS_INLINE uint16_t fix_udiv_q10(uint32_t n, uint16_t d)
 {
 #if defined(__AVR__)
     uint16_t r, q;
-    uint8_t t, bits = 10;
+    uint8_t t, bits = 5;
     __asm__("mov  %A[r], %B[x]\n\t" /* r = n >> 10 (< d), q = n << 6 (its low 10 bits on top) */
             "mov  %B[r], %C[x]\n\t"
             "mov  %[t], %D[x]\n\t"
@@ -203,7 +204,20 @@ static inline FIX_ALWAYS_INLINE uint16_t fix_udiv_q10(uint32_t n, uint16_t d)
             "mov  %B[n], %A[n]\n\t"
             "mov  %A[n], %[t]\n\t"
             "andi %A[n], 0xC0\n"
-            "1:\n\t"
+            "1:\n\t" /* two passes a round, 5 rounds: one loop count a pair */
+            "lsl  %A[n]\n\t"
+            "rol  %B[n]\n\t"
+            "rol  %A[r]\n\t"
+            "rol  %B[r]\n\t"
+            "brcs 4f\n\t"
+            "cp   %A[r], %A[d]\n\t"
+            "cpc  %B[r], %B[d]\n\t"
+            "brcs 5f\n"
+            "4:\n\t"
+            "sub  %A[r], %A[d]\n\t"
+            "sbc  %B[r], %B[d]\n\t"
+            "inc  %A[n]\n"
+            "5:\n\t"
             "lsl  %A[n]\n\t"
             "rol  %B[n]\n\t"
             "rol  %A[r]\n\t"
