@@ -274,7 +274,7 @@ static void handle(vcu_app_t *a, const frame_t *f)
     ack(a, f->id, st);
 }
 
-void comms_poll(vcu_app_t *a)
+__attribute__((noinline)) void comms_poll(vcu_app_t *a)
 {
     uint8_t b;
     frame_t f;

@@ -253,7 +253,7 @@ static bool soc_keep_restore(soc_counter_state_t *s)
 /* The 10 ms tick: sensors, safety, control step, actuators, next I2C read, telemetry. The
  * control step's cycles (test point D12, cycle-exact in simavr) are in docs/firmware.md and in
  * telemetry. */
-static void control_tick(vcu_app_t *a, uint8_t missed)
+__attribute__((noinline)) static void control_tick(vcu_app_t *a, uint8_t missed)
 {
     a->now_ms = hal_time_ms();
     speed_link_collect(a);
@@ -305,9 +305,11 @@ static void control_tick(vcu_app_t *a, uint8_t missed)
     led_update(a);
 }
 
-int main(void)
+/* Boot: outputs safe, peripherals, settings from the EEPROM, the VCU, the coulomb counter kept
+ * over a watchdog reset, interrupts and watchdog on, INFO. Out of line, so its frame (the 70 B
+ * settings image) is gone before the main loop, where the peak stack is (the control step). */
+__attribute__((noinline)) static void app_boot(vcu_app_t *a)
 {
-    vcu_app_t *a = &app;
     fw_reset_cause = hal_reset_cause();
     hal_gpio_init();
     hal_out_set(HAL_OUT_IGNITION, false); /* engine kill and starter off before anything else */
@@ -349,6 +351,12 @@ int main(void)
     hal_irq_enable();
     hal_wdt_start();
     comms_send_info(a);
+}
+
+int main(void)
+{
+    vcu_app_t *a = &app;
+    app_boot(a);
     for (;;) {
         uint8_t missed;
         if (hal_tick_take(&missed)) {
