@@ -59,10 +59,10 @@ $(FW_COMMON_LIB): $(FW_COMMON_OBJ)
 # Samples are whole 0.1 mph steps (0..567) in the Rice code of their second differences of
 # common/vehicle/cycle_code (766 B; 1,713 B 10-bit packed, 2,740 B as 16-bit words).
 FW_PACK_TOOL := $(FWB)/tools/cycle_pack
-$(FW_PACK_TOOL): firmware/tools/cycle_pack.c common/vehicle/cycle_code.c common/vehicle/cycle_code.h common/base/rom.h firmware/firmware.mk
+$(FW_PACK_TOOL): firmware/tools/cycle_pack.c firmware/tools/cycle_pack_read.c firmware/tools/cycle_pack_read.h common/vehicle/cycle_code.c common/vehicle/cycle_code.h common/base/rom.h firmware/firmware.mk
 	$(MSG) HOSTCC $@
 	@mkdir -p $(@D)
-	$(Q)$(CC) -std=c99 -O2 -Wall -Wextra -Werror -I. -o $@ firmware/tools/cycle_pack.c common/vehicle/cycle_code.c -lm
+	$(Q)$(CC) -std=c99 -O2 -Wall -Wextra -Werror -I. -o $@ firmware/tools/cycle_pack.c firmware/tools/cycle_pack_read.c common/vehicle/cycle_code.c -lm
 
 $(FW_UDDS_GEN): data/cycles/udds.csv $(FW_PACK_TOOL)
 	$(MSG) GEN $@

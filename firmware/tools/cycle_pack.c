@@ -1,96 +1,10 @@
 /* Build tool (host): reads a 1 Hz drive cycle (CSV time_s,speed_mps: data/cycles/udds.csv), rounds
  * each speed to whole 0.1 mph and prints the samples as the firmware's flash table, coded by
  * common/vehicle/cycle_code (a Rice code of second differences), after decoding it back. */
-#include <errno.h>
-#include <math.h>
 #include <stdio.h>
-#include <stdlib.h>
-#include <string.h>
 
 #include "common/vehicle/cycle_code.h"
-
-#define PACK_MPS_PER_DECIMPH 0.044704 /* 0.1 mph */
-#define PACK_MAX_SAMPLES 4096u
-#define PACK_HEADER "time_s,speed_mps"
-
-/* A whole number of the line at *p (strtod, then finite); 0 when it parses, -1 otherwise. */
-static int parse_number(char **p, double *x)
-{
-    char *end;
-    errno = 0;
-    *x = strtod(*p, &end);
-    if (end == *p || errno != 0 || !isfinite(*x))
-        return -1;
-    *p = end;
-    return 0;
-}
-
-/* Reads the samples; on a bad line prints "path:line: what" and returns -1. */
-static int read_cycle(const char *path, uint16_t *v, uint16_t *n)
-{
-    FILE *f = fopen(path, "r");
-    if (!f) {
-        fprintf(stderr, "cycle_pack: %s: %s\n", path, strerror(errno));
-        return -1;
-    }
-    char line[256];
-    unsigned lineno = 0;
-    int rc = 0;
-    *n = 0;
-    while (rc == 0 && fgets(line, sizeof line, f)) {
-        lineno++;
-        size_t len = strlen(line);
-        if (len == sizeof line - 1 && line[len - 1] != '\n') {
-            fprintf(stderr, "cycle_pack: %s:%u: line longer than %zu characters\n", path, lineno,
-                    sizeof line - 2);
-            rc = -1;
-            break;
-        }
-        while (len && (line[len - 1] == '\n' || line[len - 1] == '\r'))
-            line[--len] = '\0';
-        if (lineno == 1) {
-            if (strcmp(line, PACK_HEADER) != 0) {
-                fprintf(stderr, "cycle_pack: %s:1: header '%s' expected, found '%s'\n", path,
-                        PACK_HEADER, line);
-                rc = -1;
-            }
-            continue;
-        }
-        char *p = line;
-        double t, mps;
-        if (parse_number(&p, &t) != 0 || *p++ != ',' || parse_number(&p, &mps) != 0 || *p) {
-            fprintf(stderr, "cycle_pack: %s:%u: 'time_s,speed_mps' expected, found '%s'\n", path,
-                    lineno, line);
-            rc = -1;
-        } else if (t != (double)*n) {
-            fprintf(stderr, "cycle_pack: %s:%u: time %g s, expected %u s (1 Hz from 0)\n", path,
-                    lineno, t, (unsigned)*n);
-            rc = -1;
-        } else if (*n >= PACK_MAX_SAMPLES) {
-            fprintf(stderr, "cycle_pack: %s:%u: more than %u samples\n", path, lineno,
-                    PACK_MAX_SAMPLES);
-            rc = -1;
-        } else {
-            double d = mps / PACK_MPS_PER_DECIMPH;
-            if (!(d >= 0.0) || d + 0.5 >= (double)CYCLE_CODE_VALUE_MAX + 1.0) {
-                fprintf(stderr, "cycle_pack: %s:%u: speed %g m/s outside 0..%.4f m/s\n", path,
-                        lineno, mps, CYCLE_CODE_VALUE_MAX * PACK_MPS_PER_DECIMPH);
-                rc = -1;
-            } else
-                v[(*n)++] = (uint16_t)(d + 0.5);
-        }
-    }
-    if (rc == 0 && ferror(f)) {
-        fprintf(stderr, "cycle_pack: %s: read error\n", path);
-        rc = -1;
-    }
-    fclose(f);
-    if (rc == 0 && *n < 2) {
-        fprintf(stderr, "cycle_pack: %s: %u samples, at least 2 needed\n", path, (unsigned)*n);
-        rc = -1;
-    }
-    return rc;
-}
+#include "firmware/tools/cycle_pack_read.h"
 
 int main(int argc, char **argv)
 {
@@ -101,8 +15,11 @@ int main(int argc, char **argv)
         return 2;
     }
     uint16_t n;
-    if (read_cycle(argv[1], v, &n) != 0)
+    char err[512];
+    if (cycle_pack_read(argv[1], v, &n, err, sizeof err) != 0) {
+        fprintf(stderr, "cycle_pack: %s\n", err);
         return 1;
+    }
     size_t len;
     uint16_t bad = 0;
     core_err_t e = cycle_code_encode(v, n, code, sizeof code, &len, &bad);

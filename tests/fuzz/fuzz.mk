@@ -21,7 +21,12 @@ host: $(FUZZ_REPLAY_BIN)
 $(HOSTB)/fuzz/replay_%: tests/fuzz/fuzz_%.c $(HOSTB)/tests/fuzz/replay_main.o $(LIB)
 	$(MSG) FUZZRP $@
 	@mkdir -p $(@D)
-	$(Q)$(CC) $(HOST_CFLAGS) -MMD -MP -o $@ $< $(HOSTB)/tests/fuzz/replay_main.o $(LIB) $(HOST_LIBS)
+	$(Q)$(CC) $(HOST_CFLAGS) -MMD -MP -o $@ $< $(FUZZ_TOOL_$*) $(HOSTB)/tests/fuzz/replay_main.o $(LIB) $(HOST_LIBS)
+
+# Parsers of the firmware's build tools are not in the host library: their targets link the
+# tool's source (FUZZ_TOOL_<name>).
+FUZZ_TOOL_cycle_pack := firmware/tools/cycle_pack_read.c
+$(HOSTB)/fuzz/replay_cycle_pack $(FUZZB)/fuzz_cycle_pack: $(FUZZ_TOOL_cycle_pack)
 
 # ---- libFuzzer builds: clang, ASan + UBSan, into their own directory ----
 FUZZB        ?= build-fuzz
@@ -52,7 +57,7 @@ $(FUZZ_LIB): $(FUZZ_LIB_OBJ)
 
 $(FUZZB)/fuzz_%: tests/fuzz/fuzz_%.c $(FUZZ_LIB)
 	$(MSG) FUZZLD $@
-	$(Q)$(FUZZ_CC) $(FUZZ_CFLAGS) -fsanitize=fuzzer -MMD -MP -o $@ $< $(FUZZ_LIB) $(HOST_LIBS)
+	$(Q)$(FUZZ_CC) $(FUZZ_CFLAGS) -fsanitize=fuzzer -MMD -MP -o $@ $< $(FUZZ_TOOL_$*) $(FUZZ_LIB) $(HOST_LIBS)
 
 fuzz-build: $(FUZZ_BIN)
 
