@@ -387,7 +387,8 @@ static void vcu_engine_goto(vcu_state_t *s, vcu_engine_state_t next)
 static void vcu_engine_sequence(vcu_state_t *s, const vcu_coef_t *p, bool request,
                                 int32_t engine_rpm)
 {
-    uint32_t in_state_ms = s->time_ms - s->engine_since_ms; /* the clock only restarts in OFF */
+    /* the time in the state (the clock only restarts in OFF) is taken only where a timeout is
+     * tested: not in the running steps */
     switch (s->engine_state) {
     case VCU_ENGINE_OFF:
         if (request)
@@ -398,7 +399,7 @@ static void vcu_engine_sequence(vcu_state_t *s, const vcu_coef_t *p, bool reques
             vcu_engine_goto(s, VCU_ENGINE_OFF);
         else if (engine_rpm >= p->engine_running_rpm)
             vcu_engine_goto(s, VCU_ENGINE_RUNNING);
-        else if (in_state_ms >= p->crank_timeout_ms)
+        else if (s->time_ms - s->engine_since_ms >= p->crank_timeout_ms)
             vcu_engine_goto(s, VCU_ENGINE_FAULT);
         break;
     case VCU_ENGINE_RUNNING:
@@ -408,7 +409,7 @@ static void vcu_engine_sequence(vcu_state_t *s, const vcu_coef_t *p, bool reques
             vcu_engine_goto(s, VCU_ENGINE_FAULT);
         break;
     default:
-        if (in_state_ms >= VCU_FAULT_RETRY_MS)
+        if (s->time_ms - s->engine_since_ms >= VCU_FAULT_RETRY_MS)
             vcu_engine_goto(s, VCU_ENGINE_OFF);
         break;
     }
