@@ -20,7 +20,7 @@ static const settings_range_t ranges[SETTINGS_COUNT] ROM_CONST = {
     [SET_SPEED_KP_X1000] = {0, 30000, 300},
     [SET_SPEED_KI_X1000] = {0, 30000, 300},
     [SET_CS_SOC_PERMILLE] = {50, 950, 500},
-    [SET_BASE_SPEED_RPM] = {0, 18000, 5000},
+    [SET_BASE_SPEED_RPM] = {1, 18000, 5000}, /* > 0, as vcu_validate() */
     [SET_IO_DEADMAN_MS] = {20, 10000, 200},
     [SET_SOC_INIT_PERMILLE] = {-1, 1000, 600},
 };

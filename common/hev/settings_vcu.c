@@ -8,10 +8,10 @@ core_err_t settings_apply_vcu_coef(const settings_t *s, vcu_coef_t *k)
         return err;
     if (!k)
         return CORE_ERR_NULL;
+    /* settings_validate() holds what vcu_validate() needs (low < high, a base speed > 0): what
+     * it accepts is applied, so a PARAM_SET is refused before anything changes */
     int32_t low_ppm = s->value[SET_SOC_LOW_PERMILLE] * 1000;
     int32_t high_ppm = s->value[SET_SOC_HIGH_PERMILLE] * 1000;
-    if (low_ppm >= high_ppm || s->value[SET_BASE_SPEED_RPM] <= 0) /* as vcu_validate() */
-        return CORE_ERR_PARAM;
     k->config = (uint8_t)s->value[SET_CONFIG];
     k->mode = (uint8_t)(s->value[SET_MODE] == 1 ? VCU_MODE_DRIVER : VCU_MODE_DRIVE_CYCLE);
     k->thermostat.soc_low_ppm = low_ppm;

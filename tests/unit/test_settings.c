@@ -7,6 +7,7 @@
 #include <cmocka.h>
 
 #include "common/hev/settings.h"
+#include "common/hev/settings_vcu.h"
 
 static void test_defaults_valid(void **st)
 {
@@ -67,6 +68,34 @@ static void test_valid_crc_bad_values_rejected(void **st)
     assert_int_equal(t.value[SET_SOC_LOW_PERMILLE], 400);
 }
 
+/* What settings_validate() accepts, the VCU takes (settings_apply_vcu_coef): the firmware checks a
+ * PARAM_SET with the one and then applies it with the other, and a refusal after the validation
+ * restored the settings over a coefficient image already overwritten, which re-initialised the
+ * VCU (its SOC back at SOC_0) in every configuration but electric. base_speed_rpm = 0 was such
+ * a value. Each setting at its minimum and maximum, the others at their defaults (the SOC
+ * window's ends tried against the other's default). */
+static void test_validated_settings_apply(void **st)
+{
+    (void)st;
+    settings_t s;
+    settings_defaults(&s);
+    vcu_coef_t k;
+    assert_int_equal(settings_to_vcu_coef(&s, &k), CORE_OK);
+    for (uint8_t id = 0; id < SETTINGS_COUNT; id++) {
+        settings_range_t r;
+        assert_true(settings_range(id, &r));
+        for (int end = 0; end < 2; end++) {
+            settings_defaults(&s);
+            s.value[id] = end ? r.max : r.min;
+            if (settings_validate(&s) != CORE_OK)
+                continue; /* e.g. the SOC window's low end above the high one's default */
+            if (settings_to_vcu_coef(&s, &k) != CORE_OK)
+                fail_msg("setting %u = %ld passes settings_validate() but the VCU refuses it",
+                         (unsigned)id, (long)s.value[id]);
+        }
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -74,6 +103,7 @@ int main(void)
         cmocka_unit_test(test_round_trip),
         cmocka_unit_test(test_corruption_gives_defaults),
         cmocka_unit_test(test_valid_crc_bad_values_rejected),
+        cmocka_unit_test(test_validated_settings_apply),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
