@@ -48,6 +48,7 @@ void msg_trace_pack(uint8_t *r, uint32_t step, uint32_t dt_us, const vcu_inputs_
 {
     wire_put_u32(r + 0, step);
     wire_put_u32(r + 4, dt_us);
+    /* NOLINTNEXTLINE(bugprone-too-small-loop-variable): 17 fields, an 8-bit AVR counter */
     for (uint8_t i = 0; i < sizeof trace_fields / sizeof trace_fields[0]; i++) {
         const trace_field_t *f = &trace_fields[i];
         uint8_t at = rom_read_u8(&f->rec), src = rom_read_u8(&f->src), n = rom_read_u8(&f->n);
