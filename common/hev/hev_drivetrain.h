@@ -52,5 +52,19 @@ int32_t hev_mmps_from_motor_rpm(const hev_drivetrain_fix_t *k, int32_t motor_spe
 /* Engine speed that makes the generator (sun) turn at generator_rpm for this motor (ring) speed. */
 int32_t hev_engine_rpm_for_generator(const hev_drivetrain_fix_t *k, int32_t motor_rpm,
                                      int32_t generator_rpm);
+/* For the control step, inline (no call, no argument moves), the same results:
+ * hev_motor_rpm_from_mmps() for any speed, its usual 0 .. 65,535 mm/s on the short path; and
+ * hev_engine_rpm_for_generator() for motor and generator speeds in 0 .. 65,535 rpm only. */
+static inline FIX_ALWAYS_INLINE int32_t
+hev_motor_rpm_from_mmps_inline(const hev_drivetrain_fix_t *k, int32_t speed_mmps)
+{
+    return fix_q16_apply_fast(k->motor_rpm_per_mmps, speed_mmps);
+}
+static inline FIX_ALWAYS_INLINE int32_t hev_engine_rpm_for_generator_u16(
+    const hev_drivetrain_fix_t *k, uint16_t motor_rpm, uint16_t generator_rpm)
+{
+    return (int32_t)(fix_q16_apply_u16(k->engine_per_sun, generator_rpm) +
+                     fix_q16_apply_u16(k->engine_per_ring, motor_rpm));
+}
 
 #endif

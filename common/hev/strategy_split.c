@@ -114,10 +114,8 @@ void strategy_split_step(strategy_split_state_t *s, const strategy_split_fix_t *
                         (int32_t)fix_q16_apply_u16(p->engine_rpm_per_soc_16ppm,
                                                    (uint16_t)(deficit_ppm >> 4)) /* <= 62,500 */;
     int32_t ring_rpm = fix_clamp_i32(out->motor_speed_cmd_rpm, 0, 65535);
-    /* hev_engine_rpm_for_generator() with its products inline: both speeds are in [0, 65535] */
     int32_t engine_rpm =
-        (int32_t)(fix_q16_apply_u16(d->engine_per_sun, (uint16_t)p->generator_speed_rpm) +
-                  fix_q16_apply_u16(d->engine_per_ring, (uint16_t)ring_rpm));
+        hev_engine_rpm_for_generator_u16(d, (uint16_t)ring_rpm, (uint16_t)p->generator_speed_rpm);
     engine_rpm = fix_clamp_i32(engine_rpm > floor_rpm ? engine_rpm : floor_rpm,
                                p->engine_speed_min_rpm, p->engine_speed_max_rpm);
     int32_t power_mw = fix_clamp_i32(

@@ -670,9 +670,7 @@ void vcu_step(vcu_state_t *s, const vcu_coef_t *p, const vcu_inputs_t *in, uint3
         pi_fix_reset(&s->speed_pi, &p->speed_pi, 0, 0);
         out->flags |= VCU_FLAG_BATTERY_EMPTY;
     }
-    /* hev_motor_rpm_from_mmps() with its product inline (ref_mmps < 2^16 but for a fast reference)
-     */
-    int32_t ref_rpm = fix_q16_apply_fast(p->drivetrain.motor_rpm_per_mmps, ref_mmps);
+    int32_t ref_rpm = hev_motor_rpm_from_mmps_inline(&p->drivetrain, ref_mmps);
     uint8_t tick = s->tick;
     s->tick = (uint8_t)(tick + 1u < VCU_TICKS ? tick + 1u : 0u);
     if (tick == VCU_TICK_STRATEGY) { /* told the time since its previous decision (or the start) */

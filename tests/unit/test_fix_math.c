@@ -382,6 +382,23 @@ static void motor_speed_conversions_match_float(void **state)
     assert_true(worst_mmps <= 1.0);
 }
 
+/* The control step's inline drivetrain conversions give what the general ones give: the motor
+ * speed for any vehicle speed (short path and call), the Willis engine speed for motor and
+ * generator speeds in 0 .. 65,535 rpm. */
+static void inline_drivetrain_conversions_are_the_same(void **state)
+{
+    (void)state;
+    hev_drivetrain_t d;
+    hev_drivetrain_fix_t k;
+    default_drivetrain(&d, &k);
+    for (int32_t v = -200000; v <= 200000; v += 7)
+        assert_int_equal(hev_motor_rpm_from_mmps_inline(&k, v), hev_motor_rpm_from_mmps(&k, v));
+    for (int32_t m = 0; m <= 65535; m += 13)
+        for (int32_t g = 0; g <= 65535; g += 4099)
+            assert_int_equal(hev_engine_rpm_for_generator_u16(&k, (uint16_t)m, (uint16_t)g),
+                             hev_engine_rpm_for_generator(&k, m, g));
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -393,6 +410,7 @@ int main(void)
         cmocka_unit_test(set_gains_x1000_matches_from_float),
         cmocka_unit_test(engine_throttle_permille_matches_float),
         cmocka_unit_test(motor_speed_conversions_match_float),
+        cmocka_unit_test(inline_drivetrain_conversions_are_the_same),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
