@@ -14,6 +14,9 @@ typedef struct {
     uint8_t rec, src, n;
 } trace_field_t;
 #define TRACE_OUT 0x80u
+/* the source offsets fit the 7 bits beside TRACE_OUT */
+typedef char
+    trace_offsets_fit[(sizeof(vcu_inputs_t) <= 0x80u && sizeof(vcu_outputs_t) <= 0x80u) ? 1 : -1];
 #define TRACE_IN_F(at, field)                                                                      \
     {                                                                                              \
         at, (uint8_t)offsetof(vcu_inputs_t, field), sizeof(((vcu_inputs_t *)0)->field)             \
