@@ -130,23 +130,83 @@ void soc_counter_normalize(soc_counter_state_t *s)
     }
 }
 
-/* rem + dq_nc when that sum would overflow int32: whole chunks of carry_nc (carry_ppm ppm, close
- * to 2^31 nC) of rem moved into soc_ppm until it fits, a subtraction each (one when |dq_nc| is
- * below the chunk, as at the car's currents; at most 2), no division, and the sum is then small
- * (the next SOC read's division is short). The charge soc_ppm x nc_per_ppm + rem_nc is unchanged,
- * so soc_counter_normalize() gives the same SOC as a carry of every whole ppm. */
-FIX_NOINLINE int32_t soc_counter_carry_fit(soc_counter_state_t *s, int32_t rem, int32_t dq_nc)
+/* rem_nc is rem + dq_nc wrapped to 32 bits, a sum that overflowed int32: the true sum is in
+ * [2^31, 2^32) when the wrapped one is negative (it grew past INT32_MAX), in [-2^32, -2^31) when it
+ * is not. Whole chunks of carry_nc (carry_ppm ppm, close to 2^31 nC) are moved into soc_ppm until
+ * the sum fits, in 32-bit wrapping arithmetic (one chunk at the car's currents, at most 2): the
+ * fewest chunks that make it fit, as a carry before the sample would take, no division, and the
+ * sum is then small (the next SOC read's division is short). The charge soc_ppm x nc_per_ppm +
+ * rem_nc is unchanged, so soc_counter_normalize() gives the same SOC as a carry of every whole
+ * ppm. A leaf on the state alone: it saves no registers (the crank's steps overflow every few
+ * samples). */
+FIX_NOINLINE void soc_counter_unwrap(soc_counter_state_t *s)
 {
-    int32_t chunk_nc = s->carry_nc, chunk_ppm = s->carry_ppm;
-    if (rem < 0) { /* rem has the sample's sign: chunks against it */
-        chunk_nc = -chunk_nc;
-        chunk_ppm = -chunk_ppm;
+    uint32_t u = (uint32_t)s->rem_nc;
+#if defined(__AVR__)
+    /* the chunks counted on the remainder (n > 0: taken off, n < 0: added), then moved into
+     * soc_ppm, in assembly: avr-gcc 5.4 keeps the C loops' chunk, sum and count in saved
+     * registers, or makes the second loop a multiplication */
+    int8_t n;
+    __asm__("clr  %[n]\n\t"
+            "sbrs %D[u], 7\n\t"
+            "rjmp 2f\n"
+            "1:\n\t" /* the true sum, >= 2^31: chunks off until it is below */
+            "sub  %A[u], %A[c]\n\t"
+            "sbc  %B[u], %B[c]\n\t"
+            "sbc  %C[u], %C[c]\n\t"
+            "sbc  %D[u], %D[c]\n\t"
+            "inc  %[n]\n\t"
+            "sbrc %D[u], 7\n\t"
+            "rjmp 1b\n\t"
+            "rjmp 3f\n"
+            "2:\n\t" /* the true sum, < -2^31: chunks added until it is not */
+            "add  %A[u], %A[c]\n\t"
+            "adc  %B[u], %B[c]\n\t"
+            "adc  %C[u], %C[c]\n\t"
+            "adc  %D[u], %D[c]\n\t"
+            "dec  %[n]\n\t"
+            "sbrs %D[u], 7\n\t"
+            "rjmp 2b\n"
+            "3:"
+            : [u] "+r"(u), [n] "=&r"(n)
+            : [c] "r"((uint32_t)s->carry_nc));
+    s->rem_nc = (int32_t)u;
+    int32_t soc_ppm = s->soc_ppm;
+    __asm__("sbrc %[n], 7\n\t" /* the n chunks' ppm into soc_ppm (n != 0) */
+            "rjmp 2f\n"
+            "1:\n\t"
+            "add  %A[p], %A[c]\n\t"
+            "adc  %B[p], %B[c]\n\t"
+            "adc  %C[p], %C[c]\n\t"
+            "adc  %D[p], %D[c]\n\t"
+            "dec  %[n]\n\t"
+            "brne 1b\n\t"
+            "rjmp 3f\n"
+            "2:\n\t"
+            "sub  %A[p], %A[c]\n\t"
+            "sbc  %B[p], %B[c]\n\t"
+            "sbc  %C[p], %C[c]\n\t"
+            "sbc  %D[p], %D[c]\n\t"
+            "inc  %[n]\n\t"
+            "brne 2b\n"
+            "3:"
+            : [p] "+r"(soc_ppm), [n] "+r"(n)
+            : [c] "r"(s->carry_ppm));
+    s->soc_ppm = soc_ppm;
+#else
+    if ((int32_t)u < 0) {
+        do { /* the true sum, >= 2^31 */
+            u -= (uint32_t)s->carry_nc;
+            s->soc_ppm += s->carry_ppm;
+        } while ((int32_t)u < 0);
+    } else {
+        do { /* the true sum, < -2^31 */
+            u += (uint32_t)s->carry_nc;
+            s->soc_ppm -= s->carry_ppm;
+        } while ((int32_t)u >= 0);
     }
-    do {
-        rem -= chunk_nc;
-        s->soc_ppm += chunk_ppm;
-    } while (dq_nc >= 0 ? rem > INT32_MAX - dq_nc : rem < INT32_MIN - dq_nc);
-    return rem + dq_nc;
+    s->rem_nc = (int32_t)u;
+#endif
 }
 
 void soc_counter_accumulate(soc_counter_state_t *s, const soc_counter_params_t *p,

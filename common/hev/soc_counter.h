@@ -73,8 +73,9 @@ void soc_counter_step(soc_counter_state_t *s, const soc_counter_params_t *p, int
 void soc_counter_accumulate(soc_counter_state_t *s, const soc_counter_params_t *p,
                             int32_t raw_current_ma, uint32_t dt_us);
 /* The early carry of soc_counter_accumulate() (out of line: it runs only when rem_nc + the sample
- * would overflow int32); returns the new rem_nc. */
-int32_t soc_counter_carry_fit(soc_counter_state_t *s, int32_t rem, int32_t dq_nc);
+ * overflowed int32): rem_nc holds that sum wrapped to 32 bits; whole chunks of carry_nc are moved
+ * from it into soc_ppm until it fits. */
+void soc_counter_unwrap(soc_counter_state_t *s);
 
 /* x * q16 / 65536 for 0 <= x < 2^31 in 32-bit arithmetic (exact floor) */
 static inline FIX_ALWAYS_INLINE int32_t soc_counter_mul_q16(int32_t x, uint16_t q16)
@@ -114,7 +115,9 @@ static inline FIX_ALWAYS_INLINE void soc_counter_accumulate_inline(soc_counter_s
     /* the sum in wrapping arithmetic: it overflowed (a long time between reads, or large currents)
      * when both operands' signs differ from its sign; then chunks are carried */
     int32_t sum = (int32_t)((uint32_t)rem + (uint32_t)dq_nc);
-    s->rem_nc = ((rem ^ sum) & (dq_nc ^ sum)) < 0 ? soc_counter_carry_fit(s, rem, dq_nc) : sum;
+    s->rem_nc = sum;
+    if (((rem ^ sum) & (dq_nc ^ sum)) < 0)
+        soc_counter_unwrap(s);
 }
 
 /* Carries the remainder's whole ppm into soc_ppm and clamps the charge to [0, Q_T]. */

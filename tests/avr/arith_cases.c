@@ -2,6 +2,7 @@
 #include "tests/avr/arith_cases.h"
 
 #include "common/base/fix_math.h"
+#include "common/hev/soc_counter.h"
 
 typedef struct {
     uint32_t hash;
@@ -50,6 +51,20 @@ static void q16_case(arith_t *a, fix_q16_t g, int32_t x)
     put(a, (uint32_t)fix_q16_apply(g, x));
 }
 
+/* soc_counter_unwrap() (assembly on the AVR) on rem + dq, when that sum overflows int32: the
+ * remainder and the SOC after it */
+static void unwrap_case(arith_t *a, soc_counter_state_t *st, int32_t rem, int32_t dq)
+{
+    int32_t sum = (int32_t)((uint32_t)rem + (uint32_t)dq);
+    if (((rem ^ sum) & (dq ^ sum)) >= 0)
+        return; /* no overflow: not a case */
+    st->soc_ppm = 500000;
+    st->rem_nc = sum;
+    soc_counter_unwrap(st);
+    put(a, (uint32_t)st->rem_nc);
+    put(a, (uint32_t)st->soc_ppm);
+}
+
 uint32_t arith_cases_hash(uint16_t n, uint32_t *count)
 {
     arith_t a = {2166136261u, 0, 0x9E3779B9u};
@@ -74,8 +89,30 @@ uint32_t arith_cases_hash(uint16_t n, uint32_t *count)
                         edge_n[j],
                         (int16_t)(edge_d[i] == 32768u ? -32767 : -(int32_t)(edge_d[i] & 0x7FFFu))));
         }
+    /* the coulomb counter's early carry on four capacities (1 mAh to the largest: one chunk or
+     * two), samples up to the largest (|i| dt <= 2e9 nC), both signs */
+    static const uint32_t caps_mah[] = {1u, 100u, 1200u, SOC_COUNTER_MAX_CAPACITY_MAH};
+    soc_counter_state_t st[sizeof caps_mah / sizeof caps_mah[0]];
+    for (uint8_t c = 0; c < sizeof caps_mah / sizeof caps_mah[0]; c++) {
+        soc_counter_params_t p = {
+            .capacity_mah = caps_mah[c], .charge_eff_q16 = 65535, .calibration_samples = 1};
+        soc_counter_init(&st[c], &p, 500000);
+        static const int32_t edge_dq[] = {1, 2, 1000, 2000000000};
+        for (uint8_t j = 0; j < sizeof edge_dq / sizeof edge_dq[0]; j++) {
+            unwrap_case(&a, &st[c], INT32_MAX, edge_dq[j]);
+            unwrap_case(&a, &st[c], INT32_MAX - edge_dq[j] + 1, edge_dq[j]);
+            unwrap_case(&a, &st[c], INT32_MIN, -edge_dq[j]);
+            unwrap_case(&a, &st[c], INT32_MIN + edge_dq[j] - 1, -edge_dq[j]);
+        }
+    }
     for (uint16_t k = 0; k < n; k++) {
         uint32_t r = next(&a), s = next(&a);
+        /* a remainder near a limit and a sample of the same sign */
+        uint8_t c = (uint8_t)(r & 3u);
+        int32_t dq = (int32_t)(s % 2000000000u) + 1;
+        int32_t rem = (int32_t)(INT32_MAX - (int32_t)(r % (uint32_t)dq));
+        unwrap_case(&a, &st[c], rem, dq);
+        unwrap_case(&a, &st[c], -rem - 1, -dq);
         put(&a, fix_umul16((uint16_t)r, (uint16_t)(r >> 16)));
         /* Q16 gain x value with |x g| < 2^46 (the documented |x g / 2^16| < 2^31 with margin) */
         fix_q16_t g = log_value(&a);

@@ -1,6 +1,6 @@
-/* Cross-target check of common/base/fix_math's AVR inline assembly: the cases of
- * tests/avr/arith_cases.c run on the ATmega328P in simavr (build/avr/test_arith.elf) and here; the
- * two hashes of every result must be equal (bit-exact). */
+/* Cross-target check of the AVR inline assembly of common/base/fix_math and of
+ * soc_counter_unwrap(): the cases of tests/avr/arith_cases.c run on the ATmega328P in simavr
+ * (build/avr/test_arith.elf) and here; the two hashes of every result must be equal (bit-exact). */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
