@@ -176,53 +176,49 @@ static inline FIX_ALWAYS_INLINE uint16_t fix_udiv_short(uint32_t n, uint16_t d)
 }
 
 /* floor(n / d) for a quotient known to fit 10 bits (n < d 2^10, d >= 1; the converter duty in per
- * mille): 10 passes on a 16-bit quotient register instead of fix_udiv_short()'s 16 on 32 bits
- * (about 130 AVR cycles instead of 200), the same result; the loop runs a pair of passes a round
- * (5 loop counts instead of 10: 15 cycles less for 22 B). */
+ * mille): 10 passes on a 16-bit quotient register instead of fix_udiv_short()'s 16 on 32 bits,
+ * the same result. The remainder and quotient registers start as n << 6 (n < 2^26: r = n >> 10,
+ * q = the low 10 bits of n on top): n's bytes moved up by one and shifted right twice, no mask;
+ * the passes unrolled (about 115 AVR cycles instead of 135 with the loop, for 160 B more). */
+#define FIX_UDIV_Q10_PASS(k)                                                                       \
+    "lsl  %A[q]\n\t"                                                                               \
+    "rol  %B[q]\n\t"                                                                               \
+    "rol  %A[r]\n\t"                                                                               \
+    "rol  %B[r]\n\t"                                                                               \
+    "brcs 4" k "f\n\t"                                                                             \
+    "cp   %A[r], %A[d]\n\t"                                                                        \
+    "cpc  %B[r], %B[d]\n\t"                                                                        \
+    "brcs 5" k "f\n"                                                                               \
+    "4" k ":\n\t"                                                                                  \
+    "sub  %A[r], %A[d]\n\t"                                                                        \
+    "sbc  %B[r], %B[d]\n\t"                                                                        \
+    "inc  %A[q]\n"                                                                                 \
+    "5" k ":\n\t"
+
 static inline FIX_ALWAYS_INLINE uint16_t fix_udiv_q10(uint32_t n, uint16_t d)
 {
 #if defined(__AVR__)
     uint16_t r, q;
-    uint8_t t, bits = 5;
-    __asm__("mov  %A[r], %B[x]\n\t" /* r = n >> 10 (< d), q = n << 6 (its low 10 bits on top) */
+    uint8_t t;
+    __asm__("clr  %A[q]\n\t" /* r:q:t = n << 8 (5 bytes, t < 4), then >> 2 */
+            "mov  %B[q], %A[x]\n\t"
+            "mov  %A[r], %B[x]\n\t"
             "mov  %B[r], %C[x]\n\t"
             "mov  %[t], %D[x]\n\t"
             "lsr  %[t]\n\t"
             "ror  %B[r]\n\t"
             "ror  %A[r]\n\t"
+            "ror  %B[q]\n\t"
+            "ror  %A[q]\n\t"
             "lsr  %[t]\n\t"
             "ror  %B[r]\n\t"
             "ror  %A[r]\n\t"
-            "mov  %B[n], %B[x]\n\t"
-            "mov  %A[n], %A[x]\n\t"
-            "lsr  %B[n]\n\t" /* q = (n & 0x3FF) << 6: (n >> 2) << 8, the lowest two bits at 7, 6 */
-            "ror  %A[n]\n\t"
-            "ror  %[t]\n\t"
-            "lsr  %B[n]\n\t"
-            "ror  %A[n]\n\t"
-            "ror  %[t]\n\t"
-            "mov  %B[n], %A[n]\n\t"
-            "mov  %A[n], %[t]\n\t"
-            "andi %A[n], 0xC0\n"
-            "1:\n\t" /* two passes a round, 5 rounds: one loop count a pair */
-            "lsl  %A[n]\n\t"
-            "rol  %B[n]\n\t"
-            "rol  %A[r]\n\t"
-            "rol  %B[r]\n\t"
-            "brcs 4f\n\t"
-            "cp   %A[r], %A[d]\n\t"
-            "cpc  %B[r], %B[d]\n\t"
-            "brcs 5f\n"
-            "4:\n\t"
-            "sub  %A[r], %A[d]\n\t"
-            "sbc  %B[r], %B[d]\n\t"
-            "inc  %A[n]\n"
-            "5:\n\t"
-            "lsl  %A[n]\n\t"
-            "rol  %B[n]\n\t"
-            "rol  %A[r]\n\t"
-            "rol  %B[r]\n\t" FIX_UDIV_PASS_ASM
-            : [r] "=&r"(r), [n] "=&d"(q), [t] "=&r"(t), [bits] "+r"(bits)
+            "ror  %B[q]\n\t"
+            "ror  %A[q]\n" FIX_UDIV_Q10_PASS("0") FIX_UDIV_Q10_PASS("1") FIX_UDIV_Q10_PASS("2")
+                FIX_UDIV_Q10_PASS("3") FIX_UDIV_Q10_PASS("4") FIX_UDIV_Q10_PASS("5")
+                    FIX_UDIV_Q10_PASS("6") FIX_UDIV_Q10_PASS("7") FIX_UDIV_Q10_PASS("8")
+                        FIX_UDIV_Q10_PASS("9")
+            : [r] "=&r"(r), [q] "=&r"(q), [t] "=&r"(t)
             : [x] "r"(n), [d] "r"(d));
     return q;
 #else

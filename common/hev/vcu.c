@@ -634,8 +634,9 @@ void vcu_step(vcu_state_t *s, const vcu_coef_t *p, const vcu_inputs_t *in, uint3
         s->dt_us = dt_us;
         s->dt_ms = hev_ms_from_us(dt_us);
         s->dt_rem_us = (uint16_t)(dt_us - s->dt_ms * 1000u);
+        s->dt_off_period = dt_us != p->period_us;
     }
-    if (dt_us != p->period_us)
+    if (s->dt_off_period)
         out->flags |= VCU_FLAG_PERIOD;
     if (!in->run) {
         vcu_soc_stopped(s, p, in, dt_us);

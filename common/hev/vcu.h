@@ -174,9 +174,11 @@ typedef struct {
     bool ref_next_valid;     /* the next segment's end speed and slope are prefetched: */
     int32_t ref_next_v1_mmps;
     int32_t ref_next_q16;
-    uint32_t dt_us;     /* the step period the next two were derived for (0 = none yet) */
+    uint32_t dt_us;     /* the step period the next three were derived for (0 = none yet; vcu_init
+                         * clears it: call vcu_init again after changing coef.period_us) */
     uint32_t dt_ms;     /* dt_us / 1000 (whole ms) */
     uint16_t dt_rem_us; /* dt_us % 1000 */
+    bool dt_off_period; /* dt_us != coef.period_us: VCU_FLAG_PERIOD in every step */
     pi_fix_state_t speed_pi;
     pi_fix_state_t gen_pi;
     uint8_t tick;                /* rate-group slot of the next step, 0..VCU_TICKS - 1 (vcu_step) */

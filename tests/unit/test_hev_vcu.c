@@ -455,6 +455,34 @@ static void us_to_ms_is_exact_and_timers_saturate(void **state)
     assert_int_equal(hev_timer_add_ms(UINT32_MAX, UINT32_MAX), UINT32_MAX);
 }
 
+/* VCU_FLAG_PERIOD in every step, running or stopped, whose dt is not the compiled period (it is
+ * derived when dt changes and after vcu_init), and in no other. */
+static void period_flag_follows_dt(void **state)
+{
+    (void)state;
+    vcu_params_t p;
+    vcu_coef_t k;
+    vcu_state_t s;
+    setup(&p, &k, &s, VCU_CONFIG_SERIES, 600000);
+    vcu_inputs_t in = rest_inputs();
+    vcu_outputs_t out;
+    static const uint32_t dt_us[] = {10000, 10000, 20000, 20000, 9999, 10000, 10000};
+    for (int run = 0; run < 2; run++) {
+        in.run = run == 1;
+        for (unsigned i = 0; i < sizeof dt_us / sizeof dt_us[0]; i++) {
+            vcu_step(&s, &k, &in, dt_us[i], &out);
+            assert_int_equal((out.flags & VCU_FLAG_PERIOD) != 0, dt_us[i] != k.period_us);
+        }
+    }
+    /* a new period with vcu_init: the same dt is now off it */
+    k.period_us = 20000;
+    assert_int_equal(vcu_init(&s, &k, 600000, 0), CORE_OK);
+    vcu_step(&s, &k, &in, 10000, &out);
+    assert_true(out.flags & VCU_FLAG_PERIOD);
+    vcu_step(&s, &k, &in, 20000, &out);
+    assert_false(out.flags & VCU_FLAG_PERIOD);
+}
+
 /* The drive-cycle reference from the cached 1 s segment equals the interpolation of
  * drive_cycle_speed_mps() at the VCU's clock, with periods that are and are not whole ms, across
  * every segment, after the end and after the clock restarts. Was within 2e-6 m/s (float rounding);
@@ -616,6 +644,7 @@ int main(void)
         cmocka_unit_test(rate_groups_decision_within_ten_steps_duty_on_odd_steps),
         cmocka_unit_test(us_to_ms_is_exact_and_timers_saturate),
         cmocka_unit_test(cycle_reference_matches_the_interpolation),
+        cmocka_unit_test(period_flag_follows_dt),
         cmocka_unit_test(validate_rejects_bad_params),
         cmocka_unit_test(compile_and_settings_reject_bad_params),
         cmocka_unit_test(settings_to_coef_equals_compile_then_apply),
