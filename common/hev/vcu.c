@@ -343,9 +343,9 @@ static int32_t vcu_cycle_reference(vcu_state_t *s, const vcu_coef_t *p)
     }
     /* slope x time as a Q16 gain on the 16-bit time: no 32 x 32 product */
     int32_t q16 = s->ref_seg_q16;
-    int32_t dv_mmps = (int32_t)fix_q16_apply_u16((fix_q16_t)(q16 < 0 ? -q16 : q16),
-                                                 (uint16_t)into_ms); /* < 1000 */
-    return s->ref_seg_v0_mmps + (q16 < 0 ? -dv_mmps : dv_mmps);
+    uint16_t dv_mmps = (uint16_t)fix_q16_apply_u16((fix_q16_t)(q16 < 0 ? -q16 : q16),
+                                                   (uint16_t)into_ms); /* < 1000 */
+    return q16 < 0 ? s->ref_seg_v0_mmps - dv_mmps : s->ref_seg_v0_mmps + dv_mmps;
 }
 
 static int32_t vcu_reference_mmps(vcu_state_t *s, const vcu_coef_t *p, const vcu_inputs_t *in)
