@@ -262,6 +262,35 @@ static inline int32_t fix_round_i32(float x)
     return (int32_t)(x < 0.0f ? x - 0.5f : x + 0.5f);
 }
 
+/* x >> 4 (arithmetic, as gcc shifts a negative int32 on every target): avr-gcc -Os shifts by a
+ * constant in a loop of one-bit shifts (about 29 cycles for 4 bits), this is the four unrolled
+ * (16). */
+static inline FIX_ALWAYS_INLINE int32_t fix_asr4_i32(int32_t x)
+{
+#if defined(__AVR__)
+    __asm__("asr  %D0\n\t"
+            "ror  %C0\n\t"
+            "ror  %B0\n\t"
+            "ror  %A0\n\t"
+            "asr  %D0\n\t"
+            "ror  %C0\n\t"
+            "ror  %B0\n\t"
+            "ror  %A0\n\t"
+            "asr  %D0\n\t"
+            "ror  %C0\n\t"
+            "ror  %B0\n\t"
+            "ror  %A0\n\t"
+            "asr  %D0\n\t"
+            "ror  %C0\n\t"
+            "ror  %B0\n\t"
+            "ror  %A0"
+            : "+r"(x));
+    return x;
+#else
+    return x >> 4;
+#endif
+}
+
 static inline int32_t fix_clamp_i32(int32_t x, int32_t lo, int32_t hi)
 {
     return x < lo ? lo : (x > hi ? hi : x);

@@ -110,18 +110,20 @@ void strategy_split_step(strategy_split_state_t *s, const strategy_split_fix_t *
      * with a floor that rises as SOC falls below the level (more power at the same torque) */
     int32_t soc_deficit_ppm = p->cs_soc_ppm - in->soc_ppm; /* |.| <= 1,000,000 */
     int32_t deficit_ppm = soc_deficit_ppm > 0 ? soc_deficit_ppm : 0;
-    int32_t floor_rpm = p->engine_speed_min_rpm +
-                        (int32_t)fix_q16_apply_u16(p->engine_rpm_per_soc_16ppm,
-                                                   (uint16_t)(deficit_ppm >> 4)) /* <= 62,500 */;
+    int32_t floor_rpm =
+        p->engine_speed_min_rpm +
+        (int32_t)fix_q16_apply_u16(p->engine_rpm_per_soc_16ppm,
+                                   (uint16_t)fix_asr4_i32(deficit_ppm)) /* <= 62,500 */;
     int32_t ring_rpm = fix_clamp_i32(out->motor_speed_cmd_rpm, 0, 65535);
     int32_t engine_rpm =
         hev_engine_rpm_for_generator_u16(d, (uint16_t)ring_rpm, (uint16_t)p->generator_speed_rpm);
     engine_rpm = fix_clamp_i32(engine_rpm > floor_rpm ? engine_rpm : floor_rpm,
                                p->engine_speed_min_rpm, p->engine_speed_max_rpm);
-    int32_t power_mw = fix_clamp_i32(
-        p->engine_power_base_mw +
-            fix_q16_apply_i17(p->engine_mw_per_soc_16ppm, soc_deficit_ppm >> 4) /* |.| <= 62,500 */,
-        0, p->engine_power_max_mw);
+    int32_t power_mw =
+        fix_clamp_i32(p->engine_power_base_mw +
+                          fix_q16_apply_i17(p->engine_mw_per_soc_16ppm,
+                                            fix_asr4_i32(soc_deficit_ppm)) /* |.| <= 62,500 */,
+                      0, p->engine_power_max_mw);
     out->engine_speed_cmd_rpm = engine_rpm;
     out->engine_op_speed_rpm = engine_rpm;
     out->engine_power_mw = power_mw;
