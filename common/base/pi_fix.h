@@ -49,7 +49,9 @@ static inline void pi_fix_reset(pi_fix_state_t *s, const pi_fix_params_t *p, int
 static inline FIX_ALWAYS_INLINE int32_t pi_fix_step(pi_fix_state_t *s, const pi_fix_params_t *p,
                                                     int32_t error, int32_t feedforward)
 {
-    error = fix_clamp_i32(error, -PI_FIX_ERROR_MAX, PI_FIX_ERROR_MAX); /* x gain < 2^31 */
+    /* clipped to +-PI_FIX_ERROR_MAX (x gain < 2^31): one range test in the usual case */
+    if ((uint32_t)error + PI_FIX_ERROR_MAX > 2u * PI_FIX_ERROR_MAX)
+        error = error < 0 ? -PI_FIX_ERROR_MAX : PI_FIX_ERROR_MAX;
     /* the two products first (inline: |error| < 2^15), then the limits */
     int32_t i_term = fix_q16_apply_i16(p->ki_dt_q8, (int16_t)error);
     int32_t ff_p = fix_q16_apply_i16(p->kp_q8, (int16_t)error) + feedforward * 256;

@@ -236,6 +236,31 @@ static double pi_pair_run(pi_pair_t *pp, long n, int32_t err_max, int32_t ff_max
     return worst;
 }
 
+/* An error beyond +-PI_FIX_ERROR_MAX acts as the clipped one (output and state), at the edges of
+ * the clip and of int32. */
+static void pi_fix_clips_the_error(void **state)
+{
+    (void)state;
+    pi_fix_params_t f;
+    pi_params_t p = {.kp = 0.75f, .ki_ps = 16.0f, .out_min = -1e6f, .out_max = 1e6f};
+    assert_int_equal(pi_fix_from_float(&f, &p, 1.0f, 1.0f, 15625u), CORE_OK);
+    static const int32_t errors[] = {INT32_MIN, INT32_MIN + 1, -40000, -32768, -32767, -32766,   0,
+                                     1,         32766,         32767,  32768,  40000,  INT32_MAX};
+    for (unsigned i = 0; i < sizeof errors / sizeof errors[0]; i++) {
+        int32_t e = errors[i];
+        int32_t clipped = e < -PI_FIX_ERROR_MAX ? -PI_FIX_ERROR_MAX
+                                                : (e > PI_FIX_ERROR_MAX ? PI_FIX_ERROR_MAX : e);
+        pi_fix_state_t a, b;
+        pi_fix_reset(&a, &f, 100, 0);
+        pi_fix_reset(&b, &f, 100, 0);
+        for (int k = 0; k < 3; k++) {
+            int32_t ua = pi_fix_step(&a, &f, e, 7), ub = pi_fix_step(&b, &f, clipped, 7);
+            if (ua != ub || a.integral_q8 != b.integral_q8 || a.saturated != b.saturated)
+                fail_msg("error %d: output %d, the clipped %d: %d", e, ua, clipped, ub);
+        }
+    }
+}
+
 /* Gains exact in both forms (kp = 3/4, ki dt = 1/4 with dt = 1/64 s, integer limits): the fixed
  * PI is the float PI rounded, |difference| <= 0.5 output units at every step, through
  * saturation, anti-windup and bumpless resets. */
@@ -405,6 +430,7 @@ int main(void)
         cmocka_unit_test(q16_apply_is_exactly_rounded),
         cmocka_unit_test(q16_from_float_rounds_and_rejects),
         cmocka_unit_test(fix_div_is_exact_below_2p16),
+        cmocka_unit_test(pi_fix_clips_the_error),
         cmocka_unit_test(pi_fix_matches_float_pi_exact_gains),
         cmocka_unit_test(pi_fix_matches_float_pi_vcu_gains),
         cmocka_unit_test(set_gains_x1000_matches_from_float),
