@@ -1,0 +1,155 @@
+/* The VCU image's command handler in simavr: a list of commands sent one every 20 ms from 0.1 s
+ * after the reset, every reply printed (telemetry frames counted only). */
+/* usage: cmd_acks VCU.ELF CMD...
+ *   CMD: ID:PAYLOAD, the message id and the payload in hex ("29:6400" is TELEM_RATE 100 ms;
+ *   "22:" an empty START). Prints one line per reply: "ACK id status", "VALUE param value",
+ *   "INFO protocol role cause settings version", "OTHER id len", then "telemetry 1" when telemetry
+ *   came (0 when none did). Exit 0 when the run went to its end (the replies are the script's to
+ *   judge), 1 when the simulated core stopped, 2 on bad arguments. tests/cli/boards_cmds.sh runs
+ *   it. */
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "sim_avr.h"
+#include "sim_elf.h"
+#include "avr_uart.h"
+
+#include "common/link/frame.h"
+#include "common/link/msg_serial.h"
+
+#define F_HZ 16000000UL
+#define MAX_CMDS 96
+
+typedef struct {
+    frame_decoder_t dec;
+    int telemetry;
+    int replies;
+} vcu_uart_t;
+
+static void on_uart_out(struct avr_irq_t *irq, uint32_t value, void *param)
+{
+    (void)irq;
+    vcu_uart_t *u = param;
+    frame_decoder_push(&u->dec, (uint8_t)value);
+    frame_t f;
+    while (frame_decoder_poll(&u->dec, &f)) {
+        msg_ack_t a;
+        msg_param_t prm;
+        msg_info_t info;
+        if (f.id == MSG_TELEMETRY) {
+            u->telemetry++;
+            continue;
+        }
+        u->replies++;
+        if (f.id == MSG_ACK && msg_unpack_ack(f.payload, f.len, &a))
+            printf("ACK %02x %d\n", a.acked_id, a.status);
+        else if (f.id == MSG_PARAM_VALUE && msg_unpack_param(f.payload, f.len, &prm))
+            printf("VALUE %u %ld\n", prm.param_id, (long)prm.value);
+        else if (f.id == MSG_INFO && msg_unpack_info(f.payload, f.len, &info))
+            printf("INFO %u %u 0x%02x %u %u\n", info.protocol_version, info.board_role,
+                   info.reset_cause, info.settings_status, info.fw_version);
+        else
+            printf("OTHER %02x %u\n", f.id, f.len);
+    }
+}
+
+static void quiet(avr_t *avr, const int level, const char *fmt, va_list ap)
+{
+    (void)avr, (void)level, (void)fmt, (void)ap;
+}
+
+static void no_sleep(avr_t *avr, avr_cycle_count_t how_long)
+{
+    (void)avr, (void)how_long;
+}
+
+typedef struct {
+    uint8_t id, len;
+    uint8_t payload[FRAME_MAX_PAYLOAD];
+} cmd_t;
+
+/* "ID:HEX" into c; 0 or -1 (with a message naming the argument) */
+static int parse_cmd(const char *arg, int index, cmd_t *c)
+{
+    char *end = NULL;
+    unsigned long id = strtoul(arg, &end, 16);
+    if (end == arg || *end != ':' || id > 0xFF)
+        return fprintf(stderr, "cmd_acks: command %d '%s': ID:PAYLOAD with a hex id\n", index, arg),
+               -1;
+    const char *h = end + 1;
+    size_t n = strlen(h);
+    if (n % 2 || n / 2 > FRAME_MAX_PAYLOAD)
+        return fprintf(stderr,
+                       "cmd_acks: command %d '%s': the payload is not whole hex bytes "
+                       "(at most %d)\n",
+                       index, arg, FRAME_MAX_PAYLOAD),
+               -1;
+    for (size_t i = 0; i < n / 2; i++) {
+        unsigned v;
+        char two[3] = {h[2 * i], h[2 * i + 1], 0};
+        if (sscanf(two, "%2x", &v) != 1 || strspn(two, "0123456789abcdefABCDEF") != 2)
+            return fprintf(stderr, "cmd_acks: command %d '%s': '%s' at byte %zu is not hex\n",
+                           index, arg, two, i),
+                   -1;
+        c->payload[i] = (uint8_t)v;
+    }
+    c->id = (uint8_t)id;
+    c->len = (uint8_t)(n / 2);
+    return 0;
+}
+
+int main(int argc, char **argv)
+{
+    if (argc < 3 || argc - 2 > MAX_CMDS)
+        return fprintf(stderr, "usage: %s VCU.ELF ID:PAYLOAD... (1 to %d commands)\n", argv[0],
+                       MAX_CMDS),
+               2;
+    static cmd_t cmds[MAX_CMDS];
+    int n = argc - 2;
+    for (int i = 0; i < n; i++)
+        if (parse_cmd(argv[i + 2], i + 1, &cmds[i]) != 0)
+            return 2;
+    avr_global_logger_set(quiet);
+    elf_firmware_t fw;
+    memset(&fw, 0, sizeof fw);
+    if (elf_read_firmware(argv[1], &fw) != 0)
+        return fprintf(stderr, "cmd_acks: cannot read %s\n", argv[1]), 2;
+    avr_t *avr = avr_make_mcu_by_name("atmega328p");
+    if (!avr)
+        return 2;
+    avr_init(avr);
+    avr->frequency = F_HZ;
+    avr->vcc = avr->avcc = avr->aref = 5000;
+    avr_load_firmware(avr, &fw);
+    avr->sleep = no_sleep;
+    uint32_t flags = 0;
+    avr_ioctl(avr, AVR_IOCTL_UART_SET_FLAGS('0'), &flags);
+    avr_irq_t *rx = avr_io_getirq(avr, AVR_IOCTL_UART_GETIRQ('0'), UART_IRQ_INPUT);
+    avr_irq_t *tx = avr_io_getirq(avr, AVR_IOCTL_UART_GETIRQ('0'), UART_IRQ_OUTPUT);
+    if (!rx || !tx)
+        return fprintf(stderr, "cmd_acks: no UART IRQ\n"), 2;
+    static vcu_uart_t u;
+    frame_decoder_init(&u.dec);
+    avr_irq_register_notify(tx, on_uart_out, &u);
+    const avr_cycle_count_t first = F_HZ / 10, gap = F_HZ / 50;
+    const avr_cycle_count_t end_at = first + (avr_cycle_count_t)n * gap + F_HZ / 10;
+    int sent = 0;
+    while (avr->cycle < end_at) {
+        if (sent < n && avr->cycle >= first + (avr_cycle_count_t)sent * gap) {
+            uint8_t buf[FRAME_MAX_BYTES];
+            size_t len = frame_encode(buf, sizeof buf, cmds[sent].id, (uint8_t)sent,
+                                      cmds[sent].payload, cmds[sent].len);
+            for (size_t i = 0; i < len; i++)
+                avr_raise_irq(rx, buf[i]);
+            sent++;
+        }
+        int st = avr_run(avr);
+        if (st == cpu_Done || st == cpu_Crashed)
+            return fprintf(stderr, "cmd_acks: the core stopped (%d)\n", st), 1;
+    }
+    printf("telemetry %d\n", u.telemetry > 0);
+    avr_terminate(avr);
+    return 0;
+}
