@@ -125,8 +125,50 @@ static int8_t set_params(vcu_app_t *a, uint8_t id0, int32_t v0, uint8_t id1, int
     return MSG_ACK_OK;
 }
 
-/* One command. The commands that set parameters only name them (id0/v0 and, for the SOC window,
- * id1/v1): one call of set_params() after the switch. */
+/* The commands that set settings from their payload (MSG_SET_MODE..MSG_TELEM_RATE, but
+ * MSG_DRIVER_SPEED), by id - MSG_SET_MODE: the payload's length, the status for another length,
+ * the settings set (id0 from the payload's first value, id1 from its second u16 when the two
+ * differ). The values are the settings' own: set_params()'s settings_validate() refuses what the
+ * messages' unpack functions would (a mode >= MSG_MODE_COUNT, the SOC window's low >= high or
+ * high > 1000, a telemetry period not a multiple of 10 or above 30,000 ms), with the same
+ * MSG_ACK_BAD_VALUE; a value the unpack function passes and the settings refuse was refused there
+ * too. One entry each instead of an unpack and a check in every case. */
+typedef struct {
+    uint8_t len;
+    int8_t len_status;
+    uint8_t id0, id1;
+} set_cmd_t;
+#define SET_CMD_NONE 0xFFu
+static const set_cmd_t set_cmds[] HAL_FLASH_CONST = {
+    {MSG_U8_LEN, MSG_ACK_BAD_VALUE, SET_MODE, SET_MODE},
+    {MSG_U8_LEN, MSG_ACK_BAD_LENGTH, SET_CONFIG, SET_CONFIG},
+    {MSG_SOC_WINDOW_LEN, MSG_ACK_BAD_VALUE, SET_SOC_LOW_PERMILLE, SET_SOC_HIGH_PERMILLE},
+    {0, 0, SET_CMD_NONE, SET_CMD_NONE}, /* MSG_DRIVER_SPEED */
+    {MSG_U8_LEN, MSG_ACK_BAD_LENGTH, SET_CYCLE_ID, SET_CYCLE_ID},
+    {MSG_TELEM_RATE_LEN, MSG_ACK_BAD_VALUE, SET_TELEM_PERIOD_MS, SET_TELEM_PERIOD_MS},
+};
+FW_ASSERT(set_cmd_ids,
+          MSG_SET_CONFIG == MSG_SET_MODE + 1u && MSG_SET_SOC_WINDOW == MSG_SET_MODE + 2u &&
+              MSG_DRIVER_SPEED == MSG_SET_MODE + 3u && MSG_SET_CYCLE == MSG_SET_MODE + 4u &&
+              MSG_TELEM_RATE == MSG_SET_MODE + 5u && MSG_TELEM_RATE_LEN == 2u &&
+              MSG_SOC_WINDOW_LEN == 4u && MSG_U8_LEN == 1u);
+
+/* One set command of set_cmds[] (c, from flash): the ACK status */
+static int8_t set_cmd(vcu_app_t *a, const set_cmd_t *c, const frame_t *f)
+{
+    if (f->len != c->len)
+        return c->len_status;
+    /* a u8, a u16 or two u16 (the SOC window), little-endian */
+    uint16_t v0 = f->payload[0], v1 = v0;
+    if (c->len >= 2u)
+        v1 = v0 = wire_get_u16(f->payload);
+    if (c->id1 != c->id0)
+        v1 = wire_get_u16(f->payload + 2);
+    return set_params(a, c->id0, v0, c->id1, v1);
+}
+
+/* One command. The commands that set settings from their payload are set_cmds[]'s; PARAM_SET
+ * names its parameter. */
 static void handle(vcu_app_t *a, const frame_t *f)
 {
     if (MSG_ID_VERSION(f->id) != MSG_PROTOCOL_VERSION || (f->id & 0x80u)) {
@@ -135,9 +177,6 @@ static void handle(vcu_app_t *a, const frame_t *f)
     }
     a->last_rx_ms = a->now_ms;
     int8_t st = MSG_ACK_OK;
-    bool set = false, two = false;
-    uint8_t id0 = 0, id1 = 0;
-    int32_t v0 = 0, v1 = 0;
     msg_u8_t u8;
     msg_param_t prm;
     if (f->id == MSG_TEST_HANG) { /* ahead of the switch: its table then covers ids 1-15 only */
@@ -146,6 +185,13 @@ static void handle(vcu_app_t *a, const frame_t *f)
             return;
         }
         ack(a, f->id, MSG_ACK_BAD_VALUE);
+        return;
+    }
+    uint8_t k = (uint8_t)(f->id - MSG_SET_MODE);
+    if (k < sizeof set_cmds / sizeof set_cmds[0] && k != MSG_DRIVER_SPEED - MSG_SET_MODE) {
+        set_cmd_t c;
+        hal_flash_copy(&c, &set_cmds[k], sizeof c);
+        ack(a, f->id, set_cmd(a, &c, f));
         return;
     }
     switch (f->id) {
@@ -160,38 +206,6 @@ static void handle(vcu_app_t *a, const frame_t *f)
     case MSG_STOP:
         app_stop(a);
         break;
-    case MSG_SET_MODE:
-        if (!msg_unpack_u8(f->payload, f->len, &u8) || u8.value >= MSG_MODE_COUNT) {
-            st = MSG_ACK_BAD_VALUE;
-        } else {
-            set = true;
-            id0 = SET_MODE;
-            v0 = u8.value;
-        }
-        break;
-    case MSG_SET_CONFIG:
-    case MSG_SET_CYCLE:
-        if (!msg_unpack_u8(f->payload, f->len, &u8)) {
-            st = MSG_ACK_BAD_LENGTH;
-        } else {
-            set = true;
-            id0 = f->id == MSG_SET_CONFIG ? SET_CONFIG : SET_CYCLE_ID;
-            v0 = u8.value;
-        }
-        break;
-    case MSG_SET_SOC_WINDOW: {
-        msg_soc_window_t w;
-        if (!msg_unpack_soc_window(f->payload, f->len, &w)) {
-            st = MSG_ACK_BAD_VALUE;
-        } else {
-            set = two = true;
-            id0 = SET_SOC_LOW_PERMILLE;
-            v0 = w.soc_low_permille;
-            id1 = SET_SOC_HIGH_PERMILLE;
-            v1 = w.soc_high_permille;
-        }
-        break;
-    }
     case MSG_DRIVER_SPEED: {
         msg_driver_speed_t d;
         if (!msg_unpack_driver_speed(f->payload, f->len, &d)) {
@@ -199,17 +213,6 @@ static void handle(vcu_app_t *a, const frame_t *f)
         } else {
             a->driver_speed_mmps = d.speed_mmps;
             a->pc_driver = true;
-        }
-        break;
-    }
-    case MSG_TELEM_RATE: {
-        msg_telem_rate_t r;
-        if (!msg_unpack_telem_rate(f->payload, f->len, &r)) {
-            st = MSG_ACK_BAD_VALUE;
-        } else {
-            set = true;
-            id0 = SET_TELEM_PERIOD_MS;
-            v0 = r.period_ms;
         }
         break;
     }
@@ -224,13 +227,10 @@ static void handle(vcu_app_t *a, const frame_t *f)
         }
         break;
     case MSG_PARAM_SET:
-        if (!msg_unpack_param(f->payload, f->len, &prm)) {
+        if (!msg_unpack_param(f->payload, f->len, &prm))
             st = MSG_ACK_BAD_LENGTH;
-        } else {
-            set = true;
-            id0 = prm.param_id;
-            v0 = prm.value;
-        }
+        else
+            st = set_params(a, prm.param_id, prm.value, prm.param_id, prm.value);
         break;
     case MSG_PARAM_SAVE:
     case MSG_PARAM_DEFAULTS:
@@ -263,13 +263,6 @@ static void handle(vcu_app_t *a, const frame_t *f)
         st = MSG_ACK_UNKNOWN;
         a->unknown_ids++;
         break;
-    }
-    if (set) {
-        if (!two) {
-            id1 = id0;
-            v1 = v0;
-        }
-        st = set_params(a, id0, v0, id1, v1);
     }
     ack(a, f->id, st);
 }
