@@ -45,6 +45,17 @@ core_err_t cycle_code_encode(const uint16_t *v, uint16_t n, uint8_t *out, size_t
                              uint16_t *bad);
 /* A cursor at the start of code (count samples, >= 1). */
 void cycle_code_init(cycle_code_t *c, const uint8_t *code, uint16_t count);
+/* A cursor on code that starts itself: the first cycle_code_sample() (whichever sample) runs
+ * cycle_code_init() on it, so the cursor then is what cycle_code_init() and that read make it, and
+ * cycle_code_ahead() before that read decodes nothing. For a caller that reads before anything
+ * else (the VCU's boot: 38 B less flash than cycle_code_init() inline there). */
+static inline void cycle_code_attach(cycle_code_t *c, const uint8_t *code, uint16_t count)
+{
+    c->code = code;
+    c->count = count;
+    c->index = CYCLE_CODE_NONE; /* before every sample: the read starts from the code */
+    c->last = 0;                /* not the index: cycle_code_ahead() waits */
+}
 /* Sample i (< count; a larger i reads the last sample): the two cached ones (the cursor's and the
  * one before) at once, a later one by decoding forward, an earlier one by decoding from the start
  * again. */

@@ -16,7 +16,7 @@ static uint16_t read_code_raw(void *ctx, uint32_t index)
 core_err_t cycle_pgm_udds_table(vcu_ref_table_t *t, cycle_code_t *cursor, uint16_t max_mmps)
 {
     uint16_t n = hal_flash_read_u16(&fw_udds_samples);
-    cycle_code_init(cursor, fw_udds_code, n);
+    cycle_code_attach(cursor, fw_udds_code, n); /* vcu_ref_table_init() reads sample 0 first */
     return vcu_ref_table_init(t, read_code_raw, cursor, n, max_mmps);
 }
 

@@ -59,6 +59,36 @@ static void udds_round_trips_every_sample(void **state)
     }
 }
 
+/* A cursor attached (cycle_code_attach(): no decoding state) starts itself at its first read: then
+ * and after every later read it is field for field the cursor cycle_code_init() gives, read the
+ * same way; cycle_code_ahead() before the first read decodes nothing. */
+static void attached_cursor_is_an_initialised_one(void **state)
+{
+    (void)state;
+    uint16_t n = load_udds();
+    size_t len;
+    uint16_t bad;
+    assert_int_equal(cycle_code_encode(v, n, code, sizeof code, &len, &bad), CORE_OK);
+    static const uint16_t first[] = {0, 7, 1369};
+    for (size_t f = 0; f < sizeof first / sizeof first[0]; f++) {
+        cycle_code_t a, b;
+        memset(&a, 0x5A, sizeof a); /* whatever was there before */
+        cycle_code_attach(&a, code, n);
+        cycle_code_ahead(&a);
+        assert_int_equal(a.index, CYCLE_CODE_NONE);
+        cycle_code_init(&b, code, n);
+        for (uint16_t i = first[f]; i < n; i = (uint16_t)(i + 1u)) {
+            assert_int_equal(cycle_code_sample(&a, i), v[i]);
+            assert_int_equal(cycle_code_sample(&b, i), v[i]);
+            assert_true(a.code == b.code && a.next == b.next && a.count == b.count &&
+                        a.index == b.index && a.last == b.last && a.value == b.value &&
+                        a.prev == b.prev && a.slope == b.slope && a.bits == b.bits);
+            cycle_code_ahead(&a);
+            cycle_code_ahead(&b);
+        }
+    }
+}
+
 /* The VCU's pattern: samples 0 and 1 while stopped, then one sample a second ahead, the main loop
  * calling cycle_code_ahead() between steps: every read after the first two finds its sample
  * decoded (no decoding inside the read), and the look-ahead never runs away. */
@@ -165,6 +195,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(udds_round_trips_every_sample),
         cmocka_unit_test(lookahead_decodes_one_sample_ahead),
+        cmocka_unit_test(attached_cursor_is_an_initialised_one),
         cmocka_unit_test(range_limits_round_trip),
         cmocka_unit_test(refusals),
     };
