@@ -2,6 +2,9 @@
  * converter. */
 #include "common/hev/vcu.h"
 
+#include <stddef.h>
+#include <string.h>
+
 #include "common/hev/hev_generator_ff.h"
 #include "common/hev/hev_timer.h"
 #include "common/hev/strategy_electric.h"
@@ -182,20 +185,14 @@ core_err_t vcu_init(vcu_state_t *s, const vcu_coef_t *p, int32_t soc0_ppm, int32
     core_err_t err = soc_counter_init(&s->soc, &p->soc, soc0_ppm);
     if (err != CORE_OK)
         return err;
-    s->time_ms = 0;
-    s->time_frac_us = 0;
-    s->dt_us = 0;
-    s->dt_ms = 0;
-    s->dt_rem_us = 0;
-    s->ref_seg_valid = false;
-    s->ref_next_valid = false;
-    s->engine_since_ms = 0;
-    s->engine_state = VCU_ENGINE_OFF;
-    s->throttle_q8 = 0;
-    s->low_voltage_ms = 0;
+    /* every field before the counter's to 0 / false / VCU_ENGINE_OFF in one memset (the clock,
+     * the period's split, the reference's segment and prefetch, the engine's state and throttle,
+     * the checks' timers; the rest is set below): 39 stores of a zero byte otherwise */
+    bool from_ocv = s->soc_from_ocv;
+    memset(s, 0, offsetof(vcu_state_t, soc));
+    s->soc_from_ocv = from_ocv;
     s->soc_ppm = s->soc.soc_ppm; /* no remainder yet */
     s->battery_empty = s->soc_ppm <= p->soc_empty_ppm;
-    s->battery_check_ms = 0;
     pi_fix_reset(&s->speed_pi, &p->speed_pi, 0, 0);
     pi_fix_reset(&s->gen_pi, &p->gen_pi, 0, 0);
     vcu_idle_strategy(s);

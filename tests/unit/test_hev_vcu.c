@@ -327,6 +327,67 @@ static void thermostat_operating_point_through_the_vcu_matches_the_float_map(voi
     assert_true(want_permille > 50.0 && want_permille < 950.0); /* a throttle inside the map */
 }
 
+/* vcu_init() leaves nothing of what the state held before: a state full of other bytes, and one
+ * that ran another configuration for 30 s, give the outputs of a zeroed one step for step, in every
+ * configuration, engine on and off (the fields vcu_init() does not set are written before they are
+ * read; it clears the ones before the counter with one memset). */
+static void init_leaves_nothing_of_the_state_before(void **state)
+{
+    (void)state;
+    static const vcu_config_t configs[] = {VCU_CONFIG_ELECTRIC, VCU_CONFIG_SERIES,
+                                           VCU_CONFIG_PARALLEL, VCU_CONFIG_SPLIT};
+    static float speed_mps[40];
+    for (int i = 0; i < 40; i++)
+        speed_mps[i] = (float)(i % 13) * 0.35f;
+    drive_cycle_t cyc;
+    assert_int_equal(drive_cycle_init_array(&cyc, NULL, speed_mps, 40, 1.0f), CORE_OK);
+    int running = 0;
+    for (size_t c = 0; c < sizeof configs / sizeof configs[0]; c++) {
+        vcu_params_t p, q;
+        vcu_coef_t k, kq;
+        static vcu_state_t s[3];
+        vcu_defaults(&p, configs[c]);
+        assert_int_equal(vcu_compile(&p, &k), CORE_OK);
+        vcu_defaults(&q, configs[(c + 1) % 4]);
+        assert_int_equal(vcu_compile(&q, &kq), CORE_OK);
+        k.cycle = kq.cycle = &cyc; /* the reference: the clock and the segment cache count */
+        memset(&s[0], 0, sizeof s[0]);
+        memset(&s[1], 0xA5, sizeof s[1]);
+        memset(&s[2], 0, sizeof s[2]);
+        assert_int_equal(vcu_init(&s[2], &kq, 350000, 0), CORE_OK);
+        vcu_inputs_t in = rest_inputs();
+        in.run = true;
+        in.engine_speed_rpm = 3000;
+        in.generator_speed_rpm = 12000;
+        vcu_outputs_t out;
+        for (int n = 0; n < 3000; n++) /* another run: every field written with its values */
+            vcu_step(&s[2], &kq, &in, 10000, &out);
+        for (int i = 0; i < 3; i++) /* SOC_0 from the rested voltage in two configurations */
+            assert_int_equal(vcu_init(&s[i], &k, c & 1u ? -1 : 300000, 7000), CORE_OK);
+        for (int n = 0; n < 6000; n++) {
+            vcu_inputs_t v = rest_inputs();
+            v.run = n < 5000; /* at once: stopped steps would reset much of the state */
+            v.motor_speed_rpm = (uint16_t)(n % 1000 * 5);
+            v.engine_speed_rpm = (uint16_t)(6800 + n % 50 * 10); /* the engine catches */
+            v.generator_speed_rpm = (uint16_t)(10000 + n % 90 * 20);
+            v.pack_current_ma = 120 + n % 37 * 300 - 5000;
+            if (n % 1000 >= 900) /* below the cutoff for a while: the low-voltage debounce */
+                v.pack_voltage_mv = 5000;
+            vcu_outputs_t o[3];
+            for (int i = 0; i < 3; i++) {
+                memset(&o[i], 0, sizeof o[i]);
+                vcu_step(&s[i], &k, &v, 10000, &o[i]);
+            }
+            assert_memory_equal(&o[0], &o[1], sizeof o[0]);
+            assert_memory_equal(&o[0], &o[2], sizeof o[0]);
+            running += o[0].engine_state == VCU_ENGINE_RUNNING && o[0].throttle_permille > 0;
+        }
+    }
+    print_message("state before vcu_init: the same outputs; %d steps with the engine running\n",
+                  running);
+    assert_true(running > 5000); /* the engine, its throttle and the generator loop took part */
+}
+
 /* The operating point of a strategy decision solved directly (as vcu_op_point_stage does). */
 typedef struct {
     uint16_t throttle_permille;
@@ -616,6 +677,7 @@ int main(void)
         cmocka_unit_test(rate_groups_decision_within_ten_steps_duty_on_odd_steps),
         cmocka_unit_test(us_to_ms_is_exact_and_timers_saturate),
         cmocka_unit_test(cycle_reference_matches_the_interpolation),
+        cmocka_unit_test(init_leaves_nothing_of_the_state_before),
         cmocka_unit_test(validate_rejects_bad_params),
         cmocka_unit_test(compile_and_settings_reject_bad_params),
         cmocka_unit_test(settings_to_coef_equals_compile_then_apply),
