@@ -31,7 +31,7 @@ void comms_send_info(vcu_app_t *a)
     send(a, MSG_INFO, p, msg_pack_info(p, &m));
 }
 
-static uint16_t u16_sat(int32_t v)
+__attribute__((noinline)) static uint16_t u16_sat(int32_t v)
 {
     return (uint16_t)(v < 0 ? 0 : (v > 65535 ? 65535 : v));
 }
