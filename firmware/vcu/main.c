@@ -198,9 +198,13 @@ static void led_update(vcu_app_t *a)
 {
     uint8_t phase = (uint8_t)(a->steps % 100u);
     bool on;
-    if (a->faults)
-        on = (phase % 20u) < 10u;
-    else if (a->run_state == MSG_RUN_RUNNING)
+    if (a->faults) { /* on in the first half of every 200 ms: phase % 20 < 10, by subtraction
+                      * (the image's only 8-bit division otherwise: libgcc's __udivmodqi4) */
+        uint8_t p = phase;
+        while (p >= 20u)
+            p = (uint8_t)(p - 20u);
+        on = p < 10u;
+    } else if (a->run_state == MSG_RUN_RUNNING)
         on = true;
     else
         on = phase < 50u;
