@@ -42,8 +42,11 @@ static void drop_front(frame_decoder_t *d, uint8_t n)
         d->count = 0;
         return;
     }
-    memmove(d->buf, d->buf + n, (size_t)(d->count - n));
-    d->count = (uint8_t)(d->count - n);
+    /* a forward copy (the destination is below the source): the VCU links no memmove for it */
+    uint8_t rest = (uint8_t)(d->count - n);
+    for (uint8_t i = 0; i < rest; i++)
+        d->buf[i] = d->buf[i + n];
+    d->count = rest;
 }
 
 void frame_decoder_push(frame_decoder_t *d, uint8_t byte)
