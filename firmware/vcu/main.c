@@ -60,12 +60,12 @@ void app_save_settings(vcu_app_t *a)
 static bool jumpers_match(uint8_t config)
 {
 #if BOARD_HAS_GEAR_JUMPERS
-    static const uint8_t expect[MSG_CONFIG_COUNT] = {0x0, 0x2, 0x5,
-                                                     0x1}; /* bit0 coupled, 1 ring, 2 sun */
+    /* bit0 coupled, 1 ring, 2 sun; in flash (in RAM it was the image's .data with its copy loop) */
+    static const uint8_t expect[MSG_CONFIG_COUNT] HAL_FLASH_CONST = {0x0, 0x2, 0x5, 0x1};
     uint8_t got = (uint8_t)((hal_in_get(HAL_IN_RING_COUPLED) ? 1u : 0u) |
                             (hal_in_get(HAL_IN_RING_LOCKED) ? 2u : 0u) |
                             (hal_in_get(HAL_IN_SUN_LOCKED) ? 4u : 0u));
-    return got == expect[config];
+    return got == hal_flash_read_u8(&expect[config]);
 #else
     (void)config;
     return true;

@@ -2,8 +2,6 @@
 #include "firmware/vcu/app.h"
 #include "boards/hal_i2c.h"
 
-static const uint8_t reg_block = I2C_REG_WHO_AM_I;
-
 void speed_link_init(speed_link_t *l)
 {
     l->have_report = false;
@@ -82,5 +80,8 @@ void speed_link_start(vcu_app_t *a)
         }
         return;
     }
-    hal_i2c_master_start(I2C_SPEED_ADDR, &reg_block, 1, l->block, I2C_BLOCK_LEN);
+    /* the block's first register from tx[0] (the transfer before is over: collected or
+     * aborted), not from a constant of its own in RAM: the image then has no .data at all */
+    l->tx[0] = I2C_REG_WHO_AM_I;
+    hal_i2c_master_start(I2C_SPEED_ADDR, l->tx, 1, l->block, I2C_BLOCK_LEN);
 }
