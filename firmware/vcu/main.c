@@ -142,6 +142,9 @@ static void read_sensors(vcu_app_t *a)
     /* in.ref_speed_mmps stays 0 (static storage, never written): the reference is the table */
 }
 
+FW_ASSERT(io_out_bits, MSG_IO_STARTER == MSG_OUT_STARTER && MSG_IO_RUN == MSG_OUT_IGNITION &&
+                           MSG_IO_DRIVE << 1 == MSG_OUT_DRIVE_ENABLE);
+
 /* Actuators: motor drive speed command and throttle as servo pulses (1-2 ms), converter PWM,
  * starter and ignition. Safe state: 0 rpm, throttle idle, converter off, starter off, ignition off.
  */
@@ -155,12 +158,9 @@ static void apply_outputs(vcu_app_t *a, bool safe)
         motor = a->io.motor_speed_cmd_rpm;
         throttle = a->io.throttle_permille;
         duty = a->io.gen_duty_permille;
-        if (a->io.flags & MSG_IO_STARTER)
-            flags |= MSG_OUT_STARTER;
-        if (a->io.flags & MSG_IO_RUN)
-            flags |= MSG_OUT_IGNITION;
-        if (a->io.flags & MSG_IO_DRIVE)
-            flags |= MSG_OUT_DRIVE_ENABLE;
+        /* starter and ignition are the same bits on both sides, drive one bit higher */
+        flags = (uint8_t)((a->io.flags & (MSG_IO_STARTER | MSG_IO_RUN)) |
+                          ((a->io.flags & MSG_IO_DRIVE) << 1));
     } else {
         motor = a->out.motor_speed_cmd_rpm > BOARD_MOTOR_CMD_MAX_RPM ? BOARD_MOTOR_CMD_MAX_RPM
                                                                      : a->out.motor_speed_cmd_rpm;
