@@ -239,6 +239,17 @@ core_err_t vcu_ref_table_init(vcu_ref_table_t *t, uint16_t (*read_raw)(void *ctx
         uint16_t v = read_raw(ctx, i);
         max_raw = v > max_raw ? v : max_raw;
     }
+    return vcu_ref_table_init_max(t, read_raw, ctx, count, max_raw, max_mmps);
+}
+
+core_err_t vcu_ref_table_init_max(vcu_ref_table_t *t,
+                                  uint16_t (*read_raw)(void *ctx, uint32_t index), void *ctx,
+                                  uint32_t count, uint16_t max_raw, uint16_t max_mmps)
+{
+    if (!t || !read_raw)
+        return CORE_ERR_NULL;
+    if (count < 2)
+        return CORE_ERR_EMPTY;
     if (max_raw == 0 || max_mmps == 0)
         return CORE_ERR_PARAM;
     t->read_raw = read_raw;

@@ -202,6 +202,12 @@ typedef struct {
  * and the host derive the same table; the scale's resolution is 2^-15 mm/s per raw unit). */
 core_err_t vcu_ref_table_init(vcu_ref_table_t *t, uint16_t (*read_raw)(void *ctx, uint32_t index),
                               void *ctx, uint32_t count, uint16_t max_mmps);
+/* The same with the samples' largest raw value given (max_raw, > 0; what vcu_ref_table_init()
+ * finds by reading every sample): no sample is read. The firmware's table comes with its maximum
+ * (firmware/tools/cycle_pack.c). */
+core_err_t vcu_ref_table_init_max(vcu_ref_table_t *t,
+                                  uint16_t (*read_raw)(void *ctx, uint32_t index), void *ctx,
+                                  uint32_t count, uint16_t max_raw, uint16_t max_mmps);
 /* The small car's UDDS scaled to 10 mph (the source), 4,470.4 mm/s: the firmware's flash cycle. */
 #define VCU_SCALED_UDDS_MAX_MMPS 4470u
 /* Rate groups of vcu_step(): every step the coulomb counter's sample, reference, vehicle speed

@@ -52,6 +52,10 @@ int main(int argc, char **argv)
     printf("const uint8_t fw_udds_code[] HAL_FLASH_CONST = {");
     for (size_t i = 0; i < len; i++)
         printf("%s%u,", i % 16u ? " " : "\n    ", (unsigned)code[i]);
+    uint16_t max = 0; /* the largest sample: the VCU scales its reference by it */
+    for (uint16_t i = 0; i < n; i++)
+        max = v[i] > max ? v[i] : max;
     printf("\n};\nconst uint16_t fw_udds_samples HAL_FLASH_CONST = %u;\n", (unsigned)n);
+    printf("const uint16_t fw_udds_max HAL_FLASH_CONST = %u;\n", (unsigned)max);
     return 0;
 }

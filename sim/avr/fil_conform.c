@@ -69,6 +69,24 @@ static int load_cycle(fil_conform_t *c, const char *elf, char *err, size_t err_l
         snprintf(err, (size_t)err_len, "vcu.elf: bad cycle table");
         return -1;
     }
+    /* the firmware scales by the maximum packed beside the table (fw_udds_max), not by reading
+     * every sample: it must be theirs */
+    uint16_t max_raw = 0;
+    for (uint16_t i = 0; i < n; i++)
+        max_raw = c->cycle_raw[i] > max_raw ? c->cycle_raw[i] : max_raw;
+    uint32_t m_addr;
+    uint8_t mb[2];
+    if (fil_elf_symbol(elf, "fw_udds_max", &m_addr, NULL) != 0 ||
+        fil_elf_read_flash(elf, m_addr, mb, 2) != 0) {
+        snprintf(err, (size_t)err_len, "vcu.elf: no fw_udds_max");
+        return -1;
+    }
+    if ((uint16_t)(mb[0] | mb[1] << 8) != max_raw) {
+        snprintf(err, (size_t)err_len,
+                 "vcu.elf: fw_udds_max is %u, the largest of the %u samples is %u",
+                 (unsigned)(mb[0] | mb[1] << 8), (unsigned)n, (unsigned)max_raw);
+        return -1;
+    }
     return 0;
 }
 

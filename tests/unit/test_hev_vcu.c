@@ -388,6 +388,33 @@ static void init_leaves_nothing_of_the_state_before(void **state)
     assert_true(running > 5000); /* the engine, its throttle and the generator loop took part */
 }
 
+/* The integer reference table: scaled by the maximum it finds by reading every sample, or by the
+ * one given (the firmware's, packed with its flash table): the same scale; bad input refused. */
+static uint16_t raw_at(void *ctx, uint32_t i)
+{
+    return ((const uint16_t *)ctx)[i];
+}
+
+static void ref_table_given_max_equals_the_scanned_one(void **state)
+{
+    (void)state;
+    static const uint16_t raw[] = {0, 12, 567, 300, 566, 1};
+    vcu_ref_table_t a = {0}, b = {0};
+    assert_int_equal(vcu_ref_table_init(&a, raw_at, (void *)raw, 6, VCU_SCALED_UDDS_MAX_MMPS),
+                     CORE_OK);
+    assert_int_equal(
+        vcu_ref_table_init_max(&b, raw_at, (void *)raw, 6, 567, VCU_SCALED_UDDS_MAX_MMPS), CORE_OK);
+    assert_int_equal(a.mmps_per_raw, b.mmps_per_raw);
+    assert_int_equal(a.count, b.count);
+    assert_true(a.read_raw == b.read_raw && a.ctx == b.ctx);
+    assert_int_equal(vcu_ref_table_init_max(&b, raw_at, (void *)raw, 6, 0, 4470), CORE_ERR_PARAM);
+    assert_int_equal(vcu_ref_table_init_max(&b, raw_at, (void *)raw, 6, 567, 0), CORE_ERR_PARAM);
+    assert_int_equal(vcu_ref_table_init_max(&b, raw_at, (void *)raw, 1, 567, 4470), CORE_ERR_EMPTY);
+    assert_int_equal(vcu_ref_table_init_max(&b, NULL, (void *)raw, 6, 567, 4470), CORE_ERR_NULL);
+    assert_int_equal(vcu_ref_table_init_max(NULL, raw_at, (void *)raw, 6, 567, 4470),
+                     CORE_ERR_NULL);
+}
+
 /* The operating point of a strategy decision solved directly (as vcu_op_point_stage does). */
 typedef struct {
     uint16_t throttle_permille;
@@ -678,6 +705,7 @@ int main(void)
         cmocka_unit_test(us_to_ms_is_exact_and_timers_saturate),
         cmocka_unit_test(cycle_reference_matches_the_interpolation),
         cmocka_unit_test(init_leaves_nothing_of_the_state_before),
+        cmocka_unit_test(ref_table_given_max_equals_the_scanned_one),
         cmocka_unit_test(validate_rejects_bad_params),
         cmocka_unit_test(compile_and_settings_reject_bad_params),
         cmocka_unit_test(settings_to_coef_equals_compile_then_apply),
