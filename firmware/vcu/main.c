@@ -100,7 +100,7 @@ void app_stop(vcu_app_t *a)
     a->faults = 0; /* STOP acknowledges every latched fault; active ones latch again */
 }
 
-static void fault_stop(vcu_app_t *a, uint16_t fault)
+__attribute__((noinline)) static void fault_stop(vcu_app_t *a, uint16_t fault)
 {
     a->faults |= fault;
     if (a->run_state == MSG_RUN_RUNNING)
