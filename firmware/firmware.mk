@@ -12,7 +12,7 @@ FW_BOARD   ?= uno
 FW_ROLES   := speed vcu
 FW_OPT     := -flto -mcall-prologues -fno-inline-small-functions -fno-split-wide-types -fno-move-loop-invariants \
               -fconserve-stack -fno-gcse -fno-tree-pre -mstrict-X
-FW_CFLAGS   = $(AVR_CFLAGS) $(FW_OPT) -DVCU_TABLE_REFERENCE_ONLY=1
+FW_CFLAGS   = $(AVR_CFLAGS) $(FW_OPT) -DVCU_TABLE_REFERENCE_ONLY=1 -DSOC_COUNTER_SHORT_DIVISION_ONLY=1
 FW_LDFLAGS := -mmcu=$(AVR_MCU) -Os $(FW_OPT) -Wl,--gc-sections -Wl,--relax
 FWB        := $(AVRB)/fw
 FW_UDDS_GEN := $(FWB)/gen/udds_code.c

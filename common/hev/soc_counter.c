@@ -87,12 +87,28 @@ static uint32_t udiv_small(uint32_t x, uint32_t d)
     return q;
 }
 
+#ifndef SOC_COUNTER_SHORT_DIVISION_ONLY
+#define SOC_COUNTER_SHORT_DIVISION_ONLY 0
+#endif
+
+static bool short_division(uint32_t d)
+{
+    return (d & 0xFFu) == 0u && d < 0x1000000ul;
+}
+
+bool soc_counter_short_division(const soc_counter_params_t *p)
+{
+    return short_division(p->capacity_mah * 3600UL);
+}
+
 /* floor(x / d) as udiv_small(); a d that is a multiple of 256 below 2^24 (the car's pack: 4,320,000
  * nC a ppm = 256 x 16,875) takes the short division on x / 256 instead: floor(floor(x / 256) /
- * (d / 256)) = floor(x / d), about 150 AVR cycles instead of 270 for the SOC read's quotient. */
+ * (d / 256)) = floor(x / d), about 150 AVR cycles instead of 270 for the SOC read's quotient. With
+ * SOC_COUNTER_SHORT_DIVISION_ONLY (the VCU, whose capacity is one of those) only the short one:
+ * about 110 B less flash. */
 static uint32_t udiv_ppm(uint32_t x, uint32_t d)
 {
-    if ((d & 0xFFu) == 0u && d < 0x1000000ul)
+    if (SOC_COUNTER_SHORT_DIVISION_ONLY || short_division(d))
         return fix_udiv32_16(x >> 8, (uint16_t)(d >> 8));
     return udiv_small(x, d);
 }

@@ -125,5 +125,11 @@ void soc_counter_normalize(soc_counter_state_t *s);
 /* SOC in ppm (0..1,000,000), rounded to the nearest ppm. */
 int32_t soc_counter_soc_ppm(const soc_counter_state_t *s);
 void soc_counter_clear_flags(soc_counter_state_t *s);
+/* The SOC read's carry of this capacity takes the short division: nc_per_ppm (capacity_mah x
+ * 3,600) a multiple of 256 below 2^24 (capacity_mah a multiple of 16 below 4,661 mAh; the car's
+ * pack, 1,200 mAh, is). A build with SOC_COUNTER_SHORT_DIVISION_ONLY=1 (the VCU firmware: its
+ * capacity is the compiled image's, which firmware/tools/vcu_coef_image.c checks with this) links
+ * no other division for it. */
+bool soc_counter_short_division(const soc_counter_params_t *p);
 
 #endif
