@@ -82,6 +82,8 @@ void speed_link_start(vcu_app_t *a);
 core_err_t app_apply_settings(vcu_app_t *a);
 bool app_start(vcu_app_t *a, int8_t *status);
 void app_stop(vcu_app_t *a);
+/* *t = a->now_ms (the dead-man time stamps: one out-of-line copy for the four places) */
+void app_stamp(vcu_app_t *a, uint32_t *t);
 void app_save_settings(vcu_app_t *a);
 
 #endif

@@ -175,7 +175,7 @@ static void handle(vcu_app_t *a, const frame_t *f)
         a->unknown_ids++; /* another protocol version, or a VCU->PC id echoed back */
         return;
     }
-    a->last_rx_ms = a->now_ms;
+    app_stamp(a, &a->last_rx_ms);
     int8_t st = MSG_ACK_OK;
     msg_u8_t u8;
     msg_param_t prm;
@@ -251,7 +251,7 @@ static void handle(vcu_app_t *a, const frame_t *f)
             st = MSG_ACK_BAD_STATE;
         } else {
             a->io = io;
-            a->last_io_ms = a->now_ms;
+            app_stamp(a, &a->last_io_ms);
             return; /* streamed at 100 Hz: no ACK (telemetry shows the applied values) */
         }
         break;

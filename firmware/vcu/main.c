@@ -86,12 +86,17 @@ bool app_start(vcu_app_t *a, int8_t *status)
     }
     /* the VCU's drive-cycle clock restarts by itself (it is held at 0 while stopped); SOC and
      * calibration carry on */
-    a->last_rx_ms = a->now_ms;
-    a->last_io_ms = a->now_ms;
+    app_stamp(a, &a->last_rx_ms);
+    app_stamp(a, &a->last_io_ms);
     memset(&a->io, 0, sizeof a->io); /* no I/O set-point yet: 0 rpm, idle, off */
     a->run_state = MSG_RUN_RUNNING;
     *status = MSG_ACK_OK;
     return true;
+}
+
+__attribute__((noinline)) void app_stamp(vcu_app_t *a, uint32_t *t)
+{
+    *t = a->now_ms;
 }
 
 void app_stop(vcu_app_t *a)
