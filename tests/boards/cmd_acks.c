@@ -1,5 +1,6 @@
 /* The VCU image's command handler in simavr: a list of commands sent one every 20 ms from 0.1 s
- * after the reset, every reply printed (telemetry frames counted only). */
+ * after the reset (a HELLO or PARAM_GET whose reply the VCU had to drop, again), every reply
+ * printed (telemetry frames counted only). */
 /* usage: cmd_acks VCU.ELF CMD...
  *   CMD: ID:PAYLOAD, the message id and the payload in hex ("29:6400" is TELEM_RATE 100 ms;
  *   "22:" an empty START). Prints one line per reply: "ACK id status", "VALUE param value",
@@ -133,17 +134,33 @@ int main(int argc, char **argv)
     static vcu_uart_t u;
     frame_decoder_init(&u.dec);
     avr_irq_register_notify(tx, on_uart_out, &u);
-    const avr_cycle_count_t first = F_HZ / 10, gap = F_HZ / 50;
-    const avr_cycle_count_t end_at = first + (avr_cycle_count_t)n * gap + F_HZ / 10;
-    int sent = 0;
-    while (avr->cycle < end_at) {
-        if (sent < n && avr->cycle >= first + (avr_cycle_count_t)sent * gap) {
+    /* A HELLO's INFO (13 B) or a PARAM_GET's PARAM_VALUE (12 B) does not fit the VCU's 64 B
+     * transmit ring beside a telemetry frame (53 B) still in it: the VCU drops it (its sequence
+     * number shows the gap, docs/protocol-serial.md). Those two change nothing, so one without its
+     * reply 20 ms later is sent again (at most 4 times); every other command once. */
+    const avr_cycle_count_t gap = F_HZ / 50;
+    avr_cycle_count_t next_at = F_HZ / 10;
+    int sent = 0, tries = 0, replies_before = 0;
+    for (;;) {
+        if (avr->cycle >= next_at) {
+            if (sent > 0 &&
+                (cmds[sent - 1].id == MSG_HELLO || cmds[sent - 1].id == MSG_PARAM_GET) &&
+                u.replies == replies_before && tries < 4) {
+                sent--; /* its reply was dropped: again */
+                tries++;
+            } else {
+                tries = 0;
+            }
+            if (sent == n)
+                break;
+            replies_before = u.replies;
             uint8_t buf[FRAME_MAX_BYTES];
             size_t len = frame_encode(buf, sizeof buf, cmds[sent].id, (uint8_t)sent,
                                       cmds[sent].payload, cmds[sent].len);
             for (size_t i = 0; i < len; i++)
                 avr_raise_irq(rx, buf[i]);
             sent++;
+            next_at = avr->cycle + gap;
         }
         int st = avr_run(avr);
         if (st == cpu_Done || st == cpu_Crashed)
