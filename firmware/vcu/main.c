@@ -60,12 +60,12 @@ void app_save_settings(vcu_app_t *a)
 static bool jumpers_match(uint8_t config)
 {
 #if BOARD_HAS_GEAR_JUMPERS
-    static const uint8_t expect[MSG_CONFIG_COUNT] = {0x0, 0x2, 0x5,
-                                                     0x1}; /* bit0 coupled, 1 ring, 2 sun */
+    /* bit0 coupled, 1 ring, 2 sun; in flash (in RAM it was the image's .data with its copy loop) */
+    static const uint8_t expect[MSG_CONFIG_COUNT] HAL_FLASH_CONST = {0x0, 0x2, 0x5, 0x1};
     uint8_t got = (uint8_t)((hal_in_get(HAL_IN_RING_COUPLED) ? 1u : 0u) |
                             (hal_in_get(HAL_IN_RING_LOCKED) ? 2u : 0u) |
                             (hal_in_get(HAL_IN_SUN_LOCKED) ? 4u : 0u));
-    return got == expect[config];
+    return got == hal_flash_read_u8(&expect[config]);
 #else
     (void)config;
     return true;
@@ -86,12 +86,17 @@ bool app_start(vcu_app_t *a, int8_t *status)
     }
     /* the VCU's drive-cycle clock restarts by itself (it is held at 0 while stopped); SOC and
      * calibration carry on */
-    a->last_rx_ms = a->now_ms;
-    a->last_io_ms = a->now_ms;
+    app_stamp(a, &a->last_rx_ms);
+    app_stamp(a, &a->last_io_ms);
     memset(&a->io, 0, sizeof a->io); /* no I/O set-point yet: 0 rpm, idle, off */
     a->run_state = MSG_RUN_RUNNING;
     *status = MSG_ACK_OK;
     return true;
+}
+
+__attribute__((noinline)) void app_stamp(vcu_app_t *a, uint32_t *t)
+{
+    *t = a->now_ms;
 }
 
 void app_stop(vcu_app_t *a)
@@ -100,7 +105,7 @@ void app_stop(vcu_app_t *a)
     a->faults = 0; /* STOP acknowledges every latched fault; active ones latch again */
 }
 
-static void fault_stop(vcu_app_t *a, uint16_t fault)
+__attribute__((noinline)) static void fault_stop(vcu_app_t *a, uint16_t fault)
 {
     a->faults |= fault;
     if (a->run_state == MSG_RUN_RUNNING)
@@ -142,6 +147,9 @@ static void read_sensors(vcu_app_t *a)
     /* in.ref_speed_mmps stays 0 (static storage, never written): the reference is the table */
 }
 
+FW_ASSERT(io_out_bits, MSG_IO_STARTER == MSG_OUT_STARTER && MSG_IO_RUN == MSG_OUT_IGNITION &&
+                           MSG_IO_DRIVE << 1 == MSG_OUT_DRIVE_ENABLE);
+
 /* Actuators: motor drive speed command and throttle as servo pulses (1-2 ms), converter PWM,
  * starter and ignition. Safe state: 0 rpm, throttle idle, converter off, starter off, ignition off.
  */
@@ -155,12 +163,9 @@ static void apply_outputs(vcu_app_t *a, bool safe)
         motor = a->io.motor_speed_cmd_rpm;
         throttle = a->io.throttle_permille;
         duty = a->io.gen_duty_permille;
-        if (a->io.flags & MSG_IO_STARTER)
-            flags |= MSG_OUT_STARTER;
-        if (a->io.flags & MSG_IO_RUN)
-            flags |= MSG_OUT_IGNITION;
-        if (a->io.flags & MSG_IO_DRIVE)
-            flags |= MSG_OUT_DRIVE_ENABLE;
+        /* starter and ignition are the same bits on both sides, drive one bit higher */
+        flags = (uint8_t)((a->io.flags & (MSG_IO_STARTER | MSG_IO_RUN)) |
+                          ((a->io.flags & MSG_IO_DRIVE) << 1));
     } else {
         motor = a->out.motor_speed_cmd_rpm > BOARD_MOTOR_CMD_MAX_RPM ? BOARD_MOTOR_CMD_MAX_RPM
                                                                      : a->out.motor_speed_cmd_rpm;
@@ -198,9 +203,13 @@ static void led_update(vcu_app_t *a)
 {
     uint8_t phase = (uint8_t)(a->steps % 100u);
     bool on;
-    if (a->faults)
-        on = (phase % 20u) < 10u;
-    else if (a->run_state == MSG_RUN_RUNNING)
+    if (a->faults) { /* on in the first half of every 200 ms: phase % 20 < 10, by subtraction
+                      * (the image's only 8-bit division otherwise: libgcc's __udivmodqi4) */
+        uint8_t p = phase;
+        while (p >= 20u)
+            p = (uint8_t)(p - 20u);
+        on = p < 10u;
+    } else if (a->run_state == MSG_RUN_RUNNING)
         on = true;
     else
         on = phase < 50u;
