@@ -48,10 +48,10 @@ def conformance():
     t("conformance: no output differs", max(f["conf_max_throttle"], f["conf_max_duty"], f["conf_max_ref_mps"]) == 0
       and f["conf_max_motor_rpm"] == 0 and f["conf_max_soc_ppm"] == 0, f)
 def step_cycles(mean_cycles):
-    # every step (cycle-exact, interrupts excluded: deterministic) within the measured worst + 26
-    # (1,724 in split, a generator-loop step, [boards] headroom; the budget is 2,000), and the mean
+    # every step (cycle-exact, interrupts excluded: deterministic) within [boards]' headroom
+    # target of 1,700 (1,683 measured in split, a generator-loop step; the budget is 2,000), and the mean
     # as a regression guard (measured + about 10 %)
-    t("control step: max %d <= 1750 AVR cycles (worst 1,724 measured; budget 2,000)" % f["step_cycles_max"], 0 < f["step_cycles_max"] <= 1750, f)
+    t("control step: max %d <= 1700 AVR cycles (worst 1,683 measured; budget 2,000)" % f["step_cycles_max"], 0 < f["step_cycles_max"] <= 1700, f)
     t("control step: mean %.0f <= %d AVR cycles" % (f["step_cycles_mean"], mean_cycles), f["step_cycles_mean"] <= mean_cycles, f)
 $code
 PYEOF

@@ -185,9 +185,9 @@ t("telemetry clean (no CRC errors, no gaps, none dropped)", f["crc_errors"] == 0
 t("no fault, no I2C error", f["faults_seen"] == 0 and f["vcu_i2c_errors"] == 0, f)
 t("conformance: every step bit-exact (%d/%d)" % (f["conf_bitexact"], f["conf_steps"]),
   f["conf_discrete_mismatch"] == 0 and f["conf_bitexact"] == f["conf_steps"] > 0, f)
-# every step within the measured worst + 20 (split 1,738, a generator-loop step; series 1,717,
-# parallel 1,643, electric 1,641; [boards] headroom; the budget is 2,000)
-t("control step within 1,758 AVR cycles in every step (max %d; budget 2,000)" % f["step_cycles_max"], 0 < f["step_cycles_max"] <= 1758, f)
+# every step within [boards]' headroom target of 1,700 AVR cycles (measured: split 1,699, a
+# generator-loop step; series 1,676; the budget is 2,000)
+t("control step within 1,700 AVR cycles in every step (max %d; budget 2,000)" % f["step_cycles_max"], 0 < f["step_cycles_max"] <= 1700, f)
 $2
 PYEOF
 }
