@@ -8,19 +8,16 @@
  *   came (0 when none did). Exit 0 when the run went to its end (the replies are the script's to
  *   judge), 1 when the simulated core stopped, 2 on bad arguments. tests/cli/boards_cmds.sh runs
  *   it. */
-#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
-#include "sim_avr.h"
-#include "sim_elf.h"
-#include "avr_uart.h"
+#include "tests/boards/vcu_sim.h"
 
 #include "common/link/frame.h"
 #include "common/link/msg_serial.h"
 
-#define F_HZ 16000000UL
+#define F_HZ VCU_SIM_F_HZ
 #define MAX_CMDS 96
 
 typedef struct {
@@ -29,11 +26,10 @@ typedef struct {
     int replies;
 } vcu_uart_t;
 
-static void on_uart_out(struct avr_irq_t *irq, uint32_t value, void *param)
+static void on_uart_out(void *param, uint8_t byte)
 {
-    (void)irq;
     vcu_uart_t *u = param;
-    frame_decoder_push(&u->dec, (uint8_t)value);
+    frame_decoder_push(&u->dec, byte);
     frame_t f;
     while (frame_decoder_poll(&u->dec, &f)) {
         msg_ack_t a;
@@ -54,16 +50,6 @@ static void on_uart_out(struct avr_irq_t *irq, uint32_t value, void *param)
         else
             printf("OTHER %02x %u\n", f.id, f.len);
     }
-}
-
-static void quiet(avr_t *avr, const int level, const char *fmt, va_list ap)
-{
-    (void)avr, (void)level, (void)fmt, (void)ap;
-}
-
-static void no_sleep(avr_t *avr, avr_cycle_count_t how_long)
-{
-    (void)avr, (void)how_long;
 }
 
 typedef struct {
@@ -112,32 +98,17 @@ int main(int argc, char **argv)
     for (int i = 0; i < n; i++)
         if (parse_cmd(argv[i + 2], i + 1, &cmds[i]) != 0)
             return 2;
-    avr_global_logger_set(quiet);
-    elf_firmware_t fw;
-    memset(&fw, 0, sizeof fw);
-    if (elf_read_firmware(argv[1], &fw) != 0)
-        return fprintf(stderr, "cmd_acks: cannot read %s\n", argv[1]), 2;
-    avr_t *avr = avr_make_mcu_by_name("atmega328p");
-    if (!avr)
-        return 2;
-    avr_init(avr);
-    avr->frequency = F_HZ;
-    avr->vcc = avr->avcc = avr->aref = 5000;
-    avr_load_firmware(avr, &fw);
-    avr->sleep = no_sleep;
-    uint32_t flags = 0;
-    avr_ioctl(avr, AVR_IOCTL_UART_SET_FLAGS('0'), &flags);
-    avr_irq_t *rx = avr_io_getirq(avr, AVR_IOCTL_UART_GETIRQ('0'), UART_IRQ_INPUT);
-    avr_irq_t *tx = avr_io_getirq(avr, AVR_IOCTL_UART_GETIRQ('0'), UART_IRQ_OUTPUT);
-    if (!rx || !tx)
-        return fprintf(stderr, "cmd_acks: no UART IRQ\n"), 2;
     static vcu_uart_t u;
     frame_decoder_init(&u.dec);
-    avr_irq_register_notify(tx, on_uart_out, &u);
+    avr_irq_t *rx = NULL;
+    avr_t *avr = vcu_sim_load("cmd_acks", argv[1], &rx, on_uart_out, &u);
+    if (!avr)
+        return 2;
     /* A HELLO's INFO (13 B) or a PARAM_GET's PARAM_VALUE (12 B) does not fit the VCU's 64 B
      * transmit ring beside a telemetry frame (53 B) still in it: the VCU drops it (its sequence
-     * number shows the gap, docs/protocol-serial.md). Those two change nothing, so one without its
-     * reply 20 ms later is sent again (at most 4 times); every other command once. */
+     * number counts only the frames queued, so no gap shows; docs/firmware.md). Those two change
+     * nothing, so one without its reply 20 ms later is sent again (at most 4 times); every other
+     * command once. */
     const avr_cycle_count_t gap = F_HZ / 50;
     avr_cycle_count_t next_at = F_HZ / 10;
     int sent = 0, tries = 0, replies_before = 0;
@@ -154,11 +125,7 @@ int main(int argc, char **argv)
             if (sent == n)
                 break;
             replies_before = u.replies;
-            uint8_t buf[FRAME_MAX_BYTES];
-            size_t len = frame_encode(buf, sizeof buf, cmds[sent].id, (uint8_t)sent,
-                                      cmds[sent].payload, cmds[sent].len);
-            for (size_t i = 0; i < len; i++)
-                avr_raise_irq(rx, buf[i]);
+            vcu_sim_send(rx, cmds[sent].id, (uint8_t)sent, cmds[sent].payload, cmds[sent].len);
             sent++;
             next_at = avr->cycle + gap;
         }

@@ -9,20 +9,17 @@
  *   (the first telemetry after the reset) and "cause 0xNN" at the end; exit 0 when the run went as
  *   planned (the parameter acknowledged, the WDT ISR ran before the one reset, telemetry on both
  *   sides of it). tests/cli/boards_wdt.sh runs it. */
-#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
-#include "sim_avr.h"
-#include "sim_elf.h"
-#include "avr_uart.h"
+#include "tests/boards/vcu_sim.h"
 
 #include "common/link/frame.h"
 #include "common/link/msg_serial.h"
 
 #define MCUSR_ADDR 0x54
-#define F_HZ 16000000UL
+#define F_HZ VCU_SIM_F_HZ
 #define PARAM_SOC_INIT_PERMILLE 15 /* common/hev/settings.h SET_SOC_INIT_PERMILLE */
 
 /* what the VCU sent: frames decoded as they come, the last telemetry and the ACK of PARAM_SET */
@@ -34,11 +31,10 @@ typedef struct {
     msg_telemetry_t before, after;
 } vcu_uart_t;
 
-static void on_uart_out(struct avr_irq_t *irq, uint32_t value, void *param)
+static void on_uart_out(void *param, uint8_t byte)
 {
-    (void)irq;
     vcu_uart_t *u = param;
-    frame_decoder_push(&u->dec, (uint8_t)value);
+    frame_decoder_push(&u->dec, byte);
     frame_t f;
     while (frame_decoder_poll(&u->dec, &f)) {
         msg_telemetry_t t;
@@ -52,24 +48,6 @@ static void on_uart_out(struct avr_irq_t *irq, uint32_t value, void *param)
                 u->after = t;
         }
     }
-}
-
-static void send_frame(avr_irq_t *rx, uint8_t id, const uint8_t *p, uint8_t len)
-{
-    uint8_t buf[FRAME_MAX_BYTES];
-    size_t n = frame_encode(buf, sizeof buf, id, 0, p, len);
-    for (size_t i = 0; i < n; i++)
-        avr_raise_irq(rx, buf[i]);
-}
-
-static void quiet(avr_t *avr, const int level, const char *fmt, va_list ap)
-{
-    (void)avr, (void)level, (void)fmt, (void)ap;
-}
-
-static void no_sleep(avr_t *avr, avr_cycle_count_t how_long)
-{
-    (void)avr, (void)how_long;
 }
 
 int main(int argc, char **argv)
@@ -89,28 +67,12 @@ int main(int argc, char **argv)
                        "(0x100..0x8ff), SOC_PERMILLE 0..1000\n",
                        argv[0]),
                2;
-    avr_global_logger_set(quiet);
-    elf_firmware_t fw;
-    memset(&fw, 0, sizeof fw);
-    if (elf_read_firmware(argv[1], &fw) != 0)
-        return fprintf(stderr, "cannot read %s\n", argv[1]), 2;
-    avr_t *avr = avr_make_mcu_by_name("atmega328p");
-    if (!avr)
-        return 2;
-    avr_init(avr);
-    avr->frequency = F_HZ;
-    avr->vcc = avr->avcc = avr->aref = 5000;
-    avr_load_firmware(avr, &fw);
-    avr->sleep = no_sleep;
-    uint32_t flags = 0;
-    avr_ioctl(avr, AVR_IOCTL_UART_SET_FLAGS('0'), &flags);
-    avr_irq_t *rx = avr_io_getirq(avr, AVR_IOCTL_UART_GETIRQ('0'), UART_IRQ_INPUT);
-    avr_irq_t *tx = avr_io_getirq(avr, AVR_IOCTL_UART_GETIRQ('0'), UART_IRQ_OUTPUT);
-    if (!rx || !tx)
-        return fprintf(stderr, "no UART IRQ\n"), 2;
     static vcu_uart_t u;
     frame_decoder_init(&u.dec);
-    avr_irq_register_notify(tx, on_uart_out, &u);
+    avr_irq_t *rx = NULL;
+    avr_t *avr = vcu_sim_load("wdt_behind_bootloader", argv[1], &rx, on_uart_out, &u);
+    if (!avr)
+        return 2;
     /* the parameter at 0.1 s; the hang 0.9 s later, after the 50 stopped steps (0.5 s) of the
      * current-offset calibration, so that the offset is part of what the reset must keep */
     const avr_cycle_count_t param_at = F_HZ / 10, hang_at = F_HZ, end_at = F_HZ * 2;
@@ -121,12 +83,12 @@ int main(int argc, char **argv)
         if (!param_sent && avr->cycle >= param_at) {
             uint8_t p[MSG_PARAM_LEN];
             msg_param_t prm = {PARAM_SOC_INIT_PERMILLE, (int32_t)soc_permille};
-            send_frame(rx, MSG_PARAM_SET, p, msg_pack_param(p, &prm));
+            vcu_sim_send(rx, MSG_PARAM_SET, 0, p, msg_pack_param(p, &prm));
             param_sent = 1;
         }
         if (!hung && avr->cycle >= hang_at) {
             uint8_t p[1] = {0xA5};
-            send_frame(rx, MSG_TEST_HANG, p, 1);
+            vcu_sim_send(rx, MSG_TEST_HANG, 0, p, 1);
             hung = 1;
         }
         int st = avr_run(avr);

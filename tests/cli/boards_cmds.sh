@@ -6,16 +6,7 @@
 set -u
 . "$(dirname "$0")/lib/common.sh"
 B=${HEVLAB_BUILD:-build}
-ELF="$B/avr/vcu.elf"
-if [ ! -f "$ELF" ]; then
-  no "firmware image exists ($ELF: run make firmware)"
-  exit 1
-fi
-if ! cc -std=c99 -O2 -Wall -Wextra -Werror -D_DEFAULT_SOURCE -I. $(pkg-config --cflags simavr) -o "$T/acks" \
-  tests/boards/cmd_acks.c common/link/frame.c common/link/msg_serial.c common/base/crc.c $(pkg-config --libs simavr) -lelf; then
-  no "tests/boards/cmd_acks.c builds"
-  exit 1
-fi
+vcu_sim_prog acks tests/boards/cmd_acks.c
 
 # command (id:payload hex), then the reply expected ("-": none); the boot INFO comes first
 cat >"$T/script" <<'END'

@@ -3,16 +3,7 @@
 set -u
 . "$(dirname "$0")/lib/common.sh"
 B=${HEVLAB_BUILD:-build}
-ELF="$B/avr/vcu.elf"
-if [ ! -f "$ELF" ]; then
-  no "firmware image exists ($ELF: run make firmware)"
-  exit 1
-fi
-if ! cc -std=c99 -O2 -Wall -Wextra -Werror -D_DEFAULT_SOURCE -I. $(pkg-config --cflags simavr) -o "$T/wdt" \
-  tests/boards/wdt_behind_bootloader.c common/link/frame.c common/link/msg_serial.c common/base/crc.c $(pkg-config --libs simavr) -lelf; then
-  no "tests/boards/wdt_behind_bootloader.c builds"
-  exit 1
-fi
+vcu_sim_prog wdt tests/boards/wdt_behind_bootloader.c
 vec=$(avr-nm "$ELF" | awk '$3 == "__vector_6" { print "0x" $1 }')
 cause=$(avr-nm "$ELF" | awk '$3 == "hal_wdt_mcusr" { print "0x" substr($1, 4) }')
 [ -n "$vec" ] && [ -n "$cause" ] && ok "the image has WDT_vect and hal_wdt_mcusr" || no "the image has WDT_vect and hal_wdt_mcusr ($vec, $cause)"

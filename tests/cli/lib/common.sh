@@ -66,3 +66,20 @@ soc_kept() {
     ok "$1: the coulomb counter continues from it after the reset ($after ppm, not the default 600,000)" ||
     no "$1: the coulomb counter continues from it after the reset (${after:-none} ppm, before ${before:-none})"
 }
+
+# vcu_sim_prog OUT SOURCE: a tests/boards program that runs the VCU image in simavr
+# (tests/boards/vcu_sim.c and the frame/message code it decodes with), built into $T/OUT; then
+# "$ELF" must exist (B is the build directory). Prints "not ok" and exits on either failure.
+vcu_sim_prog() {
+  ELF="$B/avr/vcu.elf"
+  if [ ! -f "$ELF" ]; then
+    no "firmware image exists ($ELF: run make firmware)"
+    exit 1
+  fi
+  if ! cc -std=c99 -O2 -Wall -Wextra -Werror -D_DEFAULT_SOURCE -I. $(pkg-config --cflags simavr) -o "$T/$1" \
+    "$2" tests/boards/vcu_sim.c common/link/frame.c common/link/msg_serial.c common/base/crc.c \
+    $(pkg-config --libs simavr) -lelf; then
+    no "$2 builds"
+    exit 1
+  fi
+}
