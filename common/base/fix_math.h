@@ -265,26 +265,11 @@ static inline int32_t fix_round_i32(float x)
 /* x >> 4 (arithmetic, as gcc shifts a negative int32 on every target): avr-gcc -Os shifts by a
  * constant in a loop of one-bit shifts (about 29 cycles for 4 bits), this is the four unrolled
  * (16). */
+#define FIX_ASR1_I32_ASM "asr  %D0\n\tror  %C0\n\tror  %B0\n\tror  %A0\n\t" /* x >>= 1 */
 static inline FIX_ALWAYS_INLINE int32_t fix_asr4_i32(int32_t x)
 {
 #if defined(__AVR__)
-    __asm__("asr  %D0\n\t"
-            "ror  %C0\n\t"
-            "ror  %B0\n\t"
-            "ror  %A0\n\t"
-            "asr  %D0\n\t"
-            "ror  %C0\n\t"
-            "ror  %B0\n\t"
-            "ror  %A0\n\t"
-            "asr  %D0\n\t"
-            "ror  %C0\n\t"
-            "ror  %B0\n\t"
-            "ror  %A0\n\t"
-            "asr  %D0\n\t"
-            "ror  %C0\n\t"
-            "ror  %B0\n\t"
-            "ror  %A0"
-            : "+r"(x));
+    __asm__(FIX_ASR1_I32_ASM FIX_ASR1_I32_ASM FIX_ASR1_I32_ASM FIX_ASR1_I32_ASM : "+r"(x));
     return x;
 #else
     return x >> 4;

@@ -178,17 +178,16 @@ core_err_t vcu_init(vcu_state_t *s, const vcu_coef_t *p, int32_t soc0_ppm, int32
 {
     if (!s || !p)
         return CORE_ERR_NULL;
-    s->soc_from_ocv = soc0_ppm < 0;
-    s->cal_voltage_sum_mv = 0;
-    if (soc0_ppm < 0)
+    bool from_ocv = soc0_ppm < 0;
+    if (from_ocv)
         soc0_ppm = ocv_table_soc_ppm(&p->ocv, rested_pack_mv);
     core_err_t err = soc_counter_init(&s->soc, &p->soc, soc0_ppm);
     if (err != CORE_OK)
         return err;
     /* every field before the counter's to 0 / false / VCU_ENGINE_OFF in one memset (the clock,
      * the period's split, the reference's segment and prefetch, the engine's state and throttle,
-     * the checks' timers; the rest is set below): 39 stores of a zero byte otherwise */
-    bool from_ocv = s->soc_from_ocv;
+     * the calibration's sum, the checks' timers; the rest is set below): 39 stores of a zero byte
+     * otherwise */
     memset(s, 0, offsetof(vcu_state_t, soc));
     s->soc_from_ocv = from_ocv;
     s->soc_ppm = s->soc.soc_ppm; /* no remainder yet */

@@ -154,6 +154,8 @@ typedef struct {
     uint16_t flags;                   /* VCU_FLAG_* */
 } vcu_outputs_t;
 
+/* The step's state. vcu_init() zeroes every field before soc in one memset: a new field there
+ * starts at 0 / false; one that needs another start value is set in vcu_init() after it. */
 typedef struct {
     uint32_t time_ms;      /* drive-cycle clock: advances while run, restarts at 0 when stopped */
     uint16_t time_frac_us; /* sub-millisecond remainder */
