@@ -5,7 +5,9 @@
 #include <stdint.h>
 
 void hal_nv_read(uint16_t addr, uint8_t *buf, uint16_t n);
-/* Writes only the bytes that differ (EEPROM wear); blocks about 3.4 ms per changed byte. */
+uint8_t hal_nv_read_u8(uint16_t addr);
+/* Writes only the bytes that differ (EEPROM wear); blocks about 3.4 ms per changed byte, the last
+ * one included. */
 void hal_nv_write(uint16_t addr, const uint8_t *buf, uint16_t n);
 
 #endif

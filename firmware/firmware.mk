@@ -12,10 +12,11 @@ FW_BOARD   ?= uno
 FW_ROLES   := speed vcu
 FW_OPT     := -flto -mcall-prologues -fno-inline-small-functions -fno-split-wide-types -fno-move-loop-invariants \
               -fconserve-stack -fno-gcse -fno-tree-pre -mstrict-X
-FW_CFLAGS   = $(AVR_CFLAGS) $(FW_OPT) -DVCU_TABLE_REFERENCE_ONLY=1 -DSOC_COUNTER_SHORT_DIVISION_ONLY=1
+FW_CFLAGS   = $(AVR_CFLAGS) $(FW_OPT) -DVCU_TABLE_REFERENCE_ONLY=1 -DSOC_COUNTER_SHORT_DIVISION_ONLY=1 \
+              -DCYCLE_CODE_EXTERNAL_READ=1
 FW_LDFLAGS := -mmcu=$(AVR_MCU) -Os $(FW_OPT) -Wl,--gc-sections -Wl,--relax
 FWB        := $(AVRB)/fw
-FW_UDDS_GEN := $(FWB)/gen/udds_code.c
+FW_UDDS_GEN := $(FWB)/gen/udds_image.c
 FW_COEF_GEN := $(FWB)/gen/vcu_coef_image.c
 FW_COEF_TOOL := $(FWB)/tools/vcu_coef_image
 FW_COMMON_LIB := $(FWB)/libcommon.a
@@ -30,7 +31,7 @@ FW_VCU_OBJ   = $(patsubst %.c,$(FWB)/%.o,$(wildcard firmware/vcu/*.c)) $(FW_UDDS
                $(FW_VCU_HAL:%=$(FWB)/boards/$(FW_BOARD)/%.o)
 
 .PHONY: firmware flash
-firmware: $(FW_ROLES:%=$(AVRB)/%.elf) $(FW_ROLES:%=$(AVRB)/%.hex)
+firmware: $(FW_ROLES:%=$(AVRB)/%.elf) $(FW_ROLES:%=$(AVRB)/%.hex) $(AVRB)/vcu.eep
 
 $(FWB)/common/%.o: common/%.c
 	$(MSG) AVRCC $<
@@ -55,14 +56,20 @@ $(FW_COMMON_LIB): $(FW_COMMON_OBJ)
 	$(MSG) AR $@
 	$(Q)rm -f $@ && avr-gcc-ar rcs $@ $^
 
-# The UDDS in flash: generated from data/cycles/udds.csv by a host build tool (not for hand edits).
-# Samples are whole 0.1 mph steps (0..567) in the Rice code of their second differences of
-# common/vehicle/cycle_code (766 B; 1,713 B 10-bit packed, 2,740 B as 16-bit words).
+# The VCU's EEPROM image (vcu.elf's .eeprom section, vcu.eep): the UDDS as its default drive cycle,
+# generated from data/cycles/udds.csv by a host build tool (not for hand edits). Samples are whole
+# 0.1 mph steps (0..567) in the Rice code of their second differences of common/vehicle/cycle_code
+# (766 B; 1,713 B 10-bit packed, 2,740 B as 16-bit words) behind the 8 B header of
+# common/vehicle/cycle_image. The Uno's optiboot cannot write the EEPROM: over USB the image goes
+# in through the firmware (make flash runs hevlab hev monitor --load-cycle after avrdude).
 FW_PACK_TOOL := $(FWB)/tools/cycle_pack
-$(FW_PACK_TOOL): firmware/tools/cycle_pack.c firmware/tools/cycle_pack_read.c firmware/tools/cycle_pack_read.h common/vehicle/cycle_code.c common/vehicle/cycle_code.h common/base/rom.h firmware/firmware.mk
+FW_PACK_SRC := firmware/tools/cycle_pack.c firmware/tools/cycle_pack_read.c common/vehicle/cycle_code.c \
+               common/vehicle/cycle_image.c common/base/crc.c
+$(FW_PACK_TOOL): $(FW_PACK_SRC) firmware/tools/cycle_pack_read.h common/vehicle/cycle_code.h \
+                 common/vehicle/cycle_image.h common/base/rom.h firmware/vcu/nv_layout.h firmware/firmware.mk
 	$(MSG) HOSTCC $@
 	@mkdir -p $(@D)
-	$(Q)$(CC) -std=c99 -O2 -Wall -Wextra -Werror -I. -o $@ firmware/tools/cycle_pack.c firmware/tools/cycle_pack_read.c common/vehicle/cycle_code.c -lm
+	$(Q)$(CC) -std=c99 -O2 -Wall -Wextra -Werror -I. -o $@ $(FW_PACK_SRC) -lm
 
 $(FW_UDDS_GEN): data/cycles/udds.csv $(FW_PACK_TOOL)
 	$(MSG) GEN $@
@@ -108,6 +115,11 @@ $(AVRB)/test_arith.elf: $(FWB)/tests/avr/arith_main.o $(FWB)/tests/avr/arith_cas
 $(AVRB)/%.hex: $(AVRB)/%.elf
 	$(MSG) HEX $@
 	$(Q)avr-objcopy -O ihex -R .eeprom $< $@
+
+# the EEPROM image for an ISP programmer (avrdude -U eeprom:w:vcu.eep:i)
+$(AVRB)/%.eep: $(AVRB)/%.elf
+	$(MSG) EEP $@
+	$(Q)avr-objcopy -O ihex -j .eeprom --change-section-lma .eeprom=0 $< $@
 
 # make flash BOARD=vcu|speed PORT=/dev/ttyACM0; make flash-all PORT_VCU=... PORT_SPEED=... (speed
 # board first, then the VCU). firmware/flash.sh checks avrdude, the image, the port (exists, a

@@ -2,6 +2,8 @@
  */
 #include "common/link/msg_serial.h"
 
+#include <string.h>
+
 #include "common/link/msg_wire.h"
 
 uint8_t msg_pack_telemetry(uint8_t *p, const msg_telemetry_t *m)
@@ -119,6 +121,24 @@ bool msg_unpack_param(const uint8_t *p, uint8_t len, msg_param_t *m)
         return false;
     m->param_id = p[0];
     m->value = wire_get_i32(p + 1);
+    return true;
+}
+
+uint8_t msg_pack_cycle_write(uint8_t *p, const msg_cycle_write_t *m)
+{
+    uint8_t n = m->n > MSG_CYCLE_CHUNK_MAX ? MSG_CYCLE_CHUNK_MAX : m->n;
+    wire_put_u16(p, m->offset);
+    memcpy(p + 2, m->data, n);
+    return (uint8_t)(2u + n);
+}
+
+bool msg_unpack_cycle_write(const uint8_t *p, uint8_t len, msg_cycle_write_t *m)
+{
+    if (len < MSG_CYCLE_WRITE_MIN_LEN || len > 2u + MSG_CYCLE_CHUNK_MAX)
+        return false;
+    m->offset = wire_get_u16(p);
+    m->n = (uint8_t)(len - 2u);
+    memcpy(m->data, p + 2, m->n);
     return true;
 }
 

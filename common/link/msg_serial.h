@@ -30,6 +30,7 @@
 #define MSG_PARAM_DEFAULTS MSG_ID(0, 13) /* empty: restores defaults (RAM) */
 #define MSG_IO_SETPOINT MSG_ID(0, 14)    /* msg_io_setpoint_t (I/O mode only) */
 #define MSG_HELLO MSG_ID(0, 15)          /* empty: asks for MSG_INFO */
+#define MSG_CYCLE_WRITE MSG_ID(0, 16)    /* msg_cycle_write_t: bytes of the drive-cycle image */
 #define MSG_TEST_HANG MSG_ID(0, 30) /* msg_u8_t key 0xA5: the main loop stops (watchdog test) */
 
 /* VCU -> PC */
@@ -78,6 +79,7 @@ typedef enum {
 #define MSG_FAULT_PACK_VOLTAGE 0x0020u /* pack voltage outside its window */
 #define MSG_FAULT_OVERRUN 0x0040u      /* control step missed its 10 ms tick */
 #define MSG_FAULT_SETTINGS 0x0080u     /* EEPROM settings invalid at boot: defaults in use */
+#define MSG_FAULT_NO_CYCLE 0x0100u     /* drive-cycle mode started with no valid cycle in EEPROM */
 
 typedef struct {
     uint8_t value;
@@ -105,6 +107,19 @@ typedef struct {
     int32_t value; /* scaled integer, scale per parameter (common/hev/settings.h) */
 } msg_param_t;
 #define MSG_PARAM_LEN 5u
+
+/* Up to MSG_CYCLE_CHUNK_MAX bytes of the drive-cycle image (common/vehicle/cycle_image.h) at
+ * offset into the VCU's cycle area; idle only. The ACK of a write that covers the header's first
+ * byte (offset 0) is MSG_ACK_OK only when the stored image is then whole (header and CRC), else
+ * MSG_ACK_BAD_VALUE; a PC writes the code first and the header last. 16 bytes: a whole frame fits
+ * the VCU's 32-byte receive ring. */
+#define MSG_CYCLE_CHUNK_MAX 16u
+typedef struct {
+    uint16_t offset; /* byte of the cycle area */
+    uint8_t n;       /* 1 .. MSG_CYCLE_CHUNK_MAX */
+    uint8_t data[MSG_CYCLE_CHUNK_MAX];
+} msg_cycle_write_t;
+#define MSG_CYCLE_WRITE_MIN_LEN 3u /* offset and one byte */
 
 #define MSG_IO_STARTER 0x01u /* starter motor on */
 #define MSG_IO_RUN 0x02u     /* ignition enabled (0 = engine kill) */
@@ -198,6 +213,8 @@ uint8_t msg_pack_telem_rate(uint8_t *p, const msg_telem_rate_t *m);
 bool msg_unpack_telem_rate(const uint8_t *p, uint8_t len, msg_telem_rate_t *m);
 uint8_t msg_pack_param(uint8_t *p, const msg_param_t *m);
 bool msg_unpack_param(const uint8_t *p, uint8_t len, msg_param_t *m);
+uint8_t msg_pack_cycle_write(uint8_t *p, const msg_cycle_write_t *m);
+bool msg_unpack_cycle_write(const uint8_t *p, uint8_t len, msg_cycle_write_t *m);
 uint8_t msg_pack_io_setpoint(uint8_t *p, const msg_io_setpoint_t *m);
 bool msg_unpack_io_setpoint(const uint8_t *p, uint8_t len, msg_io_setpoint_t *m);
 uint8_t msg_pack_ack(uint8_t *p, const msg_ack_t *m);

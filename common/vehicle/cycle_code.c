@@ -4,6 +4,10 @@
 
 #include "common/base/rom.h"
 
+#if !CYCLE_CODE_EXTERNAL_READ
+#define cycle_code_read_u8 rom_read_u8
+#endif
+
 #define CC_EMPTY 0x80u /* bits with only the marker left */
 
 typedef struct {
@@ -89,7 +93,7 @@ static void cc_next(cycle_code_t *c)
     for (;;) {
         uint8_t bit;
         if (bits == CC_EMPTY) {
-            uint8_t b = rom_read_u8(next++);
+            uint8_t b = cycle_code_read_u8(next++);
             bit = b >> 7;
             bits = (uint8_t)(b << 1 | 1u);
         } else {

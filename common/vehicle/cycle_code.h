@@ -1,6 +1,8 @@
 /* Drive-cycle trace code: 1 Hz samples of 0..1023 (the firmware's UDDS in 0.1 mph) as a Rice code
- * of their second differences, decoded forward by a cursor. The firmware keeps the code in flash
- * (read with rom_read_u8()); the FIL replay decodes the same bytes from the ELF with this code. */
+ * of their second differences, decoded forward by a cursor. The code is read with rom_read_u8()
+ * (flash on the AVR), or, built with CYCLE_CODE_EXTERNAL_READ=1, with the user's
+ * cycle_code_read_u8() (the VCU firmware: its EEPROM, firmware/vcu/cycle_nv.c); the FIL replay
+ * decodes the same bytes from the ELF with this code. */
 #ifndef CYCLE_CODE_H
 #define CYCLE_CODE_H
 
@@ -37,6 +39,11 @@ typedef struct {
     int16_t slope;       /* value - prev */
     uint8_t bits;        /* unread bits of the last byte loaded, MSB first, then a 1-bit */
 } cycle_code_t;
+
+#if CYCLE_CODE_EXTERNAL_READ
+/* The byte at p (the user's address space), defined by the user. */
+uint8_t cycle_code_read_u8(const uint8_t *p);
+#endif
 
 /* Encodes v[0..n) (n >= 2, each <= CYCLE_CODE_VALUE_MAX, |d2| within CYCLE_CODE_D2_MIN..MAX) into
  * out[0..cap); *len = bytes written. CORE_ERR_RANGE with *bad = the first sample out of range;

@@ -12,13 +12,13 @@
 #include "common/hev/settings.h"
 #include "common/hev/vcu.h"
 #include "common/vehicle/cycle_code.h"
+#include "firmware/vcu/nv_layout.h"
 
 /* C99's static assertion (file scope): a negative array size when cond is false */
 #define FW_ASSERT(name, cond) typedef char fw_assert_##name[(cond) ? 1 : -1]
 
 #define FW_VERSION 0x0100u
 #define FW_ROLE_VCU 1u
-#define FW_NV_SETTINGS_ADDR 0u
 #define FW_SPEED_LINK_MAX_FAILS 5u /* 50 ms without a good speed block => fault */
 
 typedef struct {
@@ -41,8 +41,9 @@ typedef struct {
     vcu_state_t vcu;
     vcu_inputs_t in;
     vcu_outputs_t out;
-    vcu_ref_table_t ref_table; /* the UDDS in flash: the step's reference */
-    cycle_code_t udds_cursor;  /* its decoding cursor */
+    vcu_ref_table_t ref_table; /* the drive cycle in EEPROM: the step's reference */
+    cycle_code_t cycle_cursor; /* its decoding cursor */
+    bool cycle_ok;             /* the EEPROM holds a whole cycle image */
     frame_decoder_t rx;
     speed_link_t link;
     uint8_t tx_seq;
@@ -85,5 +86,7 @@ void app_stop(vcu_app_t *a);
 /* *t = a->now_ms (the dead-man time stamps: one out-of-line copy for the four places) */
 void app_stamp(vcu_app_t *a, uint32_t *t);
 void app_save_settings(vcu_app_t *a);
+/* The cycle in EEPROM as the reference (a->cycle_ok: whole); the cached segments dropped. */
+bool app_load_cycle(vcu_app_t *a);
 
 #endif

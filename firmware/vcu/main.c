@@ -6,7 +6,7 @@
 #include "firmware/vcu/app.h"
 #include "common/base/crc.h"
 #include "boards/uno/board.h"
-#include "firmware/vcu/cycle_pgm.h"
+#include "firmware/vcu/cycle_nv.h"
 #include "boards/hal_adc.h"
 #include "boards/hal_flash.h"
 #include "boards/hal_gpio.h"
@@ -46,6 +46,18 @@ core_err_t app_apply_settings(vcu_app_t *a)
     return CORE_OK;
 }
 
+FW_ASSERT(nv_layout, SETTINGS_IMAGE_BYTES <= FW_NV_CYCLE_ADDR);
+
+bool app_load_cycle(vcu_app_t *a)
+{
+    a->cycle_ok = cycle_nv_table(&a->ref_table, &a->cycle_cursor, VCU_SCALED_UDDS_MAX_MMPS) ==
+                  CORE_OK;
+    /* the cached segments are the old cycle's: the next stopped step enters the new first one */
+    a->vcu.ref_seg_valid = false;
+    a->vcu.ref_next_valid = false;
+    return a->cycle_ok;
+}
+
 void app_save_settings(vcu_app_t *a)
 {
     uint8_t img[SETTINGS_IMAGE_BYTES];
@@ -80,7 +92,9 @@ bool app_start(vcu_app_t *a, int8_t *status)
     }
     if (!jumpers_match((uint8_t)a->settings.value[SET_CONFIG]))
         a->faults |= MSG_FAULT_CONFIG;
-    if (a->faults & (MSG_FAULT_CONFIG | MSG_FAULT_SPEED_LINK)) {
+    if (a->mode == MSG_MODE_CYCLE && !a->cycle_ok)
+        a->faults |= MSG_FAULT_NO_CYCLE;
+    if (a->faults & (MSG_FAULT_CONFIG | MSG_FAULT_SPEED_LINK | MSG_FAULT_NO_CYCLE)) {
         *status = MSG_ACK_FAULT;
         return false;
     }
@@ -298,7 +312,7 @@ __attribute__((noinline)) static void control_tick(vcu_app_t *a, uint8_t missed)
         if (a->step_cycles > a->step_cycles_max)
             a->step_cycles_max = a->step_cycles;
         if (running && a->mode == MSG_MODE_CYCLE &&
-            a->vcu.time_ms >= cycle_pgm_udds_duration_ms()) /* the stored cycle's end */
+            a->vcu.time_ms >= (a->ref_table.count - 1u) * 1000u) /* the cycle's end (1 Hz) */
             a->run_state = MSG_RUN_DONE;
     }
     apply_outputs(a, safe);
@@ -337,7 +351,7 @@ __attribute__((noinline)) static void app_boot(vcu_app_t *a)
     uint8_t img[SETTINGS_IMAGE_BYTES];
     hal_nv_read(FW_NV_SETTINGS_ADDR, img, sizeof img);
     a->settings_status = settings_decode(&a->settings, img, sizeof img) == CORE_OK ? 0u : 1u;
-    cycle_pgm_udds_table(&a->ref_table, &a->udds_cursor, VCU_SCALED_UDDS_MAX_MMPS);
+    app_load_cycle(a);
     a->in.pack_voltage_mv = 7200;
     if (app_apply_settings(a) != CORE_OK) {
         settings_defaults(&a->settings);
@@ -373,7 +387,7 @@ int main(void)
             if (!a->hang)
                 hal_wdt_kick();
             /* the drive cycle's next sample decoded now, outside the step (once a second) */
-            cycle_code_ahead(&a->udds_cursor);
+            cycle_code_ahead(&a->cycle_cursor);
         }
         comms_poll(a);
         if (a->hang)

@@ -10,10 +10,11 @@
 #include "sim/avr/fil_core.h"
 #include "common/link/msg_trace.h"
 #include "common/hev/settings_vcu.h"
+#include "common/vehicle/cycle_image.h"
 
 #define FIL_MPS_PER_DECIMPH 0.044704f /* as firmware/tools/cycle_pack.c */
 
-/* Sample index in 0.1 mph through the cursor (as firmware/vcu/cycle_pgm.c). */
+/* Sample index in 0.1 mph through the cursor (as firmware/vcu/cycle_nv.c). */
 static uint16_t read_code_raw(void *ctx, uint32_t index)
 {
     return cycle_code_sample((cycle_code_t *)ctx, (uint16_t)index);
@@ -24,36 +25,47 @@ static float read_decoded(const void *ctx, uint32_t index)
     return (float)((const uint16_t *)ctx)[index] * FIL_MPS_PER_DECIMPH;
 }
 
+/* The drive cycle the VCU starts with: the image in vcu.elf's .eeprom section (fw_nv_image, which
+ * an ISP programmer or simavr's loader puts in the EEPROM), at the offset fw_nv_cycle_at. */
 static int load_cycle(fil_conform_t *c, const char *elf, char *err, size_t err_len)
 {
-    uint32_t addr, size, n_addr;
-    uint8_t nb[2];
-    if (fil_elf_symbol(elf, "fw_udds_code", &addr, &size) != 0 ||
-        fil_elf_symbol(elf, "fw_udds_samples", &n_addr, NULL) != 0 ||
-        fil_elf_read_flash(elf, n_addr, nb, 2) != 0) {
-        snprintf(err, (size_t)err_len, "vcu.elf: no fw_udds_code/fw_udds_samples");
+    uint32_t addr, size, at;
+    if (fil_elf_symbol(elf, "fw_nv_image", &addr, &size) != 0 ||
+        fil_elf_symbol(elf, "fw_nv_cycle_at", &at, NULL) != 0 ||
+        at + CYCLE_IMAGE_HEADER_BYTES > size) {
+        snprintf(err, (size_t)err_len, "vcu.elf: no drive-cycle image (fw_nv_image, fw_nv_cycle_at)");
         return -1;
     }
-    uint16_t n = (uint16_t)(nb[0] | nb[1] << 8);
-    /* every sample takes at least 3 bits: a table shorter than that is not this code */
-    if (n < 2 || size < ((uint32_t)n * 3u + 7u) / 8u || size > CYCLE_CODE_MAX_BYTES(n)) {
-        snprintf(err, (size_t)err_len, "vcu.elf: fw_udds_code is %u B for %u samples",
-                 (unsigned)size, (unsigned)n);
+    uint8_t *img = calloc(1, size);
+    cycle_image_header_t h;
+    if (!img || fil_elf_read_flash(elf, FIL_ELF_EEPROM_BASE + addr - 0x10000u, img, size) != 0) {
+        free(img);
+        snprintf(err, (size_t)err_len, "vcu.elf: cannot read the .eeprom section");
         return -1;
     }
+    const uint8_t *code = img + at + CYCLE_IMAGE_HEADER_BYTES;
+    if (cycle_image_header_read(img + at, size - at, &h) != CORE_OK ||
+        cycle_image_crc(img + at, code, h.code_bytes) != h.crc) {
+        free(img);
+        snprintf(err, (size_t)err_len, "vcu.elf: the drive-cycle image is not whole");
+        return -1;
+    }
+    uint16_t n = h.samples;
     /* zero bytes past the end: a corrupt table cannot read beyond the buffer (15 bits a sample) */
     c->cycle_code = calloc(1, CYCLE_CODE_MAX_BYTES(n));
     c->cycle_raw = calloc(n, sizeof *c->cycle_raw);
-    if (!c->cycle_code || !c->cycle_raw ||
-        fil_elf_read_flash(elf, addr, c->cycle_code, size) != 0) {
-        snprintf(err, (size_t)err_len, "vcu.elf: cannot read the cycle table");
+    if (!c->cycle_code || !c->cycle_raw) {
+        free(img);
+        snprintf(err, (size_t)err_len, "vcu.elf: out of memory for the cycle table");
         return -1;
     }
+    memcpy(c->cycle_code, code, h.code_bytes);
+    free(img);
     cycle_code_init(&c->cycle_cursor, c->cycle_code, n);
     for (uint16_t i = 0; i < n; i++) {
         c->cycle_raw[i] = cycle_code_sample(&c->cycle_cursor, i);
         if (c->cycle_raw[i] > CYCLE_CODE_VALUE_MAX) {
-            snprintf(err, (size_t)err_len, "vcu.elf: fw_udds_code: sample %u decodes to %d",
+            snprintf(err, (size_t)err_len, "vcu.elf: drive-cycle image: sample %u decodes to %d",
                      (unsigned)i, (int16_t)c->cycle_raw[i]);
             return -1;
         }
@@ -69,22 +81,15 @@ static int load_cycle(fil_conform_t *c, const char *elf, char *err, size_t err_l
         snprintf(err, (size_t)err_len, "vcu.elf: bad cycle table");
         return -1;
     }
-    /* the firmware scales by the maximum packed beside the table (fw_udds_max), not by reading
-     * every sample: it must be theirs */
+    /* the firmware scales by the maximum in the image's header, not by reading every sample: it
+     * must be theirs */
     uint16_t max_raw = 0;
     for (uint16_t i = 0; i < n; i++)
         max_raw = c->cycle_raw[i] > max_raw ? c->cycle_raw[i] : max_raw;
-    uint32_t m_addr;
-    uint8_t mb[2];
-    if (fil_elf_symbol(elf, "fw_udds_max", &m_addr, NULL) != 0 ||
-        fil_elf_read_flash(elf, m_addr, mb, 2) != 0) {
-        snprintf(err, (size_t)err_len, "vcu.elf: no fw_udds_max");
-        return -1;
-    }
-    if ((uint16_t)(mb[0] | mb[1] << 8) != max_raw) {
+    if (h.max_raw != max_raw) {
         snprintf(err, (size_t)err_len,
-                 "vcu.elf: fw_udds_max is %u, the largest of the %u samples is %u",
-                 (unsigned)(mb[0] | mb[1] << 8), (unsigned)n, (unsigned)max_raw);
+                 "vcu.elf: the cycle image's maximum is %u, the largest of the %u samples is %u",
+                 (unsigned)h.max_raw, (unsigned)n, (unsigned)max_raw);
         return -1;
     }
     return 0;

@@ -4,8 +4,9 @@
 #include "tests/fuzz/fuzz_util.h"
 
 /* Input: KIND, then a payload (at most FRAME_MAX_PAYLOAD bytes, as a frame carries).
- * Promises: an unpacker reads only its own length (the payload sits in a buffer of exactly that
- * size) and refuses any other; an accepted payload is the canonical encoding of what it decoded
+ * Promises: an unpacker reads only its own lengths (the payload sits in a buffer of exactly that
+ * size; one length for every message but MSG_CYCLE_WRITE's min..max) and refuses any other; an
+ * accepted payload is the canonical encoding of what it decoded
  * (pack gives the same bytes: no two payloads mean the same message, none is misread). Packing
  * arbitrary values writes exactly the message's length, and whatever of it the unpacker accepts
  * packs back to the same bytes. */
@@ -36,16 +37,18 @@ WRAP(io_setpoint, msg_io_setpoint_t)
 WRAP(ack, msg_ack_t)
 WRAP(info, msg_info_t)
 WRAP(u8, msg_u8_t)
-#define KIND(name, type, len)                                                                      \
+WRAP(cycle_write, msg_cycle_write_t)
+#define KIND(name, type, len) KIND_RANGE(name, type, len, len)
+#define KIND_RANGE(name, type, min, max)                                                           \
     {                                                                                              \
-        unpack_##name, pack_##name, sizeof(type), len                                              \
+        unpack_##name, pack_##name, sizeof(type), min, max                                         \
     }
 
 static const struct {
     unpack_fn unpack;
     pack_fn pack;
     size_t size;
-    uint8_t len;
+    uint8_t min_len, max_len;
 } kinds[] = {
     KIND(telemetry, msg_telemetry_t, MSG_TELEMETRY_LEN),
     KIND(soc_window, msg_soc_window_t, MSG_SOC_WINDOW_LEN),
@@ -56,6 +59,7 @@ static const struct {
     KIND(ack, msg_ack_t, MSG_ACK_LEN),
     KIND(info, msg_info_t, MSG_INFO_LEN),
     KIND(u8, msg_u8_t, MSG_U8_LEN),
+    KIND_RANGE(cycle_write, msg_cycle_write_t, MSG_CYCLE_WRITE_MIN_LEN, 2u + MSG_CYCLE_CHUNK_MAX),
 };
 #define KINDS (sizeof kinds / sizeof kinds[0])
 
@@ -75,7 +79,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     } m, m2;
     memset(&m, 0, sizeof m);
     bool ok = kinds[k].unpack(payload, (uint8_t)len, &m);
-    FUZZ_REQUIRE(!ok || len == kinds[k].len);
+    FUZZ_REQUIRE(!ok || (len >= kinds[k].min_len && len <= kinds[k].max_len));
     if (ok) {
         uint8_t again[FRAME_MAX_PAYLOAD];
         FUZZ_REQUIRE(kinds[k].pack(again, &m) == len);
@@ -87,13 +91,16 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     uint8_t wire[FRAME_MAX_PAYLOAD + 1];
     memset(wire, 0xEE, sizeof wire);
     uint8_t n = kinds[k].pack(wire, &m2);
-    FUZZ_REQUIRE(n == kinds[k].len && wire[n] == 0xEE);
+    /* a fixed length exactly; MSG_CYCLE_WRITE's offset and its (clipped) bytes */
+    FUZZ_REQUIRE(n <= kinds[k].max_len && wire[n] == 0xEE);
+    FUZZ_REQUIRE(kinds[k].min_len != kinds[k].max_len ? n >= 2u : n == kinds[k].min_len);
     memset(&m, 0, sizeof m);
     if (kinds[k].unpack(wire, n, &m)) {
         uint8_t again[FRAME_MAX_PAYLOAD];
         FUZZ_REQUIRE(kinds[k].pack(again, &m) == n && !memcmp(again, wire, n));
     }
-    FUZZ_REQUIRE(!kinds[k].unpack(wire, (uint8_t)(n - 1), &m)); /* a short payload is refused */
+    /* a payload shorter than the shortest is refused */
+    FUZZ_REQUIRE(!kinds[k].unpack(wire, (uint8_t)(kinds[k].min_len - 1u), &m));
     free(payload);
     return 0;
 }

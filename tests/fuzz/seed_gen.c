@@ -97,11 +97,13 @@ static void wire_seeds(void)
                             .gen_duty_permille = 500,
                             .flags = MSG_IO_RUN | MSG_IO_DRIVE};
     msg_u8_t mode = {.value = MSG_MODE_DRIVER};
+    msg_cycle_write_t chunk = {.offset = 8, .n = 5, .data = {0x12, 0x34, 0x56, 0x78, 0x9A}};
 
     /* msg_serial: KIND byte (the target's order) + payload */
     static const char *const kinds[] = {"telemetry",  "soc_window", "driver_speed",
                                         "telem_rate", "param",      "io_setpoint",
-                                        "ack",        "info",       "u8"};
+                                        "ack",        "info",       "u8",
+                                        "cycle_write"};
     for (size_t i = 0; i < sizeof kinds / sizeof kinds[0]; i++) {
         uint8_t m[1 + FRAME_MAX_PAYLOAD];
         uint8_t n = 0;
@@ -130,9 +132,12 @@ static void wire_seeds(void)
         case 7:
             n = msg_pack_info(m + 1, &info);
             break;
-        default:
+        case 8:
             m[1] = mode.value;
             n = MSG_U8_LEN;
+            break;
+        default:
+            n = msg_pack_cycle_write(m + 1, &chunk);
             break;
         }
         m[0] = (uint8_t)i;
