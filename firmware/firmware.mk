@@ -126,14 +126,21 @@ $(AVRB)/%.eep: $(AVRB)/%.elf
 # character device, not busy) and says when the board does not answer. FLASH_ATTEMPTS: avrdude's
 # sync attempts (about 5 s each on a silent port).
 FLASH_ATTEMPTS ?= 3
+# CYCLE: the drive cycle make flash BOARD=vcu loads into the VCU's EEPROM after avrdude (the Uno's
+# optiboot cannot write the EEPROM; hevlab hev monitor --load-cycle writes it through the firmware).
+CYCLE ?= udds
 FW_FLASH_ROLE := $(filter $(FW_ROLES),$(BOARD))
+FW_LOAD_CYCLE = $(HEVLAB) hev monitor --port "$(1)" --seconds 0 --load-cycle "$(CYCLE)" || \
+	{ echo "make flash: the VCU is flashed, but its drive cycle did not load (again: $(HEVLAB) hev monitor --port $(1) --seconds 0 --load-cycle $(CYCLE))" >&2; exit 1; }
 .PHONY: flash-all
-flash: $(if $(FW_FLASH_ROLE),$(AVRB)/$(FW_FLASH_ROLE).hex)
+flash: $(if $(FW_FLASH_ROLE),$(AVRB)/$(FW_FLASH_ROLE).hex) $(if $(filter vcu,$(FW_FLASH_ROLE)),$(HEVLAB))
 	@test -n "$(FW_FLASH_ROLE)" || { echo "make flash: BOARD=vcu|speed PORT=/dev/ttyACM0 (or make flash-all PORT_VCU=... PORT_SPEED=...)" >&2; exit 2; }
 	@sh firmware/flash.sh $(FW_FLASH_ROLE) "$(PORT)" $(AVRB)/$(FW_FLASH_ROLE).hex $(FLASH_ATTEMPTS)
+	@$(if $(filter vcu,$(FW_FLASH_ROLE)),$(call FW_LOAD_CYCLE,$(PORT)))
 
-flash-all: $(AVRB)/speed.hex $(AVRB)/vcu.hex
+flash-all: $(AVRB)/speed.hex $(AVRB)/vcu.hex $(HEVLAB)
 	@test -n "$(PORT_VCU)" -a -n "$(PORT_SPEED)" || { echo "make flash-all: PORT_VCU=/dev/ttyACM0 PORT_SPEED=/dev/ttyACM1 are required (one port per board)" >&2; exit 2; }
 	@test "$(PORT_VCU)" != "$(PORT_SPEED)" || { echo "make flash-all: PORT_VCU and PORT_SPEED are the same port ($(PORT_VCU))" >&2; exit 2; }
 	@sh firmware/flash.sh speed "$(PORT_SPEED)" $(AVRB)/speed.hex $(FLASH_ATTEMPTS)
 	@sh firmware/flash.sh vcu "$(PORT_VCU)" $(AVRB)/vcu.hex $(FLASH_ATTEMPTS)
+	@$(call FW_LOAD_CYCLE,$(PORT_VCU))

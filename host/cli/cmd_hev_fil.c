@@ -10,6 +10,8 @@
 
 #include "sim/avr/fil_harness.h"
 #include "host/cli/cli.h"
+#include "host/files/cycle_file.h"
+#include "host/hev/hev_cycle_load.h"
 #include "host/hev/hev_plots.h"
 #include "host/util/host_error.h"
 #include "host/hev/hev_session.h"
@@ -19,7 +21,7 @@
 int cmd_hev_fil(int argc, char **argv);
 
 static const char fil_help[] =
-    "usage: hevlab hev fil --config electric|series|parallel|split --cycle udds --out DIR\n"
+    "usage: hevlab hev fil --config electric|series|parallel|split --cycle NAME --out DIR\n"
     "                      [--seconds N] [--mode drive-cycle|driver|io] [--pty] [--soc0 F]\n"
     "                      [--soc-window LO,HI] [--cs-level F] [--build DIR] [--trace-hz F]\n"
     "                      [--no-conformance] [--no-plots] [--json] [--param ID=VALUE]...\n"
@@ -38,8 +40,11 @@ static const char fil_help[] =
     "memory,\n"
     "conformance) and the four plots.\n"
     "  --config C         powertrain (the gear-lock jumpers are set to match)\n"
-    "  --cycle udds       the cycle in the VCU's flash: UDDS scaled to 10 mph (the only one)\n"
-    "  --seconds N        simulated seconds after START (default: the whole cycle, 1369 s)\n"
+    "  --cycle NAME|FILE  the drive cycle, scaled to the car's 10 mph: udds is the one in vcu.elf's\n"
+    "                     EEPROM image; another built-in (hwfet us06 sc03 nycc la92 ftp75 wltc3b\n"
+    "                     nedc) or a 1 Hz CSV file is written into the EEPROM before the run, as\n"
+    "                     hev monitor --load-cycle writes it (it must fit the VCU's 896 B)\n"
+    "  --seconds N        simulated seconds after START (default: the whole cycle, 1369 s UDDS)\n"
     "  --mode M           drive-cycle (default), driver (dial on ADC2 turned along the cycle) or "
     "io\n"
     "                     (the host runs the strategy on telemetry; the board reads and applies)\n"
@@ -214,9 +219,28 @@ static int parse(int argc, char **argv, fil_opts_t *o, fil_config_t *c)
         return cli_usage_error("hev fil: --config '%s' is not electric, series, parallel or split",
                                o->config);
     c->config = (vcu_config_t)k;
-    if (!o->cycle || strcmp(o->cycle, "udds"))
-        return cli_usage_error(
-            "hev fil: --cycle udds is required (the VCU's flash holds the scaled UDDS only)");
+    if (!o->cycle)
+        return cli_usage_error("hev fil: --cycle NAME|FILE is required (udds: the one in vcu.elf)");
+    if (strcmp(o->cycle, "udds")) { /* another one: into the EEPROM as --load-cycle writes it */
+        static uint8_t img[HEV_CYCLE_IMAGE_MAX_BYTES];
+        cycle_data_t cd;
+        char err[600];
+        int bad = cycle_load(o->cycle, &cd, err, sizeof err) != 0;
+        if (!bad) {
+            double scale;
+            bad = hev_cycle_image(&cd, img, sizeof img, &c->cycle_image_bytes, &scale, err,
+                                  sizeof err);
+            if (!bad && scale < 1.0)
+                fprintf(stderr,
+                        "hev fil: --cycle %s: %zu B image, speeds in 0.1 mph x %.3f (to fit the "
+                        "code)\n",
+                        o->cycle, c->cycle_image_bytes, scale);
+            cycle_free(&cd);
+        }
+        if (bad)
+            return cli_usage_error("hev fil: --cycle: %s", err);
+        c->cycle_image = img;
+    }
     if (!o->out)
         return cli_usage_error("hev fil: --out DIR is required");
     if (settings_validate(&c->settings) != CORE_OK)

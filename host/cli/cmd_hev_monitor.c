@@ -10,6 +10,8 @@
 #include "host/util/host_error.h"
 #include "host/util/json_out.h"
 #include "host/link/serial_link.h"
+#include "host/files/cycle_file.h"
+#include "host/hev/hev_cycle_load.h"
 #include "common/hev/settings.h"
 
 int cmd_hev_monitor(int argc, char **argv);
@@ -32,6 +34,7 @@ static const char monitor_help[] =
     "commands: --stop --start --mode drive-cycle|driver|io --config "
     "electric|series|parallel|split\n"
     "          --soc-window LO,HI --driver-speed MPS --cycle udds --telem-ms N (0 = off)\n"
+    "          --load-cycle NAME|FILE   (a drive cycle into the VCU's EEPROM: see below)\n"
     "          --get ID --set ID=VALUE --save --defaults   (IDs: docs/protocol-serial.md)\n"
     "The port must be a terminal or pseudo-terminal; bytes it received before it was opened are\n"
     "discarded. The board is up at its INFO frame, or when its telemetry has been arriving for\n"
@@ -44,6 +47,13 @@ static const char monitor_help[] =
     "no answer within 1.5 s is sent again, 3 times in all. The statistics count the bytes the "
     "frame\n"
     "decoder dropped (noise).\n"
+    "--load-cycle: the VCU's drive-cycle mode runs the cycle in its EEPROM (vcu.elf holds the UDDS,\n"
+    "but the Uno's bootloader cannot write the EEPROM: make flash BOARD=vcu loads it this way).\n"
+    "NAME is a built-in cycle (udds hwfet us06 sc03 nycc la92 ftp75 wltc3b nedc) or a CSV file at\n"
+    "1 Hz from 0 s; speeds are kept in whole 0.1 mph and the run scales the cycle to the car's\n"
+    "10 mph. The image must fit the VCU's 896 B (the UDDS takes 774 B); the board must be stopped.\n"
+    "It is written in 16-byte pieces, header last (about 3 s); the board takes the cycle only\n"
+    "when the whole image's CRC is right.\n"
     "Exit status: 0 ok, 1 the board does not answer, refuses a command or the port fails,\n"
     "2 bad input (an option, a value out of range, a port that is not a serial port).\n";
 
@@ -159,6 +169,59 @@ static int param_get(serial_link_t *l, mon_t *m, const char *port, uint8_t pid)
            EXIT_FAILURE_RUN;
 }
 
+/* --load-cycle's image of the cycle NAME|FILE; 0, or an exit status (the message printed). */
+static int cycle_image_of(const char *name, uint8_t *img, size_t *len, double *scale,
+                          uint32_t *samples)
+{
+    cycle_data_t cd;
+    char err[600];
+    if (cycle_load(name, &cd, err, sizeof err) != 0)
+        return fprintf(stderr, "hevlab: hev monitor: --load-cycle: %s\n", err), EXIT_BAD_INPUT;
+    int rc = hev_cycle_image(&cd, img, HEV_CYCLE_IMAGE_MAX_BYTES, len, scale, err, sizeof err);
+    *samples = cd.count;
+    cycle_free(&cd);
+    if (rc != 0)
+        return fprintf(stderr, "hevlab: hev monitor: --load-cycle: %s\n", err), EXIT_BAD_INPUT;
+    return 0;
+}
+
+/* --load-cycle: the image of the cycle, then its upload; 0, or an exit status. */
+static int load_cycle(serial_link_t *l, mon_t *m, const char *port, const char *name)
+{
+    uint8_t img[HEV_CYCLE_IMAGE_MAX_BYTES];
+    size_t len = 0;
+    double scale = 1.0;
+    uint32_t samples = 0;
+    int rc = cycle_image_of(name, img, &len, &scale, &samples);
+    if (rc != 0)
+        return rc;
+    int writes = 0;
+    unsigned at = 0;
+    int st = hev_cycle_upload(l, img, len, MONITOR_TRY_MS, MONITOR_TRIES, on_frame, m, &writes,
+                              &at);
+    if (st == MSG_ACK_OK) {
+        fprintf(m->json ? stderr : stdout,
+                "--load-cycle %s: ok (%u samples, %zu B in %d writes, speeds in 0.1 mph x %.3f)\n",
+                name, (unsigned)samples, len, writes, scale);
+        return 0;
+    }
+    if (st == SERIAL_LINK_IO_ERROR)
+        fprintf(stderr, "hevlab: hev monitor: --load-cycle %s: %s: I/O error (%s)\n", name, port,
+                serial_link_io_error(l));
+    else if (st == SERIAL_LINK_TIMEOUT)
+        fprintf(stderr,
+                "hevlab: hev monitor: --load-cycle %s: no answer to the write at byte %u (sent %d "
+                "times, %d ms each)\n",
+                name, at, MONITOR_TRIES, MONITOR_TRY_MS);
+    else
+        fprintf(stderr,
+                "hevlab: hev monitor: --load-cycle %s: the write at byte %u refused (%d%s)\n", name,
+                at,
+                st, st == MSG_ACK_BAD_STATE ? ": the board is running; --stop first"
+                    : at == 0 && st == MSG_ACK_BAD_VALUE ? ": the stored image is not whole" : "");
+    return EXIT_FAILURE_RUN;
+}
+
 /* Runs one command word (and its value); returns 0, or an exit status. */
 static int run_command(serial_link_t *l, mon_t *m, const char *port, const char *a, const char *v,
                        int *used)
@@ -184,9 +247,13 @@ static int run_command(serial_link_t *l, mon_t *m, const char *port, const char 
         id = !strcmp(a, "--mode") ? MSG_SET_MODE : MSG_SET_CONFIG;
         p[0] = (uint8_t)k;
         len = 1;
+    } else if (!strcmp(a, "--load-cycle")) {
+        return load_cycle(l, m, port, v);
     } else if (!strcmp(a, "--cycle")) {
         if (strcmp(v, "udds"))
-            return cli_usage_error("hev monitor: --cycle udds (the only cycle in flash)");
+            return cli_usage_error(
+                "hev monitor: --cycle udds (the cycle stored in the VCU; --load-cycle NAME loads "
+                "another)");
         id = MSG_SET_CYCLE, p[0] = 0, len = 1;
     } else if (!strcmp(a, "--soc-window")) {
         double lo, hi;
@@ -272,6 +339,16 @@ int cmd_hev_monitor(int argc, char **argv)
             json = 1, m.quiet = 1, m.json = 1;
         else if (!strcmp(argv[i], "--no-reset"))
             no_reset = 1;
+        else if (!strcmp(argv[i], "--load-cycle") && i + 1 < argc) {
+            /* the cycle checked before the port is opened (and built again when it is sent) */
+            uint8_t img[HEV_CYCLE_IMAGE_MAX_BYTES];
+            size_t len;
+            double scale;
+            uint32_t samples;
+            int rc = cycle_image_of(argv[++i], img, &len, &scale, &samples);
+            if (rc != 0)
+                return rc;
+        }
     }
     if (!port)
         return cli_usage_error("hev monitor: --port DEVICE is required");

@@ -16,9 +16,13 @@ typedef enum { FIL_MODE_CYCLE = 0, FIL_MODE_DRIVER = 1, FIL_MODE_IO = 2 } fil_mo
 
 typedef struct {
     const char *vcu_elf, *speed_elf;
+    /* the drive cycle written into the VCU's EEPROM before the run (common/vehicle/cycle_image.h
+     * bytes); NULL: the one in vcu.elf (the UDDS) */
+    const uint8_t *cycle_image;
+    size_t cycle_image_bytes;
     vcu_config_t config;
     fil_mode_t mode;
-    double seconds;    /* run length after START (<= 0: the whole scaled UDDS) */
+    double seconds;    /* run length after START (<= 0: the whole scaled cycle) */
     double rest_s;     /* boot and current-offset calibration before START (>= 1) */
     double soc0_frac;  /* plant and VCU initial SOC */
     bool vcu_soc0_ocv; /* the VCU finds SOC_0 from the rested pack voltage instead */

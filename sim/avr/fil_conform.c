@@ -25,29 +25,50 @@ static float read_decoded(const void *ctx, uint32_t index)
     return (float)((const uint16_t *)ctx)[index] * FIL_MPS_PER_DECIMPH;
 }
 
-/* The drive cycle the VCU starts with: the image in vcu.elf's .eeprom section (fw_nv_image, which
- * an ISP programmer or simavr's loader puts in the EEPROM), at the offset fw_nv_cycle_at. */
-static int load_cycle(fil_conform_t *c, const char *elf, char *err, size_t err_len)
+/* The drive cycle the VCU runs: image (bytes of common/vehicle/cycle_image.h, which the harness
+ * writes into the EEPROM), or when image is NULL the one in vcu.elf's .eeprom section (fw_nv_image,
+ * which an ISP programmer or simavr's loader puts in the EEPROM). Either sits at fw_nv_cycle_at. */
+static int load_cycle(fil_conform_t *c, const char *elf, const uint8_t *image, size_t image_bytes,
+                      char *err, size_t err_len)
 {
     uint32_t addr, size, at;
     if (fil_elf_symbol(elf, "fw_nv_image", &addr, &size) != 0 ||
         fil_elf_symbol(elf, "fw_nv_cycle_at", &at, NULL) != 0 ||
-        at + CYCLE_IMAGE_HEADER_BYTES > size) {
-        snprintf(err, (size_t)err_len, "vcu.elf: no drive-cycle image (fw_nv_image, fw_nv_cycle_at)");
+        at + CYCLE_IMAGE_HEADER_BYTES > size || at >= FIL_EEPROM_BYTES) {
+        snprintf(err, (size_t)err_len,
+                 "vcu.elf: no drive-cycle image (fw_nv_image, fw_nv_cycle_at)");
         return -1;
     }
+    c->cycle_at = at;
     uint8_t *img = calloc(1, size);
-    cycle_image_header_t h;
     if (!img || fil_elf_read_flash(elf, FIL_ELF_EEPROM_BASE + addr - 0x10000u, img, size) != 0) {
         free(img);
         snprintf(err, (size_t)err_len, "vcu.elf: cannot read the .eeprom section");
         return -1;
     }
+    if (image) { /* the given one instead, where the firmware reads it */
+        if (image_bytes > FIL_EEPROM_BYTES - at) {
+            free(img);
+            snprintf(err, (size_t)err_len, "the drive-cycle image (%zu B) does not fit the EEPROM",
+                     image_bytes);
+            return -1;
+        }
+        free(img);
+        img = calloc(1, at + image_bytes);
+        if (!img) {
+            snprintf(err, (size_t)err_len, "out of memory for the cycle image");
+            return -1;
+        }
+        memcpy(img + at, image, image_bytes);
+        size = (uint32_t)(at + image_bytes);
+    }
+    cycle_image_header_t h;
     const uint8_t *code = img + at + CYCLE_IMAGE_HEADER_BYTES;
     if (cycle_image_header_read(img + at, size - at, &h) != CORE_OK ||
         cycle_image_crc(img + at, code, h.code_bytes) != h.crc) {
         free(img);
-        snprintf(err, (size_t)err_len, "vcu.elf: the drive-cycle image is not whole");
+        snprintf(err, (size_t)err_len, "%s: the drive-cycle image is not whole",
+                 image ? "--cycle" : "vcu.elf");
         return -1;
     }
     uint16_t n = h.samples;
@@ -104,10 +125,11 @@ static core_err_t compile(fil_conform_t *c, const settings_t *settings)
     return e;
 }
 
-int fil_conform_load(fil_conform_t *c, const char *vcu_elf, const settings_t *settings, char *err,
+int fil_conform_load(fil_conform_t *c, const char *vcu_elf, const settings_t *settings,
+                     const uint8_t *cycle_image, size_t cycle_image_bytes, char *err,
                      size_t err_len)
 {
-    if (load_cycle(c, vcu_elf, err, err_len) != 0)
+    if (load_cycle(c, vcu_elf, cycle_image, cycle_image_bytes, err, err_len) != 0)
         return -1;
     if (compile(c, settings) != CORE_OK) {
         snprintf(err, (size_t)err_len, "settings do not give valid VCU parameters");

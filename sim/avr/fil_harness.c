@@ -203,6 +203,11 @@ static void program_eeprom(fil_t *f)
     settings_encode(&f->cfg->settings, img, sizeof img);
     avr_eeprom_desc_t ee = {img, 0, sizeof img};
     avr_ioctl(f->vcu.avr, AVR_IOCTL_EEPROM_SET, &ee);
+    if (f->cfg->cycle_image) { /* over the ELF's cycle, as hev monitor --load-cycle writes it */
+        avr_eeprom_desc_t cy = {(uint8_t *)(uintptr_t)f->cfg->cycle_image,
+                                (uint16_t)f->conf.cycle_at, (uint16_t)f->cfg->cycle_image_bytes};
+        avr_ioctl(f->vcu.avr, AVR_IOCTL_EEPROM_SET, &cy);
+    }
 }
 
 void fil_defaults(fil_config_t *c, const char *build_dir)
@@ -249,7 +254,8 @@ static int setup(fil_t *f, fil_config_t *cfg_rw)
     if (fil_core_load(&f->vcu, "vcu", c->vcu_elf, f->err, f->err_len) != 0 ||
         fil_core_load(&f->spd, "speed", c->speed_elf, f->err, f->err_len) != 0)
         return -1;
-    if (fil_conform_load(&f->conf, c->vcu_elf, s, f->err, f->err_len) != 0)
+    if (fil_conform_load(&f->conf, c->vcu_elf, s, c->cycle_image, c->cycle_image_bytes, f->err,
+                         f->err_len) != 0)
         return -1;
     fil_pc_io_init(&f->pc, &f->conf.coef, s->value[SET_SOC_INIT_PERMILLE] * 1000);
     if (fil_profiler_init(&f->prof, c, f->sum, f->err, f->err_len) != 0 ||

@@ -4,8 +4,8 @@
 /* usage: cmd_acks VCU.ELF CMD...
  *   CMD: ID:PAYLOAD, the message id and the payload in hex ("29:6400" is TELEM_RATE 100 ms;
  *   "22:" an empty START). Prints one line per reply: "ACK id status", "VALUE param value",
- *   "INFO protocol role cause settings version", "OTHER id len", then "telemetry 1" when telemetry
- *   came (0 when none did). Exit 0 when the run went to its end (the replies are the script's to
+ *   "INFO protocol role cause settings version", "OTHER id len", then "telemetry 1 faults 0xF" when
+ *   telemetry came (0 when none did; F: the last one's fault flags). Exit 0 when the run went to its end (the replies are the script's to
  *   judge), 1 when the simulated core stopped, 2 on bad arguments. tests/cli/boards_cmds.sh runs
  *   it. */
 #include <stdio.h>
@@ -23,6 +23,7 @@
 typedef struct {
     frame_decoder_t dec;
     int telemetry;
+    uint16_t faults; /* the last telemetry's fault flags */
     int replies;
 } vcu_uart_t;
 
@@ -35,8 +36,11 @@ static void on_uart_out(void *param, uint8_t byte)
         msg_ack_t a;
         msg_param_t prm;
         msg_info_t info;
+        msg_telemetry_t t;
         if (f.id == MSG_TELEMETRY) {
             u->telemetry++;
+            if (msg_unpack_telemetry(f.payload, f.len, &t))
+                u->faults = t.fault_flags;
             continue;
         }
         u->replies++;
@@ -133,7 +137,7 @@ int main(int argc, char **argv)
         if (st == cpu_Done || st == cpu_Crashed)
             return fprintf(stderr, "cmd_acks: the core stopped (%d)\n", st), 1;
     }
-    printf("telemetry %d\n", u.telemetry > 0);
+    printf("telemetry %d faults 0x%04x\n", u.telemetry > 0, u.faults);
     avr_terminate(avr);
     return 0;
 }

@@ -2,7 +2,11 @@
 # The VCU image's command handler [boards]: every PC command with good and bad lengths, values and
 # states, sent to the image in simavr (tests/boards/cmd_acks.c); each reply (ACK status,
 # PARAM_VALUE, INFO) must be the one listed (docs/protocol-serial.md: -1 bad length, -2 bad value,
-# -3 bad state, -4 unknown, -6 a latched fault: no speed board in simavr). About 2 s.
+# -3 bad state, -4 unknown, -6 a latched fault: no speed board in simavr). The drive-cycle writes
+# (MSG_CYCLE_WRITE, 0x30) break and mend the stored image: a header write is answered 0 only when
+# the image is whole, and START in drive-cycle mode with no whole image latches MSG_FAULT_NO_CYCLE
+# (0x0100, in the last telemetry's faults beside the jumpers' 0x0008 and the speed link's 0x0004).
+# About 3 s.
 set -u
 . "$(dirname "$0")/lib/common.sh"
 B=${HEVLAB_BUILD:-build}
@@ -67,7 +71,7 @@ cat >"$T/script" <<'END'
 2e:00000000000000 -
 3e:00 ACK 3e -2
 3e: ACK 3e -2
-30: ACK 30 -4
+31: ACK 31 -4
 20: ACK 20 -4
 41: -
 a1: -
@@ -83,9 +87,22 @@ a1: -
 2b:0d10270000 ACK 2b 0
 22: ACK 22 -6
 23: ACK 23 0
+30: ACK 30 -1
+30:0000 ACK 30 -1
+30:0800000102030405060708090a0b0c0d0e0f10 ACK 30 -1
+30:800300 ACK 30 -2
+30:7f030000 ACK 30 -2
+30:7f0300 ACK 30 0
+30:08005b ACK 30 0
+30:00005a053702fe02a02c ACK 30 -2
+30:080000 ACK 30 0
+30:00005a053702fe02a02c ACK 30 0
+30:00000000 ACK 30 -2
+22: ACK 22 -6
+30:00005a05 ACK 30 0
 2f: INFO 1 1 0x01 1 256
 END
-{ echo "INFO 1 1 0x01 1 256"; awk '$2 != "-" { $1 = ""; sub(/^ /, ""); print }' "$T/script"; echo "telemetry 1"; } >"$T/want"
+{ echo "INFO 1 1 0x01 1 256"; awk '$2 != "-" { $1 = ""; sub(/^ /, ""); print }' "$T/script"; echo "telemetry 1 faults 0x010c"; } >"$T/want"
 # shellcheck disable=SC2046
 timeout 120 "$T/acks" "$ELF" $(awk '{ print $1 }' "$T/script") >"$T/got" 2>"$T/err"
 rc=$?
