@@ -50,8 +50,8 @@ FW_ASSERT(nv_layout, SETTINGS_IMAGE_BYTES <= FW_NV_CYCLE_ADDR);
 
 bool app_load_cycle(vcu_app_t *a)
 {
-    a->cycle_ok = cycle_nv_table(&a->ref_table, &a->cycle_cursor, VCU_SCALED_UDDS_MAX_MMPS) ==
-                  CORE_OK;
+    a->cycle_ok =
+        cycle_nv_table(&a->ref_table, &a->cycle_cursor, VCU_SCALED_UDDS_MAX_MMPS) == CORE_OK;
     /* the cached segments are the old cycle's: the next stopped step enters the new first one */
     a->vcu.ref_seg_valid = false;
     a->vcu.ref_next_valid = false;

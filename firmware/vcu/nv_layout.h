@@ -1,4 +1,5 @@
-/* VCU firmware: what its 1 KB EEPROM holds (also read by the build tool firmware/tools/cycle_pack). */
+/* VCU firmware: what its 1 KB EEPROM holds (also read by the build tool firmware/tools/cycle_pack).
+ */
 #ifndef FW_NV_LAYOUT_H
 #define FW_NV_LAYOUT_H
 

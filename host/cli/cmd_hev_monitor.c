@@ -47,11 +47,13 @@ static const char monitor_help[] =
     "no answer within 1.5 s is sent again, 3 times in all. The statistics count the bytes the "
     "frame\n"
     "decoder dropped (noise).\n"
-    "--load-cycle: the VCU's drive-cycle mode runs the cycle in its EEPROM (vcu.elf holds the UDDS,\n"
+    "--load-cycle: the VCU's drive-cycle mode runs the cycle in its EEPROM (vcu.elf holds the "
+    "UDDS,\n"
     "but the Uno's bootloader cannot write the EEPROM: make flash BOARD=vcu loads it this way).\n"
     "NAME is a built-in cycle (udds hwfet us06 sc03 nycc la92 ftp75 wltc3b nedc) or a CSV file at\n"
     "1 Hz from 0 s; speeds are kept in whole 0.1 mph and the run scales the cycle to the car's\n"
-    "10 mph. The image must fit the VCU's 896 B (the UDDS takes 774 B); the board must be stopped.\n"
+    "10 mph. The image must fit the VCU's 896 B (the UDDS takes 774 B); the board must be "
+    "stopped.\n"
     "It is written in 16-byte pieces, header last (about 3 s); the board takes the cycle only\n"
     "when the whole image's CRC is right.\n"
     "Exit status: 0 ok, 1 the board does not answer, refuses a command or the port fails,\n"
@@ -197,8 +199,8 @@ static int load_cycle(serial_link_t *l, mon_t *m, const char *port, const char *
         return rc;
     int writes = 0;
     unsigned at = 0;
-    int st = hev_cycle_upload(l, img, len, MONITOR_TRY_MS, MONITOR_TRIES, on_frame, m, &writes,
-                              &at);
+    int st =
+        hev_cycle_upload(l, img, len, MONITOR_TRY_MS, MONITOR_TRIES, on_frame, m, &writes, &at);
     if (st == MSG_ACK_OK) {
         fprintf(m->json ? stderr : stdout,
                 "--load-cycle %s: ok (%u samples, %zu B in %d writes, speeds in 0.1 mph x %.3f)\n",
@@ -216,9 +218,10 @@ static int load_cycle(serial_link_t *l, mon_t *m, const char *port, const char *
     else
         fprintf(stderr,
                 "hevlab: hev monitor: --load-cycle %s: the write at byte %u refused (%d%s)\n", name,
-                at,
-                st, st == MSG_ACK_BAD_STATE ? ": the board is running; --stop first"
-                    : at == 0 && st == MSG_ACK_BAD_VALUE ? ": the stored image is not whole" : "");
+                at, st,
+                st == MSG_ACK_BAD_STATE              ? ": the board is running; --stop first"
+                : at == 0 && st == MSG_ACK_BAD_VALUE ? ": the stored image is not whole"
+                                                     : "");
     return EXIT_FAILURE_RUN;
 }
 

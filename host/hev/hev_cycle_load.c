@@ -89,8 +89,8 @@ static int write_chunk(serial_link_t *l, const uint8_t *img, unsigned at, unsign
     memcpy(w.data, img + at, n);
     uint8_t p[FRAME_MAX_PAYLOAD];
     uint8_t plen = msg_pack_cycle_write(p, &w);
-    return serial_link_command_tries(l, MSG_CYCLE_WRITE, p, plen, attempt_ms, tries, NULL,
-                                     on_other, ctx);
+    return serial_link_command_tries(l, MSG_CYCLE_WRITE, p, plen, attempt_ms, tries, NULL, on_other,
+                                     ctx);
 }
 
 int hev_cycle_upload(serial_link_t *l, const uint8_t *img, size_t len, int attempt_ms, int tries,

@@ -5,9 +5,9 @@
  *   CMD: ID:PAYLOAD, the message id and the payload in hex ("29:6400" is TELEM_RATE 100 ms;
  *   "22:" an empty START). Prints one line per reply: "ACK id status", "VALUE param value",
  *   "INFO protocol role cause settings version", "OTHER id len", then "telemetry 1 faults 0xF" when
- *   telemetry came (0 when none did; F: the last one's fault flags). Exit 0 when the run went to its end (the replies are the script's to
- *   judge), 1 when the simulated core stopped, 2 on bad arguments. tests/cli/boards_cmds.sh runs
- *   it. */
+ *   telemetry came (0 when none did; F: the last one's fault flags). Exit 0 when the run went to
+ * its end (the replies are the script's to judge), 1 when the simulated core stopped, 2 on bad
+ * arguments. tests/cli/boards_cmds.sh runs it. */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>

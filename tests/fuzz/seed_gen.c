@@ -100,10 +100,9 @@ static void wire_seeds(void)
     msg_cycle_write_t chunk = {.offset = 8, .n = 5, .data = {0x12, 0x34, 0x56, 0x78, 0x9A}};
 
     /* msg_serial: KIND byte (the target's order) + payload */
-    static const char *const kinds[] = {"telemetry",  "soc_window", "driver_speed",
-                                        "telem_rate", "param",      "io_setpoint",
-                                        "ack",        "info",       "u8",
-                                        "cycle_write"};
+    static const char *const kinds[] = {"telemetry", "soc_window",  "driver_speed", "telem_rate",
+                                        "param",     "io_setpoint", "ack",          "info",
+                                        "u8",        "cycle_write"};
     for (size_t i = 0; i < sizeof kinds / sizeof kinds[0]; i++) {
         uint8_t m[1 + FRAME_MAX_PAYLOAD];
         uint8_t n = 0;
