@@ -108,7 +108,8 @@ static bool idle(const vcu_app_t *a)
 /* Sets up to two parameters; everything or nothing (the settings are restored on an error). The
  * cross-parameter check covers every range too: an id below SETTINGS_COUNT is all that is needed
  * before the values go in (what settings_set() would refuse, settings_validate() refuses). */
-static int8_t set_params(vcu_app_t *a, uint8_t id0, int32_t v0, uint8_t id1, int32_t v1)
+__attribute__((noinline)) static int8_t set_params(vcu_app_t *a, uint8_t id0, int32_t v0,
+                                                   uint8_t id1, int32_t v1)
 {
     if (!idle(a) && id0 != SET_TELEM_PERIOD_MS)
         return MSG_ACK_BAD_STATE;
@@ -118,7 +119,10 @@ static int8_t set_params(vcu_app_t *a, uint8_t id0, int32_t v0, uint8_t id1, int
     int32_t old0 = *p0, old1 = *p1;
     *p0 = v0;
     *p1 = v1;
-    if (settings_validate(&a->settings) != CORE_OK || app_apply_settings(a) != CORE_OK) {
+    /* app_apply_settings() validates first (settings_apply_vcu_coef()): on an error it returns
+     * before the mode and the VCU change, and the restore below applies the old settings again
+     * over the coefficients it copied (what a separate settings_validate() first left) */
+    if (app_apply_settings(a) != CORE_OK) {
         *p1 = old1;
         *p0 = old0;
         app_apply_settings(a);
