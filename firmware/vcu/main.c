@@ -50,8 +50,8 @@ FW_ASSERT(nv_layout, SETTINGS_IMAGE_BYTES <= FW_NV_CYCLE_ADDR);
 
 bool app_load_cycle(vcu_app_t *a)
 {
-    a->cycle_ok = cycle_nv_table(&a->ref_table, &a->cycle_cursor, VCU_SCALED_UDDS_MAX_MMPS) ==
-                  CORE_OK;
+    a->cycle_ok =
+        cycle_nv_table(&a->ref_table, &a->cycle_cursor, VCU_SCALED_UDDS_MAX_MMPS) == CORE_OK;
     /* the cached segments are the old cycle's: the next stopped step enters the new first one */
     a->vcu.ref_seg_valid = false;
     a->vcu.ref_next_valid = false;
@@ -358,13 +358,16 @@ __attribute__((noinline)) static void app_boot(vcu_app_t *a)
         a->settings_status = 1;
         app_apply_settings(a);
     }
+    /* the faults latched by fault_stop(): not running yet (run_state 0, MSG_RUN_IDLE, from
+     * static storage), so it only ors them in, as a->faults |= would (a call, not the 16-bit
+     * read, or and write inline) */
     if (a->settings_status)
-        a->faults |= MSG_FAULT_SETTINGS;
+        fault_stop(a, MSG_FAULT_SETTINGS);
     /* SOC_0 from the rested voltage: the first tick's measured pack voltage, not the placeholder
      * above (the calibration's mean refines it) */
     a->soc_ocv_pending = a->soc_init_permille < 0;
     if (fw_reset_cause & HAL_RESET_WATCHDOG) {
-        a->faults |= MSG_FAULT_WATCHDOG;
+        fault_stop(a, MSG_FAULT_WATCHDOG);
         if (soc_keep_restore(&a->vcu.soc)) {
             a->vcu.soc_from_ocv = false; /* not re-taken from the rested voltage */
             a->soc_ocv_pending = false;
