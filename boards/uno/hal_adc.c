@@ -16,8 +16,9 @@ static volatile uint8_t adc_idx;
 void hal_adc_init(uint8_t channel_mask)
 {
     adc_n = 0;
-    for (uint8_t c = 0; c < HAL_ADC_MAX_CHANNELS; c++)
-        if (channel_mask & (1u << c))
+    uint8_t m = channel_mask; /* bit c of the mask in bit 0 at round c: no shift by a variable */
+    for (uint8_t c = 0; c < HAL_ADC_MAX_CHANNELS; c++, m >>= 1)
+        if (m & 1u)
             adc_order[adc_n++] = c;
     if (adc_n == 0)
         return;
