@@ -25,6 +25,11 @@ static const settings_range_t ranges[SETTINGS_COUNT] ROM_CONST = {
     [SET_SOC_INIT_PERMILLE] = {-1, 1000, 600},
 };
 
+/* the image's first four bytes (magic, version, value bytes) as one little-endian u32 */
+#define SETTINGS_HEADER_U32                                                                        \
+    ((uint32_t)SETTINGS_MAGIC0 | (uint32_t)SETTINGS_MAGIC1 << 8 |                                  \
+     (uint32_t)SETTINGS_VERSION << 16 | (uint32_t)(uint8_t)(4u * SETTINGS_COUNT) << 24)
+
 static int32_t range_min(uint8_t id)
 {
     return rom_read_i16(&ranges[id].min);
@@ -99,8 +104,7 @@ core_err_t settings_decode(settings_t *s, const uint8_t *in, size_t len)
     core_err_t err = CORE_ERR_EMPTY;
     if (in && len >= SETTINGS_IMAGE_BYTES) {
         err = CORE_ERR_PARAM;
-        if (in[0] == SETTINGS_MAGIC0 && in[1] == SETTINGS_MAGIC1 && in[2] == SETTINGS_VERSION &&
-            in[3] == (uint8_t)(4u * SETTINGS_COUNT) &&
+        if (wire_get_u32(in) == SETTINGS_HEADER_U32 && /* the four header bytes at once */
             crc16(in, SETTINGS_IMAGE_BYTES - 2u) == wire_get_u16(in + SETTINGS_IMAGE_BYTES - 2u)) {
             /* NOLINTNEXTLINE(bugprone-too-small-loop-variable): 16 ids, an 8-bit AVR counter */
             for (uint8_t i = 0; i < SETTINGS_COUNT; i++)
