@@ -29,7 +29,7 @@ core_err_t app_apply_settings(vcu_app_t *a)
     /* the compiled defaults from flash (firmware/tools/vcu_coef_image.c), the settings over them in
      * integers; on an error the caller restores the previous settings and applies them again */
     uint8_t old_config = a->coef.config;
-    bool first = a->coef.soc.capacity_mah == 0;
+    bool first = !a->coef.ref_table; /* set below on every call, NULL before the first */
     hal_flash_copy(&a->coef, &fw_vcu_coef_image, sizeof a->coef);
     core_err_t err = settings_apply_vcu_coef(&a->settings, &a->coef);
     a->coef.cycle = 0; /* the reference is the integer table */
