@@ -81,9 +81,9 @@ void speed_link_collect(vcu_app_t *a); /* result of the transaction started last
 void speed_link_start(vcu_app_t *a);
 /* main.c */
 core_err_t app_apply_settings(vcu_app_t *a);
-bool app_start(vcu_app_t *a, int8_t *status);
+bool app_start(vcu_app_t *a, int8_t *status); /* from handle(), last_rx_ms stamped already */
 void app_stop(vcu_app_t *a);
-/* *t = a->now_ms (the dead-man time stamps: one out-of-line copy for the four places) */
+/* *t = a->now_ms (the dead-man time stamps: one out-of-line copy for the three places) */
 void app_stamp(vcu_app_t *a, uint32_t *t);
 void app_save_settings(vcu_app_t *a);
 /* The cycle in EEPROM as the reference (a->cycle_ok: whole); the cached segments dropped. */

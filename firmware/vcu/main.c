@@ -99,8 +99,8 @@ bool app_start(vcu_app_t *a, int8_t *status)
         return false;
     }
     /* the VCU's drive-cycle clock restarts by itself (it is held at 0 while stopped); SOC and
-     * calibration carry on */
-    app_stamp(a, &a->last_rx_ms);
+     * calibration carry on; last_rx_ms is now_ms already (handle() stamps it for every command,
+     * and now_ms changes in control_tick() only) */
     app_stamp(a, &a->last_io_ms);
     memset(&a->io, 0, sizeof a->io); /* no I/O set-point yet: 0 rpm, idle, off */
     a->run_state = MSG_RUN_RUNNING;
