@@ -177,10 +177,8 @@ static int8_t set_cmd(vcu_app_t *a, const set_cmd_t *c, const frame_t *f)
  * names its parameter. */
 static void handle(vcu_app_t *a, const frame_t *f)
 {
-    if (MSG_ID_VERSION(f->id) != MSG_PROTOCOL_VERSION || (f->id & 0x80u)) {
-        a->unknown_ids++; /* another protocol version, or a VCU->PC id echoed back */
-        return;
-    }
+    if (MSG_ID_VERSION(f->id) != MSG_PROTOCOL_VERSION || (f->id & 0x80u))
+        goto unknown; /* another protocol version, or a VCU->PC id echoed back: no ACK */
     app_stamp(a, &a->last_rx_ms);
     int8_t st = MSG_ACK_OK;
     msg_u8_t u8;
@@ -286,11 +284,13 @@ static void handle(vcu_app_t *a, const frame_t *f)
         break;
     }
     default:
-        st = MSG_ACK_UNKNOWN;
-        a->unknown_ids++;
-        break;
+        ack(a, f->id, MSG_ACK_UNKNOWN); /* the ACK does not read the count */
+        goto unknown;
     }
     ack(a, f->id, st);
+    return;
+unknown: /* one copy of the 16-bit count's increment */
+    a->unknown_ids++;
 }
 
 __attribute__((noinline)) void comms_poll(vcu_app_t *a)
