@@ -39,9 +39,11 @@ core_err_t app_apply_settings(vcu_app_t *a)
     a->mode = (uint8_t)a->settings.value[SET_MODE];
     if (first || a->coef.config != old_config ||
         a->settings.value[SET_SOC_INIT_PERMILLE] != a->soc_init_permille) {
-        a->soc_init_permille = (int16_t)a->settings.value[SET_SOC_INIT_PERMILLE]; /* validated */
-        return vcu_init(&a->vcu, &a->coef, a->soc_init_permille * (int32_t)1000,
-                        a->in.pack_voltage_mv);
+        int32_t permille = a->settings.value[SET_SOC_INIT_PERMILLE]; /* validated: -1..1000 */
+        a->soc_init_permille = (int16_t)permille;
+        /* the 32-bit value x 1000 (the same product; the image's other products by a constant
+         * take libgcc's __muluhisi3 too, the int16 one took __usmulhisi3 for this one) */
+        return vcu_init(&a->vcu, &a->coef, permille * 1000, a->in.pack_voltage_mv);
     }
     return CORE_OK;
 }
