@@ -9,13 +9,13 @@
 typedef struct {
     volatile uint8_t *port;
     volatile uint8_t *ddr;
-    uint8_t bit;
+    uint8_t mask; /* 1 << the pin's bit, in the table: no shift by a variable at run time */
 } pin_t;
 
 #define PIN(name)                                                                                  \
     {                                                                                              \
         BOARD_PORT_REG(BOARD_PIN_##name##_PORT), BOARD_DDR_REG(BOARD_PIN_##name##_PORT),           \
-            BOARD_PIN_##name##_BIT                                                                 \
+            (uint8_t)(1u << BOARD_PIN_##name##_BIT)                                                \
     }
 /* in flash (25 B of RAM otherwise) */
 static const pin_t outs[HAL_OUT_COUNT] PROGMEM = {
@@ -49,7 +49,7 @@ void hal_out_set(hal_out_t o, bool on)
 {
     volatile uint8_t *port = (volatile uint8_t *)pgm_read_word(&outs[o].port);
     volatile uint8_t *ddr = (volatile uint8_t *)pgm_read_word(&outs[o].ddr);
-    uint8_t mask = (uint8_t)(1u << pgm_read_byte(&outs[o].bit));
+    uint8_t mask = pgm_read_byte(&outs[o].mask);
     if (on)
         *port |= mask;
     else
@@ -60,7 +60,7 @@ void hal_out_set(hal_out_t o, bool on)
 void hal_out_toggle(hal_out_t o)
 {
     volatile uint8_t *port = (volatile uint8_t *)pgm_read_word(&outs[o].port);
-    *port ^= (uint8_t)(1u << pgm_read_byte(&outs[o].bit));
+    *port ^= pgm_read_byte(&outs[o].mask);
 }
 
 bool hal_in_get(hal_in_t i)
