@@ -347,7 +347,8 @@ __attribute__((noinline)) static void app_boot(vcu_app_t *a)
     hal_adc_init((1u << BOARD_ADC_PACK_VOLTAGE) | (1u << BOARD_ADC_PACK_CURRENT) |
                  (1u << BOARD_ADC_DIAL));
     hal_uart_init(HAL_UART_BAUD);
-    frame_decoder_init(&a->rx);
+    /* a->rx needs no frame_decoder_init() (a memset to 0): static storage, zero from the start-up
+     * code on every reset, and nothing runs on it before this */
     speed_link_init(&a->link);
 
     uint8_t img[SETTINGS_IMAGE_BYTES];
