@@ -76,7 +76,7 @@ void comms_poll(vcu_app_t *a);
 void comms_send_telemetry(vcu_app_t *a);
 void comms_send_info(vcu_app_t *a);
 /* speed_link.c */
-void speed_link_init(speed_link_t *l);
+void speed_link_init(speed_link_t *l); /* once at boot: *l zero (static storage) */
 void speed_link_collect(vcu_app_t *a); /* result of the transaction started last tick */
 void speed_link_start(vcu_app_t *a);
 /* main.c */

@@ -4,11 +4,9 @@
 
 void speed_link_init(speed_link_t *l)
 {
-    l->have_report = false;
+    /* once, at boot, on static storage the start-up code zeroed: no report, no configuration in
+     * flight, no failures or errors yet without a store each; the configuration is to be sent */
     l->config_pending = true;
-    l->config_in_flight = false;
-    l->fails = 0;
-    l->errors = 0;
     hal_i2c_master_init(100000u);
 }
 
