@@ -108,7 +108,8 @@ static bool idle(const vcu_app_t *a)
 /* Sets up to two parameters; everything or nothing (the settings are restored on an error). The
  * cross-parameter check covers every range too: an id below SETTINGS_COUNT is all that is needed
  * before the values go in (what settings_set() would refuse, settings_validate() refuses). */
-static int8_t set_params(vcu_app_t *a, uint8_t id0, int32_t v0, uint8_t id1, int32_t v1)
+__attribute__((noinline)) static int8_t set_params(vcu_app_t *a, uint8_t id0, int32_t v0,
+                                                   uint8_t id1, int32_t v1)
 {
     if (!idle(a) && id0 != SET_TELEM_PERIOD_MS)
         return MSG_ACK_BAD_STATE;
@@ -118,7 +119,10 @@ static int8_t set_params(vcu_app_t *a, uint8_t id0, int32_t v0, uint8_t id1, int
     int32_t old0 = *p0, old1 = *p1;
     *p0 = v0;
     *p1 = v1;
-    if (settings_validate(&a->settings) != CORE_OK || app_apply_settings(a) != CORE_OK) {
+    /* app_apply_settings() validates first (settings_apply_vcu_coef()): on an error it returns
+     * before the mode and the VCU change, and the restore below applies the old settings again
+     * over the coefficients it copied (what a separate settings_validate() first left) */
+    if (app_apply_settings(a) != CORE_OK) {
         *p1 = old1;
         *p0 = old0;
         app_apply_settings(a);
@@ -173,10 +177,8 @@ static int8_t set_cmd(vcu_app_t *a, const set_cmd_t *c, const frame_t *f)
  * names its parameter. */
 static void handle(vcu_app_t *a, const frame_t *f)
 {
-    if (MSG_ID_VERSION(f->id) != MSG_PROTOCOL_VERSION || (f->id & 0x80u)) {
-        a->unknown_ids++; /* another protocol version, or a VCU->PC id echoed back */
-        return;
-    }
+    if (MSG_ID_VERSION(f->id) != MSG_PROTOCOL_VERSION || (f->id & 0x80u))
+        goto unknown; /* another protocol version, or a VCU->PC id echoed back: no ACK */
     app_stamp(a, &a->last_rx_ms);
     int8_t st = MSG_ACK_OK;
     msg_u8_t u8;
@@ -282,11 +284,13 @@ static void handle(vcu_app_t *a, const frame_t *f)
         break;
     }
     default:
-        st = MSG_ACK_UNKNOWN;
-        a->unknown_ids++;
-        break;
+        ack(a, f->id, MSG_ACK_UNKNOWN); /* the ACK does not read the count */
+        goto unknown;
     }
     ack(a, f->id, st);
+    return;
+unknown: /* one copy of the 16-bit count's increment */
+    a->unknown_ids++;
 }
 
 __attribute__((noinline)) void comms_poll(vcu_app_t *a)

@@ -29,7 +29,7 @@ core_err_t app_apply_settings(vcu_app_t *a)
     /* the compiled defaults from flash (firmware/tools/vcu_coef_image.c), the settings over them in
      * integers; on an error the caller restores the previous settings and applies them again */
     uint8_t old_config = a->coef.config;
-    bool first = a->coef.soc.capacity_mah == 0;
+    bool first = !a->coef.ref_table; /* set below on every call, NULL before the first */
     hal_flash_copy(&a->coef, &fw_vcu_coef_image, sizeof a->coef);
     core_err_t err = settings_apply_vcu_coef(&a->settings, &a->coef);
     a->coef.cycle = 0; /* the reference is the integer table */
@@ -39,9 +39,11 @@ core_err_t app_apply_settings(vcu_app_t *a)
     a->mode = (uint8_t)a->settings.value[SET_MODE];
     if (first || a->coef.config != old_config ||
         a->settings.value[SET_SOC_INIT_PERMILLE] != a->soc_init_permille) {
-        a->soc_init_permille = (int16_t)a->settings.value[SET_SOC_INIT_PERMILLE]; /* validated */
-        return vcu_init(&a->vcu, &a->coef, a->soc_init_permille * (int32_t)1000,
-                        a->in.pack_voltage_mv);
+        int32_t permille = a->settings.value[SET_SOC_INIT_PERMILLE]; /* validated: -1..1000 */
+        a->soc_init_permille = (int16_t)permille;
+        /* the 32-bit value x 1000 (the same product; the image's other products by a constant
+         * take libgcc's __muluhisi3 too, the int16 one took __usmulhisi3 for this one) */
+        return vcu_init(&a->vcu, &a->coef, permille * 1000, a->in.pack_voltage_mv);
     }
     return CORE_OK;
 }
@@ -99,8 +101,8 @@ bool app_start(vcu_app_t *a, int8_t *status)
         return false;
     }
     /* the VCU's drive-cycle clock restarts by itself (it is held at 0 while stopped); SOC and
-     * calibration carry on */
-    app_stamp(a, &a->last_rx_ms);
+     * calibration carry on; last_rx_ms is now_ms already (handle() stamps it for every command,
+     * and now_ms changes in control_tick() only) */
     app_stamp(a, &a->last_io_ms);
     memset(&a->io, 0, sizeof a->io); /* no I/O set-point yet: 0 rpm, idle, off */
     a->run_state = MSG_RUN_RUNNING;
@@ -345,7 +347,8 @@ __attribute__((noinline)) static void app_boot(vcu_app_t *a)
     hal_adc_init((1u << BOARD_ADC_PACK_VOLTAGE) | (1u << BOARD_ADC_PACK_CURRENT) |
                  (1u << BOARD_ADC_DIAL));
     hal_uart_init(HAL_UART_BAUD);
-    frame_decoder_init(&a->rx);
+    /* a->rx needs no frame_decoder_init() (a memset to 0): static storage, zero from the start-up
+     * code on every reset, and nothing runs on it before this */
     speed_link_init(&a->link);
 
     uint8_t img[SETTINGS_IMAGE_BYTES];
@@ -358,13 +361,16 @@ __attribute__((noinline)) static void app_boot(vcu_app_t *a)
         a->settings_status = 1;
         app_apply_settings(a);
     }
+    /* the faults latched by fault_stop(): not running yet (run_state 0, MSG_RUN_IDLE, from
+     * static storage), so it only ors them in, as a->faults |= would (a call, not the 16-bit
+     * read, or and write inline) */
     if (a->settings_status)
-        a->faults |= MSG_FAULT_SETTINGS;
+        fault_stop(a, MSG_FAULT_SETTINGS);
     /* SOC_0 from the rested voltage: the first tick's measured pack voltage, not the placeholder
      * above (the calibration's mean refines it) */
     a->soc_ocv_pending = a->soc_init_permille < 0;
     if (fw_reset_cause & HAL_RESET_WATCHDOG) {
-        a->faults |= MSG_FAULT_WATCHDOG;
+        fault_stop(a, MSG_FAULT_WATCHDOG);
         if (soc_keep_restore(&a->vcu.soc)) {
             a->vcu.soc_from_ocv = false; /* not re-taken from the rested voltage */
             a->soc_ocv_pending = false;
