@@ -13,16 +13,26 @@ fi
 ok "cycle_pack exists"
 
 if "$P" data/cycles/udds.csv >"$T/udds.c" 2>"$T/err" && [ ! -s "$T/err" ] &&
-  grep -q '^const uint8_t fw_udds_code\[\] HAL_FLASH_CONST = {' "$T/udds.c" &&
-  grep -q '^const uint16_t fw_udds_samples HAL_FLASH_CONST = 1370;' "$T/udds.c" &&
-  grep -q '1370 samples of 0.1 mph at 1 Hz, 766 B' "$T/udds.c" &&
-  [ "$(grep '^    [0-9]' "$T/udds.c" | grep -o '[0-9]\+,' | wc -l)" -eq 766 ]; then
-  ok "udds.csv: 1370 samples in 766 B"
+  grep -q '^__attribute__((used, section(".eeprom"))) const uint8_t fw_nv_image\[128 + 774\] = {' "$T/udds.c" &&
+  grep -q '1370 samples of 0.1 mph at 1 Hz, maximum 567, 766 B' "$T/udds.c" &&
+  grep -q '^__asm__(".global fw_nv_cycle_at\\n.set fw_nv_cycle_at, 128");' "$T/udds.c" &&
+  [ "$(grep '^    [0-9]' "$T/udds.c" | grep -o '[0-9]\+,' | wc -l)" -eq 902 ] &&
+  [ "$(grep '^    [0-9]' "$T/udds.c" | grep -o '[0-9]\+,' | head -n 128 | sort -u)" = "255," ]; then
+  ok "udds.csv: 1370 samples in an image of 774 B (766 B of code) behind 128 erased bytes"
 else
-  no "udds.csv: 1370 samples in 766 B ($(head -c 300 "$T/err"))"
+  no "udds.csv: 1370 samples in an image of 774 B ($(head -c 300 "$T/err"))"
 fi
-cmp -s "$T/udds.c" "$B/avr/fw/gen/udds_code.c" && ok "the firmware's table is the packer's output" ||
-  no "the firmware's table is the packer's output ($B/avr/fw/gen/udds_code.c)"
+cmp -s "$T/udds.c" "$B/avr/fw/gen/udds_image.c" && ok "the firmware's EEPROM image is the packer's output" ||
+  no "the firmware's EEPROM image is the packer's output ($B/avr/fw/gen/udds_image.c)"
+# what vcu.elf and vcu.eep carry: the same bytes
+grep '^    [0-9]' "$T/udds.c" | grep -o '[0-9]\+' | LC_ALL=C awk '{ printf "%c", $1 }' >"$T/want.bin"
+if avr-objcopy -O binary -j .eeprom "$B/avr/vcu.elf" "$T/elf.bin" 2>"$T/err" &&
+  avr-objcopy -I ihex -O binary "$B/avr/vcu.eep" "$T/eep.bin" 2>>"$T/err" &&
+  cmp -s "$T/want.bin" "$T/elf.bin" && cmp -s "$T/want.bin" "$T/eep.bin"; then
+  ok "vcu.elf's .eeprom section and vcu.eep are that image ($(wc -c <"$T/elf.bin") B)"
+else
+  no "vcu.elf's .eeprom section and vcu.eep are that image ($(head -c 200 "$T/err"))"
+fi
 
 # bad NAME PATTERN LINES...: a cycle file of these lines is refused with PATTERN
 bad() {

@@ -97,6 +97,18 @@ started_from_flash() { # role bytes
 if start_uno vcu; then ok "vcu: uno sim makes its pseudo-terminal"; else no "vcu: uno sim makes its pseudo-terminal"; cat "$T/vcu.sim"; exit 1; fi
 flash vcu
 started_from_flash vcu "$written"
+# the Uno's optiboot cannot write the EEPROM: make flash loads the drive cycle through the firmware
+grep -q "^--load-cycle udds: ok (1370 samples, 774 B in 49 writes, speeds in 0.1 mph x 1.000)" "$T/vcu.flash" &&
+  ok "vcu: make flash loads the UDDS into its EEPROM through the firmware (774 B in 49 writes)" ||
+  no "vcu: make flash loads the UDDS into its EEPROM through the firmware"
+t0=$(date +%s)
+"$H" hev monitor --port "$T/uno-vcu" --seconds 0 --load-cycle nycc >"$T/nycc.out" 2>&1
+rc=$?
+sed 's/^/    /' "$T/nycc.out"
+echo "# vcu: --load-cycle nycc took $(($(date +%s) - t0)) s with the port's reset"
+[ $rc -eq 0 ] && grep -q "^--load-cycle nycc: ok (599 samples, 446 B in 29 writes" "$T/nycc.out" &&
+  ok "vcu: hev monitor --load-cycle nycc after the auto-reset" ||
+  no "vcu: hev monitor --load-cycle nycc after the auto-reset (rc=$rc)"
 # hev monitor: the port open resets the board (DTR), the monitor waits for its INFO after optiboot
 "$H" hev monitor --port "$T/uno-vcu" --seconds 2 >"$T/mon.out" 2>&1
 rc=$?
