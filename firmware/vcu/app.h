@@ -86,6 +86,8 @@ void app_stop(vcu_app_t *a);
 /* *t = a->now_ms (the dead-man time stamps: one out-of-line copy for the three places) */
 void app_stamp(vcu_app_t *a, uint32_t *t);
 void app_save_settings(vcu_app_t *a);
+/* hal_nv_write() in pieces with the watchdog kicked between them (idle only: 3.4 ms a byte). */
+void app_nv_write(uint16_t addr, const uint8_t *buf, uint8_t n);
 /* The cycle in EEPROM as the reference (a->cycle_ok: whole); the cached segments dropped. */
 bool app_load_cycle(vcu_app_t *a);
 

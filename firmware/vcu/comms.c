@@ -4,8 +4,6 @@
 
 #include "firmware/vcu/app.h"
 #include "boards/hal_flash.h"
-#include "boards/hal_nv.h"
-#include "boards/hal_wdt.h"
 #include "boards/hal_uart.h"
 #include "common/link/msg_wire.h"
 
@@ -270,14 +268,12 @@ static void handle(vcu_app_t *a, const frame_t *f)
         uint8_t n = (uint8_t)(f->len - 2u);
         if (f->len < MSG_CYCLE_WRITE_MIN_LEN || n > MSG_CYCLE_CHUNK_MAX) {
             st = MSG_ACK_BAD_LENGTH;
-        } else if (at >= FW_NV_CYCLE_BYTES || n > FW_NV_CYCLE_BYTES - at) {
-            st = MSG_ACK_BAD_VALUE; /* beyond the cycle area */
+        } else if (at > FW_NV_CYCLE_BYTES - n) { /* n <= 16 here: no wrap */
+            st = MSG_ACK_BAD_VALUE;              /* beyond the cycle area */
         } else if (!idle(a)) {
             st = MSG_ACK_BAD_STATE;
         } else {
-            hal_wdt_kick();
-            hal_nv_write(FW_NV_CYCLE_ADDR + at, f->payload + 2, n); /* up to 55 ms */
-            hal_wdt_kick();
+            app_nv_write(FW_NV_CYCLE_ADDR + at, f->payload + 2, n); /* up to 55 ms */
             if (!app_load_cycle(a) && at == 0)
                 st = MSG_ACK_BAD_VALUE; /* the header went in, the image is not whole */
         }

@@ -60,14 +60,29 @@ bool app_load_cycle(vcu_app_t *a)
     return a->cycle_ok;
 }
 
+/* The watchdog (120 ms) kicked between pieces of FW_NV_WRITE_PIECE bytes: 16 x 3.4 ms = 54 ms
+ * when every byte changes (the whole settings image, 70 B, took 238 ms in one write: the first
+ * PARAM_SAVE of a board would have been cut by a watchdog reset) */
+#define FW_NV_WRITE_PIECE 16u
+void app_nv_write(uint16_t addr, const uint8_t *buf, uint8_t n)
+{
+    /* the last piece is followed by at most the cycle image's check (6 ms) and the next tick's
+     * kick (10 ms) */
+    do {
+        uint8_t k = n < FW_NV_WRITE_PIECE ? n : FW_NV_WRITE_PIECE;
+        hal_wdt_kick();
+        hal_nv_write(addr, buf, k);
+        addr += k;
+        buf += k;
+        n = (uint8_t)(n - k);
+    } while (n);
+}
+
 void app_save_settings(vcu_app_t *a)
 {
     uint8_t img[SETTINGS_IMAGE_BYTES];
     settings_encode(&a->settings, img, sizeof img);
-    hal_wdt_kick();
-    hal_nv_write(FW_NV_SETTINGS_ADDR, img,
-                 sizeof img); /* idle only: may take ~250 ms if all change */
-    hal_wdt_kick();
+    app_nv_write(FW_NV_SETTINGS_ADDR, img, sizeof img); /* idle only: up to 240 ms */
 }
 
 /* The gear-lock jumpers must match the configuration (SPEC 4.2). */

@@ -47,7 +47,11 @@ static int serial_check(void *ctx, const panel_settings_t *s, char *err, size_t 
     if (panel_name_index(serial_modes, s->mode) < 0)
         return snprintf(err, err_len, "mode '%s' is unknown (drive-cycle, driver)", s->mode), -1;
     if (panel_name_index(serial_cycles, s->cycle) < 0)
-        return snprintf(err, err_len, "cycle '%s': the board has only udds in flash", s->cycle), -1;
+        return snprintf(err, err_len,
+                        "cycle '%s': the board runs the cycle in its EEPROM (udds; another one "
+                        "goes in with hevlab hev monitor --load-cycle)",
+                        s->cycle),
+               -1;
     return 0;
 }
 

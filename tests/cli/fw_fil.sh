@@ -225,7 +225,27 @@ else
 fi
 wait $pid
 
-expect_exit "fil: only the flash cycle (exit 2)" 2 "udds" "$H" hev fil --config series --cycle hwfet --out "$T/x"
+expect_exit "fil: an unknown cycle (exit 2)" 2 "nope: unknown cycle" "$H" hev fil --config series --cycle nope --out "$T/x"
+printf 'time_s,speed_mps\n0,0\n0.5,1\n1,2\n' >"$T/half.csv"
+expect_exit "fil: a cycle the VCU cannot take, not at 1 Hz (exit 2)" 2 "half.csv: sample 2 is at 0.5 s, not 1 s" \
+  "$H" hev fil --config series --cycle "$T/half.csv" --out "$T/x"
+# another cycle than vcu.elf's: written into the simulated EEPROM as hev monitor --load-cycle does
+fil nycc --config series --cycle nycc --seconds 60 --soc0 0.6
+checks nycc '
+conformance()
+t("the cycle is nycc", d["cycle"] == "nycc", d["cycle"])
+# its reference is NYCC scaled to 10 mph (bound: half a 0.1 mph step x 0.224 = 0.005 m/s, and
+# the trace's 3 decimals)
+cyc = [float(r["speed_mps"]) for r in csv.DictReader(open("data/cycles/nycc.csv"))]
+k = 4.4704 / max(cyc)
+err = 0.0
+for r in rows:
+    x = float(r["t_s"])
+    i = min(int(x), len(cyc) - 2)
+    want = k * (cyc[i] + (cyc[i + 1] - cyc[i]) * (x - i))
+    err = max(err, abs(float(r["ref_speed_mps"]) - want))
+t("its reference is NYCC scaled to 10 mph (max error %.4f m/s <= 0.006)" % err, 0 < len(rows) and err <= 0.006, err)
+'
 expect_exit "fil: unknown config (exit 2)" 2 "config" "$H" hev fil --config hybrid --cycle udds --out "$T/x"
 expect_exit "fil: --profile-min needs --profile (exit 2)" 2 "profile" "$H" hev fil --config series --cycle udds --profile-min 10 --out "$T/x"
 expect_exit "monitor: missing port (exit 2)" 2 "port" "$H" hev monitor --seconds 1

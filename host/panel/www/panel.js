@@ -41,7 +41,8 @@ const VCU_FLAGS = [[1 << 0, "speed limited (reference beyond the motor's top spe
   [1 << 2, "SOC clamped"], [1 << 3, "ENGINE FAULT: start failed or stalled"], [1 << 4, "generator converter at its duty limit"]];
 const BOARD_FAULTS = [[0x1, "DEAD-MAN: no frame from the PC"], [0x2, "watchdog reset"], [0x4, "speed board not answering"],
   [0x8, "gear-lock jumpers do not match the configuration"], [0x10, "OVERSPEED"], [0x20, "pack voltage out of its window"],
-  [0x40, "control step overrun"], [0x80, "EEPROM settings invalid: defaults in use"]];
+  [0x40, "control step overrun"], [0x80, "EEPROM settings invalid: defaults in use"],
+  [0x100, "no drive cycle in EEPROM (load one: hevlab hev monitor --load-cycle)"]];
 const DRIVE_STATES = ["not ready", "switch-on disabled", "ready", "switched on", "enabled", "quick stop", "fault reaction", "FAULT"];
 
 const panel = { source: null, status: null, charts: [], flow: null, es: null,
