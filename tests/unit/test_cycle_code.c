@@ -10,6 +10,8 @@
 #include <string.h>
 #include <cmocka.h>
 
+#include "tests/unit/udds_decimph.h"
+
 #include "common/vehicle/cycle_code.h"
 
 #define UDDS_CSV "data/cycles/udds.csv"
@@ -18,21 +20,10 @@
 static uint16_t v[MAX_N];
 static uint8_t code[CYCLE_CODE_MAX_BYTES(MAX_N)];
 
-/* The UDDS in whole 0.1 mph, as firmware/tools/cycle_pack.c derives it. */
+/* The UDDS in whole 0.1 mph (tests/unit/udds_decimph.h). */
 static uint16_t load_udds(void)
 {
-    FILE *f = fopen(UDDS_CSV, "r");
-    assert_non_null(f);
-    char line[128];
-    uint16_t n = 0;
-    assert_non_null(fgets(line, sizeof line, f)); /* header */
-    double t, mps;
-    while (fgets(line, sizeof line, f) && sscanf(line, "%lf,%lf", &t, &mps) == 2) {
-        assert_true(t == (double)n && n < MAX_N);
-        v[n++] = (uint16_t)(mps / 0.044704 + 0.5);
-    }
-    fclose(f);
-    return n;
+    return udds_decimph(v, MAX_N);
 }
 
 static void udds_round_trips_every_sample(void **state)

@@ -8,6 +8,8 @@
 #include <string.h>
 #include <cmocka.h>
 
+#include "tests/unit/udds_decimph.h"
+
 #include "common/link/msg_wire.h"
 #include "common/vehicle/cycle_code.h"
 #include "common/vehicle/cycle_image.h"
@@ -18,21 +20,10 @@
 static uint16_t v[MAX_N];
 static uint8_t img[2048];
 
-/* The UDDS in whole 0.1 mph, as firmware/tools/cycle_pack.c derives it. */
+/* The UDDS in whole 0.1 mph (tests/unit/udds_decimph.h). */
 static uint16_t load_udds(void)
 {
-    FILE *f = fopen("data/cycles/udds.csv", "r");
-    assert_non_null(f);
-    char line[128];
-    uint16_t n = 0;
-    assert_non_null(fgets(line, sizeof line, f)); /* header */
-    double t, mps;
-    while (fgets(line, sizeof line, f) && sscanf(line, "%lf,%lf", &t, &mps) == 2) {
-        assert_true(t == (double)n && n < MAX_N);
-        v[n++] = (uint16_t)(mps / CYCLE_IMAGE_MPS_PER_RAW + 0.5);
-    }
-    fclose(f);
-    return n;
+    return udds_decimph(v, MAX_N);
 }
 
 static void udds_image_is_header_and_code(void **state)

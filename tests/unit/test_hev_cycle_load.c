@@ -12,6 +12,8 @@
 #include <unistd.h>
 #include <cmocka.h>
 
+#include "tests/unit/udds_decimph.h"
+
 #include "common/link/frame.h"
 #include "common/link/msg_serial.h"
 #include "common/link/msg_wire.h"
@@ -24,17 +26,8 @@ static uint8_t img[HEV_CYCLE_IMAGE_MAX_BYTES];
 static void udds_is_the_firmware_image(void **state)
 {
     (void)state;
-    /* firmware/tools/cycle_pack's samples: the CSV's speeds in double, whole 0.1 mph */
-    static uint16_t v[2000];
-    FILE *f = fopen("data/cycles/udds.csv", "r");
-    assert_non_null(f);
-    char line[128];
-    uint16_t n = 0;
-    assert_non_null(fgets(line, sizeof line, f));
-    double t, mps;
-    while (n < 2000 && fgets(line, sizeof line, f) && sscanf(line, "%lf,%lf", &t, &mps) == 2)
-        v[n++] = (uint16_t)(mps / CYCLE_IMAGE_MPS_PER_RAW + 0.5);
-    fclose(f);
+    static uint16_t v[2000]; /* firmware/tools/cycle_pack's samples */
+    uint16_t n = udds_decimph(v, 2000);
     static uint8_t want[HEV_CYCLE_IMAGE_MAX_BYTES];
     size_t want_len, len;
     uint16_t bad;
