@@ -45,7 +45,8 @@ int hev_cycle_image(const cycle_data_t *cd, uint8_t *img, size_t cap, size_t *le
      * VCU scales its reference by the largest sample, so only the resolution changes */
     core_err_t e = CORE_OK;
     uint16_t bad = 0, max_raw = 0;
-    for (double k = 1.0;; k *= 0.95) {
+    for (int step = 0;; step++) {
+        double k = pow(0.95, step);
         if (quantize(cd, k, v, err, err_len) != 0)
             return -1;
         max_raw = 0;
