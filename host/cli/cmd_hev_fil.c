@@ -85,6 +85,7 @@ static const char fil_help[] =
 
 typedef struct {
     const char *config, *cycle, *out, *build;
+    const char *cycle_name; /* the cycle as summary.json and the plots name it */
     double trace_hz;
     int no_plots, json;
 } fil_opts_t;
@@ -226,6 +227,7 @@ static int parse(int argc, char **argv, fil_opts_t *o, fil_config_t *c)
         return cli_usage_error("hev fil: --cycle NAME|FILE is required (udds: the one in vcu.elf)");
     if (strcmp(o->cycle, "udds")) { /* another one: into the EEPROM as --load-cycle writes it */
         static uint8_t img[HEV_CYCLE_IMAGE_MAX_BYTES];
+        static char name[sizeof((cycle_data_t *)0)->name];
         cycle_data_t cd;
         char err[600];
         int bad = cycle_load(o->cycle, &cd, err, sizeof err) != 0;
@@ -233,6 +235,8 @@ static int parse(int argc, char **argv, fil_opts_t *o, fil_config_t *c)
             double scale;
             bad = hev_cycle_image(&cd, img, sizeof img, &c->cycle_image_bytes, &scale, err,
                                   sizeof err);
+            snprintf(name, sizeof name, "%s", cd.name);
+            o->cycle_name = name;
             if (!bad && scale < 1.0)
                 fprintf(stderr,
                         "hev fil: --cycle %s: %zu B image, speeds in 0.1 mph x %.3f (to fit the "
@@ -365,7 +369,8 @@ int cmd_hev_fil(int argc, char **argv)
     if ((rc = hev_session_prepare_out("hev fil", o.out)))
         return rc;
     char title[200];
-    snprintf(title, sizeof title, "%s, udds (firmware in the loop)", o.config);
+    const char *cycle_name = o.cycle_name ? o.cycle_name : "udds";
+    snprintf(title, sizeof title, "%s, %s (firmware in the loop)", o.config, cycle_name);
     /* Ctrl-C or SIGTERM ends the run after the current step (or, before START, at once): the
      * trace, summary.json ("interrupted": true) and plots are kept up to there, exit status 1. */
     c.stop = &fil_interrupted;
@@ -377,7 +382,7 @@ int cmd_hev_fil(int argc, char **argv)
     hev_session_t session = {.tool = "hev fil",
                              .out = o.out,
                              .config_name = o.config,
-                             .cycle_name = "udds",
+                             .cycle_name = cycle_name,
                              .title = title,
                              .trace_hz = o.trace_hz,
                              .plots = !o.no_plots,

@@ -235,7 +235,7 @@ checks nycc '
 conformance()
 t("the cycle is nycc", d["cycle"] == "nycc", d["cycle"])
 # its reference is NYCC scaled to 10 mph (bound: half a 0.1 mph step x 0.224 = 0.005 m/s, and
-# the trace's 3 decimals)
+# the 3 decimals of the trace)
 cyc = [float(r["speed_mps"]) for r in csv.DictReader(open("data/cycles/nycc.csv"))]
 k = 4.4704 / max(cyc)
 err = 0.0
