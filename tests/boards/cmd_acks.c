@@ -1,7 +1,9 @@
 /* The VCU image's command handler in simavr: a list of commands sent one every 20 ms from 0.1 s
  * after the reset (a HELLO or PARAM_GET whose reply the VCU had to drop, again), every reply
  * printed (telemetry frames counted only). */
-/* usage: cmd_acks VCU.ELF CMD...
+/* usage: cmd_acks [--stack-from ADDR] VCU.ELF CMD...
+ *   --stack-from ADDR: the ELF's _end (hex): the SRAM above it painted at the reset, and the peak
+ *   stack of the run printed on stderr at the end ("stack N B").
  *   CMD: ID:PAYLOAD, the message id and the payload in hex ("29:6400" is TELEM_RATE 100 ms;
  *   "22:" an empty START). Prints one line per reply: "ACK id status", "VALUE param value",
  *   "INFO protocol role cause settings version", "OTHER id len", then "telemetry 1 faults 0xF" when
@@ -93,9 +95,20 @@ static int parse_cmd(const char *arg, int index, cmd_t *c)
 
 int main(int argc, char **argv)
 {
+    unsigned long stack_from = 0;
+    if (argc > 2 && !strcmp(argv[1], "--stack-from")) {
+        char *end = NULL;
+        stack_from = strtoul(argv[2], &end, 16);
+        if (end == argv[2] || *end || stack_from < 0x100u || stack_from >= 0x8F0u)
+            return fprintf(stderr, "cmd_acks: --stack-from '%s': an SRAM address in hex\n",
+                           argv[2]),
+                   2;
+        argv += 2, argc -= 2;
+    }
     if (argc < 3 || argc - 2 > MAX_CMDS)
-        return fprintf(stderr, "usage: %s VCU.ELF ID:PAYLOAD... (1 to %d commands)\n", argv[0],
-                       MAX_CMDS),
+        return fprintf(stderr,
+                       "usage: %s [--stack-from ADDR] VCU.ELF ID:PAYLOAD... (1 to %d commands)\n",
+                       argv[0], MAX_CMDS),
                2;
     static cmd_t cmds[MAX_CMDS];
     int n = argc - 2;
@@ -108,6 +121,8 @@ int main(int argc, char **argv)
     avr_t *avr = vcu_sim_load("cmd_acks", argv[1], &rx, on_uart_out, &u);
     if (!avr)
         return 2;
+    if (stack_from)
+        vcu_sim_paint_stack(avr, (uint16_t)stack_from);
     /* A HELLO's INFO (13 B) or a PARAM_GET's PARAM_VALUE (12 B) does not fit the VCU's 64 B
      * transmit ring beside a telemetry frame (53 B) still in it: the VCU drops it (its sequence
      * number counts only the frames queued, so no gap shows; docs/firmware.md). Those two change
@@ -138,6 +153,8 @@ int main(int argc, char **argv)
             return fprintf(stderr, "cmd_acks: the core stopped (%d)\n", st), 1;
     }
     printf("telemetry %d faults 0x%04x\n", u.telemetry > 0, u.faults);
+    if (stack_from)
+        fprintf(stderr, "stack %u B\n", (unsigned)vcu_sim_stack_peak(avr, (uint16_t)stack_from));
     avr_terminate(avr);
     return 0;
 }

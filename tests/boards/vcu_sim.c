@@ -67,6 +67,23 @@ avr_t *vcu_sim_load(const char *who, const char *elf, avr_irq_t **rx,
     return avr;
 }
 
+#define VCU_SIM_RAM_END 0x8FFu /* ATmega328P: 2 KB from 0x100 */
+#define VCU_SIM_PAINT 0xA5u
+
+void vcu_sim_paint_stack(avr_t *avr, uint16_t from)
+{
+    for (uint16_t a = from; a < VCU_SIM_RAM_END - 8u; a++) /* not the reset's first frame */
+        avr->data[a] = VCU_SIM_PAINT;
+}
+
+uint16_t vcu_sim_stack_peak(const avr_t *avr, uint16_t from)
+{
+    uint16_t a = from;
+    while (a <= VCU_SIM_RAM_END && avr->data[a] == VCU_SIM_PAINT)
+        a++;
+    return (uint16_t)(VCU_SIM_RAM_END + 1u - a);
+}
+
 void vcu_sim_send(avr_irq_t *rx, uint8_t id, uint8_t seq, const uint8_t *payload, uint8_t len)
 {
     uint8_t buf[FRAME_MAX_BYTES];

@@ -104,7 +104,8 @@ a1: -
 END
 { echo "INFO 1 1 0x01 1 256"; awk '$2 != "-" { $1 = ""; sub(/^ /, ""); print }' "$T/script"; echo "telemetry 1 faults 0x010c"; } >"$T/want"
 # shellcheck disable=SC2046
-timeout 120 "$T/acks" "$ELF" $(awk '{ print $1 }' "$T/script") >"$T/got" 2>"$T/err"
+heap=$(printf '%x' $((0x$(avr-nm "$ELF" | awk '$3 == "_end" { print $1 }') & 0xFFFF))) # SRAM: 0x800000 off
+timeout 120 "$T/acks" --stack-from "$heap" "$ELF" $(awk '{ print $1 }' "$T/script") >"$T/got" 2>"$T/err"
 rc=$?
 [ $rc -eq 0 ] && ok "cmd_acks ran the $(wc -l <"$T/script") commands" || no "cmd_acks ran (rc=$rc: $(head -c 300 "$T/err"))"
 if cmp -s "$T/want" "$T/got"; then
@@ -113,3 +114,11 @@ else
   no "every reply is the expected one:"
   diff "$T/want" "$T/got" | sed 's/^/    /' | head -20
 fi
+# the stack of the command paths (PARAM_SAVE's 70 B image, CYCLE_WRITE's check of the image), which
+# the FIL runs' painted peak does not reach: within [boards]' 65 % of SRAM with the static RAM
+static=$((0x$heap - 0x100))
+stack=$(sed -n 's/^stack \([0-9]*\) B$/\1/p' "$T/err")
+budget=$((2048 * 65 / 100 - static))
+[ -n "$stack" ] && [ "$stack" -le "$budget" ] &&
+  ok "the commands' deepest stack: $stack B (static $static B: $((static + stack)) B <= 65 % of 2 KB)" ||
+  no "the commands' deepest stack: ${stack:-?} B within $budget B ($(head -c 200 "$T/err"))"
