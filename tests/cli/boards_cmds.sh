@@ -114,7 +114,7 @@ else
   no "every reply is the expected one:"
   diff "$T/want" "$T/got" | sed 's/^/    /' | head -20
 fi
-# the stack of the command paths (PARAM_SAVE's 70 B image, CYCLE_WRITE's check of the image), which
+# the stack of the command paths (among them PARAM_SAVE's 70 B image and CYCLE_WRITE's check), which
 # the FIL runs' painted peak does not reach: within [boards]' 65 % of SRAM with the static RAM
 static=$((0x$heap - 0x100))
 stack=$(sed -n 's/^stack \([0-9]*\) B$/\1/p' "$T/err")
