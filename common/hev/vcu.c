@@ -174,6 +174,12 @@ static FIX_NOINLINE void vcu_idle_strategy(vcu_state_t *s)
     s->strategy_at_ms = s->time_ms;
 }
 
+void vcu_reference_changed(vcu_state_t *s)
+{
+    s->ref_seg_valid = false;
+    s->ref_next_valid = false;
+}
+
 core_err_t vcu_init(vcu_state_t *s, const vcu_coef_t *p, int32_t soc0_ppm, int32_t rested_pack_mv)
 {
     if (!s || !p)

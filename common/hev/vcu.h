@@ -167,7 +167,8 @@ typedef struct {
     bool soc_from_ocv; /* SOC_0 is re-taken from the mean rested voltage when calibration ends */
     int32_t cal_voltage_sum_mv; /* sum of the pack voltage over the calibration samples */
     bool ref_seg_valid; /* the 1 s drive-cycle segment cached for the reference (vcu_init clears it;
-                         * call vcu_init again after changing coef.cycle): */
+                         * after changing coef.cycle or the table's samples: vcu_init, or while
+                         * stopped vcu_reference_changed): */
     uint32_t ref_seg_t0_ms; /* v = v0 + slope (t - t0) for t in [t0, t0 + 1000) of the clock */
     uint32_t ref_seg_index; /* sample index of t0 */
     int32_t ref_seg_v0_mmps;
@@ -241,6 +242,10 @@ core_err_t vcu_compile(vcu_params_t *p, vcu_coef_t *k);
  * refined with the mean pack voltage over the current-offset calibration samples (run = false at
  * start). */
 core_err_t vcu_init(vcu_state_t *s, const vcu_coef_t *p, int32_t soc0_ppm, int32_t rested_pack_mv);
+/* The reference's samples changed while stopped (another cycle loaded into the table: the VCU
+ * firmware's EEPROM): the cached segments dropped, so the next stopped step enters the new first
+ * one. SOC, calibration and the rest of the state are kept. */
+void vcu_reference_changed(vcu_state_t *s);
 /* One control step; dt_us since the previous call (<= SOC_COUNTER_MAX_DT_US for exact counting). */
 void vcu_step(vcu_state_t *s, const vcu_coef_t *p, const vcu_inputs_t *in, uint32_t dt_us,
               vcu_outputs_t *out);

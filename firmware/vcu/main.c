@@ -54,9 +54,7 @@ bool app_load_cycle(vcu_app_t *a)
 {
     a->cycle_ok =
         cycle_nv_table(&a->ref_table, &a->cycle_cursor, VCU_SCALED_UDDS_MAX_MMPS) == CORE_OK;
-    /* the cached segments are the old cycle's: the next stopped step enters the new first one */
-    a->vcu.ref_seg_valid = false;
-    a->vcu.ref_next_valid = false;
+    vcu_reference_changed(&a->vcu); /* the cached segments were the old cycle's */
     return a->cycle_ok;
 }
 

@@ -415,6 +415,44 @@ static void ref_table_given_max_equals_the_scanned_one(void **state)
                      CORE_ERR_NULL);
 }
 
+/* Another cycle in the table while stopped (the firmware's EEPROM load): without
+ * vcu_reference_changed() the next run starts on the old cycle's cached first segment. */
+static void reference_follows_a_table_changed_while_stopped(void **state)
+{
+    (void)state;
+    static const uint16_t old_raw[] = {0, 500, 500, 0}, new_raw[] = {0, 100, 567, 0};
+    for (int tell = 0; tell < 2; tell++) {
+        vcu_params_t p;
+        vcu_coef_t k;
+        vcu_state_t s;
+        setup(&p, &k, &s, VCU_CONFIG_ELECTRIC, 600000);
+        vcu_ref_table_t t;
+        assert_int_equal(vcu_ref_table_init_max(&t, raw_at, (void *)old_raw, 4, 567, 4470),
+                         CORE_OK);
+        k.ref_table = &t;
+        vcu_inputs_t in = {0};
+        in.pack_voltage_mv = 7200;
+        vcu_outputs_t out;
+        for (int n = 0; n < 20; n++) /* stopped: the first segment is cached */
+            vcu_step(&s, &k, &in, 10000, &out);
+        assert_true(s.ref_seg_valid);
+        assert_int_equal(vcu_ref_table_init_max(&t, raw_at, (void *)new_raw, 4, 567, 4470),
+                         CORE_OK);
+        if (tell)
+            vcu_reference_changed(&s);
+        vcu_step(&s, &k, &in, 10000, &out); /* stopped */
+        in.run = true;
+        for (int n = 0; n < 50; n++) /* 50 steps into the run */
+            vcu_step(&s, &k, &in, 10000, &out);
+        /* the 50th running step's reference is at 0.49 s of the first segment: 0.49 of sample 1
+         * (100 raw of the new cycle, 500 of the old) x 4470 / 567 mm/s: 386 or 1,932 */
+        int32_t want = (tell ? 100 : 500) * 4470 / 567 * 49 / 100;
+        print_message("%s vcu_reference_changed: %ld mm/s at 0.49 s\n", tell ? "with" : "without",
+                      (long)out.ref_speed_mmps);
+        assert_in_range(out.ref_speed_mmps, want - 10, want + 10);
+    }
+}
+
 /* The operating point of a strategy decision solved directly (as vcu_op_point_stage does). */
 typedef struct {
     uint16_t throttle_permille;
@@ -735,6 +773,7 @@ int main(void)
         cmocka_unit_test(period_flag_follows_dt),
         cmocka_unit_test(init_leaves_nothing_of_the_state_before),
         cmocka_unit_test(ref_table_given_max_equals_the_scanned_one),
+        cmocka_unit_test(reference_follows_a_table_changed_while_stopped),
         cmocka_unit_test(validate_rejects_bad_params),
         cmocka_unit_test(compile_and_settings_reject_bad_params),
         cmocka_unit_test(settings_to_coef_equals_compile_then_apply),
