@@ -65,10 +65,10 @@ int cycle_pack_read(const char *path, uint16_t *v, uint16_t *n, char *err, size_
             snprintf(err, err_len, "%s:%u: more than %u samples", path, lineno, PACK_MAX_SAMPLES);
             rc = -1;
         } else {
-            double d = mps / PACK_MPS_PER_DECIMPH;
+            double d = mps / CYCLE_IMAGE_MPS_PER_RAW;
             if (!(d >= 0.0) || d + 0.5 >= (double)CYCLE_CODE_VALUE_MAX + 1.0) {
                 snprintf(err, err_len, "%s:%u: speed %g m/s outside 0..%.4f m/s", path, lineno, mps,
-                         CYCLE_CODE_VALUE_MAX * PACK_MPS_PER_DECIMPH);
+                         CYCLE_CODE_VALUE_MAX * CYCLE_IMAGE_MPS_PER_RAW);
                 rc = -1;
             } else
                 v[(*n)++] = (uint16_t)(d + 0.5);

@@ -6,7 +6,8 @@
 #include <stddef.h>
 #include <stdint.h>
 
-#define PACK_MPS_PER_DECIMPH 0.044704 /* 0.1 mph */
+#include "common/vehicle/cycle_image.h" /* CYCLE_IMAGE_MPS_PER_RAW: 0.1 mph */
+
 #define PACK_MAX_SAMPLES 4096u
 #define PACK_HEADER "time_s,speed_mps"
 

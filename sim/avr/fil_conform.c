@@ -12,8 +12,6 @@
 #include "common/hev/settings_vcu.h"
 #include "common/vehicle/cycle_image.h"
 
-#define FIL_MPS_PER_DECIMPH 0.044704f /* as firmware/tools/cycle_pack.c */
-
 /* Sample index in 0.1 mph through the cursor (as firmware/vcu/cycle_nv.c). */
 static uint16_t read_code_raw(void *ctx, uint32_t index)
 {
@@ -22,7 +20,7 @@ static uint16_t read_code_raw(void *ctx, uint32_t index)
 
 static float read_decoded(const void *ctx, uint32_t index)
 {
-    return (float)((const uint16_t *)ctx)[index] * FIL_MPS_PER_DECIMPH;
+    return (float)((const uint16_t *)ctx)[index] * (float)CYCLE_IMAGE_MPS_PER_RAW; /* 0.1 mph */
 }
 
 /* The drive cycle the VCU runs: image (bytes of common/vehicle/cycle_image.h, which the harness
@@ -40,35 +38,29 @@ static int load_cycle(fil_conform_t *c, const char *elf, const uint8_t *image, s
         return -1;
     }
     c->cycle_at = at;
-    uint8_t *img = calloc(1, size);
-    if (!img || fil_elf_read_flash(elf, FIL_ELF_EEPROM_BASE + addr - 0x10000u, img, size) != 0) {
-        free(img);
-        snprintf(err, (size_t)err_len, "vcu.elf: cannot read the .eeprom section");
+    uint8_t *elf_img = NULL; /* the ELF's image, read only when none is given */
+    if (!image) {
+        image_bytes = size - at;
+        elf_img = malloc(size);
+        if (!elf_img || fil_elf_read_eeprom(elf, addr, elf_img, size) != 0) {
+            free(elf_img);
+            snprintf(err, (size_t)err_len, "vcu.elf: cannot read the .eeprom section");
+            return -1;
+        }
+        image = elf_img + at;
+    } else if (image_bytes < CYCLE_IMAGE_HEADER_BYTES || image_bytes > FIL_EEPROM_BYTES - at) {
+        snprintf(err, (size_t)err_len,
+                 "the drive-cycle image (%zu B) is no header or does not fit the EEPROM",
+                 image_bytes);
         return -1;
     }
-    if (image) { /* the given one instead, where the firmware reads it */
-        if (image_bytes > FIL_EEPROM_BYTES - at) {
-            free(img);
-            snprintf(err, (size_t)err_len, "the drive-cycle image (%zu B) does not fit the EEPROM",
-                     image_bytes);
-            return -1;
-        }
-        free(img);
-        img = calloc(1, at + image_bytes);
-        if (!img) {
-            snprintf(err, (size_t)err_len, "out of memory for the cycle image");
-            return -1;
-        }
-        memcpy(img + at, image, image_bytes);
-        size = (uint32_t)(at + image_bytes);
-    }
     cycle_image_header_t h;
-    const uint8_t *code = img + at + CYCLE_IMAGE_HEADER_BYTES;
-    if (cycle_image_header_read(img + at, size - at, &h) != CORE_OK ||
-        cycle_image_crc(img + at, code, h.code_bytes) != h.crc) {
-        free(img);
+    const uint8_t *code = image + CYCLE_IMAGE_HEADER_BYTES;
+    if (cycle_image_header_read(image, image_bytes, &h) != CORE_OK ||
+        cycle_image_crc(image, code, h.code_bytes) != h.crc) {
         snprintf(err, (size_t)err_len, "%s: the drive-cycle image is not whole",
-                 image ? "--cycle" : "vcu.elf");
+                 elf_img ? "vcu.elf" : "--cycle");
+        free(elf_img);
         return -1;
     }
     uint16_t n = h.samples;
@@ -76,12 +68,12 @@ static int load_cycle(fil_conform_t *c, const char *elf, const uint8_t *image, s
     c->cycle_code = calloc(1, CYCLE_CODE_MAX_BYTES(n));
     c->cycle_raw = calloc(n, sizeof *c->cycle_raw);
     if (!c->cycle_code || !c->cycle_raw) {
-        free(img);
+        free(elf_img);
         snprintf(err, (size_t)err_len, "vcu.elf: out of memory for the cycle table");
         return -1;
     }
     memcpy(c->cycle_code, code, h.code_bytes);
-    free(img);
+    free(elf_img);
     cycle_code_init(&c->cycle_cursor, c->cycle_code, n);
     for (uint16_t i = 0; i < n; i++) {
         c->cycle_raw[i] = cycle_code_sample(&c->cycle_cursor, i);

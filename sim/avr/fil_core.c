@@ -209,3 +209,10 @@ int fil_elf_read_flash(const char *elf_path, uint32_t addr, uint8_t *out, uint32
     close(fd);
     return rc;
 }
+
+int fil_elf_read_eeprom(const char *elf_path, uint32_t sym_addr, uint8_t *out, uint32_t n)
+{
+    /* avr-gcc links .eeprom at 0x810000; fil_elf_symbol() takes 0x800000 off every address above
+     * it, and the load segment has the linked address */
+    return fil_elf_read_flash(elf_path, sym_addr + 0x800000u, out, n);
+}

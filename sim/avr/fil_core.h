@@ -34,10 +34,11 @@ avr_irq_t *fil_core_irq(fil_core_t *c, uint32_t ctl, int index, char *err, size_
 /* Address and size of an ELF symbol (data symbols: SRAM address without the 0x800000 offset;
  * text symbols: flash byte address). Returns 0, or -1 if absent. */
 int fil_elf_symbol(const char *elf_path, const char *name, uint32_t *addr, uint32_t *size);
-/* Copies n bytes of flash (text symbol) from the ELF file. Returns 0 or -1. An address from
- * FIL_ELF_EEPROM_BASE on reads the EEPROM image (the .eeprom section's load address). */
-#define FIL_ELF_EEPROM_BASE 0x810000u
+/* Copies n bytes of flash (text symbol) from the ELF file. Returns 0 or -1. */
 int fil_elf_read_flash(const char *elf_path, uint32_t addr, uint8_t *out, uint32_t n);
+/* Copies n bytes of the EEPROM image (the .eeprom section) from the ELF file, from the address
+ * fil_elf_symbol() gives for an object in it. Returns 0 or -1. */
+int fil_elf_read_eeprom(const char *elf_path, uint32_t sym_addr, uint8_t *out, uint32_t n);
 /* Silences simavr's global logger (the ELF loader prints "Loaded N .text" otherwise). */
 void fil_quiet_logs(void);
 
