@@ -114,6 +114,7 @@ typedef struct {
  * MSG_ACK_BAD_VALUE; a PC writes the code first and the header last. 16 bytes: a whole frame fits
  * the VCU's 32-byte receive ring. */
 #define MSG_CYCLE_CHUNK_MAX 16u
+#define MSG_CYCLE_AREA_BYTES 896u /* the VCU's cycle area: the largest image, offsets 0..895 */
 typedef struct {
     uint16_t offset; /* byte of the cycle area */
     uint8_t n;       /* 1 .. MSG_CYCLE_CHUNK_MAX */

@@ -48,7 +48,8 @@ core_err_t app_apply_settings(vcu_app_t *a)
     return CORE_OK;
 }
 
-FW_ASSERT(nv_layout, SETTINGS_IMAGE_BYTES <= FW_NV_CYCLE_ADDR);
+FW_ASSERT(nv_layout, SETTINGS_IMAGE_BYTES <= FW_NV_CYCLE_ADDR &&
+                         FW_NV_CYCLE_ADDR + FW_NV_CYCLE_BYTES <= FW_NV_BYTES);
 
 bool app_load_cycle(vcu_app_t *a)
 {

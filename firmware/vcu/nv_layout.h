@@ -3,9 +3,12 @@
 #ifndef FW_NV_LAYOUT_H
 #define FW_NV_LAYOUT_H
 
+#include "common/link/msg_serial.h"
+
 #define FW_NV_SETTINGS_ADDR 0u /* the settings image (common/hev/settings.h), 70 B */
-/* the drive-cycle image (common/vehicle/cycle_image.h) in the rest */
+/* the drive-cycle image (common/vehicle/cycle_image.h) in the rest: the protocol's cycle area */
 #define FW_NV_CYCLE_ADDR 128u
-#define FW_NV_CYCLE_BYTES (1024u - FW_NV_CYCLE_ADDR)
+#define FW_NV_CYCLE_BYTES MSG_CYCLE_AREA_BYTES
+#define FW_NV_BYTES 1024u /* the ATmega328P's EEPROM */
 
 #endif

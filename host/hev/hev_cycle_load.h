@@ -9,8 +9,8 @@
 #include "host/files/cycle_file.h"
 #include "host/link/serial_link.h"
 
-/* the firmware's cycle area (firmware/vcu/nv_layout.h FW_NV_CYCLE_BYTES): the largest image */
-#define HEV_CYCLE_IMAGE_MAX_BYTES 896u
+/* the VCU's cycle area (common/link/msg_serial.h): the largest image */
+#define HEV_CYCLE_IMAGE_MAX_BYTES MSG_CYCLE_AREA_BYTES
 
 /* the coarsest scale the loader goes to: the largest sample in this many steps (1 %) */
 #define HEV_CYCLE_MIN_MAX_RAW 100u

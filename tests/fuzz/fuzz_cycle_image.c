@@ -3,12 +3,13 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "common/link/msg_serial.h"
 #include "common/link/msg_wire.h"
 #include "common/vehicle/cycle_code.h"
 #include "common/vehicle/cycle_image.h"
 #include "tests/fuzz/fuzz_util.h"
 
-#define FUZZ_AREA_BYTES 896u /* firmware/vcu/nv_layout.h FW_NV_CYCLE_BYTES */
+#define FUZZ_AREA_BYTES MSG_CYCLE_AREA_BYTES
 
 /* Input: an EEPROM cycle area (at most FUZZ_AREA_BYTES). Promises: the header reader reads only
  * its 8 bytes and accepts only fields in range whose code fits the area; an accepted image's code,

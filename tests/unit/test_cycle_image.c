@@ -10,11 +10,12 @@
 
 #include "tests/unit/udds_decimph.h"
 
+#include "common/link/msg_serial.h"
 #include "common/link/msg_wire.h"
 #include "common/vehicle/cycle_code.h"
 #include "common/vehicle/cycle_image.h"
 
-#define AREA_BYTES 896u /* firmware/vcu/nv_layout.h FW_NV_CYCLE_BYTES */
+#define AREA_BYTES MSG_CYCLE_AREA_BYTES /* 896 B */
 #define MAX_N 4096u
 
 static uint16_t v[MAX_N];
